@@ -1,0 +1,38 @@
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from webapp.cli import build_parser, main
+
+
+def test_db_upgrade_and_demo_from_the_command_line(tmp_path, monkeypatch, capsys):
+    url = f"sqlite:///{tmp_path / 'cli.db'}"
+    monkeypatch.setenv("TOUCHLINE_DATABASE_URL", url)
+    from webapp.settings import get_settings
+
+    get_settings.cache_clear()
+    try:
+        assert main(["db", "upgrade"]) == 0
+        assert main(["demo"]) == 0
+        assert "created" in capsys.readouterr().out
+        assert main(["demo"]) == 0
+        assert "already present" in capsys.readouterr().out
+    finally:
+        get_settings.cache_clear()
+    assert (tmp_path / "cli.db").exists()
+
+
+def test_the_console_script_is_installed():
+    exe = Path(sys.executable).with_name("touchline")
+    assert exe.exists(), "pip install -e . should install the touchline console script"
+    out = subprocess.run([str(exe), "--help"], capture_output=True, text=True, env={**os.environ}, check=True).stdout
+    for command in ("serve", "db", "demo"):
+        assert command in out
+
+
+def test_unknown_commands_fail():
+    with pytest.raises(SystemExit):
+        build_parser().parse_args(["fly"])

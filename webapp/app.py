@@ -1,0 +1,72 @@
+"""The FastAPI application: routers, static files, error answers, and the store's lifecycle."""
+
+from __future__ import annotations
+
+from contextlib import asynccontextmanager
+
+from fastapi import FastAPI, Request
+from fastapi.exceptions import RequestValidationError
+from fastapi.responses import JSONResponse, RedirectResponse
+from fastapi.staticfiles import StaticFiles
+
+from webapp import PROJECT_ROOT
+from webapp.db import make_engine, upgrade
+from webapp.errors import InputError, NotFound
+from webapp.settings import Settings, get_settings
+from webapp.web.api import router as api_router
+from webapp.web.body import register_body_schemas
+from webapp.web.deps import render
+from webapp.web.pages import router as pages_router
+
+
+def _wants_json(request: Request) -> bool:
+    return request.url.path.startswith("/api/")
+
+
+def create_app(settings: Settings | None = None, migrate: bool = True) -> FastAPI:
+    settings = settings or get_settings()
+
+    @asynccontextmanager
+    async def lifespan(app: FastAPI):
+        if migrate:
+            upgrade(settings.database_url)
+        yield
+        app.state.engine.dispose()
+
+    app = FastAPI(
+        title="Touchline",
+        summary="Matches, role contracts and events of RoboCup SPL matches, modelled as an OperA organisation.",
+        version="0.1.0",
+        lifespan=lifespan,
+    )
+    app.state.settings = settings
+    app.state.engine = make_engine(settings.database_url)
+
+    @app.exception_handler(InputError)
+    async def _input_error(request: Request, exc: InputError):
+        return JSONResponse({"detail": exc.problems}, status_code=exc.status_code)
+
+    @app.exception_handler(NotFound)
+    async def _not_found(request: Request, exc: NotFound):
+        if _wants_json(request):
+            return JSONResponse({"detail": f"{exc.what} not found"}, status_code=404)
+        return render(request, "not_found.html", status_code=404, what=exc.what)
+
+    @app.exception_handler(RequestValidationError)
+    async def _invalid(request: Request, exc: RequestValidationError):
+        problems = [
+            {"loc": list(e.get("loc", ())), "msg": e.get("msg", ""), "type": e.get("type", "value_error")}
+            for e in exc.errors()
+        ]
+        return JSONResponse({"detail": problems}, status_code=422)
+
+    app.include_router(api_router)
+    register_body_schemas(app)
+    app.include_router(pages_router)
+    app.mount("/static", StaticFiles(directory=str(PROJECT_ROOT / "static")), name="static")
+
+    @app.get("/", include_in_schema=False)
+    def index():
+        return RedirectResponse("/matches", status_code=303)
+
+    return app

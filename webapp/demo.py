@@ -1,0 +1,107 @@
+"""The demo match: agents b1-b6 and h1-h5, the opponent's robots, a few minutes of events and poses.
+
+Deterministic (a fixed seed, no clock reads in the content), so every new user sees the same first match.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from sqlmodel import Session, select
+
+from webapp import store
+from webapp.models import AgentCreate, EventCreate, Match, MatchCreate, MatchStatus, PoseCreate
+
+DEMO_NAME = "Demo: Touchline Robots vs Edinferno"
+DURATION = 180.0  # seconds of play
+POSE_RATE = 2.0  # poses per robot per second, as the SPL status messages come
+
+HUMANS = [("h1", "Head referee"), ("h2", "Assistant referee"), ("h3", "Assistant referee"),
+          ("h4", "GameController operator"), ("h5", "Team member")]
+
+# (t, actor, act, args): a kick-off, a pushing penalty played through, a pickup request, a coach message.
+SCRIPT: list[tuple[float, str, str, dict]] = [
+    (0.0, "h4", "inform", {"receiver": "Robots", "content": "ready"}),
+    (30.0, "h4", "inform", {"receiver": "Robots", "content": "set"}),
+    (31.0, "h2", "place", {"object": "ball", "pos": "center"}),
+    (35.0, "h1", "inform", {"receiver": "society", "content": "gameSituation(KickOff)"}),
+    (35.0, "h4", "inform", {"receiver": "Robots", "content": "playing"}),
+    (62.0, "h1", "decide-penalty", {"robot": "b3", "violation": "Pushing", "penalty": "standardRemovalPenalty"}),
+    (62.5, "h1", "inform", {"receiver": "society", "content": "decide-penalty(b3, Pushing, standardRemovalPenalty)"}),
+    (63.0, "h1", "request", {"receiver": "h2", "content": "apply-penalty(b3, standardRemovalPenalty)"}),
+    (66.0, "h2", "apply-penalty", {"robot": "b3", "penalty": "standardRemovalPenalty"}),
+    (66.0, "h4", "inform", {"receiver": "b3", "content": "penalized"}),
+    (66.0, "h4", "adjust-clock", {"state": "timed-penalty-started", "robot": "b3"}),
+    (80.0, "b6", "send-message", {"receiver": "h4", "msg": "press left wing"}),
+    (82.0, "h4", "check-coach-message", {"msg": "press left wing", "verdict": True}),
+    (83.0, "h4", "inform", {"receiver": "Players", "content": "press left wing"}),
+    (83.0, "h4", "display", {"msg": "press left wing"}),
+    (101.0, "h4", "adjust-clock", {"state": "timed-penalty-10sec-left", "robot": "b3"}),
+    (111.0, "h4", "adjust-clock", {"state": "timed-penalty-ended", "robot": "b3"}),
+    (111.0, "h2", "place", {"object": "b3", "pos": "returnPos"}),
+    (120.0, "h5", "request", {"receiver": "h1", "content": "pickup(b4)"}),
+    (124.0, "h1", "decide-request", {"applicant": "h5", "request": "pickup(b4)", "decision": "accept"}),
+    (124.5, "h1", "inform", {"receiver": "society", "content": "decide-request(h5, pickup(b4), accept)"}),
+    (125.0, "h1", "request", {"receiver": "h3", "content": "apply-request(h5, pickup(b4))"}),
+    (129.0, "h3", "apply-request", {"applicant": "h5", "request": "pickup(b4)"}),
+    (150.0, "h5", "repair", {"robot": "b4"}),
+    (170.0, "h1", "inform", {"receiver": "society", "content": "gameSituation(GoalScored)"}),
+]
+
+
+def agents() -> list[AgentCreate]:
+    robots = [AgentCreate(key=f"b{n}", jersey=n) for n in range(1, 7)]
+    opponents = [AgentCreate(key=f"o{n}", jersey=n) for n in range(1, 6)]
+    humans = [AgentCreate(key=k, name=name) for k, name in HUMANS]
+    return robots + opponents + humans
+
+
+def poses(seed: int = 2014) -> list[PoseCreate]:
+    """Smooth, seeded trajectories in each team's own frame: keepers near their goal, the rest roaming."""
+    rng = np.random.default_rng(seed)
+    ts = np.arange(0.0, DURATION, 1.0 / POSE_RATE)
+    out: list[PoseCreate] = []
+    for team in ("b", "o"):
+        for n in range(1, 6):
+            phase, speed = rng.uniform(0, 2 * math.pi), rng.uniform(0.02, 0.06)
+            if n == 1:
+                x = -4200 + 150 * np.sin(speed * ts + phase)
+                y = 600 * np.sin(0.5 * speed * ts + phase)
+            else:
+                base_x = {2: -2500, 3: -800, 4: 600, 5: 1500}[n]
+                x = base_x + 1800 * np.sin(speed * ts + phase)
+                y = 2200 * np.sin(0.7 * speed * ts + 2 * phase)
+            x = x + rng.normal(0, 15, ts.size)
+            y = y + rng.normal(0, 15, ts.size)
+            theta = np.arctan2(np.gradient(y), np.gradient(x))
+            fallen = np.zeros(ts.size, dtype=bool)
+            if n == 4:
+                fallen[(ts >= 95) & (ts < 99)] = True
+            out += [
+                PoseCreate(agent=f"{team}{n}", t=float(t), x=round(float(xx), 1), y=round(float(yy), 1),
+                           theta=round(float(th), 4), fallen=bool(f))
+                for t, xx, yy, th, f in zip(ts, x, y, theta, fallen)
+            ]
+    return out
+
+
+def load_demo(session: Session) -> tuple[Match, bool]:
+    """Create the demo match unless it exists; answer the match and whether it was created."""
+    existing = session.exec(select(Match).where(Match.name == DEMO_NAME)).first()
+    if existing is not None:
+        return existing, False
+    match = store.create_match(
+        session,
+        MatchCreate(name=DEMO_NAME, competition="Touchline demo", field="Field A",
+                    home_team="Touchline Robots", away_team="Edinferno", rule_set="thesis", status=MatchStatus.live),
+    )
+    store.add_agents(session, match, agents(), loc=("demo", "agents"))
+    events = [EventCreate(t=t, actor=a, act=act, args=args, source="demo") for t, a, act, args in SCRIPT]
+    store.append_events(session, match.id, events, loc=("demo", "events"))
+    all_poses = poses()
+    for start in range(0, len(all_poses), 5000):
+        store.add_poses(session, match.id, all_poses[start:start + 5000], loc=("demo", "poses"))
+    session.commit()
+    session.refresh(match)
+    return match, True

@@ -1,0 +1,21 @@
+"""Settings read from the environment (prefix TOUCHLINE_)."""
+
+from functools import lru_cache
+
+from pydantic import Field
+from pydantic_settings import BaseSettings, SettingsConfigDict
+
+
+class Settings(BaseSettings):
+    model_config = SettingsConfigDict(env_prefix="TOUCHLINE_", extra="ignore")
+
+    database_url: str = Field(default="sqlite:///./touchline.db", description="SQLAlchemy URL of the match store")
+    host: str = Field(default="127.0.0.1", description="address the web app binds to")
+    port: int = Field(default=8000, ge=0, le=65535, description="port of the web app")
+    viewer_port: int = Field(default=8080, ge=0, le=65535, description="port of the 3D viewer (viser)")
+    sse_poll_seconds: float = Field(default=0.5, gt=0, description="how often a live stream looks for new rows")
+
+
+@lru_cache
+def get_settings() -> Settings:
+    return Settings()

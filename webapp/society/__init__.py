@@ -1,0 +1,15 @@
+"""The OperA model of the SPL as data: one spec file per rule set, parsed and verified at load."""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from pathlib import Path
+
+SPEC_DIR = Path(__file__).resolve().parent
+
+
+@lru_cache
+def rule_set_names() -> tuple[str, ...]:
+    names = sorted(p.stem for p in SPEC_DIR.glob("*.yaml"))
+    # The thesis's values are the default rule set; list it first.
+    return tuple(sorted(names, key=lambda n: (n != "thesis", n)))

@@ -1,0 +1,275 @@
+"""The event store: matches, agents, append-only events with a per-match seq, poses, idempotent writes."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from typing import Any
+
+from sqlalchemy import func, insert, update
+from sqlalchemy.exc import IntegrityError
+from sqlmodel import Session, col, select
+
+from webapp.errors import InputError, NotFound
+from webapp.society import rule_set_names
+from webapp.models import (
+    Agent,
+    AgentCreate,
+    Event,
+    EventCreate,
+    IdempotencyRecord,
+    Match,
+    MatchCreate,
+    Pose,
+    PoseCreate,
+    utcnow,
+)
+
+IDEMPOTENCY_HEADER = "Idempotency-Key"
+
+
+def get_match(session: Session, match_id: int) -> Match:
+    match = session.get(Match, match_id)
+    if match is None:
+        raise NotFound(f"match {match_id}")
+    return match
+
+
+def create_match(session: Session, data: MatchCreate) -> Match:
+    names = rule_set_names()
+    if data.rule_set not in names:
+        raise InputError.at(["body", "rule_set"], f"unknown rule set '{data.rule_set}'; known: {', '.join(names)}", "unknown_rule_set")
+    match = Match.model_validate(data)
+    session.add(match)
+    session.commit()
+    session.refresh(match)
+    return match
+
+
+def list_matches(session: Session, limit: int = 200) -> Sequence[Match]:
+    return session.exec(select(Match).order_by(col(Match.id).desc()).limit(limit)).all()
+
+
+def agent_keys(session: Session, match_id: int) -> set[str]:
+    return set(session.exec(select(Agent.key).where(Agent.match_id == match_id)).all())
+
+
+def list_agents(session: Session, match_id: int) -> Sequence[Agent]:
+    return session.exec(select(Agent).where(Agent.match_id == match_id).order_by(Agent.id)).all()
+
+
+def add_agents(session: Session, match: Match, agents: Sequence[AgentCreate], loc: Sequence[str | int]) -> list[Agent]:
+    taken = agent_keys(session, match.id)
+    seen: set[str] = set()
+    for i, agent in enumerate(agents):
+        if agent.key in taken or agent.key in seen:
+            raise InputError.at([*loc, i, "key"], f"agent {agent.key} already exists in this match", "duplicate")
+        seen.add(agent.key)
+    rows = [Agent(match_id=match.id, **a.model_dump()) for a in agents]
+    session.add_all(rows)
+    session.commit()
+    for row in rows:
+        session.refresh(row)
+    return rows
+
+
+def _unknown_actor(key: str, known: set[str]) -> str:
+    listed = ", ".join(sorted(known, key=lambda k: (k[0], int(k[1:])))) or "none yet"
+    return f"unknown agent '{key}': this match's agents are {listed}"
+
+
+# Agents are never removed, so a key once seen stays valid: the cache only answers "known", and a miss
+# asks the store again (another process may have added the agent).
+_known_agents: dict[tuple[str, int], set[str]] = {}
+
+
+def check_agents(session: Session, match_id: int, keys: Sequence[str], loc: Sequence[str | int], field: str) -> None:
+    cache_key = (str(session.get_bind().url), match_id)
+    known = _known_agents.get(cache_key)
+    if known is None or not known.issuperset(keys):
+        known = agent_keys(session, match_id)
+        if not known:
+            get_match(session, match_id)  # an unknown match is a 404, not an unknown agent
+        _known_agents[cache_key] = known
+        for i, key in enumerate(keys):
+            if key not in known:
+                raise InputError.at([*loc, i, field], _unknown_actor(key, known), "unknown_agent")
+
+
+def _reserve_seqs(session: Session, match_id: int, count: int) -> int:
+    """Reserve `count` seqs atomically and return the first; the UPDATE also takes SQLite's write lock."""
+    last = session.connection().execute(
+        update(Match).where(col(Match.id) == match_id).values(last_seq=Match.last_seq + count).returning(Match.last_seq)
+    ).scalar_one_or_none()
+    if last is None:
+        session.rollback()
+        raise NotFound(f"match {match_id}")
+    return last - count + 1
+
+
+def append_events(session: Session, match_id: int, events: Sequence[EventCreate], loc=("body", "events")) -> list[dict]:
+    """Append a batch, all or nothing; answer the stored events (as EventPublic's JSON) with their seq.
+
+    The caller commits (through `idempotent`, or itself)."""
+    first = _reserve_seqs(session, match_id, len(events))
+    try:
+        check_agents(session, match_id, [ev.actor for ev in events], loc, "actor")
+        for i, ev in enumerate(events):
+            if ev.corrects_seq is not None and ev.corrects_seq >= first + i:
+                raise InputError.at(
+                    [*loc, i, "corrects_seq"], f"event {ev.corrects_seq} does not exist yet: a correction names an earlier event"
+                )
+    except InputError:
+        session.rollback()
+        raise
+    recorded_at = utcnow()
+    rows = [
+        {
+            "match_id": match_id,
+            "seq": first + i,
+            "t": ev.t,
+            "recorded_at": recorded_at,
+            "actor": ev.actor,
+            "act": ev.act,
+            "args": ev.args,
+            "source": ev.source,
+            "corrects_seq": ev.corrects_seq,
+        }
+        for i, ev in enumerate(events)
+    ]
+    try:
+        session.connection().execute(insert(Event), rows)
+    except IntegrityError:
+        session.rollback()
+        _known_agents.clear()
+        raise InputError.at(list(loc), "an actor is not an agent of this match", "unknown_agent") from None
+    stamp = recorded_at.isoformat()
+    return [{**{k: v for k, v in r.items() if k != "match_id"}, "recorded_at": stamp} for r in rows]
+
+
+def list_events(
+    session: Session, match_id: int, after_seq: int = 0, limit: int = 100, before_seq: int | None = None, newest_first=False
+) -> Sequence[Event]:
+    query = select(Event).where(Event.match_id == match_id, Event.seq > after_seq)
+    if before_seq is not None:
+        query = query.where(Event.seq < before_seq)
+    order = col(Event.seq).desc() if newest_first else col(Event.seq)
+    return session.exec(query.order_by(order).limit(limit)).all()
+
+
+POSE_COLUMNS = ("match_id", "agent", "t", "x", "y", "theta", "fallen")
+_pose_insert: dict[str, tuple[str, tuple[str, ...] | None]] = {}
+
+
+def _pose_insert_sql(dialect) -> tuple[str, tuple[str, ...] | None]:
+    # Poses are plain numbers and text: the driver's own executemany, with SQL compiled once per dialect.
+    if dialect.name not in _pose_insert:
+        compiled = insert(Pose).compile(dialect=dialect, column_keys=list(POSE_COLUMNS))
+        _pose_insert[dialect.name] = (compiled.string, tuple(compiled.positiontup) if compiled.positional else None)
+    return _pose_insert[dialect.name]
+
+
+def add_poses(session: Session, match_id: int, poses: Sequence[PoseCreate], loc=("body", "poses")) -> int:
+    check_agents(session, match_id, [p.agent for p in poses], loc, "agent")
+    seen: dict[tuple[str, float], int] = {}
+    for i, pose in enumerate(poses):
+        if (pose.agent, pose.t) in seen:
+            raise InputError.at(
+                [*loc, i, "t"], f"agent {pose.agent} has two poses at t={pose.t} in this batch (also item {seen[pose.agent, pose.t]})", "duplicate"
+            )
+        seen[pose.agent, pose.t] = i
+    connection = session.connection()
+    sql, order = _pose_insert_sql(connection.dialect)
+    if order is not None:
+        values = {"match_id": match_id}
+        params = [tuple(values[c] if c == "match_id" else getattr(p, c) for c in order) for p in poses]
+    else:
+        params = [{"match_id": match_id, **{c: getattr(p, c) for c in POSE_COLUMNS[1:]}} for p in poses]
+    try:
+        connection.exec_driver_sql(sql, params)
+    except IntegrityError:
+        session.rollback()
+        raise _pose_conflict(session, match_id, poses, loc) from None
+    return len(poses)
+
+
+def _pose_conflict(session: Session, match_id: int, poses: Sequence[PoseCreate], loc) -> InputError:
+    ts = [p.t for p in poses]
+    stored = set(
+        session.exec(
+            select(Pose.agent, Pose.t).where(Pose.match_id == match_id, Pose.t >= min(ts), Pose.t <= max(ts))
+        ).all()
+    )
+    for i, pose in enumerate(poses):
+        if (pose.agent, pose.t) in stored:
+            return InputError.at([*loc, i, "t"], f"agent {pose.agent} already has a pose at t={pose.t}", "duplicate")
+    return InputError.at(list(loc), "the poses conflict with stored rows", "conflict", status_code=409)
+
+
+def list_poses(
+    session: Session, match_id: int, agent: str | None, t0: float | None, t1: float | None, limit: int
+) -> Sequence[Pose]:
+    query = select(Pose).where(Pose.match_id == match_id)
+    if agent is not None:
+        query = query.where(Pose.agent == agent)
+    if t0 is not None:
+        query = query.where(Pose.t >= t0)
+    if t1 is not None:
+        query = query.where(Pose.t <= t1)
+    return session.exec(query.order_by(Pose.t, Pose.agent).limit(limit)).all()
+
+
+def count_rows(session: Session, table, match_id: int) -> int:
+    return session.exec(select(func.count()).select_from(table).where(table.match_id == match_id)).one()
+
+
+def idempotent(
+    session: Session,
+    match_id: int,
+    scope: str,
+    key: str | None,
+    payload_hash: str,
+    produce: Callable[[], tuple[int, Any]],
+) -> tuple[int, Any]:
+    """Run a write once per (match, scope, key): a retry with the same key and body gets the first answer."""
+    if key is None:
+        status, body = produce()
+        session.commit()
+        return status, body
+    if not key or len(key) > 200 or not key.isprintable():
+        raise InputError.at(["header", IDEMPOTENCY_HEADER], "must be 1 to 200 printable characters")
+    stored = _stored_answer(session, match_id, scope, key, payload_hash)
+    if stored is not None:
+        return stored
+    status, body = produce()
+    session.add(
+        IdempotencyRecord(
+            match_id=match_id, scope=scope, key=key, request_hash=payload_hash, status_code=status, response=body
+        )
+    )
+    try:
+        session.commit()
+    except IntegrityError:
+        # Another request with the same key won the race: its writes stand, ours are rolled back.
+        session.rollback()
+        stored = _stored_answer(session, match_id, scope, key, payload_hash)
+        if stored is None:
+            raise
+        return stored
+    return status, body
+
+
+def _stored_answer(session: Session, match_id: int, scope: str, key: str, payload_hash: str) -> tuple[int, Any] | None:
+    record = session.exec(
+        select(IdempotencyRecord).where(
+            IdempotencyRecord.match_id == match_id, IdempotencyRecord.scope == scope, IdempotencyRecord.key == key
+        )
+    ).first()
+    if record is None:
+        return None
+    if record.request_hash != payload_hash:
+        raise InputError.at(
+            ["header", IDEMPOTENCY_HEADER],
+            "this key was already used for a different request body; use a new key for new data",
+            "idempotency_key_reused",
+        )
+    return record.status_code, record.response

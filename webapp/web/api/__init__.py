@@ -1,0 +1,9 @@
+"""JSON API under /api, one module per entity."""
+
+from fastapi import APIRouter
+
+from webapp.web.api import agents, events, health, matches, poses
+
+router = APIRouter(prefix="/api")
+for module in (health, matches, agents, events, poses):
+    router.include_router(module.router)

@@ -1,0 +1,42 @@
+from typing import Annotated
+
+from fastapi import APIRouter, Header, Query
+from fastapi.responses import JSONResponse
+
+from webapp import store
+from webapp.models import DB_INT_MAX, EventBatch, EventBatchPublic, EventPublic
+from webapp.web.body import ParsedBody, body_doc, json_body
+from webapp.web.deps import MatchId, SessionDep
+
+router = APIRouter(prefix="/matches/{match_id}/events", tags=["events"])
+
+IdempotencyKey = Annotated[
+    str | None,
+    Header(alias="Idempotency-Key", description="a retried request with the same key is stored once and answered the same"),
+]
+
+
+@router.post("", status_code=201, response_model=EventBatchPublic, openapi_extra=body_doc(EventBatch))
+def append_events(
+    match_id: MatchId,
+    session: SessionDep,
+    body: ParsedBody[EventBatch] = json_body(EventBatch),
+    idempotency_key: IdempotencyKey = None,
+):
+    """Append a batch of events, all or nothing; answers the stored events with their seq."""
+    def produce():
+        return 201, {"events": store.append_events(session, match_id, body.value.events)}
+
+    status, answer = store.idempotent(session, match_id, "events", idempotency_key, body.digest, produce)
+    return JSONResponse(answer, status_code=status)
+
+
+@router.get("", response_model=list[EventPublic])
+def list_events(
+    match_id: MatchId,
+    session: SessionDep,
+    after_seq: int = Query(0, ge=0, le=DB_INT_MAX),
+    limit: int = Query(100, ge=1, le=1000),
+):
+    store.get_match(session, match_id)
+    return store.list_events(session, match_id, after_seq=after_seq, limit=limit)

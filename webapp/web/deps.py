@@ -1,0 +1,44 @@
+"""Shared dependencies of the routers: the session, the settings, templates, and htmx detection."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from typing import Annotated
+
+from fastapi import Depends, Path, Request
+from fastapi.templating import Jinja2Templates
+from sqlmodel import Session
+
+from webapp import PROJECT_ROOT
+from webapp.models import DB_INT_MAX
+from webapp.settings import Settings
+
+templates = Jinja2Templates(directory=str(PROJECT_ROOT / "templates"))
+
+
+def get_session(request: Request) -> Iterator[Session]:
+    with Session(request.app.state.engine) as session:
+        yield session
+
+
+def get_settings(request: Request) -> Settings:
+    return request.app.state.settings
+
+
+def is_htmx(request: Request) -> bool:
+    return request.headers.get("HX-Request") == "true"
+
+
+SessionDep = Annotated[Session, Depends(get_session)]
+SettingsDep = Annotated[Settings, Depends(get_settings)]
+HtmxDep = Annotated[bool, Depends(is_htmx)]
+MatchId = Annotated[int, Path(ge=1, le=DB_INT_MAX, description="the match's id")]
+
+
+def render(request: Request, name: str, status_code: int = 200, headers: dict | None = None, **context):
+    return templates.TemplateResponse(request, name, context, status_code=status_code, headers=headers)
+
+
+# The base layout's navigation; each area adds its own entry where its router is defined.
+NAV: list[tuple[str, str]] = [("/matches", "Matches")]
+templates.env.globals["nav_links"] = lambda: NAV

@@ -1,0 +1,69 @@
+"""The match's event log: older pages for htmx, and new events live through server-sent events."""
+
+import asyncio
+
+from fastapi import APIRouter, Query, Request
+from fastapi.responses import StreamingResponse
+from sqlmodel import Session
+from starlette.concurrency import run_in_threadpool
+
+from webapp import store
+from webapp.models import DB_INT_MAX
+from webapp.web.deps import HtmxDep, MatchId, SessionDep, render, templates
+from webapp.web.pages.matches import PAGE, match_page
+
+router = APIRouter()
+
+
+@router.get("/matches/{match_id}/events")
+def event_rows(
+    request: Request,
+    match_id: MatchId,
+    session: SessionDep,
+    htmx: HtmxDep,
+    before_seq: int | None = Query(None, ge=1, le=DB_INT_MAX),
+):
+    if not htmx:
+        return match_page(request, match_id, session, before_seq)
+    match = store.get_match(session, match_id)
+    events = store.list_events(session, match_id, before_seq=before_seq, limit=PAGE, newest_first=True)
+    return render(request, "events/rows.html", match=match, events=events)
+
+
+def sse_message(event: str, html: str, ident: int | None = None) -> str:
+    lines = [f"event: {event}"]
+    if ident is not None:
+        lines.append(f"id: {ident}")
+    lines += [f"data: {line}" for line in html.splitlines() or [""]]
+    return "\n".join(lines) + "\n\n"
+
+
+@router.get("/matches/{match_id}/events/stream")
+async def event_stream(request: Request, match_id: MatchId, after_seq: int = Query(0, ge=0, le=DB_INT_MAX)):
+    """Server-sent events: each new event as a table row, newest first, polling the store (the source of truth)."""
+    engine = request.app.state.engine
+    # A stream lives long: it holds no session (nor pooled connection) between polls.
+    with Session(engine) as session:
+        store.get_match(session, match_id)
+    poll = request.app.state.settings.sse_poll_seconds
+    # A reconnecting EventSource tells where it stopped; that wins over the page's starting point.
+    last_id = request.headers.get("Last-Event-ID", "")
+    cursor = int(last_id) if last_id.isdigit() else after_seq
+    row = templates.get_template("events/row.html")
+
+    def fetch(after: int):
+        with Session(engine) as s:
+            return list(store.list_events(s, match_id, after_seq=after, limit=200))
+
+    async def stream():
+        nonlocal cursor
+        yield ": connected\n\n"
+        while not await request.is_disconnected():
+            events = await run_in_threadpool(fetch, cursor)
+            for e in events:
+                yield sse_message("event", row.render(e=e), e.seq)
+                cursor = e.seq
+            if not events:
+                await asyncio.sleep(poll)
+
+    return StreamingResponse(stream(), media_type="text/event-stream", headers={"Cache-Control": "no-store"})

@@ -1,0 +1,70 @@
+from fastapi import APIRouter, Query, Request
+from fastapi.responses import RedirectResponse
+
+from webapp import store
+from webapp.errors import InputError
+from webapp.models import DB_INT_MAX, MatchCreate, Pose
+from webapp.society import rule_set_names
+from webapp.web.deps import HtmxDep, MatchId, SessionDep, render
+from webapp.web.forms import form_dict, parse_form
+
+router = APIRouter()
+PAGE = 50
+
+
+def _list_context(session, form=None, errors=None, created=None, created_match=None):
+    return {
+        "matches": store.list_matches(session),
+        "form": form or {},
+        "errors": errors or {},
+        "rule_sets": rule_set_names(),
+        "created": created,
+        "created_match": created_match,
+    }
+
+
+@router.get("/matches")
+def matches_page(request: Request, session: SessionDep, htmx: HtmxDep, created: int | None = Query(None)):
+    if htmx:
+        return render(request, "matches/table.html", matches=store.list_matches(session), created=created)
+    return render(request, "matches/list.html", **_list_context(session, created=created))
+
+
+@router.post("/matches")
+async def create_match(request: Request, session: SessionDep, htmx: HtmxDep):
+    form = await form_dict(request)
+    data, errors = parse_form(MatchCreate, {k: v for k, v in form.items() if k in MatchCreate.model_fields})
+    match = None
+    if data is not None:
+        try:
+            match = store.create_match(session, data)
+        except InputError as exc:
+            errors = {str(p["loc"][-1]): p["msg"] for p in exc.problems}
+    if match is None:
+        if htmx:
+            return render(request, "matches/create.html", 422, form=form, errors=errors, rule_sets=rule_set_names())
+        return render(request, "matches/list.html", 422, **_list_context(session, form, errors))
+    if htmx:
+        # A fresh form, plus the table swapped out of band so the new match shows without a reload.
+        context = _list_context(session, created=match.id, created_match=match)
+        return render(request, "matches/create_ok.html", 201, oob=True, **context)
+    return RedirectResponse(f"/matches?created={match.id}", status_code=303)
+
+
+@router.get("/matches/{match_id}")
+def match_page(
+    request: Request,
+    match_id: MatchId,
+    session: SessionDep,
+    before_seq: int | None = Query(None, ge=1, le=DB_INT_MAX),
+):
+    match = store.get_match(session, match_id)
+    events = store.list_events(session, match_id, before_seq=before_seq, limit=PAGE, newest_first=True)
+    return render(
+        request,
+        "matches/get.html",
+        match=match,
+        agents=store.list_agents(session, match_id),
+        events=events,
+        pose_count=store.count_rows(session, Pose, match_id),
+    )
