@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 from sqlmodel import Session
 
@@ -48,6 +49,35 @@ def _demo(args) -> int:
     return 0
 
 
+def _verify(args) -> int:
+    import json
+
+    from webapp.society.spec import SpecError, load_path, load_society
+    from webapp.society.verification import ERROR, summary, verify
+
+    try:
+        society = load_path(args.file) if args.file else load_society(args.rule_set)
+    except SpecError as exc:
+        if args.json:
+            print(json.dumps({"rule_set": args.rule_set, "load_errors": exc.problems}, indent=2))
+        else:
+            print("\n".join(exc.problems), file=sys.stderr)
+        return 2
+    except KeyError:
+        print(f"unknown rule set {args.rule_set!r}", file=sys.stderr)
+        return 2
+    findings = verify(society)
+    counts = summary(findings)
+    if args.json:
+        print(json.dumps({"rule_set": society.rule_set, "summary": counts, "findings": [f.as_dict() for f in findings]}, indent=2))
+    else:
+        for f in findings:
+            admitted = f" [admitted: {f.admitted_by}]" if f.admitted_by else ""
+            print(f"{f.severity:7} {f.rule:28} {f.subject}: {f.message} ({f.source}){admitted}")
+        print(f"{society.rule_set}: {counts['error']} errors, {counts['warning']} warnings, {counts['info']} notes")
+    return 1 if counts[ERROR] else 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="touchline", description="Touchline: RoboCup SPL matches as an OperA organisation.")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -66,6 +96,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     demo = sub.add_parser("demo", help="load the demo match (once; running it again changes nothing)")
     demo.set_defaults(func=_demo)
+
+    verify = sub.add_parser("verify", help="verify the society spec of a rule set (exits 1 on errors)")
+    verify.add_argument("--rule-set", default="thesis")
+    verify.add_argument("--file", type=Path, default=None, help="a spec file to check instead of a rule set")
+    verify.add_argument("--json", action="store_true")
+    verify.set_defaults(func=_verify)
     return parser
 
 

@@ -1,0 +1,11 @@
+# The SPL 2014 rulebook, where it differs from the thesis's values. A rule set overrides parameters only.
+rule_set: spl-2014
+extends: thesis
+title: "SPL 2014 rulebook"
+description: >
+  The thesis's society with the coach-message rules of the 2014 SPL rulebook: longer messages, delivered late.
+source: "RoboCup SPL rules 2014, the coach"
+parameters:
+  msgMaxBytes: {value: 40, unit: bytes, source: "SPL rules 2014, coach messages: at most 40 bytes"}
+  msgDelayMin: {value: 3, unit: s, source: "SPL rules 2014, coach messages: delivered after a random delay of 3 to 6 s"}
+  msgDelayMax: {value: 6, unit: s, source: "SPL rules 2014, coach messages: delivered after a random delay of 3 to 6 s"}

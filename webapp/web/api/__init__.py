@@ -2,8 +2,8 @@
 
 from fastapi import APIRouter
 
-from webapp.web.api import agents, events, health, matches, poses
+from webapp.web.api import agents, events, health, matches, poses, society
 
 router = APIRouter(prefix="/api")
-for module in (health, matches, agents, events, poses):
+for module in (health, matches, agents, events, poses, society):
     router.include_router(module.router)

@@ -2,8 +2,8 @@
 
 from fastapi import APIRouter
 
-from webapp.web.pages import events, matches
+from webapp.web.pages import events, matches, society
 
 router = APIRouter(include_in_schema=False)
-for module in (matches, events):
+for module in (matches, events, society):
     router.include_router(module.router)

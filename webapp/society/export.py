@@ -1,0 +1,94 @@
+"""The society as JSON: every text with its semi-formal and formal print, for the API and for tools."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from webapp.society import patterns
+from webapp.society.spec import Society, Text
+from webapp.society.verification import dependency_edges, summary, verify
+
+
+def text(t: Text | None) -> dict | None:
+    if t is None:
+        return None
+    return {"text": t.text, "semiformal": t.semiformal(), "formal": t.formal(), "at": t.at}
+
+
+def _texts(items) -> list[dict]:
+    return [text(t) for t in items]
+
+
+def society_json(s: Society) -> dict[str, Any]:
+    return {
+        "rule_set": s.rule_set,
+        "title": s.title,
+        "description": s.description,
+        "extends": s.extends,
+        "source": s.source,
+        "parameters": {n: {"value": p.value, "unit": p.unit, "source": p.source} for n, p in s.parameters.items()},
+        "identifiers": s.identifiers,
+        "coordination": s.coordination,
+        "facilitation_roles": s.facilitation_roles,
+        "stakeholders": s.stakeholders,
+        "ontology": {**s.ontology, "is_part_of_closure": sorted(map(list, is_part_of_closure(s)))},
+        "sets": s.sets,
+        "roles": [
+            {
+                "id": r.id, "name": r.name, "table": r.table, "kind": r.kind, "type": r.type,
+                "cardinality": {"min": r.cardinality.min, "max": r.cardinality.max, "text": r.cardinality.text,
+                                "complement_of": r.cardinality.complement_of, "together": r.cardinality.together},
+                "relation": r.relation, "note": r.note,
+                "objectives": [{"id": o.id, **text(o.text)} for o in r.objectives],
+                "sub_objectives": [{"id": so.id, "of": so.of, "note": so.note, "items": _texts(so.items)} for so in r.sub_objectives],
+                "rights": _texts(r.rights),
+                "norms": _texts(r.norms),
+                "dependencies": [{"objective": d.objective, "on": list(d.on)} for d in r.dependencies],
+            }
+            for r in s.roles.values()
+        ],
+        "groups": [{"id": g.id, "name": g.name, "table": g.table, "roles": list(g.roles), "norms": _texts(g.norms)}
+                   for g in s.groups.values()],
+        "dependencies": dependency_edges(s),
+        "scenes": [
+            {
+                "id": sc.id, "alias": sc.alias, "table": sc.table, "description": sc.description, "special": sc.special,
+                "overview": sc.overview, "has_script": sc.has_script,
+                "roles": [{"role": r.role, "count": r.count} for r in sc.roles],
+                "bindings": sc.bindings,
+                "results": [{"id": r.id, "when": r.when, **text(r.text)} for r in sc.results],
+                "landmarks": [{"id": l.id, "label": l.label, "always": l.always, **text(l.text)} for l in sc.landmarks],
+                "pattern": text(sc.pattern),
+                "order": sorted(map(list, patterns.order_edges(sc.pattern.tree))) if sc.pattern else [],
+                "norms": _texts(sc.norms),
+                "norms_of_roles": list(sc.norms_of_roles),
+            }
+            for sc in s.scenes.values()
+        ],
+        "structures": s.structures,
+        "role_evolution": s.role_evolution,
+        "formations": s.formations,
+        "norm_analysis": [{**a, "norm": text(s.norm_analysis_norms.get(str(a.get("id"))))} for a in s.norm_analysis],
+        "norm_library": {
+            "predicates": s.predicates,
+            "game_situations": [{"id": g.id, "name": g.name, "note": g.note, "norm": text(g.norm)} for g in s.game_situations],
+            "violations": [{"id": v.id, "form": v.form, "sanction": v.sanction, "note": v.note, "norm": text(v.norm)}
+                           for v in s.violations],
+        },
+        "protocols": s.protocols,
+        "errata": s.errata,
+    }
+
+
+def verification_json(s: Society) -> dict[str, Any]:
+    findings = verify(s)
+    return {"rule_set": s.rule_set, "summary": summary(findings), "findings": [f.as_dict() for f in findings]}
+
+
+def is_part_of_closure(s: Society) -> set[tuple[str, str]]:
+    pairs = {(str(a), str(b)) for a, b in s.ontology.get("is_part_of", [])}
+    while True:
+        more = {(a, d) for a, b in pairs for c, d in pairs if b == c} - pairs
+        if not more:
+            return pairs
+        pairs |= more

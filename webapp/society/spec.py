@@ -1,0 +1,534 @@
+"""The society spec as objects: load a rule set's YAML, parse every piece of norm language, resolve names.
+
+Loading fails (SpecError, listing every mistake with file:line:column) only where the spec cannot be read:
+bad YAML shape, norm text that does not parse, a $parameter that does not exist. Whether the model is a good
+OperA model is the verifier's question (verification.py), so a broken design still loads and gets reported.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import lru_cache
+from pathlib import Path
+from typing import Any
+
+from webapp.society import SPEC_DIR
+from webapp.society import language as lang
+from webapp.society.source import Located, load_yaml
+
+EXTENDABLE = {"rule_set", "extends", "title", "description", "source", "parameters"}
+
+
+class SpecError(ValueError):
+    def __init__(self, problems: list[str]):
+        self.problems = problems
+        super().__init__("\n".join(problems))
+
+
+def where(value: Any) -> str:
+    if isinstance(value, Located):
+        return f"{value.file}:{value.line}:{value.column}"
+    return ""
+
+
+@dataclass(frozen=True)
+class Text:
+    """A piece of the norm language from the spec: its text, its tree, and where it stands."""
+
+    text: str
+    tree: Any
+    kind: str  # norm | formula | pattern
+    at: str
+
+    def semiformal(self, params: dict[str, str] | None = None) -> str:
+        return lang.semiformal(self.tree, params)
+
+    def formal(self, html: bool = False, params: dict[str, str] | None = None) -> str:
+        return lang.formal(self.tree, html=html, params=params)
+
+
+@dataclass(frozen=True)
+class Parameter:
+    name: str
+    value: float
+    unit: str
+    source: str
+
+    @property
+    def display(self) -> str:
+        number = int(self.value) if float(self.value).is_integer() else self.value
+        return f"{number} {self.unit}" if self.unit not in ("count", "") else f"{number}"
+
+    @property
+    def seconds(self) -> float:
+        return self.value * lang.UNIT_SECONDS.get(self.unit, 1.0)
+
+
+@dataclass(frozen=True)
+class Cardinality:
+    min: int
+    max: int | None
+    text: str
+    complement_of: str | None = None
+    together: int | None = None
+
+
+@dataclass(frozen=True)
+class Objective:
+    id: str
+    text: Text
+
+
+@dataclass(frozen=True)
+class SubObjectives:
+    id: str
+    of: str
+    items: tuple[Text, ...]
+    note: str = ""
+
+
+@dataclass(frozen=True)
+class Dependency:
+    objective: str
+    on: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class Role:
+    id: str
+    name: str
+    table: str
+    kind: str  # robot | human
+    type: str  # operational | institutional
+    cardinality: Cardinality
+    relation: str
+    objectives: tuple[Objective, ...]
+    sub_objectives: tuple[SubObjectives, ...]
+    rights: tuple[Text, ...]
+    norms: tuple[Text, ...]
+    dependencies: tuple[Dependency, ...]
+    note: str = ""
+    at: str = ""
+
+    def objective(self, oid: str) -> Objective | None:
+        return next((o for o in self.objectives if o.id == oid), None)
+
+
+@dataclass(frozen=True)
+class Group:
+    id: str
+    name: str
+    table: str
+    roles: tuple[str, ...]
+    norms: tuple[Text, ...]
+    note: str = ""
+
+
+@dataclass(frozen=True)
+class SceneRole:
+    role: str
+    count: str
+
+
+@dataclass(frozen=True)
+class Result:
+    id: str
+    text: Text
+    when: str = ""
+    corresponds_to: dict | None = None
+
+
+@dataclass(frozen=True)
+class Landmark:
+    id: str
+    label: str
+    text: Text
+    always: bool = False
+
+
+@dataclass(frozen=True)
+class Scene:
+    id: str
+    alias: str
+    table: str
+    description: str
+    overview: dict | None
+    roles: tuple[SceneRole, ...]
+    bindings: str
+    results: tuple[Result, ...]
+    landmarks: tuple[Landmark, ...]
+    pattern: Text | None
+    pattern_source: str
+    norms: tuple[Text, ...]
+    norms_of_roles: tuple[str, ...]
+    special: bool
+    example: dict | None
+    realises: dict | None
+    at: str = ""
+
+    @property
+    def has_script(self) -> bool:
+        return bool(self.results or self.landmarks)
+
+    def landmark(self, lid: str) -> Landmark | None:
+        return next((l for l in self.landmarks if l.id == lid), None)
+
+
+@dataclass(frozen=True)
+class LibraryNorm:
+    id: str
+    norm: Text
+    sanction: str = ""
+    form: int | None = None
+    name: str = ""
+    note: str = ""
+    count_rule: dict | None = None
+
+    @property
+    def key(self) -> str:
+        return f"{self.id}.{self.form}" if self.form else self.id
+
+
+@dataclass
+class Society:
+    rule_set: str
+    title: str
+    description: str
+    source: str
+    file: str
+    extends: str | None
+    parameters: dict[str, Parameter]
+    identifiers: dict
+    coordination: dict
+    facilitation_roles: dict
+    stakeholders: dict
+    ontology: dict
+    axioms: tuple[Text, ...]
+    sets: dict
+    set_items: dict[str, tuple[Text, ...]]
+    roles: dict[str, Role]
+    groups: dict[str, Group]
+    dependency_graph: dict
+    scenes: dict[str, Scene]
+    scene_role_letters: dict[str, str]
+    structures: dict
+    role_evolution: dict
+    formations: list[dict]
+    social_contract_example: dict
+    social_contract_example_clauses: tuple[Text, ...]
+    interaction_contract_example: dict
+    protocols: list[dict]
+    norm_analysis: list[dict]
+    norm_analysis_norms: dict[str, Text]
+    predicates: list[dict]
+    game_situations: tuple[LibraryNorm, ...]
+    violations: tuple[LibraryNorm, ...]
+    errata: list[dict]
+    known_gaps: list[dict]
+    texts: list[Text] = field(default_factory=list)
+    duplicates: dict[str, list[str]] = field(default_factory=dict)
+
+    # ---- names
+    @property
+    def role_sets(self) -> dict[str, list[str]]:
+        return self.identifiers.get("role_sets", {})
+
+    @property
+    def outside(self) -> dict[str, str]:
+        return self.identifiers.get("outside", {})
+
+    def roles_of(self, name: str) -> set[str] | None:
+        """The roles a name stands for: a role, a group, a role set, or a Table 3.7 letter; None if none."""
+        if name in self.roles:
+            return {name}
+        if name in self.groups:
+            return set(self.groups[name].roles)
+        if name in self.role_sets:
+            return set(self.role_sets[name])
+        if name in self.scene_role_letters:
+            return self.roles_of(self.scene_role_letters[name])
+        return None
+
+    def param_display(self) -> dict[str, str]:
+        return {name: p.display for name, p in self.parameters.items()}
+
+    def parameter(self, name: str) -> Parameter:
+        return self.parameters[name]
+
+    @property
+    def violation_ids(self) -> list[str]:
+        return list(dict.fromkeys(v.id for v in self.violations))
+
+    def violation(self, vid: str) -> LibraryNorm | None:
+        return next((v for v in self.violations if v.id == vid), None)
+
+    @property
+    def penalties(self) -> list[str]:
+        return [str(p) for p in self.sets.get("Penalty", [])]
+
+
+# ------------------------------------------------------------------------------------------------- loading
+
+
+class _Reader:
+    def __init__(self, file: str, parameters: dict[str, Parameter]):
+        self.file = file
+        self.parameters = parameters
+        self.problems: list[str] = []
+        self.texts: list[Text] = []
+
+    def text(self, value: Any, kind: str, what: str) -> Text | None:
+        if not isinstance(value, str) or not value.strip():
+            self.problems.append(f"{where(value) or self.file}: {what} must be a non-empty text")
+            return None
+        at = where(value)
+        parse = {"norm": lang.parse_norm, "formula": lang.parse_formula, "pattern": lang.parse_pattern}[kind]
+        try:
+            tree = parse(str(value))
+        except lang.NormSyntaxError as exc:
+            line, column = (value.position(exc.line, exc.column) if isinstance(value, Located) else (exc.line, exc.column))
+            self.problems.append(f"{self.file}:{line}:{column}: {what}: {exc.reason}")
+            return None
+        for name in sorted(lang.params_used(tree)):
+            if name not in self.parameters:
+                offset = str(value).find("$" + name)
+                line, column = value.position(1, offset + 1) if isinstance(value, Located) else (1, offset + 1)
+                known = ", ".join(sorted(self.parameters))
+                self.problems.append(f"{self.file}:{line}:{column}: {what}: unknown parameter ${name} (known: {known})")
+                return None
+        result = Text(str(value), tree, kind, at)
+        self.texts.append(result)
+        return result
+
+    def texts_of(self, values: Any, kind: str, what: str) -> tuple[Text, ...]:
+        if values is None:
+            return ()
+        if not isinstance(values, list):
+            self.problems.append(f"{where(values) or self.file}: {what} must be a list")
+            return ()
+        out = []
+        for i, v in enumerate(values, 1):
+            t = self.text(v, kind, f"{what}[{i}]")
+            if t is not None:
+                out.append(t)
+        return tuple(out)
+
+    def need(self, data: dict, key: str, what: str, kind=str):
+        value = data.get(key) if isinstance(data, dict) else None
+        if value is None or (kind is not None and not isinstance(value, kind)):
+            self.problems.append(f"{self.file}: {what} needs '{key}'")
+            return kind() if kind in (str, list, dict) else None
+        return value
+
+
+def _parameters(raw: dict, file: str, problems: list[str]) -> dict[str, Parameter]:
+    params: dict[str, Parameter] = {}
+    if not isinstance(raw, dict):
+        problems.append(f"{file}: parameters must be a mapping")
+        return params
+    for name, spec in raw.items():
+        if not isinstance(spec, dict) or "value" not in spec or not isinstance(spec["value"], (int, float)):
+            problems.append(f"{where(name) or file}: parameter {name} needs a numeric value")
+            continue
+        if not spec.get("source"):
+            problems.append(f"{where(name) or file}: parameter {name} needs its source")
+        params[str(name)] = Parameter(str(name), spec["value"], str(spec.get("unit", "")), str(spec.get("source", "")))
+    return params
+
+
+def _cardinality(raw: dict | None) -> Cardinality:
+    raw = raw or {}
+    return Cardinality(
+        min=int(raw.get("min", 0)),
+        max=None if raw.get("max") is None else int(raw["max"]),
+        text=str(raw.get("text", "")),
+        complement_of=raw.get("complement_of"),
+        together=raw.get("together"),
+    )
+
+
+def load_path(path: Path) -> Society:
+    data = load_yaml(path)
+    problems: list[str] = []
+    base_name = data.get("extends")
+    if base_name:
+        extra = set(map(str, data)) - EXTENDABLE
+        if extra:
+            problems.append(f"{path.name}: a rule set that extends another overrides parameters only; found {', '.join(sorted(extra))}")
+        base_path = path.with_name(f"{base_name}.yaml")
+        if not base_path.exists():
+            raise SpecError([f"{path.name}: extends unknown rule set '{base_name}'"])
+        base = load_yaml(base_path)
+        base_params = base.get("parameters", {})
+        for name in data.get("parameters", {}) or {}:
+            if name not in base_params:
+                problems.append(f"{where(name) or path.name}: overrides parameter {name}, which {base_name} does not define")
+        merged = dict(base)
+        merged.update({k: v for k, v in data.items() if k != "parameters"})
+        merged["parameters"] = {**base_params, **(data.get("parameters") or {})}
+        data = merged
+    society = _build(data, path.name, problems)
+    society.extends = str(base_name) if base_name else None
+    return society
+
+
+def _build(data: dict, file: str, problems: list[str]) -> Society:
+    parameters = _parameters(data.get("parameters", {}), file, problems)
+    r = _Reader(file, parameters)
+    r.problems = problems
+
+    roles: dict[str, Role] = {}
+    duplicate_roles: list[str] = []
+    for raw in data.get("roles", []) or []:
+        rid = str(r.need(raw, "id", "a role"))
+        what = f"role {rid}"
+        objectives = tuple(
+            Objective(str(o.get("id", "")), t)
+            for o in raw.get("objectives", []) or []
+            if (t := r.text(o.get("text"), "formula", f"{what} objective {o.get('id')}")) is not None
+        )
+        subs = tuple(
+            SubObjectives(str(s.get("id", "")), str(s.get("of", "")), r.texts_of(s.get("items"), "formula", f"{what} {s.get('id')}"),
+                          str(s.get("note", "")))
+            for s in raw.get("sub_objectives", []) or []
+        )
+        deps = tuple(Dependency(str(d.get("objective", "")), tuple(map(str, d.get("depends_on", []) or [])))
+                     for d in raw.get("dependencies", []) or [])
+        role = Role(
+            id=rid,
+            name=str(raw.get("name", rid)),
+            table=str(raw.get("table", "")),
+            kind=str(raw.get("kind", "")),
+            type=str(raw.get("type", "")),
+            cardinality=_cardinality(raw.get("cardinality")),
+            relation=str(raw.get("relation", "")),
+            objectives=objectives,
+            sub_objectives=subs,
+            rights=r.texts_of(raw.get("rights"), "formula", f"{what} rights"),
+            norms=r.texts_of(raw.get("norms"), "norm", f"{what} norms"),
+            dependencies=deps,
+            note=str(raw.get("note", "")),
+            at=where(raw.get("id")),
+        )
+        if rid in roles:
+            duplicate_roles.append(rid)
+        roles[rid] = role
+
+    groups = {
+        str(g["id"]): Group(str(g["id"]), str(g.get("name", "")), str(g.get("table", "")), tuple(map(str, g.get("roles", []))),
+                            r.texts_of(g.get("norms"), "norm", f"group {g['id']} norms"), str(g.get("note", "")))
+        for g in data.get("groups", []) or []
+        if isinstance(g, dict) and "id" in g
+    }
+
+    scenes: dict[str, Scene] = {}
+    duplicate_scenes: list[str] = []
+    for raw in data.get("scenes", []) or []:
+        sid = str(r.need(raw, "id", "a scene"))
+        what = f"scene {sid}"
+        results = tuple(
+            Result(str(x.get("id", "")), t, str(x.get("when", "")), x.get("corresponds_to"))
+            for x in raw.get("results", []) or []
+            if (t := r.text(x.get("text"), "formula", f"{what} result {x.get('id')}")) is not None
+        )
+        landmarks = tuple(
+            Landmark(str(x.get("id", "")), str(x.get("label", x.get("id", ""))), t, bool(x.get("always", False)))
+            for x in raw.get("landmarks", []) or []
+            if (t := r.text(x.get("text"), "formula", f"{what} landmark {x.get('id')}")) is not None
+        )
+        pattern = r.text(raw["pattern"], "pattern", f"{what} pattern") if raw.get("pattern") else None
+        scene = Scene(
+            id=sid,
+            alias=str(raw.get("alias", "")),
+            table=str(raw.get("table", "")),
+            description=str(raw.get("description", "")),
+            overview=raw.get("overview"),
+            roles=tuple(SceneRole(str(x.get("role", "")), str(x.get("count", ""))) for x in raw.get("roles", []) or []),
+            bindings=str(raw.get("bindings", "")),
+            results=results,
+            landmarks=landmarks,
+            pattern=pattern,
+            pattern_source=str(raw.get("pattern_source", "")),
+            norms=r.texts_of(raw.get("norms"), "norm", f"{what} norms"),
+            norms_of_roles=tuple(map(str, raw.get("norms_of_roles", []) or [])),
+            special=bool(raw.get("special", False)),
+            example=raw.get("example"),
+            realises=raw.get("realises"),
+            at=where(raw.get("id")),
+        )
+        if sid in scenes:
+            duplicate_scenes.append(sid)
+        scenes[sid] = scene
+
+    library = data.get("norm_library", {}) or {}
+    game_situations = tuple(
+        LibraryNorm(str(g["id"]), t, name=str(g.get("name", g["id"])), note=str(g.get("note", "")))
+        for g in library.get("game_situations", []) or []
+        if (t := r.text(g.get("norm"), "norm", f"game situation {g.get('id')}")) is not None
+    )
+    violations = tuple(
+        LibraryNorm(str(v["id"]), t, sanction=str(v.get("sanction", "")), form=v.get("form"), note=str(v.get("note", "")),
+                    count_rule=v.get("count_rule"))
+        for v in library.get("violations", []) or []
+        if (t := r.text(v.get("norm"), "norm", f"violation {v.get('id')}")) is not None
+    )
+    ontology = data.get("ontology", {}) or {}
+    sets = data.get("sets", {}) or {}
+    set_items = {
+        str(name): r.texts_of(items, "formula", f"set {name}")
+        for name, items in sets.items()
+        if isinstance(items, list)
+    }
+    analysis = (data.get("norm_analysis", {}) or {}).get("list", []) or []
+    example = data.get("social_contract_example", {}) or {}
+    society = Society(
+        rule_set=str(data.get("rule_set", Path(file).stem)),
+        title=str(data.get("title", "")),
+        description=str(data.get("description", "")),
+        source=str(data.get("source", "")),
+        file=file,
+        extends=None,
+        parameters=parameters,
+        identifiers=data.get("identifiers", {}) or {},
+        coordination=data.get("coordination", {}) or {},
+        facilitation_roles=data.get("facilitation_roles", {}) or {},
+        stakeholders=data.get("stakeholders", {}) or {},
+        ontology=ontology,
+        axioms=r.texts_of(ontology.get("axioms"), "formula", "ontology axioms"),
+        sets=sets,
+        set_items=set_items,
+        roles=roles,
+        groups=groups,
+        dependency_graph=data.get("dependency_graph", {}) or {},
+        scenes=scenes,
+        scene_role_letters={str(k): str(v) for k, v in (data.get("scene_role_letters", {}) or {}).items()},
+        structures=data.get("structures", {}) or {},
+        role_evolution=data.get("role_evolution", {}) or {},
+        formations=data.get("formations", []) or [],
+        social_contract_example=example,
+        social_contract_example_clauses=r.texts_of(example.get("clauses"), "norm", "social contract example clauses"),
+        interaction_contract_example=data.get("interaction_contract_example", {}) or {},
+        protocols=data.get("protocols", []) or [],
+        norm_analysis=analysis,
+        norm_analysis_norms={
+            str(a.get("id")): t for a in analysis if (t := r.text(a.get("norm"), "norm", f"norm analysis {a.get('id')}")) is not None
+        },
+        predicates=library.get("predicates", []) or [],
+        game_situations=game_situations,
+        violations=violations,
+        errata=data.get("errata", []) or [],
+        known_gaps=data.get("known_gaps", []) or [],
+        texts=r.texts,
+    )
+    society.duplicates = {"roles": duplicate_roles, "scenes": duplicate_scenes}
+    if problems:
+        raise SpecError(problems)
+    return society
+
+
+@lru_cache
+def load_society(rule_set: str = "thesis") -> Society:
+    path = SPEC_DIR / f"{rule_set}.yaml"
+    if not path.exists():
+        raise KeyError(rule_set)
+    return load_path(path)
