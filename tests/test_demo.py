@@ -20,6 +20,11 @@ def test_the_demo_is_deterministic_and_loaded_once(db_url, client):
     stored = client.get(f"/api/matches/{match.id}/poses?agent=b1&limit=100000").json()
     assert len(stored) == 360 and stored[0]["t"] == 0.0
     assert poses() == poses()  # same seed, same trajectories
+    model = client.get(f"/api/matches/{match.id}/social-model?t=0").json()
+    assert model["complete"] and model["fully_instantiated"]
+    switches = client.get(f"/api/matches/{match.id}/role-switches").json()
+    assert [s["act"] for s in switches] == ["swap-roles", "switch-role"]
+    assert {c["agent"]: c["role"] for c in client.get(f"/api/matches/{match.id}/social-model?t=150").json()["contracts"]}["b4"] == "defender"
 
 
 def test_demo_page_is_not_empty(db_url, client):

@@ -11,7 +11,9 @@ import numpy as np
 from sqlmodel import Session, select
 
 from webapp import store
-from webapp.models import AgentCreate, EventCreate, Match, MatchCreate, MatchStatus, PoseCreate
+from webapp.contracts import store as contracts
+from webapp.models import AgentCreate, EventCreate, Match, MatchCreate, MatchStatus, PoseCreate, RoleSwitchCreate
+from webapp.society.spec import load_society
 
 DEMO_NAME = "Demo: Touchline Robots vs Edinferno"
 DURATION = 180.0  # seconds of play
@@ -47,6 +49,13 @@ SCRIPT: list[tuple[float, str, str, dict]] = [
     (129.0, "h3", "apply-request", {"applicant": "h5", "request": "pickup(b4)"}),
     (150.0, "h5", "repair", {"robot": "b4"}),
     (170.0, "h1", "inform", {"receiver": "society", "content": "gameSituation(GoalScored)"}),
+]
+
+
+# The coach swaps defender and attacker; later b4 drops back by dynamic role switching.
+SWITCHES = [
+    RoleSwitchCreate(t=90.0, swap=["b2", "b3"], decided_by="coach"),
+    RoleSwitchCreate(t=140.0, agent="b4", role="defender", decided_by="dynamic-role-switching"),
 ]
 
 
@@ -94,11 +103,19 @@ def load_demo(session: Session) -> tuple[Match, bool]:
     match = store.create_match(
         session,
         MatchCreate(name=DEMO_NAME, competition="Touchline demo", field="Field A",
-                    home_team="Touchline Robots", away_team="Edinferno", rule_set="thesis", status=MatchStatus.live),
+                    home_team="Touchline Robots", away_team="Edinferno", rule_set="thesis"),
     )
     store.add_agents(session, match, agents(), loc=("demo", "agents"))
+    society = load_society(match.rule_set)
+    contracts.apply_formation(session, society, match, "offensive")
+    match.status = MatchStatus.live
+    session.add(match)
+    session.commit()
     events = [EventCreate(t=t, actor=a, act=act, args=args, source="demo") for t, a, act, args in SCRIPT]
     store.append_events(session, match.id, events, loc=("demo", "events"))
+    session.commit()
+    for switch in SWITCHES:
+        contracts.record_switch(session, society, match, switch)
     all_poses = poses()
     for start in range(0, len(all_poses), 5000):
         store.add_poses(session, match.id, all_poses[start:start + 5000], loc=("demo", "poses"))

@@ -277,3 +277,94 @@ class IdempotencyRecord(SQLModel, table=True):
     status_code: int
     response: Any = Field(sa_column=Column(JSON, nullable=False))
     created_at: datetime = Field(default_factory=utcnow)
+
+
+# --- Contracts (thesis 3.3, 3.4) -------------------------------------------------------------------
+
+
+class SocialContractCreate(StrictInput):
+    agent: str = PydanticField(min_length=1, max_length=3, description="the agent's key, e.g. b1 or h4")
+    role: str = PydanticField(min_length=1, max_length=20, description="a role of the society, e.g. goalkeeper or GC-op")
+    clauses: list[str] = PydanticField(default_factory=list, max_length=20,
+                                       description="norms in the norm language that refine how the agent enacts the role")
+
+
+class SocialContract(SQLModel, table=True):
+    """social-contract(agent, role, clauses): the match's initial social model; switches are events."""
+
+    __tablename__ = "social_contract"
+    __table_args__ = (
+        UniqueConstraint("match_id", "agent"),
+        ForeignKeyConstraint(["match_id", "agent"], ["agent.match_id", "agent.key"]),
+    )
+    id: int | None = Field(default=None, primary_key=True)
+    match_id: int = Field(foreign_key="match.id", index=True)
+    agent: str = Field(max_length=3)
+    role: str = Field(max_length=20)
+    clauses: list[str] = Field(default_factory=list, sa_column=Column(JSON, nullable=False))
+    created_at: datetime = Field(default_factory=utcnow)
+
+
+class SocialContractPublic(SQLModel):
+    agent: str
+    role: str
+    clauses: list[str]
+    created_at: datetime
+
+
+class FormationApply(StrictInput):
+    formation: str = PydanticField(min_length=1, max_length=40, description="offensive or defensive (the spec's formations)")
+
+
+class RoleSwitchCreate(StrictInput):
+    t: MatchTime
+    agent: str | None = PydanticField(default=None, min_length=1, max_length=3, description="the player that switches")
+    role: str | None = PydanticField(default=None, min_length=1, max_length=20, description="its new role")
+    swap: list[str] | None = PydanticField(default=None, min_length=2, max_length=2, description="two players that swap roles")
+    decided_by: str = PydanticField(description="dynamic-role-switching or coach (thesis 3.2.3)")
+    actor: str | None = PydanticField(default=None, max_length=3, description="who records it; the coach's key when the coach decided")
+
+    @model_validator(mode="after")
+    def _switch_or_swap(self) -> RoleSwitchCreate:
+        if self.swap is None and (self.agent is None or self.role is None):
+            raise ValueError("give agent and role for a switch, or swap with two agents")
+        if self.swap is not None and (self.agent is not None or self.role is not None):
+            raise ValueError("a swap names two agents and no role; a switch names one agent and its role")
+        return self
+
+
+class InteractionParty(StrictInput):
+    agent: str = PydanticField(min_length=1, max_length=3)
+    role: str = PydanticField(min_length=1, max_length=20)
+
+
+class InteractionContractCreate(StrictInput):
+    scene: str = PydanticField(min_length=1, max_length=60)
+    parties: list[InteractionParty] = PydanticField(min_length=1, max_length=30)
+    clauses: list[str] = PydanticField(default_factory=list, max_length=20)
+    protocol: str | None = PydanticField(default=None, max_length=40, description="default: the spec's protocol for the scene, else 'standard'")
+    t: MatchTime = PydanticField(default=0.0, description="the match time the parties' roles are read at")
+
+
+class InteractionContract(SQLModel, table=True):
+    """interaction-contract(parties, scene, clauses, protocol) (thesis 3.4.1)."""
+
+    __tablename__ = "interaction_contract"
+    id: int | None = Field(default=None, primary_key=True)
+    match_id: int = Field(foreign_key="match.id", index=True)
+    scene: str = Field(max_length=60)
+    parties: list[dict] = Field(default_factory=list, sa_column=Column(JSON, nullable=False))
+    clauses: list[str] = Field(default_factory=list, sa_column=Column(JSON, nullable=False))
+    protocol: str = Field(max_length=40)
+    t: float = 0.0
+    created_at: datetime = Field(default_factory=utcnow)
+
+
+class InteractionContractPublic(SQLModel):
+    id: int
+    scene: str
+    parties: list[dict]
+    clauses: list[str]
+    protocol: str
+    t: float
+    created_at: datetime

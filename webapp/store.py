@@ -95,6 +95,17 @@ def check_agents(session: Session, match_id: int, keys: Sequence[str], loc: Sequ
                 raise InputError.at([*loc, i, field], _unknown_actor(key, known), "unknown_agent")
 
 
+def lock_match(session: Session, match_id: int) -> None:
+    """Take the match's write lock for a check-then-write (a no-op UPDATE: SQLite's write lock, PostgreSQL's
+    row lock), so two concurrent writers cannot both pass a check that only one of them may pass."""
+    found = session.connection().execute(
+        update(Match).where(col(Match.id) == match_id).values(last_seq=Match.last_seq).returning(Match.id)
+    ).scalar_one_or_none()
+    if found is None:
+        session.rollback()
+        raise NotFound(f"match {match_id}")
+
+
 def _reserve_seqs(session: Session, match_id: int, count: int) -> int:
     """Reserve `count` seqs atomically and return the first; the UPDATE also takes SQLite's write lock."""
     last = session.connection().execute(

@@ -2,8 +2,8 @@
 
 from fastapi import APIRouter
 
-from webapp.web.api import agents, events, health, matches, poses, society
+from webapp.web.api import agents, contracts, events, health, matches, poses, society
 
 router = APIRouter(prefix="/api")
-for module in (health, matches, agents, events, poses, society):
+for module in (health, matches, agents, contracts, events, poses, society):
     router.include_router(module.router)

@@ -2,8 +2,8 @@
 
 from fastapi import APIRouter
 
-from webapp.web.pages import events, matches, society
+from webapp.web.pages import events, matches, setup, society
 
 router = APIRouter(include_in_schema=False)
-for module in (matches, events, society):
+for module in (matches, events, setup, society):
     router.include_router(module.router)

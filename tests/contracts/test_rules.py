@@ -1,0 +1,50 @@
+"""The rules of role enactment as pure functions."""
+
+from types import SimpleNamespace
+
+from webapp.contracts import rules
+from webapp.society.spec import load_society
+
+SOCIETY = load_society()
+OFFENSIVE = {"b1": "goalkeeper", "b2": "defender", "b3": "attacker", "b4": "attacker", "b5": "attacker", "b6": "coach",
+             "h1": "h-ref", "h2": "a-ref", "h3": "a-ref", "h4": "GC-op", "h5": "h-tm"}
+AGENTS = {k: rules.agent_kind(k) for k in OFFENSIVE}
+
+
+def ev(t, seq, act, args):
+    return SimpleNamespace(t=t, seq=seq, act=act, args=args)
+
+
+def test_contracts_at_apply_switches_in_match_time_order():
+    switches = [ev(90, 2, "swap-roles", {"agents": ["b2", "b3"], "roles": ["defender", "attacker"]}),
+                ev(140, 3, "switch-role", {"agent": "b4", "from": "attacker", "to": "defender"})]
+    assert rules.contracts_at(OFFENSIVE, switches, 89)["b2"] == "defender"
+    at_90 = rules.contracts_at(OFFENSIVE, switches, 90)
+    assert (at_90["b2"], at_90["b3"]) == ("attacker", "defender")
+    assert rules.contracts_at(OFFENSIVE, switches, 200)["b4"] == "defender"
+    assert rules.contracts_at(OFFENSIVE, list(reversed(switches)), 200) == rules.contracts_at(OFFENSIVE, switches, 200)
+
+
+def test_the_offensive_formation_is_a_complete_full_instantiation():
+    model = rules.social_model(SOCIETY, AGENTS, OFFENSIVE)
+    assert model.complete and model.fully_instantiated and model.findings == []
+    partial = rules.social_model(SOCIETY, AGENTS, {k: v for k, v in OFFENSIVE.items() if k != "h3"})
+    assert partial.complete and not partial.fully_instantiated and partial.under_filled == {"a-ref": "1 of 2"}
+
+
+def test_a_swap_keeps_cardinalities_while_a_lone_switch_may_not():
+    assert rules.check_switch(SOCIETY, OFFENSIVE, {"b1": "attacker", "b3": "goalkeeper"}, "coach") == []
+    (refusal,) = rules.check_switch(SOCIETY, OFFENSIVE, {"b2": "attacker"}, "coach")
+    assert refusal.rule == "cardinality" and "0 defender" in refusal.msg and "4 attacker" in refusal.msg
+
+
+def test_clause_contradiction_names_the_pair():
+    (refusal,) = rules.check_clauses(SOCIETY, "b1", "goalkeeper", ["PERMITTED(b1, move(b1, NOT (bipedal AND human-like)))"], ("clauses",))
+    assert "PROHIBITED(goalkeeper, move(goalkeeper, NOT (bipedal AND human-like)))" in refusal.msg
+    assert rules.check_clauses(SOCIETY, "h4", "GC-op", ["IF clockState(half-game) THEN PERMITTED(h4, leave-match)"], ("clauses",)) == []
+
+
+def test_protocol_p1_is_the_default_for_the_coach_scenes():
+    assert rules.default_protocol(SOCIETY, "message-tactics") == "P1"
+    assert rules.default_protocol(SOCIETY, "communicate-coach-message") == "P1"
+    assert rules.default_protocol(SOCIETY, "apply-penalty") == "standard"
