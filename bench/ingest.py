@@ -41,9 +41,18 @@ def pose_rows(count: int) -> list[dict]:
 
 
 def event_rows(count: int) -> list[dict]:
-    acts = ["decide-penalty", "apply-penalty", "inform", "adjust-clock", "request", "decide-request"]
-    return [{"t": i * 0.1, "actor": AGENTS[11 + i % 5], "act": acts[i % len(acts)],
-             "args": {"robot": ROBOTS[i % 6], "violation": "Pushing"}} for i in range(count)]
+    """Acts of the vocabulary, as a referee, an assistant and the GC operator record them."""
+    kinds = [
+        lambda i: ("h1", "check", {"robot": ROBOTS[i % 6], "violation": "Pushing"}),
+        lambda i: ("h1", "decide-penalty", {"robot": ROBOTS[i % 6], "violation": "Pushing", "penalty": "standardRemovalPenalty"}),
+        lambda i: ("h2", "apply-penalty", {"robot": ROBOTS[i % 6], "penalty": "standardRemovalPenalty"}),
+        lambda i: ("h4", "adjust-clock", {"state": "timed-penalty-started", "robot": ROBOTS[i % 6]}),
+    ]
+    rows = []
+    for i in range(count):
+        actor, act, args = kinds[i % len(kinds)](i)
+        rows.append({"t": i * 0.1, "actor": actor, "act": act, "args": args})
+    return rows
 
 
 def batches(rows: list, size: int):

@@ -10,7 +10,8 @@ from sqlalchemy.exc import IntegrityError
 from sqlmodel import Session, col, select
 
 from webapp.errors import InputError, NotFound
-from webapp.society import rule_set_names
+from webapp.society import rule_set_names, vocabulary
+from webapp.society.spec import load_society
 from webapp.models import (
     Agent,
     AgentCreate,
@@ -50,6 +51,7 @@ def list_matches(session: Session, limit: int = 200) -> Sequence[Match]:
 
 
 def agent_keys(session: Session, match_id: int) -> set[str]:
+    """The agent keys of a match, read from the store (not the cache)."""
     return set(session.exec(select(Agent.key).where(Agent.match_id == match_id)).all())
 
 
@@ -77,22 +79,30 @@ def _unknown_actor(key: str, known: set[str]) -> str:
     return f"unknown agent '{key}': this match's agents are {listed}"
 
 
-# Agents are never removed, so a key once seen stays valid: the cache only answers "known", and a miss
+# Agents are never removed, so an agent once seen stays valid: the cache only answers "known", and a miss
 # asks the store again (another process may have added the agent).
-_known_agents: dict[tuple[str, int], set[str]] = {}
+_known_agents: dict[tuple[str, int], dict[str, str]] = {}
 
 
-def check_agents(session: Session, match_id: int, keys: Sequence[str], loc: Sequence[str | int], field: str) -> None:
+def agent_kinds(session: Session, match_id: int, keys: Sequence[str] = ()) -> dict[str, str]:
+    """The match's agents and their kinds (robot or human), from the cache when it knows every key asked."""
     cache_key = (str(session.get_bind().url), match_id)
     known = _known_agents.get(cache_key)
-    if known is None or not known.issuperset(keys):
-        known = agent_keys(session, match_id)
-        if not known:
-            get_match(session, match_id)  # an unknown match is a 404, not an unknown agent
+    if known is None or not set(keys) <= known.keys():
+        rows = session.exec(select(Agent.key, Agent.kind).where(Agent.match_id == match_id)).all()
+        known = {k: (kind.value if hasattr(kind, "value") else str(kind)) for k, kind in rows}
         _known_agents[cache_key] = known
-        for i, key in enumerate(keys):
-            if key not in known:
-                raise InputError.at([*loc, i, field], _unknown_actor(key, known), "unknown_agent")
+    return known
+
+
+def check_agents(session: Session, match_id: int, keys: Sequence[str], loc: Sequence[str | int], field: str) -> dict[str, str]:
+    known = agent_kinds(session, match_id, keys)
+    if not known:
+        get_match(session, match_id)  # an unknown match is a 404, not an unknown agent
+    for i, key in enumerate(keys):
+        if key not in known:
+            raise InputError.at([*loc, i, field], _unknown_actor(key, set(known)), "unknown_agent")
+    return known
 
 
 def lock_match(session: Session, match_id: int) -> None:
@@ -106,29 +116,42 @@ def lock_match(session: Session, match_id: int) -> None:
         raise NotFound(f"match {match_id}")
 
 
-def _reserve_seqs(session: Session, match_id: int, count: int) -> int:
-    """Reserve `count` seqs atomically and return the first; the UPDATE also takes SQLite's write lock."""
-    last = session.connection().execute(
-        update(Match).where(col(Match.id) == match_id).values(last_seq=Match.last_seq + count).returning(Match.last_seq)
-    ).scalar_one_or_none()
-    if last is None:
+def _reserve_seqs(session: Session, match_id: int, count: int) -> tuple[int, str]:
+    """Reserve `count` seqs atomically; answer the first and the match's rule set. The UPDATE also takes
+    SQLite's write lock, so the checks that follow see no concurrent writer."""
+    row = session.connection().execute(
+        update(Match).where(col(Match.id) == match_id).values(last_seq=Match.last_seq + count)
+        .returning(Match.last_seq, Match.rule_set)
+    ).first()
+    if row is None:
         session.rollback()
         raise NotFound(f"match {match_id}")
-    return last - count + 1
+    return row[0] - count + 1, row[1]
 
 
-def append_events(session: Session, match_id: int, events: Sequence[EventCreate], loc=("body", "events")) -> list[dict]:
+def append_events(
+    session: Session, match_id: int, events: Sequence[EventCreate], loc=("body", "events"), own_endpoint: bool = False
+) -> list[dict]:
     """Append a batch, all or nothing; answer the stored events (as EventPublic's JSON) with their seq.
 
-    The caller commits (through `idempotent`, or itself)."""
-    first = _reserve_seqs(session, match_id, len(events))
+    Each act is checked against the rule set's vocabulary. The caller commits (through `idempotent`, or itself)."""
+    first, rule_set = _reserve_seqs(session, match_id, len(events))
     try:
-        check_agents(session, match_id, [ev.actor for ev in events], loc, "actor")
+        kinds = check_agents(session, match_id, [ev.actor for ev in events], loc, "actor")
+        society = load_society(rule_set)
+        problems: list[dict] = []
+        filled_args = []
         for i, ev in enumerate(events):
             if ev.corrects_seq is not None and ev.corrects_seq >= first + i:
-                raise InputError.at(
-                    [*loc, i, "corrects_seq"], f"event {ev.corrects_seq} does not exist yet: a correction names an earlier event"
-                )
+                problems.append({"loc": [*loc, i, "corrects_seq"], "type": "value_error",
+                                 "msg": f"event {ev.corrects_seq} does not exist yet: a correction names an earlier event"})
+            found, filled = vocabulary.check_event(society, ev.act, ev.args, kinds, (*loc, i))
+            if own_endpoint:
+                found = [p for p in found if p["type"] != "own_endpoint"]
+            problems += found
+            filled_args.append(filled)
+        if problems:
+            raise InputError(problems)
     except InputError:
         session.rollback()
         raise
@@ -141,7 +164,7 @@ def append_events(session: Session, match_id: int, events: Sequence[EventCreate]
             "recorded_at": recorded_at,
             "actor": ev.actor,
             "act": ev.act,
-            "args": ev.args,
+            "args": filled_args[i],
             "source": ev.source,
             "corrects_seq": ev.corrects_seq,
         }

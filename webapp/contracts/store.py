@@ -177,7 +177,7 @@ def record_switch(session: Session, society: Society, match: Match, data: RoleSw
     else:
         event = EventCreate(t=data.t, actor=actor, act="switch-role", source="contracts",
                             args={"agent": data.agent, "from": now[data.agent], "to": data.role, "decided_by": data.decided_by})
-    stored = store.append_events(session, match.id, [event])
+    stored = store.append_events(session, match.id, [event], own_endpoint=True)
     session.commit()
     return stored[0]
 

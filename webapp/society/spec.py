@@ -189,6 +189,47 @@ class LibraryNorm:
         return f"{self.id}.{self.form}" if self.form else self.id
 
 
+@dataclass(frozen=True)
+class ArgSpec:
+    name: str
+    type: str
+    optional: bool
+
+
+@dataclass(frozen=True)
+class ActSpec:
+    """One act of the event vocabulary: its arguments and how the tables write it as a predicate."""
+
+    name: str
+    args: tuple[ArgSpec, ...]
+    pattern: tuple[str, ...]
+    right: str
+    source: str
+    conditions: dict
+
+    def arg(self, name: str) -> ArgSpec | None:
+        return next((a for a in self.args if a.name == name), None)
+
+
+@dataclass(frozen=True)
+class MonitoredNorm:
+    id: str
+    norm: Text
+    source: str
+
+
+@dataclass(frozen=True)
+class Timer:
+    id: str
+    start: str
+    stop: str
+    after: float
+    after_param: str
+    violation: str
+    penalty: str
+    source: str
+
+
 @dataclass
 class Society:
     rule_set: str
@@ -225,6 +266,10 @@ class Society:
     violations: tuple[LibraryNorm, ...]
     errata: list[dict]
     known_gaps: list[dict]
+    acts: dict[str, ActSpec] = field(default_factory=dict)
+    act_types: dict = field(default_factory=dict)
+    monitor_norms: tuple[MonitoredNorm, ...] = ()
+    timers: tuple[Timer, ...] = ()
     texts: list[Text] = field(default_factory=list)
     duplicates: dict[str, list[str]] = field(default_factory=dict)
 
@@ -521,6 +566,25 @@ def _build(data: dict, file: str, problems: list[str]) -> Society:
         texts=r.texts,
     )
     society.duplicates = {"roles": duplicate_roles, "scenes": duplicate_scenes}
+    acts = (data.get("acts", {}) or {})
+    for name, raw in (acts.get("list", {}) or {}).items():
+        args = tuple(ArgSpec(str(a), str(t).rstrip("?"), str(t).endswith("?")) for a, t in (raw.get("args", {}) or {}).items())
+        society.acts[str(name)] = ActSpec(str(name), args, tuple(map(str, raw.get("pattern", []) or [])), str(raw.get("right", "")),
+                                          str(raw.get("source", "")), dict(raw.get("conditions", {}) or {}))
+    society.act_types = acts.get("types", {}) or {}
+    monitor = data.get("monitor", {}) or {}
+    society.monitor_norms = tuple(
+        MonitoredNorm(str(m.get("id")), t, str(m.get("source", "")))
+        for m in monitor.get("norms", []) or []
+        if (t := r.text(m.get("norm"), "norm", f"monitor norm {m.get('id')}")) is not None
+    )
+    for raw in monitor.get("timers", []) or []:
+        ref = str(raw.get("after", "")).lstrip("$")
+        if ref not in parameters:
+            problems.append(f"{where(raw.get('after')) or file}: timer {raw.get('id')}: unknown parameter ${ref}")
+            continue
+        society.timers += (Timer(str(raw["id"]), str(raw["start"]), str(raw["stop"]), parameters[ref].seconds, ref,
+                                 str(raw.get("violation", "")), str(raw.get("penalty", "")), str(raw.get("source", ""))),)
     if problems:
         raise SpecError(problems)
     return society

@@ -169,6 +169,7 @@ ontology:
     - "forall x in Areas: isPartOf(x, OwnArea) = isPartOf(x, OwnHalf)"
   other_sets:
     Bodyparts: [head, arm, hand, leg, foot, torso]
+    Positions: [center, returnPos, legalPos, supportPos, seatingPos, anyArea, ownGoal, oppGoal, goalnet, carpet]
 
 sets:
   source: "Appendix B, the sets of the role tables"
@@ -709,7 +710,7 @@ scenes:
     landmarks:
       - {id: l1, label: "λ1", text: "DONE(GC-op, inform(GC-op, p, 'ready')) AND DONE(p, walk(p, legalPos(p, ownHalf, <= $kickoffReadyMax)))"}
       - {id: l2, label: "λ2", text: "DONE(GC-op, inform(GC-op, p, 'set')) AND DONE(p, NOT walk(p, pos)) AND DONE(a-ref, place(a-ref, ball, center))"}
-      - {id: l3, label: "λ3", text: "DONE(h-ref, inform(h-ref, society, gameSituation('kickOff'))) AND DONE(GC-op, inform(GC-op, p, 'playing'))"}
+      - {id: l3, label: "λ3", text: "DONE(h-ref, inform(h-ref, society, gameSituation(KickOff))) AND DONE(GC-op, inform(GC-op, p, 'playing'))"}
     pattern: "l1 BEFORE l2 BEFORE l3"
     norms:
       - "OBLIGED(GC-op, inform(GC-op, Robots, RobotState))"
@@ -730,7 +731,7 @@ scenes:
     results:
       - {id: r1, text: "DONE(a-ref, apply-penalty(Player, standardRemovalPenalty))"}
     landmarks:
-      - {id: l1, label: "λ1", text: "DONE(h-ref, decide-penalty(h-ref, p, standardRemovalPenalty)) AND DONE(h-ref, request(h-ref, a-ref, apply-penalty(p, standardRemovalPenalty)))"}
+      - {id: l1, label: "λ1", text: "DONE(h-ref, decide-penalty(h-ref, p, Violation, standardRemovalPenalty)) AND DONE(h-ref, request(h-ref, a-ref, apply-penalty(p, standardRemovalPenalty)))"}
       - {id: l2, label: "λ2", text: "DONE(a-ref, apply-penalty(p, standardRemovalPenalty)) AND DONE(GC-op, inform(GC-op, p, 'penalized')) AND DONE(GC-op, adjust-clock(timed-penalty-started, 0sec))"}
       - {id: l3, label: "λ3", text: "DONE(GC-op, adjust-clock(timed-penalty-10sec-left, $srpWarningAt)) AND DONE(GC-op, inform(GC-op, society, clockState(timed-penalty-10sec-left, $srpWarningAt)))"}
       - {id: l4, label: "λ4", text: "DONE(GC-op, adjust-clock(timed-penalty-ended, $srpDuration)) AND DONE(GC-op, inform(GC-op, society, clockState(timed-penalty-ended, $srpDuration))) AND DONE(a-ref, place(a-ref, p, returnPos))"}
@@ -911,6 +912,85 @@ norm_library:
       sanction: definiteRemoval
       norm: "forall p in Players: IF DONE(p, falling(p) AND NOT getting-up(p, > $fallenDefiniteRemoval)) THEN OBLIGED(h-ref, decide-penalty(p, Inactive, definiteRemoval))"
 
+# The event vocabulary: the acts a person or machine records, named by the thesis's predicates. `args` are the
+# event's arguments with their types (a trailing ? marks an optional one); `pattern` is the order in which the
+# predicate's arguments stand after its actor in the tables, so the monitor can read landmarks and norms as
+# patterns over events. `right` is the right of Appendix B the act needs (a role's norms may oblige more).
+acts:
+  source: "The predicates of Appendix B, C and D"
+  list:
+    check: {args: {robot: robot, violation: "violation?"}, pattern: [robot, violation], source: "Table C.1 penalty-decision λ1: check(h-ref, b, follow-rules(b, n))"}
+    decide-penalty: {args: {robot: robot, violation: violation, penalty: "penalty?"}, pattern: [robot, violation, penalty], right: decide-penalty, source: "Table B.7"}
+    apply-penalty: {args: {robot: robot, penalty: penalty}, pattern: [robot, penalty], right: handle-robots, source: "Table B.6"}
+    request: {args: {receiver: receiver, content: formula}, pattern: [receiver, content], source: "Tables B.5, B.7: request(sender, receiver, content)"}
+    decide-request: {args: {applicant: agent, request: formula, decision: decision}, pattern: [applicant, request, decision], right: decide-request, source: "Table B.7"}
+    apply-request: {args: {applicant: agent, request: formula}, pattern: [applicant, request], right: handle-robots, source: "Table B.6"}
+    decide-stoppage: {args: {stoppage: stoppage, phase: phase}, pattern: [stoppage, phase], right: decide-stoppage, source: "Table B.7"}
+    inform: {args: {receiver: receiver, content: formula}, pattern: [receiver, content], source: "3.2.2 communicative acts: inform(sender, receiver, content)"}
+    adjust-clock: {args: {state: clock-state, robot: "robot?"}, pattern: [state, at], right: adjust-clock, source: "Table B.8"}
+    check-coach-message: {args: {message: text, verdict: bool}, pattern: [message, requirements], conditions: {Msg-Requirements: verdict}, right: check-coach-message, source: "Tables B.8, C.5"}
+    send-message: {args: {receiver: receiver, message: text}, pattern: [receiver, message], right: message-via-GC-op, source: "Table C.4"}
+    drop: {args: {message: text, reason: "text?"}, pattern: [message], right: check-coach-message, source: "Table C.5"}
+    display: {args: {message: text}, pattern: [message], right: check-coach-message, source: "Table C.5"}
+    communicate: {args: {receiver: receiver, channel: channel}, pattern: [receiver, channel], source: "Appendix D: communicate(sender, receiver, (direct), ({wireless, acoustic, visual}))"}
+    decide-tactic: {args: {tactic: text, library: "text?"}, pattern: [library, tactic], right: decide-tactic, source: "Table B.1"}
+    place: {args: {object: text, pos: text}, pattern: [object, pos], right: handle-robots, source: "Appendix D: place(A-Ref, <object, robot>, <pos, area>)"}
+    repair: {args: {robot: robot}, pattern: [robot], source: "Table B.5, Table C.1"}
+    forfeit: {args: {}, pattern: [], right: forfeit, source: "Table B.5"}
+    finish-timeout: {args: {}, pattern: [], source: "Table B.5: finish(TimeOut)"}
+    ready-to-play: {args: {robot: "robot?"}, pattern: [robot], source: "Table B.5: ready-to-play(r)"}
+    fall: {args: {}, pattern: [], source: "Appendix D: falling(p)"}
+    get-up: {args: {}, pattern: [], source: "Appendix D: getting-up(p)"}
+    hold-ball: {args: {}, pattern: [], source: "Appendix D: holds(g, ball)"}
+    release-ball: {args: {}, pattern: [], source: "Appendix D: holds(g, ball) ends"}
+    walk: {args: {to: "text?"}, pattern: [to], source: "Appendix D: walk(id, area, (t))"}
+    gain-ballPossession: {args: {object: "text?"}, pattern: [object], source: "Tables B.3, C.6: gain-ballPossession(a1, ball)"}
+    block-player: {args: {opponent: "robot?"}, pattern: [opponent], source: "Tables B.3, C.6: block-player(a2, Opponent)"}
+    leave: {args: {area: "text?"}, pattern: [area], source: "Appendix D: leave(id, area)"}
+    switch-role: {args: {agent: agent, from: role, to: role, decided_by: text}, pattern: [], source: "3.2.3 role evolution"}
+    swap-roles: {args: {agents: agents, roles: roles, decided_by: text}, pattern: [], source: "3.2.3 role evolution"}
+  # The values the typed arguments may take.
+  types:
+    violation: {set: Violations}
+    penalty: {set: Penalty, also: [HrefDecision, definiteRemoval]}
+    decision: {values: [accept, reject]}
+    stoppage: {set: Stoppage}
+    phase: {values: [begin, end]}
+    clock-state: {set: ClockState}
+    channel: {values: [direct, wireless, acoustic, visual]}
+    receiver: {also: [society, Players, Robots]}
+
+# What the monitor watches beyond the role and scene norms: norms with the time bounds and triggers that make
+# them checkable at match time, each with its source.
+monitor:
+  norms:
+    - id: N1
+      norm: "IF DONE(h-ref, decide-penalty(B, V, P)) THEN OBLIGED(a-ref, apply-penalty(B, P) BEFORE $applyDeadline)"
+      source: "Tables 3.8 and B.6: the a-ref applies the h-ref's penalty decision; bound $applyDeadline (Touchline)"
+    - id: srp-warning
+      norm: "IF DONE(a-ref, apply-penalty(B, standardRemovalPenalty)) THEN OBLIGED(GC-op, adjust-clock(timed-penalty-10sec-left) BEFORE $srpWarningAt)"
+      source: "Table C.8: the GC-op announces 10 s left at 35 s"
+    - id: srp-end
+      norm: "IF DONE(a-ref, apply-penalty(B, standardRemovalPenalty)) THEN OBLIGED(GC-op, adjust-clock(timed-penalty-ended) BEFORE $srpDuration)"
+      source: "Table C.8: the removal ends at 45 s"
+    - id: kickoff-set
+      norm: "IF DONE(GC-op, inform(GC-op, Robots, 'ready')) THEN OBLIGED(GC-op, inform(GC-op, Robots, 'set') BEFORE $kickoffReadyMax)"
+      source: "Table C.7: the players walk to legal positions in at most 45 s"
+    - id: timeout-end
+      norm: "IF DONE(h-ref, decide-request(h-tm, timeout, 'accept')) THEN OBLIGED(h-tm, finish-timeout BEFORE $timeoutMax)"
+      source: "Table B.5: finish(TimeOut, < 5min)"
+    - id: ready-after-timeout
+      norm: "IF DONE(h-tm, finish-timeout) THEN OBLIGED(h-tm, ready-to-play BEFORE $readyToPlayMax)"
+      source: "Table B.5: ready-to-play(r, <= 2min) after the timeout"
+    - id: check-each-message
+      norm: "IF DONE(coach, send-message(coach, GC-op, Msg)) THEN OBLIGED(GC-op, check-coach-message(Msg, [Msg-Requirements]))"
+      source: "Tables B.8 and C.5: OBLIGED(GC-op, check-coach-message(Msg, [Msg-Requirements])), for each message"
+  # Robot conditions kept as timers: a robot that does not get up, or holds the ball, for too long.
+  timers:
+    - {id: fallen, start: fall, stop: get-up, after: $fallenGetUp, violation: Inactive, penalty: standardRemovalPenalty, source: "Appendix D, Inactive 1"}
+    - {id: fallen-long, start: fall, stop: get-up, after: $fallenDefiniteRemoval, violation: Inactive, penalty: definiteRemoval, source: "Appendix D, Inactive 2"}
+    - {id: ball-holding, start: hold-ball, stop: release-ball, after: $ballHoldingMax, violation: BallHolding, penalty: standardRemovalPenalty, source: "Table B.2; Appendix D, BallHolding"}
+
 # Where the spec departs from the letter of the thesis text, and why.
 errata:
   - where: "Table C.1, result r1"
@@ -921,6 +1001,14 @@ errata:
     thesis: "SRP"
     spec: "standardRemovalPenalty"
     why: "SRP abbreviates the Penalty set's standardRemovalPenalty (Table 3.8 caption)."
+  - where: "Table C.7, landmark λ3"
+    thesis: "gameSituation('kickOff')"
+    spec: "gameSituation(KickOff)"
+    why: "The GameSituation set of Appendix B names it KickOff."
+  - where: "Table C.8, landmark λ1"
+    thesis: "decide-penalty(h-ref, p, SRP)"
+    spec: "decide-penalty(h-ref, p, Violation, standardRemovalPenalty)"
+    why: "decide-penalty names the violation too (Tables 3.8, B.7, C.1)."
   - where: "Table B.8, count-aloud(last-5sec, ...)"
     thesis: "count-aloud(last-5sec, {half-game, end-game})"
     spec: "count-aloud(last($countAloudLast), {half-game, end-game})"

@@ -14,11 +14,14 @@ def _ev(**over):
 
 def test_a_batch_is_stored_with_seq_in_order(client, match):
     mid = match["id"]
-    r = client.post(f"/api/matches/{mid}/events", json={"events": [_ev(), _ev(t=14.0, actor="h2", act="apply-penalty")]})
+    apply = _ev(t=14.0, actor="h2", act="apply-penalty", args={"robot": "b3", "penalty": "standardRemovalPenalty"})
+    r = client.post(f"/api/matches/{mid}/events", json={"events": [_ev(), apply]})
     assert r.status_code == 201, r.text
     stored = r.json()["events"]
     assert [e["seq"] for e in stored] == [1, 2]
-    assert stored[0]["args"] == {"robot": "b3", "violation": "Pushing"} and stored[0]["source"] == "api"
+    # the library's default sanction fills the penalty left out (Appendix D, Pushing)
+    assert stored[0]["args"] == {"robot": "b3", "violation": "Pushing", "penalty": "standardRemovalPenalty"}
+    assert stored[0]["source"] == "api"
     r = client.post(f"/api/matches/{mid}/events", json={"events": [_ev(t=20)]})
     assert r.json()["events"][0]["seq"] == 3
     listed = client.get(f"/api/matches/{mid}/events").json()
@@ -123,7 +126,7 @@ def test_a_bad_idempotency_key_is_refused(client, match):
 def test_corrections_name_an_earlier_event(client, match):
     mid = match["id"]
     client.post(f"/api/matches/{mid}/events", json={"events": [_ev()]})
-    r = client.post(f"/api/matches/{mid}/events", json={"events": [_ev(act="correct", corrects_seq=1, args={"robot": "b4"})]})
+    r = client.post(f"/api/matches/{mid}/events", json={"events": [_ev(corrects_seq=1, args={"robot": "b4", "violation": "Pushing"})]})
     assert r.status_code == 201 and r.json()["events"][0]["corrects_seq"] == 1
 
 
@@ -170,3 +173,22 @@ def test_an_agent_added_later_is_accepted(client, match):
     assert client.post(f"/api/matches/{mid}/events", json={"events": [_ev(actor="o2")]}).status_code == 422
     client.post(f"/api/matches/{mid}/agents", json={"agents": [{"key": "o2"}]})
     assert client.post(f"/api/matches/{mid}/events", json={"events": [_ev(actor="o2")]}).status_code == 201
+
+
+@pytest.mark.parametrize(("event", "field", "reason"), [
+    (_ev(act="decide-penalti"), "act", "closest are decide-penalty"),
+    (_ev(act="aply-penalty"), "act", "closest are apply-penalty"),
+    (_ev(args={"robot": "b3"}), "violation", "decide-penalty needs 'violation'"),
+    (_ev(args={"robot": "b3", "violation": "Dancing"}), "violation", "'Dancing' is not one of Locomotion"),
+    (_ev(args={"robot": "h2", "violation": "Pushing"}), "robot", "'h2' is not a robot of this match"),
+    (_ev(args={"robot": "b3", "violation": "Pushing", "colour": "red"}), "colour", "takes no argument 'colour'"),
+    (_ev(act="request", args={"receiver": "h2", "content": "apply-penalty(b3"}), "content", "not a formula of the norm language"),
+    (_ev(act="decide-request", args={"applicant": "h5", "request": "pickup(b4)", "decision": "maybe"}), "decision", "accept, reject"),
+    (_ev(act="switch-role", args={}), "act", "/role-switches"),
+])
+def test_acts_are_checked_against_the_vocabulary(client, match, event, field, reason):
+    r = client.post(f"/api/matches/{match['id']}/events", json={"events": [event]})
+    assert r.status_code == 422, r.text
+    problem = r.json()["detail"][0]
+    assert problem["loc"][-1] == field and reason in problem["msg"], problem
+    assert client.get(f"/api/matches/{match['id']}/events").json() == []

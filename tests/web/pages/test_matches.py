@@ -60,7 +60,7 @@ def test_inline_validation_errors(client, htmx_headers, htmx, form, field, reaso
 def test_match_page_shows_agents_and_the_event_log_newest_first(client, match):
     mid = match["id"]
     client.post(f"/api/matches/{mid}/events", json={"events": [
-        {"t": float(i), "actor": "h1", "act": f"act{i}"} for i in range(1, 61)]})
+        {"t": float(i), "actor": "h1", "act": "check", "args": {"robot": "b2"}} for i in range(1, 61)]})
     page = client.get(f"/matches/{mid}")
     assert page.status_code == 200 and "<code>b1</code>" in page.text
     seqs = [int(s) for s in re.findall(r'data-seq="(\d+)"', page.text)]
@@ -72,7 +72,7 @@ def test_match_page_shows_agents_and_the_event_log_newest_first(client, match):
 @pytest.mark.parametrize("htmx", [False, True])
 def test_older_events_page(client, match, htmx_headers, htmx):
     mid = match["id"]
-    client.post(f"/api/matches/{mid}/events", json={"events": [{"t": float(i), "actor": "h1", "act": "walk"} for i in range(60)]})
+    client.post(f"/api/matches/{mid}/events", json={"events": [{"t": float(i), "actor": "b1", "act": "walk"} for i in range(60)]})
     r = client.get(f"/matches/{mid}/events?before_seq=11", headers=htmx_headers if htmx else {})
     assert r.status_code == 200 and ("<html" in r.text) is (not htmx)
     assert [int(s) for s in re.findall(r'data-seq="(\d+)"', r.text)] == list(range(10, 0, -1))
@@ -88,7 +88,7 @@ def test_the_event_stream_sends_new_events_as_rows(live_server, match):
     import httpx
 
     mid = match["id"]
-    httpx.post(f"{live_server.url}/api/matches/{mid}/events", json={"events": [{"t": 1.0, "actor": "h1", "act": "old"}]})
+    httpx.post(f"{live_server.url}/api/matches/{mid}/events", json={"events": [{"t": 1.0, "actor": "h1", "act": "check", "args": {"robot": "b5"}}]})
     with httpx.stream("GET", f"{live_server.url}/matches/{mid}/events/stream?after_seq=1", timeout=10) as stream:
         httpx.post(f"{live_server.url}/api/matches/{mid}/events",
                    json={"events": [{"t": 2.0, "actor": "h4", "act": "adjust-clock", "args": {"state": "half-game"}}]})
@@ -97,4 +97,4 @@ def test_the_event_stream_sends_new_events_as_rows(live_server, match):
             received += chunk
             if "\n\n" in received.split(": connected\n\n", 1)[-1]:
                 break
-    assert "event: event" in received and "id: 2" in received and "adjust-clock" in received and "old" not in received
+    assert "event: event" in received and "id: 2" in received and "adjust-clock" in received and "b5" not in received

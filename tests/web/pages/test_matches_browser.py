@@ -36,6 +36,6 @@ def test_a_new_event_appears_on_the_match_page_live(live_server, page, match):
     page.wait_for_function("() => window.htmx !== undefined")
     page.wait_for_timeout(500)
     httpx.post(f"{live_server.url}/api/matches/{mid}/events",
-               json={"events": [{"t": 61.0, "actor": "h1", "act": "decide-penalty", "args": {"robot": "b3"}}]})
+               json={"events": [{"t": 61.0, "actor": "h1", "act": "decide-penalty", "args": {"robot": "b3", "violation": "Pushing"}}]})
     page.wait_for_selector("#event-1", timeout=10_000)
     assert "decide-penalty" in page.locator("#event-rows tr").first.inner_text()

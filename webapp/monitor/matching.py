@@ -1,0 +1,239 @@
+"""Landmarks and norms read as patterns over events.
+
+A formula such as DONE(h-ref, request(h-ref, a-ref, apply-penalty(b, P))) becomes an ActPattern: the act
+`request`, an actor that enacts h-ref, a receiver that enacts a-ref, and a content that is apply-penalty of
+whatever b and P are bound to. Matching an event against a pattern extends a set of bindings, or fails.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+from webapp.society import language as lang
+from webapp.society.spec import Society
+
+_SHORT_VARIABLE = re.compile(r"^[a-z][0-9]?$")
+WILD = (lang.Bracket, lang.Bound, lang.Duration, lang.Param, lang.Number)
+
+
+@dataclass(frozen=True)
+class ActPattern:
+    actor: object  # a term: a role, a role set, a variable or an agent key
+    act: str
+    args: tuple  # pattern terms in the order of the act's `pattern`; None where the formula gives none
+    conditions: tuple = ()  # (argument, value) from [X] = value next to the DONE
+    text: str = ""
+
+    def describe(self) -> str:
+        return self.text
+
+
+@dataclass
+class Compiled:
+    patterns: list[ActPattern] = field(default_factory=list)
+    unobservable: list[str] = field(default_factory=list)  # conjuncts no act records, as text
+
+
+def is_variable(name: str, variables: frozenset[str]) -> bool:
+    return name[:1].isupper() or name in variables or bool(_SHORT_VARIABLE.match(name))
+
+
+def compile_formula(society: Society, formula, actor=None) -> Compiled:
+    """The observable conjuncts of a formula: DONE(x, act(...)) and, for a holder, act(...) itself."""
+    out = Compiled()
+    conditions: list[tuple[str, object]] = []
+    items = list(formula.items) if isinstance(formula, lang.And) else [formula]
+    for item in items:
+        item = lang.strip_brackets(item) if not isinstance(item, lang.Compare) else item
+        if isinstance(item, lang.Compare) and isinstance(item.left, lang.Bracket):
+            conditions.append((item.left.inner, item.right))
+            continue
+        if isinstance(item, lang.Done):
+            inner = lang.strip_brackets(item.form)
+            pattern = _atom_pattern(society, item.agent, inner)
+        elif isinstance(item, lang.Atom) and actor is not None:
+            pattern = _atom_pattern(society, actor, item)
+        elif isinstance(item, lang.Name) and actor is not None and item.text in society.acts:
+            pattern = _atom_pattern(society, actor, lang.Atom(item.text, ()))
+        else:
+            pattern = None
+        if pattern is None:
+            out.unobservable.append(lang.semiformal(item))
+        else:
+            out.patterns.append(pattern)
+    for target, value in conditions:
+        name = target.text if isinstance(target, lang.Name) else lang.semiformal(target)
+        for i, p in enumerate(out.patterns):
+            arg = society.acts[p.act].conditions.get(name)
+            if arg:
+                expected = {"true": True, "false": False}.get(getattr(value, "text", ""), getattr(value, "text", None))
+                out.patterns[i] = ActPattern(p.actor, p.act, p.args, p.conditions + ((arg, expected),), p.text)
+                break
+        else:
+            out.unobservable.append(f"[{name}] = {lang.semiformal(value)}")
+    return out
+
+
+def _atom_pattern(society: Society, agent, atom) -> ActPattern | None:
+    if isinstance(atom, lang.Name):
+        atom = lang.Atom(atom.text, ())
+    if not isinstance(atom, lang.Atom) or atom.pred not in society.acts:
+        return None
+    spec = society.acts[atom.pred]
+    args = list(atom.args)
+    n = len(spec.pattern)
+    if len(args) == n + 1:
+        args = args[1:]  # the tables repeat the actor as the first argument: decide-penalty(h-ref, b, ...)
+    if len(args) > n:
+        return None
+    args += [None] * (n - len(args))
+    text = lang.semiformal(lang.Done(agent, atom))
+    return ActPattern(agent, atom.pred, tuple(args), (), text)
+
+
+@lru_cache(maxsize=4096)
+def parsed(value: str):
+    try:
+        return lang.parse_formula(value)
+    except lang.NormSyntaxError:
+        return lang.Str(value)
+
+
+def _value_text(term) -> str:
+    if isinstance(term, (lang.Name,)):
+        return term.text
+    if isinstance(term, lang.Str):
+        return term.text
+    return lang.semiformal(term)
+
+
+def constants(society: Society) -> frozenset[str]:
+    """The lowercase names that stand for themselves: the ontology's, the sets' members, the act types'
+    values, the parties outside. Any other lowercase name in a landmark or norm is a variable (3.1.3)."""
+    names = {str(c) for c in society.ontology.get("constants", [])}
+    for members in society.ontology.get("categories", {}).values():
+        names |= {str(m) for m in members}
+    for members in society.ontology.get("other_sets", {}).values():
+        names |= {str(m) for m in members}
+    for items in society.sets.values():
+        if isinstance(items, list):
+            names |= {str(i) for i in items if isinstance(i, str)}
+    for spec in society.act_types.values():
+        names |= {str(v) for v in spec.get("values", []) + spec.get("also", [])}
+    names |= set(society.outside) | set(society.parameters) | {"true", "false"}
+    return frozenset(names)
+
+
+class Matcher:
+    """Matches events against patterns, reading roles through the contracts in force."""
+
+    def __init__(self, society: Society):
+        self.society = society
+        self.constants = constants(society)
+
+    def is_var(self, name: str, variables: frozenset[str]) -> bool:
+        if name in self.society.roles or name in self.society.role_sets or name in self.society.groups:
+            return False
+        return name[:1].isupper() or name in variables or name not in self.constants
+
+    def agent(self, term, key: str, roles: Mapping[str, str], bindings: dict, variables: frozenset[str],
+              domains: Mapping[str, frozenset[str]] | None = None) -> bool:
+        if not isinstance(term, lang.Name):
+            return True
+        name = term.text
+        if name in self.society.roles:
+            return roles.get(key) == name
+        if name in self.society.groups or name in self.society.role_sets:
+            return roles.get(key) in (self.society.roles_of(name) or set())
+        if self.is_var(name, variables):
+            bound = bindings.get(name)
+            if bound is not None and bound in self.society.role_sets:
+                # bound to a set (the GC-op informs "Robots"): any member acts for it
+                return roles.get(key) in (self.society.roles_of(bound) or set())
+            if domains and name in domains and roles.get(key) not in domains[name]:
+                return False  # exists a1 in Attackers: a1 must enact attacker
+            return self._bind(bindings, name, key)
+        return key == name
+
+    def _bind(self, bindings: dict, name: str, value: str) -> bool:
+        if name in bindings:
+            return bindings[name] == value
+        bindings[name] = value
+        return True
+
+    def value(self, term, value, arg_type: str, roles: Mapping[str, str], bindings: dict, variables: frozenset[str]) -> bool:
+        if term is None or isinstance(term, WILD):
+            return True
+        if value is None:
+            return isinstance(term, lang.Name) and self.is_var(term.text, variables) and term.text not in bindings
+        if isinstance(term, lang.SetOf):
+            return any(self.value(item, value, arg_type, roles, dict(bindings), variables) for item in term.items)
+        if arg_type == "formula" and isinstance(value, str):
+            return self.term(term, parsed(value), roles, bindings, variables)
+        if isinstance(term, lang.Atom):
+            return True  # a predicate where the act records a plain value: the value stands for it
+        return self.term(term, lang.Name(str(value)) if not isinstance(value, bool) else lang.Name(str(value).lower()),
+                         roles, bindings, variables)
+
+    def term(self, pattern, value, roles: Mapping[str, str], bindings: dict, variables: frozenset[str]) -> bool:
+        pattern = lang.strip_brackets(pattern)
+        if isinstance(pattern, WILD):
+            return True
+        if isinstance(pattern, lang.SetOf):
+            return any(self.term(i, value, roles, dict(bindings), variables) for i in pattern.items)
+        if isinstance(pattern, lang.Name):
+            name = pattern.text
+            text = _value_text(value)
+            if name in self.society.roles:
+                return text == name or roles.get(text) == name
+            if name in self.society.role_sets or name in self.society.groups:
+                return text == name or roles.get(text) in (self.society.roles_of(name) or set())
+            if self.is_var(name, variables):
+                return self._bind(bindings, name, text)
+            return text == name
+        if isinstance(pattern, lang.Str):
+            return _value_text(value) == pattern.text
+        if isinstance(pattern, lang.Atom):
+            if not isinstance(value, lang.Atom) or value.pred != pattern.pred or len(value.args) != len(pattern.args):
+                return False
+            return all(self.term(p, v, roles, bindings, variables) for p, v in zip(pattern.args, value.args))
+        return lang.semiformal(pattern) == _value_text(value)
+
+    def match(self, pattern: ActPattern, event, roles: Mapping[str, str], bindings: Mapping[str, str],
+              variables: frozenset[str], domains: Mapping[str, frozenset[str]] | None = None) -> dict | None:
+        """The bindings extended by this event, or None when the event is not an instance of the pattern."""
+        if event.act != pattern.act:
+            return None
+        found = dict(bindings)
+        if not self.agent(pattern.actor, event.actor, roles, found, variables, domains):
+            return None
+        spec = self.society.acts[event.act]
+        for name, term in zip(spec.pattern, pattern.args):
+            arg = spec.arg(name)
+            if not self.value(term, event.args.get(name), arg.type if arg else "text", roles, found, variables):
+                return None
+        for arg, expected in pattern.conditions:
+            if event.args.get(arg) != expected:
+                return None
+        return found
+
+    def holders(self, term, roles: Mapping[str, str], bindings: Mapping[str, str], variables: frozenset[str]) -> list[str]:
+        """The agents that hold a norm whose holder is `term`, through the contracts in force."""
+        if not isinstance(term, lang.Name):
+            return []
+        name = term.text
+        if name in self.society.roles or name in self.society.role_sets or name in self.society.groups:
+            allowed = self.society.roles_of(name) or set()
+            return sorted((a for a, r in roles.items() if r in allowed), key=_order)
+        if name in bindings:
+            return [bindings[name]]
+        if self.is_var(name, variables) and not name.startswith(("b", "h", "o")):
+            return []
+        return [name]
+
+
+def _order(key: str) -> tuple:
+    return (key[0], int(key[1:]) if key[1:].isdigit() else 0)

@@ -1,0 +1,35 @@
+"""The norm monitor's answers: the state of a match at a time, and what the monitor covers."""
+
+import math
+
+from fastapi import APIRouter, Query
+
+from webapp import store
+from webapp.errors import InputError
+from webapp.monitor.live import monitors
+from webapp.monitor.rules import compiled_for
+from webapp.web.deps import MatchId, SessionDep
+
+router = APIRouter(prefix="/matches/{match_id}", tags=["monitor"])
+
+
+def match_state(session, match_id: int, t: float | None, limit: int = 200) -> dict:
+    if t is not None and not math.isfinite(t):
+        raise InputError.at(["query", "t"], "must be a finite number")
+    match = store.get_match(session, match_id)
+    return monitors.get(session, match).state(t, limit=limit)
+
+
+@router.get("/state")
+def get_state(match_id: MatchId, session: SessionDep, t: float | None = Query(None, ge=0, description="match time; default the latest event's"),
+              limit: int = Query(200, ge=1, le=5000)):
+    """Scenes with their landmark progress, obligations, violations, robots, clock and penalties at match time t."""
+    return match_state(session, match_id, t, limit)
+
+
+@router.get("/monitor/coverage")
+def coverage(match_id: MatchId, session: SessionDep):
+    """Which norms and landmarks of the rule set the monitor checks, and why the others are not."""
+    match = store.get_match(session, match_id)
+    compiled = compiled_for(match.rule_set)
+    return {"rule_set": match.rule_set, "items": compiled.coverage, "permissions": compiled.permissions}
