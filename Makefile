@@ -32,6 +32,7 @@ test: setup
 
 bench: setup
 	$(BIN)/python bench/ingest.py
+	$(BIN)/python bench/monitor.py
 
 clean:
 	rm -rf $(VENV) node_modules $(VENDOR) .stamp-python

@@ -16,7 +16,7 @@ from webapp.models import AgentCreate, EventCreate, Match, MatchCreate, MatchSta
 from webapp.society.spec import load_society
 
 DEMO_NAME = "Demo: Touchline Robots vs Edinferno"
-DURATION = 180.0  # seconds of play
+DURATION = 180.0  # seconds of the demo half
 POSE_RATE = 2.0  # poses per robot per second, as the SPL status messages come
 
 HUMANS = [("h1", "Head referee"), ("h2", "Assistant referee"), ("h3", "Assistant referee"),
@@ -73,6 +73,7 @@ SCRIPT: list[tuple[float, str, str, dict]] = [
     (168.0, "h3", "apply-penalty", {"robot": "b5", "penalty": "standardRemovalPenalty"}),
     (170.0, "h1", "inform", {"receiver": "society", "content": "gameSituation(GoalScored, home)"}),
     (175.0, "b4", "release-ball", {}),
+    (180.0, "h4", "inform", {"receiver": "Robots", "content": "'finished'"}),
 ]
 
 

@@ -51,7 +51,7 @@ class Obligation:
     trigger: str
     created_at: float
     deadline_t: float | None
-    done: list[int | None]
+    done: list[tuple[int, float] | None]  # (seq, t) of the event that did each aim
     fulfilled_at: float | None = None
     closing_seq: int | None = None
     violated_at: float | None = None  # for event deadlines and prohibitions
@@ -86,7 +86,7 @@ class Obligation:
             "bindings": self.bindings, "holders": self.holders, "trigger_seq": self.trigger_seq, "trigger": self.trigger,
             "created_at": self.created_at, "deadline": self.deadline_t, "deadline_text": self.rule.deadline_text,
             "status": status, "aims": [a.text for a in self.rule.aims],
-            "missing": [a.text for a, d in zip(self.rule.aims, self.done) if d is None],
+            "missing": [a.text for a, d in zip(self.rule.aims, self.done) if d is None or d[1] > t],
             "closing_seq": self.closing_seq if status == "fulfilled" else None,
             "fulfilled_at": self.fulfilled_at if status == "fulfilled" else None,
             "violated_at": self.violation_time if status == "violated" else None,
@@ -113,7 +113,9 @@ class SceneInstance:
     landmarks: dict[str, LandmarkState]
     follows: int | None = None
     completed_at: float | None = None
+    superseded_at: float | None = None  # a new occurrence began before this one was complete
     seqs: list[int] = field(default_factory=list)
+    keys: set = field(default_factory=set)  # the agents and values it is bound to: which events may concern it
 
     def reached(self, t: float) -> set[str]:
         return {lid for lid, s in self.landmarks.items() if s.reached_at is not None and s.reached_at <= t}
@@ -132,8 +134,9 @@ class SceneInstance:
                           "unobservable": list(lm.unobservable)})
         complete = self.completed_at is not None and self.completed_at <= t
         flagged = any(m["status"] == "out of order" for m in marks)
+        status = "complete" if complete else ("incomplete" if self.superseded_at is not None and self.superseded_at <= t else "in progress")
         return {"id": self.id, "scene": self.scene.id, "bindings": self.bindings, "started_at": self.started_at,
-                "status": "complete" if complete else "in progress", "completed_at": self.completed_at if complete else None,
+                "status": status, "completed_at": self.completed_at if complete else None,
                 "out_of_order": flagged, "follows": self.follows, "landmarks": marks}
 
 
@@ -209,18 +212,34 @@ class Monitor:
         self._waiting: dict[str, list[Obligation]] = defaultdict(list)  # act -> active obligations with that aim undone
         self._by_deadline_act: dict[str, list[Obligation]] = defaultdict(list)
         self._active_keys: dict[tuple, Obligation] = {}
-        self._landmark_index: dict[str, list[tuple[SceneRule, int, int]]] = defaultdict(list)
+        self._landmark_index: dict[str, dict[str, list[tuple[SceneRule, int, int]]]] = defaultdict(dict)
+        self._requirements: dict[tuple[str, str], object] = {}
         for scene in self.compiled.scenes:
             for li, lm in enumerate(scene.landmarks):
+                self._requirements[scene.id, lm.id] = pat.requirement(scene.pattern, lm.id)
                 for ci, p in enumerate(lm.patterns):
-                    self._landmark_index[p.act].append((scene, li, ci))
+                    self._landmark_index[p.act].setdefault(scene.id, []).append((scene, li, ci))
         self._open_scenes: dict[str, list[SceneInstance]] = defaultdict(list)
+        self._latest: dict[str, SceneInstance] = {}
         self._timer_starts = defaultdict(list)
         self._timer_stops = defaultdict(list)
         for timer in society.timers:
             self._timer_starts[timer.start].append(timer)
             self._timer_stops[timer.stop].append(timer)
         self._pending_timers: list[TimerRecord] = []
+        self._running: dict[tuple[str, str], TimerRecord] = {}
+        # Sorted times, so that a question about any t counts and finds records without a scan.
+        self._ob_created: list[float] = []
+        self._fulfilled_times: list[float] = []
+        self._violation_times: list[float] = []  # prohibitions and event deadlines
+        self._deadlines: list[tuple[float, int]] = []  # time bounds not met on time (removed when met)
+        self._open_ended: dict[int, Obligation] = {}  # no time bound, not yet fulfilled
+        self._ob_span = 0.0
+        self._scene_started: list[float] = []
+        self._completed_times: list[float] = []
+        self._superseded_times: list[float] = []
+        self._unfinished: dict[int, SceneInstance] = {}
+        self._scene_span = 0.0
 
     # ------------------------------------------------------------------------------------------ folding
 
@@ -242,6 +261,8 @@ class Monitor:
 
     def _advance(self, t: float) -> None:
         """Fire the timers due by t (a robot still down, the ball still held)."""
+        if not self._pending_timers:
+            return
         still = []
         for rec in self._pending_timers:
             if rec.stopped_at is None and rec.fire_at <= t:
@@ -274,7 +295,7 @@ class Monitor:
                 if ob.holders and event.actor not in ob.holders:
                     continue
                 if self.matcher.match(aim, event, self.roles, ob.bindings, ob.rule.variables, ob.rule.domains) is not None:
-                    ob.done[i] = event.seq
+                    ob.done[i] = (event.seq, event.t)
                     done_now = True
             if done_now and all(d is not None for d in ob.done):
                 late = (ob.violated_at is not None and event.t >= ob.violated_at) or (ob.deadline_t is not None and event.t > ob.deadline_t)
@@ -282,6 +303,11 @@ class Monitor:
                     ob.late_at, ob.late_seq = event.t, event.seq
                 else:
                     ob.fulfilled_at, ob.closing_seq = event.t, event.seq
+                    bisect.insort(self._fulfilled_times, event.t)
+                    if ob.deadline_t is not None:
+                        self._deadlines.remove((ob.deadline_t, ob.id))
+                    self._ob_span = max(self._ob_span, event.t - ob.created_at)
+                self._open_ended.pop(ob.id, None)
                 self._active_keys.pop(self._key(ob.rule, ob.bindings), None)
                 continue
             keep.append(ob)
@@ -292,6 +318,9 @@ class Monitor:
             if ob.fulfilled_at is None and ob.violated_at is None and ob.trigger_seq != event.seq:
                 if self.matcher.match(ob.rule.deadline_event, event, self.roles, ob.bindings, ob.rule.variables) is not None:
                     ob.violated_at = event.t
+                    bisect.insort(self._violation_times, event.t)
+                    self._open_ended.pop(ob.id, None)
+                    self._ob_span = max(self._ob_span, event.t - ob.created_at)
 
     def _key(self, rule: Rule, bindings: Mapping) -> tuple:
         return (rule.id, tuple(sorted((k, v) for k, v in bindings.items() if k in rule.aim_variables)))
@@ -311,8 +340,19 @@ class Monitor:
                             deadline, [None] * len(rule.aims))
             self._register(ob, key)
 
-    def _register(self, ob: Obligation, key: tuple) -> None:
+    def _record(self, ob: Obligation) -> None:
         self.obligations.append(ob)
+        self._ob_created.append(ob.created_at)
+        if ob.violated_at is not None:
+            bisect.insort(self._violation_times, ob.violated_at)
+        elif ob.deadline_t is not None:
+            bisect.insort(self._deadlines, (ob.deadline_t, ob.id))
+            self._ob_span = max(self._ob_span, ob.deadline_t - ob.created_at)
+        else:
+            self._open_ended[ob.id] = ob
+
+    def _register(self, ob: Obligation, key: tuple) -> None:
+        self._record(ob)
         self._active_keys[key] = ob
         for aim in {a.act for a in ob.rule.aims}:
             self._waiting[aim].append(ob)
@@ -331,35 +371,51 @@ class Monitor:
                 if holders and event.actor not in holders:
                     continue
                 ob = Obligation(len(self.obligations) + 1, rule, bindings, [event.actor], event.seq, aim.text, event.t, None,
-                                [event.seq], violated_at=event.t, closing_seq=event.seq)
-                self.obligations.append(ob)
+                                [(event.seq, event.t)], violated_at=event.t, closing_seq=event.seq)
+                self._record(ob)
+
+    def _event_agents(self, event: EventView) -> set:
+        """The agents an event is about (in its arguments, not its actor)."""
+        found = set()
+        for value in event.args.values():
+            if isinstance(value, str):
+                if value in self.agents:
+                    found.add(value)
+                elif "(" in value:
+                    found |= {n.text for n in lang.walk(parsed(value)) if isinstance(n, lang.Name) and n.text in self.agents}
+        return found
 
     def _scenes(self, event: EventView) -> None:
-        touched = self._landmark_index.get(event.act)
-        if not touched:
+        by_scene = self._landmark_index.get(event.act)
+        if not by_scene:
             return
-        by_scene: dict[str, list[tuple[SceneRule, int, int]]] = defaultdict(list)
-        for entry in touched:
-            by_scene[entry[0].id].append(entry)
+        values = None
         for scene_id, entries in by_scene.items():
             scene = entries[0][0]
             progressed = False
-            for inst in self._open_scenes.get(scene_id, []):
-                if event.seq in inst.seqs:
-                    continue
+            open_now = self._open_scenes.get(scene_id, [])
+            if open_now and values is None:
+                values = self._event_agents(event)
+            for inst in open_now:
+                if inst.keys and values and not (inst.keys & values):
+                    continue  # about other agents than this instance is bound to: not its event
                 for _, li, ci in entries:
                     lm = scene.landmarks[li]
                     state = inst.landmarks[lm.id]
+                    if state.reached_at is not None or state.conjuncts[ci] is not None:
+                        continue  # done already: a repeat is another occurrence
+                    if any(lm.id in scene.before.get(r, ()) for r in inst.reached(event.t)):
+                        continue  # a step cannot come after one it precedes: this is another occurrence
                     bindings = self.matcher.match(lm.patterns[ci], event, self.roles, inst.bindings, scene.variables, scene.domains)
                     if bindings is None:
                         continue
-                    if any(lm.id in scene.before.get(r, ()) for r in inst.reached(event.t)):
-                        continue  # a step cannot come after one it precedes: this is another occurrence
-                    progressed = True  # an instance that already has this step absorbs a repeat of it
-                    if state.reached_at is None and state.conjuncts[ci] is None:
-                        inst.bindings = bindings
-                        self._mark(inst, li, ci, event)
-                        break
+                    inst.bindings = bindings
+                    inst.keys = self._keys(bindings)
+                    self._mark(inst, li, ci, event)
+                    progressed = True
+                    break
+                if progressed:
+                    break
             if progressed:
                 continue
             for _, li, ci in entries:
@@ -376,21 +432,38 @@ class Monitor:
                     continue
                 inst = SceneInstance(len(self.scenes) + 1, scene, bindings, event.t,
                                      {l.id: LandmarkState(conjuncts=[None] * len(l.patterns)) for l in scene.landmarks})
+                inst.keys = self._keys(bindings)
                 inst.follows = self._followed(scene, bindings)
                 for l in scene.landmarks:
                     if l.always or l.id in scene.assumed:
                         inst.landmarks[l.id].reached_at = event.t
+                still_open = []
+                for old in self._open_scenes.get(scene.id, []):
+                    if old.keys == inst.keys:
+                        old.superseded_at = event.t  # the same scene began again for the same parties
+                        bisect.insort(self._superseded_times, event.t)
+                        self._unfinished.pop(old.id, None)
+                        self._scene_span = max(self._scene_span, event.t - old.started_at)
+                    else:
+                        still_open.append(old)
+                self._open_scenes[scene.id] = still_open + [inst]
                 self.scenes.append(inst)
-                self._open_scenes[scene.id].append(inst)
+                self._scene_started.append(inst.started_at)
+                self._unfinished[inst.id] = inst
+                self._latest[scene.id] = inst
                 self._mark(inst, li, ci, event)
                 break
 
+    def _keys(self, bindings: Mapping) -> set:
+        return {v for v in bindings.values() if v in self.agents}
+
     def _followed(self, scene: SceneRule, bindings: Mapping) -> int | None:
         """The instance of a connected source scene this one follows (Figure 3.5): the latest with shared bindings."""
+        mine = self._keys(bindings)
         for source in scene.follows:
-            for inst in reversed(self.scenes):
-                if inst.scene.id == source and any(inst.bindings.get(k) == v for k, v in bindings.items() if len(k) <= 2):
-                    return inst.id
+            inst = self._latest.get(source)
+            if inst is not None and inst.keys & mine:
+                return inst.id
         return None
 
     def _mark(self, inst: SceneInstance, li: int, ci: int, event: EventView) -> None:
@@ -400,11 +473,14 @@ class Monitor:
         inst.seqs.append(event.seq)
         if all(c is not None for c in state.conjuncts):
             reached = inst.reached(event.t)
-            requirement = pat.requirement(inst.scene.pattern, lm.id)
+            requirement = self._requirements[inst.scene.id, lm.id]
             state.reached_at = event.t
             state.out_of_order = requirement is not None and not pat.complete(requirement, reached)
             if inst.completed_at is None and pat.complete(inst.scene.pattern, reached | {lm.id}):
                 inst.completed_at = event.t
+                bisect.insort(self._completed_times, event.t)
+                self._scene_span = max(self._scene_span, event.t - inst.started_at)
+                self._unfinished.pop(inst.id, None)
                 self._open_scenes[inst.scene.id].remove(inst)
 
     # ------------------------------------------------------------------------------------------ game state
@@ -469,14 +545,16 @@ class Monitor:
             pass
 
     def _timer_events(self, event: EventView) -> None:
-        for timer in self._timer_stops.get(event.act, []):
-            for rec in self.timers:
-                if rec.timer.id == timer.id and rec.robot == event.actor and rec.stopped_at is None:
+        if event.act in self._timer_stops:
+            for timer in self._timer_stops[event.act]:
+                rec = self._running.pop((timer.id, event.actor), None)
+                if rec is not None:
                     rec.stopped_at = event.t
-        for timer in self._timer_starts.get(event.act, []):
+        for timer in self._timer_starts.get(event.act, ()):
             rec = TimerRecord(timer, event.actor, event.t)
             self.timers.append(rec)
             self._pending_timers.append(rec)
+            self._running[timer.id, event.actor] = rec
 
     def _fire(self, rec: TimerRecord) -> None:
         ob = self._timer_obligation(rec, len(self.obligations) + 1)
@@ -558,20 +636,32 @@ class Monitor:
         return out
 
     def state(self, t: float | None = None, limit: int = 200) -> dict:
-        """The state at match time t (default: the latest event's time)."""
+        """The state at match time t (default: the latest event's time). It reads the records' times: the work
+        grows with what is live around t and with `limit`, not with the length of the match."""
         t = self.now if t is None else t
-        obligations = [o for o in self.obligations if o.created_at <= t]
+        hi = bisect.bisect_right(self._ob_created, t)
+        lo = bisect.bisect_left(self._ob_created, t - self._ob_span - 1e-9)
+        lo = max(0, min(lo, hi - limit))
+        seen = set(range(lo, hi))
+        candidates = self.obligations[lo:hi] + [o for o in self._open_ended.values() if o.id - 1 not in seen and o.created_at <= t]
         for rec in self._pending_timers:  # timers due by t that no event has reached yet
             if rec.stopped_at is None and rec.fire_at <= t:
-                obligations.append(self._virtual_timer(rec))
-        rows = [o.as_dict(t) for o in obligations]
+                candidates.append(self._virtual_timer(rec))
+        rows = [o.as_dict(t) for o in candidates]
         active = [r for r in rows if r["status"] == "active"]
         violated = [r for r in rows if r["status"] == "violated"]
         fulfilled = [r for r in rows if r["status"] == "fulfilled"]
         inactive = [r for r in rows if r["status"] == "inactive"]
-        scenes = [s.as_dict(t) for s in self.scenes if s.started_at <= t]
-        in_progress = [s for s in scenes if s["status"] != "complete"]
+        n_fulfilled = bisect.bisect_right(self._fulfilled_times, t)
+        n_violated = bisect.bisect_right(self._violation_times, t) + bisect.bisect_left(self._deadlines, (t, -1))
+        n_created = hi + sum(1 for r in candidates if r.id == 0)
+        scenes = self._scenes_at(t, limit)
+        in_progress = [s for s in scenes if s["status"] == "in progress"]
+        incomplete = [s for s in scenes if s["status"] == "incomplete"]
         done = [s for s in scenes if s["status"] == "complete"]
+        n_complete = bisect.bisect_right(self._completed_times, t)
+        n_incomplete = bisect.bisect_right(self._superseded_times, t)
+        n_started = bisect.bisect_right(self._scene_started, t)
         clock = self.clock(t)
         score: dict[str, int] = {}
         for when, team in self.score_log:
@@ -588,17 +678,26 @@ class Monitor:
                            "ended_at": p.ended_at if p.ended_at is not None and p.ended_at <= t else None,
                            "warned_at": p.warned_at if p.warned_at is not None and p.warned_at <= t else None,
                            "active": p.active(t), "remaining": round(p.ends_at - t, 3) if p.active(t) and p.ends_at else None}
-                          for p in self.penalties if p.applied_at <= t][-limit:],
-            "decisions": [d for d in self.decisions if d["t"] <= t][-limit:],
-            "requests": [r for r in self.requests if r["t"] <= t][-limit:],
-            "scenes": (in_progress + done[-limit:])[-2 * limit:],
-            "counts": {"obligations_active": len(active), "obligations_violated": len(violated),
-                       "obligations_fulfilled": len(fulfilled), "obligations_inactive": len(inactive),
-                       "scenes_in_progress": len(in_progress), "scenes_complete": len(done)},
+                          for p in self.penalties[-limit:] if p.applied_at <= t],
+            "decisions": [d for d in self.decisions[-limit:] if d["t"] <= t],
+            "requests": [r for r in self.requests[-limit:] if r["t"] <= t],
+            "scenes": sorted(in_progress[-limit:] + incomplete[-limit:] + done[-limit:], key=lambda s: s["id"]),
+            "counts": {"obligations_active": n_created - n_fulfilled - n_violated - len(inactive),
+                       "obligations_violated": n_violated, "obligations_fulfilled": n_fulfilled,
+                       "obligations_inactive": len(inactive), "scenes_in_progress": n_started - n_complete - n_incomplete,
+                       "scenes_incomplete": n_incomplete, "scenes_complete": n_complete},
             "obligations": {"active": active, "violated": violated[-limit:], "fulfilled": fulfilled[-limit:], "inactive": inactive[-limit:]},
             "violations": violated[-limit:],
             "alerts": self.alerts(t),
         }
+
+    def _scenes_at(self, t: float, limit: int) -> list[dict]:
+        hi = bisect.bisect_right(self._scene_started, t)
+        lo = bisect.bisect_left(self._scene_started, t - self._scene_span - 1e-9)
+        lo = max(0, min(lo, hi - limit))
+        seen = set(range(lo, hi))
+        picked = self.scenes[lo:hi] + [s for s in self._unfinished.values() if s.id - 1 not in seen and s.started_at <= t]
+        return [s.as_dict(t) for s in picked]
 
     def _virtual_timer(self, rec: TimerRecord) -> Obligation:
         return self._timer_obligation(rec, 0)

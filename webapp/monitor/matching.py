@@ -133,26 +133,36 @@ class Matcher:
     def __init__(self, society: Society):
         self.society = society
         self.constants = constants(society)
+        self.roles = set(society.roles)
+        self.role_sets = dict(society.role_sets)
+        self.groups = set(society.groups)
+        self._members = {n: frozenset(society.roles_of(n) or ()) for n in list(self.role_sets) + list(self.groups)}
+        self._static_var: dict[str, bool] = {}
+        self._types = {name: spec.pattern_types for name, spec in society.acts.items()}
 
     def is_var(self, name: str, variables: frozenset[str]) -> bool:
-        if name in self.society.roles or name in self.society.role_sets or name in self.society.groups:
-            return False
-        return name[:1].isupper() or name in variables or name not in self.constants
+        if name in variables:
+            return name not in self.roles and name not in self._members
+        static = self._static_var.get(name)
+        if static is None:
+            static = name not in self.roles and name not in self._members and (name[:1].isupper() or name not in self.constants)
+            self._static_var[name] = static
+        return static
 
     def agent(self, term, key: str, roles: Mapping[str, str], bindings: dict, variables: frozenset[str],
               domains: Mapping[str, frozenset[str]] | None = None) -> bool:
         if not isinstance(term, lang.Name):
             return True
         name = term.text
-        if name in self.society.roles:
+        if name in self.roles:
             return roles.get(key) == name
-        if name in self.society.groups or name in self.society.role_sets:
-            return roles.get(key) in (self.society.roles_of(name) or set())
+        if name in self._members:
+            return roles.get(key) in self._members[name]
         if self.is_var(name, variables):
             bound = bindings.get(name)
-            if bound is not None and bound in self.society.role_sets:
+            if bound is not None and bound in self._members:
                 # bound to a set (the GC-op informs "Robots"): any member acts for it
-                return roles.get(key) in (self.society.roles_of(bound) or set())
+                return roles.get(key) in self._members[bound]
             if domains and name in domains and roles.get(key) not in domains[name]:
                 return False  # exists a1 in Attackers: a1 must enact attacker
             return self._bind(bindings, name, key)
@@ -187,10 +197,10 @@ class Matcher:
         if isinstance(pattern, lang.Name):
             name = pattern.text
             text = _value_text(value)
-            if name in self.society.roles:
+            if name in self.roles:
                 return text == name or roles.get(text) == name
-            if name in self.society.role_sets or name in self.society.groups:
-                return text == name or roles.get(text) in (self.society.roles_of(name) or set())
+            if name in self._members:
+                return text == name or roles.get(text) in self._members[name]
             if self.is_var(name, variables):
                 return self._bind(bindings, name, text)
             return text == name
@@ -210,10 +220,9 @@ class Matcher:
         found = dict(bindings)
         if not self.agent(pattern.actor, event.actor, roles, found, variables, domains):
             return None
-        spec = self.society.acts[event.act]
-        for name, term in zip(spec.pattern, pattern.args):
-            arg = spec.arg(name)
-            if not self.value(term, event.args.get(name), arg.type if arg else "text", roles, found, variables):
+        args = event.args
+        for (name, arg_type), term in zip(self._types[event.act], pattern.args):
+            if term is not None and not self.value(term, args.get(name), arg_type, roles, found, variables):
                 return None
         for arg, expected in pattern.conditions:
             if event.args.get(arg) != expected:

@@ -210,6 +210,11 @@ class ActSpec:
     def arg(self, name: str) -> ArgSpec | None:
         return next((a for a in self.args if a.name == name), None)
 
+    @property
+    def pattern_types(self) -> tuple[tuple[str, str], ...]:
+        """(argument, type) for each place of the predicate; "text" where the act records nothing there."""
+        return tuple((n, a.type if (a := self.arg(n)) else "text") for n in self.pattern)
+
 
 @dataclass(frozen=True)
 class MonitoredNorm:
@@ -276,11 +281,11 @@ class Society:
     # ---- names
     @property
     def role_sets(self) -> dict[str, list[str]]:
-        return self.identifiers.get("role_sets", {})
+        return self.identifiers.get("role_sets", {}) or {}
 
     @property
     def outside(self) -> dict[str, str]:
-        return self.identifiers.get("outside", {})
+        return self.identifiers.get("outside", {}) or {}
 
     def roles_of(self, name: str) -> set[str] | None:
         """The roles a name stands for: a role, a group, a role set, or a Table 3.7 letter; None if none."""

@@ -2,8 +2,8 @@
 
 from fastapi import APIRouter
 
-from webapp.web.pages import events, matches, setup, society
+from webapp.web.pages import events, matches, monitor, setup, society
 
 router = APIRouter(include_in_schema=False)
-for module in (matches, events, setup, society):
+for module in (matches, events, setup, monitor, society):
     router.include_router(module.router)

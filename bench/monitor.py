@@ -1,0 +1,142 @@
+"""Monitor benchmark: fold a synthetic match with every scene type (100k events by default).
+
+Reports, in one run: events per second of the fold; the cost of appending one event to a folded match against
+refolding it from scratch; the time of a state-at-t question; and a cross-check of one property against
+reelay (a past-time metric temporal logic monitor): the a-ref's obligation N1 for robot b3,
+"(not apply) since[10:] decide", the same verdicts at every sample, and the speed ratio.
+Goals: at least 100k events/s; a state-at-t question within 50 ms at 100k events.
+
+Run: `make bench` or `.venv/bin/python bench/monitor.py [--events N]`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import sys
+import time
+from pathlib import Path
+
+from webapp.monitor.fold import EventView, Monitor, fold
+from webapp.monitor.synthetic import AGENTS, CONTRACTS, events
+from webapp.society.spec import load_society
+
+ROOT = Path(__file__).resolve().parents[1]
+ROBOT = "b3"
+
+
+def ours_overdue(monitor: Monitor, t: float) -> bool:
+    """N1 for ROBOT: decided more than 10 s ago and not applied since (a late apply ends it)."""
+    for o in monitor.obligations:
+        if o.rule.id != "N1" or o.bindings.get("B") != ROBOT or o.created_at > t:
+            continue
+        if o.deadline_t is not None and t > o.deadline_t and (o.fulfilled_at is None or o.fulfilled_at > t):
+            if o.late_at is None or o.late_at > t:
+                return True
+    return False
+
+
+def reelay_verdicts(stream: list[EventView], samples: list[float]) -> tuple[dict[float, bool], float, int]:
+    from reelay.dense_timed_monitor import dense_timed_monitor
+
+    monitor = dense_timed_monitor(pattern="(not {apply}) since[10:] {decide}")
+    points: dict[float, dict] = {}
+    for e in stream:
+        if e.act == "decide-penalty" and e.args.get("robot") == ROBOT:
+            points.setdefault(e.t, {})["decide"] = True
+        if e.act == "apply-penalty" and e.args.get("robot") == ROBOT:
+            points.setdefault(e.t, {})["apply"] = True
+    for s in samples:
+        points.setdefault(s, {})
+    times = sorted(points)
+    value, changes, verdict = False, [], {}
+    start = time.perf_counter()
+    for tt in times:
+        out = monitor.update({"time": tt, "decide": points[tt].get("decide", False), "apply": points[tt].get("apply", False)})
+        changes += out
+    elapsed = time.perf_counter() - start
+    changes.sort(key=lambda c: c["time"])
+    i = 0
+    for s in sorted(samples):
+        while i < len(changes) and changes[i]["time"] <= s:
+            value = bool(changes[i]["value"])
+            i += 1
+        verdict[s] = value
+    return verdict, elapsed, len(times)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--events", type=int, default=100_000)
+    parser.add_argument("--appends", type=int, default=1000)
+    args = parser.parse_args()
+    society = load_society()
+    stream = events(args.events + args.appends)
+    base, extra = stream[: args.events], stream[args.events:]
+
+    monitor = Monitor(society, CONTRACTS, AGENTS)
+    start = time.perf_counter()
+    for e in base:
+        monitor.apply(e)
+    fold_s = time.perf_counter() - start
+
+    start = time.perf_counter()
+    for e in extra:
+        monitor.apply(e)
+    append_each = (time.perf_counter() - start) / max(1, len(extra))
+    start = time.perf_counter()
+    fold(society, CONTRACTS, AGENTS, stream)
+    refold = time.perf_counter() - start
+
+    end = stream[-1].t
+    query_times = []
+    for frac in (0.1, 0.25, 0.5, 0.75, 0.9, 1.0):
+        start = time.perf_counter()
+        monitor.state(end * frac)
+        query_times.append(time.perf_counter() - start)
+
+    samples = sorted({e.t + 0.25 for e in stream[:20000]} | {e.t + 10.5 for e in stream[:20000] if e.act == "decide-penalty"})
+    small = Monitor(society, CONTRACTS, AGENTS)
+    start = time.perf_counter()
+    for e in stream[:20000]:
+        small.apply(e)
+    ours_20k = time.perf_counter() - start
+    theirs, reelay_s, reelay_updates = reelay_verdicts(stream[:20000], samples)
+    ours = {s: ours_overdue(small, s) for s in samples}
+    disagree = [s for s in samples if ours[s] != theirs[s]]
+
+    result = {
+        "events": args.events,
+        "fold_events_per_s": args.events / fold_s,
+        "append_one_ms": append_each * 1000,
+        "refold_ms": refold * 1000,
+        "append_vs_refold": append_each / refold,
+        "state_at_t_ms": {"median": statistics.median(query_times) * 1000, "max": max(query_times) * 1000},
+        "reelay": {
+            "property": "(not {apply}) since[10:] {decide}  (N1 for b3)",
+            "samples": len(samples),
+            "overdue_samples": sum(ours.values()),
+            "disagreements": len(disagree),
+            "first_disagreements": disagree[:5],
+            "reelay_updates_per_s": reelay_updates / reelay_s,
+            "touchline_events_per_s_all_norms": 20000 / ours_20k,
+        },
+        "goals": {"fold_events_per_s": 100_000, "state_at_t_ms": 50},
+    }
+    out = ROOT / "bench" / "results"
+    out.mkdir(exist_ok=True)
+    (out / "monitor.json").write_text(json.dumps(result, indent=2))
+    print(f"fold: {result['fold_events_per_s']:,.0f} events/s over {args.events:,} events (goal 100,000)")
+    print(f"append one event: {result['append_one_ms']:.3f} ms; refold from scratch: {result['refold_ms']:,.0f} ms "
+          f"(append/refold = {result['append_vs_refold']:.2e})")
+    print(f"state at t: median {result['state_at_t_ms']['median']:.1f} ms, max {result['state_at_t_ms']['max']:.1f} ms (goal 50 ms)")
+    r = result["reelay"]
+    print(f"reelay cross-check on {r['samples']:,} samples ({r['overdue_samples']} overdue): {r['disagreements']} disagreements; "
+          f"reelay {r['reelay_updates_per_s']:,.0f} updates/s on one property vs Touchline {r['touchline_events_per_s_all_norms']:,.0f} "
+          f"events/s on every norm and scene (ratio {r['touchline_events_per_s_all_norms'] / r['reelay_updates_per_s']:.2f})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

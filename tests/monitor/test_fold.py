@@ -1,0 +1,62 @@
+"""The fold on a long synthetic match: fast answers agree with reading every record, incremental agrees with
+a replay, and the answer at a past t does not depend on what came after."""
+
+from collections import Counter
+
+import pytest
+
+from webapp.monitor.fold import Monitor, fold
+from webapp.monitor.synthetic import AGENTS, CONTRACTS, events
+from webapp.society.spec import load_society
+
+SOCIETY = load_society()
+
+
+@pytest.fixture(scope="module")
+def long_match():
+    evs = events(6000)
+    m = Monitor(SOCIETY, CONTRACTS, AGENTS)
+    for e in evs:
+        m.apply(e)
+    return evs, m
+
+
+def _brute(m: Monitor, t: float) -> dict:
+    obs = Counter(o.status(t) for o in m.obligations if o.created_at <= t)
+    scenes = Counter(s.as_dict(t)["status"] for s in m.scenes if s.started_at <= t)
+    return {"obligations_active": obs["active"], "obligations_violated": obs["violated"], "obligations_fulfilled": obs["fulfilled"],
+            "obligations_inactive": obs["inactive"], "scenes_in_progress": scenes["in progress"],
+            "scenes_incomplete": scenes["incomplete"], "scenes_complete": scenes["complete"]}
+
+
+def test_counts_and_lists_agree_with_reading_every_record(long_match):
+    evs, m = long_match
+    for t in [evs[i].t + d for i in (10, 500, 2222, 4000, 5999) for d in (0, 0.05, 7.3)]:
+        state = m.state(t, limit=100000)
+        assert state["counts"] == _brute(m, t), t
+        active_ids = sorted(o["id"] for o in state["obligations"]["active"])
+        assert active_ids == sorted(o.id for o in m.obligations if o.created_at <= t and o.status(t) == "active")
+
+
+def test_incremental_and_replay_agree(long_match):
+    evs, m = long_match
+    replay = fold(SOCIETY, CONTRACTS, AGENTS, evs)
+    for t in (evs[100].t, evs[3000].t, evs[-1].t):
+        assert replay.state(t) == m.state(t)
+
+
+def test_the_past_does_not_depend_on_the_future(long_match):
+    evs, m = long_match
+    cut = evs[2500].t
+    earlier = fold(SOCIETY, CONTRACTS, AGENTS, [e for e in evs if e.t <= cut])
+    assert earlier.state(cut)["counts"] == m.state(cut)["counts"]
+    assert earlier.state(cut)["obligations"]["active"] == m.state(cut)["obligations"]["active"]
+
+
+def test_every_scene_type_and_violations_appear(long_match):
+    _, m = long_match
+    state = m.state(limit=100000)
+    played = {s["scene"] for s in state["scenes"] if s["status"] == "complete"}
+    assert {"penalty-decision", "apply-penalty", "maintain-robots", "request-decision", "apply-request", "message-tactics",
+            "communicate-coach-message", "help-FP", "kick-off", "standard-removal-penalty"} <= played
+    assert {v["norm"] for v in state["violations"]} >= {"N1", "coach.norms[2]"}

@@ -1,0 +1,54 @@
+"""The society view and the console, with and without htmx."""
+
+import html
+import re
+
+import pytest
+
+
+@pytest.fixture
+def played(client, match):
+    mid = match["id"]
+    client.post(f"/api/matches/{mid}/formation", json={"formation": "offensive"})
+    client.post(f"/api/matches/{mid}/events", json={"events": [
+        {"t": 61, "actor": "h1", "act": "check", "args": {"robot": "b3", "violation": "Pushing"}},
+        {"t": 62, "actor": "h1", "act": "decide-penalty", "args": {"robot": "b3", "violation": "Pushing"}},
+        {"t": 66, "actor": "b6", "act": "communicate", "args": {"receiver": "b2", "channel": "direct"}}]})
+    return mid
+
+
+@pytest.mark.parametrize("htmx", [False, True])
+def test_society_view(client, played, htmx_headers, htmx):
+    r = client.get(f"/matches/{played}/monitor", headers=htmx_headers if htmx else {})
+    assert r.status_code == 200 and ("<html" in r.text) is (not htmx)
+    assert 'data-scene="penalty-decision"' in r.text and "coach.norms[2]" in r.text
+    assert re.search(r"<strong>h2 or h3</strong> owes DONE\(a-ref, apply-penalty", r.text)  # the a-ref's N1
+    assert re.search(r"6\.0 s left", r.text)  # its deadline is 62 + 10 s; the view stands at the newest event, 66
+
+
+def test_time_scrubber_shows_the_past(client, played):
+    past = client.get(f"/matches/{played}/monitor?t=61.5").text
+    assert "coach.norms[2]" not in past and 'data-scene="penalty-decision"' in past and "replay" in past
+
+
+@pytest.mark.parametrize("htmx", [False, True])
+def test_console_lists_the_acts_of_the_role_and_what_it_owes(client, played, htmx_headers, htmx):
+    r = client.get(f"/matches/{played}/console?agent=h2", headers=htmx_headers if htmx else {})
+    assert r.status_code == 200 and ("<html" in r.text) is (not htmx)
+    assert 'id="act-apply-penalty"' in r.text and 'id="act-decide-penalty"' not in r.text  # an a-ref does not decide
+    assert "Owed now" in r.text and 'name="arg_robot" value="b3"' in r.text
+    href = client.get(f"/matches/{played}/console?agent=h1").text
+    assert 'id="act-decide-penalty"' in href and 'id="act-apply-penalty"' not in href
+
+
+@pytest.mark.parametrize("htmx", [False, True])
+def test_console_records_an_act_and_shows_refusals(client, played, htmx_headers, htmx):
+    ok = client.post(f"/matches/{played}/console", headers=htmx_headers if htmx else {}, follow_redirects=False, data={
+        "agent": "h2", "act": "apply-penalty", "t": "65", "arg_robot": "b3", "arg_penalty": "standardRemovalPenalty"})
+    assert ok.status_code == (200 if htmx else 303)
+    events = client.get(f"/api/matches/{played}/events").json()
+    assert events[-1]["act"] == "apply-penalty" and events[-1]["source"] == "console" and events[-1]["actor"] == "h2"
+    bad = client.post(f"/matches/{played}/console", headers=htmx_headers if htmx else {}, data={
+        "agent": "h1", "act": "decide-penalty", "t": "70", "arg_robot": "b3", "arg_violation": "Dancing"})
+    assert bad.status_code == 422 and "'Dancing' is not one of" in html.unescape(bad.text)
+    assert len(client.get(f"/api/matches/{played}/events").json()) == len(events)

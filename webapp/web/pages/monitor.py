@@ -1,0 +1,116 @@
+"""The match's society view and console: scenes, obligations and violations live; the acts each role may take."""
+
+import math
+from datetime import datetime, timezone
+
+from fastapi import APIRouter, Query, Request
+from fastapi.responses import RedirectResponse
+
+from webapp import store
+from webapp.contracts import store as contracts
+from webapp.errors import InputError
+from webapp.models import EventCreate, MatchStatus
+from webapp.monitor import legal
+from webapp.monitor.live import monitors
+from webapp.society.spec import load_society
+from webapp.society.vocabulary import _allowed
+from webapp.web.deps import HtmxDep, MatchId, SessionDep, render
+from webapp.web.forms import form_dict
+
+router = APIRouter()
+
+
+def live_time(session, match, monitor) -> float:
+    """Match time now: the newest event's time, plus the wall time since it when the clock runs in a live match."""
+    t = monitor.now
+    if match.status is MatchStatus.live and monitor.phase_at(t) == "playing":
+        newest = store.list_events(session, match.id, limit=1, newest_first=True)
+        if newest:
+            recorded = newest[0].recorded_at
+            recorded = recorded if recorded.tzinfo else recorded.replace(tzinfo=timezone.utc)
+            t += max(0.0, (datetime.now(timezone.utc) - recorded).total_seconds())
+    return round(t, 1)
+
+
+def _context(session, match, t: float | None):
+    monitor = monitors.get(session, match)
+    now = live_time(session, match, monitor)
+    at = now if t is None else t
+    state = monitor.state(at)
+    owed: dict[str, list] = {}
+    for ob in state["obligations"]["active"]:
+        for h in ob["holders"]:
+            owed.setdefault(h, []).append(ob)
+    return {"match": match, "state": state, "t": at, "now": now, "live": t is None, "owed": owed,
+            "society": load_society(match.rule_set)}
+
+
+@router.get("/matches/{match_id}/monitor")
+def monitor_page(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep,
+                 t: float | None = Query(None, ge=0)):
+    if t is not None and not math.isfinite(t):
+        raise InputError.at(["query", "t"], "must be a finite number")
+    match = store.get_match(session, match_id)
+    context = _context(session, match, t)
+    return render(request, "monitor/panel.html" if htmx else "monitor/get.html", **context)
+
+
+@router.get("/matches/{match_id}/console")
+def console_page(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep, agent: str | None = Query(None, max_length=3),
+                 error: str | None = None):
+    match = store.get_match(session, match_id)
+    return render(request, "console/panel.html" if htmx else "console/get.html", **console_context(session, match, agent, error))
+
+
+def console_context(session, match, agent: str | None, error: str | None = None, form: dict | None = None):
+    monitor = monitors.get(session, match)
+    now = live_time(session, match, monitor)
+    roles = contracts.contracts_at(session, match.id, now)
+    agents = [a for a in sorted(roles, key=lambda k: (k[0], int(k[1:])))]
+    agent = agent if agent in roles else None
+    owed = monitor.owed_by(agent, now) if agent else []
+    options = legal.legal_acts(match.rule_set, roles.get(agent), owed) if agent else None
+    society = load_society(match.rule_set)
+    kinds = contracts.agents_of(session, match.id)
+    choices = {
+        "robot": sorted([k for k, v in kinds.items() if v == "robot"], key=lambda k: (k[0], int(k[1:]))),
+        "agent": sorted(kinds, key=lambda k: (k[0], int(k[1:]))),
+    }
+    for type_name in society.act_types:
+        choices[type_name] = _allowed(society, type_name) or []
+    return {"match": match, "agents": agents, "roles": roles, "agent": agent, "options": options, "now": now,
+            "choices": choices, "error": error, "form": form or {}}
+
+
+@router.post("/matches/{match_id}/console")
+async def console_act(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep):
+    form = await form_dict(request)
+    match = store.get_match(session, match_id)
+    agent, act = form.get("agent", ""), form.get("act", "")
+    society = load_society(match.rule_set)
+    spec = society.acts.get(act)
+    args = {}
+    if spec:
+        for arg in spec.args:
+            raw = form.get(f"arg_{arg.name}", "").strip()
+            if raw == "":
+                continue
+            args[arg.name] = (raw == "true") if arg.type == "bool" else raw
+    error = None
+    try:
+        t = float(form.get("t", ""))
+        if not math.isfinite(t) or t < 0:
+            raise ValueError
+        event = EventCreate(t=t, actor=agent, act=act, args=args, source="console")
+        store.append_events(session, match.id, [event], loc=("form",))
+        session.commit()
+    except ValueError:
+        error = "t: the match time must be a number of seconds, 0 or more"
+    except InputError as exc:
+        error = "; ".join(f"{p['loc'][-1]}: {p['msg']}" for p in exc.problems)
+    status = 422 if error else 200
+    if htmx:
+        return render(request, "console/panel.html", status, **console_context(session, match, agent, error, form if error else None))
+    if error:
+        return render(request, "console/get.html", status, **console_context(session, match, agent, error, form))
+    return RedirectResponse(f"/matches/{match_id}/console?agent={agent}", status_code=303)
