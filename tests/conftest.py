@@ -43,10 +43,43 @@ def app(settings: Settings):
     return create_app(settings)
 
 
+ADMIN_PASSWORD = "admin-password-1"
+
+
 @pytest.fixture
-def client(app):
+def admin_token(app) -> str:
+    """An admin user (password ADMIN_PASSWORD) and a bearer token with its rights."""
+    from sqlmodel import Session
+
+    from webapp.auth import accounts
+    from webapp.db import upgrade
+
+    upgrade(app.state.settings.database_url)
+    with Session(app.state.engine) as session:
+        user = accounts.add_user(session, "admin", ADMIN_PASSWORD, admin=True)
+        return accounts.create_token(session, "admin-token", user=user)
+
+
+@pytest.fixture
+def anon(app):
+    """The app over HTTP with no credentials."""
     with TestClient(app) as c:
         yield c
+
+
+@pytest.fixture
+def client(app, admin_token):
+    """The app over HTTP as an admin (bearer token)."""
+    with TestClient(app, headers={"Authorization": f"Bearer {admin_token}"}) as c:
+        yield c
+
+
+def login(page, base_url: str, username: str = "admin", password: str = ADMIN_PASSWORD) -> None:
+    page.goto(f"{base_url}/login")
+    page.fill("input[name=username]", username)
+    page.fill("input[name=password]", password)
+    page.click("#login-form button[type=submit]")
+    page.wait_for_url(lambda url: "/login" not in url)
 
 
 @pytest.fixture
@@ -93,8 +126,10 @@ class LiveServer:
 
 
 @pytest.fixture
-def live_server(app):
+def live_server(app, admin_token):
     with LiveServer(app, _free_port()) as server:
+        server.token = admin_token
+        server.headers = {"Authorization": f"Bearer {admin_token}"}
         yield server
 
 
@@ -119,8 +154,10 @@ def browser(_playwright):
 
 
 @pytest.fixture
-def page(browser):
+def page(browser, live_server):
+    """A browser page, logged in as the admin."""
     context = browser.new_context(viewport={"width": 1280, "height": 900})
     page = context.new_page()
+    login(page, live_server.url)
     yield page
     context.close()

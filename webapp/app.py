@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from contextlib import asynccontextmanager
+from urllib.parse import quote
 
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
@@ -17,6 +18,8 @@ from webapp.web.api import router as api_router
 from webapp.web.body import register_body_schemas
 from webapp.web.deps import render
 from webapp.web.pages import router as pages_router
+from webapp.web.security import Forbidden, LoginRequired, Unauthorized
+from webapp.web.headers import SecurityHeaders
 
 
 def _wants_json(request: Request) -> bool:
@@ -52,6 +55,24 @@ def create_app(settings: Settings | None = None, migrate: bool = True) -> FastAP
             return JSONResponse({"detail": f"{exc.what} not found"}, status_code=404)
         return render(request, "not_found.html", status_code=404, what=exc.what)
 
+    @app.exception_handler(Unauthorized)
+    async def _unauthorized(request: Request, exc: Unauthorized):
+        if _wants_json(request):
+            return JSONResponse({"detail": exc.reason}, status_code=401, headers={"WWW-Authenticate": "Bearer"})
+        return RedirectResponse(f"/login?next={quote(request.url.path)}", status_code=303)
+
+    @app.exception_handler(LoginRequired)
+    async def _login_required(request: Request, exc: LoginRequired):
+        if request.method == "GET":
+            return RedirectResponse(f"/login?next={quote(request.url.path)}", status_code=303)
+        return render(request, "not_found.html", status_code=401, what="session: log in first")
+
+    @app.exception_handler(Forbidden)
+    async def _forbidden(request: Request, exc: Forbidden):
+        if _wants_json(request):
+            return JSONResponse({"detail": [{"loc": exc.loc, "msg": exc.reason, "type": "forbidden"}]}, status_code=403)
+        return render(request, "forbidden.html", status_code=403, reason=exc.reason)
+
     @app.exception_handler(RequestValidationError)
     async def _invalid(request: Request, exc: RequestValidationError):
         problems = [
@@ -60,6 +81,7 @@ def create_app(settings: Settings | None = None, migrate: bool = True) -> FastAP
         ]
         return JSONResponse({"detail": problems}, status_code=422)
 
+    app.add_middleware(SecurityHeaders)
     app.include_router(api_router)
     register_body_schemas(app)
     app.include_router(pages_router)

@@ -42,9 +42,19 @@ def _demo(args) -> int:
     settings = get_settings()
     upgrade(settings.database_url)
     engine = make_engine(settings.database_url)
+    import os
+
+    from webapp.demo import DEFAULT_DEMO_PASSWORD, DEMO_USERS, load_demo_users
+
+    password = os.environ.get("TOUCHLINE_DEMO_PASSWORD", DEFAULT_DEMO_PASSWORD)
     with Session(engine) as session:
         match, created = load_demo(session)
+        made = load_demo_users(session, match, password)
         print(f"demo match {match.id} {'created' if created else 'already present'}: {match.name}")
+        if made:
+            print(f"demo accounts {', '.join(made)} with the password {password!r} (set TOUCHLINE_DEMO_PASSWORD to choose another)")
+        else:
+            print(f"demo accounts: {', '.join(n for n, _ in DEMO_USERS)} (they exist already)")
     engine.dispose()
     return 0
 
@@ -78,6 +88,95 @@ def _verify(args) -> int:
     return 1 if counts[ERROR] else 0
 
 
+def _session():
+    from webapp.db import make_engine, upgrade
+
+    settings = get_settings()
+    upgrade(settings.database_url)
+    return Session(make_engine(settings.database_url))
+
+
+def _users_add(args) -> int:
+    import getpass
+
+    from webapp.auth import accounts
+    from webapp.errors import InputError
+
+    password = args.password
+    if password is None:
+        password = getpass.getpass(f"password for {args.name}: ")
+        if password != getpass.getpass("again: "):
+            print("the passwords differ", file=sys.stderr)
+            return 2
+    with _session() as session:
+        try:
+            user = accounts.add_user(session, args.name, password, admin=args.admin)
+        except InputError as exc:
+            print("; ".join(p["msg"] for p in exc.problems), file=sys.stderr)
+            return 2
+    print(f"user {user.name} added{' (admin)' if user.is_admin else ''}")
+    return 0
+
+
+def _users_link(args) -> int:
+    from webapp import store
+    from webapp.auth import accounts
+    from webapp.errors import InputError, NotFound
+
+    with _session() as session:
+        try:
+            store.get_match(session, args.match)
+            if args.agent not in store.agent_keys(session, args.match):
+                raise InputError.at(["agent"], f"match {args.match} has no agent {args.agent}")
+            accounts.link_agent(session, args.name, args.match, args.agent)
+        except (InputError, NotFound) as exc:
+            print(getattr(exc, "problems", None) and exc.problems[0]["msg"] or str(exc), file=sys.stderr)
+            return 2
+    print(f"{args.name} acts as {args.agent} in match {args.match}")
+    return 0
+
+
+def _tokens_create(args) -> int:
+    from sqlmodel import select
+
+    from webapp import store
+    from webapp.auth import accounts
+    from webapp.errors import NotFound
+    from webapp.models import User
+
+    if (args.match is None) != (args.agent is None):
+        print("give --match and --agent together", file=sys.stderr)
+        return 2
+    with _session() as session:
+        user = session.exec(select(User).where(User.name == args.user)).first() if args.user else None
+        if args.user and user is None:
+            print(f"unknown user {args.user}", file=sys.stderr)
+            return 2
+        if args.match is not None:
+            try:
+                store.get_match(session, args.match)
+            except NotFound:
+                print(f"unknown match {args.match}", file=sys.stderr)
+                return 2
+            if args.agent not in store.agent_keys(session, args.match):
+                print(f"match {args.match} has no agent {args.agent}", file=sys.stderr)
+                return 2
+        token = accounts.create_token(session, args.name, user=user, match_id=args.match, agent=args.agent)
+    scope = f"acts as {args.agent} in match {args.match}" if args.agent else (f"acts as user {args.user}" if user else "reads only")
+    print(f"token {args.name}: {scope}; shown once, stored hashed")
+    print(token)
+    return 0
+
+
+def _tokens_revoke(args) -> int:
+    from webapp.auth import accounts
+
+    with _session() as session:
+        n = accounts.revoke_token(session, args.name)
+    print(f"revoked {n} token(s) named {args.name}")
+    return 0 if n else 1
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="touchline", description="Touchline: RoboCup SPL matches as an OperA organisation.")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -102,6 +201,31 @@ def build_parser() -> argparse.ArgumentParser:
     verify.add_argument("--file", type=Path, default=None, help="a spec file to check instead of a rule set")
     verify.add_argument("--json", action="store_true")
     verify.set_defaults(func=_verify)
+
+    users = sub.add_parser("users", help="accounts of the people who use Touchline")
+    users_sub = users.add_subparsers(dest="users_command", required=True)
+    add = users_sub.add_parser("add", help="add a user (the password is asked for when not given)")
+    add.add_argument("name")
+    add.add_argument("--admin", action="store_true", help="may create matches and assign contracts")
+    add.add_argument("--password", default=None)
+    add.set_defaults(func=_users_add)
+    link = users_sub.add_parser("link", help="let a user act as an agent of a match (h1..h5, or a robot key)")
+    link.add_argument("name")
+    link.add_argument("--match", type=int, required=True)
+    link.add_argument("--agent", required=True)
+    link.set_defaults(func=_users_link)
+
+    tokens = sub.add_parser("tokens", help="bearer tokens for machines (a robot coach, a GameController bridge, scripts)")
+    tokens_sub = tokens.add_subparsers(dest="tokens_command", required=True)
+    create = tokens_sub.add_parser("create", help="make a token; it is printed on the last line, once")
+    create.add_argument("name")
+    create.add_argument("--user", default=None, help="act with this user's rights")
+    create.add_argument("--match", type=int, default=None)
+    create.add_argument("--agent", default=None, help="with --match: act as this agent of that match")
+    create.set_defaults(func=_tokens_create)
+    revoke = tokens_sub.add_parser("revoke", help="revoke every token of this name")
+    revoke.add_argument("name")
+    revoke.set_defaults(func=_tokens_revoke)
     return parser
 
 

@@ -120,6 +120,25 @@ def poses(seed: int = 2014) -> list[PoseCreate]:
     return out
 
 
+DEMO_USERS = [("admin", None), ("referee", "h1"), ("assistant", "h2"), ("assistant2", "h3"), ("operator", "h4"), ("teammember", "h5")]
+DEFAULT_DEMO_PASSWORD = "touchline-demo"
+
+
+def load_demo_users(session: Session, match: Match, password: str) -> list[str]:
+    """Demo accounts: an admin, and one person per human role of the demo match (each linked to its agent)."""
+    from webapp.auth import accounts
+    from webapp.models import User
+
+    made = []
+    for name, agent in DEMO_USERS:
+        if session.exec(select(User).where(User.name == name)).first() is None:
+            accounts.add_user(session, name, password, admin=agent is None)
+            made.append(name)
+        if agent:
+            accounts.link_agent(session, name, match.id, agent)
+    return made
+
+
 def load_demo(session: Session) -> tuple[Match, bool]:
     """Create the demo match unless it exists; answer the match and whether it was created."""
     existing = session.exec(select(Match).where(Match.name == DEMO_NAME)).first()

@@ -368,3 +368,91 @@ class InteractionContractPublic(SQLModel):
     protocol: str
     t: float
     created_at: datetime
+
+
+# --- Accounts, tokens, sessions --------------------------------------------------------------------
+
+
+class User(SQLModel, table=True):
+    id: int | None = Field(default=None, primary_key=True)
+    name: str = Field(max_length=80, unique=True, index=True)
+    password_hash: str = Field(max_length=200)
+    is_admin: bool = False
+    created_at: datetime = Field(default_factory=utcnow)
+
+
+class ApiToken(SQLModel, table=True):
+    """A machine's bearer token, stored as a hash; with a match and agent it acts as that agent."""
+
+    __tablename__ = "api_token"
+    id: int | None = Field(default=None, primary_key=True)
+    name: str = Field(max_length=80)
+    token_hash: str = Field(max_length=64, unique=True, index=True)
+    user_id: int | None = Field(default=None, foreign_key="user.id")
+    match_id: int | None = Field(default=None, foreign_key="match.id")
+    agent: str | None = Field(default=None, max_length=3)
+    created_at: datetime = Field(default_factory=utcnow)
+    revoked_at: datetime | None = None
+
+
+class UserSession(SQLModel, table=True):
+    __tablename__ = "user_session"
+    id: int | None = Field(default=None, primary_key=True)
+    key_hash: str = Field(max_length=64, unique=True, index=True)
+    user_id: int = Field(foreign_key="user.id")
+    csrf_token: str = Field(max_length=64)
+    created_at: datetime = Field(default_factory=utcnow)
+    ended_at: datetime | None = None
+
+
+class AgentLink(SQLModel, table=True):
+    """A user acts in a match as one of its agents, through that agent's social contract."""
+
+    __tablename__ = "agent_link"
+    __table_args__ = (UniqueConstraint("user_id", "match_id"), ForeignKeyConstraint(["match_id", "agent"], ["agent.match_id", "agent.key"]))
+    id: int | None = Field(default=None, primary_key=True)
+    user_id: int = Field(foreign_key="user.id")
+    match_id: int = Field(foreign_key="match.id")
+    agent: str = Field(max_length=3)
+
+
+class AppSecret(SQLModel, table=True):
+    """The key that signs session cookies, made once per store unless TOUCHLINE_SECRET_KEY gives one."""
+
+    __tablename__ = "app_secret"
+    id: int | None = Field(default=None, primary_key=True)
+    value: str = Field(max_length=128)
+
+
+class AgentLinkCreate(StrictInput):
+    user: str = PydanticField(min_length=1, max_length=80)
+    agent: str = PydanticField(min_length=1, max_length=3)
+
+
+# --- Error answers, as the API documents them ---------------------------------------------------------
+
+
+class Problem(SQLModel):
+    loc: list[str | int]
+    msg: str
+    type: str
+    ctx: dict[str, Any] | None = None
+
+
+class Problems(SQLModel):
+    """A refusal that names each field (loc) and its reason (msg)."""
+
+    detail: list[Problem]
+
+
+class Message(SQLModel):
+    detail: str
+
+
+ERROR_RESPONSES: dict[int | str, dict[str, Any]] = {
+    401: {"model": Message, "description": "Not logged in, or the bearer token is unknown or revoked"},
+    403: {"model": Problems, "description": "The caller's role lacks the right, or the CSRF token is missing or wrong"},
+    404: {"model": Message, "description": "No such match (or other thing the path names)"},
+    409: {"model": Problems, "description": "The request conflicts with the match's state"},
+    422: {"model": Problems, "description": "A field is invalid: each problem names it and says why"},
+}

@@ -8,7 +8,7 @@ from sqlmodel import Session, col, select
 
 from webapp import store
 from webapp.contracts import rules
-from webapp.errors import InputError
+from webapp.errors import InputError, NotFound
 from webapp.models import (
     Agent,
     Event,
@@ -98,7 +98,7 @@ def remove_contract(session: Session, match: Match, agent: str) -> None:
     _require_set_up(match)
     contract = session.exec(select(SocialContract).where(SocialContract.match_id == match.id, SocialContract.agent == agent)).first()
     if contract is None:
-        raise InputError.at(["path", "agent"], f"{agent} has no contract in this match", "no_contract", status_code=404)
+        raise NotFound(f"contract of {agent}")
     session.delete(contract)
     session.commit()
 

@@ -42,3 +42,16 @@ def render(request: Request, name: str, status_code: int = 200, headers: dict | 
 # The base layout's navigation; each area adds its own entry where its router is defined.
 NAV: list[tuple[str, str]] = [("/matches", "Matches")]
 templates.env.globals["nav_links"] = lambda: NAV
+
+
+def _csrf_token(request) -> str:
+    principal = getattr(request.state, "principal", None)
+    return principal.csrf_token if principal is not None and principal.csrf_token else ""
+
+
+def _principal(request):
+    return getattr(request.state, "principal", None)
+
+
+templates.env.globals["csrf_token"] = _csrf_token
+templates.env.globals["principal"] = _principal

@@ -144,7 +144,7 @@ def test_concurrent_writers_get_distinct_gapless_seqs(live_server, match):
     errors: list[str] = []
 
     def writer(n: int):
-        with httpx.Client(base_url=live_server.url) as c:
+        with httpx.Client(base_url=live_server.url, headers=live_server.headers) as c:
             for i in range(10):
                 r = c.post(f"/api/matches/{mid}/events", json={"events": [_ev(t=float(n * 100 + i))] * 3},
                            headers={"Idempotency-Key": f"w{n}-{i}"})
@@ -157,7 +157,7 @@ def test_concurrent_writers_get_distinct_gapless_seqs(live_server, match):
     for th in threads:
         th.join()
     assert errors == []
-    seqs = [e["seq"] for e in httpx.get(f"{live_server.url}/api/matches/{mid}/events?limit=1000").json()]
+    seqs = [e["seq"] for e in httpx.get(headers=live_server.headers, url=f"{live_server.url}/api/matches/{mid}/events?limit=1000").json()]
     assert seqs == list(range(1, 121))
 
 

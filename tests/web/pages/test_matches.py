@@ -88,9 +88,9 @@ def test_the_event_stream_sends_new_events_as_rows(live_server, match):
     import httpx
 
     mid = match["id"]
-    httpx.post(f"{live_server.url}/api/matches/{mid}/events", json={"events": [{"t": 1.0, "actor": "h1", "act": "check", "args": {"robot": "b5"}}]})
-    with httpx.stream("GET", f"{live_server.url}/matches/{mid}/events/stream?after_seq=1", timeout=10) as stream:
-        httpx.post(f"{live_server.url}/api/matches/{mid}/events",
+    httpx.post(headers=live_server.headers, url=f"{live_server.url}/api/matches/{mid}/events", json={"events": [{"t": 1.0, "actor": "h1", "act": "check", "args": {"robot": "b5"}}]})
+    with httpx.stream("GET", headers=live_server.headers, url=f"{live_server.url}/matches/{mid}/events/stream?after_seq=1", timeout=10) as stream:
+        httpx.post(headers=live_server.headers, url=f"{live_server.url}/api/matches/{mid}/events",
                    json={"events": [{"t": 2.0, "actor": "h4", "act": "adjust-clock", "args": {"state": "half-game"}}]})
         received = ""
         for chunk in stream.iter_text():

@@ -12,7 +12,7 @@ def test_create_a_match_through_the_form_and_see_it_listed(live_server, page):
     page.fill("input[name=name]", "Quarter-final")
     page.fill("input[name=home_team]", "rUNSWift")
     page.fill("input[name=away_team]", "B-Human")
-    page.click("button[type=submit]")
+    page.click("#match-form button[type=submit]")
     page.wait_for_selector("#matches-table >> text=Quarter-final")
     assert "rUNSWift – B-Human" in page.locator("#matches-table").inner_text()
     page.reload()
@@ -24,7 +24,7 @@ def test_inline_errors_appear_without_a_reload(live_server, page):
     page.fill("input[name=name]", "Same teams")
     page.fill("input[name=home_team]", "HTWK")
     page.fill("input[name=away_team]", "HTWK")
-    page.click("button[type=submit]")
+    page.click("#match-form button[type=submit]")
     page.wait_for_selector("#match-form .error")
     assert "different teams" in page.locator("#match-form").inner_text()
     assert page.input_value("input[name=name]") == "Same teams"
@@ -35,7 +35,7 @@ def test_a_new_event_appears_on_the_match_page_live(live_server, page, match):
     page.goto(f"{live_server.url}/matches/{mid}")
     page.wait_for_function("() => window.htmx !== undefined")
     page.wait_for_timeout(500)
-    httpx.post(f"{live_server.url}/api/matches/{mid}/events",
+    httpx.post(headers=live_server.headers, url=f"{live_server.url}/api/matches/{mid}/events",
                json={"events": [{"t": 61.0, "actor": "h1", "act": "decide-penalty", "args": {"robot": "b3", "violation": "Pushing"}}]})
     page.wait_for_selector("#event-1", timeout=10_000)
     assert "decide-penalty" in page.locator("#event-rows tr").first.inner_text()

@@ -1,9 +1,15 @@
 """JSON API under /api, one module per entity."""
 
-from fastapi import APIRouter
+from fastapi import APIRouter, Depends
 
-from webapp.web.api import agents, contracts, events, health, matches, poses, society, state
+from webapp.web.api import agents, contracts, events, health, links, matches, poses, society, state
+from webapp.models import ERROR_RESPONSES
+from webapp.web.security import require_user
 
 router = APIRouter(prefix="/api")
-for module in (health, matches, agents, contracts, events, poses, society, state):
-    router.include_router(module.router)
+router.include_router(health.router)
+# Everything but the health check needs a logged-in user or a bearer token.
+protected = APIRouter(dependencies=[Depends(require_user)], responses=ERROR_RESPONSES)
+for module in (matches, agents, contracts, events, poses, society, state, links):
+    protected.include_router(module.router)
+router.include_router(protected)

@@ -19,6 +19,7 @@ from webapp.models import (
 )
 from webapp.society.spec import load_society
 from webapp.web.deps import MatchId, SessionDep
+from webapp.web.security import AdminDep, Forbidden, PrincipalDep
 
 router = APIRouter(prefix="/matches/{match_id}", tags=["contracts"])
 
@@ -28,7 +29,7 @@ def _society(match):
 
 
 @router.post("/contracts", status_code=201, response_model=SocialContractPublic)
-def add_contract(match_id: MatchId, data: SocialContractCreate, session: SessionDep):
+def add_contract(match_id: MatchId, data: SocialContractCreate, session: SessionDep, _admin: AdminDep):
     """social-contract(agent, role, clauses); refused with a 422 that names the rule it would break."""
     match = store.get_match(session, match_id)
     return contracts.add_contract(session, _society(match), match, data)
@@ -42,23 +43,31 @@ def list_contracts(match_id: MatchId, session: SessionDep):
 
 
 @router.delete("/contracts/{agent}", status_code=204)
-def remove_contract(match_id: MatchId, agent: str, session: SessionDep):
+def remove_contract(match_id: MatchId, agent: str, session: SessionDep, _admin: AdminDep):
     """Only while the match is scheduled; during a match, roles change by role switches."""
     contracts.remove_contract(session, store.get_match(session, match_id), agent)
     return Response(status_code=204)
 
 
 @router.post("/formation", response_model=list[SocialContractPublic])
-def apply_formation(match_id: MatchId, data: FormationApply, session: SessionDep):
+def apply_formation(match_id: MatchId, data: FormationApply, session: SessionDep, _admin: AdminDep):
     """Apply one of the spec's formations (offensive, defensive) in a single step."""
     match = store.get_match(session, match_id)
     return contracts.apply_formation(session, _society(match), match, data.formation)
 
 
 @router.post("/role-switches", status_code=201, response_model=EventPublic)
-def record_switch(match_id: MatchId, data: RoleSwitchCreate, session: SessionDep):
+def record_switch(match_id: MatchId, data: RoleSwitchCreate, session: SessionDep, principal: PrincipalDep):
     """A player switches role, or two swap, at match time t; recorded as an event."""
     match = store.get_match(session, match_id)
+    if not principal.is_admin:
+        own = principal.agent_in(match_id)
+        allowed = {data.actor} if data.actor else ({"coach"} if data.decided_by == "coach" else set(data.swap or [data.agent]))
+        roles = contracts.contracts_at(session, match_id, data.t)
+        if own is None or not (own in allowed or roles.get(own) in allowed):
+            raise Forbidden(f"a role switch decided by {data.decided_by} is recorded by "
+                            f"{'the coach' if data.decided_by == 'coach' else 'the switching player'}, not by {principal.name}")
+        data = data.model_copy(update={"actor": own})
     return contracts.record_switch(session, _society(match), match, data)
 
 
@@ -92,7 +101,7 @@ def social_model(match_id: MatchId, session: SessionDep, t: float | None = Query
 
 
 @router.post("/interaction-contracts", status_code=201, response_model=InteractionContractPublic)
-def add_interaction_contract(match_id: MatchId, data: InteractionContractCreate, session: SessionDep):
+def add_interaction_contract(match_id: MatchId, data: InteractionContractCreate, session: SessionDep, _admin: AdminDep):
     match = store.get_match(session, match_id)
     return contracts.add_interaction_contract(session, _society(match), match, data)
 

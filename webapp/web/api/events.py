@@ -7,6 +7,7 @@ from webapp import store
 from webapp.models import DB_INT_MAX, EventBatch, EventBatchPublic, EventPublic
 from webapp.web.body import ParsedBody, body_doc, json_body
 from webapp.web.deps import MatchId, SessionDep
+from webapp.web.security import PrincipalDep, check_acts
 
 router = APIRouter(prefix="/matches/{match_id}/events", tags=["events"])
 
@@ -20,10 +21,17 @@ IdempotencyKey = Annotated[
 def append_events(
     match_id: MatchId,
     session: SessionDep,
+    principal: PrincipalDep,
     body: ParsedBody[EventBatch] = json_body(EventBatch),
     idempotency_key: IdempotencyKey = None,
 ):
-    """Append a batch of events, all or nothing; answers the stored events with their seq."""
+    """Append a batch of events, all or nothing; answers the stored events with their seq. Each actor must be
+    the caller's own agent, whose role has the right to the act (403 names the missing right); admins may record
+    for any agent."""
+    if not principal.is_admin:
+        match = store.get_match(session, match_id)
+        check_acts(session, principal, match, [(e.actor, e.act, e.t) for e in body.value.events])
+
     def produce():
         return 201, {"events": store.append_events(session, match_id, body.value.events)}
 

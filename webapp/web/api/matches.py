@@ -3,12 +3,13 @@ from fastapi import APIRouter, Query
 from webapp import store
 from webapp.models import MatchCreate, MatchPublic
 from webapp.web.deps import MatchId, SessionDep
+from webapp.web.security import AdminDep
 
 router = APIRouter(prefix="/matches", tags=["matches"])
 
 
 @router.post("", status_code=201, response_model=MatchPublic)
-def create_match(data: MatchCreate, session: SessionDep):
+def create_match(data: MatchCreate, session: SessionDep, _admin: AdminDep):
     return store.create_match(session, data)
 
 

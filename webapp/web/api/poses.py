@@ -9,6 +9,7 @@ from webapp.models import PoseBatch, PoseBatchAccepted, PosePublic
 from webapp.web.api.events import IdempotencyKey
 from webapp.web.body import ParsedBody, body_doc, json_body
 from webapp.web.deps import MatchId, SessionDep
+from webapp.web.security import Forbidden, PrincipalDep
 
 router = APIRouter(prefix="/matches/{match_id}/poses", tags=["poses"])
 
@@ -17,10 +18,16 @@ router = APIRouter(prefix="/matches/{match_id}/poses", tags=["poses"])
 def add_poses(
     match_id: MatchId,
     session: SessionDep,
+    principal: PrincipalDep,
     body: ParsedBody[PoseBatch] = json_body(PoseBatch),
     idempotency_key: IdempotencyKey = None,
 ):
-    """Store a batch of poses, all or nothing."""
+    """Store a batch of poses, all or nothing: a robot's token stores its own, an admin any."""
+    if not principal.is_admin:
+        own = principal.agent_in(match_id)
+        for i, pose in enumerate(body.value.poses):
+            if pose.agent != own:
+                raise Forbidden(f"{principal.name} reports the poses of {own or 'no agent'}, not of {pose.agent}", ["body", "poses", i, "agent"])
     def produce():
         return 201, {"stored": store.add_poses(session, match_id, body.value.poses)}
 

@@ -1,9 +1,14 @@
 """Server-rendered pages (Jinja2 + htmx): an htmx request gets the fragment, a full load the page."""
 
-from fastapi import APIRouter
+from fastapi import APIRouter, Depends
 
-from webapp.web.pages import events, matches, monitor, setup, society
+from webapp.web.pages import auth, events, matches, monitor, setup, society
+from webapp.web.security import require_page_user
 
 router = APIRouter(include_in_schema=False)
+router.include_router(auth.router)
+# Every other page needs a logged-in user: a referee dashboard that anyone can write to is worthless.
+protected = APIRouter(dependencies=[Depends(require_page_user)])
 for module in (matches, events, setup, monitor, society):
-    router.include_router(module.router)
+    protected.include_router(module.router)
+router.include_router(protected)

@@ -7,6 +7,7 @@ from webapp.models import DB_INT_MAX, MatchCreate, Pose
 from webapp.society import rule_set_names
 from webapp.web.deps import HtmxDep, MatchId, SessionDep, render
 from webapp.web.forms import form_dict, parse_form
+from webapp.web.security import AdminDep
 
 router = APIRouter()
 PAGE = 50
@@ -31,9 +32,9 @@ def matches_page(request: Request, session: SessionDep, htmx: HtmxDep, created: 
 
 
 @router.post("/matches")
-async def create_match(request: Request, session: SessionDep, htmx: HtmxDep):
+async def create_match(request: Request, session: SessionDep, htmx: HtmxDep, _admin: AdminDep):
     form = await form_dict(request)
-    data, errors = parse_form(MatchCreate, {k: v for k, v in form.items() if k in MatchCreate.model_fields})
+    data, errors = parse_form(MatchCreate, {k: v for k, v in form.items() if k in MatchCreate.model_fields and k != "csrf_token"})
     match = None
     if data is not None:
         try:

@@ -16,6 +16,7 @@ from webapp.society.spec import load_society
 from webapp.society.vocabulary import _allowed
 from webapp.web.deps import HtmxDep, MatchId, SessionDep, render
 from webapp.web.forms import form_dict
+from webapp.web.security import Forbidden, PrincipalDep, check_acts
 
 router = APIRouter()
 
@@ -56,10 +57,14 @@ def monitor_page(request: Request, match_id: MatchId, session: SessionDep, htmx:
 
 
 @router.get("/matches/{match_id}/console")
-def console_page(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep, agent: str | None = Query(None, max_length=3),
-                 error: str | None = None):
+def console_page(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep, principal: PrincipalDep,
+                 agent: str | None = Query(None, max_length=3), error: str | None = None):
     match = store.get_match(session, match_id)
-    return render(request, "console/panel.html" if htmx else "console/get.html", **console_context(session, match, agent, error))
+    if not principal.is_admin:
+        agent = principal.agent_in(match_id)  # a person acts as the agent they are linked to, and only as that one
+    context = console_context(session, match, agent, error)
+    context["choose_agent"] = principal.is_admin
+    return render(request, "console/panel.html" if htmx else "console/get.html", **context)
 
 
 def console_context(session, match, agent: str | None, error: str | None = None, form: dict | None = None):
@@ -83,10 +88,12 @@ def console_context(session, match, agent: str | None, error: str | None = None,
 
 
 @router.post("/matches/{match_id}/console")
-async def console_act(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep):
+async def console_act(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep, principal: PrincipalDep):
     form = await form_dict(request)
     match = store.get_match(session, match_id)
     agent, act = form.get("agent", ""), form.get("act", "")
+    if not principal.is_admin:
+        agent = principal.agent_in(match_id) or ""
     society = load_society(match.rule_set)
     spec = society.acts.get(act)
     args = {}
@@ -102,15 +109,20 @@ async def console_act(request: Request, match_id: MatchId, session: SessionDep, 
         if not math.isfinite(t) or t < 0:
             raise ValueError
         event = EventCreate(t=t, actor=agent, act=act, args=args, source="console")
+        check_acts(session, principal, match, [(agent, act, t)], loc=("form",))
         store.append_events(session, match.id, [event], loc=("form",))
         session.commit()
     except ValueError:
         error = "t: the match time must be a number of seconds, 0 or more"
     except InputError as exc:
         error = "; ".join(f"{p['loc'][-1]}: {p['msg']}" for p in exc.problems)
-    status = 422 if error else 200
+    except Forbidden as exc:
+        error, forbidden = exc.reason, True
+    status = (403 if locals().get("forbidden") else 422) if error else 200
+    context = console_context(session, match, agent, error, form if error else None)
+    context["choose_agent"] = principal.is_admin
     if htmx:
-        return render(request, "console/panel.html", status, **console_context(session, match, agent, error, form if error else None))
+        return render(request, "console/panel.html", status, **context)
     if error:
-        return render(request, "console/get.html", status, **console_context(session, match, agent, error, form))
+        return render(request, "console/get.html", status, **context)
     return RedirectResponse(f"/matches/{match_id}/console?agent={agent}", status_code=303)

@@ -11,11 +11,13 @@ from webapp.models import MatchStatus
 from webapp.society.spec import load_society
 from webapp.web.deps import HtmxDep, MatchId, SessionDep, render
 from webapp.web.forms import form_dict
+from webapp.web.security import AdminDep
 
 router = APIRouter()
 
 
-def setup_context(session, match, error_agent: str | None = None, error: str | None = None, formation_error: str | None = None):
+def setup_context(session, match, error_agent: str | None = None, error: str | None = None, formation_error: str | None = None,
+                  is_admin: bool = True):
     society = load_society(match.rule_set)
     agents = contracts.agents_of(session, match.id)
     initial = contracts.initial_contracts(session, match.id)
@@ -36,7 +38,7 @@ def setup_context(session, match, error_agent: str | None = None, error: str | N
         "im": im,
         "switches": switches,
         "timeline": timeline(society, {c.agent: c.role for c in initial}, switches, own, now),
-        "editable": match.status is MatchStatus.scheduled,
+        "editable": match.status is MatchStatus.scheduled and is_admin,
         "error_agent": error_agent,
         "error": error,
         "formation_error": formation_error,
@@ -64,11 +66,11 @@ def timeline(society, initial: dict, switches, agents, now: float) -> dict:
 def setup_page(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep):
     match = store.get_match(session, match_id)
     name = "setup/panel.html" if htmx else "setup/get.html"
-    return render(request, name, **setup_context(session, match))
+    return render(request, name, **setup_context(session, match, is_admin=request.state.principal.is_admin))
 
 
 @router.post("/matches/{match_id}/setup/contract")
-async def set_role(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep):
+async def set_role(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep, _admin: AdminDep):
     form = await form_dict(request)
     agent, role = form.get("agent", ""), form.get("role", "")
     clauses = [c.strip() for c in form.get("clauses", "").splitlines() if c.strip()]
@@ -89,7 +91,7 @@ async def set_role(request: Request, match_id: MatchId, session: SessionDep, htm
 
 
 @router.post("/matches/{match_id}/setup/formation")
-async def set_formation(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep):
+async def set_formation(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep, _admin: AdminDep):
     form = await form_dict(request)
     match = store.get_match(session, match_id)
     error = None

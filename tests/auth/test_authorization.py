@@ -1,0 +1,213 @@
+"""Rights gate, norms judge: an authorization matrix generated from the route table, CSRF, tokens, sessions."""
+
+import re
+
+import pytest
+from fastapi.routing import APIRoute
+from fastapi.testclient import TestClient
+from sqlmodel import Session
+
+from webapp.auth import accounts
+from webapp.web.security import UNSAFE
+
+PASSWORD = "a-password-9"
+
+
+@pytest.fixture
+def society_match(client, app):
+    """A match with the offensive formation and a person (or machine) for each kind of role."""
+    mid = client.post("/api/matches", json={"name": "m", "home_team": "A", "away_team": "B"}).json()["id"]
+    keys = [f"b{n}" for n in range(1, 7)] + [f"h{n}" for n in range(1, 6)]
+    client.post(f"/api/matches/{mid}/agents", json={"agents": [{"key": k} for k in keys]})
+    client.post(f"/api/matches/{mid}/formation", json={"formation": "offensive"})
+    tokens = {}
+    with Session(app.state.engine) as s:
+        for name, agent in (("referee", "h1"), ("assistant", "h2"), ("operator", "h4"), ("teammember", "h5")):
+            user = accounts.add_user(s, name, PASSWORD)
+            accounts.link_agent(s, name, mid, agent)
+            tokens[name] = accounts.create_token(s, f"{name}-token", user=user)
+        tokens["coach"] = accounts.create_token(s, "coach-robot", match_id=mid, agent="b6")
+        tokens["robot"] = accounts.create_token(s, "robot-b3", match_id=mid, agent="b3")
+    return mid, tokens
+
+
+def _as(app, token=None):
+    return TestClient(app, headers={"Authorization": f"Bearer {token}"} if token else {})
+
+
+def _event(t, actor, act, **args):
+    return {"events": [{"t": t, "actor": actor, "act": act, "args": args}]}
+
+
+# For every state-changing route: a request, who may make it, and one principal of a wrong role.
+CASES = {
+    ("POST", "/api/matches"): (lambda mid: {"json": {"name": "x", "home_team": "A", "away_team": "B"}}, "admin", "referee"),
+    ("POST", "/api/matches/{match_id}/agents"): (lambda mid: {"json": {"agents": [{"key": "o1"}]}}, "admin", "operator"),
+    ("POST", "/api/matches/{match_id}/contracts"): (lambda mid: {"json": {"agent": "b6", "role": "coach"}}, "admin", "referee"),
+    ("DELETE", "/api/matches/{match_id}/contracts/{agent}"): (lambda mid: {"path": {"agent": "b5"}}, "admin", "referee"),
+    ("POST", "/api/matches/{match_id}/formation"): (lambda mid: {"json": {"formation": "defensive"}}, "admin", "teammember"),
+    ("POST", "/api/matches/{match_id}/role-switches"): (lambda mid: {"json": {"t": 5, "swap": ["b2", "b3"], "decided_by": "coach"}}, "coach", "referee"),
+    ("POST", "/api/matches/{match_id}/interaction-contracts"): (lambda mid: {"json": {"scene": "apply-penalty", "parties": [{"agent": "h1", "role": "h-ref"}]}}, "admin", "assistant"),
+    ("POST", "/api/matches/{match_id}/links"): (lambda mid: {"json": {"user": "referee", "agent": "h1"}}, "admin", "referee"),
+    ("POST", "/api/matches/{match_id}/events"): (lambda mid: {"json": _event(10, "h1", "decide-penalty", robot="b3", violation="Pushing")}, "referee", "assistant"),
+    ("POST", "/api/matches/{match_id}/poses"): (lambda mid: {"json": {"poses": [{"agent": "b3", "t": 1, "x": 0, "y": 0, "theta": 0}]}}, "robot", "coach"),
+    ("POST", "/matches"): (lambda mid: {"data": {"name": "x", "home_team": "A", "away_team": "B"}}, "admin", "referee"),
+    ("POST", "/matches/{match_id}/setup/contract"): (lambda mid: {"data": {"agent": "b5", "role": "defender"}}, "admin", "referee"),
+    ("POST", "/matches/{match_id}/setup/formation"): (lambda mid: {"data": {"formation": "defensive"}}, "admin", "operator"),
+    ("POST", "/matches/{match_id}/console"): (lambda mid: {"data": {"agent": "h2", "act": "apply-penalty", "t": "12", "arg_robot": "b3", "arg_penalty": "standardRemovalPenalty"}}, "assistant", "coach"),
+    ("POST", "/logout"): None,  # needs only a session (and its CSRF token): tested below
+    ("POST", "/login"): None,  # public by design: tested below
+}
+
+
+def _routes(app):
+    """(method, path) of every state-changing route, included routers and all."""
+    found = set()
+    for route in app.routes:
+        contexts = [route] if isinstance(route, APIRoute) else list(getattr(route, "effective_route_contexts", lambda: [])())
+        for c in contexts:
+            found |= {(m, c.path) for m in (c.methods or ()) if m in UNSAFE}
+    assert found, "no state-changing route found: the route table changed shape"
+    return sorted(found)
+
+
+def test_every_state_changing_route_has_a_case(app):
+    assert set(_routes(app)) == set(CASES)
+
+
+@pytest.mark.parametrize("route", [k for k, v in CASES.items() if v is not None], ids=lambda r: f"{r[0]} {r[1]}")
+def test_authorization_matrix(app, client, admin_token, society_match, route):
+    mid, tokens = society_match
+    tokens = {**tokens, "admin": admin_token}
+    method, template = route
+    make, allowed, wrong = CASES[route]
+    spec = make(mid)
+    path = template.replace("{match_id}", str(mid))
+    for k, v in spec.get("path", {}).items():
+        path = path.replace("{" + k + "}", v)
+    kwargs = {k: v for k, v in spec.items() if k in ("json", "data")}
+
+    with _as(app) as anon:
+        r = anon.request(method, path, follow_redirects=False, **kwargs)
+        assert r.status_code in (401, 303), f"anonymous {method} {path}: {r.status_code}"
+        if r.status_code == 303:
+            assert r.headers["location"].startswith("/login")
+    with _as(app, tokens[wrong]) as c:
+        r = c.request(method, path, follow_redirects=False, **kwargs)
+        assert r.status_code == 403, f"{wrong} {method} {path}: {r.status_code} {r.text[:200]}"
+    with _as(app, tokens[allowed]) as c:
+        r = c.request(method, path, follow_redirects=False, **kwargs)
+        assert r.status_code not in (401, 403), f"{allowed} {method} {path}: {r.status_code} {r.text[:300]}"
+        assert r.status_code < 500
+
+
+def test_the_missing_right_is_named(app, society_match):
+    mid, tokens = society_match
+    with _as(app, tokens["assistant"]) as c:
+        r = c.post(f"/api/matches/{mid}/events", json=_event(10, "h2", "decide-penalty", robot="b3", violation="Pushing"))
+    assert r.status_code == 403
+    msg = r.json()["detail"][0]["msg"]
+    assert "h2 enacts a-ref, which lacks the right decide-penalty" in msg and "h-ref" in msg
+    with _as(app, tokens["assistant"]) as c:
+        r = c.post(f"/api/matches/{mid}/events", json=_event(10, "h1", "decide-penalty", robot="b3", violation="Pushing"))
+    assert r.status_code == 403 and "acts as h2, not as h1" in r.json()["detail"][0]["msg"]
+
+
+def test_an_authorised_act_that_breaks_a_norm_is_stored_and_judged(app, client, society_match):
+    mid, tokens = society_match
+    with _as(app, tokens["coach"]) as c:
+        r = c.post(f"/api/matches/{mid}/events", json=_event(20, "b6", "communicate", receiver="b3", channel="direct"))
+    assert r.status_code == 201  # the coach may communicate; the norm forbids it directly to a robot
+    violations = client.get(f"/api/matches/{mid}/state").json()["violations"]
+    assert [v["norm"] for v in violations] == ["coach.norms[2]"]
+
+
+def _login(c: TestClient, name: str, password: str):
+    page = c.get("/login")
+    token = re.search(r'name="csrf_token" value="([^"]+)"', page.text).group(1)
+    return c.post("/login", data={"username": name, "password": password, "csrf_token": token, "next": "/matches"}, follow_redirects=False)
+
+
+def test_csrf_is_required_for_session_writes(app, society_match, admin_token):
+    from tests.conftest import ADMIN_PASSWORD
+
+    with _as(app) as c:
+        assert _login(c, "admin", ADMIN_PASSWORD).status_code == 303
+        page = c.get("/matches").text
+        csrf = re.search(r'"X-CSRF-Token": "([^"]+)"', page).group(1)
+        form = {"name": "Final", "home_team": "A", "away_team": "B"}
+        missing = c.post("/matches", data=form, follow_redirects=False)
+        assert missing.status_code == 403 and "CSRF token is missing" in missing.text
+        wrong = c.post("/matches", data={**form, "csrf_token": "nope"}, follow_redirects=False)
+        assert wrong.status_code == 403 and "CSRF token is wrong" in wrong.text
+        header = c.post("/api/matches", json=form, headers={"X-CSRF-Token": "nope"})
+        assert header.status_code == 403
+        ok = c.post("/matches", data={**form, "csrf_token": csrf}, follow_redirects=False)
+        assert ok.status_code == 303
+        assert c.post("/api/matches", json=form, headers={"X-CSRF-Token": csrf}).status_code == 201
+
+
+def test_session_cookie_is_renewed_at_login_and_flags(app, admin_token):
+    from tests.conftest import ADMIN_PASSWORD
+
+    with _as(app) as c:
+        first = _login(c, "admin", ADMIN_PASSWORD)
+        cookie1 = c.cookies.get("touchline_session")
+        assert "httponly" in first.headers["set-cookie"].lower() and "samesite=lax" in first.headers["set-cookie"].lower()
+        _login(c, "admin", ADMIN_PASSWORD)
+        cookie2 = c.cookies.get("touchline_session")
+        assert cookie1 and cookie2 and cookie1 != cookie2
+    with _as(app) as old:
+        old.cookies.set("touchline_session", cookie1)
+        assert old.get("/matches", follow_redirects=False).status_code == 303  # the session before the login is over
+    with _as(app) as planted:
+        planted.cookies.set("touchline_session", "made-up.value")
+        assert planted.get("/api/matches").status_code == 401
+
+
+def test_logout_ends_the_session(app, admin_token):
+    from tests.conftest import ADMIN_PASSWORD
+
+    with _as(app) as c:
+        _login(c, "admin", ADMIN_PASSWORD)
+        cookie = c.cookies.get("touchline_session")
+        csrf = re.search(r'"X-CSRF-Token": "([^"]+)"', c.get("/matches").text).group(1)
+        assert c.post("/logout", follow_redirects=False).status_code == 403  # no CSRF token
+        assert c.post("/logout", data={"csrf_token": csrf}, follow_redirects=False).status_code == 303
+    with _as(app) as again:
+        again.cookies.set("touchline_session", cookie)
+        assert again.get("/api/matches").status_code == 401
+
+
+def test_revoked_tokens_stop_working(app, client, society_match):
+    mid, tokens = society_match
+    with _as(app, tokens["robot"]) as c:
+        assert c.get(f"/api/matches/{mid}").status_code == 200
+    with Session(app.state.engine) as s:
+        assert accounts.revoke_token(s, "robot-b3") == 1
+    with _as(app, tokens["robot"]) as c:
+        r = c.get(f"/api/matches/{mid}")
+        assert r.status_code == 401 and "revoked" in r.json()["detail"]
+
+
+def test_login_is_throttled(app, admin_token):
+    with _as(app) as c:
+        codes = [_login(c, "admin", "wrong-password").status_code for _ in range(6)]
+        assert codes == [401] * 5 + [429]
+        from tests.conftest import ADMIN_PASSWORD
+
+        assert _login(c, "admin", ADMIN_PASSWORD).status_code == 429  # still paused
+
+
+def test_security_headers(app, client):
+    r = client.get("/matches")
+    assert "default-src 'self'" in r.headers["content-security-policy"] and "frame-ancestors 'none'" in r.headers["content-security-policy"]
+    assert r.headers["x-content-type-options"] == "nosniff" and r.headers["x-frame-options"] == "DENY"
+
+
+def test_pages_and_api_need_a_login(anon):
+    assert anon.get("/api/health").status_code == 200
+    assert anon.get("/api/matches").status_code == 401
+    r = anon.get("/matches", follow_redirects=False)
+    assert r.status_code == 303 and r.headers["location"] == "/login?next=/matches"
+    assert anon.get("/login").status_code == 200

@@ -1,0 +1,51 @@
+"""schemathesis against the OpenAPI schema, with a valid admin token: no 500, and no answer outside the schema."""
+
+import pytest
+
+schemathesis = pytest.importorskip("schemathesis", reason="schemathesis is a test dependency: pip install -e '.[dev]'")
+from hypothesis import HealthCheck, given, settings  # noqa: E402
+
+from webapp.app import create_app  # noqa: E402
+from webapp.settings import Settings  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def fuzzed_app(tmp_path_factory):
+    from fastapi.testclient import TestClient
+    from sqlmodel import Session
+
+    from webapp.auth import accounts
+    from webapp.demo import load_demo
+
+    path = tmp_path_factory.mktemp("schema") / "touchline.db"
+    app = create_app(Settings(database_url=f"sqlite:///{path}"))
+    with TestClient(app):
+        with Session(app.state.engine) as s:
+            load_demo(s)
+            user = accounts.add_user(s, "fuzzer", "fuzzer-password", admin=True)
+            token = accounts.create_token(s, "fuzz", user=user)
+    return app, token
+
+
+def test_the_api_keeps_its_schema(fuzzed_app):
+    app, token = fuzzed_app
+    schema = schemathesis.openapi.from_asgi("/openapi.json", app)
+    failures = []
+    for operation in schema.get_all_operations():
+        op = operation.ok()
+        strategy = op.as_strategy()
+
+        @settings(max_examples=15, deadline=None, suppress_health_check=list(HealthCheck), database=None)
+        @given(case=strategy)
+        def run(case):
+            response = case.call(headers={"Authorization": f"Bearer {token}"})
+            assert response.status_code < 500, f"{case.method} {case.formatted_path}: {response.status_code}"
+            case.validate_response(response, checks=(schemathesis.checks.not_a_server_error,
+                                                     schemathesis.checks.status_code_conformance,
+                                                     schemathesis.checks.response_schema_conformance))
+
+        try:
+            run()
+        except Exception as exc:  # collect every operation's failure, then report them all
+            failures.append(f"{op.method.upper()} {op.path}: {str(exc)[:400]}")
+    assert failures == []

@@ -1,0 +1,27 @@
+"""In Chromium: the society view follows the match live, and the console records what is owed in one click."""
+
+import httpx
+import pytest
+
+from tests.conftest import login
+
+pytestmark = pytest.mark.browser
+
+
+def test_an_obligation_appears_live_and_the_console_fulfils_it(live_server, browser, match):
+    mid = match["id"]
+    httpx.post(headers=live_server.headers, url=f"{live_server.url}/api/matches/{mid}/formation", json={"formation": "offensive"})
+    context = browser.new_context(viewport={"width": 1280, "height": 900})
+    view, console = context.new_page(), context.new_page()
+    login(view, live_server.url)
+    view.goto(f"{live_server.url}/matches/{mid}/monitor")
+    view.wait_for_function("() => window.htmx !== undefined")
+    httpx.post(headers=live_server.headers, url=f"{live_server.url}/api/matches/{mid}/events", json={"events": [
+        {"t": 100, "actor": "h1", "act": "decide-penalty", "args": {"robot": "b3", "violation": "Pushing"}}]})
+    view.wait_for_selector("#obligations article.ob.active >> text=apply-penalty", timeout=10_000)
+    console.goto(f"{live_server.url}/matches/{mid}/console?agent=h2")
+    console.click("form.act.owed button:has-text('apply-penalty')")
+    console.wait_for_selector("#console")
+    view.wait_for_selector("#obligations article.ob.fulfilled >> text=apply-penalty", timeout=10_000)
+    assert "h2" in view.locator("#obligations article.ob.fulfilled").first.inner_text()
+    context.close()

@@ -1,0 +1,1 @@
+"""Accounts, machine tokens, sessions, and the rights the society gives each role."""

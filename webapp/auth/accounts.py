@@ -1,0 +1,156 @@
+"""Users (argon2 password hashes), machine tokens (stored as hashes, revocable), sessions, agent links."""
+
+from __future__ import annotations
+
+import hashlib
+import secrets
+from dataclasses import dataclass, field
+
+from pwdlib import PasswordHash
+from sqlmodel import Session, select
+
+from webapp.errors import InputError
+from webapp.models import AgentLink, ApiToken, AppSecret, User, UserSession, utcnow
+
+_hasher = PasswordHash.recommended()  # argon2id
+
+
+def digest(secret: str) -> str:
+    # Tokens and session keys are 256-bit random values: a plain hash keeps them unusable if the store leaks.
+    return hashlib.sha256(secret.encode()).hexdigest()
+
+
+def add_user(session: Session, name: str, password: str, admin: bool = False) -> User:
+    if not name or len(name) > 80 or not name.isprintable():
+        raise InputError.at(["name"], "a user name is 1 to 80 printable characters")
+    if len(password) < 8:
+        raise InputError.at(["password"], "a password has at least 8 characters")
+    if session.exec(select(User).where(User.name == name)).first():
+        raise InputError.at(["name"], f"user {name} exists already", "duplicate")
+    user = User(name=name, password_hash=_hasher.hash(password), is_admin=admin)
+    session.add(user)
+    session.commit()
+    session.refresh(user)
+    return user
+
+
+def check_password(session: Session, name: str, password: str) -> User | None:
+    user = session.exec(select(User).where(User.name == name)).first()
+    if user is None:
+        _hasher.hash(password)  # spend the same time whether or not the user exists
+        return None
+    return user if _hasher.verify(password, user.password_hash) else None
+
+
+def create_token(session: Session, name: str, user: User | None = None, match_id: int | None = None,
+                 agent: str | None = None) -> str:
+    token = "tl_" + secrets.token_urlsafe(32)
+    session.add(ApiToken(name=name, token_hash=digest(token), user_id=user.id if user else None, match_id=match_id, agent=agent))
+    session.commit()
+    return token
+
+
+def revoke_token(session: Session, name: str) -> int:
+    rows = session.exec(select(ApiToken).where(ApiToken.name == name, ApiToken.revoked_at == None)).all()  # noqa: E711
+    for row in rows:
+        row.revoked_at = utcnow()
+        session.add(row)
+    session.commit()
+    return len(rows)
+
+
+def link_agent(session: Session, user_name: str, match_id: int, agent: str) -> AgentLink:
+    user = session.exec(select(User).where(User.name == user_name)).first()
+    if user is None:
+        raise InputError.at(["body", "user"], f"unknown user '{user_name}'", "unknown_user")
+    existing = session.exec(select(AgentLink).where(AgentLink.user_id == user.id, AgentLink.match_id == match_id)).first()
+    if existing:
+        session.delete(existing)
+        session.flush()
+    link = AgentLink(user_id=user.id, match_id=match_id, agent=agent)
+    session.add(link)
+    session.commit()
+    session.refresh(link)
+    return link
+
+
+def start_session(session: Session, user: User) -> tuple[str, str]:
+    """A new session (never a reused one: the key changes at every login). Answers the key and CSRF token."""
+    key = secrets.token_urlsafe(32)
+    csrf = secrets.token_urlsafe(24)
+    session.add(UserSession(key_hash=digest(key), user_id=user.id, csrf_token=csrf))
+    session.commit()
+    return key, csrf
+
+
+def end_session(session: Session, key: str) -> None:
+    row = session.exec(select(UserSession).where(UserSession.key_hash == digest(key))).first()
+    if row and row.ended_at is None:
+        row.ended_at = utcnow()
+        session.add(row)
+        session.commit()
+
+
+def secret_key(session: Session, configured: str | None) -> str:
+    if configured:
+        return configured
+    row = session.exec(select(AppSecret)).first()
+    if row is None:
+        row = AppSecret(value=secrets.token_urlsafe(48))
+        session.add(row)
+        session.commit()
+    return row.value
+
+
+@dataclass
+class Principal:
+    """Who is asking: a logged-in user (session), a machine (token), or nobody."""
+
+    user: User | None = None
+    token: ApiToken | None = None
+    csrf_token: str | None = None
+    via: str = "anonymous"  # session | token | anonymous
+    links: dict[int, str] = field(default_factory=dict)  # match id -> agent key
+
+    @property
+    def authenticated(self) -> bool:
+        return self.via != "anonymous"
+
+    @property
+    def is_admin(self) -> bool:
+        return bool(self.user and self.user.is_admin and (self.token is None or self.token.agent is None))
+
+    @property
+    def name(self) -> str:
+        if self.user:
+            return self.user.name
+        return self.token.name if self.token else "anonymous"
+
+    def agent_in(self, match_id: int) -> str | None:
+        if self.token is not None and self.token.agent is not None:
+            return self.token.agent if self.token.match_id == match_id else None
+        return self.links.get(match_id)
+
+
+def principal_from_token(session: Session, token: str) -> Principal | None:
+    row = session.exec(select(ApiToken).where(ApiToken.token_hash == digest(token))).first()
+    if row is None or row.revoked_at is not None:
+        return None
+    user = session.get(User, row.user_id) if row.user_id else None
+    return Principal(user=user, token=row, via="token", links=_links(session, user))
+
+
+def principal_from_session(session: Session, key: str) -> Principal | None:
+    row = session.exec(select(UserSession).where(UserSession.key_hash == digest(key))).first()
+    if row is None or row.ended_at is not None:
+        return None
+    user = session.get(User, row.user_id)
+    if user is None:
+        return None
+    return Principal(user=user, csrf_token=row.csrf_token, via="session", links=_links(session, user))
+
+
+def _links(session: Session, user: User | None) -> dict[int, str]:
+    if user is None:
+        return {}
+    return {l.match_id: l.agent for l in session.exec(select(AgentLink).where(AgentLink.user_id == user.id)).all()}

@@ -1,0 +1,150 @@
+"""Who is asking, and whether they may: bearer tokens, signed session cookies, CSRF, the society's rights.
+
+Rights gate, norms judge: an act is refused (403) only when the actor's role lacks the right to it; an act
+that breaks a norm is stored, and the monitor shows the violation.
+"""
+
+from __future__ import annotations
+
+import hmac
+from typing import Annotated
+
+from fastapi import Depends, Request
+from itsdangerous import BadSignature, URLSafeSerializer
+from sqlmodel import Session
+
+from webapp.auth import accounts
+from webapp.auth.accounts import Principal
+from webapp.contracts import store as contracts
+from webapp.errors import InputError
+from webapp.monitor.legal import acts_of_roles
+from webapp.society.spec import load_society
+from webapp.web.deps import SessionDep
+
+SESSION_COOKIE = "touchline_session"
+CSRF_HEADER = "X-CSRF-Token"
+CSRF_FIELD = "csrf_token"
+UNSAFE = {"POST", "PUT", "PATCH", "DELETE"}
+
+
+class Unauthorized(Exception):
+    def __init__(self, reason: str):
+        super().__init__(reason)
+        self.reason = reason
+
+
+class Forbidden(Exception):
+    def __init__(self, reason: str, loc: list | None = None):
+        super().__init__(reason)
+        self.reason = reason
+        self.loc = loc or []
+
+
+def serializer(request: Request, session: Session) -> URLSafeSerializer:
+    key = getattr(request.app.state, "secret_key", None)
+    if key is None:
+        key = accounts.secret_key(session, request.app.state.settings.secret_key)
+        request.app.state.secret_key = key
+    return URLSafeSerializer(key, salt="touchline-session")
+
+
+async def get_principal(request: Request, session: SessionDep) -> Principal:
+    cached = getattr(request.state, "principal", None)
+    if cached is not None:
+        return cached
+    auth = request.headers.get("Authorization", "")
+    principal = Principal()
+    if auth:
+        scheme, _, token = auth.partition(" ")
+        if scheme.lower() != "bearer" or not token:
+            raise Unauthorized("the Authorization header takes 'Bearer <token>'")
+        found = accounts.principal_from_token(session, token.strip())
+        if found is None:
+            raise Unauthorized("the bearer token is unknown or revoked")
+        principal = found
+    elif SESSION_COOKIE in request.cookies:
+        try:
+            key = serializer(request, session).loads(request.cookies[SESSION_COOKIE])
+        except BadSignature:
+            key = None
+        found = accounts.principal_from_session(session, key) if isinstance(key, str) else None
+        if found is not None:
+            principal = found
+    if principal.via == "session" and request.method in UNSAFE:
+        await _check_csrf(request, principal)
+    request.state.principal = principal
+    return principal
+
+
+async def _check_csrf(request: Request, principal: Principal) -> None:
+    sent = request.headers.get(CSRF_HEADER)
+    if sent is None and request.headers.get("content-type", "").startswith(("application/x-www-form-urlencoded", "multipart/form-data")):
+        form = await request.form()
+        value = form.get(CSRF_FIELD)
+        sent = value if isinstance(value, str) else None
+    if not sent:
+        raise Forbidden("the CSRF token is missing: forms and htmx requests send the page's token", ["header", CSRF_HEADER])
+    if not hmac.compare_digest(sent, principal.csrf_token or ""):
+        raise Forbidden("the CSRF token is wrong for this session", ["header", CSRF_HEADER])
+
+
+PrincipalDep = Annotated[Principal, Depends(get_principal)]
+
+
+async def require_user(principal: PrincipalDep) -> Principal:
+    if not principal.authenticated:
+        raise Unauthorized("log in, or send a bearer token")
+    return principal
+
+
+async def require_admin(principal: PrincipalDep) -> Principal:
+    if not principal.authenticated:
+        raise Unauthorized("log in, or send a bearer token")
+    if not principal.is_admin:
+        raise Forbidden("only an admin creates matches, adds agents and assigns contracts")
+    return principal
+
+
+class LoginRequired(Exception):
+    pass
+
+
+async def require_page_user(request: Request, principal: PrincipalDep) -> Principal:
+    if not principal.authenticated:
+        raise LoginRequired()
+    return principal
+
+
+UserDep = Annotated[Principal, Depends(require_user)]
+AdminDep = Annotated[Principal, Depends(require_admin)]
+
+
+def check_acts(session: Session, principal: Principal, match, acts: list[tuple[str, str, float]], loc=("body", "events")) -> None:
+    """Each (actor, act, t) must be the principal's own agent, whose role at t has the right to the act."""
+    if principal.is_admin:
+        return
+    own = principal.agent_in(match.id)
+    if own is None:
+        raise Forbidden(f"{principal.name} acts as no agent of match {match.id}")
+    society = load_society(match.rule_set)
+    capable = acts_of_roles(match.rule_set)
+    for i, (actor, act, t) in enumerate(acts):
+        if actor != own:
+            raise Forbidden(f"{principal.name} acts as {own}, not as {actor}", [*loc, i, "actor"])
+        role = contracts.contracts_at(session, match.id, t).get(actor)
+        if role is None:
+            raise Forbidden(f"{actor} enacts no role at t={t}: without a social contract it has no rights", [*loc, i, "actor"])
+        if act not in capable.get(role, []):
+            spec = society.acts.get(act)
+            right = spec.right if spec and spec.right else act
+            holders = [r for r, acts_ in capable.items() if act in acts_]
+            raise Forbidden(f"{actor} enacts {role}, which lacks the right {right}"
+                            + (f" (the society gives it to {', '.join(holders)})" if holders else ""), [*loc, i, "act"])
+
+
+def csrf_token_for(request: Request) -> str:
+    principal = getattr(request.state, "principal", None)
+    return principal.csrf_token if principal is not None and principal.csrf_token else ""
+
+
+__all__ = ["AdminDep", "Forbidden", "PrincipalDep", "Unauthorized", "UserDep", "check_acts", "get_principal", "InputError"]
