@@ -35,7 +35,7 @@ def db_url(tmp_path: Path) -> str:
 
 @pytest.fixture
 def settings(db_url: str) -> Settings:
-    return Settings(database_url=db_url, sse_poll_seconds=0.1, viewer_port=0)
+    return Settings(database_url=db_url, sse_poll_seconds=0.1, viewer_port=0, coach_udp_port=-1)
 
 
 @pytest.fixture

@@ -25,6 +25,16 @@ def test_the_demo_is_deterministic_and_loaded_once(db_url, client):
     switches = client.get(f"/api/matches/{match.id}/role-switches").json()
     assert [s["act"] for s in switches] == ["swap-roles", "switch-role"]
     assert {c["agent"]: c["role"] for c in client.get(f"/api/matches/{match.id}/social-model?t=150").json()["contracts"]}["b4"] == "defender"
+    # coach messages of every fate: forwarded, dropped for each failed check, overridden
+    messages = client.get(f"/api/matches/{match.id}/coach-messages").json()
+    failed = {c["name"] for m in messages if m["status"] == "dropped" for c in m["checks"] if not c["verdict"]}
+    assert failed == {"human-readable", "noNumbers", "interval"}
+    assert any(m["override"] and not m["passed"] for m in messages) and any(m["status"] == "forwarded" and m["passed"] for m in messages)
+    # the monitor at work: every scene type played, and violations
+    state = client.get(f"/api/matches/{match.id}/state").json()
+    assert {"kick-off", "penalty-decision", "apply-penalty", "standard-removal-penalty", "maintain-robots", "request-decision",
+            "apply-request", "help-FP", "communicate-coach-message"} <= {s["scene"] for s in state["scenes"] if s["status"] == "complete"}
+    assert {v["norm"] for v in state["violations"]} == {"N1", "coach.norms[2]", "drop-failing-message"}
 
 
 def test_demo_page_is_not_empty(db_url, client):

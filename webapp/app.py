@@ -11,6 +11,7 @@ from fastapi.responses import JSONResponse, RedirectResponse
 from fastapi.staticfiles import StaticFiles
 
 from webapp import PROJECT_ROOT
+from webapp.coach import udp
 from webapp.db import make_engine, upgrade
 from webapp.errors import InputError, NotFound
 from webapp.settings import Settings, get_settings
@@ -20,6 +21,37 @@ from webapp.web.deps import render
 from webapp.web.pages import router as pages_router
 from webapp.web.security import Forbidden, LoginRequired, Unauthorized
 from webapp.web.headers import SecurityHeaders
+
+
+def coach_delivery(app: FastAPI):
+    """Where a coach datagram goes: the configured (or newest live) match, the side its team number names."""
+    from sqlmodel import Session, col, select
+
+    from webapp.coach import store as coach
+    from webapp.models import Match, MatchStatus, TeamSide
+    from webapp.society.spec import load_society
+
+    settings = app.state.settings
+    sides = {}
+    for part in filter(None, (p.strip() for p in settings.coach_udp_teams.split(","))):
+        number, _, side = part.partition(":")
+        if number.isdigit() and side in ("home", "away"):
+            sides[int(number)] = TeamSide(side)
+
+    def deliver(message: udp.CoachDatagram) -> str:
+        with Session(app.state.engine) as session:
+            match = session.get(Match, settings.coach_udp_match) if settings.coach_udp_match else session.exec(
+                select(Match).where(Match.status == MatchStatus.live).order_by(col(Match.id).desc())).first()
+            if match is None:
+                return "no match"
+            side = sides.get(message.team)
+            if side is None:
+                return "unknown team"
+            coach.submit(session, load_society(match.rule_set), match, side, message.text, None, source="udp",
+                         by=f"udp team {message.team}")
+            return "accepted"
+
+    return deliver
 
 
 def _wants_json(request: Request) -> bool:
@@ -33,7 +65,12 @@ def create_app(settings: Settings | None = None, migrate: bool = True) -> FastAP
     async def lifespan(app: FastAPI):
         if migrate:
             upgrade(settings.database_url)
+        app.state.coach_listener = None
+        if settings.coach_udp_port >= 0:
+            app.state.coach_listener = await udp.start(settings.coach_udp_host, settings.coach_udp_port, coach_delivery(app))
         yield
+        if app.state.coach_listener is not None and app.state.coach_listener.transport is not None:
+            app.state.coach_listener.transport.close()
         app.state.engine.dispose()
 
     app = FastAPI(

@@ -11,8 +11,9 @@ import numpy as np
 from sqlmodel import Session, select
 
 from webapp import store
+from webapp.coach import store as coach
 from webapp.contracts import store as contracts
-from webapp.models import AgentCreate, EventCreate, Match, MatchCreate, MatchStatus, PoseCreate, RoleSwitchCreate
+from webapp.models import AgentCreate, EventCreate, Match, MatchCreate, MatchStatus, PoseCreate, RoleSwitchCreate, TeamSide
 from webapp.society.spec import load_society
 
 DEMO_NAME = "Demo: Touchline Robots vs Edinferno"
@@ -41,10 +42,6 @@ SCRIPT: list[tuple[float, str, str, dict]] = [
     (66.0, "h2", "apply-penalty", {"robot": "b3", "penalty": "standardRemovalPenalty"}),
     (66.0, "h4", "inform", {"receiver": "b3", "content": "'penalized'"}),
     (66.0, "h4", "adjust-clock", {"state": "timed-penalty-started", "robot": "b3"}),
-    (80.0, "b6", "send-message", {"receiver": "h4", "message": "press left wing"}),
-    (82.0, "h4", "check-coach-message", {"message": "press left wing", "verdict": True}),
-    (83.0, "h4", "inform", {"receiver": "Players", "content": "'press left wing'"}),
-    (83.0, "h4", "display", {"message": "press left wing"}),
     (101.0, "h4", "adjust-clock", {"state": "timed-penalty-10sec-left", "robot": "b3"}),
     (101.0, "h4", "inform", {"receiver": "society", "content": "clockState(timed-penalty-10sec-left, b3)"}),
     (95.0, "b4", "fall", {}),
@@ -61,12 +58,8 @@ SCRIPT: list[tuple[float, str, str, dict]] = [
     (142.0, "b5", "gain-ballPossession", {"object": "ball"}),
     (143.0, "b2", "walk", {"to": "supportPos"}),
     (150.0, "b6", "decide-tactic", {"tactic": "keep the ball", "library": "Tactics"}),
-    (151.0, "b6", "send-message", {"receiver": "h4", "message": "keep the ball"}),
-    (153.0, "h4", "check-coach-message", {"message": "keep the ball", "verdict": True}),
     (155.0, "h1", "check", {"robot": "b5", "violation": "IllegalDefender"}),
     (155.5, "h1", "decide-penalty", {"robot": "b5", "violation": "IllegalDefender"}),
-    (156.0, "h4", "inform", {"receiver": "Players", "content": "'keep the ball'"}),
-    (156.0, "h4", "display", {"message": "keep the ball"}),
     (157.0, "h1", "request", {"receiver": "h3", "content": "apply-penalty(b5, standardRemovalPenalty)"}),
     (160.0, "b6", "communicate", {"receiver": "b2", "channel": "direct"}),
     (162.0, "b4", "hold-ball", {}),
@@ -76,6 +69,17 @@ SCRIPT: list[tuple[float, str, str, dict]] = [
     (180.0, "h4", "inform", {"receiver": "Robots", "content": "'finished'"}),
 ]
 
+
+# Coach messages of every fate: (sent at, text, decision, decided at, reason, override).
+COACH_MESSAGES = [
+    (80.0, "press left wing", "forward", 83.0, "", False),
+    (100.0, "pass to 3", "drop", 102.0, "noNumbers: a digit", False),
+    (112.0, "two up front", "drop", 113.0, "noNumbers: a number word", False),
+    (124.0, "\x07\x07", "drop", 125.0, "not human-readable", False),
+    (136.0, "attack along the left wing now", "forward", 138.0, "the head referee allowed the longer tip", True),
+    (140.0, "shoot", "drop", 141.0, "interval: too soon after the last one", False),
+    (151.0, "keep the ball", "forward", 156.0, "", False),
+]
 
 # The coach swaps defender and attacker; later b4 drops back by dynamic role switching.
 SWITCHES = [
@@ -160,6 +164,12 @@ def load_demo(session: Session) -> tuple[Match, bool]:
     session.commit()
     for switch in SWITCHES:
         contracts.record_switch(session, society, match, switch)
+    for sent, text, decision, decided, reason, override in COACH_MESSAGES:
+        message = coach.submit(session, society, match, TeamSide.home, text, sent, source="demo", by="demo coach")
+        if decision == "forward":
+            coach.forward(session, match, message, "h4", override, reason, decided, by="demo operator")
+        else:
+            coach.drop(session, match, message, "h4", reason, decided, by="demo operator")
     all_poses = poses()
     for start in range(0, len(all_poses), 5000):
         store.add_poses(session, match.id, all_poses[start:start + 5000], loc=("demo", "poses"))

@@ -456,3 +456,63 @@ ERROR_RESPONSES: dict[int | str, dict[str, Any]] = {
     409: {"model": Problems, "description": "The request conflicts with the match's state"},
     422: {"model": Problems, "description": "A field is invalid: each problem names it and says why"},
 }
+
+
+# --- Coach messages (thesis Tables 3.4, C.4, C.5; Appendix E) --------------------------------------
+
+
+class CoachMessageStatus(str, Enum):
+    pending = "pending"
+    forwarded = "forwarded"
+    dropped = "dropped"
+
+
+class CoachMessageCreate(StrictInput):
+    team: TeamSide
+    text: str = PydanticField(max_length=2000, description="the message; it ends at its first NUL, as the GameController read it")
+    t: float | None = PydanticField(default=None, ge=0, allow_inf_nan=False, description="match time of sending; default: now")
+
+
+class CoachMessage(SQLModel, table=True):
+    __tablename__ = "coach_message"
+    id: int | None = Field(default=None, primary_key=True)
+    match_id: int = Field(foreign_key="match.id", index=True)
+    team: TeamSide
+    text: str = Field(max_length=2000)
+    t: float
+    source: str = Field(default="api", max_length=20)
+    submitted_by: str = Field(default="", max_length=80)
+    checks: list[dict] = Field(default_factory=list, sa_column=Column(JSON, nullable=False))
+    passed: bool = False
+    status: CoachMessageStatus = Field(default=CoachMessageStatus.pending)
+    decided_at: float | None = None
+    decided_by: str | None = Field(default=None, max_length=80)
+    reason: str = Field(default="", max_length=400)
+    override: bool = False
+    created_at: datetime = Field(default_factory=utcnow)
+
+
+class CoachMessagePublic(SQLModel):
+    id: int
+    team: TeamSide
+    text: str
+    t: float
+    source: str
+    checks: list[dict]
+    passed: bool
+    status: CoachMessageStatus
+    decided_at: float | None
+    decided_by: str | None
+    reason: str
+    override: bool
+
+
+class ForwardRequest(StrictInput):
+    override: bool = PydanticField(default=False, description="forward a message that fails a check anyway (recorded; a violation)")
+    reason: str = PydanticField(default="", max_length=400)
+    t: float | None = PydanticField(default=None, ge=0, allow_inf_nan=False)
+
+
+class DropRequest(StrictInput):
+    reason: str = PydanticField(min_length=1, max_length=400)
+    t: float | None = PydanticField(default=None, ge=0, allow_inf_nan=False)

@@ -28,7 +28,8 @@ def society_match(client, app):
             tokens[name] = accounts.create_token(s, f"{name}-token", user=user)
         tokens["coach"] = accounts.create_token(s, "coach-robot", match_id=mid, agent="b6")
         tokens["robot"] = accounts.create_token(s, "robot-b3", match_id=mid, agent="b3")
-    return mid, tokens
+    message = client.post(f"/api/matches/{mid}/coach-messages", json={"team": "home", "text": "press left", "t": 1}).json()["id"]
+    return mid, tokens, message
 
 
 def _as(app, token=None):
@@ -55,6 +56,11 @@ CASES = {
     ("POST", "/matches/{match_id}/setup/contract"): (lambda mid: {"data": {"agent": "b5", "role": "defender"}}, "admin", "referee"),
     ("POST", "/matches/{match_id}/setup/formation"): (lambda mid: {"data": {"formation": "defensive"}}, "admin", "operator"),
     ("POST", "/matches/{match_id}/console"): (lambda mid: {"data": {"agent": "h2", "act": "apply-penalty", "t": "12", "arg_robot": "b3", "arg_penalty": "standardRemovalPenalty"}}, "assistant", "coach"),
+    ("POST", "/api/matches/{match_id}/coach-messages"): (lambda mid: {"json": {"team": "home", "text": "go left", "t": 20}}, "coach", "referee"),
+    ("POST", "/api/matches/{match_id}/coach-messages/{message_id}/forward"): (lambda mid: {"json": {"t": 3}}, "operator", "coach"),
+    ("POST", "/api/matches/{match_id}/coach-messages/{message_id}/drop"): (lambda mid: {"json": {"reason": "no", "t": 3}}, "operator", "referee"),
+    ("POST", "/matches/{match_id}/coach-queue/{message_id}"): (lambda mid: {"data": {"decision": "drop", "reason": "no"}}, "operator", "coach"),
+    ("POST", "/matches/{match_id}/coach"): (lambda mid: {"data": {"text": "go right"}}, "coach", "referee"),
     ("POST", "/logout"): None,  # needs only a session (and its CSRF token): tested below
     ("POST", "/login"): None,  # public by design: tested below
 }
@@ -77,12 +83,12 @@ def test_every_state_changing_route_has_a_case(app):
 
 @pytest.mark.parametrize("route", [k for k, v in CASES.items() if v is not None], ids=lambda r: f"{r[0]} {r[1]}")
 def test_authorization_matrix(app, client, admin_token, society_match, route):
-    mid, tokens = society_match
+    mid, tokens, message = society_match
     tokens = {**tokens, "admin": admin_token}
     method, template = route
     make, allowed, wrong = CASES[route]
     spec = make(mid)
-    path = template.replace("{match_id}", str(mid))
+    path = template.replace("{match_id}", str(mid)).replace("{message_id}", str(message))
     for k, v in spec.get("path", {}).items():
         path = path.replace("{" + k + "}", v)
     kwargs = {k: v for k, v in spec.items() if k in ("json", "data")}
@@ -102,7 +108,7 @@ def test_authorization_matrix(app, client, admin_token, society_match, route):
 
 
 def test_the_missing_right_is_named(app, society_match):
-    mid, tokens = society_match
+    mid, tokens, message = society_match
     with _as(app, tokens["assistant"]) as c:
         r = c.post(f"/api/matches/{mid}/events", json=_event(10, "h2", "decide-penalty", robot="b3", violation="Pushing"))
     assert r.status_code == 403
@@ -114,7 +120,7 @@ def test_the_missing_right_is_named(app, society_match):
 
 
 def test_an_authorised_act_that_breaks_a_norm_is_stored_and_judged(app, client, society_match):
-    mid, tokens = society_match
+    mid, tokens, message = society_match
     with _as(app, tokens["coach"]) as c:
         r = c.post(f"/api/matches/{mid}/events", json=_event(20, "b6", "communicate", receiver="b3", channel="direct"))
     assert r.status_code == 201  # the coach may communicate; the norm forbids it directly to a robot
@@ -180,7 +186,7 @@ def test_logout_ends_the_session(app, admin_token):
 
 
 def test_revoked_tokens_stop_working(app, client, society_match):
-    mid, tokens = society_match
+    mid, tokens, message = society_match
     with _as(app, tokens["robot"]) as c:
         assert c.get(f"/api/matches/{mid}").status_code == 200
     with Session(app.state.engine) as s:

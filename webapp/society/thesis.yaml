@@ -982,6 +982,9 @@ monitor:
     - id: ready-after-timeout
       norm: "IF DONE(h-tm, finish-timeout) THEN OBLIGED(h-tm, ready-to-play BEFORE $readyToPlayMax)"
       source: "Table B.5: ready-to-play(r, <= 2min) after the timeout"
+    - id: drop-failing-message
+      norm: "IF DONE(GC-op, check-coach-message(Msg, [Msg-Requirements])) AND [Msg-Requirements] = false THEN OBLIGED(GC-op, drop(GC-op, Msg) BEFORE DONE(GC-op, inform(GC-op, Players, Msg)))"
+      source: "Tables B.8 and C.5: a message that fails the requirements is dropped, not forwarded; forwarding it violates this"
     - id: check-each-message
       norm: "IF DONE(coach, send-message(coach, GC-op, Msg)) THEN OBLIGED(GC-op, check-coach-message(Msg, [Msg-Requirements]))"
       source: "Tables B.8 and C.5: OBLIGED(GC-op, check-coach-message(Msg, [Msg-Requirements])), for each message"

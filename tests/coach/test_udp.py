@@ -1,0 +1,62 @@
+"""SPL coach datagrams built byte for byte from the struct layouts, and the listener that never stops."""
+
+import asyncio
+import socket
+import struct
+import time
+
+import pytest
+
+from webapp.coach import udp
+
+
+def test_version_2_of_2014():
+    raw = b"SPLC" + bytes([2, 5]) + b"go left".ljust(40, b"\x00")
+    assert len(raw) == 46
+    assert udp.parse(raw) == udp.CoachDatagram(2, 5, None, "go left")
+
+
+def test_version_3_of_2015():
+    raw = b"SPLC" + bytes([3, 13, 7]) + b"defend\x00junk".ljust(81, b"\x00")
+    assert len(raw) == 88
+    assert udp.parse(raw) == udp.CoachDatagram(3, 13, 7, "defend")
+    assert udp.build(3, 13, b"defend\x00junk", 7) == raw
+
+
+@pytest.mark.parametrize(("raw", "kind"), [
+    (b"", "truncated"), (b"SPL", "truncated"), (b"XXXX" + bytes([2, 5]) + bytes(40), "header"),
+    (b"SPLC" + bytes([9, 5]) + bytes(40), "version"), (b"SPLC" + bytes([2, 5]) + bytes(39), "truncated"),
+    (b"SPLC" + bytes([3, 5, 1]) + bytes(82), "oversized"),
+])
+def test_malformed_datagrams(raw, kind):
+    with pytest.raises(udp.Malformed) as info:
+        udp.parse(raw)
+    assert info.value.kind == kind
+
+
+def test_the_listener_counts_drops_and_keeps_going():
+    received = []
+
+    async def scenario():
+        listener = await udp.start("127.0.0.1", 0, lambda m: received.append(m) or "accepted")
+        port = listener.port
+        sender = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        for raw in (b"garbage", udp.build(2, 5, b"first".ljust(40, b"\x00")), b"SPLC\x09", udp.build(3, 13, b"second".ljust(81, b"\x00"), 1)):
+            sender.sendto(raw, ("127.0.0.1", port))
+        deadline = time.monotonic() + 5
+        while len(received) < 2 and time.monotonic() < deadline:
+            await asyncio.sleep(0.02)
+        await asyncio.sleep(0.05)
+        sender.close()
+        listener.transport.close()
+        return listener.stats
+
+    stats = asyncio.run(scenario())
+    assert [m.text for m in received] == ["first", "second"]
+    assert stats["received"] == 4 and stats["malformed:version"] == 1 and stats["malformed:header"] == 1
+    assert stats["accepted"] == 2
+
+
+def test_struct_layouts_match_the_gamecontroller():
+    assert udp.LAYOUTS[2].size == struct.calcsize("<4sBB40s") == 46
+    assert udp.LAYOUTS[3].size == struct.calcsize("<4sBBB81s") == 88

@@ -1,0 +1,46 @@
+"""The queue, the coach's page and the display, with and without htmx."""
+
+import pytest
+
+
+@pytest.fixture
+def queued(client, match):
+    mid = match["id"]
+    client.post(f"/api/matches/{mid}/formation", json={"formation": "offensive"})
+    client.post(f"/api/matches/{mid}/coach-messages", json={"team": "home", "text": "press left", "t": 10})
+    client.post(f"/api/matches/{mid}/coach-messages", json={"team": "home", "text": "pass to 3", "t": 30})
+    return mid
+
+
+@pytest.mark.parametrize("htmx", [False, True])
+def test_queue_page(client, queued, htmx_headers, htmx):
+    r = client.get(f"/matches/{queued}/coach-queue", headers=htmx_headers if htmx else {})
+    assert r.status_code == 200 and ("<html" in r.text) is (not htmx)
+    assert "press left" in r.text and "the norm obliges the GC-op to drop it" in r.text and "override" in r.text
+
+
+@pytest.mark.parametrize("htmx", [False, True])
+def test_forward_from_the_queue_page(client, queued, htmx_headers, htmx):
+    messages = client.get(f"/api/matches/{queued}/coach-messages").json()
+    r = client.post(f"/matches/{queued}/coach-queue/{messages[0]['id']}", data={"decision": "forward"},
+                    headers=htmx_headers if htmx else {}, follow_redirects=False)
+    assert r.status_code == (200 if htmx else 303)
+    refused = client.post(f"/matches/{queued}/coach-queue/{messages[1]['id']}", data={"decision": "forward"}, headers=htmx_headers if htmx else {})
+    assert refused.status_code == 422 and "takes override with a reason" in refused.text
+    assert [m["status"] for m in client.get(f"/api/matches/{queued}/coach-messages").json()] == ["forwarded", "pending"]
+
+
+@pytest.mark.parametrize("htmx", [False, True])
+def test_coach_page(client, queued, htmx_headers, htmx):
+    r = client.get(f"/matches/{queued}/coach", headers=htmx_headers if htmx else {})
+    assert r.status_code == 200 and ("<html" in r.text) is (not htmx)
+    assert "pass to 3" in r.text and "✗ noNumbers" in r.text and 'id="next-allowed"' in r.text
+
+
+def test_display_is_public_and_shows_only_the_match(anon, client, queued):
+    messages = client.get(f"/api/matches/{queued}/coach-messages").json()
+    client.post(f"/api/matches/{queued}/coach-messages/{messages[0]['id']}/forward", json={"t": 12})
+    r = anon.get(f"/matches/{queued}/display")
+    assert r.status_code == 200 and "press left" in r.text and "pass to 3" not in r.text
+    assert "Log out" not in r.text and "/matches/" not in r.text.replace(f"/matches/{queued}/display", "")
+    assert anon.get(f"/matches/{queued}/coach-queue", follow_redirects=False).status_code == 303  # the queue is not public

@@ -1,0 +1,37 @@
+"""In Chromium: a message sent through the API appears on the open GC-op page without a reload, the operator
+forwards it, and the public display page shows it."""
+
+import httpx
+import pytest
+from sqlmodel import Session
+
+from tests.conftest import login
+from webapp.auth import accounts
+
+pytestmark = pytest.mark.browser
+
+
+def test_message_to_queue_to_display(live_server, browser, app, match):
+    mid = match["id"]
+    httpx.post(headers=live_server.headers, url=f"{live_server.url}/api/matches/{mid}/formation", json={"formation": "offensive"})
+    with Session(app.state.engine) as s:
+        accounts.add_user(s, "operator", "operator-password")
+        accounts.link_agent(s, "operator", mid, "h4")
+        coach_token = accounts.create_token(s, "coach", match_id=mid, agent="b6")
+    context = browser.new_context(viewport={"width": 1280, "height": 900})
+    queue = context.new_page()
+    login(queue, live_server.url, "operator", "operator-password")
+    queue.goto(f"{live_server.url}/matches/{mid}/coach-queue")
+    queue.wait_for_function("() => window.htmx !== undefined")
+    r = httpx.post(f"{live_server.url}/api/matches/{mid}/coach-messages", headers={"Authorization": f"Bearer {coach_token}"},
+                   json={"team": "home", "text": "press left wing", "t": 40})
+    assert r.status_code == 201
+    message = queue.locator(f"#message-{r.json()['id']}")
+    message.wait_for(timeout=10_000)
+    assert "✓ noNumbers" in message.inner_text()
+    message.locator("button[value=forward]").click()
+    queue.wait_for_selector("#decided >> text=press left wing", timeout=10_000)
+    display = browser.new_context(viewport={"width": 1600, "height": 900}).new_page()  # public: no login
+    display.goto(f"{live_server.url}/matches/{mid}/display")
+    display.wait_for_selector("#display-messages >> text=press left wing", timeout=10_000)
+    context.close()

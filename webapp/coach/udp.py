@@ -1,0 +1,111 @@
+"""The SPL coach message over UDP, received as the GameController did (SPLCoachMessage.h).
+
+Version 2 (2014): "SPLC", version, team, 40 message bytes. Version 3 (2015): "SPLC", version, team, sequence,
+81 message bytes. The text ends at its first NUL. Malformed, truncated or wrong-version datagrams are counted,
+logged and dropped; they never stop the listener, and the store is written off the event loop.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import logging
+import struct
+from collections import Counter
+from dataclasses import dataclass
+
+log = logging.getLogger("touchline.coach.udp")
+
+HEADER = b"SPLC"
+LAYOUTS = {
+    2: struct.Struct("<4sBB40s"),  # header, version, team, message
+    3: struct.Struct("<4sBBB81s"),  # header, version, team, sequence, message
+}
+
+
+class Malformed(ValueError):
+    def __init__(self, kind: str, detail: str):
+        super().__init__(detail)
+        self.kind = kind
+
+
+@dataclass(frozen=True)
+class CoachDatagram:
+    version: int
+    team: int
+    sequence: int | None
+    text: str
+
+
+def parse(datagram: bytes) -> CoachDatagram:
+    if len(datagram) < 5:
+        raise Malformed("truncated", f"{len(datagram)} bytes: too short for a header and a version")
+    if datagram[:4] != HEADER:
+        raise Malformed("header", f"header {datagram[:4]!r}, not {HEADER!r}")
+    version = datagram[4]
+    layout = LAYOUTS.get(version)
+    if layout is None:
+        raise Malformed("version", f"version {version}; known: {', '.join(map(str, LAYOUTS))}")
+    if len(datagram) != layout.size:
+        kind = "truncated" if len(datagram) < layout.size else "oversized"
+        raise Malformed(kind, f"{len(datagram)} bytes; version {version} has {layout.size}")
+    fields = layout.unpack(datagram)
+    if version == 2:
+        _, _, team, raw = fields
+        sequence = None
+    else:
+        _, _, team, sequence, raw = fields
+    text = raw.split(b"\x00", 1)[0].decode("utf-8", errors="replace")
+    return CoachDatagram(version, team, sequence, text)
+
+
+def build(version: int, team: int, text: bytes, sequence: int = 0) -> bytes:
+    """A datagram as a coach robot sends it (for tests and tools)."""
+    if version == 2:
+        return LAYOUTS[2].pack(HEADER, 2, team, text)
+    return LAYOUTS[3].pack(HEADER, 3, team, sequence, text)
+
+
+class CoachListener(asyncio.DatagramProtocol):
+    """Counts and hands each good datagram to `deliver` (called in a worker thread)."""
+
+    def __init__(self, deliver):
+        self.deliver = deliver
+        self.stats: Counter = Counter()
+        self.transport = None
+
+    def connection_made(self, transport) -> None:
+        self.transport = transport
+
+    def datagram_received(self, data: bytes, addr) -> None:
+        self.stats["received"] += 1
+        try:
+            message = parse(data)
+        except Malformed as exc:
+            self.stats[f"malformed:{exc.kind}"] += 1
+            log.warning("dropped a coach datagram from %s: %s", addr, exc)
+            return
+        loop = asyncio.get_running_loop()
+        future = loop.run_in_executor(None, self._deliver, message)
+        future.add_done_callback(lambda f: f.exception() and log.error("coach datagram not stored: %s", f.exception()))
+
+    def _deliver(self, message: CoachDatagram) -> None:
+        try:
+            outcome = self.deliver(message)
+            self.stats[outcome or "accepted"] += 1
+        except Exception as exc:  # a bad datagram's consequences never stop the listener
+            self.stats["failed"] += 1
+            log.error("coach datagram not stored: %s", exc)
+
+    @property
+    def port(self) -> int | None:
+        return self.transport.get_extra_info("sockname")[1] if self.transport else None
+
+
+async def start(host: str, port: int, deliver) -> CoachListener | None:
+    loop = asyncio.get_running_loop()
+    try:
+        _, protocol = await loop.create_datagram_endpoint(lambda: CoachListener(deliver), local_addr=(host, port))
+    except OSError as exc:
+        log.error("the coach listener could not bind %s:%s: %s", host, port, exc)
+        return None
+    return protocol

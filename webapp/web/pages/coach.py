@@ -1,0 +1,122 @@
+"""The GC operator's queue, the coach's page, and the public display (like the GameStateVisualizer)."""
+
+from fastapi import APIRouter, Path, Request
+from fastapi.responses import RedirectResponse
+
+from webapp import store
+from webapp.coach import checks as msg_checks
+from webapp.coach import store as coach
+from webapp.errors import InputError
+from webapp.models import DB_INT_MAX, CoachMessageStatus, TeamSide
+from webapp.monitor.live import monitors
+from webapp.society.spec import load_society
+from webapp.web.api.coach import operator_of, submitter
+from webapp.web.deps import HtmxDep, MatchId, SessionDep, render
+from webapp.web.forms import form_dict
+from webapp.web.pages.monitor import live_time
+from webapp.web.security import Forbidden, PrincipalDep
+
+router = APIRouter()
+public = APIRouter()
+
+
+def queue_context(session, match, error: str | None = None, error_id: int | None = None):
+    monitor = monitors.get(session, match)
+    now = live_time(session, match, monitor)
+    society = load_society(match.rule_set)
+    pending = coach.messages(session, match.id, CoachMessageStatus.pending)
+    decided = [m for m in coach.messages(session, match.id) if m.status is not CoachMessageStatus.pending][-20:]
+    checks = [o for o in monitor.state(now)["obligations"]["active"] if o["norm"] == "check-each-message"]
+    return {"match": match, "pending": pending, "decided": list(reversed(decided)), "now": now, "error": error,
+            "error_id": error_id, "waiting": checks, "society": society}
+
+
+@router.get("/matches/{match_id}/coach-queue")
+def queue_page(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep):
+    match = store.get_match(session, match_id)
+    return render(request, "coach/queue_panel.html" if htmx else "coach/queue.html", **queue_context(session, match))
+
+
+@router.post("/matches/{match_id}/coach-queue/{message_id}")
+async def decide(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep, principal: PrincipalDep,
+                 message_id: int = Path(ge=1, le=DB_INT_MAX)):
+    form = await form_dict(request)
+    match = store.get_match(session, match_id)
+    error, status = None, 200
+    try:
+        message = coach.get(session, match_id, message_id)
+        operator = operator_of(session, principal, match, message.t)
+        if form.get("decision") == "forward":
+            coach.forward(session, match, message, operator, form.get("override") == "yes", form.get("reason", ""), by=principal.name)
+        elif form.get("decision") == "drop":
+            coach.drop(session, match, message, operator, form.get("reason", "") or "dropped by the GC-op", by=principal.name)
+        else:
+            raise InputError.at(["form", "decision"], "choose forward or drop")
+    except InputError as exc:
+        error, status = "; ".join(p["msg"] for p in exc.problems), exc.status_code
+    except Forbidden as exc:
+        error, status = exc.reason, 403
+    if htmx:
+        return render(request, "coach/queue_panel.html", status, **queue_context(session, match, error, message_id))
+    if error:
+        return render(request, "coach/queue.html", status, **queue_context(session, match, error, message_id))
+    return RedirectResponse(f"/matches/{match_id}/coach-queue", status_code=303)
+
+
+def coach_context(session, match, team: TeamSide, error: str | None = None, text: str = ""):
+    monitor = monitors.get(session, match)
+    now = live_time(session, match, monitor)
+    society = load_society(match.rule_set)
+    mine = list(reversed(coach.messages(session, match.id, team=team)))
+    return {"match": match, "messages": mine, "now": now, "team": team, "error": error, "text": text,
+            "wait": coach.next_allowed(session, society, match.id, team, now), "society": society}
+
+
+@router.get("/matches/{match_id}/coach")
+def coach_page(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep):
+    match = store.get_match(session, match_id)
+    return render(request, "coach/coach_panel.html" if htmx else "coach/coach.html", **coach_context(session, match, TeamSide.home))
+
+
+@router.post("/matches/{match_id}/coach")
+async def coach_send(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep, principal: PrincipalDep):
+    form = await form_dict(request)
+    match = store.get_match(session, match_id)
+    text = form.get("text", "")
+    error, status = None, 200
+    try:
+        now = live_time(session, match, monitors.get(session, match))
+        by = submitter(session, principal, match, TeamSide.home, now)
+        coach.submit(session, load_society(match.rule_set), match, TeamSide.home, text, now, source="form", by=by)
+    except Forbidden as exc:
+        error, status = exc.reason, 403
+    except InputError as exc:
+        error, status = "; ".join(p["msg"] for p in exc.problems), exc.status_code
+    context = coach_context(session, match, TeamSide.home, error, text if error else "")
+    if htmx:
+        return render(request, "coach/coach_panel.html", status, **context)
+    if error:
+        return render(request, "coach/coach.html", status, **context)
+    return RedirectResponse(f"/matches/{match_id}/coach", status_code=303)
+
+
+def display_context(session, match):
+    monitor = monitors.get(session, match)
+    now = live_time(session, match, monitor)
+    state = monitor.state(now)
+    society = load_society(match.rule_set)
+    shown = []
+    for m in reversed(coach.messages(session, match.id, CoachMessageStatus.forwarded)):
+        delay = msg_checks.delivery_delay(society, m.id)
+        if m.decided_at is not None and m.decided_at + delay <= now:
+            shown.append(m)
+        if len(shown) == 3:
+            break
+    return {"match": match, "state": state, "messages": shown, "now": now}
+
+
+@public.get("/matches/{match_id}/display")
+def display_page(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep):
+    """Public by design: score, clock, robot states and the latest forwarded coach messages, nothing else."""
+    match = store.get_match(session, match_id)
+    return render(request, "coach/display_panel.html" if htmx else "coach/display.html", **display_context(session, match))
