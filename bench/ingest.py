@@ -66,14 +66,21 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
-def _post_all(port: int, path: str, bodies: list[bytes], clients: int) -> float:
+def _admin_token(env: dict) -> str:
+    exe = str(Path(sys.executable).with_name("touchline"))
+    subprocess.run([exe, "users", "add", "bench", "--admin", "--password", "bench-password"], env=env, check=True, capture_output=True)
+    out = subprocess.run([exe, "tokens", "create", "bench", "--user", "bench"], env=env, check=True, capture_output=True, text=True)
+    return out.stdout.strip().splitlines()[-1]
+
+
+def _post_all(port: int, path: str, bodies: list[bytes], clients: int, token: str) -> float:
     """POST every body (split across `clients` keep-alive connections); answer the seconds taken."""
     errors: list[str] = []
 
     def worker(chunk: list[bytes]) -> None:
         conn = http.client.HTTPConnection("127.0.0.1", port, timeout=60)
         for body in chunk:
-            conn.request("POST", path, body=body, headers={"Content-Type": "application/json"})
+            conn.request("POST", path, body=body, headers={"Content-Type": "application/json", "Authorization": f"Bearer {token}"})
             response = conn.getresponse()
             answer = response.read()
             if response.status != 201:
@@ -95,7 +102,8 @@ def _post_all(port: int, path: str, bodies: list[bytes], clients: int) -> float:
 
 def through_app(db: Path, poses: list[dict], events: list[dict], clients: int) -> dict:
     port = _free_port()
-    env = {**os.environ, "TOUCHLINE_DATABASE_URL": f"sqlite:///{db}"}
+    env = {**os.environ, "TOUCHLINE_DATABASE_URL": f"sqlite:///{db}", "TOUCHLINE_COACH_UDP_PORT": "-1"}
+    token = _admin_token(env)
     exe = Path(sys.executable).with_name("touchline")
     server = subprocess.Popen([str(exe), "serve", "--port", str(port), "--log-level", "warning"], env=env,
                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
@@ -104,7 +112,7 @@ def through_app(db: Path, poses: list[dict], events: list[dict], clients: int) -
     pose_bodies = [json.dumps({"poses": b}).encode() for b in batches(poses, 500)]
     event_bodies = [json.dumps({"events": b}).encode() for b in batches(events, 50)]
     try:
-        with httpx.Client(base_url=base, timeout=60) as c:
+        with httpx.Client(base_url=base, timeout=60, headers={"Authorization": f"Bearer {token}"}) as c:
             for _ in range(400):
                 try:
                     if c.get("/api/health").status_code == 200:
@@ -113,8 +121,8 @@ def through_app(db: Path, poses: list[dict], events: list[dict], clients: int) -
                     time.sleep(0.05)
             mid = c.post("/api/matches", json={"name": "bench", "home_team": "A", "away_team": "B"}).json()["id"]
             c.post(f"/api/matches/{mid}/agents", json={"agents": [{"key": k} for k in AGENTS]}).raise_for_status()
-        pose_s = _post_all(port, f"/api/matches/{mid}/poses", pose_bodies, clients)
-        event_s = _post_all(port, f"/api/matches/{mid}/events", event_bodies, clients)
+        pose_s = _post_all(port, f"/api/matches/{mid}/poses", pose_bodies, clients, token)
+        event_s = _post_all(port, f"/api/matches/{mid}/events", event_bodies, clients, token)
         floor_s = _health_round_trip(port)
     finally:
         server.terminate()

@@ -177,6 +177,31 @@ def _tokens_revoke(args) -> int:
     return 0 if n else 1
 
 
+def _import_spl_status(args) -> int:
+    from webapp import store
+    from webapp.ingest import spl_status
+    from webapp.models import MatchCreate, MatchStatus
+
+    with _session() as session:
+        for path in args.paths:
+            if not path.exists():
+                print(f"no such file: {path}", file=sys.stderr)
+                return 2
+            if args.match is not None:
+                match = store.get_match(session, args.match)
+            else:
+                match = store.create_match(session, MatchCreate(
+                    name=args.name or f"{path.stem} ({path.parent.name})", competition=args.competition,
+                    home_team=args.home_name, away_team=args.away_name, status=MatchStatus.finished))
+
+            def progress(done: int, total: int) -> None:
+                print(f"  {path.name}: {done}/{total} poses ({100 * done // total} %)", flush=True)
+
+            n = spl_status.import_file(session, path, match, args.home_team, progress)
+            print(f"imported {n} poses from {path} into match {match.id} ({match.name})")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="touchline", description="Touchline: RoboCup SPL matches as an OperA organisation.")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -214,6 +239,18 @@ def build_parser() -> argparse.ArgumentParser:
     link.add_argument("--match", type=int, required=True)
     link.add_argument("--agent", required=True)
     link.set_defaults(func=_users_link)
+
+    imports = sub.add_parser("import", help="import match data")
+    imports_sub = imports.add_subparsers(dest="import_command", required=True)
+    spl = imports_sub.add_parser("spl-status-csv", help="SPL GameController status messages (CSV) into a match's poses")
+    spl.add_argument("paths", nargs="+", type=Path)
+    spl.add_argument("--match", type=int, default=None, help="add to this match (default: a new match per file)")
+    spl.add_argument("--name", default=None)
+    spl.add_argument("--competition", default="RoboCup 2023")
+    spl.add_argument("--home-team", type=int, default=5, help="the SPL team number whose robots are b1, b2, ... (default 5, B-Human)")
+    spl.add_argument("--home-name", default="B-Human")
+    spl.add_argument("--away-name", default="HTWK Robots")
+    spl.set_defaults(func=_import_spl_status)
 
     tokens = sub.add_parser("tokens", help="bearer tokens for machines (a robot coach, a GameController bridge, scripts)")
     tokens_sub = tokens.add_subparsers(dest="tokens_command", required=True)

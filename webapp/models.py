@@ -218,6 +218,10 @@ class PoseCreate(StrictInput):
     y: FiniteFloat = PydanticField(description="mm, own-team frame")
     theta: FiniteFloat = PydanticField(description="rad, 0 facing the opponent goal, counter-clockwise")
     fallen: bool = False
+    playing: bool | None = PydanticField(default=None, description="whether the game state was PLAYING")
+    ball_age: FiniteFloat | None = PydanticField(default=None, description="s since the robot last saw the ball; -1: never")
+    ball_x: FiniteFloat | None = PydanticField(default=None, description="mm, the ball in the robot's frame (+x forward)")
+    ball_y: FiniteFloat | None = PydanticField(default=None, description="mm, the ball in the robot's frame")
 
 
 class Pose(SQLModel, table=True):
@@ -234,6 +238,10 @@ class Pose(SQLModel, table=True):
     y: float
     theta: float
     fallen: bool = False
+    playing: bool | None = None
+    ball_age: float | None = None
+    ball_x: float | None = None
+    ball_y: float | None = None
 
 
 class EventBatch(StrictInput):
@@ -259,6 +267,10 @@ class PosePublic(SQLModel):
     y: float
     theta: float
     fallen: bool
+    playing: bool | None = None
+    ball_age: float | None = None
+    ball_x: float | None = None
+    ball_y: float | None = None
 
 
 # --- Idempotency -------------------------------------------------------------------------------------

@@ -190,7 +190,7 @@ def list_events(
     return session.exec(query.order_by(order).limit(limit)).all()
 
 
-POSE_COLUMNS = ("match_id", "agent", "t", "x", "y", "theta", "fallen")
+POSE_COLUMNS = ("match_id", "agent", "t", "x", "y", "theta", "fallen", "playing", "ball_age", "ball_x", "ball_y")
 _pose_insert: dict[str, tuple[str, tuple[str, ...] | None]] = {}
 
 

@@ -8,6 +8,7 @@ sanction fills a penalty left out of decide-penalty.
 from __future__ import annotations
 
 import difflib
+from functools import lru_cache
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -59,14 +60,20 @@ def check_value(society: Society, type_name: str, value: Any, agents: Mapping[st
         allowed = _allowed(society, "receiver") or []
         return None if value in allowed else f"'{value}' is no agent, role or group ({', '.join(allowed)})"
     if type_name == "formula":
-        try:
-            lang.parse_formula(value)
-        except lang.NormSyntaxError as exc:
-            return f"is not a formula of the norm language ({exc.line}:{exc.column}: {exc.reason})"
-        return None
+        return _formula_problem(value)
     allowed = _allowed(society, type_name)
     if allowed is not None and value not in allowed:
         return f"'{value}' is not one of {', '.join(allowed)}"
+    return None
+
+
+@lru_cache(maxsize=8192)
+def _formula_problem(value: str) -> str | None:
+    # Acts repeat their contents (apply-penalty(b3, ...)): parse each text once.
+    try:
+        lang.parse_formula(value)
+    except lang.NormSyntaxError as exc:
+        return f"is not a formula of the norm language ({exc.line}:{exc.column}: {exc.reason})"
     return None
 
 

@@ -1,0 +1,1 @@
+"""Importers: SPL GameController status messages; later tracking data and the GameController bridge."""
