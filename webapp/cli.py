@@ -202,6 +202,48 @@ def _import_spl_status(args) -> int:
     return 0
 
 
+def _recognition_evaluate(args) -> int:
+    import json
+
+    from webapp.ingest import spl_status
+    from webapp.recognition import evaluate as ev
+    from webapp.recognition.labels import tracks_from_poses, windows
+    from webapp.society.spec import load_society
+
+    if args.task != "recognise":
+        print(f"task {args.task}: not built yet (recognise is)", file=sys.stderr)
+        return 2
+    params = load_society(args.rule_set).parameters
+    goal_x, length, width = params["fieldLength"].value / 2, params["fieldLength"].value, params["fieldWidth"].value
+
+    def load(paths):
+        out = []
+        for i, path in enumerate(paths):
+            print(f"reading {path} ({i + 1}/{len(paths)})", file=sys.stderr, flush=True)
+            found = windows(tracks_from_poses(spl_status.poses(spl_status.read(path), args.home_team)), goal_x)
+            out += [w.__class__(f"{path.stem}:{w.agent}", w.track, w.label, w.start) for w in found]
+        return out
+
+    train = load(args.train)
+    runs = []
+    if args.test:
+        runs.append(("train/test", ev.evaluate_recognise(train, load(args.test), goal_x, length, width, margin=args.margin)))
+    else:
+        runs.append(("80/20 by robot", ev.evaluate_recognise(*ev.robot_split(train), goal_x, length, width, margin=args.margin)))
+        for i, (tr, te) in enumerate(ev.robot_folds(train, args.folds)):
+            runs.append((f"fold {i + 1}/{args.folds}", ev.evaluate_recognise(tr, te, goal_x, length, width, margin=args.margin)))
+    report = {"task": args.task, "windows": len(train), "thesis": {"GoToOppGoal": 0.916, "GoToOwnGoal": 0.444}, "runs": dict(runs)}
+    if args.json:
+        print(json.dumps(report, indent=2))
+    else:
+        for name, r in runs:
+            for model in ("markov_chain", "naive_floor"):
+                m = r[model]
+                precision = ", ".join(f"{c} {v['precision']:.3f}" for c, v in m["classes"].items())
+                print(f"{name:16} {model:13} precision {precision}; macro-F1 {m['macro_f1']:.3f}; undecided {m['undecided']:.1%}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="touchline", description="Touchline: RoboCup SPL matches as an OperA organisation.")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -251,6 +293,19 @@ def build_parser() -> argparse.ArgumentParser:
     spl.add_argument("--home-name", default="B-Human")
     spl.add_argument("--away-name", default="HTWK Robots")
     spl.set_defaults(func=_import_spl_status)
+
+    recognition = sub.add_parser("recognition", help="plan recognition (thesis chapter 5)")
+    rec_sub = recognition.add_subparsers(dest="recognition_command", required=True)
+    evaluate = rec_sub.add_parser("evaluate", help="train and test on status-message CSVs, split by robot")
+    evaluate.add_argument("--task", choices=["recognise", "anticipate", "role"], default="recognise")
+    evaluate.add_argument("--train", nargs="+", type=Path, required=True)
+    evaluate.add_argument("--test", nargs="+", type=Path, default=None)
+    evaluate.add_argument("--folds", type=int, default=5)
+    evaluate.add_argument("--margin", type=float, default=0.0, help="log-likelihood margin below which the answer is undecided")
+    evaluate.add_argument("--home-team", type=int, default=5)
+    evaluate.add_argument("--rule-set", default="thesis")
+    evaluate.add_argument("--json", action="store_true")
+    evaluate.set_defaults(func=_recognition_evaluate)
 
     tokens = sub.add_parser("tokens", help="bearer tokens for machines (a robot coach, a GameController bridge, scripts)")
     tokens_sub = tokens.add_subparsers(dest="tokens_command", required=True)

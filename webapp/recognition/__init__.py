@@ -1,0 +1,1 @@
+"""Plan recognition (thesis chapter 5): trajectories, smoothing, features, the parameterized Markov chain."""
