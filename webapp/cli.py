@@ -237,7 +237,9 @@ def _recognition_evaluate(args) -> int:
         print(json.dumps(report, indent=2))
     else:
         for name, r in runs:
-            for model in ("markov_chain", "naive_floor"):
+            for model in ("markov_chain", "naive_floor", "gaussian_hmm", "logistic_regression"):
+                if model not in r:
+                    continue
                 m = r[model]
                 precision = ", ".join(f"{c} {v['precision']:.3f}" for c, v in m["classes"].items())
                 print(f"{name:16} {model:13} precision {precision}; macro-F1 {m['macro_f1']:.3f}; undecided {m['undecided']:.1%}")

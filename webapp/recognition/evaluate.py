@@ -72,7 +72,17 @@ def evaluate_recognise(train: Sequence[Window], test: Sequence[Window], goal_x: 
     ours = [model.classify(seen(w))[0] for w in test]
     floor = [naive(goal_x)(seen(w)) for w in test]
     margins = [model.classify(seen(w))[1] for w in test]
-    return {"markov_chain": metrics(truth, ours), "naive_floor": metrics(truth, floor),
+    peers = {}
+    try:
+        from webapp.recognition.peers import HmmPeer, LogisticPeer
+
+        examples = [(seen(w), w.label) for w in train]
+        for name, peer in (("gaussian_hmm", HmmPeer(goal_x)), ("logistic_regression", LogisticPeer(goal_x))):
+            peer.fit(examples)
+            peers[name] = metrics(truth, [peer.predict(seen(w)) for w in test])
+    except ImportError:  # the peers are test and bench tools (the dev extra)
+        peers = {}
+    return {"markov_chain": metrics(truth, ours), "naive_floor": metrics(truth, floor), **peers,
             "margins": {"median": float(np.median(margins)) if margins else None},
             "train_windows": len(train), "test_windows": len(test),
             "test_robots": sorted({w.agent for w in test})}
