@@ -66,13 +66,5 @@ def _prefill(society, atom, bindings: dict) -> dict:
         elif isinstance(term, lang.Str):
             out[name] = term.text
         elif isinstance(term, lang.Atom):
-            out[name] = lang.semiformal(_substitute(term, bindings))
+            out[name] = lang.semiformal(lang.substitute(term, bindings))
     return {k: v for k, v in out.items() if v}
-
-
-def _substitute(node, bindings):
-    if isinstance(node, lang.Name) and node.text in bindings:
-        return lang.Name(bindings[node.text])
-    if isinstance(node, lang.Atom):
-        return lang.Atom(node.pred, tuple(_substitute(a, bindings) for a in node.args))
-    return node

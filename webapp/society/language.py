@@ -615,6 +615,17 @@ def deontics(node) -> Iterator[tuple[Deontic, tuple, tuple]]:
     yield from go(node, (), ())
 
 
+def substitute(node, mapping):
+    """The tree with names replaced by `mapping` (name -> text), inside predicates' arguments too."""
+    if not mapping:
+        return node
+    if isinstance(node, Name) and node.text in mapping:
+        return Name(mapping[node.text])
+    if isinstance(node, Atom):
+        return Atom(node.pred, tuple(substitute(a, mapping) for a in node.args))
+    return node
+
+
 def strip_brackets(node):
     while isinstance(node, (Bracket, NormBracket)):
         node = node.inner

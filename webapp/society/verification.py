@@ -493,7 +493,7 @@ def _literals(society: Society, condition, wild: set[str]) -> list[tuple[bool, o
         elif isinstance(node, lang.Not):
             go(node.form, not positive, subst)
         elif isinstance(node, lang.Atom):
-            out.append((positive, _substitute(node, subst)))
+            out.append((positive, lang.substitute(node, subst)))
         elif isinstance(node, lang.Quantified) and node.kind == "forall" and positive:
             domain = node.domain.text if isinstance(node.domain, lang.Name) else ""
             for member in sorted(society.roles_of(domain) or []):
@@ -501,16 +501,6 @@ def _literals(society: Society, condition, wild: set[str]) -> list[tuple[bool, o
 
     go(condition, True, {})
     return out
-
-
-def _substitute(node, subst: dict[str, str]):
-    if not subst:
-        return node
-    if isinstance(node, lang.Name) and node.text in subst:
-        return lang.Name(subst[node.text])
-    if isinstance(node, lang.Atom):
-        return lang.Atom(node.pred, tuple(_substitute(a, subst) for a in node.args))
-    return node
 
 
 def _condition_literals(society: Society, conditions: tuple, quantifiers: tuple) -> list[tuple[bool, object]]:
@@ -523,7 +513,7 @@ def _condition_literals(society: Society, conditions: tuple, quantifiers: tuple)
         expanded = []
         for positive, atom in literals:
             if var in {n.text for n in lang.walk(atom) if isinstance(n, lang.Name)}:
-                expanded += [(positive, _substitute(atom, {var: m})) for m in sorted(members)]
+                expanded += [(positive, lang.substitute(atom, {var: m})) for m in sorted(members)]
             else:
                 expanded.append((positive, atom))
         literals = expanded
@@ -563,8 +553,8 @@ def conflict(society: Society, a: Text, b: Text, holder_map: dict[str, str]) -> 
         if not (ha & hb):
             continue
         wild = {q[1] for q in qa + qb}
-        form_a = _rebind(society, da.form, holder_map)
-        form_b = _rebind(society, db.form, holder_map)
+        form_a = lang.substitute(da.form, holder_map)
+        form_b = lang.substitute(db.form, holder_map)
         if not _unify(society, form_a, form_b, wild):
             continue
         if exclusive(society, ca, cb, qa, qb):
@@ -580,14 +570,6 @@ def _holder_roles(society: Society, holder, holder_map: dict[str, str]) -> set[s
         return set()
     name = holder_map.get(holder.text, holder.text)
     return society.roles_of(name) or {name}
-
-
-def _rebind(society: Society, node, holder_map: dict[str, str]):
-    if isinstance(node, lang.Name):
-        return lang.Name(holder_map.get(node.text, node.text))
-    if isinstance(node, lang.Atom):
-        return lang.Atom(node.pred, tuple(_rebind(society, a, holder_map) for a in node.args))
-    return node
 
 
 # ------------------------------------------------------------------------------------------- running
