@@ -246,6 +246,25 @@ def _recognition_evaluate(args) -> int:
     return 0
 
 
+def _recognition_train(args) -> int:
+    from webapp.ingest import spl_status
+    from webapp.recognition import online
+    from webapp.recognition.labels import tracks_from_poses, windows
+    from webapp.society.spec import load_society
+
+    params = load_society(args.rule_set).parameters
+    goal_x, length, width = params["fieldLength"].value / 2, params["fieldLength"].value, params["fieldWidth"].value
+    found = []
+    for i, path in enumerate(args.train):
+        print(f"reading {path} ({i + 1}/{len(args.train)})", flush=True)
+        found += windows(tracks_from_poses(spl_status.poses(spl_status.read(path), args.home_team)), goal_x)
+    model = online.train(found, goal_x, length, width, margin=args.margin)
+    with _session() as session:
+        row = online.store_model(session, args.name, model, found, [str(p) for p in args.train])
+    print(f"model {row.id} ({row.name}) trained on {len(found)} windows: {row.training['labels']}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="touchline", description="Touchline: RoboCup SPL matches as an OperA organisation.")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -308,6 +327,13 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--rule-set", default="thesis")
     evaluate.add_argument("--json", action="store_true")
     evaluate.set_defaults(func=_recognition_evaluate)
+    train = rec_sub.add_parser("train", help="train the Markov chain on status-message CSVs and store it")
+    train.add_argument("--train", nargs="+", type=Path, required=True)
+    train.add_argument("--name", default="recognise")
+    train.add_argument("--margin", type=float, default=2.0)
+    train.add_argument("--home-team", type=int, default=5)
+    train.add_argument("--rule-set", default="thesis")
+    train.set_defaults(func=_recognition_train)
 
     tokens = sub.add_parser("tokens", help="bearer tokens for machines (a robot coach, a GameController bridge, scripts)")
     tokens_sub = tokens.add_subparsers(dest="tokens_command", required=True)

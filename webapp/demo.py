@@ -102,7 +102,7 @@ def poses(seed: int = 2014) -> list[PoseCreate]:
     out: list[PoseCreate] = []
     for team in ("b", "o"):
         for n in range(1, 6):
-            phase, speed = rng.uniform(0, 2 * math.pi), rng.uniform(0.02, 0.06)
+            phase, speed = rng.uniform(0, 2 * math.pi), rng.uniform(0.06, 0.12)
             if n == 1:
                 x = -4200 + 150 * np.sin(speed * ts + phase)
                 y = 600 * np.sin(0.5 * speed * ts + phase)
@@ -118,7 +118,7 @@ def poses(seed: int = 2014) -> list[PoseCreate]:
                 fallen[(ts >= 95) & (ts < 99)] = True
             out += [
                 PoseCreate(agent=f"{team}{n}", t=float(t), x=round(float(xx), 1), y=round(float(yy), 1),
-                           theta=round(float(th), 4), fallen=bool(f))
+                           theta=round(float(th), 4), fallen=bool(f), playing=bool(35 <= t < 180))
                 for t, xx, yy, th, f in zip(ts, x, y, theta, fallen)
             ]
     return out
@@ -174,5 +174,18 @@ def load_demo(session: Session) -> tuple[Match, bool]:
     for start in range(0, len(all_poses), 5000):
         store.add_poses(session, match.id, all_poses[start:start + 5000], loc=("demo", "poses"))
     session.commit()
+    train_demo_model(session, all_poses)
     session.refresh(match)
     return match, True
+
+
+def train_demo_model(session: Session, all_poses: list[PoseCreate]) -> None:
+    """The demo's recognition model, trained on its own robots' tracks (labels derived as for real data)."""
+    from webapp.recognition import online
+    from webapp.recognition.labels import tracks_from_poses, windows
+
+    society = load_society("thesis")
+    length, width = society.parameters["fieldLength"].value, society.parameters["fieldWidth"].value
+    found = windows(tracks_from_poses(all_poses), length / 2)
+    if len({w.label for w in found}) == 2:
+        online.store_model(session, "demo (trained on the demo's own tracks)", online.train(found, length / 2, length, width), found, ["demo"])

@@ -528,3 +528,18 @@ class ForwardRequest(StrictInput):
 class DropRequest(StrictInput):
     reason: str = PydanticField(min_length=1, max_length=400)
     t: float | None = PydanticField(default=None, ge=0, allow_inf_nan=False)
+
+
+# --- Recognition models (thesis 5.4-5.6) ---------------------------------------------------------------
+
+
+class RecognitionModel(SQLModel, table=True):
+    """A trained parameterized Markov chain: its parameters and how it was trained."""
+
+    __tablename__ = "recognition_model"
+    id: int | None = Field(default=None, primary_key=True)
+    name: str = Field(max_length=120)
+    task: str = Field(max_length=20)
+    parameters: dict = Field(default_factory=dict, sa_column=Column(JSON, nullable=False))
+    training: dict = Field(default_factory=dict, sa_column=Column(JSON, nullable=False))
+    created_at: datetime = Field(default_factory=utcnow)

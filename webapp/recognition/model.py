@@ -111,3 +111,24 @@ class MarkovChainClassifier:
         top = max(total.values())
         z = sum(np.exp(v - top) for v in total.values())
         return {k: float(np.exp(v - top) / z) for k, v in total.items()}
+
+
+def to_dict(model: MarkovChainClassifier) -> dict:
+    return {
+        "goal_x": model.goal_x,
+        "grid": {"nx": model.grid.nx, "ny": model.grid.ny, "length": model.grid.length, "width": model.grid.width},
+        "min_samples": model.min_samples, "use_priors": model.use_priors, "use_occupancy": model.use_occupancy,
+        "margin": model.margin, "log_prior": model.log_prior,
+        "behaviours": {k: {"mean": m.mean.tolist(), "var": m.var.tolist(), "fallback": m.fallback.tolist(),
+                           "occupancy": m.occupancy.tolist(), "samples": m.samples} for k, m in model.behaviours.items()},
+    }
+
+
+def from_dict(data: dict) -> MarkovChainClassifier:
+    model = MarkovChainClassifier(data["goal_x"], Grid(**data["grid"]), data["min_samples"], data["use_priors"],
+                                  data["use_occupancy"], data["margin"])
+    model.log_prior = dict(data["log_prior"])
+    for k, m in data["behaviours"].items():
+        model.behaviours[k] = BehaviourModel(np.array(m["mean"]), np.array(m["var"]), np.array(m["fallback"], dtype=bool),
+                                             np.array(m["occupancy"]), m["samples"])
+    return model

@@ -271,6 +271,7 @@ class Society:
     violations: tuple[LibraryNorm, ...]
     errata: list[dict]
     known_gaps: list[dict]
+    tactics: list[dict] = field(default_factory=list)
     acts: dict[str, ActSpec] = field(default_factory=dict)
     act_types: dict = field(default_factory=dict)
     monitor_norms: tuple[MonitoredNorm, ...] = ()
@@ -577,6 +578,7 @@ def _build(data: dict, file: str, problems: list[str]) -> Society:
         society.acts[str(name)] = ActSpec(str(name), args, tuple(map(str, raw.get("pattern", []) or [])), str(raw.get("right", "")),
                                           str(raw.get("source", "")), dict(raw.get("conditions", {}) or {}))
     society.act_types = acts.get("types", {}) or {}
+    society.tactics = list((data.get("tactics", {}) or {}).get("list", []) or [])
     monitor = data.get("monitor", {}) or {}
     society.monitor_norms = tuple(
         MonitoredNorm(str(m.get("id")), t, str(m.get("source", "")))

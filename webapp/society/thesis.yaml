@@ -994,6 +994,15 @@ monitor:
     - {id: fallen-long, start: fall, stop: get-up, after: $fallenDefiniteRemoval, violation: Inactive, penalty: definiteRemoval, source: "Appendix D, Inactive 2"}
     - {id: ball-holding, start: hold-ball, stop: release-ball, after: $ballHoldingMax, violation: BallHolding, penalty: standardRemovalPenalty, source: "Table B.2; Appendix D, BallHolding"}
 
+# The coach's tactic library (thesis 6.1.1: tactics are part of the implementation, not of the society): a
+# message per situation, each within the message requirements by construction (tests check it).
+tactics:
+  source: "Touchline's tactic library, after thesis 6.1.1 (team tactics decided from the recognised behaviours)"
+  list:
+    - {id: push-up, when: GoToOwnGoal, message: "push up together", meaning: "most field players head for our own goal: move the team forward"}
+    - {id: hold-shape, when: GoToOppGoal, message: "keep the shape", meaning: "most field players attack: keep the defence in place"}
+    - {id: spread-out, when: undecided, message: "spread out wide", meaning: "no clear movement: make room"}
+
 # Where the spec departs from the letter of the thesis text, and why.
 errata:
   - where: "Table C.1, result r1"

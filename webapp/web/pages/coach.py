@@ -11,6 +11,7 @@ from webapp.models import DB_INT_MAX, CoachMessageStatus, TeamSide
 from webapp.monitor.live import monitors
 from webapp.society.spec import load_society
 from webapp.web.api.coach import operator_of, submitter
+from webapp.web.api.recognition import match_beliefs
 from webapp.web.deps import HtmxDep, MatchId, SessionDep, render
 from webapp.web.forms import form_dict
 from webapp.web.pages.monitor import live_time
@@ -68,8 +69,12 @@ def coach_context(session, match, team: TeamSide, error: str | None = None, text
     now = live_time(session, match, monitor)
     society = load_society(match.rule_set)
     mine = list(reversed(coach.messages(session, match.id, team=team)))
+    try:
+        recognised = match_beliefs(session, match, now)
+    except InputError as exc:
+        recognised = {"robots": {}, "suggestion": None, "missing": exc.problems[0]["msg"]}
     return {"match": match, "messages": mine, "now": now, "team": team, "error": error, "text": text,
-            "wait": coach.next_allowed(session, society, match.id, team, now), "society": society}
+            "wait": coach.next_allowed(session, society, match.id, team, now), "society": society, "recognised": recognised}
 
 
 @router.get("/matches/{match_id}/coach")

@@ -1,0 +1,48 @@
+"""Recognition in the product: stored models, beliefs at a match time, the coach's suggestion."""
+
+import pytest
+from sqlmodel import Session
+
+from webapp.coach import checks
+from webapp.demo import load_demo
+from webapp.society.spec import load_society
+
+
+@pytest.fixture
+def demo(client, app):
+    with Session(app.state.engine) as s:
+        match, _ = load_demo(s)
+    return match.id
+
+
+def test_every_tactic_passes_the_message_checks_by_construction():
+    for rule_set in ("thesis", "spl-2014"):
+        society = load_society(rule_set)
+        assert society.tactics
+        for tactic in society.tactics:
+            found = checks.check_message(society, tactic["message"], 100.0, None)
+            assert checks.passed(found), (tactic, [c for c in found if not c.verdict])
+
+
+def test_beliefs_follow_the_poses(client, demo):
+    early = client.get(f"/api/matches/{demo}/beliefs?t=60").json()
+    assert early["model"]["name"].startswith("demo")
+    robots = early["robots"]
+    assert {"b1", "b2", "b3", "b4", "b5"} <= set(robots)
+    for b in robots.values():
+        assert b["behaviour"] in ("GoToOwnGoal", "GoToOppGoal", "undecided")
+        assert sum(b["beliefs"].values()) == pytest.approx(1, abs=0.01) and 0 <= b["confidence"] <= 1
+    assert robots["b1"]["role"] == "goalkeeper"
+    later = client.get(f"/api/matches/{demo}/beliefs?t=150").json()["robots"]
+    assert later != robots  # the robots moved on
+    assert early["suggestion"]["message"] in {t["message"] for t in load_society().tactics}
+
+
+def test_no_model_is_a_clear_409(client, match):
+    r = client.get(f"/api/matches/{match['id']}/beliefs")
+    assert r.status_code == 409 and "recognition train" in r.json()["detail"][0]["msg"]
+
+
+def test_the_coach_page_shows_behaviours_and_sends_the_suggestion(client, demo):
+    page = client.get(f"/matches/{demo}/coach").text
+    assert 'id="recognised"' in page and 'id="suggestion"' in page
