@@ -46,3 +46,8 @@ def test_no_model_is_a_clear_409(client, match):
 def test_the_coach_page_shows_behaviours_and_sends_the_suggestion(client, demo):
     page = client.get(f"/matches/{demo}/coach").text
     assert 'id="recognised"' in page and 'id="suggestion"' in page
+
+
+def test_the_models_page_lists_the_trained_models(client, demo):
+    page = client.get("/recognition").text
+    assert "demo (trained on the demo" in page and "GoToOppGoal" in page
