@@ -1,0 +1,59 @@
+"""The pitch scene for the real SPL match: the expected nodes, and robot positions read back through viser."""
+
+import math
+import socket
+
+import numpy as np
+import pytest
+
+from tests.conftest import SHARED_DATA
+from webapp.ingest import spl_status
+from webapp.pitch import geometry as g
+from webapp.pitch.scene import PitchScene
+from webapp.society.spec import load_society
+
+CSV = SHARED_DATA / "spl-rc2023-bhuman-htwk" / "first-half.csv"
+viser = pytest.importorskip("viser")
+
+
+def _free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture
+def server():
+    s = viser.ViserServer(host="127.0.0.1", port=_free_port(), verbose=False)
+    yield s
+    s.stop()
+
+
+def params():
+    return {n: p.value for n, p in load_society().parameters.items()}
+
+
+def test_frames():
+    assert g.to_home_frame(1000, 500, 0.0, home=True) == (1.0, 0.5, 0.0)
+    x, y, th = g.to_home_frame(1000, 500, 0.0, home=False)
+    assert (x, y) == (-1.0, -0.5) and abs(abs(th) - math.pi) < 1e-9  # the away team faces our goal
+
+
+@pytest.mark.skipif(not CSV.exists(), reason=f"the match data is absent: {CSV} (shared/data)")
+def test_scene_of_the_real_match(server):
+    poses = spl_status.poses(spl_status.read(CSV), home_team=5)
+    scene = PitchScene(server, params(), poses)
+    assert set(scene.handles) >= {"/robots/home", "/robots/away", "/labels/b1", "/labels/o7"}
+    assert len(scene.teams["home"]) == 9 and scene.teams["away"] == ["o1", "o2", "o3", "o6", "o7"]
+    t = 300.0
+    scene.show(t)
+    home = scene.handles["/robots/home"]
+    positions = np.asarray(home.batched_positions)
+    for i, agent in enumerate(scene.teams["home"]):
+        last = max((p for p in poses if p.agent == agent and p.t <= t), key=lambda p: p.t)
+        assert positions[i][0] == pytest.approx(last.x / 1000, abs=1e-3) and positions[i][1] == pytest.approx(last.y / 1000, abs=1e-3)
+    away = np.asarray(scene.handles["/robots/away"].batched_positions)
+    o1 = max((p for p in poses if p.agent == "o1" and p.t <= t), key=lambda p: p.t)
+    assert away[0][0] == pytest.approx(-o1.x / 1000, abs=1e-3)  # turned into the home frame
+    b9 = scene.robot_states(t)["b9"]
+    assert b9[2] and b9[0][2] > 0  # the parked substitute lies fallen
