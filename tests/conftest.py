@@ -35,7 +35,7 @@ def db_url(tmp_path: Path) -> str:
 
 @pytest.fixture
 def settings(db_url: str) -> Settings:
-    return Settings(database_url=db_url, sse_poll_seconds=0.1, viewer_port=0, coach_udp_port=-1)
+    return Settings(database_url=db_url, sse_poll_seconds=0.1, viewer_port=-1, coach_udp_port=-1)
 
 
 @pytest.fixture
@@ -46,9 +46,7 @@ def app(settings: Settings):
 ADMIN_PASSWORD = "admin-password-1"
 
 
-@pytest.fixture
-def admin_token(app) -> str:
-    """An admin user (password ADMIN_PASSWORD) and a bearer token with its rights."""
+def _make_admin(app) -> str:
     from sqlmodel import Session
 
     from webapp.auth import accounts
@@ -58,6 +56,18 @@ def admin_token(app) -> str:
     with Session(app.state.engine) as session:
         user = accounts.add_user(session, "admin", ADMIN_PASSWORD, admin=True)
         return accounts.create_token(session, "admin-token", user=user)
+
+
+@pytest.fixture
+def admin_token(app) -> str:
+    """An admin user (password ADMIN_PASSWORD) and a bearer token with its rights."""
+    return _make_admin(app)
+
+
+@pytest.fixture
+def admin_token_for():
+    """The same for an app a test makes itself."""
+    return _make_admin
 
 
 @pytest.fixture

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 from contextlib import asynccontextmanager
 from urllib.parse import quote
 
@@ -65,12 +66,22 @@ def create_app(settings: Settings | None = None, migrate: bool = True) -> FastAP
     async def lifespan(app: FastAPI):
         if migrate:
             upgrade(settings.database_url)
+        app.state.pitch = None
+        if settings.viewer_port >= 0:
+            from webapp.pitch.service import PitchService
+
+            try:
+                app.state.pitch = PitchService(app.state.engine, settings.host, settings.viewer_port)
+            except OSError as exc:
+                logging.getLogger("touchline.pitch").error("the 3D viewer could not start on port %s: %s", settings.viewer_port, exc)
         app.state.coach_listener = None
         if settings.coach_udp_port >= 0:
             app.state.coach_listener = await udp.start(settings.coach_udp_host, settings.coach_udp_port, coach_delivery(app))
         yield
         if app.state.coach_listener is not None and app.state.coach_listener.transport is not None:
             app.state.coach_listener.transport.close()
+        if app.state.pitch is not None:
+            app.state.pitch.close()
         app.state.engine.dispose()
 
     app = FastAPI(

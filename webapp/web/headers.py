@@ -17,11 +17,14 @@ class SecurityHeaders:
             await self.app(scope, receive, send)
             return
         framed = scope.get("path", "").startswith(FRAMED_PREFIXES)
+        frame_src = _viewer_origin(scope)
 
         async def send_with_headers(message: Message) -> None:
             if message["type"] == "http.response.start":
                 headers = list(message.get("headers", []))
                 csp = CSP.replace("frame-ancestors 'none'", "frame-ancestors 'self'") if framed else CSP
+                if frame_src:
+                    csp += f"; frame-src 'self' {frame_src}"
                 if scope.get("path", "").startswith("/docs"):
                     csp = ""  # the API explorer loads its own scripts and styles
                 extra = [(b"x-content-type-options", b"nosniff"), (b"referrer-policy", b"same-origin"),
@@ -32,3 +35,13 @@ class SecurityHeaders:
             await send(message)
 
         await self.app(scope, receive, send_with_headers)
+
+
+def _viewer_origin(scope: Scope) -> str:
+    """The 3D viewer's own origin (its port on the host the page was asked from), which pages may frame."""
+    app = scope.get("app")
+    pitch = getattr(getattr(app, "state", None), "pitch", None)
+    if pitch is None:
+        return ""
+    host = dict(scope.get("headers", [])).get(b"host", b"127.0.0.1").decode().rsplit(":", 1)[0]
+    return f"http://{host}:{pitch.port}"

@@ -1,0 +1,109 @@
+"""The viser server of the dashboard: started and stopped with the app, one scene per connected viewer.
+
+Each viewer chooses a match and a time; the scene replays it (play and pause, 1x to 16x) or follows it live,
+at up to 30 Hz. The share button is hidden: it would open a tunnel to an outside service. The viewer is served
+on its own port (TOUCHLINE_VIEWER_PORT), bound to the app's host; the match page embeds it in a frame.
+"""
+
+from __future__ import annotations
+
+import logging
+import threading
+import time
+
+from sqlmodel import Session, col, select
+
+from webapp.models import Match, Pose
+from webapp.pitch.scene import PitchScene
+from webapp.society.spec import load_society
+
+log = logging.getLogger("touchline.pitch")
+SPEEDS = {"1x": 1.0, "2x": 2.0, "4x": 4.0, "8x": 8.0, "16x": 16.0}
+FRAME_S = 1 / 30
+
+
+class Viewer:
+    """One connected client: its match, its time, its playback."""
+
+    def __init__(self, service: PitchService, client):
+        self.service, self.client = service, client
+        self.scene: PitchScene | None = None
+        self.end = 0.0
+        self.stop = threading.Event()
+        matches = service.matches_with_poses()
+        labels = [f"{m.id}: {m.name}" for m in matches] or ["no match with poses"]
+        gui = client.gui
+        self.match = gui.add_dropdown("Match", options=labels, initial_value=labels[0])
+        self.t = gui.add_slider("Match time (s)", min=0.0, max=1.0, step=0.1, initial_value=0.0)
+        self.playing = gui.add_checkbox("Play", initial_value=False)
+        self.live = gui.add_checkbox("Live", initial_value=False)
+        self.speed = gui.add_dropdown("Speed", options=list(SPEEDS), initial_value="1x")
+        self.match.on_update(lambda _: self.load())
+        self.t.on_update(lambda _: self.scene and self.scene.show(self.t.value))
+        self.thread = threading.Thread(target=self._play, daemon=True)
+        self.load()
+        self.thread.start()
+
+    def load(self) -> None:
+        value = self.match.value
+        if not value[:1].isdigit():
+            return
+        match_id = int(value.split(":", 1)[0])
+        with Session(self.service.engine) as session:
+            match = session.get(Match, match_id)
+            poses = session.exec(select(Pose).where(Pose.match_id == match_id)).all()
+        params = {n: p.value for n, p in load_society(match.rule_set).parameters.items()}
+        self.client.scene.reset()
+        self.scene = PitchScene(self.client, params, poses)
+        self.end = max((p.t for p in poses), default=0.0)
+        self.t.max = max(self.end, 1.0)
+        self.t.value = 0.0
+        self.scene.show(0.0)
+
+    def _play(self) -> None:
+        last = time.monotonic()
+        while not self.stop.is_set():
+            now = time.monotonic()
+            dt, last = now - last, now
+            if self.scene is not None and self.live.value:
+                self.t.value = self.end  # follows the newest poses (reloaded when the match grows)
+            elif self.scene is not None and self.playing.value and self.t.value < self.end:
+                self.t.value = min(self.end, self.t.value + dt * SPEEDS[self.speed.value])
+            time.sleep(FRAME_S)
+
+
+class PitchService:
+    def __init__(self, engine, host: str, port: int):
+        import viser
+
+        self.engine = engine
+        self.server = viser.ViserServer(host=host, port=port, verbose=False)
+        self.server.gui.configure_theme(show_share_button=False)
+        self.viewers: dict[int, Viewer] = {}
+        self.server.on_client_connect(self._connect)
+        self.server.on_client_disconnect(self._disconnect)
+
+    @property
+    def port(self) -> int:
+        return self.server.get_port()
+
+    def matches_with_poses(self) -> list[Match]:
+        with Session(self.engine) as session:
+            ids = set(session.exec(select(Pose.match_id).distinct()).all())
+            return [m for m in session.exec(select(Match).order_by(col(Match.id).desc())).all() if m.id in ids]
+
+    def _connect(self, client) -> None:
+        try:
+            self.viewers[client.client_id] = Viewer(self, client)
+        except Exception as exc:  # a viewer that fails to load leaves the others and the app running
+            log.error("a 3D viewer could not start: %s", exc)
+
+    def _disconnect(self, client) -> None:
+        viewer = self.viewers.pop(client.client_id, None)
+        if viewer is not None:
+            viewer.stop.set()  # an idle viewer's scene and thread are released
+
+    def close(self) -> None:
+        for viewer in self.viewers.values():
+            viewer.stop.set()
+        self.server.stop()
