@@ -57,3 +57,21 @@ def test_scene_of_the_real_match(server):
     assert away[0][0] == pytest.approx(-o1.x / 1000, abs=1e-3)  # turned into the home frame
     b9 = scene.robot_states(t)["b9"]
     assert b9[2] and b9[0][2] > 0  # the parked substitute lies fallen
+
+
+def test_a_match_exports_as_a_viser_recording(client, match):
+    mid = match["id"]
+    client.post(f"/api/matches/{mid}/poses", json={"poses": [{"agent": "b1", "t": float(t), "x": -4000 + 100 * t, "y": 0, "theta": 0} for t in range(5)]})
+    r = client.get(f"/matches/{mid}/pitch.viser")
+    assert r.status_code == 200 and r.headers["content-disposition"].endswith('.viser"') and len(r.content) > 1000
+    player = client.get(f"/matches/{mid}/pitch.viser?player=true")
+    assert player.status_code == 200 and "<html" in player.text.lower()
+
+
+def test_live_poses_extend_the_scene(server):
+    from types import SimpleNamespace as P
+
+    scene = PitchScene(server, params(), [P(agent="b1", t=0.0, x=-4000.0, y=0.0, theta=0.0, fallen=False)])
+    scene.extend([P(agent="b1", t=2.0, x=-3000.0, y=100.0, theta=0.5, fallen=False)])
+    scene.show(2.0)
+    assert np.asarray(scene.handles["/robots/home"].batched_positions)[0][0] == pytest.approx(-3.0)

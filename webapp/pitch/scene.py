@@ -83,6 +83,14 @@ class PitchScene:
         scene.add_box(f"/goals/{side}/net", dimensions=(depth, 2 * half, height), color=(220, 220, 220), opacity=0.25,
                       position=(x + sx * (post + depth / 2), 0, height / 2))
 
+    def extend(self, poses: Iterable) -> None:
+        """Newer poses of the robots already in the scene (live)."""
+        for p in sorted(poses, key=lambda p: (p.agent, p.t)):
+            s = self.series.get(p.agent)
+            if s is not None and (not s.t or p.t > s.t[-1]):
+                s.t.append(p.t)
+                s.rows.append((p.x, p.y, p.theta, p.fallen))
+
     def robot_states(self, t: float) -> dict[str, tuple[tuple, tuple, bool]]:
         """(position, wxyz, fallen) of each robot at t, in the home frame; penalized robots stand at the sideline."""
         out = {}

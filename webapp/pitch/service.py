@@ -54,19 +54,49 @@ class Viewer:
             poses = session.exec(select(Pose).where(Pose.match_id == match_id)).all()
         params = {n: p.value for n, p in load_society(match.rule_set).parameters.items()}
         self.client.scene.reset()
+        self.match_id = match_id
         self.scene = PitchScene(self.client, params, poses)
         self.end = max((p.t for p in poses), default=0.0)
         self.t.max = max(self.end, 1.0)
         self.t.value = 0.0
         self.scene.show(0.0)
+        self._markers(match)
+
+    def _markers(self, match) -> None:
+        """The monitor's landmarks and penalties as buttons that jump to their time."""
+        from webapp.monitor.live import monitors
+
+        if getattr(self, "marker_folder", None) is not None:
+            self.marker_folder.remove()
+        with Session(self.service.engine) as session:
+            state = monitors.get(session, match).state(limit=50)
+        marks = [(p["applied_at"], f"penalty {p['robot']}") for p in state["penalties"]]
+        marks += [(s["completed_at"] or s["started_at"], s["scene"]) for s in state["scenes"]]
+        self.marker_folder = self.client.gui.add_folder("Markers")
+        with self.marker_folder:
+            for when, label in sorted(marks)[:40]:
+                button = self.client.gui.add_button(f"{when:7.1f} s  {label}")
+                button.on_click(lambda _, when=when: setattr(self.t, "value", min(when, self.t.max)))
+
+    def refresh(self) -> None:
+        """Live: take in the poses that arrived since, and follow the newest."""
+        with Session(self.service.engine) as session:
+            newer = session.exec(select(Pose).where(Pose.match_id == self.match_id, Pose.t > self.end)).all()
+        if newer:
+            self.scene.extend(newer)
+            self.end = max(p.t for p in newer)
+            self.t.max = max(self.end, 1.0)
 
     def _play(self) -> None:
-        last = time.monotonic()
+        last = checked = time.monotonic()
         while not self.stop.is_set():
             now = time.monotonic()
             dt, last = now - last, now
             if self.scene is not None and self.live.value:
-                self.t.value = self.end  # follows the newest poses (reloaded when the match grows)
+                if now - checked > 0.5:
+                    self.refresh()
+                    checked = now
+                self.t.value = self.end
             elif self.scene is not None and self.playing.value and self.t.value < self.end:
                 self.t.value = min(self.end, self.t.value + dt * SPEEDS[self.speed.value])
             time.sleep(FRAME_S)
@@ -107,3 +137,29 @@ class PitchService:
         for viewer in self.viewers.values():
             viewer.stop.set()
         self.server.stop()
+
+
+def record(engine, match_id: int, fps: float = 5.0, as_html: bool = False) -> bytes | str:
+    """A `.viser` recording of a match's poses (viser's scene serializer), or the same as a standalone player page.
+
+    The scene is built on a server of its own (any free port, on the loopback, never announced), so a recording
+    touches no viewer's scene."""
+    import viser
+
+    with Session(engine) as session:
+        match = session.get(Match, match_id)
+        poses = session.exec(select(Pose).where(Pose.match_id == match_id)).all()
+    params = {n: p.value for n, p in load_society(match.rule_set).parameters.items()}
+    server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
+    try:
+        server.gui.configure_theme(show_share_button=False)
+        serializer = server.get_scene_serializer()
+        scene = PitchScene(server, params, poses)
+        end = max((p.t for p in poses), default=0.0)
+        steps = int(end * fps) + 1
+        for i in range(steps):
+            scene.show(i / fps)
+            serializer.insert_sleep(1 / fps)
+        return serializer.as_html() if as_html else serializer.serialize()
+    finally:
+        server.stop()

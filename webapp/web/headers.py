@@ -25,8 +25,8 @@ class SecurityHeaders:
                 csp = CSP.replace("frame-ancestors 'none'", "frame-ancestors 'self'") if framed else CSP
                 if frame_src:
                     csp += f"; frame-src 'self' {frame_src}"
-                if scope.get("path", "").startswith("/docs"):
-                    csp = ""  # the API explorer loads its own scripts and styles
+                if scope.get("path", "").startswith("/docs") or scope.get("path", "").endswith("/pitch.viser"):
+                    csp = ""  # the API explorer and viser's player page bring their own scripts and styles
                 extra = [(b"x-content-type-options", b"nosniff"), (b"referrer-policy", b"same-origin"),
                          (b"x-frame-options", b"SAMEORIGIN" if framed else b"DENY")]
                 if csp:

@@ -72,3 +72,19 @@ def match_page(
         events=events,
         pose_count=store.count_rows(session, Pose, match_id),
     )
+
+
+@router.get("/matches/{match_id}/pitch.viser")
+def pitch_recording(request: Request, match_id: MatchId, session: SessionDep, player: bool = Query(False)):
+    """The match's poses as a viser recording for offline playback; `?player=true` gives a standalone player."""
+    from fastapi.responses import HTMLResponse, Response
+
+    from webapp.pitch.service import record
+
+    match = store.get_match(session, match_id)
+    if player:
+        # The player page is viser's own, with its scripts inline: it gets a policy of its own.
+        return HTMLResponse(record(request.app.state.engine, match.id, as_html=True), headers={"X-Touchline-Player": "viser"})
+    data = record(request.app.state.engine, match.id)
+    return Response(data, media_type="application/octet-stream",
+                    headers={"Content-Disposition": f'attachment; filename="match-{match.id}.viser"'})
