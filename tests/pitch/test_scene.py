@@ -75,3 +75,17 @@ def test_live_poses_extend_the_scene(server):
     scene.extend([P(agent="b1", t=2.0, x=-3000.0, y=100.0, theta=0.5, fallen=False)])
     scene.show(2.0)
     assert np.asarray(scene.handles["/robots/home"].batched_positions)[0][0] == pytest.approx(-3.0)
+
+
+@pytest.mark.skipif(not CSV.exists(), reason=f"the match data is absent: {CSV} (shared/data)")
+def test_ball_and_trails_from_the_real_match(server):
+    poses = spl_status.poses(spl_status.read(CSV), home_team=5)
+    scene = PitchScene(server, params(), poses)
+    seen = [t for t in range(60, 600, 20) if scene.ball_at(float(t)) is not None]
+    assert len(seen) > 10  # the robots see the ball most of the time
+    x, y = scene.ball_at(float(seen[0]))
+    assert -5.5 < x < 5.5 and -3.7 < y < 3.7  # on the carpet
+    segs, colours = scene.trails(300.0)
+    assert segs.shape[1:] == (2, 3) and len(segs) > 20 and colours.shape == segs.shape
+    scene.show(300.0)
+    assert scene.handles["/ball"].visible and scene.handles["/trails"] is not None

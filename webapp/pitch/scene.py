@@ -7,6 +7,7 @@ Updating the robots is one batched update per team inside `server.atomic()`.
 from __future__ import annotations
 
 import bisect
+import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 
@@ -15,6 +16,8 @@ import numpy as np
 from webapp.pitch import geometry as g
 
 FIELD_GREEN, BORDER_GREEN, WHITE = (40, 130, 60), (28, 96, 44), (245, 245, 245)
+TRAIL_S = 5.0  # s of fading trail behind each robot
+BALL_MAX_AGE = 3.0  # s: an older sighting does not place the ball
 TEAM_COLOURS = {"home": (30, 80, 200), "away": (210, 40, 40)}
 
 
@@ -24,7 +27,7 @@ class PoseSeries:
 
     agent: str
     t: list[float] = field(default_factory=list)
-    rows: list[tuple] = field(default_factory=list)  # (x, y, theta, fallen)
+    rows: list[tuple] = field(default_factory=list)  # (x, y, theta, fallen, ball_age, ball_x, ball_y)
 
     def at(self, t: float) -> tuple | None:
         i = bisect.bisect_right(self.t, t) - 1
@@ -36,8 +39,12 @@ def series(poses: Iterable) -> dict[str, PoseSeries]:
     for p in sorted(poses, key=lambda p: (p.agent, p.t)):
         s = out.setdefault(p.agent, PoseSeries(p.agent))
         s.t.append(p.t)
-        s.rows.append((p.x, p.y, p.theta, p.fallen))
+        s.rows.append(_row(p))
     return out
+
+
+def _row(p) -> tuple:
+    return (p.x, p.y, p.theta, p.fallen, getattr(p, "ball_age", None), getattr(p, "ball_x", None), getattr(p, "ball_y", None))
 
 
 class PitchScene:
@@ -71,6 +78,9 @@ class PitchScene:
                 batched_positions=np.zeros((n, 3)), batched_colors=np.tile(TEAM_COLOURS[team], (n, 1)).astype(np.uint8))
             for agent in agents:
                 self.handles[f"/labels/{agent}"] = scene.add_label(f"/labels/{agent}", text=agent[1:], position=(0, 0, 0.75))
+        self.handles["/ball"] = scene.add_icosphere("/ball", radius=0.05, color=(255, 140, 0), position=(0, 0, 0.05), visible=False)
+        self.handles["/trails"] = None
+        self.behaviours: dict[str, str] = {}
 
     def _goal(self, side: str, sx: int) -> None:
         p, scene = self.p, self.server.scene
@@ -89,7 +99,7 @@ class PitchScene:
             s = self.series.get(p.agent)
             if s is not None and (not s.t or p.t > s.t[-1]):
                 s.t.append(p.t)
-                s.rows.append((p.x, p.y, p.theta, p.fallen))
+                s.rows.append(_row(p))
 
     def robot_states(self, t: float) -> dict[str, tuple[tuple, tuple, bool]]:
         """(position, wxyz, fallen) of each robot at t, in the home frame; penalized robots stand at the sideline."""
@@ -107,9 +117,53 @@ class PitchScene:
                 out[agent] = ((x, y, 0.06 if fallen else 0.0), g.lying_wxyz(theta) if fallen else g.yaw_wxyz(theta), fallen)
         return out
 
+    def ball_at(self, t: float) -> tuple[float, float] | None:
+        """Where the ball is, by the robot that saw it last: its position plus the ball turned by its heading."""
+        best = None
+        for team, agents in self.teams.items():
+            for agent in agents:
+                row = self.series[agent].at(t)
+                if row is None or row[4] is None or row[4] < 0 or row[3]:
+                    continue
+                age = row[4] + (t - self.series[agent].t[bisect.bisect_right(self.series[agent].t, t) - 1])
+                if best is None or age < best[0]:
+                    x, y, theta = row[0], row[1], row[2]
+                    bx = x + math.cos(theta) * row[5] - math.sin(theta) * row[6]
+                    by = y + math.sin(theta) * row[5] + math.cos(theta) * row[6]
+                    hx, hy, _ = g.to_home_frame(bx, by, 0.0, team == "home")
+                    best = (age, hx, hy)
+        return None if best is None or best[0] > BALL_MAX_AGE else (best[1], best[2])
+
+    def trails(self, t: float, seconds: float = TRAIL_S) -> np.ndarray:
+        """(n, 2, 3) segments of each robot's recent positions, for a fading trail."""
+        segs, colours = [], []
+        for team, agents in self.teams.items():
+            for agent in agents:
+                s = self.series[agent]
+                lo, hi = bisect.bisect_left(s.t, t - seconds), bisect.bisect_right(s.t, t)
+                pts = [g.to_home_frame(r[0], r[1], r[2], team == "home")[:2] for r in s.rows[lo:hi]]
+                for k, (a, b) in enumerate(zip(pts, pts[1:])):
+                    fade = (k + 1) / max(1, len(pts) - 1)
+                    segs.append([(a[0], a[1], 0.01), (b[0], b[1], 0.01)])
+                    base = np.array(TEAM_COLOURS[team])
+                    colours.append([tuple((base * fade + 40 * (1 - fade)).astype(int))] * 2)
+        return np.array(segs, dtype=np.float32).reshape(-1, 2, 3), np.array(colours, dtype=np.uint8).reshape(-1, 2, 3)
+
     def show(self, t: float) -> None:
         states = self.robot_states(t)
+        ball = self.ball_at(t)
+        segs, colours = self.trails(t)
         with self.server.atomic():
+            handle = self.handles["/ball"]
+            handle.visible = ball is not None
+            if ball is not None:
+                handle.position = (ball[0], ball[1], 0.05)
+            if self.handles["/trails"] is not None:
+                self.handles["/trails"].remove()
+                self.handles["/trails"] = None
+            if len(segs):
+                self.handles["/trails"] = self.server.scene.add_line_segments("/trails", points=segs, colors=colours,
+                                                                              thickness=2.0, thickness_units="screen")
             for team, agents in self.teams.items():
                 if not agents:
                     continue
@@ -118,4 +172,8 @@ class PitchScene:
                 handle.batched_wxyzs = np.array([states[a][1] for a in agents], dtype=np.float32)
                 for a in agents:
                     pos = states[a][0]
-                    self.handles[f"/labels/{a}"].position = (pos[0], pos[1], 0.75)
+                    label = self.handles[f"/labels/{a}"]
+                    label.position = (pos[0], pos[1], 0.75)
+                    text = a[1:] + (f" {self.behaviours[a]}" if a in self.behaviours else "")
+                    if label.text != text:
+                        label.text = text
