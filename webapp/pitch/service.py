@@ -38,8 +38,14 @@ class Viewer:
         self.playing = gui.add_checkbox("Play", initial_value=False)
         self.live = gui.add_checkbox("Live", initial_value=False)
         self.speed = gui.add_dropdown("Speed", options=list(SPEEDS), initial_value="1x")
+        self.recognise = gui.add_checkbox("Recognised behaviours", initial_value=True)
+        self.robot = gui.add_dropdown("Robot's beliefs", options=["none"], initial_value="none")
+        self.belief_text = gui.add_markdown("")
+        self.beliefs_t: float | None = None
         self.match.on_update(lambda _: self.load())
-        self.t.on_update(lambda _: self.scene and self.scene.show(self.t.value))
+        self.t.on_update(lambda _: self.scene and self._frame(self.t.value))
+        self.recognise.on_update(lambda _: self._behaviours(self.t.value, force=True))
+        self.robot.on_update(lambda _: self._behaviours(self.t.value, force=True))
         self.thread = threading.Thread(target=self._play, daemon=True)
         self.load()
         self.thread.start()
@@ -58,9 +64,36 @@ class Viewer:
         self.scene = PitchScene(self.client, params, poses)
         self.end = max((p.t for p in poses), default=0.0)
         self.t.max = max(self.end, 1.0)
+        agents = sorted({p.agent for p in poses})
+        self.robot.options = ["none", *agents]
+        self.robot.value = "none"
+        self.beliefs_t = None
         self.t.value = 0.0
-        self.scene.show(0.0)
+        self._frame(0.0)
         self._markers(match)
+
+    def _frame(self, t: float) -> None:
+        self._behaviours(t)
+        self.scene.show(t)
+
+    def _behaviours(self, t: float, force: bool = False) -> None:
+        """The coach's view: each robot's recognised behaviour, refreshed once per match second (and on a jump)."""
+        from webapp.recognition.online import beliefs, newest_model
+
+        if self.scene is None or (not force and self.beliefs_t is not None and 0 <= t - self.beliefs_t < 1.0):
+            return
+        self.beliefs_t = t
+        if not self.recognise.value:
+            self.scene.behaviours = {}
+            self.belief_text.content = ""
+        else:
+            with Session(self.service.engine) as session:
+                row = newest_model(session)
+                robot_beliefs = {} if row is None else beliefs(session, self.match_id, t, row)
+            self.scene.behaviours = behaviour_labels(robot_beliefs)
+            self.belief_text.content = belief_markdown(self.robot.value, robot_beliefs, row is not None)
+        if force:
+            self.scene.show(t)
 
     def _markers(self, match) -> None:
         """The monitor's landmarks and penalties as buttons that jump to their time."""
@@ -100,6 +133,23 @@ class Viewer:
             elif self.scene is not None and self.playing.value and self.t.value < self.end:
                 self.t.value = min(self.end, self.t.value + dt * SPEEDS[self.speed.value])
             time.sleep(FRAME_S)
+
+
+def behaviour_labels(robot_beliefs: dict[str, dict]) -> dict[str, str]:
+    """The text under each robot's number: its behaviour and how sure the recogniser is."""
+    return {a: f"{b['behaviour']} {b['confidence']:.0%}" for a, b in robot_beliefs.items()}
+
+
+def belief_markdown(robot: str, robot_beliefs: dict[str, dict], have_model: bool) -> str:
+    if not have_model:
+        return "_No recognition model trained yet (Models page)._"
+    if robot == "none":
+        return ""
+    b = robot_beliefs.get(robot)
+    if b is None:
+        return f"**{robot}**: no recent track at this time."
+    rows = "\n".join(f"| {k} | {'#' * round(v * 20)} {v:.2f} |" for k, v in sorted(b["beliefs"].items(), key=lambda kv: -kv[1]))
+    return f"**{robot}**: {b['behaviour']} (margin {b['margin']})\n\n| behaviour | belief |\n|---|---|\n{rows}"
 
 
 class PitchService:

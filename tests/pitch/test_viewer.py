@@ -1,0 +1,54 @@
+"""A viewer's controls against a real viser server and the demo match: behaviours under the robots, one robot's
+beliefs, the match time moving the scene."""
+
+import pytest
+from sqlmodel import Session
+
+from webapp.demo import load_demo
+from webapp.pitch.service import PitchService, Viewer, belief_markdown
+
+viser = pytest.importorskip("viser")
+
+
+@pytest.fixture
+def viewer(client, app):
+    with Session(app.state.engine) as s:
+        match, _ = load_demo(s)
+    service = PitchService(app.state.engine, "127.0.0.1", 0)
+    # the server's own gui and scene stand in for one client's: the same handles, broadcast to every client
+    v = Viewer(service, service.server)
+    yield v, match.id
+    v.stop.set()
+    service.close()
+
+
+def test_recognised_behaviours_follow_the_match_time(viewer):
+    v, match_id = viewer
+    assert v.match_id == match_id
+    v.t.value = 60.0
+    early = dict(v.scene.behaviours)
+    assert {"b1", "b2", "b3", "b4", "b5"} <= set(early)
+    for text in early.values():
+        behaviour, confidence = text.rsplit(" ", 1)
+        assert behaviour in ("GoToOwnGoal", "GoToOppGoal", "undecided") and confidence.endswith("%")
+    assert v.scene.handles["/labels/b3"].text == "3 " + early["b3"]
+    v.t.value = 60.5  # within the same match second: the beliefs are not recomputed
+    assert v.beliefs_t == 60.0
+    v.t.value = 150.0
+    assert v.beliefs_t == 150.0 and v.scene.behaviours != early
+
+
+def test_one_robots_beliefs_and_switching_recognition_off(viewer):
+    v, _ = viewer
+    v.t.value = 60.0
+    v.robot.value = "b3"
+    text = v.belief_text.content
+    assert text.startswith("**b3**") and "GoToOwnGoal" in text and "GoToOppGoal" in text
+    v.recognise.value = False
+    assert v.scene.behaviours == {} and v.belief_text.content == ""
+    assert v.scene.handles["/labels/b3"].text == "3"
+
+
+def test_without_a_model_the_viewer_says_so():
+    assert "No recognition model" in belief_markdown("b3", {}, have_model=False)
+    assert "no recent track" in belief_markdown("b3", {}, have_model=True)
