@@ -33,6 +33,7 @@ test: setup
 bench: setup
 	$(BIN)/python bench/ingest.py
 	$(BIN)/python bench/monitor.py
+	$(BIN)/python bench/pitch.py
 
 clean:
 	rm -rf $(VENV) node_modules $(VENDOR) .stamp-python

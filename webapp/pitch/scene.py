@@ -151,29 +151,41 @@ class PitchScene:
 
     def show(self, t: float) -> None:
         states = self.robot_states(t)
-        ball = self.ball_at(t)
-        segs, colours = self.trails(t)
         with self.server.atomic():
-            handle = self.handles["/ball"]
-            handle.visible = ball is not None
-            if ball is not None:
-                handle.position = (ball[0], ball[1], 0.05)
-            if self.handles["/trails"] is not None:
-                self.handles["/trails"].remove()
-                self.handles["/trails"] = None
-            if len(segs):
-                self.handles["/trails"] = self.server.scene.add_line_segments("/trails", points=segs, colors=colours,
-                                                                              thickness=2.0, thickness_units="screen")
-            for team, agents in self.teams.items():
-                if not agents:
-                    continue
-                handle = self.handles[f"/robots/{team}"]
-                handle.batched_positions = np.array([states[a][0] for a in agents], dtype=np.float32)
-                handle.batched_wxyzs = np.array([states[a][1] for a in agents], dtype=np.float32)
-                for a in agents:
-                    pos = states[a][0]
-                    label = self.handles[f"/labels/{a}"]
-                    label.position = (pos[0], pos[1], 0.75)
-                    text = a[1:] + (f" {self.behaviours[a]}" if a in self.behaviours else "")
-                    if label.text != text:
-                        label.text = text
+            self._show_ball_and_trails(t)
+            self._show_robots(states)
+
+    def _show_ball_and_trails(self, t: float) -> None:
+        ball = self.ball_at(t)
+        handle = self.handles["/ball"]
+        handle.visible = ball is not None
+        if ball is not None:
+            handle.position = (ball[0], ball[1], 0.05)
+        segs, colours = self.trails(t)
+        key = hash((segs.tobytes(), colours.tobytes()))
+        if key == getattr(self, "_trail_key", None):
+            return  # the poses between frames did not change: nothing to resend
+        self._trail_key = key
+        if self.handles["/trails"] is not None:
+            self.handles["/trails"].remove()
+            self.handles["/trails"] = None
+        if len(segs):
+            self.handles["/trails"] = self.server.scene.add_line_segments("/trails", points=segs, colors=colours,
+                                                                          thickness=2.0, thickness_units="screen")
+
+    def _show_robots(self, states: dict) -> None:
+        for team, agents in self.teams.items():
+            if not agents:
+                continue
+            handle = self.handles[f"/robots/{team}"]
+            handle.batched_positions = np.array([states[a][0] for a in agents], dtype=np.float32)
+            handle.batched_wxyzs = np.array([states[a][1] for a in agents], dtype=np.float32)
+        self._show_labels(states)
+
+    def _show_labels(self, states: dict) -> None:
+        for a, (pos, _, _) in states.items():
+            label = self.handles[f"/labels/{a}"]
+            label.position = (pos[0], pos[1], 0.75)
+            text = a[1:] + (f" {self.behaviours[a]}" if a in self.behaviours else "")
+            if label.text != text:
+                label.text = text
