@@ -2,8 +2,9 @@
 websocket clients, against the same frames sent as one scene node per robot, in the same run.
 
 Reported: the server's cost per frame for the batched meshes and for the per-robot baseline, their ratio
-(batched / per-robot, lower is better), the share of the 33 ms frame budget the batched frame takes, and the
-bytes per second each client receives (all three must receive every frame's update). Run: `make bench` or
+(batched / per-robot, lower is better), the server process's share of one core while streaming (CPU time over
+wall time; the clients run in processes of their own, so it is the server's alone; goal at most 15%), and the
+bytes per second each client receives. Run: `make bench` or
 `.venv/bin/python bench/pitch.py`. Needs the match data in ../shared/data.
 """
 
@@ -14,7 +15,7 @@ import json
 import socket
 import statistics
 import sys
-import threading
+import multiprocessing as mp
 import time
 from pathlib import Path
 
@@ -38,29 +39,24 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
-class Client(threading.Thread):
-    """A websocket client speaking viser's protocol version; counts what it receives."""
-
-    def __init__(self, port: int):
-        super().__init__(daemon=True)
-        self.ws = connect(f"ws://127.0.0.1:{port}", subprotocols=[f"viser-v{viser.__version__}"], max_size=None)
-        self.bytes = self.messages = 0
-        self.done = threading.Event()
-
-    def run(self) -> None:
-        while not self.done.is_set():
-            try:
-                message = self.ws.recv(timeout=0.5)
-            except TimeoutError:
-                continue
-            except Exception:
-                return
-            self.bytes += len(message)
-            self.messages += 1
-
-    def close(self) -> None:
-        self.done.set()
-        self.ws.close()
+def client(port: int, ready, stop, out) -> None:
+    """A websocket client speaking viser's protocol version, in a process of its own; counts what it receives."""
+    ws = connect(f"ws://127.0.0.1:{port}", subprotocols=[f"viser-v{viser.__version__}"], max_size=None)
+    ready.set()
+    counted = 0
+    while True:
+        try:
+            message = ws.recv(timeout=0.2)
+        except TimeoutError:
+            message = None
+        except Exception:
+            break
+        if message is not None and stop.value == 0:
+            counted += len(message)  # only while streaming: not the initial scene
+        if stop.value == 2:
+            break
+    out.put(counted)
+    ws.close()
 
 
 class PerRobotScene(PitchScene):
@@ -86,15 +82,20 @@ class PerRobotScene(PitchScene):
 def run(scene_class, poses, params, seconds: float, start: float, clients: int) -> dict:
     port = free_port()
     server = viser.ViserServer(host="127.0.0.1", port=port, verbose=False)
+    ctx = mp.get_context("spawn")
+    phase, out = ctx.Value("i", 1), ctx.Queue()  # 1: connecting, 0: streaming, 2: done
     try:
         scene = scene_class(server, params, poses)
-        conns = [Client(port) for _ in range(clients)]
-        for c in conns:
-            c.start()
-        time.sleep(1.0)  # the initial scene reaches every client
-        before = [c.bytes for c in conns]
+        readies = [ctx.Event() for _ in range(clients)]
+        procs = [ctx.Process(target=client, args=(port, r, phase, out), daemon=True) for r in readies]
+        for p in procs:
+            p.start()
+        for r in readies:
+            r.wait(60)
+        time.sleep(1.5)  # the initial scene reaches every client
+        phase.value = 0
         costs, frames = [], int(seconds * FPS)
-        t0 = time.perf_counter()
+        cpu0, t0 = time.process_time(), time.perf_counter()
         for i in range(frames):
             began = time.perf_counter()
             scene.show(start + i / FPS)
@@ -102,14 +103,16 @@ def run(scene_class, poses, params, seconds: float, start: float, clients: int) 
             wait = t0 + (i + 1) / FPS - time.perf_counter()
             if wait > 0:
                 time.sleep(wait)
-        time.sleep(0.5)
-        wall = time.perf_counter() - t0
-        received = [c.bytes - b for c, b in zip(conns, before)]
-        for c in conns:
-            c.close()
+        time.sleep(0.3)  # the last frames leave the server's send loop
+        cpu, wall = time.process_time() - cpu0, time.perf_counter() - t0
+        phase.value = 2
+        received = [out.get(timeout=30) for _ in procs]
+        for p in procs:
+            p.join(10)
         return {"robots": sum(len(a) for a in scene.teams.values()), "frames": frames,
                 "frame_ms_median": statistics.median(costs) * 1000, "frame_ms_p95": float(np.percentile(costs, 95)) * 1000,
-                "achieved_fps": frames / (wall - 0.5), "bytes_per_s_per_client": [r / wall for r in received]}
+                "achieved_fps": frames / (wall - 0.3), "core_share": cpu / wall,
+                "bytes_per_s_per_client": [r / wall for r in received]}
     finally:
         server.stop()
 
@@ -129,12 +132,13 @@ def main() -> int:
     for name, r in (("batched meshes", batched), ("per-robot nodes", per_robot)):
         print(f"{name:16s} {r['robots']} robots, {r['frames']} frames to {args.clients} clients: frame median "
               f"{r['frame_ms_median']:.2f} ms, p95 {r['frame_ms_p95']:.2f} ms, {r['achieved_fps']:.1f} fps, "
+              f"{r['core_share']:.1%} of one core, "
               f"per client {', '.join(f'{b / 1024:.0f}' for b in r['bytes_per_s_per_client'])} KiB/s")
     print(f"ratio batched/per-robot frame cost: {batched['frame_ms_median'] / per_robot['frame_ms_median']:.2f}")
-    print(f"batched frame as share of the {1000 / FPS:.1f} ms budget: {batched['frame_ms_median'] * FPS / 1000:.2f}")
+    print(f"the server's share of one core while streaming (goal at most 15%): {batched['core_share']:.1%}")
     result = {"clients": args.clients, "fps": FPS, "batched": batched, "per_robot": per_robot,
               "ratio_batched_per_robot": batched["frame_ms_median"] / per_robot["frame_ms_median"],
-              "budget_share": batched["frame_ms_median"] * FPS / 1000}
+              "core_share": batched["core_share"], "goal_core_share": 0.15}
     out = ROOT / "bench" / "results"
     out.mkdir(exist_ok=True)
     (out / "pitch.json").write_text(json.dumps(result, indent=2))
