@@ -1,10 +1,12 @@
 """A viewer's controls against a real viser server and the demo match: behaviours under the robots, one robot's
 beliefs, the match time moving the scene."""
 
+import numpy as np
 import pytest
 from sqlmodel import Session
 
 from webapp.demo import load_demo
+from webapp.pitch.scene import UNDECIDED_COLOUR, behaviour_colour
 from webapp.pitch.service import PitchService, Viewer, belief_markdown
 
 viser = pytest.importorskip("viser")
@@ -28,10 +30,19 @@ def test_recognised_behaviours_follow_the_match_time(viewer):
     v.t.value = 60.0
     early = dict(v.scene.behaviours)
     assert {"b1", "b2", "b3", "b4", "b5"} <= set(early)
-    for text in early.values():
-        behaviour, confidence = text.rsplit(" ", 1)
-        assert behaviour in ("GoToOwnGoal", "GoToOppGoal", "undecided") and confidence.endswith("%")
-    assert v.scene.handles["/labels/b3"].text == "3 " + early["b3"]
+    for behaviour, confidence in early.values():
+        assert behaviour in ("GoToOwnGoal", "GoToOppGoal", "undecided") and 0 <= confidence <= 1
+    behaviour, confidence = early["b3"]
+    assert v.scene.handles["/labels/b3"].text == f"3 {behaviour} {confidence:.0%}"
+    pads = v.scene.handles["/behaviours"]
+    everyone = [a for team in v.scene.teams.values() for a in team]
+    assert pads.visible
+    colours = np.asarray(pads.batched_colors)
+    for i, agent in enumerate(everyone):  # each pad in its robot's behaviour colour, under the robot
+        expected = behaviour_colour(early[agent][0]) if agent in early else UNDECIDED_COLOUR
+        assert tuple(colours[i]) == expected
+    home = np.asarray(v.scene.handles["/robots/home"].batched_positions)
+    assert np.allclose(np.asarray(pads.batched_positions)[: len(home), :2], home[:, :2])
     v.t.value = 60.5  # within the same match second: the beliefs are not recomputed
     assert v.beliefs_t == 60.0
     v.t.value = 150.0
@@ -46,9 +57,14 @@ def test_one_robots_beliefs_and_switching_recognition_off(viewer):
     assert text.startswith("**b3**") and "GoToOwnGoal" in text and "GoToOppGoal" in text
     v.recognise.value = False
     assert v.scene.behaviours == {} and v.belief_text.content == ""
-    assert v.scene.handles["/labels/b3"].text == "3"
+    assert v.scene.handles["/labels/b3"].text == "3" and not v.scene.handles["/behaviours"].visible
 
 
 def test_without_a_model_the_viewer_says_so():
     assert "No recognition model" in belief_markdown("b3", {}, have_model=False)
     assert "no recent track" in belief_markdown("b3", {}, have_model=True)
+
+
+def test_the_demo_models_behaviours_have_colours_of_their_own():
+    colours = {behaviour_colour(b) for b in ("GoToOwnGoal", "GoToOppGoal", "undecided")}
+    assert len(colours) == 3

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import bisect
 import math
+import zlib
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 
@@ -19,6 +20,15 @@ FIELD_GREEN, BORDER_GREEN, WHITE = (40, 130, 60), (28, 96, 44), (245, 245, 245)
 TRAIL_S = 5.0  # s of fading trail behind each robot
 BALL_MAX_AGE = 3.0  # s: an older sighting does not place the ball
 TEAM_COLOURS = {"home": (30, 80, 200), "away": (210, 40, 40)}
+# a behaviour's colour comes from its name, so it stays the same across matches and models
+BEHAVIOUR_PALETTE = [(250, 210, 40), (170, 60, 220), (40, 200, 200), (250, 130, 180), (140, 230, 90), (255, 255, 255)]
+UNDECIDED_COLOUR = (120, 120, 120)
+
+
+def behaviour_colour(behaviour: str) -> tuple[int, int, int]:
+    if behaviour == "undecided":
+        return UNDECIDED_COLOUR
+    return BEHAVIOUR_PALETTE[zlib.crc32(behaviour.encode()) % len(BEHAVIOUR_PALETTE)]
 
 
 @dataclass
@@ -80,7 +90,14 @@ class PitchScene:
                 self.handles[f"/labels/{agent}"] = scene.add_label(f"/labels/{agent}", text=agent[1:], position=(0, 0, 0.75))
         self.handles["/ball"] = scene.add_icosphere("/ball", radius=0.05, color=(255, 140, 0), position=(0, 0, 0.05), visible=False)
         self.handles["/trails"] = None
-        self.behaviours: dict[str, str] = {}
+        everyone = [a for agents in self.teams.values() for a in agents]
+        if everyone:
+            pad_v, pad_f = g.box_mesh(0.36, 0.36, 0.006, cz=0.004)
+            self.handles["/behaviours"] = scene.add_batched_meshes_simple(
+                "/behaviours", pad_v, pad_f, batched_wxyzs=np.tile((1.0, 0, 0, 0), (len(everyone), 1)),
+                batched_positions=np.zeros((len(everyone), 3)),
+                batched_colors=np.tile(UNDECIDED_COLOUR, (len(everyone), 1)).astype(np.uint8), visible=False)
+        self.behaviours: dict[str, tuple[str, float]] = {}  # agent: (recognised behaviour, confidence)
 
     def _goal(self, side: str, sx: int) -> None:
         p, scene = self.p, self.server.scene
@@ -181,11 +198,28 @@ class PitchScene:
             handle.batched_positions = np.array([states[a][0] for a in agents], dtype=np.float32)
             handle.batched_wxyzs = np.array([states[a][1] for a in agents], dtype=np.float32)
         self._show_labels(states)
+        self._show_behaviour_pads(states)
+
+    def _show_behaviour_pads(self, states: dict) -> None:
+        """A pad under each robot in its recognised behaviour's colour (hidden with no recognition)."""
+        pads = self.handles.get("/behaviours")
+        if pads is None:
+            return
+        pads.visible = bool(self.behaviours)
+        if not self.behaviours:
+            return
+        agents = [a for team in self.teams.values() for a in team]
+        pads.batched_positions = np.array([(states[a][0][0], states[a][0][1], 0.0) for a in agents], dtype=np.float32)
+        colours = np.array([behaviour_colour(self.behaviours[a][0]) if a in self.behaviours else UNDECIDED_COLOUR
+                            for a in agents], dtype=np.uint8)
+        if not np.array_equal(colours, getattr(self, "_pad_colours", None)):
+            pads.batched_colors = colours
+            self._pad_colours = colours
 
     def _show_labels(self, states: dict) -> None:
         for a, (pos, _, _) in states.items():
             label = self.handles[f"/labels/{a}"]
             label.position = (pos[0], pos[1], 0.75)
-            text = a[1:] + (f" {self.behaviours[a]}" if a in self.behaviours else "")
+            text = a[1:] + (f" {self.behaviours[a][0]} {self.behaviours[a][1]:.0%}" if a in self.behaviours else "")
             if label.text != text:
                 label.text = text

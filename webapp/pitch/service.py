@@ -135,9 +135,9 @@ class Viewer:
             time.sleep(FRAME_S)
 
 
-def behaviour_labels(robot_beliefs: dict[str, dict]) -> dict[str, str]:
-    """The text under each robot's number: its behaviour and how sure the recogniser is."""
-    return {a: f"{b['behaviour']} {b['confidence']:.0%}" for a, b in robot_beliefs.items()}
+def behaviour_labels(robot_beliefs: dict[str, dict]) -> dict[str, tuple[str, float]]:
+    """What the scene shows of each robot's recognition: its behaviour and how sure the recogniser is."""
+    return {a: (b["behaviour"], b["confidence"]) for a, b in robot_beliefs.items()}
 
 
 def belief_markdown(robot: str, robot_beliefs: dict[str, dict], have_model: bool) -> str:
