@@ -55,6 +55,14 @@ def test_one_robots_beliefs_and_switching_recognition_off(viewer):
     v.robot.value = "b3"
     text = v.belief_text.content
     assert text.startswith("**b3**") and "GoToOwnGoal" in text and "GoToOppGoal" in text
+    for t in (61.0, 62.0, 63.0):
+        v.t.value = t
+    assert [h[0] for h in v.history] == [60.0, 61.0, 62.0, 63.0]
+    times, *series = v.plot.data
+    assert list(times) == [60.0, 61.0, 62.0, 63.0] and len(series) == 2
+    assert all(abs(a + b - 1) < 0.01 for a, b in zip(*series))  # beliefs over the two behaviours sum to one
+    v.t.value = 120.0  # a jump starts the plot afresh
+    assert len(v.history) == 1 and v.plot is None
     v.recognise.value = False
     assert v.scene.behaviours == {} and v.belief_text.content == ""
     assert v.scene.handles["/labels/b3"].text == "3" and not v.scene.handles["/behaviours"].visible

@@ -11,10 +11,12 @@ import logging
 import threading
 import time
 
+import numpy as np
+
 from sqlmodel import Session, col, select
 
 from webapp.models import Match, Pose
-from webapp.pitch.scene import PitchScene
+from webapp.pitch.scene import PitchScene, behaviour_colour
 from webapp.society.spec import load_society
 
 log = logging.getLogger("touchline.pitch")
@@ -92,8 +94,30 @@ class Viewer:
                 robot_beliefs = {} if row is None else beliefs(session, self.match_id, t, row)
             self.scene.behaviours = behaviour_labels(robot_beliefs)
             self.belief_text.content = belief_markdown(self.robot.value, robot_beliefs, row is not None)
+            self._belief_history(t, robot_beliefs.get(self.robot.value))
         if force:
             self.scene.show(t)
+
+    def _belief_history(self, t: float, robot: dict | None) -> None:
+        """The chosen robot's beliefs over the last minute of match time, as a plot (a jump starts it afresh)."""
+        from viser import uplot
+
+        history = getattr(self, "history", [])
+        if robot is None or (history and (self.robot.value != self.history_of or not 0 < t - history[-1][0] <= 5.0)):
+            history = []
+        if robot is not None:
+            history = [*history, (t, robot["beliefs"])][-60:]
+        self.history, self.history_of = history, self.robot.value
+        if getattr(self, "plot", None) is not None:
+            self.plot.remove()
+            self.plot = None
+        if len(history) < 2:
+            return
+        names = sorted(history[-1][1])
+        data = (np.array([h[0] for h in history]), *(np.array([h[1].get(n, 0.0) for h in history]) for n in names))
+        series = (uplot.Series(label="t (s)"), *(uplot.Series(label=n, stroke="rgb({},{},{})".format(*behaviour_colour(n)), width=2)
+                                                  for n in names))
+        self.plot = self.client.gui.add_uplot(data, series, title=f"{self.robot.value}: beliefs over time", aspect=2.0)
 
     def _markers(self, match) -> None:
         """The monitor's landmarks and penalties as buttons that jump to their time."""
