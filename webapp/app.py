@@ -71,7 +71,8 @@ def create_app(settings: Settings | None = None, migrate: bool = True) -> FastAP
             from webapp.pitch.service import PitchService
 
             try:
-                app.state.pitch = PitchService(app.state.engine, settings.host, settings.viewer_port)
+                # on the loopback only: viewers reach it through the app's /viewer relay, behind the login
+                app.state.pitch = PitchService(app.state.engine, "127.0.0.1", settings.viewer_port)
             except OSError as exc:
                 logging.getLogger("touchline.pitch").error("the 3D viewer could not start on port %s: %s", settings.viewer_port, exc)
         app.state.coach_listener = None

@@ -12,7 +12,7 @@ class Settings(BaseSettings):
     database_url: str = Field(default="sqlite:///./touchline.db", description="SQLAlchemy URL of the match store")
     host: str = Field(default="127.0.0.1", description="address the web app binds to")
     port: int = Field(default=8000, ge=0, le=65535, description="port of the web app")
-    viewer_port: int = Field(default=8080, ge=-1, le=65535, description="port of the 3D viewer (viser); 0: any free port; -1: none")
+    viewer_port: int = Field(default=0, ge=-1, le=65535, description="loopback port of the 3D viewer's viser server, relayed at /viewer; 0: any free port; -1: off")
     secret_key: str | None = Field(default=None, description="signs session cookies; made and kept in the store when not given")
     login_attempts: int = Field(default=5, ge=1, description="failed logins per user and address before a pause")
     login_window_seconds: float = Field(default=300, gt=0, description="the window the failed logins are counted in")

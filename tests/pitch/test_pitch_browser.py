@@ -38,6 +38,7 @@ def test_the_3d_view_renders_the_pitch(_playwright, db_url, tmp_path, admin_toke
         page.goto(f"{server.url}/matches/{mid}")
         frame = page.locator("#pitch-frame")
         frame.scroll_into_view_if_needed()
+        assert frame.get_attribute("src") == "/viewer/"  # one origin: the viewer's websocket goes through the app
         page.frame_locator("#pitch-frame").locator("canvas").first.wait_for(timeout=30_000)
         page.wait_for_timeout(6000)
         shot = tmp_path / "pitch.png"

@@ -1,8 +1,8 @@
 """The viser server of the dashboard: started and stopped with the app, one scene per connected viewer.
 
 Each viewer chooses a match and a time; the scene replays it (play and pause, 1x to 16x) or follows it live,
-at up to 30 Hz. The share button is hidden: it would open a tunnel to an outside service. The viewer is served
-on its own port (TOUCHLINE_VIEWER_PORT), bound to the app's host; the match page embeds it in a frame.
+at up to 30 Hz. The share button is hidden: it would open a tunnel to an outside service. The viser server
+listens on the loopback only (TOUCHLINE_VIEWER_PORT); browsers reach it through the app's /viewer relay.
 """
 
 from __future__ import annotations

@@ -4,7 +4,7 @@ from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 CSP = ("default-src 'self'; img-src 'self' data: blob:; style-src 'self'; script-src 'self'; connect-src 'self'; "
        "frame-ancestors 'none'; base-uri 'self'; form-action 'self'")
-# The 3D view is the one page meant to sit in a frame: the match page embeds it from the same origin.
+# The 3D view is the one page meant to sit in a frame: the match page embeds /viewer/ from the same origin.
 FRAMED_PREFIXES = ("/viewer",)
 
 
@@ -17,16 +17,14 @@ class SecurityHeaders:
             await self.app(scope, receive, send)
             return
         framed = scope.get("path", "").startswith(FRAMED_PREFIXES)
-        frame_src = _viewer_origin(scope)
 
         async def send_with_headers(message: Message) -> None:
             if message["type"] == "http.response.start":
                 headers = list(message.get("headers", []))
                 csp = CSP.replace("frame-ancestors 'none'", "frame-ancestors 'self'") if framed else CSP
-                if frame_src:
-                    csp += f"; frame-src 'self' {frame_src}"
-                if scope.get("path", "").startswith("/docs") or scope.get("path", "").endswith("/pitch.viser"):
-                    csp = ""  # the API explorer and viser's player page bring their own scripts and styles
+                path = scope.get("path", "")
+                if path.startswith("/docs") or path.endswith("/pitch.viser") or path == "/viewer/":
+                    csp = ""  # the API explorer and viser's client and player pages bring their own scripts and styles
                 extra = [(b"x-content-type-options", b"nosniff"), (b"referrer-policy", b"same-origin"),
                          (b"x-frame-options", b"SAMEORIGIN" if framed else b"DENY")]
                 if csp:
@@ -36,12 +34,3 @@ class SecurityHeaders:
 
         await self.app(scope, receive, send_with_headers)
 
-
-def _viewer_origin(scope: Scope) -> str:
-    """The 3D viewer's own origin (its port on the host the page was asked from), which pages may frame."""
-    app = scope.get("app")
-    pitch = getattr(getattr(app, "state", None), "pitch", None)
-    if pitch is None:
-        return ""
-    host = dict(scope.get("headers", [])).get(b"host", b"127.0.0.1").decode().rsplit(":", 1)[0]
-    return f"http://{host}:{pitch.port}"

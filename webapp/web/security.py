@@ -40,7 +40,7 @@ class Forbidden(Exception):
         self.loc = loc or []
 
 
-def serializer(request: Request, session: Session) -> URLSafeSerializer:
+def serializer(request, session: Session) -> URLSafeSerializer:
     key = getattr(request.app.state, "secret_key", None)
     if key is None:
         key = accounts.secret_key(session, request.app.state.settings.secret_key)
@@ -63,17 +63,20 @@ async def get_principal(request: Request, session: SessionDep) -> Principal:
             raise Unauthorized("the bearer token is unknown or revoked")
         principal = found
     elif SESSION_COOKIE in request.cookies:
-        try:
-            key = serializer(request, session).loads(request.cookies[SESSION_COOKIE])
-        except BadSignature:
-            key = None
-        found = accounts.principal_from_session(session, key) if isinstance(key, str) else None
-        if found is not None:
-            principal = found
+        principal = principal_from_cookie(request, session) or principal
     if principal.via == "session" and request.method in UNSAFE:
         await _check_csrf(request, principal)
     request.state.principal = principal
     return principal
+
+
+def principal_from_cookie(connection, session: Session) -> Principal | None:
+    """The signed-in account of a request's or a websocket's session cookie, if it is valid."""
+    try:
+        key = serializer(connection, session).loads(connection.cookies.get(SESSION_COOKIE, ""))
+    except BadSignature:
+        key = None
+    return accounts.principal_from_session(session, key) if isinstance(key, str) else None
 
 
 async def _check_csrf(request: Request, principal: Principal) -> None:

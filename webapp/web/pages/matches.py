@@ -62,7 +62,7 @@ def match_page(
     match = store.get_match(session, match_id)
     events = store.list_events(session, match_id, before_seq=before_seq, limit=PAGE, newest_first=True)
     pitch = getattr(request.app.state, "pitch", None)
-    viewer = f"http://{request.url.hostname}:{pitch.port}/" if pitch is not None else None
+    viewer = "/viewer/" if pitch is not None else None  # the viewer through the dashboard's own origin
     return render(
         request,
         "matches/get.html",

@@ -1,0 +1,74 @@
+"""The 3D viewer from the dashboard's own origin: viser's client page, and its websocket relayed to the viser
+server, so one port serves everything and the dashboard's login covers the 3D view."""
+
+from __future__ import annotations
+
+import asyncio
+from pathlib import Path
+
+from fastapi import APIRouter, WebSocket
+from fastapi.responses import FileResponse, HTMLResponse
+from sqlmodel import Session
+from starlette.requests import Request
+from websockets.asyncio.client import connect
+
+from webapp.web.security import principal_from_cookie
+
+router = APIRouter()  # the page: behind the login like every page
+socket = APIRouter()  # the websocket: it checks the session cookie itself (page dependencies read an HTTP request)
+LOG_IN_FIRST = 4401  # a websocket close code in the application range
+
+
+def _client_page() -> Path:
+    import viser
+
+    return Path(viser.__file__).parent / "client" / "build" / "index.html"
+
+
+@router.get("/viewer/")
+def viewer_page(request: Request):
+    if getattr(request.app.state, "pitch", None) is None:
+        return HTMLResponse("<p>The 3D viewer is off (TOUCHLINE_VIEWER_PORT=-1).</p>", status_code=503)
+    return FileResponse(_client_page(), media_type="text/html; charset=utf-8")
+
+
+def _upstream(app) -> str:
+    return f"ws://127.0.0.1:{app.state.pitch.port}"
+
+
+@socket.websocket("/viewer")
+async def viewer_socket(websocket: WebSocket) -> None:
+    app = websocket.app
+    if getattr(app.state, "pitch", None) is None:
+        await websocket.close(code=1013, reason="the 3D viewer is off")
+        return
+    with Session(app.state.engine) as session:
+        principal = principal_from_cookie(websocket, session)
+    if principal is None:
+        await websocket.close(code=LOG_IN_FIRST, reason="log in to the dashboard first")
+        return
+    protocols = [p.strip() for p in websocket.headers.get("sec-websocket-protocol", "").split(",") if p.strip()]
+    async with connect(_upstream(app), subprotocols=protocols or None, max_size=None, compression=None) as upstream:
+        await websocket.accept(subprotocol=upstream.subprotocol)
+
+        async def to_viewer() -> None:
+            async for message in upstream:
+                if isinstance(message, bytes):
+                    await websocket.send_bytes(message)
+                else:
+                    await websocket.send_text(message)
+
+        async def to_viser() -> None:
+            while True:
+                message = await websocket.receive()
+                if message["type"] == "websocket.disconnect":
+                    return
+                if message.get("bytes") is not None:
+                    await upstream.send(message["bytes"])
+                elif message.get("text") is not None:
+                    await upstream.send(message["text"])
+
+        tasks = [asyncio.create_task(to_viewer()), asyncio.create_task(to_viser())]
+        _, pending = await asyncio.wait(tasks, return_when=asyncio.FIRST_COMPLETED)
+        for task in pending:
+            task.cancel()
