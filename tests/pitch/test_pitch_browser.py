@@ -43,12 +43,21 @@ def test_the_3d_view_renders_the_pitch(_playwright, db_url, tmp_path, admin_toke
         page.wait_for_timeout(6000)
         shot = tmp_path / "pitch.png"
         frame.screenshot(path=str(shot))
+        # the match's recording, played in the same viewer
+        page.click("#play-recording")
+        page.wait_for_timeout(1000)
+        assert "playbackPath=" in page.frame("pitch-view").url
+        page.frame_locator("#pitch-frame").locator("canvas").first.wait_for(timeout=30_000)
+        page.wait_for_timeout(6000)
+        replay = tmp_path / "replay.png"
+        frame.screenshot(path=str(replay))
         browser.close()
-    pixels = np.asarray(Image.open(shot).convert("RGB")).reshape(-1, 3).astype(int)
+    for image in (shot, replay):
+        _check_pitch_pixels(Image.open(image))
 
-    def share(colour, tolerance=45):
-        return float((np.abs(pixels - colour).sum(axis=1) < tolerance).mean())
 
+def _check_pitch_pixels(image):
+    pixels = np.asarray(image.convert("RGB")).reshape(-1, 3).astype(int)
     greens = ((pixels[:, 1] > pixels[:, 0] + 30) & (pixels[:, 1] > pixels[:, 2] + 20)).mean()
     blues = ((pixels[:, 2] > pixels[:, 0] + 60) & (pixels[:, 2] > pixels[:, 1] + 30)).mean()
     reds = ((pixels[:, 0] > pixels[:, 1] + 60) & (pixels[:, 0] > pixels[:, 2] + 60)).mean()
