@@ -34,6 +34,7 @@ bench: setup
 	$(BIN)/python bench/ingest.py
 	$(BIN)/python bench/monitor.py
 	$(BIN)/python bench/pitch.py
+	$(BIN)/python bench/recognition.py
 
 clean:
 	rm -rf $(VENV) node_modules $(VENDOR) .stamp-python

@@ -1,0 +1,86 @@
+"""Recognition benchmark: the Markov chain against hmmlearn's Gaussian HMM (one per behaviour) on the same
+windows of the real match's first half, in the same run.
+
+Reported, each as a ratio chain / HMM (lower is better for times, higher for throughput): training time on
+the half, the online update cost per new sample (a robot's posterior over its newest transitions as each pose
+arrives), and classification throughput (windows per second). Run: `make bench` or
+`.venv/bin/python bench/recognition.py`. Needs the match data in ../shared/data and the dev extra (hmmlearn).
+"""
+
+from __future__ import annotations
+
+import json
+import statistics
+import sys
+import time
+from pathlib import Path
+
+from webapp.ingest import spl_status
+from webapp.recognition.evaluate import SEEN_S, seen
+from webapp.recognition.labels import tracks_from_poses, windows
+from webapp.recognition.model import Grid, MarkovChainClassifier
+from webapp.recognition.peers import HmmPeer
+from webapp.society.spec import load_society
+
+ROOT = Path(__file__).resolve().parents[1]
+CSV = ROOT.parent / "shared" / "data" / "spl-rc2023-bhuman-htwk" / "first-half.csv"
+REPEATS = 5
+
+
+def timed(fn, repeats: int = REPEATS) -> float:
+    """The median wall time of fn over a few runs."""
+    times = []
+    for _ in range(repeats):
+        began = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - began)
+    return statistics.median(times)
+
+
+def main() -> int:
+    if not CSV.exists():
+        print(f"skipped: the match data is absent ({CSV})")
+        return 0
+    params = load_society().parameters
+    goal_x, length, width = params["fieldLength"].value / 2, params["fieldLength"].value, params["fieldWidth"].value
+    tracks = tracks_from_poses(spl_status.poses(spl_status.read(CSV), home_team=5))
+    found = windows(tracks, goal_x)
+    examples = [(seen(w), w.label) for w in found]
+    print(f"{len(found)} windows from {len(tracks)} tracks")
+
+    def chain():
+        return MarkovChainClassifier(goal_x, Grid(4, 2, length, width)).fit(examples)
+
+    def hmm():
+        return HmmPeer(goal_x).fit(examples)
+
+    train = {"chain": timed(chain), "hmm": timed(hmm)}
+    ours, peer = chain(), hmm()
+    seen_n = int(SEEN_S / 0.3)
+    # online: as each sample of the longest track arrives, the posterior over the newest transitions
+    longest = max(tracks, key=len)
+    steps = range(seen_n + 1, len(longest))
+    online = {"chain": timed(lambda: [ours.beliefs(longest.slice(i - seen_n - 1, i), window=seen_n) for i in steps], 3) / len(steps),
+              "hmm": timed(lambda: [peer.predict(longest.slice(i - seen_n - 1, i)) for i in steps], 3) / len(steps)}
+    tracks_seen = [track for track, _ in examples]
+    classify = {"chain": len(tracks_seen) / timed(lambda: [ours.classify(t) for t in tracks_seen]),
+                "hmm": len(tracks_seen) / timed(lambda: [peer.predict(t) for t in tracks_seen])}
+    result = {"windows": len(found), "online_samples": len(steps),
+              "train_s": train, "online_update_ms": {k: v * 1000 for k, v in online.items()}, "classify_per_s": classify,
+              "ratio": {"train_time": train["chain"] / train["hmm"], "online_update_cost": online["chain"] / online["hmm"],
+                        "classify_throughput": classify["chain"] / classify["hmm"]}}
+    print(f"training on the half: chain {train['chain'] * 1000:.1f} ms, HMM {train['hmm'] * 1000:.1f} ms, "
+          f"ratio {result['ratio']['train_time']:.2f}")
+    print(f"online update per sample ({len(steps)} samples): chain {online['chain'] * 1e6:.0f} us, "
+          f"HMM {online['hmm'] * 1e6:.0f} us, ratio {result['ratio']['online_update_cost']:.2f}")
+    print(f"classification: chain {classify['chain']:,.0f} windows/s, HMM {classify['hmm']:,.0f} windows/s, "
+          f"ratio {result['ratio']['classify_throughput']:.2f}")
+    out = ROOT / "bench" / "results"
+    out.mkdir(exist_ok=True)
+    (out / "recognition.json").write_text(json.dumps(result, indent=2))
+    print("written to bench/results/recognition.json")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
