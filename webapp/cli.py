@@ -210,11 +210,13 @@ def _recognition_evaluate(args) -> int:
     from webapp.recognition.labels import tracks_from_poses, windows
     from webapp.society.spec import load_society
 
-    if args.task != "recognise":
-        print(f"task {args.task}: not built yet (recognise is)", file=sys.stderr)
+    if args.task == "anticipate":
+        print(f"task {args.task}: not built yet (recognise and role are)", file=sys.stderr)
         return 2
     params = load_society(args.rule_set).parameters
     goal_x, length, width = params["fieldLength"].value / 2, params["fieldLength"].value, params["fieldWidth"].value
+    if args.task == "role":
+        return _role_evaluate(args, goal_x, length, width)
 
     def load(paths):
         out = []
@@ -243,6 +245,30 @@ def _recognition_evaluate(args) -> int:
                 m = r[model]
                 precision = ", ".join(f"{c} {v['precision']:.3f}" for c, v in m["classes"].items())
                 print(f"{name:16} {model:13} precision {precision}; macro-F1 {m['macro_f1']:.3f}; undecided {m['undecided']:.1%}")
+    return 0
+
+
+def _role_evaluate(args, goal_x: float, length: float, width: float) -> int:
+    import json
+
+    from webapp.ingest import spl_status
+    from webapp.recognition import evaluate as ev
+    from webapp.recognition.labels import role_windows, tracks_from_poses
+
+    found = []
+    for i, path in enumerate(args.train + (args.test or [])):
+        print(f"reading {path} ({i + 1}/{len(args.train) + len(args.test or [])})", file=sys.stderr, flush=True)
+        found += [w.__class__(f"{path.stem}:{w.agent}", w.track, w.label, w.start)
+                  for w in role_windows(tracks_from_poses(spl_status.poses(spl_status.read(path), args.home_team)))]
+    report = {"task": "role", "split": "leave one robot out", **ev.evaluate_role(found, goal_x, length, width)}
+    if args.json:
+        print(json.dumps(report, indent=2))
+    else:
+        print(f"{report['windows']} windows of {len(report['robots'])} robots, leaving one robot out at a time")
+        for model in ("markov_chain", "goal_distance", "naive_floor"):
+            m = report[model]
+            per = "; ".join(f"{c} precision {v['precision']:.3f} recall {v['recall']:.3f}" for c, v in m["classes"].items())
+            print(f"{model:14} {per}; macro-F1 {m['macro_f1']:.3f}; undecided {m['undecided']:.1%}")
     return 0
 
 

@@ -86,3 +86,30 @@ def test_evaluate_on_the_real_first_half():
     for model in ("markov_chain", "naive_floor"):
         assert 0.5 < split[model]["classes"][OPP]["precision"] <= 1.0
     assert len([k for k in report["runs"] if k.startswith("fold")]) == 5
+
+
+def test_role_labels_from_the_jersey():
+    from webapp.recognition.labels import FIELD_PLAYER, GOALKEEPER, role_of, role_windows
+
+    assert role_of("b1") == GOALKEEPER and role_of("first-half:o1") == GOALKEEPER
+    assert role_of("b11") == FIELD_PLAYER and role_of("o3") == FIELD_PLAYER
+    t = np.arange(0, 40, T.STEP)
+    track = T.Track("b1", t, np.full_like(t, -4000.0), np.zeros_like(t), np.zeros_like(t))
+    found = role_windows([track])
+    assert found and all(w.label == GOALKEEPER and len(w.track) == 101 for w in found)
+    assert [w.start for w in found[:2]] == pytest.approx([0.0, 3.0])
+
+
+@pytest.mark.skipif(not CSV.exists(), reason=f"the match data is absent: {CSV} (shared/data)")
+def test_role_evaluation_on_the_real_first_half():
+    exe = str(Path(sys.executable).with_name("touchline"))
+    out = subprocess.run([exe, "recognition", "evaluate", "--task", "role", "--train", str(CSV), "--json"],
+                         capture_output=True, text=True, check=True).stdout
+    report = json.loads(out)
+    assert report["split"] == "leave one robot out" and len(report["robots"]) == 14
+    for model in ("markov_chain", "goal_distance", "naive_floor"):
+        classes = report[model]["classes"]
+        assert classes["goalkeeper"]["support"] > 50 and classes["field-player"]["support"] > 500
+        assert sum(v["support"] for v in classes.values()) == report["windows"]
+    # the goal-distance threshold finds most goalkeeper windows, on robots it never saw
+    assert report["goal_distance"]["classes"]["goalkeeper"]["recall"] > 0.9

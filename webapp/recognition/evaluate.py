@@ -86,3 +86,36 @@ def evaluate_recognise(train: Sequence[Window], test: Sequence[Window], goal_x: 
             "margins": {"median": float(np.median(margins)) if margins else None},
             "train_windows": len(train), "test_windows": len(test),
             "test_robots": sorted({w.agent for w in test})}
+
+
+def evaluate_role(windows: Sequence[Window], goal_x: float, length: float, width: float) -> dict:
+    """Goalkeeper or field player from a 30-s window, leaving one robot out at a time (every robot, the two
+    goalkeepers among them, is tested once by models that never saw it); the predictions of all folds are
+    pooled into one set of metrics."""
+    from webapp.recognition.labels import FIELD_PLAYER, GOALKEEPER
+
+    classes = (GOALKEEPER, FIELD_PLAYER)
+    truth, predicted = [], {"markov_chain": [], "goal_distance": [], "naive_floor": []}
+    robots = sorted({w.agent for w in windows})
+    for robot in robots:
+        train = [w for w in windows if w.agent != robot]
+        test = [w for w in windows if w.agent == robot]
+        if not test or len({w.label for w in train}) < 2:
+            continue
+        chain = MarkovChainClassifier(goal_x, Grid(4, 2, length, width), use_occupancy=True)
+        chain.fit([(w.track, w.label) for w in train])
+        own = {c: [_own_goal_distance(w.track, goal_x) for w in train if w.label == c] for c in classes}
+        threshold = (np.mean(own[GOALKEEPER]) + np.mean(own[FIELD_PLAYER])) / 2  # midway between the roles' means
+        centre = {c: np.mean([[w.track.x.mean(), w.track.y.mean()] for w in train if w.label == c], axis=0) for c in classes}
+        for w in test:
+            truth.append(w.label)
+            predicted["markov_chain"].append(chain.classify(w.track)[0])
+            predicted["goal_distance"].append(GOALKEEPER if _own_goal_distance(w.track, goal_x) < threshold else FIELD_PLAYER)
+            mean = np.array([w.track.x.mean(), w.track.y.mean()])
+            predicted["naive_floor"].append(min(classes, key=lambda c: float(np.linalg.norm(mean - centre[c]))))
+    return {**{name: metrics(truth, p, classes) for name, p in predicted.items()},
+            "windows": len(windows), "robots": robots}
+
+
+def _own_goal_distance(track: Track, goal_x: float) -> float:
+    return float(states(track, goal_x)[:, 0].mean())

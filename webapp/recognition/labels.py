@@ -60,3 +60,20 @@ def tracks_from_poses(poses: Iterable, playing_only: bool = True) -> list[Track]
         t = np.array([r.t for r in rows])
         out += resample(agent, t, [r.x for r in rows], [r.y for r in rows], [r.theta for r in rows])
     return out
+
+
+GOALKEEPER, FIELD_PLAYER = "goalkeeper", "field-player"
+ROLE_WINDOW_S, ROLE_EVERY_S = 30.0, 3.0
+
+
+def role_of(agent: str) -> str:
+    """SPL: jersey 1 is the goalkeeper, every other number a field player (an agent key is a team letter and
+    its number, optionally after the recording's name and a colon)."""
+    return GOALKEEPER if agent.rsplit(":", 1)[-1][1:] == "1" else FIELD_PLAYER
+
+
+def role_windows(tracks: Iterable[Track]) -> list[Window]:
+    """30-s windows of each robot's play, one starting every 3 s, labelled with the robot's role."""
+    size, every = int(round(ROLE_WINDOW_S / STEP)) + 1, int(round(ROLE_EVERY_S / STEP))
+    return [Window(track.agent, track.slice(start, start + size), role_of(track.agent), float(track.t[start]))
+            for track in tracks for start in range(0, len(track) - size + 1, every)]
