@@ -25,7 +25,8 @@ import httpx
 
 from webapp.db import upgrade
 
-ROOT = Path(__file__).resolve().parents[1]
+from report import write_result  # bench/ is on the path when a benchmark runs as a script
+
 AGENTS = [f"b{n}" for n in range(1, 7)] + [f"o{n}" for n in range(1, 6)] + [f"h{n}" for n in range(1, 6)]
 ROBOTS = AGENTS[:11]
 
@@ -193,9 +194,7 @@ def main() -> int:
             print(f"app, {clients} client(s): poses {app['poses_per_s']:,.0f}/s ratio {ratio['poses_per_s']:.2f}; "
                   f"events {app['events_per_s']:,.0f}/s ratio {ratio['events_per_s']:.2f}; "
                   f"an empty round trip (GET /api/health) takes {app['health_round_trip_ms']:.2f} ms")
-    out = ROOT / "bench" / "results"
-    out.mkdir(exist_ok=True)
-    (out / "ingest.json").write_text(json.dumps(result, indent=2))
+    write_result("ingest", result)
     print(f"goal: ratio >= {result['goal']}; written to bench/results/ingest.json")
     return 0
 

@@ -12,17 +12,16 @@ Run: `make bench` or `.venv/bin/python bench/monitor.py [--events N]`.
 from __future__ import annotations
 
 import argparse
-import json
 import statistics
 import sys
 import time
-from pathlib import Path
 
 from webapp.monitor.fold import EventView, Monitor, fold
 from webapp.monitor.synthetic import AGENTS, CONTRACTS, events
 from webapp.society.spec import load_society
 
-ROOT = Path(__file__).resolve().parents[1]
+from report import write_result  # bench/ is on the path when a benchmark runs as a script
+
 ROBOT = "b3"
 
 
@@ -124,9 +123,7 @@ def main() -> int:
         },
         "goals": {"fold_events_per_s": 100_000, "state_at_t_ms": 50},
     }
-    out = ROOT / "bench" / "results"
-    out.mkdir(exist_ok=True)
-    (out / "monitor.json").write_text(json.dumps(result, indent=2))
+    write_result("monitor", result)
     print(f"fold: {result['fold_events_per_s']:,.0f} events/s over {args.events:,} events (goal 100,000)")
     print(f"append one event: {result['append_one_ms']:.3f} ms; refold from scratch: {result['refold_ms']:,.0f} ms "
           f"(append/refold = {result['append_vs_refold']:.2e})")

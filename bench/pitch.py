@@ -11,7 +11,6 @@ bytes per second each client receives. Run: `make bench` or
 from __future__ import annotations
 
 import argparse
-import json
 import socket
 import statistics
 import sys
@@ -27,6 +26,8 @@ from webapp.ingest import spl_status
 from webapp.pitch import geometry as g
 from webapp.pitch.scene import TEAM_COLOURS, PitchScene
 from webapp.society.spec import load_society
+
+from report import write_result  # bench/ is on the path when a benchmark runs as a script
 
 ROOT = Path(__file__).resolve().parents[1]
 CSV = ROOT.parent / "shared" / "data" / "spl-rc2023-bhuman-htwk" / "first-half.csv"
@@ -139,9 +140,7 @@ def main() -> int:
     result = {"clients": args.clients, "fps": FPS, "batched": batched, "per_robot": per_robot,
               "ratio_batched_per_robot": batched["frame_ms_median"] / per_robot["frame_ms_median"],
               "core_share": batched["core_share"], "goal_core_share": 0.15}
-    out = ROOT / "bench" / "results"
-    out.mkdir(exist_ok=True)
-    (out / "pitch.json").write_text(json.dumps(result, indent=2))
+    write_result("pitch", result)
     print("written to bench/results/pitch.json")
     return 0
 

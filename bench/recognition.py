@@ -9,7 +9,6 @@ arrives), and classification throughput (windows per second). Run: `make bench` 
 
 from __future__ import annotations
 
-import json
 import statistics
 import sys
 import time
@@ -21,6 +20,8 @@ from webapp.recognition.labels import tracks_from_poses, windows
 from webapp.recognition.model import Grid, MarkovChainClassifier
 from webapp.recognition.peers import HmmPeer
 from webapp.society.spec import load_society
+
+from report import write_result  # bench/ is on the path when a benchmark runs as a script
 
 ROOT = Path(__file__).resolve().parents[1]
 CSV = ROOT.parent / "shared" / "data" / "spl-rc2023-bhuman-htwk" / "first-half.csv"
@@ -75,9 +76,7 @@ def main() -> int:
           f"HMM {online['hmm'] * 1e6:.0f} us, ratio {result['ratio']['online_update_cost']:.2f}")
     print(f"classification: chain {classify['chain']:,.0f} windows/s, HMM {classify['hmm']:,.0f} windows/s, "
           f"ratio {result['ratio']['classify_throughput']:.2f}")
-    out = ROOT / "bench" / "results"
-    out.mkdir(exist_ok=True)
-    (out / "recognition.json").write_text(json.dumps(result, indent=2))
+    write_result("recognition", result)
     print("written to bench/results/recognition.json")
     return 0
 
