@@ -202,12 +202,25 @@ def _import_spl_status(args) -> int:
     return 0
 
 
+def _read_windows(paths: list[Path], home_team: int, label, prefix: bool = True, progress=sys.stderr) -> list:
+    """Labelled windows (label: tracks -> windows) of SPL status recordings, reading them with progress; with
+    prefix, each agent is named after its recording so robots of different files stay apart."""
+    from webapp.ingest import spl_status
+    from webapp.recognition.labels import tracks_from_poses
+
+    out = []
+    for i, path in enumerate(paths):
+        print(f"reading {path} ({i + 1}/{len(paths)})", file=progress, flush=True)
+        found = label(tracks_from_poses(spl_status.poses(spl_status.read(path), home_team)))
+        out += [w.__class__(f"{path.stem}:{w.agent}", w.track, w.label, w.start) for w in found] if prefix else found
+    return out
+
+
 def _recognition_evaluate(args) -> int:
     import json
 
-    from webapp.ingest import spl_status
     from webapp.recognition import evaluate as ev
-    from webapp.recognition.labels import tracks_from_poses, windows
+    from webapp.recognition.labels import windows
     from webapp.society.spec import load_society
 
     if args.task == "anticipate":
@@ -219,12 +232,7 @@ def _recognition_evaluate(args) -> int:
         return _role_evaluate(args, goal_x, length, width)
 
     def load(paths):
-        out = []
-        for i, path in enumerate(paths):
-            print(f"reading {path} ({i + 1}/{len(paths)})", file=sys.stderr, flush=True)
-            found = windows(tracks_from_poses(spl_status.poses(spl_status.read(path), args.home_team)), goal_x)
-            out += [w.__class__(f"{path.stem}:{w.agent}", w.track, w.label, w.start) for w in found]
-        return out
+        return _read_windows(paths, args.home_team, lambda tracks: windows(tracks, goal_x))
 
     train = load(args.train)
     runs = []
@@ -251,15 +259,10 @@ def _recognition_evaluate(args) -> int:
 def _role_evaluate(args, goal_x: float, length: float, width: float) -> int:
     import json
 
-    from webapp.ingest import spl_status
     from webapp.recognition import evaluate as ev
-    from webapp.recognition.labels import role_windows, tracks_from_poses
+    from webapp.recognition.labels import role_windows
 
-    found = []
-    for i, path in enumerate(args.train + (args.test or [])):
-        print(f"reading {path} ({i + 1}/{len(args.train) + len(args.test or [])})", file=sys.stderr, flush=True)
-        found += [w.__class__(f"{path.stem}:{w.agent}", w.track, w.label, w.start)
-                  for w in role_windows(tracks_from_poses(spl_status.poses(spl_status.read(path), args.home_team)))]
+    found = _read_windows(args.train + (args.test or []), args.home_team, role_windows)
     report = {"task": "role", "split": "leave one robot out", **ev.evaluate_role(found, goal_x, length, width)}
     if args.json:
         print(json.dumps(report, indent=2))
@@ -273,17 +276,13 @@ def _role_evaluate(args, goal_x: float, length: float, width: float) -> int:
 
 
 def _recognition_train(args) -> int:
-    from webapp.ingest import spl_status
     from webapp.recognition import online
-    from webapp.recognition.labels import tracks_from_poses, windows
+    from webapp.recognition.labels import windows
     from webapp.society.spec import load_society
 
     params = load_society(args.rule_set).parameters
     goal_x, length, width = params["fieldLength"].value / 2, params["fieldLength"].value, params["fieldWidth"].value
-    found = []
-    for i, path in enumerate(args.train):
-        print(f"reading {path} ({i + 1}/{len(args.train)})", flush=True)
-        found += windows(tracks_from_poses(spl_status.poses(spl_status.read(path), args.home_team)), goal_x)
+    found = _read_windows(args.train, args.home_team, lambda tracks: windows(tracks, goal_x), prefix=False, progress=sys.stdout)
     model = online.train(found, goal_x, length, width, margin=args.margin)
     with _session() as session:
         row = online.store_model(session, args.name, model, found, [str(p) for p in args.train])

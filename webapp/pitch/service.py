@@ -17,6 +17,7 @@ from sqlmodel import Session, col, select
 
 from webapp.models import Match, Pose
 from webapp.pitch.scene import PitchScene, behaviour_colour
+from webapp.recognition.online import beliefs, newest_model
 from webapp.society.spec import load_society
 
 log = logging.getLogger("touchline.pitch")
@@ -80,8 +81,6 @@ class Viewer:
 
     def _behaviours(self, t: float, force: bool = False) -> None:
         """The coach's view: each robot's recognised behaviour, refreshed once per match second (and on a jump)."""
-        from webapp.recognition.online import beliefs, newest_model
-
         if self.scene is None or (not force and self.beliefs_t is not None and 0 <= t - self.beliefs_t < 1.0):
             return
         self.beliefs_t = t
