@@ -15,9 +15,8 @@ import time
 from pathlib import Path
 
 from webapp.ingest import spl_status
-from webapp.recognition.evaluate import SEEN_S, seen
+from webapp.recognition.evaluate import SEEN_S, chain_for, seen
 from webapp.recognition.labels import tracks_from_poses, windows
-from webapp.recognition.model import Grid, MarkovChainClassifier
 from webapp.recognition.peers import HmmPeer
 from webapp.society.spec import load_society
 
@@ -50,7 +49,7 @@ def main() -> int:
     print(f"{len(found)} windows from {len(tracks)} tracks")
 
     def chain():
-        return MarkovChainClassifier(goal_x, Grid(4, 2, length, width)).fit(examples)
+        return chain_for("recognise", goal_x, length, width).fit(examples)  # the product's chain
 
     def hmm():
         return HmmPeer(goal_x).fit(examples)

@@ -202,95 +202,118 @@ def _import_spl_status(args) -> int:
     return 0
 
 
-def _read_windows(paths: list[Path], home_team: int, label, prefix: bool = True, progress=sys.stderr) -> list:
-    """Labelled windows (label: tracks -> windows) of SPL status recordings, reading them with progress; with
-    prefix, each agent is named after its recording so robots of different files stay apart."""
-    from webapp.ingest import spl_status
-    from webapp.recognition.labels import tracks_from_poses
+def _import_tracking(args) -> int:
+    from webapp import store
+    from webapp.ingest import tracking
+    from webapp.models import MatchCreate, MatchStatus
+    from webapp.society.spec import load_society
 
-    out = []
-    for i, path in enumerate(paths):
-        print(f"reading {path} ({i + 1}/{len(paths)})", file=progress, flush=True)
-        found = label(tracks_from_poses(spl_status.poses(spl_status.read(path), home_team)))
-        out += [w.__class__(f"{path.stem}:{w.agent}", w.track, w.label, w.start) for w in found] if prefix else found
-    return out
+    if not args.raw.exists():
+        print(f"no such file: {args.raw}", file=sys.stderr)
+        return 2
+    params = load_society(args.rule_set).parameters
+    try:
+        recording = tracking.read(args.provider, args.raw, args.meta, params["fieldLength"].value, params["fieldWidth"].value,
+                                  sample_rate=args.sample_rate, limit=args.limit,
+                                  progress=lambda done, total: print(f"  read {done}/{total} frames", flush=True))
+    except (FileNotFoundError, ValueError) as exc:
+        print(str(exc), file=sys.stderr)
+        return 2
+    with _session() as session:
+        if args.match is not None:
+            match = store.get_match(session, args.match)
+        else:
+            match = store.create_match(session, MatchCreate(
+                name=args.name or f"{recording.home} vs {recording.away} ({args.provider})", competition=args.competition,
+                home_team=recording.home, away_team=recording.away, rule_set=args.rule_set, status=MatchStatus.finished))
+
+        def progress(done: int, total: int) -> None:
+            print(f"  stored {done}/{total} poses ({100 * done // max(1, total)} %)", flush=True)
+
+        n = tracking.import_recording(session, recording, match, progress)
+        print(f"imported {n} poses of {len(recording.players)} players from {args.raw} into match {match.id} ({match.name})")
+    return 0
+
+
+def _task_windows(task: str, specs: list[str], args, goal_x: float, length: float, width: float) -> list:
+    """The labelled windows of a task from recordings named on the command line, read with progress."""
+    from webapp.recognition import recordings
+    from webapp.recognition.labels import role_windows, windows
+
+    if task == "role":
+        def label(rec):
+            return role_windows(rec.tracks, rec.roles.get)
+    else:
+        def label(rec):
+            return windows(rec.tracks, goal_x)
+    return recordings.windows_of(specs, label, home_team=args.home_team, length=length, width=width,
+                                 provider=args.provider, progress=args.progress, frames=args.frames)
+
+
+def _field(rule_set: str) -> tuple[float, float, float]:
+    from webapp.society.spec import load_society
+
+    params = load_society(rule_set).parameters
+    return params["fieldLength"].value / 2, params["fieldLength"].value, params["fieldWidth"].value
 
 
 def _recognition_evaluate(args) -> int:
     import json
 
     from webapp.recognition import evaluate as ev
-    from webapp.recognition.labels import windows
-    from webapp.society.spec import load_society
+    from webapp.recognition import report as pages
 
-    if args.task == "anticipate":
-        print(f"task {args.task}: not built yet (recognise and role are)", file=sys.stderr)
+    goal_x, length, width = _field(args.rule_set)
+    args.progress = sys.stderr
+    try:
+        train = _task_windows(args.task, args.train, args, goal_x, length, width)
+        test = _task_windows(args.task, args.test, args, goal_x, length, width) if args.test else None
+    except FileNotFoundError as exc:
+        print(str(exc), file=sys.stderr)
         return 2
-    params = load_society(args.rule_set).parameters
-    goal_x, length, width = params["fieldLength"].value / 2, params["fieldLength"].value, params["fieldWidth"].value
-    if args.task == "role":
-        return _role_evaluate(args, goal_x, length, width)
-
-    def load(paths):
-        return _read_windows(paths, args.home_team, lambda tracks: windows(tracks, goal_x))
-
-    train = load(args.train)
-    runs = []
-    if args.test:
-        runs.append(("train/test", ev.evaluate_recognise(train, load(args.test), goal_x, length, width, margin=args.margin)))
-    else:
-        runs.append(("80/20 by robot", ev.evaluate_recognise(*ev.robot_split(train), goal_x, length, width, margin=args.margin)))
-        for i, (tr, te) in enumerate(ev.robot_folds(train, args.folds)):
-            runs.append((f"fold {i + 1}/{args.folds}", ev.evaluate_recognise(tr, te, goal_x, length, width, margin=args.margin)))
-    report = {"task": args.task, "windows": len(train), "thesis": {"GoToOppGoal": 0.916, "GoToOwnGoal": 0.444}, "runs": dict(runs)}
+    if len({w.label for w in train}) < 2:
+        print(f"--train: the recordings give {len(train)} labelled windows of fewer than two classes; nothing to learn",
+              file=sys.stderr)
+        return 2
+    report = ev.run(args.task, train, goal_x, length, width, test=test, folds=args.folds,
+                    progress=lambda what: print(f"evaluating: {what}", file=sys.stderr, flush=True))
+    report["recordings"] = {"train": args.train, "test": args.test or []}
+    if args.report:
+        args.report.mkdir(parents=True, exist_ok=True)
+        stem = args.report / f"recognition-{args.task}"
+        stem.with_suffix(".json").write_text(json.dumps(report, indent=2))
+        stem.with_suffix(".html").write_text(pages.render(report))
+        print(f"wrote {stem}.json and {stem}.html", file=sys.stderr)
     if args.json:
         print(json.dumps(report, indent=2))
     else:
-        for name, r in runs:
-            for model in ("markov_chain", "naive_floor", "gaussian_hmm", "logistic_regression"):
-                if model not in r:
-                    continue
-                m = r[model]
-                precision = ", ".join(f"{c} {v['precision']:.3f}" for c, v in m["classes"].items())
-                print(f"{name:16} {model:13} precision {precision}; macro-F1 {m['macro_f1']:.3f}; undecided {m['undecided']:.1%}")
-    return 0
-
-
-def _role_evaluate(args, goal_x: float, length: float, width: float) -> int:
-    import json
-
-    from webapp.recognition import evaluate as ev
-    from webapp.recognition.labels import role_windows
-
-    found = _read_windows(args.train + (args.test or []), args.home_team, role_windows)
-    report = {"task": "role", "split": "leave one robot out", **ev.evaluate_role(found, goal_x, length, width)}
-    if args.json:
-        print(json.dumps(report, indent=2))
-    else:
-        print(f"{report['windows']} windows of {len(report['robots'])} robots, leaving one robot out at a time")
-        for model in ("markov_chain", "goal_distance", "naive_floor"):
-            m = report[model]
-            per = "; ".join(f"{c} precision {v['precision']:.3f} recall {v['recall']:.3f}" for c, v in m["classes"].items())
-            print(f"{model:14} {per}; macro-F1 {m['macro_f1']:.3f}; undecided {m['undecided']:.1%}")
+        print(pages.summary(report))
     return 0
 
 
 def _recognition_train(args) -> int:
     from webapp.recognition import online
-    from webapp.recognition.labels import windows
-    from webapp.society.spec import load_society
 
-    params = load_society(args.rule_set).parameters
-    goal_x, length, width = params["fieldLength"].value / 2, params["fieldLength"].value, params["fieldWidth"].value
-    found = _read_windows(args.train, args.home_team, lambda tracks: windows(tracks, goal_x), prefix=False, progress=sys.stdout)
-    model = online.train(found, goal_x, length, width, margin=args.margin)
+    goal_x, length, width = _field(args.rule_set)
+    args.progress = sys.stdout
+    try:
+        found = _task_windows(args.task, args.train, args, goal_x, length, width)
+    except FileNotFoundError as exc:
+        print(str(exc), file=sys.stderr)
+        return 2
+    if len({w.label for w in found}) < 2:
+        print(f"--train: the recordings give {len(found)} labelled windows of fewer than two classes", file=sys.stderr)
+        return 2
+    model = online.train(args.task, found, goal_x, length, width)
     with _session() as session:
-        row = online.store_model(session, args.name, model, found, [str(p) for p in args.train])
-    print(f"model {row.id} ({row.name}) trained on {len(found)} windows: {row.training['labels']}")
+        row = online.store_model(session, args.name or args.task, args.task, model, found, list(args.train))
+    print(f"model {row.id} ({row.name}, {row.task}) trained on {len(found)} windows: {row.training['labels']}")
     return 0
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from webapp.ingest.tracking import PROVIDERS as TRACKING_PROVIDERS
+
     parser = argparse.ArgumentParser(prog="touchline", description="Touchline: RoboCup SPL matches as an OperA organisation.")
     sub = parser.add_subparsers(dest="command", required=True)
 
@@ -340,22 +363,40 @@ def build_parser() -> argparse.ArgumentParser:
     spl.add_argument("--away-name", default="HTWK Robots")
     spl.set_defaults(func=_import_spl_status)
 
+    tracking = imports_sub.add_parser("tracking", help="tracking data kloppy reads (SkillCorner, TRACAB, ...) into a match's poses")
+    tracking.add_argument("raw", type=Path, help="the raw tracking data file")
+    tracking.add_argument("--provider", choices=TRACKING_PROVIDERS, default="skillcorner")
+    tracking.add_argument("--meta", type=Path, default=None, help="the meta-data file (default: found beside the raw file)")
+    tracking.add_argument("--match", type=int, default=None, help="add to this match (default: a new match)")
+    tracking.add_argument("--name", default=None)
+    tracking.add_argument("--competition", default="")
+    tracking.add_argument("--rule-set", default="thesis", help="whose field the pitch is scaled onto (default thesis: 9000 x 6000 mm)")
+    tracking.add_argument("--sample-rate", type=float, default=None, help="keep this share of the frames (kloppy's sample_rate)")
+    tracking.add_argument("--limit", type=int, default=None, help="read at most this many frames")
+    tracking.set_defaults(func=_import_tracking)
+
     recognition = sub.add_parser("recognition", help="plan recognition (thesis chapter 5)")
     rec_sub = recognition.add_subparsers(dest="recognition_command", required=True)
-    evaluate = rec_sub.add_parser("evaluate", help="train and test on status-message CSVs, split by robot")
+    recording_help = ("recordings: SPL status-message CSVs (*.csv), tracking raw-data files (meta data beside them) or "
+                      "kloppy:skillcorner (the open-data match in kloppy's wheel)")
+    evaluate = rec_sub.add_parser("evaluate", help="train and test on recordings, split by player; JSON and a page with plots")
     evaluate.add_argument("--task", choices=["recognise", "anticipate", "role"], default="recognise")
-    evaluate.add_argument("--train", nargs="+", type=Path, required=True)
-    evaluate.add_argument("--test", nargs="+", type=Path, default=None)
+    evaluate.add_argument("--train", nargs="+", required=True, help=recording_help)
+    evaluate.add_argument("--test", nargs="+", default=None, help="test on these (default: 80/20 and k-fold splits of --train by player)")
     evaluate.add_argument("--folds", type=int, default=5)
-    evaluate.add_argument("--margin", type=float, default=0.0, help="log-likelihood margin below which the answer is undecided")
-    evaluate.add_argument("--home-team", type=int, default=5)
+    evaluate.add_argument("--provider", choices=TRACKING_PROVIDERS, default="skillcorner", help="the format of tracking files")
+    evaluate.add_argument("--frames", type=int, default=None, help="read only this many frames of each tracking file")
+    evaluate.add_argument("--home-team", type=int, default=5, help="SPL CSVs: the team number whose robots are b1, b2, ...")
     evaluate.add_argument("--rule-set", default="thesis")
-    evaluate.add_argument("--json", action="store_true")
+    evaluate.add_argument("--report", type=Path, default=Path("reports"), help="write recognition-<task>.json and .html here (default reports/)")
+    evaluate.add_argument("--json", action="store_true", help="print the JSON report instead of the summary")
     evaluate.set_defaults(func=_recognition_evaluate)
-    train = rec_sub.add_parser("train", help="train the Markov chain on status-message CSVs and store it")
-    train.add_argument("--train", nargs="+", type=Path, required=True)
-    train.add_argument("--name", default="recognise")
-    train.add_argument("--margin", type=float, default=2.0)
+    train = rec_sub.add_parser("train", help="train the product's Markov chain on recordings and store it")
+    train.add_argument("--task", choices=["recognise", "role"], default="recognise")
+    train.add_argument("--train", nargs="+", required=True, help=recording_help)
+    train.add_argument("--name", default=None)
+    train.add_argument("--provider", choices=TRACKING_PROVIDERS, default="skillcorner")
+    train.add_argument("--frames", type=int, default=None, help="read only this many frames of each tracking file")
     train.add_argument("--home-team", type=int, default=5)
     train.add_argument("--rule-set", default="thesis")
     train.set_defaults(func=_recognition_train)

@@ -180,12 +180,16 @@ def load_demo(session: Session) -> tuple[Match, bool]:
 
 
 def train_demo_model(session: Session, all_poses: list[PoseCreate]) -> None:
-    """The demo's recognition model, trained on its own robots' tracks (labels derived as for real data)."""
-    from webapp.recognition import online
-    from webapp.recognition.labels import tracks_from_poses, windows
+    """The demo's recognition models (behaviours and roles), trained on its own robots' tracks (labels derived as
+    for real data)."""
+    from webapp.recognition import online, team
+    from webapp.recognition.labels import role_windows, tracks_from_poses, windows
 
     society = load_society("thesis")
     length, width = society.parameters["fieldLength"].value, society.parameters["fieldWidth"].value
-    found = windows(tracks_from_poses(all_poses), length / 2)
-    if len({w.label for w in found}) == 2:
-        online.store_model(session, "demo (trained on the demo's own tracks)", online.train(found, length / 2, length, width), found, ["demo"])
+    tracks = tracks_from_poses(all_poses)
+    team.attach(tracks)
+    for task, found in (("recognise", windows(tracks, length / 2)), ("role", role_windows(tracks))):
+        if len({w.label for w in found}) == 2:
+            online.store_model(session, f"demo {task} (trained on the demo's own tracks)", task,
+                               online.train(task, found, length / 2, length, width), found, ["demo"])

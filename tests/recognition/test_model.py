@@ -74,20 +74,6 @@ def test_splits_are_by_robot():
         assert {w.agent for w in tr}.isdisjoint({w.agent for w in te}) and te
 
 
-@pytest.mark.skipif(not CSV.exists(), reason=f"the match data is absent: {CSV} (shared/data)")
-def test_evaluate_on_the_real_first_half():
-    exe = str(Path(sys.executable).with_name("touchline"))
-    out = subprocess.run([exe, "recognition", "evaluate", "--task", "recognise", "--train", str(CSV), "--json"],
-                         capture_output=True, text=True, check=True).stdout
-    report = json.loads(out)
-    assert report["windows"] > 500
-    split = report["runs"]["80/20 by robot"]
-    assert split["test_windows"] > 30 and split["train_windows"] > split["test_windows"]
-    for model in ("markov_chain", "naive_floor"):
-        assert 0.5 < split[model]["classes"][OPP]["precision"] <= 1.0
-    assert len([k for k in report["runs"] if k.startswith("fold")]) == 5
-
-
 def test_role_labels_from_the_jersey():
     from webapp.recognition.labels import FIELD_PLAYER, GOALKEEPER, role_of, role_windows
 
@@ -100,16 +86,78 @@ def test_role_labels_from_the_jersey():
     assert [w.start for w in found[:2]] == pytest.approx([0.0, 3.0])
 
 
-@pytest.mark.skipif(not CSV.exists(), reason=f"the match data is absent: {CSV} (shared/data)")
-def test_role_evaluation_on_the_real_first_half():
-    exe = str(Path(sys.executable).with_name("touchline"))
-    out = subprocess.run([exe, "recognition", "evaluate", "--task", "role", "--train", str(CSV), "--json"],
-                         capture_output=True, text=True, check=True).stdout
-    report = json.loads(out)
-    assert report["split"] == "leave one robot out" and len(report["robots"]) == 14
-    for model in ("markov_chain", "goal_distance", "naive_floor"):
-        classes = report[model]["classes"]
-        assert classes["goalkeeper"]["support"] > 50 and classes["field-player"]["support"] > 500
-        assert sum(v["support"] for v in classes.values()) == report["windows"]
-    # the goal-distance threshold finds most goalkeeper windows, on robots it never saw
-    assert report["goal_distance"]["classes"]["goalkeeper"]["recall"] > 0.9
+def test_position_codes_name_roles_and_unknown_players_are_left_out():
+    from webapp.recognition.labels import POSITION_ROLES, role_windows
+
+    assert [POSITION_ROLES[c] for c in ("GK", "LWB", "DM", "CF")] == ["goalkeeper", "defender", "midfielder", "attacker"]
+    assert "UNK" not in POSITION_ROLES
+    t = np.arange(0, 40, T.STEP)
+    tracks = [T.Track(a, t, np.zeros_like(t), np.zeros_like(t), np.zeros_like(t)) for a in ("b4", "b30")]
+    found = role_windows(tracks, {"b4": "defender", "b30": None}.get)
+    assert found and {w.agent for w in found} == {"b4"}
+
+
+def test_the_confusion_matrix_has_a_column_for_undecided():
+    m = metrics([OPP, OPP, OWN], [OPP, UNDECIDED, OPP])
+    assert m["confusion"] == {"rows": [OWN, OPP], "columns": [OWN, OPP, UNDECIDED], "counts": [[0, 1, 0], [0, 1, 1]]}
+
+
+def test_anticipate_windows_carry_the_five_seconds_before():
+    from webapp.recognition.labels import windows
+
+    track = walk(-3000, 3000, seconds=30.0)
+    found = windows([track], 4500.0)
+    assert found and found[0].before is None  # the first window starts with the track: nothing before it
+    later = [w for w in found if w.before is not None]
+    assert later and all(w.before.t[-1] == pytest.approx(w.start) and w.before.t[-1] - w.before.t[0] == pytest.approx(5.1)
+                         for w in later)
+
+
+def test_context_terms_count_only_what_is_known_and_round_trip():
+    from webapp.recognition.model import from_dict, to_dict
+
+    def with_ball(track, side):
+        ball = np.column_stack([track.x + side * 800, track.y])
+        ball[::3] = np.nan  # unseen now and then
+        track.ball = ball
+        return track
+
+    # the same motion, told apart only by where the ball is: ahead (+x) or behind
+    train = [(with_ball(walk(0, 100, seed=i, noise=20), +1), OPP) for i in range(8)]
+    train += [(with_ball(walk(0, 100, seed=20 + i, noise=20), -1), OWN) for i in range(8)]
+    model = MarkovChainClassifier(4500.0, Grid(2, 1, 9000.0, 6000.0), context=("ball",)).fit(train)
+    assert model.classify(with_ball(walk(0, 100, seed=50, noise=20), +1))[0] == OPP
+    assert model.classify(with_ball(walk(0, 100, seed=51, noise=20), -1))[0] == OWN
+    blind = walk(0, 100, seed=52, noise=20)  # no ball at all: the context adds nothing, still an answer
+    assert np.isfinite(sum(v.sum() for v in model.transition_loglik(blind).values()))
+    again = from_dict(json.loads(json.dumps(to_dict(model))))
+    assert again.context == ("ball",) and again.scores(train[0][0]) == pytest.approx(model.scores(train[0][0]))
+    with pytest.raises(ValueError, match="unknown terms"):
+        MarkovChainClassifier(4500.0, Grid(2, 1, 9000.0, 6000.0), context=("weather",)).fit(train)
+
+
+def test_the_variance_floor_keeps_a_one_player_behaviour_open():
+    still = [(walk(-4000, -3990, seed=i, noise=1, agent="b1"), "goalkeeper") for i in range(4)]
+    moving = [(walk(-2000 + 100 * i, 2000, seed=10 + i, noise=200), "field-player") for i in range(4)]
+    other_keeper = walk(-4000, -3700, seed=99, noise=40)  # a goalkeeper who moves a little more
+    strict = MarkovChainClassifier(4500.0, Grid(1, 1, 9000.0, 6000.0), angles=False).fit(still + moving)
+    floored = MarkovChainClassifier(4500.0, Grid(1, 1, 9000.0, 6000.0), angles=False, var_floor=0.3).fit(still + moving)
+    assert strict.classify(other_keeper)[0] == "field-player"
+    assert floored.classify(other_keeper)[0] == "goalkeeper"
+
+
+def test_shrinkage_pulls_a_thin_cell_towards_the_field():
+    train = [(walk(-3000, 3000, seed=i, noise=30), OPP) for i in range(3)]
+    loose = MarkovChainClassifier(4500.0, Grid(4, 1, 9000.0, 6000.0), angles=False).fit(train)
+    shrunk = MarkovChainClassifier(4500.0, Grid(4, 1, 9000.0, 6000.0), angles=False, shrinkage=1e6).fit(train)
+    field = np.concatenate([T.actions(T.states(t, 4500.0))[:, [0, 2]] for t, _ in train]).mean(axis=0)
+    assert np.allclose(shrunk.behaviours[OPP].mean, field, atol=1e-3)
+    assert not np.allclose(loose.behaviours[OPP].mean, field, atol=1.0)
+
+
+def test_stratified_splits_hold_out_each_kind_of_player():
+    ws = [Window(f"b{n}", walk(0, 10), "goalkeeper" if n in (1, 11) else "field-player", 0.0) for n in range(1, 15)]
+    train, test = robot_split(ws)
+    assert {w.label for w in test} == {"goalkeeper", "field-player"} and {w.label for w in train} == {"goalkeeper", "field-player"}
+    for tr, te in robot_folds(ws, k=5):
+        assert "goalkeeper" in {w.label for w in tr}  # no fold takes both goalkeepers away from training

@@ -33,6 +33,12 @@ def test_beliefs_follow_the_poses(client, demo):
         assert b["behaviour"] in ("GoToOwnGoal", "GoToOppGoal", "undecided")
         assert sum(b["beliefs"].values()) == pytest.approx(1, abs=0.01) and 0 <= b["confidence"] <= 1
     assert robots["b1"]["role"] == "goalkeeper"
+    assert early["role_model"]["name"].startswith("demo role")
+    recognised = {a: b["recognised_role"] for a, b in robots.items() if b["recognised_role"]}
+    assert recognised, "the role model answers for robots with 10 s of poses"
+    for r in recognised.values():
+        assert r["role"] in ("goalkeeper", "field-player", "undecided") and 0 <= r["confidence"] <= 1
+        assert sum(r["beliefs"].values()) == pytest.approx(1, abs=0.01)
     later = client.get(f"/api/matches/{demo}/beliefs?t=150").json()["robots"]
     assert later != robots  # the robots moved on
     assert early["suggestion"]["message"] in {t["message"] for t in load_society().tactics}
@@ -46,8 +52,10 @@ def test_no_model_is_a_clear_409(client, match):
 def test_the_coach_page_shows_behaviours_and_sends_the_suggestion(client, demo):
     page = client.get(f"/matches/{demo}/coach").text
     assert 'id="recognised"' in page and 'id="suggestion"' in page
+    assert "Recognised role" in page and 'class="recognised-role"' in page
 
 
 def test_the_models_page_lists_the_trained_models(client, demo):
     page = client.get("/recognition").text
-    assert "demo (trained on the demo" in page and "GoToOppGoal" in page
+    assert "demo recognise (trained on the demo" in page and "GoToOppGoal" in page
+    assert "demo role (trained on the demo" in page and "goalkeeper" in page

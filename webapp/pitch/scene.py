@@ -7,13 +7,13 @@ Updating the robots is one batched update per team inside `server.atomic()`.
 from __future__ import annotations
 
 import bisect
-import math
 import zlib
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from webapp.frames import ball_on_field
 from webapp.pitch import geometry as g
 
 FIELD_GREEN, BORDER_GREEN, WHITE = (40, 130, 60), (28, 96, 44), (245, 245, 245)
@@ -144,10 +144,8 @@ class PitchScene:
                     continue
                 age = row[4] + (t - self.series[agent].t[bisect.bisect_right(self.series[agent].t, t) - 1])
                 if best is None or age < best[0]:
-                    x, y, theta = row[0], row[1], row[2]
-                    bx = x + math.cos(theta) * row[5] - math.sin(theta) * row[6]
-                    by = y + math.sin(theta) * row[5] + math.cos(theta) * row[6]
-                    hx, hy, _ = g.to_home_frame(bx, by, 0.0, team == "home")
+                    bx, by = ball_on_field(row[0], row[1], row[2], row[5], row[6])
+                    hx, hy, _ = g.to_home_frame(float(bx), float(by), 0.0, team == "home")
                     best = (age, hx, hy)
         return None if best is None or best[0] > BALL_MAX_AGE else (best[1], best[2])
 

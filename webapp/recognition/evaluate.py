@@ -1,36 +1,117 @@
-"""Evaluation: splits by robot (never by window: overlapping windows would leak), metrics, and the naive floor."""
+"""Evaluation of the recognition tasks: splits by player (never by window: overlapping windows would leak), the
+product's Markov chain beside the thesis's chain, the peers and the naive floor, all trained on the same split in
+the same run; metrics, the margin distribution, the share of "undecided" answers, precision against how much of
+the window was seen, and the goals of the issue checked against the pooled k-fold result.
+
+Tasks:
+- recognise: the first 3 s of a 10-s GoToOppGoal / GoToOwnGoal window (the plan is named before it is done);
+- anticipate: the 5 s before such a window, the ball as the robot saw it included (where will it go next?);
+- role: a 30-s window of a player's track; the player's role.
+"""
 
 from __future__ import annotations
 
 from collections import Counter
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
-from webapp.recognition.labels import OPP, OWN, Window
+from webapp.recognition.labels import FIELD_PLAYER, GOALKEEPER, OPP, OWN, Window
 from webapp.recognition.model import UNDECIDED, Grid, MarkovChainClassifier
 from webapp.recognition.tracks import STEP, Track, states
 
 SEEN_S = 3.0  # recognise: the classifier sees the window's first 3 s
+# The chain's margin is set so that this share of its training windows is undecided: abstaining buys precision
+# with recall, and the trade pays for naming a plan early (recognise) more than for roles or guesses ahead.
+UNDECIDED_SHARE = {"recognise": 0.05, "anticipate": 0.02, "role": 0.02}
+THESIS = {"GoToOppGoal": 0.916, "GoToOwnGoal": 0.444}  # the thesis's published precision (5.5)
+
+# The product's chain per task (chosen on the first half by k-fold by robot; see the README) and the thesis's.
+CHAINS = {
+    "recognise": {"grid": (4, 2), "angles": False, "shrinkage": 300.0},
+    "anticipate": {"grid": (4, 2), "angles": False, "shrinkage": 1000.0, "context": ("ball",)},
+    "role": {"grid": (6, 4), "use_actions": False, "use_occupancy": True, "context": ("team",), "var_floor": 0.3},
+}
+THESIS_CHAIN = {"grid": (4, 2), "angles": True, "shrinkage": 0.0}
 
 
-def robot_split(windows: Sequence[Window], test_share: float = 0.2, seed: int = 0) -> tuple[list[Window], list[Window]]:
-    robots = sorted({w.agent for w in windows})
-    rng = np.random.default_rng(seed)
-    order = list(rng.permutation(robots))
-    n_test = max(1, int(round(len(robots) * test_share)))
-    test = set(order[:n_test])
-    return [w for w in windows if w.agent not in test], [w for w in windows if w.agent in test]
+@dataclass(frozen=True)
+class Task:
+    name: str
+    default_share: float  # of the view the classifier sees by default
+    curve: tuple[float, ...]  # shares for the precision-against-seen curve
+
+    def view(self, w: Window, share: float | None = None) -> Track:
+        share = self.default_share if share is None else share
+        if self.name == "anticipate":
+            n = len(w.before)
+            k = max(3, int(round(share * (n - 1))) + 1)
+            return w.before.slice(n - k, n)  # the newest part of the 5 s before
+        k = max(3, int(round(share * (len(w.track) - 1))) + 1)
+        return w.track.slice(0, k)
+
+    def usable(self, windows: Sequence[Window]) -> list[Window]:
+        return [w for w in windows if w.before is not None] if self.name == "anticipate" else list(windows)
 
 
-def robot_folds(windows: Sequence[Window], k: int = 5, seed: int = 0) -> list[tuple[list[Window], list[Window]]]:
-    robots = list(np.random.default_rng(seed).permutation(sorted({w.agent for w in windows})))
-    groups = [set(robots[i::k]) for i in range(k)]
-    return [([w for w in windows if w.agent not in g], [w for w in windows if w.agent in g]) for g in groups if g]
+TASKS = {
+    "recognise": Task("recognise", SEEN_S / 10.0, (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0)),
+    "anticipate": Task("anticipate", 1.0, (0.2, 0.4, 0.6, 0.8, 1.0)),
+    "role": Task("role", 1.0, (0.1, 0.2, 0.4, 0.7, 1.0)),
+}
 
 
 def seen(window: Window, seconds: float = SEEN_S) -> Track:
     return window.track.slice(0, int(round(seconds / STEP)) + 1)
+
+
+# --- splits -----------------------------------------------------------------------------------------
+
+
+def _players_in_order(windows: Sequence[Window], seed: int) -> list[str]:
+    """Players shuffled, then grouped by their commonest label so that every split and fold gets its share of
+    each kind of player (two goalkeepers among fourteen robots must not land in one fold)."""
+    label = {a: Counter(w.label for w in windows if w.agent == a).most_common(1)[0][0] for a in {w.agent for w in windows}}
+    shuffled = list(np.random.default_rng(seed).permutation(sorted(label)))
+    return sorted(shuffled, key=lambda a: label[a])  # stable: shuffled within each label
+
+
+def robot_split(windows: Sequence[Window], test_share: float = 0.2, seed: int = 0) -> tuple[list[Window], list[Window]]:
+    """`test_share` of the players of each kind (at least one of every kind that has two) held out."""
+    order = _players_in_order(windows, seed)
+    label = {a: Counter(w.label for w in windows if w.agent == a).most_common(1)[0][0] for a in order}
+    test: set[str] = set()
+    for kind in sorted(set(label.values())):
+        group = [a for a in order if label[a] == kind]
+        n = int(round(test_share * len(group))) or (1 if len(group) >= 2 else 0)
+        test.update(group[:n])
+    test = test or {order[0]}
+    return [w for w in windows if w.agent not in test], [w for w in windows if w.agent in test]
+
+
+def robot_folds(windows: Sequence[Window], k: int = 5, seed: int = 0) -> list[tuple[list[Window], list[Window]]]:
+    order = _players_in_order(windows, seed)
+    groups = [set(order[i::k]) for i in range(k)]
+    return [([w for w in windows if w.agent not in g], [w for w in windows if w.agent in g]) for g in groups if g]
+
+
+# --- models -----------------------------------------------------------------------------------------
+
+
+def chain_for(task: str, goal_x: float, length: float, width: float, config: dict | None = None) -> MarkovChainClassifier:
+    c = dict(CHAINS[task] if config is None else config)
+    nx, ny = c.pop("grid")
+    if "context" in c:
+        c["context"] = tuple(c["context"])
+    return MarkovChainClassifier(goal_x, Grid(nx, ny, length, width), **c)
+
+
+def calibrate_margin(model: MarkovChainClassifier, tracks: Sequence[Track], share: float) -> float:
+    """The margin below which `share` of the training windows would be undecided."""
+    margins = [m for m in (model.classify(t)[1] for t in tracks) if np.isfinite(m)]
+    model.margin = float(np.quantile(margins, share)) if margins and share > 0 else 0.0
+    return model.margin
 
 
 def naive(goal_x: float) -> Callable[[Track], str]:
@@ -44,6 +125,64 @@ def naive(goal_x: float) -> Callable[[Track], str]:
     return predict
 
 
+def nearest_mean_position(train: Sequence[tuple[Track, str]]) -> Callable[[Track], str]:
+    """The floor for roles: the class whose players' mean position is nearest the window's."""
+    centre = {}
+    for c in sorted({label for _, label in train}):
+        centre[c] = np.mean([[t.x.mean(), t.y.mean()] for t, label in train if label == c], axis=0)
+    return lambda t: min(centre, key=lambda c: float(np.hypot(t.x.mean() - centre[c][0], t.y.mean() - centre[c][1])))
+
+
+def goal_distance(train: Sequence[tuple[Track, str]], goal_x: float) -> Callable[[Track], str]:
+    """Goalkeeper when the mean distance to the own goal is below the midpoint of the roles' means."""
+    d = {c: np.mean([_own_goal_distance(t, goal_x) for t, label in train if label == c]) for c in (GOALKEEPER, FIELD_PLAYER)}
+    threshold = (d[GOALKEEPER] + d[FIELD_PLAYER]) / 2
+    return lambda t: GOALKEEPER if _own_goal_distance(t, goal_x) < threshold else FIELD_PLAYER
+
+
+def _own_goal_distance(track: Track, goal_x: float) -> float:
+    return float(states(track, goal_x)[:, 0].mean())
+
+
+def _peers(task: str, goal_x: float):
+    """The peers as (name, factory), or none when their libraries (the dev extra) are missing."""
+    try:
+        from webapp.recognition.peers import HmmPeer, LogisticPeer
+    except ImportError:
+        return []
+    kind = "role" if task == "role" else ("ball" if task == "anticipate" else "motion")
+    return [("gaussian_hmm", lambda: HmmPeer(goal_x, kind)), ("logistic_regression", lambda: LogisticPeer(goal_x, kind))]
+
+
+def predict_split(task: Task, train: Sequence[Window], test: Sequence[Window], goal_x: float, length: float, width: float,
+                  share: float | None = None, peers: bool = True) -> tuple[dict[str, list[str]], list[float], float]:
+    """Every model trained on `train`, its answers on `test`; the product chain's margins on `test` and the
+    margin below which it answers undecided."""
+    examples = [(task.view(w, share), w.label) for w in train]
+    views = [task.view(w, share) for w in test]
+    out: dict[str, list[str]] = {}
+    chain = chain_for(task.name, goal_x, length, width).fit(examples)
+    calibrate_margin(chain, [t for t, _ in examples], UNDECIDED_SHARE[task.name])
+    answers = [chain.classify(v) for v in views]
+    out["markov_chain"] = [a for a, _ in answers]
+    if task.name != "role":
+        thesis = chain_for(task.name, goal_x, length, width, THESIS_CHAIN).fit(examples)
+        out["markov_chain_thesis"] = [thesis.classify(v)[0] for v in views]
+        floor = naive(goal_x)
+    else:
+        floor = nearest_mean_position(examples)
+        if {label for _, label in examples} == {GOALKEEPER, FIELD_PLAYER}:
+            out["goal_distance"] = list(map(goal_distance(examples, goal_x), views))
+    out["naive_floor"] = list(map(floor, views))
+    for name, make in _peers(task.name, goal_x) if peers else []:
+        peer = make().fit(examples)
+        out[name] = [peer.predict(v) for v in views]
+    return out, [m for _, m in answers if np.isfinite(m)], chain.margin
+
+
+# --- metrics ----------------------------------------------------------------------------------------
+
+
 def metrics(truth: Sequence[str], predicted: Sequence[str], classes: Sequence[str] = (OWN, OPP)) -> dict:
     per = {}
     for c in classes:
@@ -54,68 +193,109 @@ def metrics(truth: Sequence[str], predicted: Sequence[str], classes: Sequence[st
         recall = tp / (tp + fn) if tp + fn else 0.0
         f1 = 2 * precision * recall / (precision + recall) if precision + recall else 0.0
         per[c] = {"precision": precision, "recall": recall, "f1": f1, "support": sum(t == c for t in truth)}
-    confusion = Counter((t, p) for t, p in zip(truth, predicted))
+    columns = [*classes, UNDECIDED]
+    counts = Counter(zip(truth, predicted))
     return {
         "classes": per,
         "macro_f1": float(np.mean([per[c]["f1"] for c in classes])),
         "undecided": sum(p == UNDECIDED for p in predicted) / max(1, len(predicted)),
-        "confusion": {f"{t}->{p}": n for (t, p), n in sorted(confusion.items())},
+        "confusion": {"rows": list(classes), "columns": columns, "counts": [[counts[(t, p)] for p in columns] for t in classes]},
         "n": len(truth),
     }
 
 
-def evaluate_recognise(train: Sequence[Window], test: Sequence[Window], goal_x: float, length: float, width: float,
-                       grid: tuple[int, int] = (4, 2), margin: float = 0.0) -> dict:
-    model = MarkovChainClassifier(goal_x, Grid(grid[0], grid[1], length, width), margin=margin)
-    model.fit([(seen(w), w.label) for w in train])
+def _all_metrics(truth: Sequence[str], predictions: dict[str, list[str]], classes: Sequence[str]) -> dict:
+    return {name: metrics(truth, p, classes) for name, p in predictions.items()}
+
+
+# --- the run ----------------------------------------------------------------------------------------
+
+
+def run(task_name: str, windows: Sequence[Window], goal_x: float, length: float, width: float,
+        test: Sequence[Window] | None = None, folds: int = 5, curve: bool = True,
+        progress: Callable[[str], None] = lambda _: None) -> dict:
+    """The whole evaluation of one task as one JSON-able report."""
+    task = TASKS[task_name]
+    windows = task.usable(windows)
+    test = None if test is None else task.usable(test)
+    every = list(windows) + list(test or [])
+    classes = _classes(every)
+    report = {"task": task_name, "classes": classes, "windows": len(every),
+              "players": len({w.agent for w in every}), "labels": dict(Counter(w.label for w in every)),
+              "chain": {k: list(v) if isinstance(v, tuple) else v for k, v in CHAINS[task_name].items()},
+              "undecided_share_in_training": UNDECIDED_SHARE[task_name], "splits": {}}
+    if task_name == "recognise":
+        report["thesis"] = THESIS
+    if test is not None:
+        progress("train/test")
+        report["splits"]["train/test"] = _split(task, windows, test, classes, goal_x, length, width, curve)
+        headline = "train/test"
+    else:
+        progress("80/20 by player")
+        report["splits"]["80/20 by player"] = _split(task, *robot_split(windows), classes, goal_x, length, width, curve)
+        headline = f"{folds}-fold by player"
+        truth, pooled, margins, per_fold, thresholds = [], {}, [], {}, []
+        for i, (tr, te) in enumerate(robot_folds(windows, folds)):
+            progress(f"fold {i + 1}/{folds}")
+            answers, m, threshold = predict_split(task, tr, te, goal_x, length, width)
+            truth += [w.label for w in te]
+            margins += m
+            thresholds.append(threshold)
+            for name, p in answers.items():
+                pooled.setdefault(name, []).extend(p)
+                per_fold.setdefault(name, []).append(metrics([w.label for w in te], p, classes)["macro_f1"])
+        report["splits"][headline] = {"models": _all_metrics(truth, pooled, classes), "margins": margins,
+                                      "undecided_below": float(np.median(thresholds)), "per_fold_macro_f1": per_fold,
+                                      "folds": folds}
+    report["headline"] = headline
+    report["goals"] = goals(task_name, classes, report["splits"][headline]["models"])
+    return report
+
+
+def _split(task: Task, train, test, classes, goal_x, length, width, curve: bool) -> dict:
+    answers, margins, threshold = predict_split(task, train, test, goal_x, length, width)
     truth = [w.label for w in test]
-    ours = [model.classify(seen(w))[0] for w in test]
-    floor = [naive(goal_x)(seen(w)) for w in test]
-    margins = [model.classify(seen(w))[1] for w in test]
-    peers = {}
-    try:
-        from webapp.recognition.peers import HmmPeer, LogisticPeer
-
-        examples = [(seen(w), w.label) for w in train]
-        for name, peer in (("gaussian_hmm", HmmPeer(goal_x)), ("logistic_regression", LogisticPeer(goal_x))):
-            peer.fit(examples)
-            peers[name] = metrics(truth, [peer.predict(seen(w)) for w in test])
-    except ImportError:  # the peers are test and bench tools (the dev extra)
-        peers = {}
-    return {"markov_chain": metrics(truth, ours), "naive_floor": metrics(truth, floor), **peers,
-            "margins": {"median": float(np.median(margins)) if margins else None},
-            "train_windows": len(train), "test_windows": len(test),
-            "test_robots": sorted({w.agent for w in test})}
+    out = {"models": _all_metrics(truth, answers, classes), "margins": margins, "undecided_below": threshold,
+           "train_players": sorted({w.agent for w in train}), "test_players": sorted({w.agent for w in test})}
+    if curve:
+        out["seen_curve"] = []
+        for share in task.curve:
+            at, _, _ = predict_split(task, train, test, goal_x, length, width, share=share, peers=False)
+            row = {"share": share}
+            for name in ("markov_chain", "naive_floor"):
+                m = metrics(truth, at[name], classes)
+                row[name] = {"precision": {c: v["precision"] for c, v in m["classes"].items()},
+                             "macro_f1": m["macro_f1"], "undecided": m["undecided"]}
+            out["seen_curve"].append(row)
+    return out
 
 
-def evaluate_role(windows: Sequence[Window], goal_x: float, length: float, width: float) -> dict:
-    """Goalkeeper or field player from a 30-s window, leaving one robot out at a time (every robot, the two
-    goalkeepers among them, is tested once by models that never saw it); the predictions of all folds are
-    pooled into one set of metrics."""
-    from webapp.recognition.labels import FIELD_PLAYER, GOALKEEPER
-
-    classes = (GOALKEEPER, FIELD_PLAYER)
-    truth, predicted = [], {"markov_chain": [], "goal_distance": [], "naive_floor": []}
-    robots = sorted({w.agent for w in windows})
-    for robot in robots:
-        train = [w for w in windows if w.agent != robot]
-        test = [w for w in windows if w.agent == robot]
-        if not test or len({w.label for w in train}) < 2:
-            continue
-        chain = MarkovChainClassifier(goal_x, Grid(4, 2, length, width), use_occupancy=True)
-        chain.fit([(w.track, w.label) for w in train])
-        own = {c: [_own_goal_distance(w.track, goal_x) for w in train if w.label == c] for c in classes}
-        threshold = (np.mean(own[GOALKEEPER]) + np.mean(own[FIELD_PLAYER])) / 2  # midway between the roles' means
-        centre = {c: np.mean([[w.track.x.mean(), w.track.y.mean()] for w in train if w.label == c], axis=0) for c in classes}
-        for w in test:
-            truth.append(w.label)
-            predicted["markov_chain"].append(chain.classify(w.track)[0])
-            predicted["goal_distance"].append(GOALKEEPER if _own_goal_distance(w.track, goal_x) < threshold else FIELD_PLAYER)
-            mean = np.array([w.track.x.mean(), w.track.y.mean()])
-            predicted["naive_floor"].append(min(classes, key=lambda c: float(np.linalg.norm(mean - centre[c]))))
-    return {**{name: metrics(truth, p, classes) for name, p in predicted.items()},
-            "windows": len(windows), "robots": robots}
+def _classes(windows: Sequence[Window]) -> list[str]:
+    found = {w.label for w in windows}
+    order = [OWN, OPP, GOALKEEPER, "defender", "midfielder", "attacker", FIELD_PLAYER]
+    return [c for c in order if c in found] + sorted(found - set(order))
 
 
-def _own_goal_distance(track: Track, goal_x: float) -> float:
-    return float(states(track, goal_x)[:, 0].mean())
+def goals(task: str, classes: Sequence[str], models: dict) -> list[dict]:
+    """The issue's goals for the task, each with the value reached and whether it is met."""
+    chain = models["markov_chain"]
+    out = []
+
+    def goal(what: str, value: float, target: float, at_least: bool = True, strictly: bool = False) -> None:
+        met = (value > target if strictly else value >= target) if at_least else value <= target
+        out.append({"what": what, "value": value, "target": target, "met": bool(met)})
+
+    if task in ("recognise", "anticipate"):
+        floor_p = 0.95 if task == "recognise" else 0.80
+        for c in classes:
+            goal(f"{c} precision", chain["classes"][c]["precision"], floor_p)
+        goal("macro-F1", chain["macro_f1"], 0.93 if task == "recognise" else 0.75)
+    elif set(classes) == {GOALKEEPER, FIELD_PLAYER}:
+        gk = chain["classes"][GOALKEEPER]
+        goal("goalkeeper detected (recall)", gk["recall"], 0.99)
+        goal("goalkeeper precision", gk["precision"], 0.99)
+    else:
+        best_peer = max((m["macro_f1"], name) for name, m in models.items() if name != "markov_chain")
+        goal(f"macro-F1 ahead of every other model (the best of them: {best_peer[1]})", chain["macro_f1"], best_peer[0], strictly=True)
+    goal("undecided share", chain["undecided"], 0.10, at_least=False)
+    return out

@@ -7,15 +7,20 @@ distance to the own goal grows; GoToOwnGoal for the reverse; other windows are u
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
 import numpy as np
 
+from webapp.frames import ball_on_field
 from webapp.recognition.tracks import STEP, Track, resample, states
 
 OPP, OWN = "GoToOppGoal", "GoToOwnGoal"
 WINDOW_S, EVERY_S, SHRINK_MM = 10.0, 0.9, 1000.0
+
+
+BEFORE_S = 5.0  # anticipate: the classifier sees the 5 s before the window
+BALL_FRESH_S = 2.0  # a sighting older than this does not place the ball
 
 
 @dataclass(frozen=True)
@@ -24,6 +29,7 @@ class Window:
     track: Track  # the whole window
     label: str
     start: float
+    before: Track | None = None  # the 5 s of the same track before the window, when the track has them
 
 
 def window_label(track: Track, goal_x: float) -> str | None:
@@ -37,19 +43,21 @@ def window_label(track: Track, goal_x: float) -> str | None:
 
 
 def windows(tracks: Iterable[Track], goal_x: float) -> list[Window]:
-    size, every = int(round(WINDOW_S / STEP)) + 1, int(round(EVERY_S / STEP))
+    size, every, back = int(round(WINDOW_S / STEP)) + 1, int(round(EVERY_S / STEP)), int(round(BEFORE_S / STEP))
     out = []
     for track in tracks:
         for start in range(0, len(track) - size + 1, every):
             w = track.slice(start, start + size)
             label = window_label(w, goal_x)
             if label:
-                out.append(Window(track.agent, w, label, float(w.t[0])))
+                before = track.slice(start - back, start + 1) if start >= back else None
+                out.append(Window(track.agent, w, label, float(w.t[0]), before))
     return out
 
 
 def tracks_from_poses(poses: Iterable, playing_only: bool = True) -> list[Track]:
-    """Tracks per agent from pose rows (attributes agent, t, x, y, theta, playing)."""
+    """Tracks per agent from pose rows (attributes agent, t, x, y, theta, playing, and optionally fallen, ball_age,
+    ball_x, ball_y): the ball on the field where the robot saw it lately and stood, else unknown (nan)."""
     by_agent: dict[str, list] = {}
     for p in poses:
         if playing_only and not getattr(p, "playing", True):
@@ -58,8 +66,22 @@ def tracks_from_poses(poses: Iterable, playing_only: bool = True) -> list[Track]
     out = []
     for agent, rows in sorted(by_agent.items()):
         t = np.array([r.t for r in rows])
-        out += resample(agent, t, [r.x for r in rows], [r.y for r in rows], [r.theta for r in rows])
+        x, y, theta = (np.array([getattr(r, k) for r in rows], dtype=float) for k in ("x", "y", "theta"))
+        out += resample(agent, t, x, y, theta, _ball(rows, x, y, theta))
     return out
+
+
+def _ball(rows: list, x: np.ndarray, y: np.ndarray, theta: np.ndarray) -> np.ndarray:
+    age = np.array([_num(getattr(r, "ball_age", None)) for r in rows])
+    bx, by = (np.array([_num(getattr(r, k, None)) for r in rows]) for k in ("ball_x", "ball_y"))
+    fallen = np.array([bool(getattr(r, "fallen", False)) for r in rows])
+    fx, fy = ball_on_field(x, y, theta, bx, by)
+    seen = (age >= 0) & (age <= BALL_FRESH_S) & ~fallen
+    return np.column_stack([np.where(seen, fx, np.nan), np.where(seen, fy, np.nan)])
+
+
+def _num(v) -> float:
+    return np.nan if v is None else float(v)
 
 
 GOALKEEPER, FIELD_PLAYER = "goalkeeper", "field-player"
@@ -72,8 +94,24 @@ def role_of(agent: str) -> str:
     return GOALKEEPER if agent.rsplit(":", 1)[-1][1:] == "1" else FIELD_PLAYER
 
 
-def role_windows(tracks: Iterable[Track]) -> list[Window]:
-    """30-s windows of each robot's play, one starting every 3 s, labelled with the robot's role."""
+DEFENDER, MIDFIELDER, ATTACKER = "defender", "midfielder", "attacker"
+POSITION_ROLES = {
+    "GK": GOALKEEPER,
+    **dict.fromkeys(("LCB", "RCB", "CB", "LB", "RB", "LWB", "RWB"), DEFENDER),
+    **dict.fromkeys(("CM", "DM", "AM", "LM", "RM"), MIDFIELDER),
+    **dict.fromkeys(("LW", "RW", "CF", "ST"), ATTACKER),
+}  # the lineup position codes of tracking data; UNK (substitutes without one) is left out
+
+
+def role_windows(tracks: Iterable[Track], role: Callable[[str], str | None] = role_of) -> list[Window]:
+    """30-s windows of each player's play, one starting every 3 s, labelled with the player's role (players whose
+    role is None are left out)."""
     size, every = int(round(ROLE_WINDOW_S / STEP)) + 1, int(round(ROLE_EVERY_S / STEP))
-    return [Window(track.agent, track.slice(start, start + size), role_of(track.agent), float(track.t[start]))
-            for track in tracks for start in range(0, len(track) - size + 1, every)]
+    out = []
+    for track in tracks:
+        label = role(track.agent)
+        if label is None:
+            continue
+        out += [Window(track.agent, track.slice(start, start + size), label, float(track.t[start]))
+                for start in range(0, len(track) - size + 1, every)]
+    return out

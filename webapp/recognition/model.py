@@ -4,7 +4,11 @@ Per behaviour, the field is cut into grid cells (4 x 2 by default); per cell a d
 vectors seen from states in that cell, and a field-wide Gaussian for cells with too little data. A trajectory's
 log-likelihood under a behaviour is the sum of its transitions' log densities; Bayes' rule with priors decides,
 and a margin below a threshold answers "undecided". An optional occupancy term scores where on the field the
-behaviour is. Online beliefs: the posterior over behaviours over a sliding window of the newest transitions.
+behaviour is. Optional context terms score, per cell, the states the actions start from: "heading" (the
+cosine and sine of the relative angle to each goal: a robot on its way faces where it goes) and "ball" (the ball
+as the robot saw it, relative to the robot on the field; states without a recent sighting add nothing) and
+"team" (where the player is among its team-mates: webapp.recognition.team).
+Online beliefs: the posterior over behaviours over a sliding window of the newest transitions.
 """
 
 from __future__ import annotations
@@ -17,6 +21,22 @@ from webapp.recognition.tracks import Track, actions, states
 
 UNDECIDED = "undecided"
 MIN_VAR = 1e-3
+CONTEXTS = ("heading", "ball", "team")
+
+
+def context_features(track: Track, state: np.ndarray, kinds: tuple[str, ...]) -> np.ndarray:
+    """(n - 1, k): the context of each transition's starting state; nan where it is unknown."""
+    cols = []
+    if "heading" in kinds:
+        for a in (state[:-1, 1], state[:-1, 3]):
+            cols += [np.cos(a), np.sin(a)]
+    if "ball" in kinds:
+        ball = track.ball if track.ball is not None else np.full((len(track), 2), np.nan)
+        cols += [ball[:-1, 0] - track.x[:-1], ball[:-1, 1] - track.y[:-1]]
+    if "team" in kinds:
+        team = track.team if track.team is not None else np.full((len(track), 3), np.nan)
+        cols += [team[:-1, k] for k in range(3)]
+    return np.column_stack(cols) if cols else np.empty((len(track) - 1, 0))
 
 
 @dataclass
@@ -43,6 +63,8 @@ class BehaviourModel:
     fallback: np.ndarray  # (cells,) bool: the field-wide Gaussian stands in
     occupancy: np.ndarray  # (cells,) log p(cell | behaviour)
     samples: int
+    context_mean: np.ndarray | None = None  # (cells, k)
+    context_var: np.ndarray | None = None  # (cells, k)
 
 
 @dataclass
@@ -53,44 +75,80 @@ class MarkovChainClassifier:
     use_priors: bool = True
     use_occupancy: bool = False
     margin: float = 0.0  # log-likelihood margin below which the answer is "undecided"
+    context: tuple[str, ...] = ()  # of CONTEXTS
+    shrinkage: float = 0.0  # pseudo-samples of the field-wide Gaussian added to each cell's
+    angles: bool = True  # the relative angle changes are part of the action vector (the thesis's 4-d actions)
+    use_actions: bool = True  # score the actions (off: the occupancy and context terms alone decide)
+    # no behaviour's variance below this share of the variance over all behaviours: a behaviour learnt from one
+    # player (a goalkeeper who hardly moves) must not rule out another who plays it differently
+    var_floor: float = 0.0
     behaviours: dict[str, BehaviourModel] = field(default_factory=dict)
     log_prior: dict[str, float] = field(default_factory=dict)
 
-    def _prepare(self, track: Track) -> tuple[np.ndarray, np.ndarray]:
+    def _prepare(self, track: Track) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         s = states(track, self.goal_x)
-        return actions(s), self.grid.cell(track.x[:-1], track.y[:-1])
+        a = actions(s)
+        return (a if self.angles else a[:, [0, 2]]), self.grid.cell(track.x[:-1], track.y[:-1]), context_features(track, s, self.context)
 
     def fit(self, examples: list[tuple[Track, str]]) -> MarkovChainClassifier:
-        by_label: dict[str, list[tuple[np.ndarray, np.ndarray]]] = {}
+        unknown = set(self.context) - set(CONTEXTS)
+        if unknown:
+            raise ValueError(f"context: unknown terms {sorted(unknown)} (known: {', '.join(CONTEXTS)})")
+        by_label: dict[str, list[tuple[np.ndarray, np.ndarray, np.ndarray]]] = {}
         for track, label in examples:
             if len(track) >= 2:
                 by_label.setdefault(label, []).append(self._prepare(track))
         total = sum(len(v) for v in by_label.values())
+        pooled = [np.concatenate([p[k] for parts in by_label.values() for p in parts]) for k in (0, 2)]
+        floor_a, floor_z = (self.var_floor * np.nan_to_num(np.nanvar(v, axis=0)) if len(v) and v.shape[1] else 0.0
+                            for v in pooled)
         for label, parts in by_label.items():
-            a = np.concatenate([p[0] for p in parts])
-            c = np.concatenate([p[1] for p in parts])
-            mean_all, var_all = a.mean(axis=0), np.maximum(a.var(axis=0), MIN_VAR)
-            mean = np.tile(mean_all, (self.grid.cells, 1))
-            var = np.tile(var_all, (self.grid.cells, 1))
-            fallback = np.ones(self.grid.cells, dtype=bool)
+            a, c, z = (np.concatenate([p[k] for p in parts]) for k in range(3))
+            mean, var, fallback = self._cell_gaussians(a, c, floor_a)
             counts = np.bincount(c, minlength=self.grid.cells)
-            for g in np.flatnonzero(counts >= self.min_samples):
-                rows = a[c == g]
-                mean[g], var[g], fallback[g] = rows.mean(axis=0), np.maximum(rows.var(axis=0), MIN_VAR), False
             occupancy = np.log((counts + 1) / (counts.sum() + self.grid.cells))
-            self.behaviours[label] = BehaviourModel(mean, var, fallback, occupancy, len(a))
+            model = BehaviourModel(mean, var, fallback, occupancy, len(a))
+            if z.shape[1]:
+                model.context_mean, model.context_var, _ = self._cell_gaussians(z, c, floor_z)
+            self.behaviours[label] = model
             self.log_prior[label] = float(np.log(len(parts) / total))
         return self
 
+    def _cell_gaussians(self, values: np.ndarray, cells: np.ndarray, floor=0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Per cell the mean and variance of each column over its known (finite) values, the field-wide ones
+        where a cell has fewer than min_samples; and which cells fell back. No variance goes below `floor`."""
+        k = values.shape[1]
+        known = np.isfinite(values)
+        mean_all = np.array([values[known[:, j], j].mean() if known[:, j].any() else 0.0 for j in range(k)])
+        var_all = np.array([values[known[:, j], j].var() if known[:, j].sum() > 1 else 1.0 for j in range(k)])
+        mean = np.tile(mean_all, (self.grid.cells, 1))
+        var = np.tile(np.maximum(var_all, MIN_VAR), (self.grid.cells, 1))
+        fallback = np.ones(self.grid.cells, dtype=bool)
+        for g in range(self.grid.cells):
+            in_cell = cells == g
+            for j in range(k):
+                col = values[in_cell & known[:, j], j]
+                n = len(col)
+                if n >= self.min_samples:
+                    # shrunk towards the field-wide Gaussian by `shrinkage` pseudo-samples: a cell seen a
+                    # little (or by few robots) is not trusted as much as a cell seen a lot
+                    w = n / (n + self.shrinkage)
+                    m = w * col.mean() + (1 - w) * mean_all[j]
+                    v = w * (col.var() + (col.mean() - m) ** 2) + (1 - w) * (var_all[j] + (mean_all[j] - m) ** 2)
+                    mean[g, j], var[g, j] = m, max(v, MIN_VAR)
+                    fallback[g] = False
+        return mean, np.maximum(var, floor), fallback
+
     def transition_loglik(self, track: Track) -> dict[str, np.ndarray]:
         """Per behaviour, the log density of each transition of the track."""
-        a, c = self._prepare(track)
+        a, c, z = self._prepare(track)
         out = {}
         for label, m in self.behaviours.items():
-            mu, var = m.mean[c], m.var[c]
-            ll = -0.5 * (np.log(2 * np.pi * var) + (a - mu) ** 2 / var).sum(axis=1)
+            ll = _log_density(a, m.mean[c], m.var[c]) if self.use_actions else np.zeros(len(c))
             if self.use_occupancy:
                 ll = ll + m.occupancy[c]
+            if m.context_mean is not None:
+                ll = ll + _log_density(z, m.context_mean[c], m.context_var[c])
             out[label] = ll
         return out
 
@@ -113,22 +171,36 @@ class MarkovChainClassifier:
         return {k: float(np.exp(v - top) / z) for k, v in total.items()}
 
 
+def _log_density(values: np.ndarray, mean: np.ndarray, var: np.ndarray) -> np.ndarray:
+    """Per row, the diagonal Gaussian log density over the row's known columns (unknown ones add nothing)."""
+    terms = -0.5 * (np.log(2 * np.pi * var) + (values - mean) ** 2 / var)
+    return np.where(np.isfinite(terms), terms, 0.0).sum(axis=1)
+
+
 def to_dict(model: MarkovChainClassifier) -> dict:
     return {
         "goal_x": model.goal_x,
         "grid": {"nx": model.grid.nx, "ny": model.grid.ny, "length": model.grid.length, "width": model.grid.width},
         "min_samples": model.min_samples, "use_priors": model.use_priors, "use_occupancy": model.use_occupancy,
-        "margin": model.margin, "log_prior": model.log_prior,
+        "margin": model.margin, "log_prior": model.log_prior, "context": list(model.context),
+        "shrinkage": model.shrinkage, "angles": model.angles, "use_actions": model.use_actions,
+        "var_floor": model.var_floor,
         "behaviours": {k: {"mean": m.mean.tolist(), "var": m.var.tolist(), "fallback": m.fallback.tolist(),
-                           "occupancy": m.occupancy.tolist(), "samples": m.samples} for k, m in model.behaviours.items()},
+                           "occupancy": m.occupancy.tolist(), "samples": m.samples,
+                           "context_mean": None if m.context_mean is None else m.context_mean.tolist(),
+                           "context_var": None if m.context_var is None else m.context_var.tolist()}
+                       for k, m in model.behaviours.items()},
     }
 
 
 def from_dict(data: dict) -> MarkovChainClassifier:
     model = MarkovChainClassifier(data["goal_x"], Grid(**data["grid"]), data["min_samples"], data["use_priors"],
-                                  data["use_occupancy"], data["margin"])
+                                  data["use_occupancy"], data["margin"], tuple(data.get("context", ())),
+                                  data.get("shrinkage", 0.0), data.get("angles", True), data.get("use_actions", True),
+                                  data.get("var_floor", 0.0))
     model.log_prior = dict(data["log_prior"])
     for k, m in data["behaviours"].items():
-        model.behaviours[k] = BehaviourModel(np.array(m["mean"]), np.array(m["var"]), np.array(m["fallback"], dtype=bool),
-                                             np.array(m["occupancy"]), m["samples"])
+        model.behaviours[k] = BehaviourModel(
+            np.array(m["mean"]), np.array(m["var"]), np.array(m["fallback"], dtype=bool), np.array(m["occupancy"]),
+            m["samples"], *(None if m.get(f) is None else np.array(m[f]) for f in ("context_mean", "context_var")))
     return model

@@ -1,7 +1,9 @@
 """Recognition in the product: train and store a model, and each robot's beliefs at a match time.
 
-Beliefs are computed from each robot's newest poses (the last few seconds while playing) every time they are
-asked for, so they follow the poses as they arrive; nothing is cached that a new pose could make stale.
+Beliefs are computed from each robot's newest poses every time they are asked for, so they follow the poses as
+they arrive; nothing is cached that a new pose could make stale. Two models serve the coach: the newest
+"recognise" model (what each robot is doing: the newest 3 s) and the newest "role" model (goalkeeper or field
+player: the newest 30 s, each robot among its team-mates).
 """
 
 from __future__ import annotations
@@ -12,46 +14,81 @@ from collections.abc import Sequence
 from sqlmodel import Session, col, select
 
 from webapp.models import Pose, RecognitionModel
-from webapp.recognition.evaluate import SEEN_S, seen
-from webapp.recognition.labels import Window, tracks_from_poses
-from webapp.recognition.model import UNDECIDED, Grid, MarkovChainClassifier, from_dict, to_dict
+from webapp.recognition import team
+from webapp.recognition.evaluate import SEEN_S, TASKS, UNDECIDED_SHARE, calibrate_margin, chain_for
+from webapp.recognition.labels import ROLE_WINDOW_S, Window, tracks_from_poses
+from webapp.recognition.model import UNDECIDED, MarkovChainClassifier, from_dict, to_dict
+from webapp.recognition.tracks import STEP
 
-HISTORY_S = 6.0  # how far back a robot's track is read for its beliefs
-
-
-def train(windows: Sequence[Window], goal_x: float, length: float, width: float, grid=(4, 2), margin: float = 2.0) -> MarkovChainClassifier:
-    return MarkovChainClassifier(goal_x, Grid(grid[0], grid[1], length, width), margin=margin).fit([(seen(w), w.label) for w in windows])
+HISTORY_S = 6.0  # how far back a robot's track is read for its behaviour
 
 
-def store_model(session: Session, name: str, model: MarkovChainClassifier, windows: Sequence[Window], sources: list[str]) -> RecognitionModel:
-    row = RecognitionModel(name=name, task="recognise", parameters=to_dict(model), training={
+def train(task: str, windows: Sequence[Window], goal_x: float, length: float, width: float) -> MarkovChainClassifier:
+    """The product's chain for the task, its undecided margin set on the training windows."""
+    examples = [(TASKS[task].view(w), w.label) for w in windows]
+    model = chain_for(task, goal_x, length, width).fit(examples)
+    calibrate_margin(model, [t for t, _ in examples], UNDECIDED_SHARE[task])
+    return model
+
+
+def store_model(session: Session, name: str, task: str, model: MarkovChainClassifier, windows: Sequence[Window],
+                sources: list[str]) -> RecognitionModel:
+    row = RecognitionModel(name=name, task=task, parameters=to_dict(model), training={
         "sources": sources, "windows": len(windows), "labels": dict(Counter(w.label for w in windows)),
-        "robots": sorted({w.agent for w in windows}), "seen_seconds": SEEN_S, "grid": [model.grid.nx, model.grid.ny],
-        "margin": model.margin})
+        "robots": sorted({w.agent for w in windows}), "seen_seconds": SEEN_S if task == "recognise" else ROLE_WINDOW_S,
+        "grid": [model.grid.nx, model.grid.ny], "margin": model.margin, "context": list(model.context)})
     session.add(row)
     session.commit()
     session.refresh(row)
     return row
 
 
-def newest_model(session: Session) -> RecognitionModel | None:
-    return session.exec(select(RecognitionModel).order_by(col(RecognitionModel.id).desc())).first()
+def newest_model(session: Session, task: str = "recognise") -> RecognitionModel | None:
+    return session.exec(select(RecognitionModel).where(RecognitionModel.task == task)
+                        .order_by(col(RecognitionModel.id).desc())).first()
+
+
+def _recent_tracks(session: Session, match_id: int, t: float, seconds: float) -> list:
+    poses = session.exec(select(Pose).where(Pose.match_id == match_id, Pose.t <= t, Pose.t >= t - seconds)
+                         .order_by(Pose.agent, Pose.t)).all()
+    return tracks_from_poses(poses, playing_only=False)
+
+
+def _newest(tracks: list, t: float, at_least: int) -> dict:
+    """Each robot's newest track, when it reaches up to t (give or take a message) and is long enough."""
+    out = {}
+    for track in tracks:
+        if len(track) >= at_least and track.t[-1] >= t - 1.5 and (track.agent not in out or track.t[-1] > out[track.agent].t[-1]):
+            out[track.agent] = track
+    return out
 
 
 def beliefs(session: Session, match_id: int, t: float, row: RecognitionModel) -> dict[str, dict]:
     """Per robot: the posterior over behaviours from its newest transitions, the answer, and its confidence."""
     model = from_dict(row.parameters)
-    poses = session.exec(select(Pose).where(Pose.match_id == match_id, Pose.t <= t, Pose.t >= t - HISTORY_S)
-                         .order_by(Pose.agent, Pose.t)).all()
+    seen_n = int(round(SEEN_S / STEP))
     out = {}
-    for track in tracks_from_poses(poses, playing_only=False):
-        if len(track) < 4 or track.t[-1] < t - 1.5:
-            continue  # too little of it, or a stretch that ended before t
-        post = model.beliefs(track, window=int(SEEN_S / 0.3))
-        label, margin = model.classify(track.slice(max(0, len(track) - 11), len(track)))
+    for agent, track in _newest(_recent_tracks(session, match_id, t, HISTORY_S), t, 4).items():
+        post = model.beliefs(track, window=seen_n)
+        label, margin = model.classify(track.slice(max(0, len(track) - seen_n - 1), len(track)))
         best = max(post, key=post.get)
-        out[track.agent] = {"behaviour": label if label != UNDECIDED else UNDECIDED, "confidence": round(post[best], 3),
-                            "beliefs": {k: round(v, 3) for k, v in post.items()}, "margin": round(margin, 2), "at": float(track.t[-1])}
+        out[agent] = {"behaviour": label, "confidence": round(post[best], 3),
+                      "beliefs": {k: round(v, 3) for k, v in post.items()}, "margin": round(margin, 2), "at": float(track.t[-1])}
+    return out
+
+
+def roles(session: Session, match_id: int, t: float, row: RecognitionModel) -> dict[str, dict]:
+    """Per robot: the posterior over roles from its newest 30 s among its team-mates, the answer, its confidence."""
+    model = from_dict(row.parameters)
+    tracks = _recent_tracks(session, match_id, t, ROLE_WINDOW_S)
+    team.attach(tracks)
+    out = {}
+    for agent, track in _newest(tracks, t, int(round(10.0 / STEP))).items():  # 10 s at least
+        post = model.beliefs(track, window=len(track))
+        label, margin = model.classify(track)
+        best = max(post, key=post.get)
+        out[agent] = {"role": label, "confidence": round(post[best], 3), "beliefs": {k: round(v, 3) for k, v in post.items()},
+                      "margin": round(margin, 2)}
     return out
 
 

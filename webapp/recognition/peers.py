@@ -1,5 +1,9 @@
 """Peers trained on the same split in the same run: a Gaussian HMM per class (hmmlearn) and logistic regression on
-window features (scikit-learn). They are the yardsticks for the Markov chain, not parts of the product."""
+window features (scikit-learn). They are the yardsticks for the Markov chain, not parts of the product.
+
+What they see depends on the task: "motion" (the states and actions of the thesis), "ball" (the same and where the
+robot last saw the ball, relative to itself), "role" (where on the field and among its team-mates the player is, and how it moves).
+"""
 
 from __future__ import annotations
 
@@ -10,34 +14,70 @@ import numpy as np
 from webapp.recognition.tracks import Track, actions, states
 
 
-def _features(track: Track, goal_x: float) -> np.ndarray:
+def _observations(track: Track, goal_x: float, kind: str) -> np.ndarray:
+    a = actions(states(track, goal_x))
+    if kind == "role":
+        return np.column_stack([track.x[1:], track.y[1:], a[:, [0, 2]], np.nan_to_num(_team(track)[1:])])
+    return a
+
+
+def _team(track: Track) -> np.ndarray:
+    """The player among its team-mates (webapp.recognition.team); zeros where unknown."""
+    return track.team if track.team is not None else np.zeros((len(track), 3))
+
+
+def _features(track: Track, goal_x: float, kind: str) -> np.ndarray:
+    if kind == "role":
+        speed = np.hypot(np.diff(track.x), np.diff(track.y))
+        team = _team(track)
+        known = np.isfinite(team[:, 0])
+        mates = np.nanmean(team[known], axis=0) if known.any() else np.zeros(3)
+        return np.array([track.x.mean(), track.y.mean(), np.abs(track.y).mean(), track.x.std(), track.y.std(), speed.mean(),
+                         *mates])
     s = states(track, goal_x)
     a = actions(s)
-    return np.concatenate([s[0], s[-1] - s[0], a.mean(axis=0), a.std(axis=0)])
+    out = [s[0], s[-1] - s[0], a.mean(axis=0), a.std(axis=0)]
+    if kind == "ball":
+        out.append(_last_ball(track))
+    return np.concatenate(out)
+
+
+def _last_ball(track: Track) -> np.ndarray:
+    """The newest sighting of the ball relative to the robot, and whether there was one."""
+    if track.ball is not None:
+        known = np.flatnonzero(np.isfinite(track.ball[:, 0]))
+        if len(known):
+            i = known[-1]
+            return np.array([track.ball[i, 0] - track.x[i], track.ball[i, 1] - track.y[i], 1.0])
+    return np.zeros(3)
 
 
 class LogisticPeer:
-    def __init__(self, goal_x: float):
+    def __init__(self, goal_x: float, kind: str = "motion"):
         from sklearn.linear_model import LogisticRegression
         from sklearn.pipeline import make_pipeline
         from sklearn.preprocessing import StandardScaler
 
-        self.goal_x = goal_x
-        self.model = make_pipeline(StandardScaler(), LogisticRegression(max_iter=1000))
+        self.goal_x, self.kind = goal_x, kind
+        self.model = make_pipeline(StandardScaler(), LogisticRegression(max_iter=2000))
 
     def fit(self, examples: Sequence[tuple[Track, str]]) -> LogisticPeer:
-        self.model.fit(np.array([_features(t, self.goal_x) for t, _ in examples]), [label for _, label in examples])
+        self.model.fit(np.array([_features(t, self.goal_x, self.kind) for t, _ in examples]), [label for _, label in examples])
         return self
 
     def predict(self, track: Track) -> str:
-        return str(self.model.predict(_features(track, self.goal_x)[None, :])[0])
+        return str(self.model.predict(_features(track, self.goal_x, self.kind)[None, :])[0])
 
 
 class HmmPeer:
-    """One Gaussian HMM per class over the action vectors; the class whose model scores higher wins."""
+    """One Gaussian HMM per class; the class whose model scores the window higher wins.
 
-    def __init__(self, goal_x: float, states_n: int = 2, seed: int = 0):
-        self.goal_x, self.states_n, self.seed = goal_x, states_n, seed
+    Baum-Welch is slow on many long sequences, and windows overlap (a 30-s role window every 3 s holds each sample
+    ten times over), so each class's HMM learns from at most `max_sequences` windows spread evenly over its
+    training windows: the same samples, without the repeats."""
+
+    def __init__(self, goal_x: float, kind: str = "motion", states_n: int = 2, seed: int = 0, max_sequences: int = 400):
+        self.goal_x, self.kind, self.states_n, self.seed, self.max_sequences = goal_x, kind, states_n, seed, max_sequences
         self.models: dict[str, object] = {}
 
     def fit(self, examples: Sequence[tuple[Track, str]]) -> HmmPeer:
@@ -45,13 +85,15 @@ class HmmPeer:
 
         by: dict[str, list[np.ndarray]] = {}
         for track, label in examples:
-            by.setdefault(label, []).append(actions(states(track, self.goal_x)))
+            by.setdefault(label, []).append(_observations(track, self.goal_x, self.kind))
         for label, seqs in by.items():
+            if len(seqs) > self.max_sequences:
+                seqs = [seqs[i] for i in np.linspace(0, len(seqs) - 1, self.max_sequences).astype(int)]
             model = GaussianHMM(n_components=self.states_n, covariance_type="diag", n_iter=20, random_state=self.seed)
             model.fit(np.concatenate(seqs), [len(s) for s in seqs])
             self.models[label] = model
         return self
 
     def predict(self, track: Track) -> str:
-        a = actions(states(track, self.goal_x))
-        return max(self.models, key=lambda label: self.models[label].score(a))
+        obs = _observations(track, self.goal_x, self.kind)
+        return max(self.models, key=lambda label: self.models[label].score(obs))

@@ -35,13 +35,14 @@ class Track:
     y: np.ndarray
     theta: np.ndarray
     ball: np.ndarray | None = None  # (n, 2) field positions of the ball as the robot saw it, nan when unseen
+    team: np.ndarray | None = None  # (n, 3) the player among its team-mates (webapp.recognition.team), nan when alone
 
     def __len__(self) -> int:
         return len(self.t)
 
     def slice(self, start: int, stop: int) -> Track:
         return Track(self.agent, self.t[start:stop], self.x[start:stop], self.y[start:stop], self.theta[start:stop],
-                     None if self.ball is None else self.ball[start:stop])
+                     None if self.ball is None else self.ball[start:stop], None if self.team is None else self.team[start:stop])
 
 
 def segments(t: np.ndarray, max_gap: float = MAX_GAP) -> list[slice]:

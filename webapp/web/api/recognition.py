@@ -20,17 +20,22 @@ def match_beliefs(session, match, t: float | None) -> dict:
     if row is None:
         raise InputError.at(["path", "match_id"], "no recognition model is trained yet: run touchline recognition train", "no_model", status_code=409)
     robots = online.beliefs(session, match.id, at, row)
+    role_row = online.newest_model(session, "role")
+    recognised = online.roles(session, match.id, at, role_row) if role_row is not None else {}
     roles = contracts.contracts_at(session, match.id, at)
     field_players = {a for a, r in roles.items() if r in ("defender", "attacker")}
     for agent, b in robots.items():
         b["role"] = roles.get(agent)
-    return {"t": at, "model": {"id": row.id, "name": row.name}, "robots": robots,
+        b["recognised_role"] = recognised.get(agent)
+    return {"t": at, "model": {"id": row.id, "name": row.name},
+            "role_model": None if role_row is None else {"id": role_row.id, "name": role_row.name}, "robots": robots,
             "suggestion": online.suggestion(load_society(match.rule_set), robots, field_players)}
 
 
 @router.get("")
 def get_beliefs(match_id: MatchId, session: SessionDep, t: float | None = Query(None, ge=0)):
-    """Per robot: the posterior over behaviours from its newest poses, the answer (or undecided), its role; and a
+    """Per robot: the posterior over behaviours from its newest poses, the answer (or undecided), its contracted
+    role and its recognised role (posterior over roles from its newest 30 s, when a role model is trained); and a
     tactic the coach could send (a message that passes the requirements)."""
     if t is not None and not math.isfinite(t):
         raise InputError.at(["query", "t"], "must be a finite number")

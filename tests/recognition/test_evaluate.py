@@ -1,0 +1,156 @@
+"""The evaluation: the whole report on made windows, the command on the real first half and on the SkillCorner
+match, and the report page in a real browser."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tests.conftest import SHARED_DATA
+from webapp.recognition import evaluate as ev
+from webapp.recognition import report as pages
+from webapp.recognition.labels import OPP, OWN, Window
+from webapp.recognition.tracks import resample
+
+CSV = SHARED_DATA / "spl-rc2023-bhuman-htwk" / "first-half.csv"
+needs_data = pytest.mark.skipif(not CSV.exists(), reason=f"the match data is absent: {CSV} (shared/data)")
+EXE = str(Path(sys.executable).with_name("touchline"))
+
+
+def made_windows(n_robots=10, per_robot=6):
+    """Windows of robots walking one way or the other, with noise, and 5 s of walking the same way before."""
+    rng = np.random.default_rng(1)
+    out = []
+    for r in range(n_robots):
+        for k in range(per_robot):
+            sign = 1 if (r + k) % 3 else -1
+            t = np.arange(0, 15.01, 0.5)
+            x = -sign * 2500 + sign * 300 * t + rng.normal(0, 40, len(t))
+            track = resample(f"m:b{r + 2}", t, x, np.full(len(t), 300.0 * (k % 3)), np.full(len(t), 0 if sign > 0 else np.pi))[0]
+            before, window = track.slice(0, 18), track.slice(17, 17 + 34)
+            out.append(Window(track.agent, window, OPP if sign > 0 else OWN, float(window.t[0]), before))
+    return out
+
+
+@pytest.fixture(scope="module")
+def made_report():
+    return ev.run("recognise", made_windows(), 4500.0, 9000.0, 6000.0, folds=5)
+
+
+def test_the_report_holds_every_split_model_and_goal(made_report):
+    r = made_report
+    assert r["classes"] == [OWN, OPP] and r["headline"] == "5-fold by player" and r["thesis"] == ev.THESIS
+    split = r["splits"]["80/20 by player"]
+    assert set(split["test_players"]).isdisjoint(split["train_players"])
+    for name in ("markov_chain", "markov_chain_thesis", "naive_floor", "gaussian_hmm", "logistic_regression"):
+        m = r["splits"]["5-fold by player"]["models"][name]
+        assert m["n"] == r["windows"]  # every window tested exactly once over the folds
+        assert sum(map(sum, m["confusion"]["counts"])) == m["n"]
+    assert len(r["splits"]["5-fold by player"]["per_fold_macro_f1"]["markov_chain"]) == 5
+    # clean, separable walks: the chain is right on nearly all of them
+    assert r["splits"]["5-fold by player"]["models"]["markov_chain"]["classes"][OPP]["precision"] > 0.9
+    curve = split["seen_curve"]
+    assert [row["share"] for row in curve] == list(ev.TASKS["recognise"].curve)
+    assert {g["what"] for g in r["goals"]} == {"GoToOwnGoal precision", "GoToOppGoal precision", "macro-F1", "undecided share"}
+    assert all(isinstance(g["met"], bool) for g in r["goals"])
+    json.dumps(r)  # JSON as it is
+
+
+def test_the_margin_is_set_on_training_windows_only(made_report):
+    for split in made_report["splits"].values():
+        assert split["margins"] and split["undecided_below"] >= 0
+    model = ev.chain_for("recognise", 4500.0, 9000.0, 6000.0)
+    windows = made_windows()
+    model.fit([(ev.TASKS["recognise"].view(w), w.label) for w in windows])
+    margin = ev.calibrate_margin(model, [ev.TASKS["recognise"].view(w) for w in windows], share=0.2)
+    undecided = np.mean([model.classify(ev.TASKS["recognise"].view(w))[0] == "undecided" for w in windows])
+    assert margin > 0 and undecided == pytest.approx(0.2, abs=0.05)
+
+
+def test_anticipate_sees_only_the_time_before(made_report):
+    task = ev.TASKS["anticipate"]
+    w = made_windows()[0]
+    view = task.view(w)
+    assert view.t[-1] <= w.track.t[0] + 1e-9 and len(view) == len(w.before)
+    assert task.view(w, 0.4).t[-1] == view.t[-1] and len(task.view(w, 0.4)) < len(view)  # the newest part
+
+
+def test_the_page_and_the_summary(made_report):
+    html = pages.render(made_report)
+    assert html.count('<svg') == 6 + 5  # the k-fold split has no seen curve and "Goals (on 5-fold by player)" in html and "undecided" in html
+    text = pages.summary(made_report)
+    assert "macro-F1" in text and "goals (on 5-fold by player):" in text
+
+
+@needs_data
+def test_recognise_and_anticipate_on_the_real_first_half(tmp_path):
+    for task in ("recognise", "anticipate"):
+        out = subprocess.run([EXE, "recognition", "evaluate", "--task", task, "--train", str(CSV), "--json", "--report", str(tmp_path)],
+                             capture_output=True, text=True, check=True)
+        report = json.loads(out.stdout)
+        assert "evaluating: fold 5/5" in out.stderr  # progress
+        assert report["players"] >= 10 and report["windows"] > 500
+        folds = report["splits"]["5-fold by player"]["models"]
+        for name in ("markov_chain", "markov_chain_thesis", "naive_floor", "gaussian_hmm", "logistic_regression"):
+            assert 0.5 < folds[name]["classes"][OPP]["precision"] <= 1.0
+        assert folds["markov_chain"]["undecided"] <= 0.10
+        assert (tmp_path / f"recognition-{task}.json").exists() and (tmp_path / f"recognition-{task}.html").exists()
+    recognise = json.loads((tmp_path / "recognition-recognise.json").read_text())
+    folds = recognise["splits"]["5-fold by player"]["models"]
+    # the product's chain improves on the thesis's chain on the same folds (GoToOwnGoal precision 0.80 there)
+    assert folds["markov_chain"]["classes"][OWN]["precision"] > folds["markov_chain_thesis"]["classes"][OWN]["precision"]
+
+
+@needs_data
+def test_roles_on_the_real_first_half(tmp_path):
+    out = subprocess.run([EXE, "recognition", "evaluate", "--task", "role", "--train", str(CSV), "--json", "--report", str(tmp_path)],
+                         capture_output=True, text=True, check=True).stdout
+    report = json.loads(out)
+    assert report["classes"] == ["goalkeeper", "field-player"] and report["players"] == 12  # the parked substitutes left out
+    folds = report["splits"]["5-fold by player"]["models"]
+    assert set(folds) == {"markov_chain", "goal_distance", "naive_floor", "gaussian_hmm", "logistic_regression"}
+    assert folds["goal_distance"]["classes"]["goalkeeper"]["recall"] > 0.9  # finds most goalkeeper windows
+    assert [g["what"] for g in report["goals"]][:2] == ["goalkeeper detected (recall)", "goalkeeper precision"]
+
+
+def test_skillcorner_roles_through_kloppy(tmp_path):
+    kloppy = pytest.importorskip("kloppy")
+    if not (Path(kloppy.__file__).parent / "tests" / "files" / "skillcorner_structured_data.json").exists():
+        pytest.skip("kloppy's SkillCorner sample is absent")
+    out = subprocess.run([EXE, "recognition", "evaluate", "--task", "role", "--train", "kloppy:skillcorner", "--frames", "6000",
+                          "--folds", "3", "--json", "--report", str(tmp_path)], capture_output=True, text=True, check=True).stdout
+    report = json.loads(out)
+    assert set(report["classes"]) <= {"goalkeeper", "defender", "midfielder", "attacker"} and len(report["classes"]) >= 3
+    folds = report["splits"]["3-fold by player"]["models"]
+    assert "goal_distance" not in folds and folds["markov_chain"]["macro_f1"] > folds["naive_floor"]["macro_f1"]
+    assert report["goals"][0]["what"].startswith("macro-F1 ahead of every other model")
+
+
+def test_clear_errors_for_missing_or_useless_recordings(tmp_path):
+    r = subprocess.run([EXE, "recognition", "evaluate", "--train", str(tmp_path / "none.csv")], capture_output=True, text=True)
+    assert r.returncode == 2 and "no such file" in r.stderr
+    empty = tmp_path / "empty.csv"
+    empty.write_text("playing,team,player,fallen,x,y,theta,ballage,ballx,bally,secsremaining,goodego\n")
+    r = subprocess.run([EXE, "recognition", "evaluate", "--train", str(empty), "--report", str(tmp_path)], capture_output=True, text=True)
+    assert r.returncode == 2 and "fewer than two classes" in r.stderr
+
+
+@pytest.mark.browser
+def test_the_report_page_in_a_browser(browser, made_report, tmp_path):
+    path = tmp_path / "recognition-recognise.html"
+    path.write_text(pages.render(made_report))
+    page = browser.new_page(viewport={"width": 1280, "height": 900})
+    page.goto(path.as_uri())
+    assert page.title() == "Touchline · recognition evaluation · recognise"
+    charts = page.locator("svg.chart")
+    assert charts.count() == 11
+    box = charts.first.bounding_box()
+    assert box and box["width"] > 300 and box["height"] > 100  # drawn, at a readable size
+    assert page.locator("#goals + table tbody tr").count() == 4
+    assert page.locator("table.confusion").count() == 2 * 5
+    bars = page.locator("svg.chart rect title")
+    assert bars.count() > 20
+    page.close()
