@@ -59,6 +59,18 @@ def test_the_report_holds_every_split_model_and_goal(made_report):
     json.dumps(r)  # JSON as it is
 
 
+def test_the_confidence_is_calibrated_and_measured(made_report):
+    cal = made_report["splits"]["5-fold by player"]["calibration"]
+    assert sum(b["n"] for b in cal["bins"]) == made_report["windows"] and 0 <= cal["ece"] <= 1
+    assert all(b["low"] <= b["confidence"] <= b["high"] for b in cal["bins"])
+    assert ev.calibration(["a", "a", "b", "b"], ["a", "b", "b", "b"], [1.0, 1.0, 1.0, 1.0])["ece"] == pytest.approx(0.25)
+    windows = made_windows()
+    model = ev.chain_for("recognise", 4500.0, 9000.0, 6000.0).fit([(ev.TASKS["recognise"].view(w), w.label) for w in windows])
+    examples = [(ev.TASKS["recognise"].view(w), w.label) for w in windows]
+    weight = model.fit_temperature(examples)
+    assert 0 < weight <= 1 and model.temperature == weight
+
+
 def test_the_margin_is_set_on_training_windows_only(made_report):
     for split in made_report["splits"].values():
         assert split["margins"] and split["undecided_below"] >= 0
@@ -80,7 +92,7 @@ def test_anticipate_sees_only_the_time_before(made_report):
 
 def test_the_page_and_the_summary(made_report):
     html = pages.render(made_report)
-    assert html.count('<svg') == 6 + 5  # the k-fold split has no seen curve and "Goals (on 5-fold by player)" in html and "undecided" in html
+    assert html.count('<svg') == 7 + 6  # the k-fold split has no seen curve and "Goals (on 5-fold by player)" in html and "undecided" in html
     text = pages.summary(made_report)
     assert "macro-F1" in text and "goals (on 5-fold by player):" in text
 
@@ -146,7 +158,7 @@ def test_the_report_page_in_a_browser(browser, made_report, tmp_path):
     page.goto(path.as_uri())
     assert page.title() == "Touchline · recognition evaluation · recognise"
     charts = page.locator("svg.chart")
-    assert charts.count() == 11
+    assert charts.count() == 13
     box = charts.first.bounding_box()
     assert box and box["width"] > 300 and box["height"] > 100  # drawn, at a readable size
     assert page.locator("#goals + table tbody tr").count() == 4

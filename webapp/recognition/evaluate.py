@@ -154,17 +154,27 @@ def _peers(task: str, goal_x: float):
     return [("gaussian_hmm", lambda: HmmPeer(goal_x, kind)), ("logistic_regression", lambda: LogisticPeer(goal_x, kind))]
 
 
+@dataclass
+class SplitAnswers:
+    answers: dict[str, list[str]]  # per model, its answer to each test window
+    margins: list[float]  # the product chain's margin on each test window
+    undecided_below: float  # the margin below which it answers undecided
+    confidence: list[float]  # its belief in each answer it gave (for undecided: in the likeliest answer)
+
+
 def predict_split(task: Task, train: Sequence[Window], test: Sequence[Window], goal_x: float, length: float, width: float,
-                  share: float | None = None, peers: bool = True) -> tuple[dict[str, list[str]], list[float], float]:
-    """Every model trained on `train`, its answers on `test`; the product chain's margins on `test` and the
-    margin below which it answers undecided."""
+                  share: float | None = None, peers: bool = True) -> SplitAnswers:
+    """Every model trained on `train`, and its answers on `test`."""
     examples = [(task.view(w, share), w.label) for w in train]
     views = [task.view(w, share) for w in test]
     out: dict[str, list[str]] = {}
     chain = chain_for(task.name, goal_x, length, width).fit(examples)
     calibrate_margin(chain, [t for t, _ in examples], UNDECIDED_SHARE[task.name])
+    chain.fit_temperature(examples)
     answers = [chain.classify(v) for v in views]
     out["markov_chain"] = [a for a, _ in answers]
+    beliefs = [chain.beliefs(v, window=len(v)) for v in views]
+    confidence = [b.get(a, max(b.values())) for b, (a, _) in zip(beliefs, answers)]
     if task.name != "role":
         thesis = chain_for(task.name, goal_x, length, width, THESIS_CHAIN).fit(examples)
         out["markov_chain_thesis"] = [thesis.classify(v)[0] for v in views]
@@ -177,10 +187,27 @@ def predict_split(task: Task, train: Sequence[Window], test: Sequence[Window], g
     for name, make in _peers(task.name, goal_x) if peers else []:
         peer = make().fit(examples)
         out[name] = [peer.predict(v) for v in views]
-    return out, [m for _, m in answers if np.isfinite(m)], chain.margin
+    return SplitAnswers(out, [m for _, m in answers if np.isfinite(m)], chain.margin, confidence)
 
 
 # --- metrics ----------------------------------------------------------------------------------------
+
+
+def calibration(truth: Sequence[str], answers: Sequence[str], confidence: Sequence[float], bins: int = 10) -> dict:
+    """How well the chain's confidence says how often it is right: per confidence bin, the share of right answers
+    (undecided answers count as wrong), and the expected calibration error (the bins' gaps weighted by size)."""
+    right = np.array([t == a for t, a in zip(truth, answers)], dtype=float)
+    conf = np.asarray(confidence, dtype=float)
+    rows, ece = [], 0.0
+    for i in range(bins):
+        lo, hi = i / bins, (i + 1) / bins
+        inside = (conf >= lo) & ((conf < hi) | (i == bins - 1))
+        if inside.any():
+            rows.append({"low": lo, "high": hi, "n": int(inside.sum()), "confidence": float(conf[inside].mean()),
+                         "right": float(right[inside].mean())})
+            ece += inside.mean() * abs(conf[inside].mean() - right[inside].mean())
+    return {"bins": rows, "ece": float(ece), "mean_confidence": float(conf.mean()) if len(conf) else 0.0,
+            "right": float(right.mean()) if len(right) else 0.0}
 
 
 def metrics(truth: Sequence[str], predicted: Sequence[str], classes: Sequence[str] = (OWN, OPP)) -> dict:
@@ -234,17 +261,19 @@ def run(task_name: str, windows: Sequence[Window], goal_x: float, length: float,
         progress("80/20 by player")
         report["splits"]["80/20 by player"] = _split(task, *robot_split(windows), classes, goal_x, length, width, curve)
         headline = f"{folds}-fold by player"
-        truth, pooled, margins, per_fold, thresholds = [], {}, [], {}, []
+        truth, pooled, margins, per_fold, thresholds, confidence = [], {}, [], {}, [], []
         for i, (tr, te) in enumerate(robot_folds(windows, folds)):
             progress(f"fold {i + 1}/{folds}")
-            answers, m, threshold = predict_split(task, tr, te, goal_x, length, width)
+            found = predict_split(task, tr, te, goal_x, length, width)
             truth += [w.label for w in te]
-            margins += m
-            thresholds.append(threshold)
-            for name, p in answers.items():
+            margins += found.margins
+            thresholds.append(found.undecided_below)
+            confidence += found.confidence
+            for name, p in found.answers.items():
                 pooled.setdefault(name, []).extend(p)
                 per_fold.setdefault(name, []).append(metrics([w.label for w in te], p, classes)["macro_f1"])
         report["splits"][headline] = {"models": _all_metrics(truth, pooled, classes), "margins": margins,
+                                      "calibration": calibration(truth, pooled["markov_chain"], confidence),
                                       "undecided_below": float(np.median(thresholds)), "per_fold_macro_f1": per_fold,
                                       "folds": folds}
     report["headline"] = headline
@@ -253,14 +282,16 @@ def run(task_name: str, windows: Sequence[Window], goal_x: float, length: float,
 
 
 def _split(task: Task, train, test, classes, goal_x, length, width, curve: bool) -> dict:
-    answers, margins, threshold = predict_split(task, train, test, goal_x, length, width)
+    found = predict_split(task, train, test, goal_x, length, width)
     truth = [w.label for w in test]
-    out = {"models": _all_metrics(truth, answers, classes), "margins": margins, "undecided_below": threshold,
+    out = {"models": _all_metrics(truth, found.answers, classes), "margins": found.margins,
+           "undecided_below": found.undecided_below,
+           "calibration": calibration(truth, found.answers["markov_chain"], found.confidence),
            "train_players": sorted({w.agent for w in train}), "test_players": sorted({w.agent for w in test})}
     if curve:
         out["seen_curve"] = []
         for share in task.curve:
-            at, _, _ = predict_split(task, train, test, goal_x, length, width, share=share, peers=False)
+            at = predict_split(task, train, test, goal_x, length, width, share=share, peers=False).answers
             row = {"share": share}
             for name in ("markov_chain", "naive_floor"):
                 m = metrics(truth, at[name], classes)

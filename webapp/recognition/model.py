@@ -22,6 +22,7 @@ from webapp.recognition.tracks import Track, actions, states
 UNDECIDED = "undecided"
 MIN_VAR = 1e-3
 CONTEXTS = ("heading", "ball", "team")
+WEIGHTS = np.geomspace(1e-3, 1.0, 31)  # the temperatures fit_temperature chooses from
 
 
 def context_features(track: Track, state: np.ndarray, kinds: tuple[str, ...]) -> np.ndarray:
@@ -82,6 +83,9 @@ class MarkovChainClassifier:
     # no behaviour's variance below this share of the variance over all behaviours: a behaviour learnt from one
     # player (a goalkeeper who hardly moves) must not rule out another who plays it differently
     var_floor: float = 0.0
+    # the beliefs weigh the summed log-likelihood by this: transitions are not independent (smoothing, overlapping
+    # moves), so the raw posterior is far too sure of itself; fit_temperature sets it on the training windows
+    temperature: float = 1.0
     behaviours: dict[str, BehaviourModel] = field(default_factory=dict)
     log_prior: dict[str, float] = field(default_factory=dict)
 
@@ -156,6 +160,25 @@ class MarkovChainClassifier:
         ll = self.transition_loglik(track)
         return {label: float(v.sum()) + (self.log_prior[label] if self.use_priors else 0.0) for label, v in ll.items()}
 
+    def fit_temperature(self, examples: list[tuple[Track, str]]) -> float:
+        """The weight of the log-likelihood that makes the beliefs best calibrated on these labelled tracks (the
+        lowest mean negative log posterior of the true label), from a fixed grid."""
+        labels = list(self.behaviours)
+        rows = [(self.transition_loglik(t), label) for t, label in examples if len(t) >= 2 and label in self.behaviours]
+        if not rows:
+            return self.temperature
+        ll = np.array([[float(r[k].sum()) for k in labels] for r, _ in rows])  # (n, behaviours)
+        truth = np.array([labels.index(label) for _, label in rows])
+        prior = np.array([self.log_prior[k] if self.use_priors else 0.0 for k in labels])
+        losses = []
+        for weight in WEIGHTS:
+            scores = weight * ll + prior
+            top = scores.max(axis=1, keepdims=True)
+            log_z = (top + np.log(np.exp(scores - top).sum(axis=1, keepdims=True)))[:, 0]
+            losses.append(float(np.mean(log_z - scores[np.arange(len(truth)), truth])))
+        self.temperature = float(WEIGHTS[int(np.argmin(losses))])
+        return self.temperature
+
     def classify(self, track: Track) -> tuple[str, float]:
         """The behaviour by Bayes' rule, or "undecided" when the margin is below the threshold; and the margin."""
         ranked = sorted(self.scores(track).items(), key=lambda kv: kv[1], reverse=True)
@@ -165,7 +188,8 @@ class MarkovChainClassifier:
     def beliefs(self, track: Track, window: int = 10) -> dict[str, float]:
         """The posterior over behaviours from the newest `window` transitions (online, 5.6)."""
         ll = self.transition_loglik(track)
-        total = {k: float(v[-window:].sum()) + (self.log_prior[k] if self.use_priors else 0.0) for k, v in ll.items()}
+        total = {k: self.temperature * float(v[-window:].sum()) + (self.log_prior[k] if self.use_priors else 0.0)
+                 for k, v in ll.items()}
         top = max(total.values())
         z = sum(np.exp(v - top) for v in total.values())
         return {k: float(np.exp(v - top) / z) for k, v in total.items()}
@@ -184,7 +208,7 @@ def to_dict(model: MarkovChainClassifier) -> dict:
         "min_samples": model.min_samples, "use_priors": model.use_priors, "use_occupancy": model.use_occupancy,
         "margin": model.margin, "log_prior": model.log_prior, "context": list(model.context),
         "shrinkage": model.shrinkage, "angles": model.angles, "use_actions": model.use_actions,
-        "var_floor": model.var_floor,
+        "var_floor": model.var_floor, "temperature": model.temperature,
         "behaviours": {k: {"mean": m.mean.tolist(), "var": m.var.tolist(), "fallback": m.fallback.tolist(),
                            "occupancy": m.occupancy.tolist(), "samples": m.samples,
                            "context_mean": None if m.context_mean is None else m.context_mean.tolist(),
@@ -197,7 +221,7 @@ def from_dict(data: dict) -> MarkovChainClassifier:
     model = MarkovChainClassifier(data["goal_x"], Grid(**data["grid"]), data["min_samples"], data["use_priors"],
                                   data["use_occupancy"], data["margin"], tuple(data.get("context", ())),
                                   data.get("shrinkage", 0.0), data.get("angles", True), data.get("use_actions", True),
-                                  data.get("var_floor", 0.0))
+                                  data.get("var_floor", 0.0), data.get("temperature", 1.0))
     model.log_prior = dict(data["log_prior"])
     for k, m in data["behaviours"].items():
         model.behaviours[k] = BehaviourModel(

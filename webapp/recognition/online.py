@@ -28,6 +28,7 @@ def train(task: str, windows: Sequence[Window], goal_x: float, length: float, wi
     examples = [(TASKS[task].view(w), w.label) for w in windows]
     model = chain_for(task, goal_x, length, width).fit(examples)
     calibrate_margin(model, [t for t, _ in examples], UNDECIDED_SHARE[task])
+    model.fit_temperature(examples)
     return model
 
 
@@ -36,7 +37,8 @@ def store_model(session: Session, name: str, task: str, model: MarkovChainClassi
     row = RecognitionModel(name=name, task=task, parameters=to_dict(model), training={
         "sources": sources, "windows": len(windows), "labels": dict(Counter(w.label for w in windows)),
         "robots": sorted({w.agent for w in windows}), "seen_seconds": SEEN_S if task == "recognise" else ROLE_WINDOW_S,
-        "grid": [model.grid.nx, model.grid.ny], "margin": model.margin, "context": list(model.context)})
+        "grid": [model.grid.nx, model.grid.ny], "margin": model.margin, "context": list(model.context),
+        "temperature": model.temperature})
     session.add(row)
     session.commit()
     session.refresh(row)
@@ -71,8 +73,7 @@ def beliefs(session: Session, match_id: int, t: float, row: RecognitionModel) ->
     for agent, track in _newest(_recent_tracks(session, match_id, t, HISTORY_S), t, 4).items():
         post = model.beliefs(track, window=seen_n)
         label, margin = model.classify(track.slice(max(0, len(track) - seen_n - 1), len(track)))
-        best = max(post, key=post.get)
-        out[agent] = {"behaviour": label, "confidence": round(post[best], 3),
+        out[agent] = {"behaviour": label, "confidence": round(_confidence(post, label), 3),
                       "beliefs": {k: round(v, 3) for k, v in post.items()}, "margin": round(margin, 2), "at": float(track.t[-1])}
     return out
 
@@ -86,10 +87,14 @@ def roles(session: Session, match_id: int, t: float, row: RecognitionModel) -> d
     for agent, track in _newest(tracks, t, int(round(10.0 / STEP))).items():  # 10 s at least
         post = model.beliefs(track, window=len(track))
         label, margin = model.classify(track)
-        best = max(post, key=post.get)
-        out[agent] = {"role": label, "confidence": round(post[best], 3), "beliefs": {k: round(v, 3) for k, v in post.items()},
+        out[agent] = {"role": label, "confidence": round(_confidence(post, label), 3), "beliefs": {k: round(v, 3) for k, v in post.items()},
                       "margin": round(margin, 2)}
     return out
+
+
+def _confidence(post: dict[str, float], label: str) -> float:
+    """The belief in the answer given; for "undecided", in the likeliest answer (how far from sure it is)."""
+    return post.get(label, max(post.values()))
 
 
 def suggestion(society, robot_beliefs: dict[str, dict], field_players: set[str]) -> dict | None:

@@ -36,6 +36,13 @@ def charts(report: dict) -> dict:
                                    {MODEL_NAMES.get(m, m): [v["macro_f1"], v["undecided"]] for m, v in models.items()})
         c["margins"] = plots.histogram(f"the chain's margin between its two best answers ({split_name})", split["margins"],
                                        mark=split.get("undecided_below"), mark_label="below this: undecided")
+        if split.get("calibration") and split["calibration"]["bins"]:
+            bins = split["calibration"]["bins"]
+            centres = [(b["low"] + b["high"]) / 2 for b in bins]
+            c["calibration"] = plots.lines(
+                f"the chain's confidence against how often it is right ({split_name}; ECE {split['calibration']['ece']:.3f})",
+                centres, {"share of answers right": [b["right"] for b in bins], "perfect calibration": centres},
+                x_label="confidence bin (the belief in the answer given)")
         if split.get("seen_curve"):
             curve = split["seen_curve"]
             xs = [row["share"] for row in curve]

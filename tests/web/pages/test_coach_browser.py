@@ -35,3 +35,26 @@ def test_message_to_queue_to_display(live_server, browser, app, match):
     display.goto(f"{live_server.url}/matches/{mid}/display")
     display.wait_for_selector("#display-messages >> text=press left wing", timeout=10_000)
     context.close()
+
+
+def test_the_coach_sees_recognised_players_and_sends_the_suggestion(live_server, browser, app):
+    import re
+
+    from webapp.demo import load_demo
+
+    with Session(app.state.engine) as s:
+        demo, _ = load_demo(s)
+        mid = demo.id
+    context = browser.new_context(viewport={"width": 1280, "height": 900})
+    page = context.new_page()
+    login(page, live_server.url)
+    page.goto(f"{live_server.url}/matches/{mid}/coach")
+    rows = page.locator("#recognised tbody tr")
+    rows.first.wait_for(timeout=10_000)
+    assert rows.count() >= 4
+    for cell in page.locator("#recognised td.recognised-role").all_inner_texts():
+        assert re.fullmatch(r"(goalkeeper|field-player|undecided) \d+ %|too little seen", cell.strip()), cell
+    suggested = page.locator("#suggestion input[name=text]").get_attribute("value")
+    page.locator("#suggestion button").click()
+    page.wait_for_selector(f"#my-messages >> text={suggested}", timeout=10_000)
+    context.close()
