@@ -73,7 +73,7 @@ def beliefs(session: Session, match_id: int, t: float, row: RecognitionModel) ->
     for agent, track in _newest(_recent_tracks(session, match_id, t, HISTORY_S), t, 4).items():
         post = model.beliefs(track, window=seen_n)
         label, margin = model.classify(track.slice(max(0, len(track) - seen_n - 1), len(track)))
-        out[agent] = {"behaviour": label, "confidence": round(_confidence(post, label), 3),
+        out[agent] = {"behaviour": label, "confidence": round(_confidence(post, label), 3), "likeliest": max(post, key=post.get),
                       "beliefs": {k: round(v, 3) for k, v in post.items()}, "margin": round(margin, 2), "at": float(track.t[-1])}
     return out
 
