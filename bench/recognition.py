@@ -15,7 +15,7 @@ import time
 from pathlib import Path
 
 from webapp.ingest import spl_status
-from webapp.recognition.evaluate import SEEN_S, chain_for, seen
+from webapp.recognition.evaluate import SEEN_S, TASKS, chain_for
 from webapp.recognition.labels import tracks_from_poses, windows
 from webapp.recognition.peers import HmmPeer
 from webapp.society.spec import load_society
@@ -45,7 +45,7 @@ def main() -> int:
     goal_x, length, width = params["fieldLength"].value / 2, params["fieldLength"].value, params["fieldWidth"].value
     tracks = tracks_from_poses(spl_status.poses(spl_status.read(CSV), home_team=5))
     found = windows(tracks, goal_x)
-    examples = [(seen(w), w.label) for w in found]
+    examples = [(TASKS["recognise"].view(w), w.label) for w in found]
     print(f"{len(found)} windows from {len(tracks)} tracks")
 
     def chain():

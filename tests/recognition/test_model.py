@@ -1,20 +1,14 @@
-"""Preprocessing, the parameterized Markov chain, labels and the evaluation, on made and on real data."""
+"""Preprocessing, the parameterized Markov chain, its optional terms, labels, metrics and splits, on made tracks."""
 
 import json
-import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-from tests.conftest import SHARED_DATA
 from webapp.recognition import tracks as T
 from webapp.recognition.evaluate import metrics, robot_folds, robot_split
 from webapp.recognition.labels import OPP, OWN, Window, window_label
 from webapp.recognition.model import UNDECIDED, Grid, MarkovChainClassifier
-
-CSV = SHARED_DATA / "spl-rc2023-bhuman-htwk" / "first-half.csv"
 
 
 def walk(start_x, end_x, seconds=10.0, y=0.0, noise=0.0, seed=0, agent="b2"):

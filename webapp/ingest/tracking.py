@@ -46,7 +46,7 @@ class PlayerTrack:
 
 
 @dataclass
-class Recording:
+class TrackingData:
     home: str
     away: str
     players: dict[str, PlayerTrack]
@@ -91,7 +91,7 @@ def _loader(provider: str) -> Callable:
 
 
 def read(provider: str, raw: Path, meta: Path | None, length: float, width: float, sample_rate: float | None = None,
-         limit: int | None = None, progress: Callable[[int, int], None] | None = None) -> Recording:
+         limit: int | None = None, progress: Callable[[int, int], None] | None = None) -> TrackingData:
     """Every player's positions in its own-team frame on a `length` x `width` mm field."""
     from kloppy.domain import BallState, Orientation
 
@@ -131,7 +131,7 @@ def read(provider: str, raw: Path, meta: Path | None, length: float, width: floa
             progress(i + 1, total)
     for track in players.values():
         track.theta = headings(np.array(track.t), np.array(track.x), np.array(track.y))
-    return Recording(home_team.name, away_team.name, {k: v for k, v in players.items() if v.t}, total)
+    return TrackingData(home_team.name, away_team.name, {k: v for k, v in players.items() if v.t}, total)
 
 
 def headings(t: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
@@ -166,7 +166,7 @@ def poses(track: PlayerTrack) -> list:
     return out
 
 
-def import_recording(session, recording: Recording, match, progress: Callable[[int, int], None] | None = None,
+def import_recording(session, recording: TrackingData, match, progress: Callable[[int, int], None] | None = None,
                      batch: int = 5000) -> int:
     """Add the recording's players as agents and their samples as poses; answer the number of poses stored."""
     from webapp import store

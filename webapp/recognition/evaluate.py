@@ -19,7 +19,7 @@ import numpy as np
 
 from webapp.recognition.labels import FIELD_PLAYER, GOALKEEPER, OPP, OWN, Window
 from webapp.recognition.model import UNDECIDED, Grid, MarkovChainClassifier
-from webapp.recognition.tracks import STEP, Track, states
+from webapp.recognition.tracks import Track, states
 
 SEEN_S = 3.0  # recognise: the classifier sees the window's first 3 s
 # The chain's margin is set so that this share of its training windows is undecided: abstaining buys precision
@@ -62,25 +62,28 @@ TASKS = {
 }
 
 
-def seen(window: Window, seconds: float = SEEN_S) -> Track:
-    return window.track.slice(0, int(round(seconds / STEP)) + 1)
-
-
 # --- splits -----------------------------------------------------------------------------------------
 
 
-def _players_in_order(windows: Sequence[Window], seed: int) -> list[str]:
-    """Players shuffled, then grouped by their commonest label so that every split and fold gets its share of
-    each kind of player (two goalkeepers among fourteen robots must not land in one fold)."""
-    label = {a: Counter(w.label for w in windows if w.agent == a).most_common(1)[0][0] for a in {w.agent for w in windows}}
+def _kind_of(windows: Sequence[Window]) -> dict[str, str]:
+    """Each player's commonest label: its kind, for stratifying."""
+    counts: dict[str, Counter] = {}
+    for w in windows:
+        counts.setdefault(w.agent, Counter())[w.label] += 1
+    return {a: c.most_common(1)[0][0] for a, c in counts.items()}
+
+
+def _players_in_order(label: dict[str, str], seed: int) -> list[str]:
+    """Players shuffled, then grouped by kind so that every split and fold gets its share of each kind of player
+    (two goalkeepers among fourteen robots must not land in one fold)."""
     shuffled = list(np.random.default_rng(seed).permutation(sorted(label)))
-    return sorted(shuffled, key=lambda a: label[a])  # stable: shuffled within each label
+    return sorted(shuffled, key=lambda a: label[a])  # stable: shuffled within each kind
 
 
 def robot_split(windows: Sequence[Window], test_share: float = 0.2, seed: int = 0) -> tuple[list[Window], list[Window]]:
     """`test_share` of the players of each kind (at least one of every kind that has two) held out."""
-    order = _players_in_order(windows, seed)
-    label = {a: Counter(w.label for w in windows if w.agent == a).most_common(1)[0][0] for a in order}
+    label = _kind_of(windows)
+    order = _players_in_order(label, seed)
     test: set[str] = set()
     for kind in sorted(set(label.values())):
         group = [a for a in order if label[a] == kind]
@@ -91,7 +94,7 @@ def robot_split(windows: Sequence[Window], test_share: float = 0.2, seed: int = 
 
 
 def robot_folds(windows: Sequence[Window], k: int = 5, seed: int = 0) -> list[tuple[list[Window], list[Window]]]:
-    order = _players_in_order(windows, seed)
+    order = _players_in_order(_kind_of(windows), seed)
     groups = [set(order[i::k]) for i in range(k)]
     return [([w for w in windows if w.agent not in g], [w for w in windows if w.agent in g]) for g in groups if g]
 

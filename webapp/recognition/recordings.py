@@ -25,6 +25,8 @@ KLOPPY_SAMPLES = {"kloppy:skillcorner": ("skillcorner", "skillcorner_structured_
 
 @dataclass
 class Recording:
+    """One file's players as tracks ready for labelling."""
+
     name: str
     tracks: list[Track]
     roles: dict[str, str | None]  # agent -> role label, None for players without one (substitutes without a position)
@@ -85,6 +87,6 @@ def _parked(poses) -> set[str]:
 def windows_of(specs: list[str], label: Callable[[Recording], list], **kwargs) -> list:
     """The labelled windows of every recording (label: recording -> windows)."""
     out = []
-    for i, spec in enumerate(specs):
+    for spec in specs:
         out += label(read(spec, **kwargs))
     return out
