@@ -206,14 +206,13 @@ def _import_tracking(args) -> int:
     from webapp import store
     from webapp.ingest import tracking
     from webapp.models import MatchCreate, MatchStatus
-    from webapp.society.spec import load_society
 
     if not args.raw.exists():
         print(f"no such file: {args.raw}", file=sys.stderr)
         return 2
-    params = load_society(args.rule_set).parameters
+    _, length, width = _field(args.rule_set)
     try:
-        recording = tracking.read(args.provider, args.raw, args.meta, params["fieldLength"].value, params["fieldWidth"].value,
+        recording = tracking.read(args.provider, args.raw, args.meta, length, width,
                                   sample_rate=args.sample_rate, limit=args.limit,
                                   progress=lambda done, total: print(f"  read {done}/{total} frames", flush=True))
     except (FileNotFoundError, ValueError) as exc:
@@ -235,7 +234,7 @@ def _import_tracking(args) -> int:
     return 0
 
 
-def _task_windows(task: str, specs: list[str], args, goal_x: float, length: float, width: float) -> list:
+def _task_windows(task: str, specs: list[str], args, goal_x: float, length: float, width: float, progress) -> list:
     """The labelled windows of a task from recordings named on the command line, read with progress."""
     from webapp.recognition import recordings
     from webapp.recognition.labels import role_windows, windows
@@ -247,7 +246,24 @@ def _task_windows(task: str, specs: list[str], args, goal_x: float, length: floa
         def label(rec):
             return windows(rec.tracks, goal_x)
     return recordings.windows_of(specs, label, home_team=args.home_team, length=length, width=width,
-                                 provider=args.provider, progress=args.progress, frames=args.frames)
+                                 provider=args.provider, progress=progress, frames=args.frames)
+
+
+def _train_and_test_windows(args, goal_x: float, length: float, width: float, progress) -> tuple[list, list | None] | None:
+    """The windows of --train (and --test, when given); None, with the reason on stderr, when a recording is
+    missing or --train gives fewer than two classes to learn."""
+    try:
+        train = _task_windows(args.task, args.train, args, goal_x, length, width, progress)
+        test_specs = getattr(args, "test", None)
+        test = _task_windows(args.task, test_specs, args, goal_x, length, width, progress) if test_specs else None
+    except FileNotFoundError as exc:
+        print(str(exc), file=sys.stderr)
+        return None
+    if len({w.label for w in train}) < 2:
+        print(f"--train: the recordings give {len(train)} labelled windows of fewer than two classes; nothing to learn",
+              file=sys.stderr)
+        return None
+    return train, test
 
 
 def _field(rule_set: str) -> tuple[float, float, float]:
@@ -264,17 +280,10 @@ def _recognition_evaluate(args) -> int:
     from webapp.recognition import report as pages
 
     goal_x, length, width = _field(args.rule_set)
-    args.progress = sys.stderr
-    try:
-        train = _task_windows(args.task, args.train, args, goal_x, length, width)
-        test = _task_windows(args.task, args.test, args, goal_x, length, width) if args.test else None
-    except FileNotFoundError as exc:
-        print(str(exc), file=sys.stderr)
+    found = _train_and_test_windows(args, goal_x, length, width, sys.stderr)
+    if found is None:
         return 2
-    if len({w.label for w in train}) < 2:
-        print(f"--train: the recordings give {len(train)} labelled windows of fewer than two classes; nothing to learn",
-              file=sys.stderr)
-        return 2
+    train, test = found
     report = ev.run(args.task, train, goal_x, length, width, test=test, folds=args.folds,
                     progress=lambda what: print(f"evaluating: {what}", file=sys.stderr, flush=True))
     report["recordings"] = {"train": args.train, "test": args.test or []}
@@ -295,15 +304,10 @@ def _recognition_train(args) -> int:
     from webapp.recognition import online
 
     goal_x, length, width = _field(args.rule_set)
-    args.progress = sys.stdout
-    try:
-        found = _task_windows(args.task, args.train, args, goal_x, length, width)
-    except FileNotFoundError as exc:
-        print(str(exc), file=sys.stderr)
+    windows = _train_and_test_windows(args, goal_x, length, width, sys.stdout)
+    if windows is None:
         return 2
-    if len({w.label for w in found}) < 2:
-        print(f"--train: the recordings give {len(found)} labelled windows of fewer than two classes", file=sys.stderr)
-        return 2
+    found, _ = windows
     model = online.train(args.task, found, goal_x, length, width)
     with _session() as session:
         row = online.store_model(session, args.name or args.task, args.task, model, found, list(args.train))
