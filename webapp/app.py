@@ -26,29 +26,25 @@ from webapp.web.headers import SecurityHeaders
 
 def coach_delivery(app: FastAPI):
     """Where a coach datagram goes: the configured (or newest live) match, the side its team number names."""
-    from sqlmodel import Session, col, select
+    from sqlmodel import Session
 
+    from webapp import store
     from webapp.coach import store as coach
-    from webapp.models import Match, MatchStatus, TeamSide
+    from webapp.models import TeamSide
     from webapp.society.spec import load_society
 
     settings = app.state.settings
-    sides = {}
-    for part in filter(None, (p.strip() for p in settings.coach_udp_teams.split(","))):
-        number, _, side = part.partition(":")
-        if number.isdigit() and side in ("home", "away"):
-            sides[int(number)] = TeamSide(side)
+    sides = settings.team_sides()
 
     def deliver(message: udp.CoachDatagram) -> str:
         with Session(app.state.engine) as session:
-            match = session.get(Match, settings.coach_udp_match) if settings.coach_udp_match else session.exec(
-                select(Match).where(Match.status == MatchStatus.live).order_by(col(Match.id).desc())).first()
+            match = store.fed_match(session, settings.coach_udp_match)
             if match is None:
                 return "no match"
             side = sides.get(message.team)
             if side is None:
                 return "unknown team"
-            coach.submit(session, load_society(match.rule_set), match, side, message.text, None, source="udp",
+            coach.submit(session, load_society(match.rule_set), match, TeamSide(side), message.text, None, source="udp",
                          by=f"udp team {message.team}")
             return "accepted"
 
@@ -77,8 +73,17 @@ def create_app(settings: Settings | None = None, migrate: bool = True) -> FastAP
                 logging.getLogger("touchline.pitch").error("the 3D viewer could not start on port %s: %s", settings.viewer_port, exc)
         app.state.coach_listener = None
         if settings.coach_udp_port >= 0:
-            app.state.coach_listener = await udp.start(settings.coach_udp_host, settings.coach_udp_port, coach_delivery(app))
+            app.state.coach_listener = await udp.start(settings.coach_udp_host, settings.coach_udp_port, coach_delivery(app),
+                                                       settings.coach_udp_buffer)
+        app.state.gamecontroller = None
+        if settings.gc_control_port >= 0 or settings.gc_status_port >= 0:
+            from webapp.gamecontroller.bridge import Bridge
+
+            app.state.gamecontroller = Bridge(app.state.engine, settings)
+            await app.state.gamecontroller.start()
         yield
+        if app.state.gamecontroller is not None:
+            await app.state.gamecontroller.close()
         if app.state.coach_listener is not None and app.state.coach_listener.transport is not None:
             app.state.coach_listener.transport.close()
         if app.state.pitch is not None:

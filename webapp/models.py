@@ -502,6 +502,10 @@ class CoachMessage(SQLModel, table=True):
     reason: str = Field(default="", max_length=400)
     override: bool = False
     created_at: datetime = Field(default_factory=utcnow)
+    # The way to the robots through a real GameController: sent, delivered or not delivered, and why.
+    relay_status: str | None = Field(default=None, max_length=20)
+    relay_note: str = Field(default="", max_length=300)
+    relayed_at: datetime | None = None
 
 
 class CoachMessagePublic(SQLModel):
@@ -517,6 +521,8 @@ class CoachMessagePublic(SQLModel):
     decided_by: str | None
     reason: str
     override: bool
+    relay_status: str | None = None
+    relay_note: str = ""
 
 
 class ForwardRequest(StrictInput):
@@ -543,3 +549,46 @@ class RecognitionModel(SQLModel, table=True):
     parameters: dict = Field(default_factory=dict, sa_column=Column(JSON, nullable=False))
     training: dict = Field(default_factory=dict, sa_column=Column(JSON, nullable=False))
     created_at: datetime = Field(default_factory=utcnow)
+
+
+# --- The GameController bridge --------------------------------------------------------------------------
+
+
+class GameControllerView(SQLModel, table=True):
+    """What the bridge has recorded of a match's GameController (webapp.gamecontroller.mapping.View), written in
+    the same transaction as the events it led to, so a restart of Touchline records no change twice."""
+
+    __tablename__ = "gamecontroller_view"
+    match_id: int = Field(foreign_key="match.id", primary_key=True)
+    view: dict = Field(default_factory=dict, sa_column=Column(JSON, nullable=False))
+    updated_at: datetime = Field(default_factory=utcnow)
+
+
+class RobotReport(BaseModel):
+    agent: str
+    age: float = PydanticField(description="s since its last status message")
+    fallen: bool | None
+
+
+class GameControllerLink(BaseModel):
+    """The GameController link as the bridge sees it (all counts since the app started)."""
+
+    configured: bool
+    control_port: int | None = None
+    status_port: int | None = None
+    gc_address: str | None = None
+    coach_port: int | None = None
+    teams: dict[str, str] = PydanticField(default_factory=dict, description="SPL team number -> home or away")
+    match_id: int | None = PydanticField(default=None, description="the match the GameController feeds")
+    version: int | None = None
+    header: str | None = None
+    versions: dict[str, int] = PydanticField(default_factory=dict)
+    control_per_second: float = 0.0
+    status_per_second: float = 0.0
+    last_packet_age: float | None = PydanticField(default=None, description="s since the last control packet")
+    counts: dict[str, int] = PydanticField(default_factory=dict)
+    malformed: dict[str, int] = PydanticField(default_factory=dict, description="by listener and kind")
+    robots: list[RobotReport] = PydanticField(default_factory=list)
+    robots_reporting: int = 0
+    alive: dict[str, int] = PydanticField(default_factory=dict, description="2015 return data per robot and message")
+    queued: int = 0

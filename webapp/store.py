@@ -20,6 +20,7 @@ from webapp.models import (
     IdempotencyRecord,
     Match,
     MatchCreate,
+    MatchStatus,
     Pose,
     PoseCreate,
     utcnow,
@@ -44,6 +45,13 @@ def create_match(session: Session, data: MatchCreate) -> Match:
     session.commit()
     session.refresh(match)
     return match
+
+
+def fed_match(session: Session, match_id: int | None) -> Match | None:
+    """The match a field-network listener feeds: the configured one, else the newest live match."""
+    if match_id is not None:
+        return session.get(Match, match_id)
+    return session.exec(select(Match).where(Match.status == MatchStatus.live).order_by(col(Match.id).desc())).first()
 
 
 def list_matches(session: Session, limit: int = 200) -> Sequence[Match]:

@@ -107,7 +107,8 @@ def test_timing_parameters_each_with_a_source(thesis):
 def test_spl_2014_overrides_only_the_coach_message_parameters(thesis):
     spl = load_society("spl-2014")
     changed = {n for n in thesis.parameters if thesis.parameters[n] != spl.parameters[n]}
-    assert changed == {"msgMaxBytes", "msgDelayMin", "msgDelayMax"}
+    assert changed == {"msgMaxBytes", "msgDelayMin", "msgDelayMax", "coachMessageVersion"}
+    assert (thesis.parameters["coachMessageVersion"].value, spl.parameters["coachMessageVersion"].value) == (3, 2)
     assert (spl.parameters["msgMaxBytes"].value, spl.parameters["msgDelayMin"].value, spl.parameters["msgDelayMax"].value) == (40, 3, 6)
     assert spl.roles.keys() == thesis.roles.keys() and spl.extends == "thesis"
 

@@ -4,6 +4,8 @@ communicate-coach-message and judges the GC-op's choices."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from sqlmodel import Session, col, select
 
 from webapp import store
@@ -14,10 +16,18 @@ from webapp.models import CoachMessage, CoachMessageStatus, EventCreate, Match, 
 from webapp.society.spec import Society
 
 
+# Sends a forwarded message on to the robots (the GameController bridge's relay); it records how that went.
+Relay = Callable[[Session, Match, CoachMessage], None]
+
+
+def quotable(text: str) -> str:
+    """A message's text made harmless inside a quoted constant of the norm language: no quotes, no line breaks."""
+    return "".join(c if c.isprintable() else "?" for c in text).replace("'", "’").replace('"', "”")
+
+
 def ref(message: CoachMessage) -> str:
-    """How events name a message: its id and text, quotes and line breaks made harmless for the norm language."""
-    text = "".join(c if c.isprintable() else "?" for c in message.text).replace("'", "’").replace('"', "”")
-    return f"#{message.id} {text}"[:150]
+    """How events name a message: its id and its quotable text."""
+    return f"#{message.id} {quotable(message.text)}"[:150]
 
 
 def messages(session: Session, match_id: int, status: CoachMessageStatus | None = None, team: TeamSide | None = None):
@@ -77,7 +87,8 @@ def _decide(session: Session, match: Match, message: CoachMessage, t: float | No
 
 
 def forward(session: Session, match: Match, message: CoachMessage, operator: str, override: bool, reason: str,
-            t: float | None = None, by: str = "") -> CoachMessage:
+            t: float | None = None, by: str = "", relay: Relay | None = None) -> CoachMessage:
+    """Forward to the players: recorded as events, then handed to `relay` (a real GameController), if any."""
     at = _decide(session, match, message, t, operator)
     if not message.passed and not override:
         failed = ", ".join(c["name"] for c in message.checks if not c["verdict"])
@@ -95,6 +106,8 @@ def forward(session: Session, match: Match, message: CoachMessage, operator: str
     message.override, message.reason = bool(override and not message.passed), reason.strip()
     session.add(message)
     session.commit()
+    if relay is not None:
+        relay(session, match, message)
     session.refresh(message)
     return message
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import asyncio
 import logging
+import socket
 import struct
 from collections import Counter
 from dataclasses import dataclass
@@ -101,10 +102,28 @@ class CoachListener(asyncio.DatagramProtocol):
         return self.transport.get_extra_info("sockname")[1] if self.transport else None
 
 
-async def start(host: str, port: int, deliver) -> CoachListener | None:
+def bind_udp(host: str, port: int, receive_buffer: int = 4 << 20, reuse: bool = False) -> socket.socket:
+    """A bound datagram socket with a receive buffer large enough for bursts; `reuse` shares the port with a
+    GameController on the same machine (SO_REUSEADDR)."""
+    sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    try:
+        if reuse:
+            sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, receive_buffer)
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_BROADCAST, 1)
+        sock.bind((host, port))
+        sock.setblocking(False)
+    except OSError:
+        sock.close()
+        raise
+    return sock
+
+
+async def start(host: str, port: int, deliver, receive_buffer: int = 4 << 20) -> CoachListener | None:
     loop = asyncio.get_running_loop()
     try:
-        _, protocol = await loop.create_datagram_endpoint(lambda: CoachListener(deliver), local_addr=(host, port))
+        sock = bind_udp(host, port, receive_buffer)
+        _, protocol = await loop.create_datagram_endpoint(lambda: CoachListener(deliver), sock=sock)
     except OSError as exc:
         log.error("the coach listener could not bind %s:%s: %s", host, port, exc)
         return None

@@ -149,6 +149,7 @@ class Penalty:
     ends_at: float | None
     ended_at: float | None = None
     warned_at: float | None = None
+    started_by_clock: bool = False  # recorded by adjust-clock(timed-penalty-started) before any apply-penalty
 
     def active(self, t: float) -> bool:
         if self.applied_at > t:
@@ -509,10 +510,21 @@ class Monitor:
                                    "penalty": args.get("penalty"), "by": event.actor})
         elif act == "apply-penalty":
             ends = event.t + self.society.parameters["srpDuration"].seconds if args.get("penalty") == "standardRemovalPenalty" else None
-            self.penalties.append(Penalty(args["robot"], args.get("penalty", ""), event.t, event.seq, ends))
+            started = self._active_penalty(args["robot"], event.t)
+            if started is not None and started.started_by_clock:
+                started.penalty = args.get("penalty", started.penalty)  # the GC-op's clock came first: one penalty
+            else:
+                self.penalties.append(Penalty(args["robot"], args.get("penalty", ""), event.t, event.seq, ends))
         elif act == "adjust-clock":
             robot = args.get("robot")
             state = args.get("state")
+            if state == "timed-penalty-started" and robot and self._active_penalty(robot, event.t) is None:
+                # Table C.8 λ2: the GC-op starts the penalty's clock (the GameController shows it with its time)
+                remaining = args.get("remaining")
+                ends = event.t + (remaining if remaining is not None else self.society.parameters["srpDuration"].seconds)
+                if remaining is None and args.get("penalty") not in (None, "standardRemovalPenalty"):
+                    ends = None
+                self.penalties.append(Penalty(robot, args.get("penalty", ""), event.t, event.seq, ends, started_by_clock=True))
             for p in reversed(self.penalties):
                 if p.robot == robot and p.active(event.t):
                     if state == "timed-penalty-ended":
@@ -543,6 +555,9 @@ class Monitor:
             self.messages[str(args.get("message"))] = {"sent_at": event.t, "seq": event.seq, "by": event.actor, "fate": "pending"}
         elif act in ("inform", "display", "drop"):
             pass
+
+    def _active_penalty(self, robot: str, t: float) -> Penalty | None:
+        return next((p for p in reversed(self.penalties) if p.robot == robot and p.active(t)), None)
 
     def _timer_events(self, event: EventView) -> None:
         if event.act in self._timer_stops:

@@ -276,6 +276,7 @@ class Society:
     act_types: dict = field(default_factory=dict)
     monitor_norms: tuple[MonitoredNorm, ...] = ()
     timers: tuple[Timer, ...] = ()
+    gamecontroller: dict = field(default_factory=dict)  # how control data becomes acts (webapp.gamecontroller.mapping)
     texts: list[Text] = field(default_factory=list)
     duplicates: dict[str, list[str]] = field(default_factory=dict)
 
@@ -579,6 +580,7 @@ def _build(data: dict, file: str, problems: list[str]) -> Society:
                                           str(raw.get("source", "")), dict(raw.get("conditions", {}) or {}))
     society.act_types = acts.get("types", {}) or {}
     society.tactics = list((data.get("tactics", {}) or {}).get("list", []) or [])
+    society.gamecontroller = dict(data.get("gamecontroller", {}) or {})
     monitor = data.get("monitor", {}) or {}
     society.monitor_norms = tuple(
         MonitoredNorm(str(m.get("id")), t, str(m.get("source", "")))

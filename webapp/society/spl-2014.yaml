@@ -9,3 +9,4 @@ parameters:
   msgMaxBytes: {value: 40, unit: bytes, source: "SPL rules 2014, coach messages: at most 40 bytes"}
   msgDelayMin: {value: 3, unit: s, source: "SPL rules 2014, coach messages: delivered after a random delay of 3 to 6 s"}
   msgDelayMax: {value: 6, unit: s, source: "SPL rules 2014, coach messages: delivered after a random delay of 3 to 6 s"}
+  coachMessageVersion: {value: 2, unit: count, source: "SPLCoachMessage.h of the 2014 GameController: SPLC version 2, 40 bytes"}

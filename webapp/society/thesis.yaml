@@ -48,6 +48,8 @@ parameters:
   goalDepth: {value: 500, unit: mm, source: "SPL rulebook field"}
   goalPostDiameter: {value: 100, unit: mm, source: "SPL rulebook field"}
   borderStrip: {value: 700, unit: mm, source: "SPL rulebook field: the carpet beyond the lines"}
+  overtimeHalfDuration: {value: 300, unit: s, source: "SPL rulebook 2015: overtime halves of 5 minutes (the GameController's secondary state 2)"}
+  coachMessageVersion: {value: 3, unit: count, source: "SPLCoachMessage.h of the 2015 GameController: SPLC version 3, 81 bytes with a sequence number"}
 
 identifiers:
   source: "3.2.2, OperA identifiers"
@@ -927,7 +929,7 @@ acts:
     apply-request: {args: {applicant: agent, request: formula}, pattern: [applicant, request], right: handle-robots, source: "Table B.6"}
     decide-stoppage: {args: {stoppage: stoppage, phase: phase}, pattern: [stoppage, phase], right: decide-stoppage, source: "Table B.7"}
     inform: {args: {receiver: receiver, content: formula}, pattern: [receiver, content], source: "3.2.2 communicative acts: inform(sender, receiver, content)"}
-    adjust-clock: {args: {state: clock-state, robot: "robot?"}, pattern: [state, at], right: adjust-clock, source: "Table B.8"}
+    adjust-clock: {args: {state: clock-state, robot: "robot?", violation: "violation?", penalty: "penalty?", remaining: "seconds?"}, pattern: [state, at], right: adjust-clock, source: "Table B.8; Table C.8 adjust-clock(timed-penalty-started, 0sec), with the penalty the GameController shows"}
     check-coach-message: {args: {message: text, verdict: bool}, pattern: [message, requirements], conditions: {Msg-Requirements: verdict}, right: check-coach-message, source: "Tables B.8, C.5"}
     send-message: {args: {receiver: receiver, message: text}, pattern: [receiver, message], right: message-via-GC-op, source: "Table C.4"}
     drop: {args: {message: text, reason: "text?"}, pattern: [message], right: check-coach-message, source: "Table C.5"}
@@ -1002,6 +1004,112 @@ tactics:
     - {id: push-up, when: GoToOwnGoal, message: "push up together", meaning: "most field players head for our own goal: move the team forward"}
     - {id: hold-shape, when: GoToOppGoal, message: "keep the shape", meaning: "most field players attack: keep the defence in place"}
     - {id: spread-out, when: undecided, message: "spread out wide", meaning: "no clear movement: make room"}
+
+# The GameController on the field network (RoboCupGameControlData.h of the 2015 GameController, version 9,
+# and of GameController 3, version 18). The operator enters every change into the GameController, so each
+# change of a field becomes the acts listed here, recorded by the agent that enacts the `actor` role. Values
+# of `{...}` are filled in from the packet: {value} the field's named value, {team} the side (home or away),
+# {robot} the robot's agent key, {violation} {penalty} {remaining} from the penalty tables below, {message}
+# a coach message. An argument whose value is unknown (a penalty without a thesis violation) is left out.
+gamecontroller:
+  source: "RoboCupGameControlData.h of the 2015 GameController and of GameController 3 (shared/design/gamecontroller.md)"
+  actor: GC-op
+  match_time: >-
+    Match time is the GameController's clock: t = the periods before this one + (the period's length -
+    secsRemaining). Periods: the first and second half ($halfDuration each), the two halves of overtime
+    ($overtimeHalfDuration each), then the penalty shoot-out. The clock stands while the GameController's
+    does (initial, ready and set, timeouts); t never goes back.
+  changes:
+    - id: state
+      packet: "state (both versions)"
+      values: {0: initial, 1: ready, 2: set, 3: playing, 4: finished, 5: standby}
+      acts:
+        - {act: inform, args: {receiver: Robots, content: "'{value}'"}}
+      source: "Table C.7: DONE(GC-op, inform(GC-op, p, 'playing')); Appendix B, RobotState"
+    - id: half
+      packet: "firstHalf (both versions) turns from 1 to 0"
+      acts:
+        - {act: adjust-clock, args: {state: half-game}}
+      source: "Table B.8: OBLIGED(GC-op, adjust-clock(ClockState)), ClockState half-game"
+    - id: game_phase
+      packet: "secondaryState (version 9), gamePhase (version 18)"
+      values: {0: normal, 1: penaltyShootout, 2: overtime, 3: timeout}
+      acts:
+        - {act: inform, args: {receiver: society, content: "gamePhase({value})"}}
+      source: "Appendix B, GameSituation ShootOut and Stoppage; the GameController's game phases"
+    - id: set_play
+      packet: "setPlay with kickingTeam (version 18); its end (0) records nothing"
+      values: {0: ~, 1: goalKick, 2: pushingFreeKick, 3: cornerKick, 4: kickIn, 5: penaltyKick}
+      acts:
+        - {act: inform, args: {receiver: Robots, content: "setPlay({value}, {team})"}}
+      source: "GameController 3's set plays (the thesis's rules of 2014 had none)"
+    - id: kick_off
+      packet: "kickOffTeam (version 9); kickingTeam outside set plays (version 18); 255 names no team"
+      acts:
+        - {act: inform, args: {receiver: society, content: "gameSituation(KickOff, {team})"}}
+      source: "Appendix B, GameSituation KickOff; Table C.7 alias gameSituation(KickOff, KickOffTeam)"
+    - id: goal
+      packet: "TeamInfo.score rises by one"
+      acts:
+        - {act: inform, args: {receiver: society, content: "gameSituation(GoalScored, {team})"}}
+      source: "Appendix D, GoalScored: counts(goal, GameSituation)"
+    - id: goal_undone
+      packet: "TeamInfo.score falls by one (the operator's undo): a correction of the side's newest goal"
+      corrects: goal
+      acts:
+        - {act: inform, args: {receiver: society, content: "'notGoalScored'"}}
+      source: "Appendix D, GoalScored not counted: inform(h-ref, society, 'notGoalScored')"
+    - id: penalty_started
+      packet: "RobotInfo.penalty turns from 0 to a penalty code"
+      acts:
+        - {act: inform, args: {receiver: "{robot}", content: "'penalized'"}}
+        - {act: adjust-clock, args: {state: timed-penalty-started, robot: "{robot}", violation: "{violation}", penalty: "{penalty}", remaining: "{remaining}"}}
+      source: "Table C.8 λ2: inform(GC-op, p, 'penalized') AND adjust-clock(timed-penalty-started, 0sec)"
+    - id: penalty_warning
+      packet: "RobotInfo.secsTillUnpenalised falls to 10 or less, from more"
+      below: 10
+      acts:
+        - {act: adjust-clock, args: {state: timed-penalty-10sec-left, robot: "{robot}"}}
+      source: "Table C.8 λ3: adjust-clock(timed-penalty-10sec-left, $srpWarningAt)"
+    - id: penalty_ended
+      packet: "RobotInfo.penalty returns to 0"
+      acts:
+        - {act: adjust-clock, args: {state: timed-penalty-ended, robot: "{robot}"}}
+      source: "Table C.8 λ4: adjust-clock(timed-penalty-ended, $srpDuration)"
+    - id: coach_message
+      packet: "TeamInfo.coachSequence changes (version 9) for a message the GC-op's queue did not forward"
+      acts:
+        - {act: inform, args: {receiver: Players, content: "'{message}'"}}
+      source: "Table C.5: inform(GC-op, Players, Msg)"
+  # Penalty codes per version: the GameController's name, the norm library's violation, the sanction.
+  # `substitute` marks a robot that is not on the field; it is no penalty.
+  penalties:
+    9:
+      1: {name: "illegal ball contact", violation: BallHolding, penalty: standardRemovalPenalty}
+      2: {name: "player pushing", violation: Pushing, penalty: standardRemovalPenalty}
+      3: {name: "illegal motion in set", penalty: standardRemovalPenalty}
+      4: {name: "inactive player", violation: Inactive, penalty: standardRemovalPenalty}
+      5: {name: "illegal defender", violation: IllegalDefender, penalty: standardRemovalPenalty}
+      6: {name: "leaving the field", violation: LeavingField, penalty: standardRemovalPenalty}
+      7: {name: "kick-off goal", penalty: standardRemovalPenalty}
+      8: {name: "request for pick-up", penalty: standardRemovalPenalty}
+      9: {name: "coach motion", violation: CoachMotion, penalty: disqualification}
+      14: {name: "substitute", substitute: true}
+      15: {name: "manual", penalty: HrefDecision}
+    18:
+      1: {name: "illegal ball contact", violation: BallHolding, penalty: standardRemovalPenalty}
+      2: {name: "player pushing", violation: Pushing, penalty: standardRemovalPenalty}
+      3: {name: "illegal motion in set", penalty: standardRemovalPenalty}
+      4: {name: "inactive player", violation: Inactive, penalty: standardRemovalPenalty}
+      5: {name: "illegal position", violation: IllegalDefender, penalty: standardRemovalPenalty}
+      6: {name: "leaving the field", violation: LeavingField, penalty: standardRemovalPenalty}
+      7: {name: "request for pick-up", penalty: standardRemovalPenalty}
+      8: {name: "local game stuck", violation: Inactive, penalty: standardRemovalPenalty}
+      9: {name: "illegal position in set", penalty: standardRemovalPenalty}
+      10: {name: "player stance", penalty: standardRemovalPenalty}
+      11: {name: "illegal motion in standby", penalty: standardRemovalPenalty}
+      14: {name: "substitute", substitute: true}
+      15: {name: "manual", penalty: HrefDecision}
 
 # Where the spec departs from the letter of the thesis text, and why.
 errata:

@@ -40,6 +40,9 @@ def check_value(society: Society, type_name: str, value: Any, agents: Mapping[st
     """Why a value does not fit its type, or None."""
     if type_name == "bool":
         return None if isinstance(value, bool) else "must be true or false"
+    if type_name == "seconds":
+        ok = isinstance(value, (int, float)) and not isinstance(value, bool) and 0 <= value <= 1e6
+        return None if ok else "must be a number of seconds from 0"
     if type_name in ("agents", "roles"):
         if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
             return "must be a list of names"

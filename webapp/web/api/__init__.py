@@ -2,7 +2,7 @@
 
 from fastapi import APIRouter, Depends
 
-from webapp.web.api import agents, coach, contracts, events, health, links, matches, poses, recognition, society, state
+from webapp.web.api import agents, coach, contracts, events, gamecontroller, health, links, matches, poses, recognition, society, state
 from webapp.models import ERROR_RESPONSES
 from webapp.web.security import require_user
 
@@ -10,6 +10,6 @@ router = APIRouter(prefix="/api")
 router.include_router(health.router)
 # Everything but the health check needs a logged-in user or a bearer token.
 protected = APIRouter(dependencies=[Depends(require_user)], responses=ERROR_RESPONSES)
-for module in (matches, agents, contracts, events, poses, coach, recognition, society, state, links):
+for module in (matches, agents, contracts, events, poses, coach, recognition, society, state, links, gamecontroller):
     protected.include_router(module.router)
 router.include_router(protected)

@@ -2,12 +2,13 @@
 
 from typing import Annotated
 
-from fastapi import APIRouter, Path, Query
+from fastapi import APIRouter, Path, Query, Request
 
 from webapp import store
 from webapp.coach import store as coach
 from webapp.contracts import store as contracts
 from webapp.errors import InputError
+from webapp.gamecontroller.bridge import relay_for
 from webapp.models import (
     DB_INT_MAX,
     CoachMessageCreate,
@@ -60,13 +61,15 @@ def list_messages(match_id: MatchId, session: SessionDep, status: CoachMessageSt
 
 
 @router.post("/{message_id}/forward", response_model=CoachMessagePublic)
-def forward(match_id: MatchId, message_id: MessageId, data: ForwardRequest, session: SessionDep, principal: PrincipalDep):
+def forward(request: Request, match_id: MatchId, message_id: MessageId, data: ForwardRequest, session: SessionDep,
+            principal: PrincipalDep):
     """Forward to the players and display: recorded as check-coach-message, inform(GC-op, Players, msg) and
     display(GC-op, msg). A message that fails a check needs {"override": true, "reason": ...}."""
     match = store.get_match(session, match_id)
     message = coach.get(session, match_id, message_id)
     operator = operator_of(session, principal, match, data.t if data.t is not None else message.t)
-    return coach.forward(session, match, message, operator, data.override, data.reason, data.t, by=principal.name)
+    return coach.forward(session, match, message, operator, data.override, data.reason, data.t, by=principal.name,
+                         relay=relay_for(request.app.state))
 
 
 @router.post("/{message_id}/drop", response_model=CoachMessagePublic)

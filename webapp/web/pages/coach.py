@@ -7,6 +7,7 @@ from webapp import store
 from webapp.coach import checks as msg_checks
 from webapp.coach import store as coach
 from webapp.errors import InputError
+from webapp.gamecontroller.bridge import link_of, relay_for
 from webapp.models import DB_INT_MAX, CoachMessageStatus, TeamSide
 from webapp.monitor.live import monitors
 from webapp.society.spec import load_society
@@ -35,7 +36,8 @@ def queue_context(session, match, error: str | None = None, error_id: int | None
 @router.get("/matches/{match_id}/coach-queue")
 def queue_page(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep):
     match = store.get_match(session, match_id)
-    return render(request, "coach/queue_panel.html" if htmx else "coach/queue.html", **queue_context(session, match))
+    return render(request, "coach/queue_panel.html" if htmx else "coach/queue.html", **queue_context(session, match),
+                  link=link_of(request.app.state))
 
 
 @router.post("/matches/{match_id}/coach-queue/{message_id}")
@@ -48,7 +50,8 @@ async def decide(request: Request, match_id: MatchId, session: SessionDep, htmx:
         message = coach.get(session, match_id, message_id)
         operator = operator_of(session, principal, match, message.t)
         if form.get("decision") == "forward":
-            coach.forward(session, match, message, operator, form.get("override") == "yes", form.get("reason", ""), by=principal.name)
+            coach.forward(session, match, message, operator, form.get("override") == "yes", form.get("reason", ""), by=principal.name,
+                          relay=relay_for(request.app.state))
         elif form.get("decision") == "drop":
             coach.drop(session, match, message, operator, form.get("reason", "") or "dropped by the GC-op", by=principal.name)
         else:
@@ -60,7 +63,8 @@ async def decide(request: Request, match_id: MatchId, session: SessionDep, htmx:
     if htmx:
         return render(request, "coach/queue_panel.html", status, **queue_context(session, match, error, message_id))
     if error:
-        return render(request, "coach/queue.html", status, **queue_context(session, match, error, message_id))
+        return render(request, "coach/queue.html", status, **queue_context(session, match, error, message_id),
+                      link=link_of(request.app.state))
     return RedirectResponse(f"/matches/{match_id}/coach-queue", status_code=303)
 
 

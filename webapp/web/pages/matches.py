@@ -2,6 +2,7 @@ from fastapi import APIRouter, Query, Request
 from fastapi.responses import RedirectResponse
 
 from webapp import store
+from webapp.gamecontroller.bridge import link_of
 from webapp.errors import InputError
 from webapp.models import DB_INT_MAX, MatchCreate, Pose
 from webapp.society import rule_set_names
@@ -71,6 +72,7 @@ def match_page(
         agents=store.list_agents(session, match_id),
         events=events,
         pose_count=store.count_rows(session, Pose, match_id),
+        link=link_of(request.app.state),
     )
 
 

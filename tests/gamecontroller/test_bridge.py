@@ -1,0 +1,294 @@
+"""The bridge in the running app, spoken to over loopback UDP in the GameController's own byte layouts."""
+
+from __future__ import annotations
+
+import socket
+import time
+
+import httpx
+import pytest
+from sqlmodel import Session
+
+from tests.conftest import LiveServer, _free_port
+from tests.gamecontroller import wire
+from webapp.app import create_app
+from webapp.coach import udp
+from webapp.models import Match, MatchStatus
+from webapp.settings import Settings
+
+BLUE, RED = 35, 23  # Blue Spider and Crude Scientists, as the 2015 GameController was seen with
+
+
+@pytest.fixture
+def fake_gc():
+    """The GameController's own sockets: it receives monitor requests and coach messages here."""
+    sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    sock.bind(("127.0.0.1", 0))
+    sock.settimeout(5)
+    yield sock
+    sock.close()
+
+
+@pytest.fixture
+def settings(db_url, fake_gc) -> Settings:
+    port = fake_gc.getsockname()[1]
+    return Settings(database_url=db_url, sse_poll_seconds=0.1, viewer_port=-1, coach_udp_port=-1, gc_host="127.0.0.1",
+                    gc_control_port=0, gc_status_port=0, spl_teams=f"{BLUE}:home,{RED}:away", gc_address="127.0.0.1",
+                    gc_coach_port=port, gc_monitor_port=port, gc_delivery_seconds=1.0)
+
+
+class Field:
+    """The running app and what a GameController on its network does."""
+
+    def __init__(self, server, app):
+        self.server, self.app, self.url, self.headers = server, app, server.url, server.headers
+        self.out = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.number = 0
+
+    @property
+    def bridge(self):
+        return self.app.state.gamecontroller
+
+    def control(self, raw: bytes) -> None:
+        self.out.sendto(raw, ("127.0.0.1", self.bridge.control_port))
+
+    def status(self, raw: bytes) -> None:
+        self.out.sendto(raw, ("127.0.0.1", self.bridge.status_port))
+
+    def packet_9(self, repeat: int = 2, number: int | None = None, **kw) -> bytes:
+        """Control data as the 2015 GameController sends it, twice (it repeats every half second)."""
+        raw = b""
+        for _ in range(repeat):
+            if number is None:
+                self.number += 1
+            raw = wire.control_9(packet_number=self.number if number is None else number, **kw)
+            self.control(raw)
+        return raw
+
+    def get(self, path: str, **params):
+        r = httpx.get(f"{self.url}{path}", headers=self.headers, params=params, timeout=10)
+        assert r.status_code == 200, r.text
+        return r.json()
+
+    def post(self, path: str, body: dict, status: int = 201):
+        r = httpx.post(f"{self.url}{path}", headers=self.headers, json=body, timeout=10)
+        assert r.status_code == status, r.text
+        return r.json()
+
+    def events(self, match_id: int) -> list[dict]:
+        return self.get(f"/api/matches/{match_id}/events", limit=1000)
+
+    def gc_events(self, match_id: int) -> list[dict]:
+        return [e for e in self.events(match_id) if e["source"] == "gamecontroller"]
+
+    def link(self) -> dict:
+        return self.get("/api/gamecontroller/link")
+
+    def settle(self, predicate=None, timeout: float = 5.0) -> None:
+        """Wait until the bridge has stored what was sent (and `predicate` holds)."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            quiet = self.bridge.inbox.empty() and not self.bridge.poses
+            if quiet and (predicate is None or predicate()):
+                time.sleep(0.15)
+                if self.bridge.inbox.empty() and not self.bridge.poses:
+                    return
+            time.sleep(0.05)
+        raise AssertionError("the bridge did not get there in time")
+
+    def new_match(self, live: bool = True) -> int:
+        m = self.post("/api/matches", {"name": "Round robin", "home_team": "Blue Spider", "away_team": "Crude Scientists"})
+        keys = [f"b{n}" for n in range(1, 7)] + [f"h{n}" for n in range(1, 6)] + [f"o{n}" for n in range(1, 6)]
+        self.post(f"/api/matches/{m['id']}/agents", {"agents": [{"key": k} for k in keys]})
+        for agent, role in (("h1", "h-ref"), ("h2", "a-ref"), ("h4", "GC-op"), ("b6", "coach")):
+            self.post(f"/api/matches/{m['id']}/contracts", {"agent": agent, "role": role})
+        if live:
+            with Session(self.app.state.engine) as session:
+                match = session.get(Match, m["id"])
+                match.status = MatchStatus.live
+                session.add(match)
+                session.commit()
+        return m["id"]
+
+
+def teams(score=0, b3=(0, 0), seq=0, msg=b"", red_score=0):
+    return ({"number": BLUE, "score": score, "coach_sequence": seq, "coach_message": msg,
+             "players": [(0, 0), (0, 0), b3, (0, 0), (0, 0), (14, 0)]},
+            {"number": RED, "score": red_score})
+
+
+@pytest.fixture
+def field(app, admin_token):
+    with LiveServer(app, _free_port()) as server:
+        server.headers = {"Authorization": f"Bearer {admin_token}"}
+        yield Field(server, app)
+
+
+def play_2015_first_minutes(field: Field) -> None:
+    field.packet_9(state=0, teams=teams())
+    field.packet_9(state=1, kick_off_team=BLUE, teams=teams())
+    field.packet_9(state=2, kick_off_team=BLUE, teams=teams())
+    field.packet_9(state=3, kick_off_team=BLUE, secs_remaining=590, teams=teams())
+    field.packet_9(state=3, kick_off_team=BLUE, secs_remaining=580, teams=teams(b3=(2, 45)))  # pushing on blue 3
+
+
+def test_a_2015_sequence_becomes_events_once_and_the_monitor_follows_it(field):
+    match_id = field.new_match()
+    play_2015_first_minutes(field)
+    field.settle(lambda: len(field.gc_events(match_id)) >= 7)
+    events = field.gc_events(match_id)
+    assert [(e["t"], e["actor"], e["act"], e["args"].get("content") or e["args"].get("state")) for e in events] == [
+        (0.0, "h4", "inform", "'initial'"), (0.0, "h4", "inform", "'ready'"), (0.0, "h4", "inform", "gameSituation(KickOff, home)"),
+        (0.0, "h4", "inform", "'set'"), (10.0, "h4", "inform", "'playing'"),
+        (20.0, "h4", "inform", "'penalized'"), (20.0, "h4", "adjust-clock", "timed-penalty-started")]
+    assert events[-1]["args"] == {"state": "timed-penalty-started", "robot": "b3", "violation": "Pushing",
+                                  "penalty": "standardRemovalPenalty", "remaining": 45}
+    state = field.get(f"/api/matches/{match_id}/state", t=30)
+    assert state["robots"]["b3"]["state"] == "penalized" and state["robots"]["b3"]["remaining"] == 35
+    assert state["clock"]["phase"] == "playing" and state["robots"]["b1"]["state"] == "playing"
+
+    # the penalty's 10 s left, its end, and a goal; each packet twice, one straggler from the past, one repeat
+    field.packet_9(state=3, kick_off_team=BLUE, secs_remaining=546, teams=teams(b3=(2, 11)))
+    field.packet_9(state=3, kick_off_team=BLUE, secs_remaining=545, teams=teams(b3=(2, 10)))
+    field.packet_9(repeat=1, number=field.number - 5, state=3, kick_off_team=BLUE, secs_remaining=580, teams=teams(b3=(2, 45)))
+    field.packet_9(state=3, kick_off_team=BLUE, secs_remaining=535, teams=teams())
+    field.packet_9(state=1, kick_off_team=RED, secs_remaining=500, teams=teams(score=1))
+    field.packet_9(repeat=1, number=field.number, state=1, kick_off_team=RED, secs_remaining=500, teams=teams(score=1))
+    field.settle(lambda: len(field.gc_events(match_id)) >= 12)
+    later = [(e["t"], e["args"].get("content") or e["args"].get("state")) for e in field.gc_events(match_id)[7:]]
+    assert later == [(55.0, "timed-penalty-10sec-left"), (65.0, "timed-penalty-ended"), (100.0, "'ready'"),
+                     (100.0, "gameSituation(KickOff, away)"), (100.0, "gameSituation(GoalScored, home)")]
+    state = field.get(f"/api/matches/{match_id}/state")
+    assert state["score"] == {"home": 1} and state["robots"]["b3"]["state"] == "ready"
+    counts = field.link()["counts"]
+    assert counts["reordered"] == 1 and counts["repeated"] == 1 and counts["events recorded"] == 12
+    assert counts["control datagrams"] == 20  # most states twice: the repeats with new numbers change nothing
+
+    # the operator's undo of the goal corrects it; nothing else changes
+    field.packet_9(state=1, kick_off_team=RED, secs_remaining=500, teams=teams(score=0))
+    field.settle(lambda: len(field.gc_events(match_id)) >= 13)
+    undo = field.gc_events(match_id)[-1]
+    assert undo["args"]["content"] == "'notGoalScored'" and undo["corrects_seq"] == field.gc_events(match_id)[-2]["seq"]
+    assert field.get(f"/api/matches/{match_id}/state")["score"] == {}
+
+
+def test_a_restart_of_touchline_or_of_the_gamecontroller_records_nothing_twice(field, settings, admin_token):
+    match_id = field.new_match()
+    play_2015_first_minutes(field)
+    field.settle(lambda: len(field.gc_events(match_id)) >= 7)
+    field.server.__exit__(None, None, None)  # Touchline stops mid-match ...
+    app = create_app(settings)
+    with LiveServer(app, _free_port()) as server:  # ... and comes back, on the same store
+        server.headers = {"Authorization": f"Bearer {admin_token}"}
+        again = Field(server, app)
+        again.packet_9(state=3, kick_off_team=BLUE, secs_remaining=579, teams=teams(b3=(2, 44)), number=11)
+        again.settle()
+        assert len(again.gc_events(match_id)) == 7
+        # the GameController restarts: its packet numbers start again from 0, with the same state
+        for n in range(6):
+            again.packet_9(repeat=1, number=n, state=3, kick_off_team=BLUE, secs_remaining=578, teams=teams(b3=(2, 43)))
+        again.settle()
+        assert len(again.gc_events(match_id)) == 7
+        assert again.link()["counts"]["restarts"] == 1
+        # ... and what it sends next is recorded again
+        again.packet_9(repeat=1, number=7, state=3, kick_off_team=BLUE, secs_remaining=570, teams=teams(score=1))
+        again.settle(lambda: len(again.gc_events(match_id)) == 9)
+        assert [e["args"].get("state") or e["args"].get("content") for e in again.gc_events(match_id)[7:]] == [
+            "gameSituation(GoalScored, home)", "timed-penalty-ended"]
+
+
+def test_bad_datagrams_are_counted_and_never_stored(field):
+    match_id = field.new_match()
+    for raw in (b"", b"garbage", wire.control_9(teams=teams())[:200], wire.control_9(teams=teams()) + b"x",
+                b"RGme" + bytes([7, 0]) + bytes(238), bytes(2000)):
+        field.control(raw)
+    for raw in (b"\x0a\x00\x00\x01RGme" + bytes(28), wire.status_4("10.0.0.1", BLUE, 2, 0, 0, 0)[:30], b"\x0a\x00\x00\x01RGrt\x03" + bytes(27)):
+        field.status(raw)
+    foreign = ({"number": 99}, {"number": RED})
+    field.packet_9(state=3, teams=foreign)
+    field.status(wire.status_4("10.0.0.9", 99, 2, 0, 0, 0))
+    field.packet_9(state=1, teams=teams())  # the listeners still work
+    field.settle(lambda: len(field.gc_events(match_id)) == 1)
+    link = field.link()
+    assert link["malformed"] == {"control:truncated": 2, "control:oversized": 2, "control:version": 1, "control:header": 1,
+                                 "status:header": 1, "status:truncated": 1, "status:version": 1}
+    assert link["counts"]["foreign"] == 2 and link["counts"]["status: foreign"] == 1
+    assert [e["args"]["content"] for e in field.gc_events(match_id)] == ["'ready'"]
+    assert field.get(f"/api/matches/{match_id}/poses") == []
+
+
+def test_gamecontroller_3_true_data_and_status_messages_feed_poses(field, fake_gc):
+    match_id = field.new_match()
+    field_sides = ({"number": RED}, {"number": BLUE, "players": [(0, 0), (0, 0), (0, 0), (0, 0), (0, 0), (0, 0), (0, 0)]})
+    request = fake_gc.recvfrom(64)[0]  # the bridge asks the GameController for monitor data
+    assert request == b"RGTr\x00"
+    # GC 3 shows the players the previous state for a while; the true data is what Touchline reads
+    for n, (header, state, secs) in enumerate([(b"RGTD", 1, 600), (b"RGme", 0, 600), (b"RGTD", 3, 600), (b"RGTD", 3, 599),
+                                               (b"RGme", 1, 599)]):
+        field.control(wire.control_18(header=header, packet_number=n, state=state, kicking_team=BLUE, secs_remaining=secs,
+                                      teams=field_sides))
+        time.sleep(0.02)
+    for i in range(20):
+        for player in (1, 7):
+            field.status(wire.status_4(f"10.0.35.{player}", BLUE, player, -4000.0 + 10 * i, 50.0 * player, 0.1 * i,
+                                       ball_age=0.5, ball=(300.0, 0.0)))
+        field.status(wire.status_4("10.0.23.2", RED, 2, 1000.0, -500.0, 3.1, fallen=1))
+        time.sleep(0.01)
+    field.settle(lambda: len(field.get(f"/api/matches/{match_id}/poses")) > 0)
+    events = field.gc_events(match_id)
+    assert [e["args"]["content"] for e in events] == ["'ready'", "gameSituation(KickOff, home)", "'playing'"]
+    poses = field.get(f"/api/matches/{match_id}/poses")
+    agents = {p["agent"] for p in poses}
+    assert agents == {"b1", "b7", "o2"}  # b7 joined the match: GC 3 teams have seven players
+    b7 = [p for p in poses if p["agent"] == "b7"]
+    assert [p["t"] for p in b7] == sorted({p["t"] for p in b7}) and all(1.0 <= p["t"] < 2.0 for p in b7)
+    assert b7[0]["y"] == 350.0 and b7[0]["ball_x"] == 300.0 and b7[0]["playing"] is True
+    assert all(p["fallen"] for p in poses if p["agent"] == "o2")
+    link = field.link()
+    assert link["version"] == 18 and link["header"] == "RGTD" and link["robots_reporting"] == 3
+    assert link["counts"]["players' data while true data arrives"] == 2 and link["counts"]["monitor requests"] >= 1
+
+
+def test_an_approved_coach_message_reaches_the_gamecontroller_and_is_delivered(field, fake_gc):
+    match_id = field.new_match()
+    field.packet_9(state=3, secs_remaining=590, teams=teams())
+    field.settle(lambda: len(field.gc_events(match_id)) == 1)
+    message = field.post(f"/api/matches/{match_id}/coach-messages", {"team": "home", "text": "push up"})
+    forwarded = field.post(f"/api/matches/{match_id}/coach-messages/{message['id']}/forward", {}, status=200)
+    assert forwarded["relay_status"] == "sent"
+    datagram = fake_gc.recvfrom(128)[0]
+    while datagram[:4] != b"SPLC":  # past the monitor requests
+        datagram = fake_gc.recvfrom(128)[0]
+    assert udp.parse(datagram) == udp.CoachDatagram(3, BLUE, 1, "push up")
+    # the GameController delivers it: the next control data carries it
+    field.packet_9(state=3, secs_remaining=585, teams=teams(seq=1, msg=b"push up"))
+    field.settle(lambda: field.get(f"/api/matches/{match_id}/coach-messages")[0]["relay_status"] == "delivered")
+    # a message sent within the GameController's 10 s is never delivered, and says why
+    second = field.post(f"/api/matches/{match_id}/coach-messages", {"team": "home", "text": "keep the shape", "t": 30})
+    field.post(f"/api/matches/{match_id}/coach-messages/{second['id']}/forward", {"override": True, "reason": "test"}, status=200)
+    def still_playing_then_not_delivered():  # the GameController goes on sending, without the second message
+        field.packet_9(repeat=1, state=3, secs_remaining=584, teams=teams(seq=1, msg=b"push up"))
+        return field.get(f"/api/matches/{match_id}/coach-messages")[1]["relay_status"] == "not delivered"
+
+    field.settle(still_playing_then_not_delivered, timeout=6)
+    note = field.get(f"/api/matches/{match_id}/coach-messages")[1]["relay_note"]
+    assert "one message per team every 10 s" in note
+    # a message the coach sent to the GameController past the queue becomes the GC-op's inform
+    field.packet_9(state=3, secs_remaining=570, teams=teams(seq=2, msg=b"spread out wide"))
+    field.settle(lambda: field.gc_events(match_id)[-1]["args"].get("content") == "'spread out wide'")
+    delivered_events = [e for e in field.events(match_id) if e["act"] == "inform" and e["args"].get("receiver") == "Players"]
+    assert len(delivered_events) == 3  # the two forwards (recorded when sent) and the one past the queue
+
+
+def test_no_operator_means_the_changes_wait_for_one(field):
+    m = field.post("/api/matches", {"name": "Friendly", "home_team": "Blue Spider", "away_team": "Crude Scientists"})
+    field.post(f"/api/matches/{m['id']}/agents", {"agents": [{"key": k} for k in ("b1", "h4")]})
+    field.app.state.settings.gc_match = m["id"]
+    field.bridge.fed = None
+    field.packet_9(state=1, teams=teams())
+    field.settle()
+    assert field.gc_events(m["id"]) == [] and field.link()["counts"]["no GC-op to record"] >= 1
+    field.post(f"/api/matches/{m['id']}/contracts", {"agent": "h4", "role": "GC-op"})
+    field.packet_9(state=1, teams=teams())
+    field.settle(lambda: len(field.gc_events(m["id"])) == 1)
+    assert field.gc_events(m["id"])[0]["args"]["content"] == "'ready'"

@@ -1,0 +1,210 @@
+"""Control data into acts, read from the spec's table: each change once, whatever repeats, restarts or reorders."""
+
+import copy
+import json
+
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from tests.gamecontroller import wire
+from webapp.gamecontroller import packets as pk
+from webapp.gamecontroller.bridge import PacketOrder
+from webapp.gamecontroller.mapping import View, compile_mapping, mapping_for, match_time, translate
+from webapp.society.spec import load_society
+
+SIDES = {35: "home", 23: "away"}
+MAPPING = mapping_for("thesis")
+
+
+def packet_9(**kw) -> pk.ControlData:
+    teams = kw.pop("teams", ({"number": 35}, {"number": 23}))
+    return pk.parse_control(wire.control_9(teams=teams, **kw))
+
+
+def acts(changes) -> list[tuple[str, dict]]:
+    return [a for c in changes for a in c.acts]
+
+
+def run(packets, view=None):
+    view = view or View()
+    out = []
+    for p in packets:
+        view, changes = translate(MAPPING, view, p, SIDES)
+        out.append(changes)
+    return view, out
+
+
+def test_every_rule_set_has_a_checked_mapping():
+    for name in ("thesis", "spl-2014"):
+        mapping = compile_mapping(load_society(name))
+        assert mapping.actor == "GC-op" and {"state", "penalty_started", "goal"} <= mapping.changes.keys()
+        assert mapping.penalty(9, 2).violation == "Pushing" and mapping.penalty(9, 14).substitute
+        assert mapping.penalty(18, 8).name == "local game stuck"
+
+
+def test_a_broken_mapping_is_refused_with_its_reasons():
+    society = load_society("thesis")
+    broken = copy.deepcopy(society.gamecontroller)
+    broken["changes"][0]["acts"][0]["act"] = "shout"
+    broken["penalties"][9][2]["violation"] = "Kicking"
+    import dataclasses
+
+    try:
+        compile_mapping(dataclasses.replace(society, gamecontroller=broken))
+    except ValueError as exc:
+        text = str(exc)
+    else:
+        raise AssertionError("the broken mapping compiled")
+    assert "unknown act 'shout'" in text and "'Kicking' is not a violation" in text
+
+
+def test_the_2015_sequence_becomes_the_thesis_acts():
+    teams = lambda score=0, b3=(0, 0), seq=0, msg=b"": ({"number": 35, "score": score, "coach_sequence": seq, "coach_message": msg,
+                                                       "players": [(0, 0), (0, 0), b3]}, {"number": 23})
+    view, changes = run([
+        packet_9(state=0, teams=teams()),
+        packet_9(state=1, kick_off_team=35, teams=teams()),
+        packet_9(state=2, kick_off_team=35, teams=teams()),
+        packet_9(state=3, kick_off_team=35, secs_remaining=590, teams=teams()),
+        packet_9(state=3, kick_off_team=35, secs_remaining=580, teams=teams(b3=(2, 45))),
+        packet_9(state=3, kick_off_team=35, secs_remaining=546, teams=teams(b3=(2, 11))),
+        packet_9(state=3, kick_off_team=35, secs_remaining=545, teams=teams(b3=(2, 10))),
+        packet_9(state=3, kick_off_team=35, secs_remaining=535, teams=teams(b3=(0, 0))),
+        packet_9(state=1, kick_off_team=23, secs_remaining=500, teams=teams(score=1)),
+        packet_9(state=1, kick_off_team=23, secs_remaining=500, teams=teams(score=1, seq=1, msg=b"push up")),
+    ])
+    contents = [a[1].get("content") or a[1].get("state") for a in acts(c for cs in changes for c in cs)]
+    assert contents == ["'initial'", "'ready'", "gameSituation(KickOff, home)", "'set'", "'playing'", "'penalized'",
+                        "timed-penalty-started", "timed-penalty-10sec-left", "timed-penalty-ended", "'ready'",
+                        "gameSituation(KickOff, away)", "gameSituation(GoalScored, home)", "'push up'"]
+    started = acts(changes[4])[1][1]
+    assert started == {"state": "timed-penalty-started", "robot": "b3", "violation": "Pushing", "penalty": "standardRemovalPenalty",
+                       "remaining": 45}
+    assert acts(changes[4])[0][1] == {"receiver": "b3", "content": "'penalized'"}
+    assert changes[5] == [] and view.t == 100.0
+
+
+def test_match_time_runs_over_halves_and_overtime():
+    assert match_time(MAPPING, packet_9(secs_remaining=600), 0) == 0
+    assert match_time(MAPPING, packet_9(secs_remaining=10, first_half=False), 1) == 1190
+    assert match_time(MAPPING, packet_9(secs_remaining=100, secondary_state=2), 2) == 1400
+    assert match_time(MAPPING, packet_9(secondary_state=1), 4) == 1800
+    view, changes = run([packet_9(state=4, secs_remaining=0), packet_9(state=0, first_half=False, secs_remaining=600)])
+    assert [a[1].get("state") or a[1].get("content") for a in acts(changes[1])] == ["half-game", "'initial'"]
+    assert view.t == 600 and view.period == 1
+    # a restarted GameController showing the first half again moves the match neither back nor to a new half
+    view, changes = translate(MAPPING, view, packet_9(state=0, first_half=True, secs_remaining=600), SIDES)
+    assert view.t == 600 and view.period == 1 and changes == []
+
+
+def test_an_undo_corrects_the_newest_goal_and_a_restart_keeps_the_goals():
+    two = ({"number": 35, "score": 2}, {"number": 23})
+    one = ({"number": 35, "score": 1}, {"number": 23})
+    view, changes = run([packet_9(teams=two)])
+    assert [c.rule for c in changes[0]] == ["state", "goal", "goal"] and view.goals["home"] == [None, None]
+    view.goals["home"] = [11, 12]  # the seqs the bridge stored
+    view, changes = translate(MAPPING, view, packet_9(teams=one), SIDES)
+    assert [c.rule for c in changes] == ["goal_undone"] and changes[0].corrects == 12
+    assert view.goals["home"] == [11]
+    fresh = ({"number": 35, "score": 0}, {"number": 23})
+    view, changes = translate(MAPPING, view, packet_9(teams=fresh), SIDES, restarted=True)
+    assert changes == [] and view.score_offset["home"] == 1
+    view, changes = translate(MAPPING, view, packet_9(teams=({"number": 35, "score": 1}, {"number": 23})), SIDES)
+    assert [c.rule for c in changes] == ["goal"]
+
+
+def test_gamecontroller_3_set_plays_and_kick_off_by_team_number():
+    def p(**kw):
+        teams = kw.pop("teams", ({"number": 23}, {"number": 35}))  # the away team on the left this half
+        return pk.parse_control(wire.control_18(teams=teams, **kw))
+
+    view, changes = run([p(state=1, kicking_team=23), p(state=3, kicking_team=23), p(state=3, set_play=4, kicking_team=35),
+                         p(state=3, set_play=0, kicking_team=35),
+                         p(state=3, teams=({"number": 23}, {"number": 35, "players": [(0, 0), (8, 45)]}))])
+    assert [a[1]["content"] for a in acts(changes[0])] == ["'ready'", "gameSituation(KickOff, away)"]
+    assert [a[1]["content"] for a in acts(changes[2])] == ["setPlay(kickIn, home)"]
+    assert changes[3] == []
+    assert acts(changes[4])[1][1]["violation"] == "Inactive" and acts(changes[4])[1][1]["robot"] == "b2"
+
+
+def test_substitutes_are_no_penalties():
+    view, changes = run([packet_9(teams=({"number": 35, "players": [(0, 0)] * 5 + [(14, 0)]}, {"number": 23})),
+                         packet_9(teams=({"number": 35}, {"number": 23}))])
+    assert [c.rule for c in changes[0]] == ["state"] and changes[1] == []
+
+
+# --- properties -----------------------------------------------------------------------------------------
+
+player = st.tuples(st.sampled_from([0, 0, 0, 1, 2, 4, 14, 15]), st.integers(0, 45))
+team = st.fixed_dictionaries({"score": st.integers(0, 4), "coach_sequence": st.integers(0, 3),
+                              "coach_message": st.sampled_from([b"", b"go left", b"push up"]),
+                              "players": st.lists(player, min_size=0, max_size=6)})
+packet = st.builds(
+    lambda state, half, phase, kick, secs, home, away: packet_9(
+        state=state, first_half=half, secondary_state=phase, kick_off_team=kick, secs_remaining=secs,
+        teams=({"number": 35, **home}, {"number": 23, **away})),
+    st.integers(0, 4), st.booleans(), st.integers(0, 3), st.sampled_from([35, 23, 255]), st.integers(0, 600), team, team)
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.lists(packet, min_size=1, max_size=12), st.data())
+def test_each_change_is_recorded_once_whatever_repeats_or_restarts(packets, data):
+    once_view, once = run(packets)
+    # the same packets, each repeated 1-3 times, with Touchline restarting (its view stored and read back) anywhere
+    view, again = View(), []
+    for p in packets:
+        for _ in range(data.draw(st.integers(1, 3))):
+            if data.draw(st.booleans()):
+                view = View.from_json(json.loads(json.dumps(view.as_json())))
+            view, changes = translate(MAPPING, view, p, SIDES)
+            again.append(changes)
+    assert acts(c for cs in again for c in cs) == acts(c for cs in once for c in cs)
+    assert view.as_json() == once_view.as_json()
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.lists(packet, min_size=1, max_size=12))
+def test_what_is_recorded_adds_up_to_what_the_gamecontroller_shows(packets):
+    view, changes = run(packets)
+    flat = [c for cs in changes for c in cs]
+    last = packets[-1]
+    for side, number in (("home", 35), ("away", 23)):
+        goals = sum(1 for c in flat if c.rule == "goal" and c.team == side)
+        undone = sum(1 for c in flat if c.rule == "goal_undone" and c.team == side)
+        assert goals - undone == last.team(number).score
+        for i, robot in enumerate(last.team(number).players):
+            key = ("b" if side == "home" else "o") + str(i + 1)
+            started = sum(1 for c in flat if c.rule == "penalty_started" and c.robot == key)
+            ended = sum(1 for c in flat if c.rule == "penalty_ended" and c.robot == key)
+            assert started - ended == (1 if robot.penalty not in (0, 14) else 0)
+    # time never goes back: the view's t after each prefix is non-decreasing
+    stamps, v = [], View()
+    for p in packets:
+        v, _ = translate(MAPPING, v, p, SIDES)
+        stamps.append(v.t)
+    assert stamps == sorted(stamps)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.integers(0, 255), min_size=1, max_size=40), st.data())
+def test_packet_order_takes_each_number_once_and_drops_stragglers(numbers, data):
+    # a GameController counting up from any start, its packets repeated and some swapped with their neighbour
+    start = numbers[0]
+    sent = [(start + i) % 256 for i in range(len(numbers))]
+    wire_order = []
+    for n in sent:
+        wire_order += [n] * data.draw(st.integers(1, 2))
+    for i in range(len(wire_order) - 1):
+        if data.draw(st.integers(0, 9)) == 0:
+            wire_order[i], wire_order[i + 1] = wire_order[i + 1], wire_order[i]
+    order = PacketOrder()
+    taken = [n for n in wire_order if order.accept("RGme", n) in ("new", "restart")]
+    assert len(taken) == len(set(taken))
+    assert set(taken) <= set(sent) and taken[0] in sent[:2]
+    assert len(taken) >= len(sent) // 2
+
+
+def test_a_restarted_gamecontroller_counts_from_zero_again():
+    order = PacketOrder()
+    verdicts = [order.accept("RGme", n) for n in (100, 101, 101, 99, 102, 0, 1, 2, 3)]
+    assert verdicts == ["new", "new", "duplicate", "stale", "new", "stale", "stale", "restart", "new"]

@@ -1,0 +1,1 @@
+"""The field network: the GameController's packets in, approved coach messages out."""

@@ -1,0 +1,322 @@
+"""Control data into acts: the spec's `gamecontroller` table, and a pure step from (view, packet) to changes.
+
+The GameController repeats its whole state twice a second; what Touchline records is each *change*, once.
+`View` is what has been recorded for a match so far (kept in the store beside the events, so a restart of
+Touchline resumes where it stopped); `translate` compares a packet with it and answers the changes, as acts
+of the spec's vocabulary, and the view after them. Nothing here reads a clock or the network.
+
+Match time (documented in the spec's `match_time`): the periods before the current one plus the part of the
+current one that the GameController's clock has run (its length minus secsRemaining); it never goes back,
+so a reordered or restarted GameController cannot move the match into the past.
+"""
+
+from __future__ import annotations
+
+import re
+import string
+from dataclasses import dataclass, field
+from functools import lru_cache
+from typing import Any
+
+from webapp.coach.store import quotable
+from webapp.gamecontroller.packets import ControlData
+from webapp.society.spec import Society, load_society
+from webapp.society.vocabulary import check_value
+
+PLACEHOLDERS = {"value", "team", "robot", "violation", "penalty", "remaining", "message"}
+_WHOLE = re.compile(r"^\{([a-z]+)\}$")
+KICK_OFF_NONE = 255
+SHOOTOUT, OVERTIME, TIMEOUT = 1, 2, 3
+
+
+class MappingError(ValueError):
+    def __init__(self, problems: list[str]):
+        super().__init__("; ".join(problems))
+        self.problems = problems
+
+
+@dataclass(frozen=True)
+class ActTemplate:
+    act: str
+    args: tuple[tuple[str, str], ...]
+
+    def render(self, values: dict[str, Any]) -> dict | None:
+        """The act's arguments with the packet's values, or None when a text needs a value that is unknown."""
+        out: dict[str, Any] = {}
+        for name, template in self.args:
+            whole = _WHOLE.match(template)
+            if whole:
+                value = values.get(whole.group(1))
+                if value is None:
+                    continue  # an optional argument the packet cannot fill
+                out[name] = value
+                continue
+            needed = {f for _, f, _, _ in string.Formatter().parse(template) if f}
+            if any(values.get(f) is None for f in needed):
+                return None
+            out[name] = template.format_map(values)
+        return out
+
+
+@dataclass(frozen=True)
+class ChangeRule:
+    id: str
+    packet: str
+    source: str
+    values: dict[int, str | None]
+    acts: tuple[ActTemplate, ...]
+    corrects: str | None = None
+    below: int | None = None
+
+
+@dataclass(frozen=True)
+class PenaltyCode:
+    code: int
+    name: str
+    violation: str | None
+    penalty: str | None
+    substitute: bool
+
+
+@dataclass(frozen=True)
+class Mapping:
+    rule_set: str
+    actor: str
+    source: str
+    match_time: str
+    changes: dict[str, ChangeRule]
+    penalties: dict[int, dict[int, PenaltyCode]]  # version -> code -> what it is
+    half: float
+    overtime_half: float
+
+    def penalty(self, version: int, code: int) -> PenaltyCode:
+        known = self.penalties.get(version, {}).get(code)
+        return known or PenaltyCode(code, f"penalty {code}", None, "HrefDecision", False)
+
+    def rows(self) -> list[dict]:
+        """The table as the coverage page shows it."""
+        return [{"id": c.id, "packet": c.packet, "source": c.source,
+                 "acts": [f"{a.act}({', '.join(f'{n}: {v}' for n, v in a.args)})" for a in c.acts],
+                 "values": {k: v for k, v in c.values.items()}} for c in self.changes.values()]
+
+
+REQUIRED = ("state", "half", "game_phase", "set_play", "kick_off", "goal", "goal_undone", "penalty_started",
+            "penalty_warning", "penalty_ended", "coach_message")
+
+
+def compile_mapping(society: Society) -> Mapping:
+    """Read and check the spec's table: known acts, known arguments, known placeholders, every change named."""
+    raw = society.gamecontroller
+    problems: list[str] = []
+    if not raw:
+        raise MappingError([f"rule set {society.rule_set} has no gamecontroller section"])
+    actor = str(raw.get("actor", ""))
+    if actor not in society.roles:
+        problems.append(f"gamecontroller.actor '{actor}' is not a role")
+    changes: dict[str, ChangeRule] = {}
+    for entry in raw.get("changes", []) or []:
+        cid = str(entry.get("id", ""))
+        acts = []
+        for a in entry.get("acts", []) or []:
+            name = str(a.get("act", ""))
+            spec = society.acts.get(name)
+            if spec is None:
+                problems.append(f"gamecontroller.{cid}: unknown act '{name}'")
+                continue
+            args = tuple((str(k), str(v)) for k, v in (a.get("args", {}) or {}).items())
+            known = {x.name for x in spec.args}
+            for k, v in args:
+                if k not in known:
+                    problems.append(f"gamecontroller.{cid}: {name} takes no argument '{k}'")
+                unknown = {f for _, f, _, _ in string.Formatter().parse(v) if f} - PLACEHOLDERS
+                if unknown:
+                    problems.append(f"gamecontroller.{cid}: unknown placeholder {', '.join(sorted(unknown))}")
+            acts.append(ActTemplate(name, args))
+        values = {int(k): (None if v is None else str(v)) for k, v in (entry.get("values", {}) or {}).items()}
+        changes[cid] = ChangeRule(cid, str(entry.get("packet", "")), str(entry.get("source", "")), values, tuple(acts),
+                                  str(entry["corrects"]) if entry.get("corrects") else None,
+                                  int(entry["below"]) if entry.get("below") is not None else None)
+    for cid in REQUIRED:
+        if cid not in changes:
+            problems.append(f"gamecontroller: no change '{cid}'")
+    penalties: dict[int, dict[int, PenaltyCode]] = {}
+    for version, codes in (raw.get("penalties", {}) or {}).items():
+        table = penalties.setdefault(int(version), {})
+        for code, what in (codes or {}).items():
+            violation = what.get("violation")
+            penalty = what.get("penalty")
+            if violation is not None and check_value(society, "violation", str(violation), {}):
+                problems.append(f"gamecontroller.penalties.{version}.{code}: '{violation}' is not a violation of the norm library")
+            if penalty is not None and check_value(society, "penalty", str(penalty), {}):
+                problems.append(f"gamecontroller.penalties.{version}.{code}: '{penalty}' is not a penalty")
+            table[int(code)] = PenaltyCode(int(code), str(what.get("name", code)), None if violation is None else str(violation),
+                                           None if penalty is None else str(penalty), bool(what.get("substitute", False)))
+    if problems:
+        raise MappingError(problems)
+    params = society.parameters
+    return Mapping(society.rule_set, actor, str(raw.get("source", "")), str(raw.get("match_time", "")), changes, penalties,
+                   params["halfDuration"].seconds, params["overtimeHalfDuration"].seconds)
+
+
+@lru_cache
+def mapping_for(rule_set: str) -> Mapping:
+    return compile_mapping(load_society(rule_set))
+
+
+# --- the recorded view and the step --------------------------------------------------------------------
+
+
+@dataclass
+class View:
+    """What has been recorded of a match's GameController so far (stored as JSON beside the events)."""
+
+    t: float = 0.0
+    period: int = 0  # 0, 1 the halves; 2, 3 the halves of overtime; 4 the penalty shoot-out
+    state: int | None = None
+    game_phase: int | None = None
+    set_play: int | None = None
+    kicking: int | None = None
+    goals: dict[str, list[int | None]] = field(default_factory=lambda: {"home": [], "away": []})  # seqs of uncorrected goals
+    score_offset: dict[str, int] = field(default_factory=lambda: {"home": 0, "away": 0})
+    scores: dict[str, int] = field(default_factory=dict)  # as the GameController last said
+    penalties: dict[str, list] = field(default_factory=dict)  # robot -> [code, secs, warned]
+    coach_sequence: dict[str, int] = field(default_factory=dict)
+
+    def as_json(self) -> dict:
+        return {k: getattr(self, k) for k in self.__dataclass_fields__}
+
+    @classmethod
+    def from_json(cls, data: dict | None) -> View:
+        view = cls()
+        for k, v in (data or {}).items():
+            if k in cls.__dataclass_fields__:
+                setattr(view, k, v)
+        return view
+
+
+@dataclass(frozen=True)
+class Change:
+    """One change of the GameController, as the acts that record it."""
+
+    rule: str
+    acts: tuple[tuple[str, dict], ...]
+    team: str | None = None
+    robot: str | None = None
+    message: str | None = None  # coach_message: the text the players got
+    corrects: int | None = None  # goal_undone: the seq of the side's newest goal, which it corrects
+
+
+def robot_key(side: str, jersey: int) -> str:
+    return f"{'b' if side == 'home' else 'o'}{jersey}"
+
+
+def period_of(packet: ControlData, previous: int) -> int:
+    if packet.game_phase == SHOOTOUT:
+        return 4
+    if packet.game_phase == OVERTIME:
+        return 2 if packet.first_half else 3
+    if packet.game_phase == TIMEOUT:
+        return previous
+    return 0 if packet.first_half else 1
+
+
+def match_time(mapping: Mapping, packet: ControlData, period: int) -> float:
+    lengths = (mapping.half, mapping.half, mapping.overtime_half, mapping.overtime_half)
+    if period >= 4:
+        return float(sum(lengths))
+    run = min(max(lengths[period] - packet.secs_remaining, 0.0), lengths[period] + 3600)  # overtime clocks go negative
+    return float(sum(lengths[:period]) + run)
+
+
+def translate(mapping: Mapping, view: View, packet: ControlData, sides: dict[int, str], restarted: bool = False) -> tuple[View, list[Change]]:
+    """The changes `packet` brings against `view`, and the view after recording them. `sides` maps the match's
+    SPL team numbers to home and away; the caller has checked that both of the packet's teams are in it."""
+    new = View.from_json({k: _copy(v) for k, v in view.as_json().items()})
+    changes: list[Change] = []
+    rules = mapping.changes
+
+    def emit(rule_id: str, values: dict[str, Any], **extra) -> None:
+        rule = rules[rule_id]
+        rendered = tuple((a.act, args) for a in rule.acts if (args := a.render(values)) is not None)
+        if rendered:
+            changes.append(Change(rule_id, rendered, **extra))
+
+    period = max(view.period, period_of(packet, view.period))
+    new.period = period
+    new.t = max(view.t, match_time(mapping, packet, period))
+    if period > view.period and period in (1, 3) and view.state is not None:
+        emit("half", {})
+    if packet.game_phase != view.game_phase:
+        if view.game_phase is not None or packet.game_phase != 0:
+            emit("game_phase", {"value": rules["game_phase"].values.get(packet.game_phase, f"phase{packet.game_phase}")})
+        new.game_phase = packet.game_phase
+    if packet.state != view.state:
+        emit("state", {"value": rules["state"].values.get(packet.state, f"state{packet.state}")})
+        new.state = packet.state
+    kicking_side = sides.get(packet.kicking_team)
+    if packet.version >= 18 and packet.set_play != view.set_play:
+        name = rules["set_play"].values.get(packet.set_play)
+        if name is not None and kicking_side is not None:
+            emit("set_play", {"value": name, "team": kicking_side})
+        new.set_play = packet.set_play
+    # Version 9 names the kick-off team; version 18 names the kicking team of whatever comes next, which is a
+    # kick-off only outside set plays and before play.
+    is_kick_off = packet.version < 18 or (packet.set_play == 0 and packet.state != 3)
+    if packet.kicking_team != view.kicking and is_kick_off and kicking_side is not None:
+        emit("kick_off", {"team": kicking_side})
+    new.kicking = packet.kicking_team
+    for team in packet.teams:
+        side = sides[team.number]
+        if restarted:
+            # A GameController that came back from a restart counts from its own start: keep the goals recorded.
+            new.score_offset[side] = max(0, len(new.goals[side]) - team.score)
+        effective = team.score + new.score_offset[side]
+        recorded = len(new.goals[side])
+        for _ in range(effective - recorded):
+            emit("goal", {"team": side}, team=side)
+            new.goals[side].append(None)  # the writer puts the stored event's seq here
+        for _ in range(recorded - effective):
+            emit("goal_undone", {"team": side}, team=side, corrects=new.goals[side].pop())
+        new.scores[side] = team.score
+        _penalties(mapping, packet, team.players, side, view, new, emit)
+        if team.coach_sequence is not None:
+            seen = view.coach_sequence.get(side)
+            if seen is not None and seen != team.coach_sequence and team.coach_message:
+                emit("coach_message", {"message": quotable(team.coach_message)[:150]}, team=side, message=team.coach_message)
+            new.coach_sequence[side] = team.coach_sequence
+    return new, changes
+
+
+def _penalties(mapping: Mapping, packet: ControlData, players, side: str, view: View, new: View, emit) -> None:
+    below = mapping.changes["penalty_warning"].below or 10
+    for i, robot in enumerate(players):
+        key = robot_key(side, i + 1)
+        code = mapping.penalty(packet.version, robot.penalty) if robot.penalty else None
+        penalized = code is not None and not code.substitute
+        before = view.penalties.get(key)
+        was = before is not None and before[0] not in (0, None) and not mapping.penalty(packet.version, before[0]).substitute
+        if was and (not penalized or before[0] != robot.penalty):
+            emit("penalty_ended", {"robot": key}, robot=key)
+        secs = robot.secs_till_unpenalised
+        if penalized and (not was or before[0] != robot.penalty):
+            emit("penalty_started", {"robot": key, "violation": code.violation, "penalty": code.penalty, "remaining": secs}, robot=key)
+            new.penalties[key] = [robot.penalty, secs, secs <= below]
+        elif penalized:
+            warned = bool(before[2])
+            if not warned and secs <= below:
+                emit("penalty_warning", {"robot": key}, robot=key)
+                warned = True
+            new.penalties[key] = [robot.penalty, secs, warned]
+        elif robot.penalty or before is not None:
+            if robot.penalty:
+                new.penalties[key] = [robot.penalty, secs, True]  # a substitute: off the field, no penalty
+            else:
+                new.penalties.pop(key, None)
+
+
+def _copy(value):
+    if isinstance(value, dict):
+        return {k: _copy(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_copy(v) for v in value]
+    return value

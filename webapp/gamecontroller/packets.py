@@ -1,0 +1,195 @@
+"""The GameController's datagrams, byte for byte (RoboCupGameControlData.h of the 2015 GC and of GC 3).
+
+Control data "RGme" version 9 (2015, 244 bytes) and version 18 (GC 3, 118 bytes); "RGTD", GC 3's true data
+to monitors, has the layout of version 18. Status data "RGrt" version 2 (2015 return data, 8 bytes) and
+version 4 (GC 3, 32 bytes; forwarded to monitors on port 3940 behind the sender's IPv4 address). All integers
+little-endian, no padding. A datagram of the wrong size, header or version raises `Malformed` with its kind,
+so that listeners count it and carry on.
+"""
+
+from __future__ import annotations
+
+import struct
+from dataclasses import dataclass
+
+CONTROL_HEADERS = (b"RGme", b"RGTD")
+STATUS_HEADER = b"RGrt"
+MONITOR_REQUEST = b"RGTr" + bytes([0])  # GC 3: "send me the true data and the status messages"
+
+# Control data, version 9: header, version u16, packetNumber, playersPerTeam, gameType, state, firstHalf,
+# kickOffTeam, secondaryState, dropInTeam, dropInTime u16, secsRemaining u16, secondaryTime u16.
+CONTROL_9 = struct.Struct("<4sHBBBBBBBBHHH")
+ROBOT_9 = struct.Struct("<BB")  # penalty, secsTillUnpenalised
+TEAM_9 = struct.Struct("<BBBBHB81s")  # teamNumber, teamColour, score, penaltyShot, singleShots, coachSequence, coachMessage
+PLAYERS_9 = 11
+TEAM_9_SIZE = TEAM_9.size + ROBOT_9.size * (1 + PLAYERS_9)  # the coach's RobotInfo, then the players'
+SIZE_9 = CONTROL_9.size + 2 * TEAM_9_SIZE
+
+# Control data, version 18: header, version u8, packetNumber, playersPerTeam, competitionPhase,
+# competitionType, gamePhase, state, setPlay, firstHalf, kickingTeam, secsRemaining i16, secondaryTime i16.
+CONTROL_18 = struct.Struct("<4sBBBBBBBBBBhh")
+TEAM_18 = struct.Struct("<BBBBBBHH")  # teamNumber, fieldPlayerColour, goalkeeperColour, goalkeeper, score, penaltyShot, singleShots, messageBudget
+ROBOT_18 = ROBOT_9
+PLAYERS_18 = 20
+TEAM_18_SIZE = TEAM_18.size + ROBOT_18.size * PLAYERS_18
+SIZE_18 = CONTROL_18.size + 2 * TEAM_18_SIZE
+
+RETURN_2 = struct.Struct("<4sBBBB")  # header, version, team, player, message
+STATUS_4 = struct.Struct("<4sBBBB3ff2f")  # header, version, playerNum, teamNum, fallen, pose, ballAge, ball
+RETURN_MESSAGES = {0: "penalise", 1: "unpenalise", 2: "alive"}
+MAX_DATAGRAM = 512  # nothing the GameController sends is larger; a larger datagram is refused unread
+
+
+class Malformed(ValueError):
+    def __init__(self, kind: str, detail: str):
+        super().__init__(detail)
+        self.kind = kind
+
+
+@dataclass(frozen=True)
+class RobotInfo:
+    penalty: int
+    secs_till_unpenalised: int
+
+
+@dataclass(frozen=True)
+class TeamInfo:
+    number: int
+    score: int
+    players: tuple[RobotInfo, ...]
+    coach_sequence: int | None = None  # version 9 only
+    coach_message: str | None = None
+    goalkeeper: int | None = None  # version 18 only
+    message_budget: int | None = None
+
+
+@dataclass(frozen=True)
+class ControlData:
+    header: str  # RGme, or RGTD (GC 3's true data)
+    version: int
+    packet_number: int
+    players_per_team: int
+    state: int
+    first_half: bool
+    kicking_team: int  # version 9: kickOffTeam; version 18: kickingTeam (255: none)
+    game_phase: int  # version 9: secondaryState; version 18: gamePhase
+    set_play: int  # version 18 only (0 otherwise)
+    secs_remaining: int
+    secondary_time: int
+    teams: tuple[TeamInfo, TeamInfo]
+
+    def team(self, number: int) -> TeamInfo | None:
+        return next((t for t in self.teams if t.number == number), None)
+
+
+@dataclass(frozen=True)
+class ReturnData:
+    """2015 return data: a robot saying it is alive, or asking to be (un)penalised by hand."""
+
+    team: int
+    player: int
+    message: str
+
+
+@dataclass(frozen=True)
+class StatusMessage:
+    """GC 3 status data as forwarded to monitors: the sender's address and what the robot reports."""
+
+    address: str
+    team: int
+    player: int
+    fallen: bool | None  # None: the robot left it unset (255)
+    x: float
+    y: float
+    theta: float
+    ball_age: float
+    ball_x: float
+    ball_y: float
+
+
+def _text(raw: bytes) -> str:
+    return raw.split(b"\x00", 1)[0].decode("utf-8", errors="replace")
+
+
+def _robots(data: bytes, offset: int, count: int) -> tuple[RobotInfo, ...]:
+    return tuple(RobotInfo(*ROBOT_9.unpack_from(data, offset + i * ROBOT_9.size)) for i in range(count))
+
+
+def _sized(data: bytes, size: int, what: str) -> None:
+    if len(data) != size:
+        kind = "truncated" if len(data) < size else "oversized"
+        raise Malformed(kind, f"{len(data)} bytes; {what} has {size}")
+
+
+def parse_control(data: bytes) -> ControlData:
+    if len(data) > MAX_DATAGRAM:
+        raise Malformed("oversized", f"{len(data)} bytes; no control data is larger than {SIZE_9}")
+    if len(data) < 6:
+        raise Malformed("truncated", f"{len(data)} bytes: too short for a header and a version")
+    header = data[:4]
+    if header not in CONTROL_HEADERS:
+        raise Malformed("header", f"header {header!r}, not RGme or RGTD")
+    if data[4] == 9 and data[5] == 0 and header == b"RGme":
+        _sized(data, SIZE_9, "control data version 9")
+        return _control_9(data)
+    if data[4] == 18:
+        _sized(data, SIZE_18, "control data version 18")
+        return _control_18(data)
+    version = struct.unpack_from("<H", data, 4)[0] if data[5] == 0 else data[4]
+    raise Malformed("version", f"control data version {version}; known: 9 (2015) and 18 (GameController 3)")
+
+
+def _control_9(data: bytes) -> ControlData:
+    (_, version, number, per_team, _game_type, state, first_half, kick_off, secondary, _drop_team, _drop_time,
+     secs, secondary_time) = CONTROL_9.unpack_from(data)
+    teams = []
+    for side in range(2):
+        offset = CONTROL_9.size + side * TEAM_9_SIZE
+        team_number, _colour, score, _shot, _single, coach_sequence, coach_message = TEAM_9.unpack_from(data, offset)
+        players = _robots(data, offset + TEAM_9.size + ROBOT_9.size, PLAYERS_9)  # past the coach's RobotInfo
+        teams.append(TeamInfo(team_number, score, players, coach_sequence, _text(coach_message)))
+    return ControlData("RGme", version, number, per_team, state, bool(first_half), kick_off, secondary, 0, secs,
+                       secondary_time, (teams[0], teams[1]))
+
+
+def _control_18(data: bytes) -> ControlData:
+    (header, version, number, per_team, _phase, _type, game_phase, state, set_play, first_half, kicking, secs,
+     secondary_time) = CONTROL_18.unpack_from(data)
+    teams = []
+    for side in range(2):
+        offset = CONTROL_18.size + side * TEAM_18_SIZE
+        team_number, _fp, _gk_colour, goalkeeper, score, _shot, _single, budget = TEAM_18.unpack_from(data, offset)
+        teams.append(TeamInfo(team_number, score, _robots(data, offset + TEAM_18.size, PLAYERS_18),
+                              goalkeeper=goalkeeper, message_budget=budget))
+    return ControlData(header.decode(), version, number, per_team, state, bool(first_half), kicking, game_phase, set_play,
+                       secs, secondary_time, (teams[0], teams[1]))
+
+
+def parse_return(data: bytes) -> ReturnData:
+    """2015 return data (version 2); GC 3's status data goes through `parse_status`."""
+    if len(data) < 5 or data[:4] != STATUS_HEADER:
+        raise Malformed("header" if len(data) >= 4 else "truncated", "not return data")
+    if data[4] != 2:
+        raise Malformed("version", f"return data version {data[4]}; this port takes version 2 (2015)")
+    _sized(data, RETURN_2.size, "return data version 2")
+    _, _, team, player, message = RETURN_2.unpack(data)
+    return ReturnData(team, player, RETURN_MESSAGES.get(message, f"message {message}"))
+
+
+def parse_status(data: bytes) -> StatusMessage:
+    """A forwarded status message: the sender's IPv4 address (4 bytes), then "RGrt" version 4."""
+    if len(data) > MAX_DATAGRAM:
+        raise Malformed("oversized", f"{len(data)} bytes; a forwarded status message has {4 + STATUS_4.size}")
+    if len(data) < 9:
+        raise Malformed("truncated", f"{len(data)} bytes: too short for an address, a header and a version")
+    if data[4:8] != STATUS_HEADER:
+        raise Malformed("header", f"header {data[4:8]!r} behind the address, not {STATUS_HEADER!r}")
+    if data[8] != 4:
+        raise Malformed("version", f"status data version {data[8]}; known: 4 (GameController 3)")
+    _sized(data, 4 + STATUS_4.size, "a forwarded status message")
+    _, _, player, team, fallen, x, y, theta, ball_age, ball_x, ball_y = STATUS_4.unpack_from(data, 4)
+    values = (x, y, theta, ball_age, ball_x, ball_y)
+    if any(v != v or v in (float("inf"), float("-inf")) for v in values):
+        raise Malformed("value", "a pose or ball value is not a finite number")
+    address = ".".join(str(b) for b in data[:4])
+    return StatusMessage(address, team, player, None if fallen == 255 else bool(fallen), x, y, theta, ball_age, ball_x, ball_y)
