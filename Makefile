@@ -35,6 +35,7 @@ bench: setup
 	$(BIN)/python bench/monitor.py
 	$(BIN)/python bench/pitch.py
 	$(BIN)/python bench/recognition.py
+	$(BIN)/python bench/gamecontroller.py
 
 clean:
 	rm -rf $(VENV) node_modules $(VENDOR) .stamp-python

@@ -292,3 +292,33 @@ def test_no_operator_means_the_changes_wait_for_one(field):
     field.packet_9(state=1, teams=teams())
     field.settle(lambda: len(field.gc_events(m["id"])) == 1)
     assert field.gc_events(m["id"])[0]["args"]["content"] == "'ready'"
+
+
+def test_the_pitch_draws_the_robots_the_gamecontroller_penalized_at_the_sideline(field):
+    viser = pytest.importorskip("viser")
+    from webapp.pitch.scene import PitchScene
+    from webapp.pitch.service import Penalized
+    from webapp.society.spec import load_society
+
+    match_id = field.new_match()
+    play_2015_first_minutes(field)  # pushing on b3 at 20 s, for 45 s
+    field.packet_9(state=3, kick_off_team=BLUE, secs_remaining=535, teams=teams())  # ... which ends at 65 s
+    field.settle(lambda: len(field.gc_events(match_id)) == 8)
+    field.post(f"/api/matches/{match_id}/poses", {"poses": [{"agent": "b3", "t": t, "x": 1000.0, "y": 200.0, "theta": 0.0}
+                                                             for t in (10.0, 30.0, 70.0)]})
+    with Session(field.app.state.engine) as session:
+        match = session.get(Match, match_id)
+        from webapp.models import Pose
+        from sqlmodel import select
+
+        poses = session.exec(select(Pose).where(Pose.match_id == match_id)).all()
+    penalized = Penalized(field.app.state.engine, match)
+    assert [penalized("b3", t) for t in (10, 20, 30, 64.9, 65, 70)] == [False, True, True, True, False, False]
+    server = viser.ViserServer(host="127.0.0.1", port=_free_port(), verbose=False)
+    try:
+        scene = PitchScene(server, {n: p.value for n, p in load_society().parameters.items()}, poses, penalized)
+        sideline = -load_society().parameters["fieldWidth"].value / 2000 - 0.35
+        assert scene.robot_states(30)["b3"][0][1] == pytest.approx(sideline)
+        assert scene.robot_states(70)["b3"][0][:2] == pytest.approx((1.0, 0.2))
+    finally:
+        server.stop()

@@ -19,7 +19,7 @@ import queue
 import socket
 import threading
 import time
-from collections import Counter, deque
+from collections import Counter
 from dataclasses import dataclass
 
 from sqlalchemy import func
@@ -41,6 +41,7 @@ POSE_BATCH = 500
 POSE_FLUSH_SECONDS = 0.2
 TRUE_DATA_HOLD = 3.0  # while GC 3's true data arrives, the players' (delayed) control data is not read
 PLAYING = 3
+SAME_TIME_SLACK = 0.05  # s
 
 
 class PacketOrder:
@@ -91,6 +92,28 @@ class _Clock:
         return self.t + (min(max(when - self.ticked_at, 0.0), 0.999) if self.running else 0.0)
 
 
+class RateMeter:
+    """Events per second over the last `window` seconds, counted per whole second (safe across threads)."""
+
+    def __init__(self, window: int = 10):
+        self.window = window
+        self.counts: Counter = Counter()
+        self.lock = threading.Lock()
+
+    def tick(self, now: float) -> None:
+        second = int(now)
+        with self.lock:
+            self.counts[second] += 1
+            if len(self.counts) > self.window + 2:
+                for old in [s for s in self.counts if s < second - self.window]:
+                    del self.counts[old]
+
+    def rate(self, now: float) -> float:
+        with self.lock:
+            total = sum(c for s, c in self.counts.items() if now - s <= self.window)
+        return round(total / self.window, 1)
+
+
 class LinkStats:
     """What the link page shows: versions, rates, ages, drops by kind, robots reporting."""
 
@@ -99,8 +122,8 @@ class LinkStats:
         self.malformed: Counter = Counter()
         self.versions: Counter = Counter()
         self.alive: Counter = Counter()
-        self.control_times: deque[float] = deque(maxlen=400)
-        self.status_times: deque[float] = deque(maxlen=40000)
+        self.control_rate = RateMeter()
+        self.status_rate = RateMeter()
         self.last_control: float | None = None
         self.last_version: int | None = None
         self.last_header: str | None = None
@@ -114,17 +137,14 @@ class LinkStats:
             log.warning("dropped a malformed %s datagram from %s (%s; %d so far): %s", where, addr, exc.kind, self.malformed[key], exc)
 
     def as_dict(self, now: float) -> dict:
-        def rate(times: deque) -> float:
-            return round(sum(1 for x in times if now - x <= 10.0) / 10.0, 1)
-
         with self.lock:
             robots = [{"agent": k, "age": round(now - r["at"], 1), "fallen": r["fallen"]} for k, r in sorted(self.robots.items())]
         return {
             "version": self.last_version,
             "header": self.last_header,
             "versions": dict(self.versions),
-            "control_per_second": rate(self.control_times),
-            "status_per_second": rate(self.status_times),
+            "control_per_second": self.control_rate.rate(now),
+            "status_per_second": self.status_rate.rate(now),
             "last_packet_age": None if self.last_control is None else round(now - self.last_control, 1),
             "counts": dict(self.counts),
             "malformed": dict(self.malformed),
@@ -236,12 +256,13 @@ class Bridge:
 
     def _status_datagram(self, data: bytes, addr) -> None:
         now = time.monotonic()
+        self.stats.counts["status datagrams"] += 1
         try:
             message = pk.parse_status(data)
         except pk.Malformed as exc:
             self.stats.malformed_datagram("status", exc, addr)
             return
-        self.stats.status_times.append(now)
+        self.stats.status_rate.tick(now)
         self._hand_over(("status", message, now))
 
     def _hand_over(self, item) -> None:
@@ -308,7 +329,7 @@ class Bridge:
             self.stats.counts["players' data while true data arrives"] += 1
             return
         stats = self.stats
-        stats.control_times.append(at)
+        stats.control_rate.tick(at)
         stats.last_control, stats.last_version, stats.last_header = at, packet.version, packet.header
         stats.versions[f"{packet.header} v{packet.version}"] += 1
         if not {t.number for t in packet.teams} <= self.sides.keys():
@@ -434,9 +455,12 @@ class Bridge:
                 last = self._last_pose_times(session, match_id)
                 kept = []
                 for pose in poses:
-                    if pose.t > last.get(pose.agent, -1.0):
-                        last[pose.agent] = pose.t
-                        kept.append(pose)
+                    # Messages of one robot read in one burst (the loop was busy) are placed 1 ms apart, at most
+                    # SAME_TIME_SLACK after their arrival; a robot that reports faster than that is thinned.
+                    t = max(pose.t, round(last.get(pose.agent, -1.0) + 0.001, 3))
+                    if t - pose.t <= SAME_TIME_SLACK:
+                        last[pose.agent] = t
+                        kept.append(pose if t == pose.t else pose.model_copy(update={"t": t}))
                 self.stats.counts["status: same match time"] += len(poses) - len(kept)
                 if not kept:
                     continue

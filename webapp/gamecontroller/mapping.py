@@ -163,6 +163,18 @@ def mapping_for(rule_set: str) -> Mapping:
     return compile_mapping(load_society(rule_set))
 
 
+def coverage_rows(rule_set: str) -> dict:
+    """The table as the monitor's coverage shows it: which packet field becomes which acts, or why none can."""
+    try:
+        mapping = mapping_for(rule_set)
+    except MappingError as exc:
+        return {"actor": None, "source": "", "match_time": "", "changes": [], "problems": exc.problems}
+    return {"actor": mapping.actor, "source": mapping.source, "match_time": mapping.match_time, "changes": mapping.rows(),
+            "penalties": {version: {code: {"name": c.name, "violation": c.violation, "penalty": c.penalty, "substitute": c.substitute}
+                                    for code, c in codes.items()} for version, codes in mapping.penalties.items()},
+            "problems": []}
+
+
 # --- the recorded view and the step --------------------------------------------------------------------
 
 

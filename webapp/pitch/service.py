@@ -25,6 +25,24 @@ SPEEDS = {"1x": 1.0, "2x": 2.0, "4x": 4.0, "8x": 8.0, "16x": 16.0}
 FRAME_S = 1 / 30
 
 
+class Penalized:
+    """Whether a robot is penalized at t, from the monitor's penalties (the referees' and the GameController's);
+    the scene then draws it at the sideline, as the GameController's own monitors do."""
+
+    def __init__(self, engine, match):
+        from webapp.monitor.live import monitors
+
+        with Session(engine) as session:
+            penalties = monitors.get(session, match).state(limit=5000)["penalties"]
+        self.intervals: dict[str, list[tuple[float, float]]] = {}
+        for p in penalties:
+            end = p["ended_at"] if p["ended_at"] is not None else (p["ends_at"] if p["ends_at"] is not None else float("inf"))
+            self.intervals.setdefault(p["robot"], []).append((p["applied_at"], end))
+
+    def __call__(self, agent: str, t: float) -> bool:
+        return any(start <= t < end for start, end in self.intervals.get(agent, ()))
+
+
 class Viewer:
     """One connected client: its match, its time, its playback."""
 
@@ -64,7 +82,7 @@ class Viewer:
         params = {n: p.value for n, p in load_society(match.rule_set).parameters.items()}
         self.client.scene.reset()
         self.match_id = match_id
-        self.scene = PitchScene(self.client, params, poses)
+        self.scene = PitchScene(self.client, params, poses, Penalized(self.service.engine, match))
         self.end = max((p.t for p in poses), default=0.0)
         self.t.max = max(self.end, 1.0)
         agents = sorted({p.agent for p in poses})
@@ -138,6 +156,10 @@ class Viewer:
         """Live: take in the poses that arrived since, and follow the newest."""
         with Session(self.service.engine) as session:
             newer = session.exec(select(Pose).where(Pose.match_id == self.match_id, Pose.t > self.end)).all()
+        with Session(self.service.engine) as session:
+            match = session.get(Match, self.match_id)
+        if match.last_seq != getattr(self, "penalties_seq", None):  # new events may start or end penalties
+            self.scene.penalized_at, self.penalties_seq = Penalized(self.service.engine, match), match.last_seq
         if newer:
             self.scene.extend(newer)
             self.end = max(p.t for p in newer)
@@ -227,7 +249,7 @@ def record(engine, match_id: int, fps: float = 5.0, as_html: bool = False) -> by
     try:
         server.gui.configure_theme(show_share_button=False)
         serializer = server.get_scene_serializer()
-        scene = PitchScene(server, params, poses)
+        scene = PitchScene(server, params, poses, Penalized(engine, match))
         end = max((p.t for p in poses), default=0.0)
         steps = int(end * fps) + 1
         for i in range(steps):

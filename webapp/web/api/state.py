@@ -6,6 +6,7 @@ from fastapi import APIRouter, Query
 
 from webapp import store
 from webapp.errors import InputError
+from webapp.gamecontroller.mapping import coverage_rows
 from webapp.monitor.live import monitors
 from webapp.monitor.rules import compiled_for
 from webapp.web.deps import MatchId, SessionDep
@@ -32,4 +33,5 @@ def coverage(match_id: MatchId, session: SessionDep):
     """Which norms and landmarks of the rule set the monitor checks, and why the others are not."""
     match = store.get_match(session, match_id)
     compiled = compiled_for(match.rule_set)
-    return {"rule_set": match.rule_set, "items": compiled.coverage, "permissions": compiled.permissions}
+    return {"rule_set": match.rule_set, "items": compiled.coverage, "permissions": compiled.permissions,
+            "gamecontroller": coverage_rows(match.rule_set)}

@@ -11,7 +11,9 @@ from webapp.contracts import store as contracts
 from webapp.errors import InputError
 from webapp.models import EventCreate, MatchStatus
 from webapp.monitor import legal
+from webapp.gamecontroller.mapping import coverage_rows
 from webapp.monitor.live import monitors
+from webapp.monitor.rules import compiled_for
 from webapp.society.spec import load_society
 from webapp.society.vocabulary import _allowed
 from webapp.web.deps import HtmxDep, MatchId, SessionDep, render
@@ -31,6 +33,15 @@ def live_time(session, match, monitor) -> float:
             recorded = recorded if recorded.tzinfo else recorded.replace(tzinfo=timezone.utc)
             t += max(0.0, (datetime.now(timezone.utc) - recorded).total_seconds())
     return round(t, 1)
+
+
+@router.get("/matches/{match_id}/monitor/coverage")
+def coverage_page(request: Request, match_id: MatchId, session: SessionDep):
+    """What the monitor checks of the rule set, and how the GameController's packets become its acts."""
+    match = store.get_match(session, match_id)
+    compiled = compiled_for(match.rule_set)
+    return render(request, "monitor/coverage.html", match=match, items=compiled.coverage, permissions=compiled.permissions,
+                  gamecontroller=coverage_rows(match.rule_set))
 
 
 def _context(session, match, t: float | None):
