@@ -20,8 +20,10 @@ from webapp.web.api import router as api_router
 from webapp.web.body import register_body_schemas
 from webapp.web.deps import render
 from webapp.web.pages import router as pages_router
+from webapp.web.pages.auth import Throttle
 from webapp.web.security import Forbidden, LoginRequired, Unauthorized
 from webapp.web.headers import SecurityHeaders
+from webapp.web.limits import RequestLimits
 
 
 def coach_delivery(app: FastAPI):
@@ -98,6 +100,7 @@ def create_app(settings: Settings | None = None, migrate: bool = True) -> FastAP
     )
     app.state.settings = settings
     app.state.engine = make_engine(settings.database_url)
+    app.state.login_throttle = Throttle()
 
     @app.exception_handler(InputError)
     async def _input_error(request: Request, exc: InputError):
@@ -135,6 +138,7 @@ def create_app(settings: Settings | None = None, migrate: bool = True) -> FastAP
         ]
         return JSONResponse({"detail": problems}, status_code=422)
 
+    app.add_middleware(RequestLimits, max_body_bytes=settings.max_body_bytes)
     app.add_middleware(SecurityHeaders)
     app.include_router(api_router)
     register_body_schemas(app)

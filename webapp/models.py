@@ -414,6 +414,7 @@ class UserSession(SQLModel, table=True):
     user_id: int = Field(foreign_key="user.id")
     csrf_token: str = Field(max_length=64)
     created_at: datetime = Field(default_factory=utcnow)
+    last_seen_at: datetime | None = None  # renewed at most once a minute: the idle expiry counts from here
     ended_at: datetime | None = None
 
 

@@ -150,6 +150,8 @@ def append_events(
         problems: list[dict] = []
         filled_args = []
         for i, ev in enumerate(events):
+            if ev.t > society.match_time_limit:
+                problems.append(_beyond_the_match(society, ev.t, (*loc, i, "t")))
             if ev.corrects_seq is not None and ev.corrects_seq >= first + i:
                 problems.append({"loc": [*loc, i, "corrects_seq"], "type": "value_error",
                                  "msg": f"event {ev.corrects_seq} does not exist yet: a correction names an earlier event"})
@@ -210,10 +212,25 @@ def _pose_insert_sql(dialect) -> tuple[str, tuple[str, ...] | None]:
     return _pose_insert[dialect.name]
 
 
-def add_poses(session: Session, match_id: int, poses: Sequence[PoseCreate], loc=("body", "poses")) -> int:
-    check_agents(session, match_id, [p.agent for p in poses], loc, "agent")
+def _beyond_the_match(society, t: float, loc) -> dict:
+    return {"loc": list(loc), "type": "beyond_the_match",
+            "msg": f"{t:g} s is past the end of any match under rule set {society.rule_set} ({society.match_time_limit:g} s: "
+                   "two halves, the break, overtime, a shoot-out and a timeout each)"}
+
+
+def add_poses(session: Session, match_id: int, poses: Sequence[PoseCreate], loc=("body", "poses"), bounded: bool = True) -> int:
+    """Store a batch of robot poses. `bounded`: within the rule set's match time (imports of other sports' tracking
+    data, longer than an SPL match, pass False)."""
+    kinds = check_agents(session, match_id, [p.agent for p in poses], loc, "agent")
+    if bounded:
+        society = load_society(get_match(session, match_id).rule_set)
+        for i, pose in enumerate(poses):
+            if pose.t > society.match_time_limit:
+                raise InputError([_beyond_the_match(society, pose.t, (*loc, i, "t"))])
     seen: dict[tuple[str, float], int] = {}
     for i, pose in enumerate(poses):
+        if kinds[pose.agent] != "robot":
+            raise InputError.at([*loc, i, "agent"], f"{pose.agent} is a {kinds[pose.agent]}: poses are the robots' positions", "not_a_robot")
         if (pose.agent, pose.t) in seen:
             raise InputError.at(
                 [*loc, i, "t"], f"agent {pose.agent} has two poses at t={pose.t} in this batch (also item {seen[pose.agent, pose.t]})", "duplicate"

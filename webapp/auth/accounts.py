@@ -5,6 +5,7 @@ from __future__ import annotations
 import hashlib
 import secrets
 from dataclasses import dataclass, field
+from datetime import datetime, timezone
 
 from pwdlib import PasswordHash
 from sqlmodel import Session, select
@@ -34,12 +35,23 @@ def add_user(session: Session, name: str, password: str, admin: bool = False) ->
     return user
 
 
-def check_password(session: Session, name: str, password: str) -> User | None:
-    user = session.exec(select(User).where(User.name == name)).first()
-    if user is None:
-        _hasher.hash(password)  # spend the same time whether or not the user exists
-        return None
-    return user if _hasher.verify(password, user.password_hash) else None
+_UNKNOWN = _hasher.hash(secrets.token_urlsafe(16))  # verified against for unknown names: the same time either way
+
+
+def user_named(session: Session, name: str) -> User | None:
+    return session.exec(select(User).where(User.name == name)).first()
+
+
+def password_hash_of(session: Session, name: str) -> str | None:
+    user = user_named(session, name)
+    return user.password_hash if user is not None else None
+
+
+def verify_password(password: str, stored: str | None) -> bool:
+    """The slow part of a login (argon2): pure, so it runs in a worker thread."""
+    ok = _hasher.verify(password, stored or _UNKNOWN)
+    return ok and stored is not None
+
 
 
 def create_token(session: Session, name: str, user: User | None = None, match_id: int | None = None,
@@ -117,6 +129,13 @@ class Principal:
         return self.via != "anonymous"
 
     @property
+    def identity(self) -> str:
+        """Who the caller is, for scoping what it stores (idempotency keys): a token, else its user."""
+        if self.token is not None:
+            return f"token {self.token.id}"
+        return f"user {self.user.id}" if self.user is not None else "anonymous"
+
+    @property
     def is_admin(self) -> bool:
         return bool(self.user and self.user.is_admin and (self.token is None or self.token.agent is None))
 
@@ -140,14 +159,32 @@ def principal_from_token(session: Session, token: str) -> Principal | None:
     return Principal(user=user, token=row, via="token", links=_links(session, user))
 
 
-def principal_from_session(session: Session, key: str) -> Principal | None:
+def principal_from_session(session: Session, key: str, idle_seconds: float = 12 * 3600,
+                           max_seconds: float = 7 * 86400) -> Principal | None:
+    """The principal of a live session; an idle or too old one is ended here and answers None."""
     row = session.exec(select(UserSession).where(UserSession.key_hash == digest(key))).first()
     if row is None or row.ended_at is not None:
         return None
+    now = utcnow()
+    created = _aware(row.created_at)
+    seen = _aware(row.last_seen_at) if row.last_seen_at is not None else created
+    if (now - created).total_seconds() > max_seconds or (now - seen).total_seconds() > idle_seconds:
+        row.ended_at = now
+        session.add(row)
+        session.commit()
+        return None
+    if (now - seen).total_seconds() > 60:
+        row.last_seen_at = now
+        session.add(row)
+        session.commit()
     user = session.get(User, row.user_id)
     if user is None:
         return None
     return Principal(user=user, csrf_token=row.csrf_token, via="session", links=_links(session, user))
+
+
+def _aware(when: datetime) -> datetime:
+    return when if when.tzinfo else when.replace(tzinfo=timezone.utc)
 
 
 def _links(session: Session, user: User | None) -> dict[int, str]:

@@ -186,7 +186,7 @@ def import_recording(session, recording: TrackingData, match, progress: Callable
     for p in tracks:
         rows = poses(p)
         for start in range(0, len(rows), batch):
-            store.add_poses(session, match.id, rows[start:start + batch], loc=("tracking", p.key))
+            store.add_poses(session, match.id, rows[start:start + batch], loc=("tracking", p.key), bounded=False)
             session.commit()
             done += len(rows[start:start + batch])
         if progress:

@@ -7,7 +7,9 @@ listens on the loopback only (TOUCHLINE_VIEWER_PORT); browsers reach it through 
 
 from __future__ import annotations
 
+import hmac
 import logging
+import secrets
 import threading
 import time
 
@@ -23,6 +25,8 @@ from webapp.society.spec import load_society
 log = logging.getLogger("touchline.pitch")
 SPEEDS = {"1x": 1.0, "2x": 2.0, "4x": 4.0, "8x": 8.0, "16x": 16.0}
 FRAME_S = 1 / 30
+RELAY_HEADER = "X-Touchline-Relay"
+MAX_RECORDING_FRAMES = 20_000  # an hour at 5 frames a second: the longest SPL match, with overtime and a shoot-out
 
 
 class Penalized:
@@ -205,6 +209,9 @@ class PitchService:
         self.server = viser.ViserServer(host=host, port=port, verbose=False)
         self.server.gui.configure_theme(show_share_button=False)
         self.viewers: dict[int, Viewer] = {}
+        self.relay_secret = secrets.token_urlsafe(32)  # known to this process only: the relay sends it upstream
+        self.refused: set[int] = set()
+        self.server._websock_server.on_client_connect(self._screen)
         self.server.on_client_connect(self._connect)
         self.server.on_client_disconnect(self._disconnect)
 
@@ -217,7 +224,25 @@ class PitchService:
             ids = set(session.exec(select(Pose.match_id).distinct()).all())
             return [m for m in session.exec(select(Match).order_by(col(Match.id).desc())).all() if m.id in ids]
 
+    async def _screen(self, connection_handle) -> None:
+        """Every websocket to viser, at its handshake: only the dashboard's /viewer relay (behind the login) knows
+        the secret; any other local process or page that found this loopback port is closed before anything of
+        a match is sent."""
+        # viser's transport keeps each client's websocket by its id, with the handshake it came with
+        connection = self.server._websock_server._live_connections.get(connection_handle.client_id)
+        headers = connection.request.headers if connection is not None and connection.request is not None else {}
+        if hmac.compare_digest(headers.get(RELAY_HEADER, ""), self.relay_secret):
+            return
+        self.refused.add(connection_handle.client_id)
+        log.warning("a viewer connection that did not come through the dashboard was refused")
+        if connection is not None:
+            await connection.close(4403, "the 3D viewer is reached through the dashboard")
+
     def _connect(self, client) -> None:
+        if client.client_id not in self.refused:
+            self._start_viewer(client)
+
+    def _start_viewer(self, client) -> None:
         try:
             self.viewers[client.client_id] = Viewer(self, client)
         except Exception as exc:  # a viewer that fails to load leaves the others and the app running
@@ -251,7 +276,9 @@ def record(engine, match_id: int, fps: float = 5.0, as_html: bool = False) -> by
         serializer = server.get_scene_serializer()
         scene = PitchScene(server, params, poses, Penalized(engine, match))
         end = max((p.t for p in poses), default=0.0)
-        steps = int(end * fps) + 1
+        # Bounded whatever the data: a longer match is recorded at fewer frames a second, never more frames.
+        fps = min(fps, MAX_RECORDING_FRAMES / max(end, 1.0))
+        steps = min(int(end * fps) + 1, MAX_RECORDING_FRAMES)
         for i in range(steps):
             scene.show(i / fps)
             serializer.insert_sleep(1 / fps)

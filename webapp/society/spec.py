@@ -308,6 +308,14 @@ class Society:
         return self.parameters[name]
 
     @property
+    def match_time_limit(self) -> float:
+        """The latest match time the rule set allows: both halves, the break, overtime, the shoot-out and a
+        timeout for each team. A later time is no time of this match (and would make replays unbounded)."""
+        p = self.parameters
+        return (2 * p["halfDuration"].seconds + p["halfTimeBreak"].seconds + 2 * p["overtimeHalfDuration"].seconds
+                + p["penaltyShootoutMax"].seconds + 2 * p["timeoutMax"].seconds)
+
+    @property
     def violation_ids(self) -> list[str]:
         return list(dict.fromkeys(v.id for v in self.violations))
 

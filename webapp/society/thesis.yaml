@@ -48,6 +48,8 @@ parameters:
   goalDepth: {value: 500, unit: mm, source: "SPL rulebook field"}
   goalPostDiameter: {value: 100, unit: mm, source: "SPL rulebook field"}
   borderStrip: {value: 700, unit: mm, source: "SPL rulebook field: the carpet beyond the lines"}
+  halfTimeBreak: {value: 10, unit: min, source: "SPL rulebook 2015: the half-time break lasts 10 minutes"}
+  penaltyShootoutMax: {value: 10, unit: min, source: "SPL rulebook 2015: five penalty shots a team, at most one minute each"}
   overtimeHalfDuration: {value: 300, unit: s, source: "SPL rulebook 2015: overtime halves of 5 minutes (the GameController's secondary state 2)"}
   coachMessageVersion: {value: 3, unit: count, source: "SPLCoachMessage.h of the 2015 GameController: SPLC version 3, 81 bytes with a sequence number"}
 

@@ -70,13 +70,51 @@ async def get_principal(request: Request, session: SessionDep) -> Principal:
     return principal
 
 
-def principal_from_cookie(connection, session: Session) -> Principal | None:
-    """The signed-in account of a request's or a websocket's session cookie, if it is valid."""
+def session_key(connection, session: Session) -> str | None:
+    """The session key in a request's or a websocket's signed cookie, if the signature holds."""
     try:
         key = serializer(connection, session).loads(connection.cookies.get(SESSION_COOKIE, ""))
     except BadSignature:
-        key = None
-    return accounts.principal_from_session(session, key) if isinstance(key, str) else None
+        return None
+    return key if isinstance(key, str) else None
+
+
+class LiveSockets:
+    """The websockets open under each session, so that ending the session (logout) closes them too."""
+
+    def __init__(self):
+        self._by_session: dict[str, set] = {}
+
+    def add(self, key: str, websocket) -> None:
+        self._by_session.setdefault(accounts.digest(key), set()).add(websocket)
+
+    def discard(self, key: str, websocket) -> None:
+        sockets = self._by_session.get(accounts.digest(key))
+        if sockets is not None:
+            sockets.discard(websocket)
+            if not sockets:
+                self._by_session.pop(accounts.digest(key), None)
+
+    async def close_session(self, key: str, reason: str) -> int:
+        sockets = self._by_session.pop(accounts.digest(key), set())
+        for websocket in list(sockets):
+            try:
+                await websocket.close(code=4401, reason=reason)
+            except RuntimeError:  # closed meanwhile
+                pass
+        return len(sockets)
+
+
+live_sockets = LiveSockets()
+
+
+def principal_from_cookie(connection, session: Session) -> Principal | None:
+    """The signed-in account of a request's or a websocket's session cookie, if it is valid."""
+    key = session_key(connection, session)
+    if key is None:
+        return None
+    settings = connection.app.state.settings
+    return accounts.principal_from_session(session, key, settings.session_idle_seconds, settings.session_max_seconds)
 
 
 async def _check_csrf(request: Request, principal: Principal) -> None:

@@ -35,7 +35,7 @@ def append_events(
     def produce():
         return 201, {"events": store.append_events(session, match_id, body.value.events)}
 
-    status, answer = store.idempotent(session, match_id, "events", idempotency_key, body.digest, produce)
+    status, answer = store.idempotent(session, match_id, f"events:{principal.identity}", idempotency_key, body.digest, produce)
     return JSONResponse(answer, status_code=status)
 
 

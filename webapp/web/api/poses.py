@@ -31,7 +31,7 @@ def add_poses(
     def produce():
         return 201, {"stored": store.add_poses(session, match_id, body.value.poses)}
 
-    status, answer = store.idempotent(session, match_id, "poses", idempotency_key, body.digest, produce)
+    status, answer = store.idempotent(session, match_id, f"poses:{principal.identity}", idempotency_key, body.digest, produce)
     return JSONResponse(answer, status_code=status)
 
 

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import asyncio
 import secrets
 import threading
+from concurrent.futures import ThreadPoolExecutor
 import time
-from collections import defaultdict, deque
+from collections import OrderedDict, deque
 
 from fastapi import APIRouter, Request
 from fastapi.responses import RedirectResponse
@@ -13,37 +15,57 @@ from fastapi.responses import RedirectResponse
 from webapp.auth import accounts
 from webapp.web.deps import SessionDep, render
 from webapp.web.forms import form_dict
-from webapp.web.security import SESSION_COOKIE, serializer
+from webapp.web.security import SESSION_COOKIE, live_sockets, serializer, session_key
 
 router = APIRouter()
 LOGIN_CSRF_COOKIE = "touchline_login_csrf"
 
 
 class Throttle:
-    """Failed logins per (user, address) in a sliding window: past the limit, a pause (429)."""
+    """Failed logins in a sliding window, counted per user name and per address: past either limit, a pause
+    (429). Memory is bounded: the oldest keys are forgotten first, so a storm of made-up names cannot grow it."""
 
-    def __init__(self):
-        self._failures: dict[tuple[str, str], deque] = defaultdict(deque)
+    def __init__(self, max_keys: int = 10_000):
+        self._failures: OrderedDict[str, deque] = OrderedDict()
         self._lock = threading.Lock()
+        self.max_keys = max_keys
 
-    def wait(self, key: tuple[str, str], limit: int, window: float) -> float:
+    def _recent(self, key: str, now: float, window: float) -> deque | None:
+        q = self._failures.get(key)
+        while q and now - q[0] > window:
+            q.popleft()
+        if q is not None and not q:
+            del self._failures[key]
+            return None
+        return q
+
+    def wait(self, keys: dict[str, int], window: float) -> float:
+        """Seconds to wait, given each key with its limit (0: go ahead)."""
         now = time.monotonic()
         with self._lock:
-            q = self._failures[key]
-            while q and now - q[0] > window:
-                q.popleft()
-            return window - (now - q[0]) if len(q) >= limit else 0.0
+            waits = [window - (now - q[0]) for key, limit in keys.items()
+                     if (q := self._recent(key, now, window)) is not None and len(q) >= limit]
+        return max(waits, default=0.0)
 
-    def fail(self, key: tuple[str, str]) -> None:
+    def fail(self, keys) -> None:
+        now = time.monotonic()
         with self._lock:
-            self._failures[key].append(time.monotonic())
+            for key in keys:
+                q = self._failures.pop(key, None) or deque(maxlen=1000)
+                q.append(now)
+                self._failures[key] = q  # most recently failed last
+            while len(self._failures) > self.max_keys:
+                self._failures.popitem(last=False)
 
-    def clear(self, key: tuple[str, str]) -> None:
+    def clear(self, key: str) -> None:
         with self._lock:
             self._failures.pop(key, None)
 
+    def __len__(self) -> int:
+        return len(self._failures)
 
-throttle = Throttle()
+
+PASSWORD_CHECKS = ThreadPoolExecutor(max_workers=1, thread_name_prefix="password-check")
 
 
 def _safe_next(target: str | None) -> str:
@@ -68,16 +90,21 @@ async def login(request: Request, session: SessionDep):
         return render(request, "auth/login.html", 403, next=nxt, login_csrf=cookie_token or secrets.token_urlsafe(24),
                       error="The form has expired; please log in again.")
     settings = request.app.state.settings
-    key = (name, request.client.host if request.client else "")
-    wait = throttle.wait(key, settings.login_attempts, settings.login_window_seconds)
+    address = request.client.host if request.client else ""
+    keys = {f"user:{name[:200]}": settings.login_attempts, f"address:{address}": settings.login_attempts_per_address}
+    throttle = request.app.state.login_throttle
+    wait = throttle.wait(keys, settings.login_window_seconds)
     if wait > 0:
         return render(request, "auth/login.html", 429, headers={"Retry-After": str(int(wait) + 1)}, next=nxt,
                       login_csrf=cookie_token, error=f"Too many failed logins; try again in {int(wait) + 1} s.")
-    user = accounts.check_password(session, name, password)
-    if user is None:
-        throttle.fail(key)
+    stored = accounts.password_hash_of(session, name)
+    # argon2 takes tens of milliseconds of CPU on purpose: off the event loop, and one at a time, so a storm of
+    # logins waits in line while the server keeps a core for answering everything else
+    if not await asyncio.get_running_loop().run_in_executor(PASSWORD_CHECKS, accounts.verify_password, password, stored):
+        throttle.fail(keys)
         return render(request, "auth/login.html", 401, next=nxt, login_csrf=cookie_token, error="Wrong user name or password.")
-    throttle.clear(key)
+    user = accounts.user_named(session, name)
+    throttle.clear(f"user:{name[:200]}")
     old = request.cookies.get(SESSION_COOKIE)
     if old:
         try:
@@ -97,12 +124,10 @@ async def logout(request: Request, session: SessionDep):
     from webapp.web.security import get_principal
 
     await get_principal(request, session)  # a logout is a state change: it needs the session's CSRF token
-    cookie = request.cookies.get(SESSION_COOKIE)
-    if cookie:
-        try:
-            accounts.end_session(session, serializer(request, session).loads(cookie))
-        except Exception:
-            pass
+    key = session_key(request, session)
+    if key is not None:
+        accounts.end_session(session, key)
+        await live_sockets.close_session(key, "logged out")
     response = RedirectResponse("/login", status_code=303)
     response.delete_cookie(SESSION_COOKIE)
     return response

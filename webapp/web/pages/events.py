@@ -38,6 +38,16 @@ def sse_message(event: str, html: str, ident: int | None = None) -> str:
     return "\n".join(lines) + "\n\n"
 
 
+def resume_point(last_event_id: str, after_seq: int) -> int:
+    """Where a reconnecting stream resumes: a Last-Event-ID of plain ASCII digits within the seq range, else
+    where the page started (any other header is ignored, never an error)."""
+    if 0 < len(last_event_id) <= 19 and last_event_id.isascii() and last_event_id.isdigit():
+        seq = int(last_event_id)
+        if seq <= DB_INT_MAX:
+            return seq
+    return after_seq
+
+
 @router.get("/matches/{match_id}/events/stream")
 async def event_stream(request: Request, match_id: MatchId, after_seq: int = Query(0, ge=0, le=DB_INT_MAX)):
     """Server-sent events: each new event as a table row, newest first, polling the store (the source of truth)."""
@@ -47,8 +57,7 @@ async def event_stream(request: Request, match_id: MatchId, after_seq: int = Que
         store.get_match(session, match_id)
     poll = request.app.state.settings.sse_poll_seconds
     # A reconnecting EventSource tells where it stopped; that wins over the page's starting point.
-    last_id = request.headers.get("Last-Event-ID", "")
-    cursor = int(last_id) if last_id.isdigit() else after_seq
+    cursor = resume_point(request.headers.get("Last-Event-ID", ""), after_seq)
     row = templates.get_template("events/row.html")
 
     def fetch(after: int):

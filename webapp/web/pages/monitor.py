@@ -4,6 +4,7 @@ import math
 from datetime import datetime, timezone
 
 from fastapi import APIRouter, Query, Request
+from pydantic import ValidationError
 from fastapi.responses import RedirectResponse
 
 from webapp import store
@@ -114,22 +115,27 @@ async def console_act(request: Request, match_id: MatchId, session: SessionDep, 
             if raw == "":
                 continue
             args[arg.name] = (raw == "true") if arg.type == "bool" else raw
-    error = None
+    error, status = None, 200
     try:
-        t = float(form.get("t", ""))
+        if not agent:
+            raise Forbidden(f"{principal.name} acts as no agent of this match: an admin links accounts to agents")
+        try:
+            t = float(form.get("t", ""))
+        except ValueError:
+            raise InputError.at(["form", "t"], "the match time must be a number of seconds, 0 or more") from None
         if not math.isfinite(t) or t < 0:
-            raise ValueError
-        event = EventCreate(t=t, actor=agent, act=act, args=args, source="console")
+            raise InputError.at(["form", "t"], "the match time must be a number of seconds, 0 or more")
+        try:
+            event = EventCreate(t=t, actor=agent, act=act, args=args, source="console")
+        except ValidationError as exc:
+            raise InputError([{"loc": ["form", *e["loc"]], "msg": e["msg"], "type": e["type"]} for e in exc.errors()]) from None
         check_acts(session, principal, match, [(agent, act, t)], loc=("form",))
         store.append_events(session, match.id, [event], loc=("form",))
         session.commit()
-    except ValueError:
-        error = "t: the match time must be a number of seconds, 0 or more"
     except InputError as exc:
-        error = "; ".join(f"{p['loc'][-1]}: {p['msg']}" for p in exc.problems)
+        error, status = "; ".join(f"{p['loc'][-1]}: {p['msg']}" for p in exc.problems), exc.status_code
     except Forbidden as exc:
-        error, forbidden = exc.reason, True
-    status = (403 if locals().get("forbidden") else 422) if error else 200
+        error, status = exc.reason, 403
     context = console_context(session, match, agent, error, form if error else None)
     context["choose_agent"] = principal.is_admin
     if htmx:

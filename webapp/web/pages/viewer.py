@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import asyncio
 from pathlib import Path
+from urllib.parse import urlsplit
 
 from fastapi import APIRouter, WebSocket
 from fastapi.responses import FileResponse, HTMLResponse
@@ -12,11 +13,22 @@ from sqlmodel import Session
 from starlette.requests import Request
 from websockets.asyncio.client import connect
 
-from webapp.web.security import principal_from_cookie
+from webapp.pitch.service import RELAY_HEADER
+from webapp.web.security import live_sockets, principal_from_cookie, session_key
 
 router = APIRouter()  # the page: behind the login like every page
 socket = APIRouter()  # the websocket: it checks the session cookie itself (page dependencies read an HTTP request)
-LOG_IN_FIRST = 4401  # a websocket close code in the application range
+LOG_IN_FIRST = 4401  # websocket close codes in the application range
+FOREIGN_ORIGIN = 4403
+
+
+def same_origin(websocket: WebSocket) -> bool:
+    """A browser names the page that opened a websocket; it must be this dashboard (clients that are not
+    browsers send no Origin, and have to hold a session cookie all the same)."""
+    origin = websocket.headers.get("origin")
+    if origin is None:
+        return True
+    return urlsplit(origin).netloc == websocket.headers.get("host", "")
 
 
 def _client_page() -> Path:
@@ -42,14 +54,21 @@ async def viewer_socket(websocket: WebSocket) -> None:
     if getattr(app.state, "pitch", None) is None:
         await websocket.close(code=1013, reason="the 3D viewer is off")
         return
+    if not same_origin(websocket):
+        # a page of another site cannot open the viewer with the visitor's cookie (cross-site websocket hijacking)
+        await websocket.close(code=FOREIGN_ORIGIN, reason="the viewer opens from the dashboard's own pages only")
+        return
     with Session(app.state.engine) as session:
         principal = principal_from_cookie(websocket, session)
-    if principal is None:
+        key = session_key(websocket, session)
+    if principal is None or key is None:
         await websocket.close(code=LOG_IN_FIRST, reason="log in to the dashboard first")
         return
     protocols = [p.strip() for p in websocket.headers.get("sec-websocket-protocol", "").split(",") if p.strip()]
-    async with connect(_upstream(app), subprotocols=protocols or None, max_size=None, compression=None) as upstream:
+    async with connect(_upstream(app), subprotocols=protocols or None, max_size=None, compression=None,
+                       additional_headers={RELAY_HEADER: app.state.pitch.relay_secret}) as upstream:
         await websocket.accept(subprotocol=upstream.subprotocol)
+        live_sockets.add(key, websocket)
 
         async def to_viewer() -> None:
             async for message in upstream:
@@ -69,6 +88,9 @@ async def viewer_socket(websocket: WebSocket) -> None:
                     await upstream.send(message["text"])
 
         tasks = [asyncio.create_task(to_viewer()), asyncio.create_task(to_viser())]
-        _, pending = await asyncio.wait(tasks, return_when=asyncio.FIRST_COMPLETED)
-        for task in pending:
-            task.cancel()
+        try:
+            _, pending = await asyncio.wait(tasks, return_when=asyncio.FIRST_COMPLETED)
+            for task in pending:
+                task.cancel()
+        finally:
+            live_sockets.discard(key, websocket)

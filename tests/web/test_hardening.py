@@ -1,0 +1,270 @@
+"""Hostile input and heavy use: each hole closed, each with a test that fails without its fix."""
+
+from __future__ import annotations
+
+import re
+import statistics
+import threading
+import time
+from datetime import timedelta
+
+import httpx
+import pytest
+from sqlmodel import Session, select
+from websockets.exceptions import ConnectionClosed, InvalidStatus
+from websockets.sync.client import connect
+
+from tests.conftest import ADMIN_PASSWORD, LiveServer, _free_port
+from webapp.app import create_app
+from webapp.auth import accounts
+from webapp.models import UserSession, utcnow
+from webapp.settings import Settings
+from webapp.web.pages.auth import Throttle
+from webapp.web.pages.events import resume_point
+
+
+def _login_form(c: httpx.Client) -> str:
+    return re.search(r'name="csrf_token" value="([^"]+)"', c.get("/login").text).group(1)
+
+
+def _logged_in(url: str, name: str = "admin", password: str = ADMIN_PASSWORD) -> httpx.Client:
+    c = httpx.Client(base_url=url)
+    r = c.post("/login", data={"username": name, "password": password, "csrf_token": _login_form(c), "next": "/matches"})
+    assert r.status_code == 303, r.text
+    return c
+
+
+# --- logins --------------------------------------------------------------------------------------------------
+
+
+def test_a_login_storm_leaves_the_server_answering(db_url, admin_token_for):
+    app = create_app(Settings(database_url=db_url, viewer_port=-1, coach_udp_port=-1, login_attempts_per_address=100_000,
+                              login_attempts=100_000))
+    admin_token_for(app)
+    with LiveServer(app, _free_port()) as server:
+        stop = threading.Event()
+        tried = []
+
+        def storm(n: int) -> None:
+            with httpx.Client(base_url=server.url, timeout=30) as c:
+                token = _login_form(c)
+                i = 0
+                while not stop.is_set():
+                    r = c.post("/login", data={"username": f"nobody-{n}-{i}", "password": "x" * 12, "csrf_token": token})
+                    tried.append(r.status_code)
+                    i += 1
+
+        threads = [threading.Thread(target=storm, args=(n,)) for n in range(8)]
+        for t in threads:
+            t.start()
+        time.sleep(1.0)
+        health = []
+        with httpx.Client(base_url=server.url, timeout=30) as c:
+            for _ in range(40):
+                start = time.perf_counter()
+                assert c.get("/api/health").status_code == 200
+                health.append(time.perf_counter() - start)
+                time.sleep(0.05)
+        stop.set()
+        for t in threads:
+            t.join()
+    assert tried and set(tried) == {401}  # every try was a real (slow) password check
+    p95 = sorted(health)[int(0.95 * (len(health) - 1))]
+    assert p95 < 0.05, f"health p95 {p95 * 1000:.0f} ms during the storm (median {statistics.median(health) * 1000:.0f} ms)"
+
+
+def test_the_throttle_counts_per_user_and_per_address_in_bounded_memory():
+    throttle = Throttle(max_keys=100)
+    for i in range(5_000):
+        throttle.fail([f"user:made-up-{i}", "address:10.0.0.9"])
+    assert len(throttle) <= 100
+    assert throttle.wait({"address:10.0.0.9": 30}, 300) > 0  # one address trying many names is paused
+    assert throttle.wait({"user:someone-else": 5, "address:10.0.0.7": 30}, 300) == 0
+    for _ in range(5):
+        throttle.fail(["user:admin", "address:10.0.0.7"])
+    assert throttle.wait({"user:admin": 5, "address:10.0.0.8": 30}, 300) > 0  # and one name from many addresses
+
+
+def test_one_address_trying_many_names_is_paused(live_server):
+    with httpx.Client(base_url=live_server.url) as c:
+        token = _login_form(c)
+        codes = [c.post("/login", data={"username": f"guess-{i}", "password": "wrong-password", "csrf_token": token}).status_code
+                 for i in range(32)]
+    assert codes[:30] == [401] * 30 and codes[30:] == [429, 429]
+
+
+def test_sessions_end_when_idle_or_too_old(app, live_server):
+    c = _logged_in(live_server.url)
+    assert c.get("/matches").status_code == 200
+    with Session(app.state.engine) as session:
+        row = session.exec(select(UserSession).where(UserSession.ended_at.is_(None))).one()
+        row.last_seen_at = utcnow() - timedelta(seconds=app.state.settings.session_idle_seconds + 5)
+        session.add(row)
+        session.commit()
+    r = c.get("/matches", follow_redirects=False)
+    assert r.status_code == 303 and "/login" in r.headers["location"]
+    c = _logged_in(live_server.url)
+    with Session(app.state.engine) as session:
+        row = session.exec(select(UserSession).where(UserSession.ended_at.is_(None))).one()
+        row.created_at, row.last_seen_at = utcnow() - timedelta(days=8), utcnow()
+        session.add(row)
+        session.commit()
+    assert c.get("/matches", follow_redirects=False).status_code == 303
+    with Session(app.state.engine) as session:
+        assert all(s.ended_at is not None for s in session.exec(select(UserSession)).all())
+
+
+# --- event streams, the console, idempotency ---------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(("header", "expected"), [
+    ("17", 17), ("", 3), ("١٢٣", 3), ("9" * 5000, 3), ("9" * 20, 3), ("-5", 3), ("4611686018427387905", 3), ("12a", 3)])
+def test_any_last_event_id_is_used_or_ignored(header, expected):
+    assert resume_point(header, 3) == expected
+
+
+def test_a_stream_with_a_strange_last_event_id_still_streams(live_server, match):
+    url = f"{live_server.url}/matches/{match['id']}/events/stream"
+    for header in ("١٢٣", "9" * 5000, "9" * 20):
+        with httpx.stream("GET", url, headers={**live_server.headers, "Last-Event-ID": header.encode()}, timeout=10) as r:
+            assert r.status_code == 200
+            assert next(r.iter_text()).startswith(": connected")
+
+
+def test_the_console_refuses_an_unlinked_user_with_403(app, client, match, live_server):
+    with Session(app.state.engine) as session:
+        accounts.add_user(session, "visitor", "visitor-password-1")
+    c = _logged_in(live_server.url, "visitor", "visitor-password-1")
+    page = c.get(f"/matches/{match['id']}/console")
+    csrf = re.search(r'name="csrf_token" value="([^"]+)"', page.text).group(1)
+    r = c.post(f"/matches/{match['id']}/console", data={"csrf_token": csrf, "act": "check", "t": "abc", "arg_robot": "b1"})
+    assert r.status_code == 403 and "acts as no agent of this match" in r.text
+    assert client.get(f"/api/matches/{match['id']}/events").json() == []
+
+
+def test_idempotency_keys_belong_to_their_caller(app, client, match):
+    with Session(app.state.engine) as session:
+        other = accounts.create_token(session, "second-admin", user=accounts.user_named(session, "admin"))
+    body = {"events": [{"t": 5, "actor": "h1", "act": "check", "args": {"robot": "b1"}}]}
+    first = client.post(f"/api/matches/{match['id']}/events", json=body, headers={"Idempotency-Key": "k-1"})
+    again = client.post(f"/api/matches/{match['id']}/events", json=body, headers={"Idempotency-Key": "k-1"})
+    theirs = client.post(f"/api/matches/{match['id']}/events", json=body,
+                         headers={"Idempotency-Key": "k-1", "Authorization": f"Bearer {other}"})
+    assert first.status_code == again.status_code == theirs.status_code == 201
+    assert again.json() == first.json()  # the same caller's retry: the first answer
+    assert theirs.json()["events"][0]["seq"] != first.json()["events"][0]["seq"]  # another caller's own write
+    assert len(client.get(f"/api/matches/{match['id']}/events").json()) == 2
+
+
+# --- what a request may carry -------------------------------------------------------------------------------------
+
+
+def test_json_routes_refuse_other_content_types_with_415(client):
+    r = client.post("/api/matches", content=b'{"name": "x", "home_team": "a", "away_team": "b"}',
+                    headers={"Content-Type": "text/plain"})
+    assert r.status_code == 415 and r.json()["detail"][0]["loc"] == ["header", "Content-Type"]
+    assert client.get("/api/matches").json() == []
+
+
+def test_a_body_past_the_limit_is_refused_before_it_is_parsed(db_url, admin_token_for):
+    app = create_app(Settings(database_url=db_url, viewer_port=-1, coach_udp_port=-1, max_body_bytes=64 * 1024))
+    token = admin_token_for(app)
+    from fastapi.testclient import TestClient
+
+    with TestClient(app, headers={"Authorization": f"Bearer {token}"}) as c:
+        mid = c.post("/api/matches", json={"name": "m", "home_team": "a", "away_team": "b"}).json()["id"]
+        c.post(f"/api/matches/{mid}/agents", json={"agents": [{"key": "b1"}]})
+        big = b'{"poses": [' + b",".join([b'{"agent": "b1", "t": 1, "x": 0, "y": 0, "theta": 0}'] * 3000) + b"]}"
+        r = c.post(f"/api/matches/{mid}/poses", content=big, headers={"Content-Type": "application/json"})
+        assert r.status_code == 413 and r.json()["detail"][0]["type"] == "body_too_large"
+
+        def chunks():
+            for i in range(0, len(big), 4096):
+                yield big[i:i + 4096]
+
+        r = c.post(f"/api/matches/{mid}/poses", content=chunks(), headers={"Content-Type": "application/json"})
+        assert r.status_code == 413
+        assert c.get(f"/api/matches/{mid}/poses").json() == []
+
+
+def test_poses_are_for_robots_only(client, match):
+    r = client.post(f"/api/matches/{match['id']}/poses", json={"poses": [{"agent": "h1", "t": 1, "x": 0, "y": 0, "theta": 0}]})
+    assert r.status_code == 422 and r.json()["detail"][0]["loc"] == ["body", "poses", 0, "agent"]
+    assert "h1 is a human" in r.json()["detail"][0]["msg"]
+
+
+def test_match_time_is_bounded_by_the_rule_set(client, match):
+    r = client.post(f"/api/matches/{match['id']}/poses", json={"poses": [{"agent": "b1", "t": 100000, "x": 0, "y": 0, "theta": 0}]})
+    assert r.status_code == 422 and r.json()["detail"][0]["loc"] == ["body", "poses", 0, "t"]
+    assert "3600 s" in r.json()["detail"][0]["msg"]
+    r = client.post(f"/api/matches/{match['id']}/events", json={"events": [{"t": 3600.5, "actor": "h1", "act": "check", "args": {"robot": "b1"}}]})
+    assert r.status_code == 422 and r.json()["detail"][0]["loc"] == ["body", "events", 0, "t"]
+    ok = client.post(f"/api/matches/{match['id']}/events", json={"events": [{"t": 3600, "actor": "h1", "act": "check", "args": {"robot": "b1"}}]})
+    assert ok.status_code == 201
+
+
+def test_a_recording_is_bounded_whatever_the_poses(app, client, match, monkeypatch):
+    pytest.importorskip("viser")
+    from webapp import store
+    from webapp.models import PoseCreate
+    from webapp.pitch import service
+
+    with Session(app.state.engine) as session:  # an import of longer tracking data is not bounded by the rule set
+        store.add_poses(session, match["id"], [PoseCreate(agent="b1", t=t, x=0, y=0, theta=0) for t in (0.0, 100000.0)],
+                        bounded=False)
+        session.commit()
+    shown = []
+    original = service.PitchScene.show
+    monkeypatch.setattr(service.PitchScene, "show", lambda self, t: shown.append(t) or original(self, t))
+    monkeypatch.setattr(service, "MAX_RECORDING_FRAMES", 50)
+    assert client.get(f"/matches/{match['id']}/pitch.viser").status_code == 200
+    assert len(shown) == 50 and max(shown) <= 100000
+
+
+# --- the 3D viewer ------------------------------------------------------------------------------------------------
+
+
+@pytest.fixture
+def served(db_url, admin_token_for):
+    pytest.importorskip("viser")
+    app = create_app(Settings(database_url=db_url, viewer_port=0, coach_udp_port=-1))
+    admin_token_for(app)
+    with LiveServer(app, _free_port()) as server:
+        yield app, server
+
+
+def test_the_viewer_port_refuses_what_did_not_come_through_the_relay(served):
+    import viser
+
+    app, _ = served
+    direct = f"ws://127.0.0.1:{app.state.pitch.port}"
+    with connect(direct, subprotocols=[f"viser-v{viser.__version__}"], max_size=None) as ws:
+        with pytest.raises(ConnectionClosed) as closed:
+            while True:
+                ws.recv(timeout=10)
+    assert closed.value.rcvd.code == 4403
+    assert app.state.pitch.viewers == {}  # no scene was built, no match was read for it
+
+
+def test_the_relay_checks_the_origin_and_logout_closes_its_sockets(served):
+    import viser
+
+    app, server = served
+    ws_url = server.url.replace("http://", "ws://") + "/viewer"
+    c = _logged_in(server.url)
+    cookie = f"touchline_session={c.cookies['touchline_session']}"
+    protocol = f"viser-v{viser.__version__}"
+    with pytest.raises(InvalidStatus) as refused:
+        connect(ws_url, subprotocols=[protocol], additional_headers={"Cookie": cookie, "Origin": "http://evil.example"})
+    assert refused.value.response.status_code == 403
+    host = server.url.removeprefix("http://")
+    with connect(ws_url, subprotocols=[protocol], additional_headers={"Cookie": cookie, "Origin": f"http://{host}"},
+                 max_size=None) as ws:
+        ws.recv(timeout=10)  # the scene arrives
+        token = re.search(r'"X-CSRF-Token": "([^"]+)"', c.get("/matches").text).group(1)
+        assert c.post("/logout", headers={"X-CSRF-Token": token}).status_code == 303
+        with pytest.raises(ConnectionClosed) as closed:
+            while True:
+                ws.recv(timeout=10)
+    assert closed.value.rcvd.code == 4401
+    c.close()
