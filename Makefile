@@ -27,8 +27,17 @@ demo: setup
 serve: setup
 	$(BIN)/touchline serve
 
+# The whole suite on SQLite, then again on PostgreSQL where a server answers (.ci/postgres starts one).
 test: setup
 	$(BIN)/pytest
+	@if url=$$($(BIN)/python -m tests.postgres); then \
+	  echo "PostgreSQL answers at $${url##*@}: the whole suite again, on PostgreSQL"; \
+	  TOUCHLINE_TEST_POSTGRES=$$url $(BIN)/pytest; \
+	elif [ "$$CI" = "true" ]; then \
+	  echo "PostgreSQL does not answer, and under CI the suite must run on it too (.ci/postgres starts it)"; exit 1; \
+	else \
+	  echo "PostgreSQL does not answer (set TOUCHLINE_TEST_POSTGRES, or run .ci/postgres as root): the suite ran on SQLite only"; \
+	fi
 
 bench: setup
 	$(BIN)/python bench/ingest.py

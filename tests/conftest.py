@@ -7,6 +7,8 @@ import shutil
 import socket
 import threading
 import time
+import uuid
+from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
@@ -28,9 +30,34 @@ CHROMIUM_ARGS = [
 SHARED_DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
 
 
+POSTGRES = os.environ.get("TOUCHLINE_TEST_POSTGRES")  # set: every test runs on a database of its own there
+
+
+@contextmanager
+def fresh_database(folder: Path):
+    """A new, empty match store: a SQLite file in `folder`, or a database of its own on the PostgreSQL server."""
+    if not POSTGRES:
+        yield f"sqlite:///{folder / 'touchline.db'}"
+        return
+    from sqlalchemy import create_engine, text
+    from sqlalchemy.engine import make_url
+
+    name = f"touchline_test_{uuid.uuid4().hex[:16]}"
+    server = create_engine(POSTGRES, isolation_level="AUTOCOMMIT")
+    with server.connect() as connection:
+        connection.execute(text(f'CREATE DATABASE "{name}"'))
+    try:
+        yield make_url(POSTGRES).set(database=name).render_as_string(hide_password=False)
+    finally:
+        with server.connect() as connection:
+            connection.execute(text(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)'))
+        server.dispose()
+
+
 @pytest.fixture
-def db_url(tmp_path: Path) -> str:
-    return f"sqlite:///{tmp_path / 'touchline.db'}"
+def db_url(tmp_path: Path):
+    with fresh_database(tmp_path) as url:
+        yield url
 
 
 @pytest.fixture

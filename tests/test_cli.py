@@ -8,8 +8,8 @@ import pytest
 from webapp.cli import build_parser, main
 
 
-def test_db_upgrade_and_demo_from_the_command_line(tmp_path, monkeypatch, capsys):
-    url = f"sqlite:///{tmp_path / 'cli.db'}"
+def test_db_upgrade_and_demo_from_the_command_line(db_url, monkeypatch, capsys):
+    url = db_url
     monkeypatch.setenv("TOUCHLINE_DATABASE_URL", url)
     from webapp.settings import get_settings
 

@@ -1,5 +1,6 @@
 """The store's schema: migrations reach head on an empty database and match the models exactly."""
 
+import pytest
 from alembic.autogenerate import compare_metadata
 from alembic.migration import MigrationContext
 from sqlalchemy import inspect, text
@@ -21,6 +22,8 @@ def test_upgrade_head_on_empty_database_leaves_no_drift(db_url):
 
 
 def test_sqlite_runs_in_wal_mode_with_foreign_keys_and_a_busy_timeout(db_url):
+    if not db_url.startswith("sqlite"):
+        pytest.skip("SQLite's pragmas: this run is on PostgreSQL")
     upgrade(db_url)
     engine = make_engine(db_url)
     with engine.connect() as conn:

@@ -55,7 +55,7 @@ class Strict(SQLModel):
 MAX_EVENT_BATCH = 1000
 MAX_POSE_BATCH = 5000
 MAX_ARGS_BYTES = 4096
-DB_INT_MAX = 2**62  # beyond this SQLite's 64-bit integers overflow
+DB_INT_MAX = 2**31 - 1  # the integer columns of both stores (PostgreSQL's INTEGER is 32 bits; SQLite's 64)
 
 
 # --- Match -------------------------------------------------------------------------------------------
@@ -169,7 +169,7 @@ class EventCreate(StrictInput):
                              description="the act's name: a letter, then letters, digits, '-' or '_'")
     args: dict[str, Any] = PydanticField(default_factory=dict)
     source: str = PydanticField(default="api", min_length=1, max_length=40)
-    corrects_seq: int | None = PydanticField(default=None, ge=1, le=2**62, description="seq of the event this one corrects")
+    corrects_seq: int | None = PydanticField(default=None, ge=1, le=DB_INT_MAX, description="seq of the event this one corrects")
 
     @field_validator("args")
     @classmethod

@@ -3,6 +3,7 @@
 import asyncio
 import socket
 import struct
+import threading
 import time
 
 import pytest
@@ -51,10 +52,19 @@ def test_the_listener_counts_drops_and_keeps_going():
         listener.transport.close()
         return listener.stats
 
-    stats = asyncio.run(scenario())
+    stats = _in_a_loop_of_its_own(scenario)
     assert [m.text for m in received] == ["first", "second"]
     assert stats["received"] == 4 and stats["malformed:version"] == 1 and stats["malformed:header"] == 1
     assert stats["accepted"] == 2
+
+
+def _in_a_loop_of_its_own(scenario):
+    """asyncio.run in a thread: the main thread may hold another loop (Playwright's, after a browser test)."""
+    out = {}
+    thread = threading.Thread(target=lambda: out.setdefault("result", asyncio.run(scenario())))
+    thread.start()
+    thread.join(30)
+    return out["result"]
 
 
 def test_struct_layouts_match_the_gamecontroller():

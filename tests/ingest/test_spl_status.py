@@ -40,8 +40,8 @@ def test_import_into_a_match_over_the_api(client, app, tmp_path):
     assert sum(1 for p in keeper if p["x"] < -3000) / len(keeper) > 0.8  # the goalkeeper stays near its own goal
 
 
-def test_the_command_shows_progress(tmp_path):
+def test_the_command_shows_progress(db_url):
     exe = str(Path(sys.executable).with_name("touchline"))
-    env = {"TOUCHLINE_DATABASE_URL": f"sqlite:///{tmp_path / 'i.db'}", "PATH": "/usr/bin:/bin"}
+    env = {"TOUCHLINE_DATABASE_URL": db_url, "PATH": "/usr/bin:/bin"}
     out = subprocess.run([exe, "import", "spl-status-csv", str(CSV)], capture_output=True, text=True, env=env, check=True).stdout
     assert "(100 %)" in out and "imported 8956 poses" in out

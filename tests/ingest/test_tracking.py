@@ -55,9 +55,9 @@ def test_headings_follow_the_direction_of_travel():
     assert np.allclose(still, 0)  # standing: the heading it had (none yet: 0)
 
 
-def test_the_command_imports_a_new_match(tmp_path, recording):
+def test_the_command_imports_a_new_match(db_url, recording):
     exe = str(Path(sys.executable).with_name("touchline"))
-    env = {"TOUCHLINE_DATABASE_URL": f"sqlite:///{tmp_path / 't.db'}", "PATH": "/usr/bin:/bin"}
+    env = {"TOUCHLINE_DATABASE_URL": db_url, "PATH": "/usr/bin:/bin"}
     out = subprocess.run([exe, "import", "tracking", "--provider", "skillcorner", str(SKILLCORNER), "--limit", "4000"],
                          capture_output=True, text=True, env=env, check=True).stdout
     expected = sum(len(p.t) for p in recording.players.values())
@@ -77,12 +77,12 @@ def test_the_command_imports_a_new_match(tmp_path, recording):
         assert 0 < with_ball <= expected
 
 
-def test_another_provider_and_clear_errors(tmp_path):
+def test_another_provider_and_clear_errors(tmp_path, db_url):
     rec = tracking.read("tracab", FILES / "tracab_raw.dat", FILES / "tracab_meta.xml", 9000.0, 6000.0)
     assert rec.frames > 0 and rec.players
     with pytest.raises(ValueError, match="provider"):
         tracking.read("nobody", SKILLCORNER, None, 9000.0, 6000.0)
     exe = str(Path(sys.executable).with_name("touchline"))
-    env = {"TOUCHLINE_DATABASE_URL": f"sqlite:///{tmp_path / 'e.db'}", "PATH": "/usr/bin:/bin"}
+    env = {"TOUCHLINE_DATABASE_URL": db_url, "PATH": "/usr/bin:/bin"}
     r = subprocess.run([exe, "import", "tracking", str(tmp_path / "missing.json")], capture_output=True, text=True, env=env)
     assert r.returncode == 2 and "no such file" in r.stderr

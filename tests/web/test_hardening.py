@@ -118,7 +118,7 @@ def test_sessions_end_when_idle_or_too_old(app, live_server):
 
 
 @pytest.mark.parametrize(("header", "expected"), [
-    ("17", 17), ("", 3), ("١٢٣", 3), ("9" * 5000, 3), ("9" * 20, 3), ("-5", 3), ("4611686018427387905", 3), ("12a", 3)])
+    ("17", 17), ("", 3), ("١٢٣", 3), ("9" * 5000, 3), ("9" * 20, 3), ("-5", 3), ("4611686018427387905", 3), ("2147483648", 3), ("12a", 3)])
 def test_any_last_event_id_is_used_or_ignored(header, expected):
     assert resume_point(header, 3) == expected
 

@@ -5,26 +5,32 @@ import pytest
 schemathesis = pytest.importorskip("schemathesis", reason="schemathesis is a test dependency: pip install -e '.[dev]'")
 from hypothesis import HealthCheck, given, settings  # noqa: E402
 
+from tests.conftest import fresh_database  # noqa: E402
 from webapp.app import create_app  # noqa: E402
 from webapp.settings import Settings  # noqa: E402
 
 
 @pytest.fixture(scope="module")
 def fuzzed_app(tmp_path_factory):
+    with fresh_database(tmp_path_factory.mktemp("schema")) as url:
+        yield from _fuzzed(url)
+
+
+def _fuzzed(url):
     from fastapi.testclient import TestClient
     from sqlmodel import Session
 
     from webapp.auth import accounts
     from webapp.demo import load_demo
 
-    path = tmp_path_factory.mktemp("schema") / "touchline.db"
-    app = create_app(Settings(database_url=f"sqlite:///{path}"))
+    app = create_app(Settings(database_url=url))
     with TestClient(app):
         with Session(app.state.engine) as s:
             load_demo(s)
             user = accounts.add_user(s, "fuzzer", "fuzzer-password", admin=True)
             token = accounts.create_token(s, "fuzz", user=user)
-    return app, token
+    yield app, token
+    app.state.engine.dispose()
 
 
 def test_the_api_keeps_its_schema(fuzzed_app):

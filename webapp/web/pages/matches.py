@@ -26,7 +26,7 @@ def _list_context(session, form=None, errors=None, created=None, created_match=N
 
 
 @router.get("/matches")
-def matches_page(request: Request, session: SessionDep, htmx: HtmxDep, created: int | None = Query(None)):
+def matches_page(request: Request, session: SessionDep, htmx: HtmxDep, created: int | None = Query(None, ge=1, le=DB_INT_MAX)):
     if htmx:
         return render(request, "matches/table.html", matches=store.list_matches(session), created=created)
     return render(request, "matches/list.html", **_list_context(session, created=created))
