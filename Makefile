@@ -6,18 +6,19 @@ VENDOR := static/vendor
 
 .PHONY: setup demo serve test bench clean
 
-setup: .stamp-python $(VENDOR)/htmx.min.js
+setup: .stamp-python $(VENDOR)/.stamp
 
 .stamp-python: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install --quiet -e '.[dev]'
 	touch $@
 
-# htmx comes from the npm registry, pinned by package-lock.json, copied into a git-ignored folder.
-$(VENDOR)/htmx.min.js: package.json package-lock.json
+# htmx and Swagger UI come from the npm registry, pinned by package-lock.json, copied into a git-ignored folder.
+$(VENDOR)/.stamp: package.json package-lock.json
 	npm ci --no-audit --no-fund --loglevel=error
-	mkdir -p $(VENDOR)
+	mkdir -p $(VENDOR)/swagger-ui
 	cp node_modules/htmx.org/dist/htmx.min.js node_modules/htmx-ext-sse/dist/sse.js $(VENDOR)/
+	cp node_modules/swagger-ui-dist/swagger-ui-bundle.js node_modules/swagger-ui-dist/swagger-ui.css $(VENDOR)/swagger-ui/
 	touch $@
 
 demo: setup

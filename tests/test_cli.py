@@ -22,7 +22,15 @@ def test_db_upgrade_and_demo_from_the_command_line(db_url, monkeypatch, capsys):
         assert "already present" in capsys.readouterr().out
     finally:
         get_settings.cache_clear()
-    assert (tmp_path / "cli.db").exists()
+    from sqlmodel import Session, select
+
+    from webapp.db import make_engine
+    from webapp.models import Match
+
+    engine = make_engine(url)
+    with Session(engine) as session:  # the demo is in the store the URL names
+        assert [m.name for m in session.exec(select(Match)).all()]
+    engine.dispose()
 
 
 def test_the_console_script_is_installed():

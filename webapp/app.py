@@ -97,6 +97,8 @@ def create_app(settings: Settings | None = None, migrate: bool = True) -> FastAP
         summary="Matches, role contracts and events of RoboCup SPL matches, modelled as an OperA organisation.",
         version="0.1.0",
         lifespan=lifespan,
+        docs_url=None,  # served by webapp.web.pages.docs from Swagger UI installed by the set-up step
+        redoc_url=None,
     )
     app.state.settings = settings
     app.state.engine = make_engine(settings.database_url)

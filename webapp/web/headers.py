@@ -1,4 +1,10 @@
-"""Security headers on every answer: a content security policy of the app's own origin, no framing, no sniffing."""
+"""Security headers on every answer: a content security policy, no framing, no sniffing.
+
+Every answer gets the app's own-origin policy unless its route set a stricter one of its own: viser's client and
+player pages carry their code inline, so they get a policy with a nonce for this answer alone (see
+`nonce_policy`), never 'unsafe-inline'."""
+
+import secrets
 
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
@@ -6,6 +12,23 @@ CSP = ("default-src 'self'; img-src 'self' data: blob:; style-src 'self'; script
        "frame-ancestors 'none'; base-uri 'self'; form-action 'self'")
 # The 3D view is the one page meant to sit in a frame: the match page embeds /viewer/ from the same origin.
 FRAMED_PREFIXES = ("/viewer",)
+
+
+def new_nonce() -> str:
+    return secrets.token_urlsafe(18)
+
+
+def nonce_policy(nonce: str, framed: bool = False, style_hashes: tuple[str, ...] = ()) -> str:
+    """For viser's client: its nonced loader decodes WebAssembly (fetched from a data: URL) and then adds its own style
+    and module script; `style_hashes` are style elements of known content that its code adds without the nonce.
+    'unsafe-eval': a WebAssembly module of the client (Emscripten's embind) builds its call wrappers with
+    `new Function`, for which a policy has no hash or nonce; inline code stays forbidden, and the page carries
+    nothing a visitor wrote."""
+    ancestors = "'self'" if framed else "'none'"
+    styles = " ".join(f"'sha256-{h}'" for h in style_hashes)
+    return (f"default-src 'self'; script-src 'nonce-{nonce}' 'strict-dynamic' 'wasm-unsafe-eval' 'unsafe-eval'; "
+            f"style-src 'self' 'nonce-{nonce}' {styles}; img-src 'self' data: blob:; font-src 'self' data:; "
+            f"worker-src 'self' blob:; connect-src 'self' data: blob:; frame-ancestors {ancestors}; base-uri 'self'; form-action 'self'")
 
 
 class SecurityHeaders:
@@ -21,16 +44,12 @@ class SecurityHeaders:
         async def send_with_headers(message: Message) -> None:
             if message["type"] == "http.response.start":
                 headers = list(message.get("headers", []))
-                csp = CSP.replace("frame-ancestors 'none'", "frame-ancestors 'self'") if framed else CSP
-                path = scope.get("path", "")
-                if path.startswith("/docs") or path.endswith("/pitch.viser") or path == "/viewer/":
-                    csp = ""  # the API explorer and viser's client and player pages bring their own scripts and styles
                 extra = [(b"x-content-type-options", b"nosniff"), (b"referrer-policy", b"same-origin"),
                          (b"x-frame-options", b"SAMEORIGIN" if framed else b"DENY")]
-                if csp:
+                if not any(name.lower() == b"content-security-policy" for name, _ in headers):
+                    csp = CSP.replace("frame-ancestors 'none'", "frame-ancestors 'self'") if framed else CSP
                     extra.append((b"content-security-policy", csp.encode()))
                 message["headers"] = headers + extra
             await send(message)
 
         await self.app(scope, receive, send_with_headers)
-

@@ -2,12 +2,13 @@
 
 from fastapi import APIRouter, Depends
 
-from webapp.web.pages import auth, coach, events, gamecontroller, matches, monitor, recognition, setup, society, viewer
+from webapp.web.pages import auth, coach, docs, events, gamecontroller, matches, monitor, recognition, setup, society, viewer
 from webapp.web.security import require_page_user
 
 router = APIRouter(include_in_schema=False)
 router.include_router(auth.router)
 router.include_router(coach.public)  # the display page is public by design
+router.include_router(docs.router)  # the API explorer, as public as the schema it shows
 router.include_router(viewer.socket)
 # Every other page needs a logged-in user: a referee dashboard that anyone can write to is worthless.
 protected = APIRouter(dependencies=[Depends(require_page_user)])

@@ -81,12 +81,16 @@ def pitch_recording(request: Request, match_id: MatchId, session: SessionDep, pl
     """The match's poses as a viser recording for offline playback; `?player=true` gives a standalone player."""
     from fastapi.responses import HTMLResponse, Response
 
+    from webapp.pitch.client_page import STYLE_HASHES, player_with_nonce
     from webapp.pitch.service import record
+    from webapp.web.headers import new_nonce, nonce_policy
 
     match = store.get_match(session, match_id)
     if player:
-        # The player page is viser's own, with its scripts inline: it gets a policy of its own.
-        return HTMLResponse(record(request.app.state.engine, match.id, as_html=True), headers={"X-Touchline-Player": "viser"})
+        # The player page is viser's own, with its scripts inline: they run under a nonce of this answer's.
+        nonce = new_nonce()
+        html = player_with_nonce(record(request.app.state.engine, match.id, as_html=True), nonce)
+        return HTMLResponse(html, headers={"X-Touchline-Player": "viser", "Content-Security-Policy": nonce_policy(nonce, False, STYLE_HASHES)})
     data = record(request.app.state.engine, match.id)
     return Response(data, media_type="application/octet-stream",
                     headers={"Content-Disposition": f'attachment; filename="match-{match.id}.viser"'})

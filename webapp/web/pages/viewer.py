@@ -4,16 +4,17 @@ server, so one port serves everything and the dashboard's login covers the 3D vi
 from __future__ import annotations
 
 import asyncio
-from pathlib import Path
 from urllib.parse import urlsplit
 
 from fastapi import APIRouter, WebSocket
-from fastapi.responses import FileResponse, HTMLResponse
+from fastapi.responses import HTMLResponse
 from sqlmodel import Session
 from starlette.requests import Request
 from websockets.asyncio.client import connect
 
+from webapp.pitch.client_page import STYLE_HASHES, client_html, with_nonce
 from webapp.pitch.service import RELAY_HEADER
+from webapp.web.headers import new_nonce, nonce_policy
 from webapp.web.security import live_sockets, principal_from_cookie, session_key
 
 router = APIRouter()  # the page: behind the login like every page
@@ -31,17 +32,12 @@ def same_origin(websocket: WebSocket) -> bool:
     return urlsplit(origin).netloc == websocket.headers.get("host", "")
 
 
-def _client_page() -> Path:
-    import viser
-
-    return Path(viser.__file__).parent / "client" / "build" / "index.html"
-
-
 @router.get("/viewer/")
 def viewer_page(request: Request):
     if getattr(request.app.state, "pitch", None) is None:
         return HTMLResponse("<p>The 3D viewer is off (TOUCHLINE_VIEWER_PORT=-1).</p>", status_code=503)
-    return FileResponse(_client_page(), media_type="text/html; charset=utf-8")
+    nonce = new_nonce()
+    return HTMLResponse(with_nonce(client_html(), nonce), headers={"Content-Security-Policy": nonce_policy(nonce, True, STYLE_HASHES)})
 
 
 def _upstream(app) -> str:
