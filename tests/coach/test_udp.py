@@ -9,6 +9,7 @@ import time
 import pytest
 
 from webapp.coach import udp
+from webapp.settings import Settings
 
 
 def test_version_2_of_2014():
@@ -70,3 +71,31 @@ def _in_a_loop_of_its_own(scenario):
 def test_struct_layouts_match_the_gamecontroller():
     assert udp.LAYOUTS[2].size == struct.calcsize("<4sBB40s") == 46
     assert udp.LAYOUTS[3].size == struct.calcsize("<4sBBB81s") == 88
+
+
+RECEIVE_BUFFER = Settings.model_fields["coach_udp_buffer"].default  # TOUCHLINE_COACH_UDP_BUFFER
+
+
+def test_a_burst_of_a_thousand_datagrams_is_received_whole():
+    received = []
+
+    def slow_store(message):  # the store takes its time; the burst waits in the socket's receive buffer
+        time.sleep(0.002)
+        received.append(message)
+        return "accepted"
+
+    async def scenario():
+        listener = await udp.start("127.0.0.1", 0, slow_store, receive_buffer=RECEIVE_BUFFER)
+        sender = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        for i in range(1000):
+            sender.sendto(udp.build(3, 13, f"message {i}".encode().ljust(81, b"\x00"), i % 256), ("127.0.0.1", listener.port))
+        deadline = time.monotonic() + 30
+        while len(received) < 1000 and time.monotonic() < deadline:
+            await asyncio.sleep(0.05)
+        sender.close()
+        listener.transport.close()
+        return listener.stats
+
+    stats = _in_a_loop_of_its_own(scenario)
+    assert stats["received"] == 1000 and len(received) == 1000
+    assert sorted(int(m.text.split()[1]) for m in received) == list(range(1000))

@@ -109,7 +109,10 @@ def bind_udp(host: str, port: int, receive_buffer: int = 4 << 20, reuse: bool = 
     try:
         if reuse:
             sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-        sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, receive_buffer)
+        try:  # past the kernel's cap (net.core.rmem_max) where the process may (root): a burst must fit
+            sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUFFORCE, receive_buffer)
+        except (AttributeError, PermissionError):
+            sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, receive_buffer)
         sock.setsockopt(socket.SOL_SOCKET, socket.SO_BROADCAST, 1)
         sock.bind((host, port))
         sock.setblocking(False)
