@@ -17,7 +17,6 @@ import os
 import socket
 import sqlite3
 import statistics
-import subprocess
 import sys
 import tempfile
 import threading
@@ -31,6 +30,7 @@ from tests.gamecontroller import wire  # noqa: E402  (the field tables' byte lay
 
 from ingest import _admin_token, _free_port, _health_round_trip  # noqa: E402
 from report import write_result  # noqa: E402
+from serving import start_server  # noqa: E402
 
 HOME, AWAY = 5, 13
 ROBOTS = [(team, player) for team in (HOME, AWAY) for player in range(1, 11)]  # 20 robots
@@ -156,22 +156,14 @@ def main() -> int:
                "TOUCHLINE_VIEWER_PORT": "-1", "TOUCHLINE_GC_HOST": "127.0.0.1", "TOUCHLINE_GC_CONTROL_PORT": str(control),
                "TOUCHLINE_GC_STATUS_PORT": str(status), "TOUCHLINE_SPL_TEAMS": f"{HOME}:home,{AWAY}:away", "TOUCHLINE_GC_MATCH": "1"}
         token = _admin_token(env)
-        exe = Path(sys.executable).with_name("touchline")
         server_log = open(Path(tmp) / "server.log", "w+")
-        server = subprocess.Popen([str(exe), "serve", "--port", str(port), "--log-level", "warning"], env=env,
-                                  stdout=subprocess.DEVNULL, stderr=server_log)
+        server = start_server(env, port, stderr=server_log)
         base = f"http://127.0.0.1:{port}"
         gc = FakeGameController(control)
         stop_pages = threading.Event()
         statuses: list[int] = []
         try:
             with httpx.Client(base_url=base, timeout=60, headers={"Authorization": f"Bearer {token}"}) as c:
-                for _ in range(400):
-                    try:
-                        if c.get("/api/health").status_code == 200:
-                            break
-                    except httpx.TransportError:
-                        time.sleep(0.05)
                 mid = c.post("/api/matches", json={"name": "bench", "home_team": "A", "away_team": "B"}).json()["id"]
                 keys = [f"b{i}" for i in range(1, 11)] + [f"o{i}" for i in range(1, 11)] + ["h1", "h2", "h4"]
                 c.post(f"/api/matches/{mid}/agents", json={"agents": [{"key": k} for k in keys]}).raise_for_status()

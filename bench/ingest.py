@@ -26,6 +26,7 @@ import httpx
 from webapp.db import upgrade
 
 from report import write_result  # bench/ is on the path when a benchmark runs as a script
+from serving import start_server
 
 AGENTS = [f"b{n}" for n in range(1, 7)] + [f"o{n}" for n in range(1, 6)] + [f"h{n}" for n in range(1, 6)]
 ROBOTS = AGENTS[:11]
@@ -105,21 +106,13 @@ def through_app(db: Path, poses: list[dict], events: list[dict], clients: int) -
     port = _free_port()
     env = {**os.environ, "TOUCHLINE_DATABASE_URL": f"sqlite:///{db}", "TOUCHLINE_COACH_UDP_PORT": "-1"}
     token = _admin_token(env)
-    exe = Path(sys.executable).with_name("touchline")
-    server = subprocess.Popen([str(exe), "serve", "--port", str(port), "--log-level", "warning"], env=env,
-                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    server = start_server(env, port)
     base = f"http://127.0.0.1:{port}"
     # Bodies are encoded before the clock starts: the figure is the app's, not the client's.
     pose_bodies = [json.dumps({"poses": b}).encode() for b in batches(poses, 500)]
     event_bodies = [json.dumps({"events": b}).encode() for b in batches(events, 50)]
     try:
         with httpx.Client(base_url=base, timeout=60, headers={"Authorization": f"Bearer {token}"}) as c:
-            for _ in range(400):
-                try:
-                    if c.get("/api/health").status_code == 200:
-                        break
-                except httpx.TransportError:
-                    time.sleep(0.05)
             mid = c.post("/api/matches", json={"name": "bench", "home_team": "A", "away_team": "B"}).json()["id"]
             c.post(f"/api/matches/{mid}/agents", json={"agents": [{"key": k} for k in AGENTS]}).raise_for_status()
         pose_s = _post_all(port, f"/api/matches/{mid}/poses", pose_bodies, clients, token)

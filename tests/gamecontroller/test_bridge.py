@@ -9,7 +9,7 @@ import httpx
 import pytest
 from sqlmodel import Session
 
-from tests.conftest import LiveServer, _free_port
+from tests.conftest import LiveServer, _free_port, login
 from tests.gamecontroller import wire
 from webapp.app import create_app
 from webapp.coach import udp
@@ -322,3 +322,30 @@ def test_the_pitch_draws_the_robots_the_gamecontroller_penalized_at_the_sideline
         assert scene.robot_states(70)["b3"][0][:2] == pytest.approx((1.0, 0.2))
     finally:
         server.stop()
+
+
+@pytest.mark.browser
+def test_the_monitor_page_updates_from_packets_alone(field, browser):
+    match_id = field.new_match()
+    context = browser.new_context(viewport={"width": 1280, "height": 900})
+    view = context.new_page()
+    login(view, field.url)
+    view.goto(f"{field.url}/matches/{match_id}/monitor")
+    view.wait_for_function("() => window.htmx !== undefined")
+    assert "penalized" not in view.locator("#robots").inner_text()
+    field.packet_9(state=1, kick_off_team=BLUE, teams=teams())
+    field.packet_9(state=2, kick_off_team=BLUE, teams=teams())
+    field.packet_9(state=3, kick_off_team=BLUE, secs_remaining=590, teams=teams())
+    field.packet_9(state=3, kick_off_team=BLUE, secs_remaining=580, teams=teams(b3=(2, 45)))
+    row = view.locator("#robots tr", has_text="b3")
+    row.filter(has_text="penalized").wait_for(timeout=10_000)
+    assert "s left" in row.inner_text()
+    assert "playing" in view.locator("#robots tr", has_text="b1").inner_text()
+    field.packet_9(state=3, kick_off_team=BLUE, secs_remaining=535, teams=teams(score=1))
+    view.locator("#robots tr", has_text="b3").filter(has_text="playing").wait_for(timeout=10_000)
+    # the match page shows the link: version, rate, the fed match
+    page = context.new_page()
+    page.goto(f"{field.url}/matches/{match_id}")
+    link = page.locator("#gc-link")
+    assert "RGme version 9 (2015)" in link.inner_text() and "receiving" in link.inner_text()
+    context.close()

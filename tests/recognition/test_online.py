@@ -59,3 +59,30 @@ def test_the_models_page_lists_the_trained_models(client, demo):
     page = client.get("/recognition").text
     assert "demo recognise (trained on the demo" in page and "GoToOppGoal" in page
     assert "demo role (trained on the demo" in page and "goalkeeper" in page
+
+
+def test_beliefs_are_reused_until_a_pose_they_read_arrives(app, demo, monkeypatch):
+    from webapp import store
+    from webapp.models import PoseCreate
+    from webapp.recognition import online
+
+    with Session(app.state.engine) as session:
+        row = online.newest_model(session)
+        computed = []
+        original = online._beliefs
+        monkeypatch.setattr(online, "_beliefs", lambda *a: computed.append(a[2]) or original(*a))
+        first = online.beliefs(session, demo, 60.0, row)
+        again = online.beliefs(session, demo, 60.0, row)
+        assert first and again == first and len(computed) == 1  # nothing it reads changed: reused
+        again["b2"]["behaviour"] = "changed by a caller"
+        assert online.beliefs(session, demo, 60.0, row) == first  # what is kept is not the caller's copy
+        store.add_poses(session, demo, [PoseCreate(agent="b2", t=60.013, x=-600.0, y=100.0, theta=3.1)])
+        session.commit()
+        online.beliefs(session, demo, 60.0, row)
+        assert len(computed) == 1  # after t: outside the window, still reused
+        store.add_poses(session, demo, [PoseCreate(agent="b2", t=59.937, x=-700.0, y=100.0, theta=3.1)])  # late
+        session.commit()
+        online.beliefs(session, demo, 60.0, row)
+        assert len(computed) == 2  # a pose that arrived late inside the window: computed afresh
+        online.beliefs(session, demo, 61.0, row)
+        assert len(computed) == 3

@@ -12,6 +12,8 @@ from __future__ import annotations
 import struct
 from dataclasses import dataclass
 
+from webapp.coach.udp import Malformed  # one kind of error for every datagram of the field network
+
 CONTROL_HEADERS = (b"RGme", b"RGTD")
 STATUS_HEADER = b"RGrt"
 MONITOR_REQUEST = b"RGTr" + bytes([0])  # GC 3: "send me the true data and the status messages"
@@ -38,12 +40,6 @@ RETURN_2 = struct.Struct("<4sBBBB")  # header, version, team, player, message
 STATUS_4 = struct.Struct("<4sBBBB3ff2f")  # header, version, playerNum, teamNum, fallen, pose, ballAge, ball
 RETURN_MESSAGES = {0: "penalise", 1: "unpenalise", 2: "alive"}
 MAX_DATAGRAM = 512  # nothing the GameController sends is larger; a larger datagram is refused unread
-
-
-class Malformed(ValueError):
-    def __init__(self, kind: str, detail: str):
-        super().__init__(detail)
-        self.kind = kind
 
 
 @dataclass(frozen=True)

@@ -1,16 +1,20 @@
 """Recognition in the product: train and store a model, and each robot's beliefs at a match time.
 
-Beliefs are computed from each robot's newest poses every time they are asked for, so they follow the poses as
-they arrive; nothing is cached that a new pose could make stale. Two models serve the coach: the newest
+Beliefs are computed from each robot's newest poses, and reused while nothing they read has changed: the same
+match time, the same model, and the same poses in their window (their count and newest row, one indexed query;
+poses are never changed, only added, so a pose that arrives late changes the key). Two models serve the coach: the newest
 "recognise" model (what each robot is doing: the newest 3 s) and the newest "role" model (goalkeeper or field
 player: the newest 30 s, each robot among its team-mates).
 """
 
 from __future__ import annotations
 
-from collections import Counter
+import copy
+import threading
+from collections import Counter, OrderedDict
 from collections.abc import Sequence
 
+from sqlalchemy import func
 from sqlmodel import Session, col, select
 
 from webapp.models import Pose, RecognitionModel
@@ -65,9 +69,46 @@ def _newest(tracks: list, t: float, at_least: int) -> dict:
     return out
 
 
+_reused: OrderedDict[tuple, dict] = OrderedDict()
+_models: dict[tuple, MarkovChainClassifier] = {}
+_lock = threading.Lock()
+REUSED_MAX = 256
+
+
+def _window_key(session: Session, kind: str, match_id: int, t: float, seconds: float, row: RecognitionModel) -> tuple:
+    count, newest = session.exec(select(func.count(), func.max(Pose.id)).where(
+        Pose.match_id == match_id, Pose.t <= t, Pose.t >= t - seconds)).one()
+    return (kind, str(session.get_bind().url), match_id, t, row.id, count, newest)
+
+
+def _reuse(key: tuple, compute) -> dict[str, dict]:
+    with _lock:
+        hit = _reused.get(key)
+        if hit is not None:
+            _reused.move_to_end(key)
+    if hit is None:
+        hit = compute()
+        with _lock:
+            _reused[key] = hit
+            while len(_reused) > REUSED_MAX:
+                _reused.popitem(last=False)
+    return copy.deepcopy(hit)  # callers add to the answer; the kept one stays as computed
+
+
+def _model(session: Session, row: RecognitionModel) -> MarkovChainClassifier:
+    key = (str(session.get_bind().url), row.id)  # a stored model is never changed
+    if key not in _models:
+        _models[key] = from_dict(row.parameters)
+    return _models[key]
+
+
 def beliefs(session: Session, match_id: int, t: float, row: RecognitionModel) -> dict[str, dict]:
     """Per robot: the posterior over behaviours from its newest transitions, the answer, and its confidence."""
-    model = from_dict(row.parameters)
+    return _reuse(_window_key(session, "beliefs", match_id, t, HISTORY_S, row), lambda: _beliefs(session, match_id, t, row))
+
+
+def _beliefs(session: Session, match_id: int, t: float, row: RecognitionModel) -> dict[str, dict]:
+    model = _model(session, row)
     seen_n = int(round(SEEN_S / STEP))
     out = {}
     for agent, track in _newest(_recent_tracks(session, match_id, t, HISTORY_S), t, 4).items():
@@ -80,7 +121,11 @@ def beliefs(session: Session, match_id: int, t: float, row: RecognitionModel) ->
 
 def roles(session: Session, match_id: int, t: float, row: RecognitionModel) -> dict[str, dict]:
     """Per robot: the posterior over roles from its newest 30 s among its team-mates, the answer, its confidence."""
-    model = from_dict(row.parameters)
+    return _reuse(_window_key(session, "roles", match_id, t, ROLE_WINDOW_S, row), lambda: _roles(session, match_id, t, row))
+
+
+def _roles(session: Session, match_id: int, t: float, row: RecognitionModel) -> dict[str, dict]:
+    model = _model(session, row)
     tracks = _recent_tracks(session, match_id, t, ROLE_WINDOW_S)
     team.attach(tracks)
     out = {}

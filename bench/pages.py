@@ -1,0 +1,152 @@
+"""Pages under load: `touchline serve` as on a match day, 8 logged-in clients, a full-size match (the real first
+half's poses, B-Human vs HTWK Robots, and a scripted match of more than 1,000 events with every scene type).
+
+Each client loads the match page, the society view, the console, the GC-op's coach queue, the coach page, the
+display, the state API and the beliefs API in turn, one request every --pace seconds (0.8: 10 requests a second
+from the 8, a match day's people reading and their pages polling). Figures per page: median and p95 (goal: p95
+at most 100 ms), against an empty round trip (GET /api/health) timed by the same clients in the same run.
+Run: `.venv/bin/python bench/pages.py` (skips with a message when shared/data is absent).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from pathlib import Path
+
+import httpx
+from sqlmodel import Session
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from ingest import _free_port  # noqa: E402
+from report import write_result  # noqa: E402
+from serving import EXE, start_server  # noqa: E402
+
+CSV = Path(__file__).resolve().parents[2] / "shared" / "data" / "spl-rc2023-bhuman-htwk" / "first-half.csv"
+PASSWORD = "bench-password-1"
+
+
+def build_match(url: str) -> int:
+    """The real first half's poses and a scripted match of every scene type, with its contracts and a model."""
+    from webapp import store
+    from webapp.auth import accounts
+    from webapp.contracts import store as contracts
+    from webapp.db import make_engine, upgrade
+    from webapp.ingest import spl_status
+    from webapp.models import AgentCreate, EventCreate, MatchCreate, MatchStatus, SocialContractCreate
+    from webapp.monitor import synthetic
+    from webapp.society.spec import load_society
+
+    upgrade(url)
+    engine = make_engine(url)
+    with Session(engine) as session:
+        match = store.create_match(session, MatchCreate(name="Round robin, full size", home_team="B-Human", away_team="HTWK Robots"))
+        spl_status.import_file(session, CSV, match, home_team=5)
+        have = store.agent_keys(session, match.id)
+        store.add_agents(session, match, [AgentCreate(key=k) for k in synthetic.CONTRACTS if k not in have], ("bench",))
+        society = load_society(match.rule_set)
+        for agent, role in synthetic.CONTRACTS.items():
+            contracts.add_contract(session, society, match, SocialContractCreate(agent=agent, role=role))
+        scripted = synthetic.events(1300)
+        squeeze = min(1.0, (society.match_time_limit - 60) / scripted[-1].t)  # the whole script inside one match's time
+        rows = [EventCreate(t=round(e.t * squeeze, 2), actor=e.actor, act=e.act, args=e.args, source="bench") for e in scripted]
+        for start in range(0, len(rows), 500):
+            store.append_events(session, match.id, rows[start:start + 500], loc=("bench",))
+            session.commit()
+        match.status = MatchStatus.live
+        session.add(match)
+        session.commit()
+        accounts.add_user(session, "bench", PASSWORD, admin=True)
+        match_id, events = match.id, len(rows)
+    engine.dispose()
+    subprocess.run([EXE, "recognition", "train", "--task", "recognise", "--train", str(CSV), "--name", "bench"],
+                   env={**os.environ, "TOUCHLINE_DATABASE_URL": url}, check=True, capture_output=True)
+    print(f"match {match_id}: {events} scripted events, the real first half's poses, a trained model")
+    return match_id
+
+
+def logged_in(base: str) -> httpx.Client:
+    c = httpx.Client(base_url=base, timeout=60)
+    token = re.search(r'name="csrf_token" value="([^"]+)"', c.get("/login").text).group(1)
+    r = c.post("/login", data={"username": "bench", "password": PASSWORD, "csrf_token": token})
+    assert r.status_code == 303, r.text
+    return c
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--clients", type=int, default=8)
+    parser.add_argument("--rounds", type=int, default=25, help="times each client loads every page")
+    parser.add_argument("--pace", type=float, default=0.8, help="seconds between one client's requests")
+    args = parser.parse_args()
+    if not CSV.exists():
+        print(f"skipped: the real match data is absent ({CSV}; shared/data)")
+        return 0
+    with tempfile.TemporaryDirectory() as tmp:
+        url = f"sqlite:///{tmp}/pages.db"
+        match_id = build_match(url)
+        pages = {"match page": f"/matches/{match_id}", "society view": f"/matches/{match_id}/monitor",
+                 "console": f"/matches/{match_id}/console?agent=h4", "coach queue": f"/matches/{match_id}/coach-queue",
+                 "coach page": f"/matches/{match_id}/coach", "display": f"/matches/{match_id}/display",
+                 "state API": f"/api/matches/{match_id}/state", "beliefs API": f"/api/matches/{match_id}/beliefs",
+                 "health": "/api/health"}
+        port = _free_port()
+        env = {**os.environ, "TOUCHLINE_DATABASE_URL": url, "TOUCHLINE_COACH_UDP_PORT": "-1"}
+        server = start_server(env, port)
+        base = f"http://127.0.0.1:{port}"
+        times: dict[str, list[float]] = {name: [] for name in pages}
+        failures: list[str] = []
+        try:
+            clients = [logged_in(base) for _ in range(args.clients)]
+            for c in clients:  # one warm-up load of each page: the first answers build caches
+                for path in pages.values():
+                    c.get(path)
+
+            def load(c: httpx.Client, offset: int) -> None:
+                names = list(pages)
+                time.sleep(offset * args.pace / len(clients))  # the clients spread over the pace
+                for r in range(args.rounds):
+                    for k in range(len(names)):
+                        name = names[(k + offset) % len(names)]
+                        start = time.perf_counter()
+                        response = c.get(pages[name])
+                        took = time.perf_counter() - start
+                        times[name].append(took)
+                        if response.status_code != 200:
+                            failures.append(f"{name}: {response.status_code}")
+                        time.sleep(max(0.0, args.pace - took))
+
+            threads = [threading.Thread(target=load, args=(c, i)) for i, c in enumerate(clients)]
+            start = time.perf_counter()
+            for t in threads:
+                t.start()
+            for t in threads:
+                t.join()
+            elapsed = time.perf_counter() - start
+        finally:
+            server.terminate()
+            server.wait(timeout=30)
+    health_p95 = sorted(times["health"])[int(0.95 * (len(times["health"]) - 1))]
+    result = {"clients": args.clients, "rounds": args.rounds, "pace_s": args.pace, "seconds": round(elapsed, 1), "goal_p95_s": 0.1,
+              "failures": failures[:10], "pages": {}}
+    print(f"{args.clients} clients, {sum(map(len, times.values())):,} requests in {elapsed:.1f} s; {len(failures)} failed")
+    for name, ts in times.items():
+        ts.sort()
+        p95 = ts[int(0.95 * (len(ts) - 1))]
+        result["pages"][name] = {"median_ms": round(statistics.median(ts) * 1000, 1), "p95_ms": round(p95 * 1000, 1),
+                                 "p95_over_health": round(p95 / health_p95, 1), "met": p95 <= 0.1}
+        print(f"  {name:13s} median {statistics.median(ts) * 1000:6.1f} ms  p95 {p95 * 1000:6.1f} ms  "
+              f"({p95 / health_p95:5.1f}x health)  {'met' if p95 <= 0.1 else 'MISSED'}")
+    write_result("pages", result)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
