@@ -5,6 +5,9 @@ Each client loads the match page, the society view, the console, the GC-op's coa
 display, the state API and the beliefs API in turn, one request every --pace seconds (0.8: 10 requests a second
 from the 8, a match day's people reading and their pages polling). Figures per page: median and p95 (goal: p95
 at most 100 ms), against an empty round trip (GET /api/health) timed by the same clients in the same run.
+Then a login storm: 8 clients trying made-up user names without pause (the per-address throttle set out of the
+way, so every try is a real argon2 check), and /api/health timed meanwhile (goal: p95 under 50 ms), against
+/api/health timed on the quiet server in the same run.
 Run: `.venv/bin/python bench/pages.py` (skips with a message when shared/data is absent).
 """
 
@@ -80,6 +83,43 @@ def logged_in(base: str) -> httpx.Client:
     return c
 
 
+def health_times(base: str, n: int = 60) -> list[float]:
+    out = []
+    with httpx.Client(base_url=base, timeout=30) as c:
+        for _ in range(n):
+            start = time.perf_counter()
+            c.get("/api/health")
+            out.append(time.perf_counter() - start)
+            time.sleep(0.05)
+    return sorted(out)
+
+
+def login_storm(base: str, clients: int) -> dict:
+    quiet = health_times(base)
+    stop, tries = threading.Event(), []
+
+    def storm(n: int) -> None:
+        with httpx.Client(base_url=base, timeout=60) as c:
+            token = re.search(r'name="csrf_token" value="([^"]+)"', c.get("/login").text).group(1)
+            i = 0
+            while not stop.is_set():
+                tries.append(c.post("/login", data={"username": f"nobody-{n}-{i}", "password": "wrong-password", "csrf_token": token}).status_code)
+                i += 1
+
+    threads = [threading.Thread(target=storm, args=(n,)) for n in range(clients)]
+    for t in threads:
+        t.start()
+    time.sleep(1.0)
+    during = health_times(base)
+    stop.set()
+    for t in threads:
+        t.join()
+    p95 = lambda ts: ts[int(0.95 * (len(ts) - 1))]  # noqa: E731
+    return {"logins_tried": len(tries), "refused_401": sum(1 for c in tries if c == 401), "quiet_p95_ms": round(p95(quiet) * 1000, 1),
+            "storm_p95_ms": round(p95(during) * 1000, 1), "storm_over_quiet": round(p95(during) / p95(quiet), 1),
+            "goal_ms": 50, "met": p95(during) < 0.05}
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--clients", type=int, default=8)
@@ -98,7 +138,8 @@ def main() -> int:
                  "state API": f"/api/matches/{match_id}/state", "beliefs API": f"/api/matches/{match_id}/beliefs",
                  "health": "/api/health"}
         port = _free_port()
-        env = {**os.environ, "TOUCHLINE_DATABASE_URL": url, "TOUCHLINE_COACH_UDP_PORT": "-1"}
+        env = {**os.environ, "TOUCHLINE_DATABASE_URL": url, "TOUCHLINE_COACH_UDP_PORT": "-1",
+               "TOUCHLINE_LOGIN_ATTEMPTS": "1000000", "TOUCHLINE_LOGIN_ATTEMPTS_PER_ADDRESS": "1000000"}
         server = start_server(env, port)
         base = f"http://127.0.0.1:{port}"
         times: dict[str, list[float]] = {name: [] for name in pages}
@@ -130,6 +171,7 @@ def main() -> int:
             for t in threads:
                 t.join()
             elapsed = time.perf_counter() - start
+            storm = login_storm(base, args.clients)
         finally:
             server.terminate()
             server.wait(timeout=30)
@@ -144,6 +186,10 @@ def main() -> int:
                                  "p95_over_health": round(p95 / health_p95, 1), "met": p95 <= 0.1}
         print(f"  {name:13s} median {statistics.median(ts) * 1000:6.1f} ms  p95 {p95 * 1000:6.1f} ms  "
               f"({p95 / health_p95:5.1f}x health)  {'met' if p95 <= 0.1 else 'MISSED'}")
+    result["login_storm"] = storm
+    print(f"login storm: {storm['logins_tried']} logins tried ({storm['refused_401']} real password checks refused); "
+          f"/api/health p95 {storm['storm_p95_ms']} ms during it against {storm['quiet_p95_ms']} ms quiet "
+          f"({storm['storm_over_quiet']}x; goal < 50 ms: {'met' if storm['met'] else 'MISSED'})")
     write_result("pages", result)
     return 0
 

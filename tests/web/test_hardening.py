@@ -3,9 +3,7 @@
 from __future__ import annotations
 
 import re
-import statistics
 import threading
-import time
 from datetime import timedelta
 
 import httpx
@@ -37,40 +35,46 @@ def _logged_in(url: str, name: str = "admin", password: str = ADMIN_PASSWORD) ->
 # --- logins --------------------------------------------------------------------------------------------------
 
 
-def test_a_login_storm_leaves_the_server_answering(db_url, admin_token_for):
-    app = create_app(Settings(database_url=db_url, viewer_port=-1, coach_udp_port=-1, login_attempts_per_address=100_000,
-                              login_attempts=100_000))
-    admin_token_for(app)
-    with LiveServer(app, _free_port()) as server:
-        stop = threading.Event()
-        tried = []
+def test_password_checks_run_off_the_event_loop_one_at_a_time(live_server, monkeypatch):
+    """The slow argon2 check never runs on the loop's thread (it would stall every other request), and never
+    two at once (a storm would take both cores). The figure, health's p95 during a storm, is in bench/pages.py."""
+    import asyncio
 
-        def storm(n: int) -> None:
-            with httpx.Client(base_url=server.url, timeout=30) as c:
-                token = _login_form(c)
-                i = 0
-                while not stop.is_set():
-                    r = c.post("/login", data={"username": f"nobody-{n}-{i}", "password": "x" * 12, "csrf_token": token})
-                    tried.append(r.status_code)
-                    i += 1
+    loop_threads, check_threads, running, overlaps = set(), [], [0], [0]
+    lock = threading.Lock()
+    original = accounts.verify_password
 
-        threads = [threading.Thread(target=storm, args=(n,)) for n in range(8)]
-        for t in threads:
-            t.start()
-        time.sleep(1.0)
-        health = []
-        with httpx.Client(base_url=server.url, timeout=30) as c:
-            for _ in range(40):
-                start = time.perf_counter()
-                assert c.get("/api/health").status_code == 200
-                health.append(time.perf_counter() - start)
-                time.sleep(0.05)
-        stop.set()
-        for t in threads:
-            t.join()
-    assert tried and set(tried) == {401}  # every try was a real (slow) password check
-    p95 = sorted(health)[int(0.95 * (len(health) - 1))]
-    assert p95 < 0.05, f"health p95 {p95 * 1000:.0f} ms during the storm (median {statistics.median(health) * 1000:.0f} ms)"
+    def watched(password, stored):
+        with lock:
+            running[0] += 1
+            overlaps[0] = max(overlaps[0], running[0])
+            check_threads.append(threading.get_ident())
+            try:
+                loop_threads.add(threading.get_ident() if asyncio.get_running_loop() else None)
+            except RuntimeError:
+                pass  # no loop on this thread: as it should be
+        try:
+            return original(password, stored)
+        finally:
+            with lock:
+                running[0] -= 1
+
+    monkeypatch.setattr(accounts, "verify_password", watched)
+
+    def storm(n: int) -> None:
+        with httpx.Client(base_url=live_server.url, timeout=30) as c:
+            token = _login_form(c)
+            for i in range(3):
+                assert c.post("/login", data={"username": f"nobody-{n}-{i}", "password": "x" * 12, "csrf_token": token}).status_code == 401
+
+    threads = [threading.Thread(target=storm, args=(n,)) for n in range(6)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert len(check_threads) == 18  # every login was a real password check
+    assert loop_threads == set()  # none of them on a thread that runs an event loop
+    assert overlaps[0] == 1  # one at a time
 
 
 def test_the_throttle_counts_per_user_and_per_address_in_bounded_memory():
