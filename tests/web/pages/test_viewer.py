@@ -11,6 +11,7 @@ from websockets.sync.client import connect
 
 from tests.conftest import ADMIN_PASSWORD, LiveServer, _free_port
 from webapp.app import create_app
+from webapp.pitch.client_page import with_nonce
 from webapp.settings import Settings
 
 viser = pytest.importorskip("viser")
@@ -40,8 +41,12 @@ def test_the_viewer_page_needs_the_login(served):
     page = c.get("/viewer/")
     c.close()
     assert page.status_code == 200 and page.headers["content-type"].startswith("text/html")
-    assert page.content == (Path(viser.__file__).parent / "client" / "build" / "index.html").read_bytes()
-    assert "frame-ancestors 'none'" not in page.headers.get("content-security-policy", "")
+    policy = page.headers["content-security-policy"]
+    nonce = re.search(r"'nonce-([^']+)'", policy).group(1)
+    original = (Path(viser.__file__).parent / "client" / "build" / "index.html").read_text(encoding="utf-8")
+    assert page.text == with_nonce(original, nonce)  # viser's own page, its loader under this answer's nonce
+    assert page.text.replace(nonce, "").count("nonce") == original.count("nonce") + 4
+    assert "frame-ancestors 'self'" in policy and "unsafe-inline" not in policy
 
 
 def test_the_websocket_is_relayed_for_a_signed_in_viewer_only(served):
