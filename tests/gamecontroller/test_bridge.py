@@ -207,12 +207,17 @@ def test_bad_datagrams_are_counted_and_never_stored(field):
     foreign = ({"number": 99}, {"number": RED})
     field.packet_9(state=3, teams=foreign)
     field.status(wire.status_4("10.0.0.9", 99, 2, 0, 0, 0))
+    for _ in range(3):  # 2015 return data: robots saying they are alive, to the GameController's port
+        field.control(wire.return_2(BLUE, 4))
+    field.control(wire.return_2(RED, 2, 0))
+    field.control(wire.return_2(77, 1))
     field.packet_9(state=1, teams=teams())  # the listeners still work
     field.settle(lambda: len(field.gc_events(match_id)) == 1)
     link = field.link()
+    assert link["alive"] == {"b4 alive": 3, "o2 penalise": 1}
     assert link["malformed"] == {"control:truncated": 2, "control:oversized": 2, "control:version": 1, "control:header": 1,
                                  "status:header": 1, "status:truncated": 1, "status:version": 1}
-    assert link["counts"]["foreign"] == 2 and link["counts"]["status: foreign"] == 1
+    assert link["counts"]["foreign"] == 3 and link["counts"]["status: foreign"] == 1
     assert [e["args"]["content"] for e in field.gc_events(match_id)] == ["'ready'"]
     assert field.get(f"/api/matches/{match_id}/poses") == []
 
