@@ -49,8 +49,15 @@ def fresh_database(folder: Path):
     try:
         yield make_url(POSTGRES).set(database=name).render_as_string(hide_password=False)
     finally:
-        with server.connect() as connection:
-            connection.execute(text(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)'))
+        for attempt in range(5):  # a server process may still be leaving the database
+            try:
+                with server.connect() as connection:
+                    connection.execute(text(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)'))
+                break
+            except Exception:
+                if attempt == 4:
+                    raise
+                time.sleep(0.5)
         server.dispose()
 
 
