@@ -185,6 +185,9 @@ class Monitor:
         self.role_log: list[tuple[float, dict]] = [(0.0, dict(contracts))]
         self.now = 0.0
         self.last_seq = 0
+        # The state at a time, for the events applied so far, is one answer: kept until the next event (callers
+        # read it and never change it), so many viewers of one match cost one computation.
+        self._answers: dict[tuple[float, int], dict] = {}
         self.obligations: list[Obligation] = []
         self.scenes: list[SceneInstance] = []
         self.penalties: list[Penalty] = []
@@ -245,6 +248,7 @@ class Monitor:
     # ------------------------------------------------------------------------------------------ folding
 
     def apply(self, event: EventView) -> None:
+        self._answers.clear()
         if event.t < self.now:
             self.out_of_order_input = True  # the records stay valid in arrival order; a replay sorts by time
         self._advance(event.t)
@@ -654,6 +658,15 @@ class Monitor:
         """The state at match time t (default: the latest event's time). It reads the records' times: the work
         grows with what is live around t and with `limit`, not with the length of the match."""
         t = self.now if t is None else t
+        answer = self._answers.get((t, limit))
+        if answer is None:
+            answer = self._state(t, limit)
+            if len(self._answers) >= 64:
+                self._answers.clear()
+            self._answers[t, limit] = answer
+        return answer
+
+    def _state(self, t: float, limit: int) -> dict:
         hi = bisect.bisect_right(self._ob_created, t)
         lo = bisect.bisect_left(self._ob_created, t - self._ob_span - 1e-9)
         lo = max(0, min(lo, hi - limit))

@@ -3,6 +3,7 @@
 import math
 
 from fastapi import APIRouter, Query
+from fastapi.responses import JSONResponse
 
 from webapp import store
 from webapp.errors import InputError
@@ -25,7 +26,8 @@ def match_state(session, match_id: int, t: float | None, limit: int = 200) -> di
 def get_state(match_id: MatchId, session: SessionDep, t: float | None = Query(None, ge=0, description="match time; default the latest event's"),
               limit: int = Query(200, ge=1, le=5000)):
     """Scenes with their landmark progress, obligations, violations, robots, clock and penalties at match time t."""
-    return match_state(session, match_id, t, limit)
+    # The monitor answers plain JSON values: encoded as they are (the generic encoder walks every value again)
+    return JSONResponse(match_state(session, match_id, t, limit))
 
 
 @router.get("/monitor/coverage")

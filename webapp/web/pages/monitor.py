@@ -22,6 +22,7 @@ from webapp.web.forms import form_dict
 from webapp.web.security import Forbidden, PrincipalDep, check_acts
 
 router = APIRouter()
+PAGE_LIMIT = 50  # the newest of each list on the page; the counts are whole, the state API gives more
 
 
 def live_time(session, match, monitor) -> float:
@@ -49,7 +50,7 @@ def _context(session, match, t: float | None):
     monitor = monitors.get(session, match)
     now = live_time(session, match, monitor)
     at = now if t is None else t
-    state = monitor.state(at)
+    state = monitor.state(at, limit=PAGE_LIMIT)
     owed: dict[str, list] = {}
     for ob in state["obligations"]["active"]:
         for h in ob["holders"]:
