@@ -30,7 +30,7 @@ serve: setup
 
 # The whole suite on SQLite, then again on PostgreSQL where a server answers (.ci/postgres starts one).
 test: setup
-	$(BIN)/pytest
+	env -u TOUCHLINE_TEST_POSTGRES $(BIN)/pytest
 	@if url=$$($(BIN)/python -m tests.postgres); then \
 	  echo "PostgreSQL answers at $${url##*@}: the whole suite again, on PostgreSQL"; \
 	  TOUCHLINE_TEST_POSTGRES=$$url $(BIN)/pytest; \
