@@ -30,7 +30,7 @@ from tests.gamecontroller import wire  # noqa: E402  (the field tables' byte lay
 
 from ingest import _admin_token, _free_port, _health_round_trip  # noqa: E402
 from report import write_result  # noqa: E402
-from serving import start_server  # noqa: E402
+from tests.serving import start_server  # noqa: E402
 
 HOME, AWAY = 5, 13
 ROBOTS = [(team, player) for team in (HOME, AWAY) for player in range(1, 11)]  # 20 robots

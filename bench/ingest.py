@@ -26,7 +26,9 @@ import httpx
 from webapp.db import upgrade
 
 from report import write_result  # bench/ is on the path when a benchmark runs as a script
-from serving import start_server
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from tests.serving import start_server  # noqa: E402
 
 AGENTS = [f"b{n}" for n in range(1, 7)] + [f"o{n}" for n in range(1, 6)] + [f"h{n}" for n in range(1, 6)]
 ROBOTS = AGENTS[:11]

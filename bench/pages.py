@@ -30,7 +30,7 @@ from sqlmodel import Session
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from ingest import _free_port  # noqa: E402
 from report import write_result  # noqa: E402
-from serving import EXE, start_server  # noqa: E402
+from tests.serving import EXE, start_server  # noqa: E402
 
 CSV = Path(__file__).resolve().parents[2] / "shared" / "data" / "spl-rc2023-bhuman-htwk" / "first-half.csv"
 PASSWORD = "bench-password-1"

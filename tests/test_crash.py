@@ -6,33 +6,16 @@ from __future__ import annotations
 import os
 import signal
 import subprocess
-import sys
 import threading
-import time
-from pathlib import Path
 
 import httpx
 
 from tests.conftest import _free_port
+from tests.serving import EXE, start_server
 
-EXE = str(Path(sys.executable).with_name("touchline"))
 BATCHES = 40
 POSES_PER_BATCH = 50
 EVENTS_PER_BATCH = 10
-
-
-def serve(env: dict, port: int) -> subprocess.Popen:
-    server = subprocess.Popen([EXE, "serve", "--port", str(port), "--log-level", "warning"], env=env,
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.monotonic() + 30
-    while time.monotonic() < deadline:
-        try:
-            if httpx.get(f"http://127.0.0.1:{port}/api/health", timeout=1).status_code == 200:
-                return server
-        except httpx.TransportError:
-            time.sleep(0.1)
-    server.kill()
-    raise RuntimeError("the server did not start")
 
 
 def batch_body(kind: str, i: int) -> dict:
@@ -51,7 +34,7 @@ def test_a_killed_server_loses_no_acknowledged_batch_and_stores_a_retry_once(db_
                            text=True).stdout.strip().splitlines()[-1]
     headers = {"Authorization": f"Bearer {token}"}
     port = _free_port()
-    server = serve(env, port)
+    server = start_server(env, port)
     base = f"http://127.0.0.1:{port}"
     mid = httpx.post(f"{base}/api/matches", headers=headers, json={"name": "crash", "home_team": "A", "away_team": "B"}).json()["id"]
     httpx.post(f"{base}/api/matches/{mid}/agents", headers=headers,
@@ -84,7 +67,7 @@ def test_a_killed_server_loses_no_acknowledged_batch_and_stores_a_retry_once(db_
     left = result["left"]
     assert 20 <= len(acknowledged) < 2 * BATCHES and left, "the kill came after the stream had ended"
 
-    server = serve(env, port)  # a restart on the same store
+    server = start_server(env, port)  # a restart on the same store
     try:
         with httpx.Client(base_url=base, headers=headers, timeout=30) as c:
             for kind, i in left:  # the client retries what it has no answer for, with the same keys

@@ -1,4 +1,5 @@
-"""`touchline serve` as a benchmark runs it: started with an environment, answered once its health check does."""
+"""`touchline serve` as the crash test and the benchmarks run it: started with an environment, answered once its
+health check does."""
 
 from __future__ import annotations
 
