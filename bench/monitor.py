@@ -1,10 +1,11 @@
 """Monitor benchmark: fold a synthetic match with every scene type (100k events by default).
 
-Reports, in one run: events per second of the fold; the cost of appending one event to a folded match against
-refolding it from scratch; the time of a state-at-t question; and a cross-check of one property against
-reelay (a past-time metric temporal logic monitor): the a-ref's obligation N1 for robot b3,
-"(not apply) since[10:] decide", the same verdicts at every sample, and the speed ratio.
-Goals: at least 100k events/s; a state-at-t question within 50 ms at 100k events.
+Reports, in one run: events per second of the fold; the cost of an event early in the match (the first 10k
+events) and late (the last 10k of 100k), which must stay within 1.3x of each other; the cost of appending one
+event to a folded match against refolding it from scratch; the time of a state-at-t question; and a
+cross-check of one property against reelay (a past-time metric temporal logic monitor): the a-ref's obligation
+N1 for robot b3, "(not apply) since[10:] decide", the same verdicts at every sample, and the speed ratio.
+Goals: at least 100k events/s; early and late cost within 1.3x; a state-at-t question's median within 10 ms.
 
 Run: `make bench` or `.venv/bin/python bench/monitor.py [--events N]`.
 """
@@ -27,10 +28,10 @@ ROBOT = "b3"
 
 def ours_overdue(monitor: Monitor, t: float) -> bool:
     """N1 for ROBOT: decided more than 10 s ago and not applied since (a late apply ends it)."""
-    for o in monitor.obligations:
+    for o in monitor.norms.instances:
         if o.rule.id != "N1" or o.bindings.get("B") != ROBOT or o.created_at > t:
             continue
-        if o.deadline_t is not None and t > o.deadline_t and (o.fulfilled_at is None or o.fulfilled_at > t):
+        if o.deadline is not None and t > o.deadline and (o.fulfilled_at is None or o.fulfilled_at > t):
             if o.late_at is None or o.late_at > t:
                 return True
     return False
@@ -75,9 +76,17 @@ def main() -> int:
     base, extra = stream[: args.events], stream[args.events:]
 
     monitor = Monitor(society, CONTRACTS, AGENTS)
+    window = min(10_000, len(base) // 2)
     start = time.perf_counter()
-    for e in base:
+    for e in base[:window]:
         monitor.apply(e)
+    early_s = time.perf_counter() - start
+    for e in base[window:len(base) - window]:
+        monitor.apply(e)
+    late_start = time.perf_counter()
+    for e in base[len(base) - window:]:
+        monitor.apply(e)
+    late_s = time.perf_counter() - late_start
     fold_s = time.perf_counter() - start
 
     start = time.perf_counter()
@@ -90,7 +99,7 @@ def main() -> int:
 
     end = stream[-1].t
     query_times = []
-    for frac in (0.1, 0.25, 0.5, 0.75, 0.9, 1.0):
+    for frac in (0.1, 0.2, 0.25, 0.33, 0.5, 0.6, 0.75, 0.8, 0.9, 0.95, 1.0):
         start = time.perf_counter()
         monitor.state(end * frac)
         query_times.append(time.perf_counter() - start)
@@ -108,6 +117,7 @@ def main() -> int:
     result = {
         "events": args.events,
         "fold_events_per_s": args.events / fold_s,
+        "event_us": {"first_10k": early_s / window * 1e6, "last_10k": late_s / window * 1e6, "late_vs_early": late_s / early_s},
         "append_one_ms": append_each * 1000,
         "refold_ms": refold * 1000,
         "append_vs_refold": append_each / refold,
@@ -121,13 +131,16 @@ def main() -> int:
             "reelay_updates_per_s": reelay_updates / reelay_s,
             "touchline_events_per_s_all_norms": 20000 / ours_20k,
         },
-        "goals": {"fold_events_per_s": 100_000, "state_at_t_ms": 50},
+        "goals": {"fold_events_per_s": 100_000, "late_vs_early": 1.3, "state_at_t_median_ms": 10},
     }
     write_result("monitor", result)
     print(f"fold: {result['fold_events_per_s']:,.0f} events/s over {args.events:,} events (goal 100,000)")
+    cost = result["event_us"]
+    print(f"cost of an event: {cost['first_10k']:.1f} us over the first {window:,}, {cost['last_10k']:.1f} us over the last {window:,} "
+          f"(late/early = {cost['late_vs_early']:.2f}, goal at most 1.3)")
     print(f"append one event: {result['append_one_ms']:.3f} ms; refold from scratch: {result['refold_ms']:,.0f} ms "
           f"(append/refold = {result['append_vs_refold']:.2e})")
-    print(f"state at t: median {result['state_at_t_ms']['median']:.1f} ms, max {result['state_at_t_ms']['max']:.1f} ms (goal 50 ms)")
+    print(f"state at t: median {result['state_at_t_ms']['median']:.1f} ms, max {result['state_at_t_ms']['max']:.1f} ms (goal: median at most 10 ms)")
     r = result["reelay"]
     print(f"reelay cross-check on {r['samples']:,} samples ({r['overdue_samples']} overdue): {r['disagreements']} disagreements; "
           f"reelay {r['reelay_updates_per_s']:,.0f} updates/s on one property vs Touchline {r['touchline_events_per_s_all_norms']:,.0f} "

@@ -25,8 +25,18 @@ class Match:
     def apply(self, t, robot, who="h2"):
         return self.add(t, who, "apply-penalty", robot=robot, penalty="standardRemovalPenalty")
 
-    def monitor(self) -> Monitor:
-        return fold(self.society, OFFENSIVE, AGENTS, self.events)
+    def monitor(self) -> "Dumped":
+        return Dumped(fold(self.society, OFFENSIVE, AGENTS, self.events))
+
+
+class Dumped:
+    """The monitor's typed answers as plain values, to compare field by field."""
+
+    def __init__(self, monitor: Monitor):
+        self.monitor = monitor
+
+    def state(self, t=None, limit: int = 200) -> dict:
+        return self.monitor.state(t, limit=limit).model_dump()
 
 
 def n1(state, robot=None):
@@ -158,3 +168,79 @@ def test_a_prohibited_direct_message_from_the_coach_is_a_violation():
     m = Match().add(50, "b6", "communicate", receiver="b3", channel="direct").monitor()
     (v,) = m.state(51)["violations"]
     assert v["kind"] == "prohibition" and v["norm"] == "coach.norms[2]" and v["violated_at"] == 50 and v["holders"] == ["b6"]
+
+
+def test_a_request_decided_later_is_undecided_before_its_decision():
+    m = Match().add(300, "h5", "request", receiver="h1", content="pickup(b4)")
+    m.add(324, "h1", "decide-request", applicant="h5", request="pickup(b4)", decision="accept").monitor()
+    monitor = m.monitor()
+    (before,) = monitor.state(321)["requests"]
+    assert before["decision"] is None and before["decided_at"] is None
+    (after,) = monitor.state(324)["requests"]
+    assert after["decision"] == "accept" and after["decided_at"] == 324
+
+
+def test_limit_chooses_among_what_held_at_t():
+    m = Match()
+    m.apply(100, "b3")
+    for i in range(5):
+        m.apply(200 + 50 * i, "b2")
+    (penalty,) = m.monitor().state(120, limit=1)["penalties"]
+    assert penalty["robot"] == "b3" and penalty["active"]
+
+
+def test_concurrent_removals_each_get_their_own_obligations():
+    m = Match().apply(101, "b5").apply(111, "b2")
+    m.add(136, "h4", "adjust-clock", state="timed-penalty-10sec-left", robot="b5")
+    state = m.monitor().state(140)
+    warnings = [o for g in state["obligations"].values() for o in g if o["norm"] == "srp-warning"]
+    by_robot = {o["bindings"]["B"]: o for o in warnings}
+    assert sorted(by_robot) == ["b2", "b5"]
+    assert by_robot["b5"]["status"] == "fulfilled" and by_robot["b5"]["fulfilled_at"] == 136
+    assert by_robot["b2"]["status"] == "active" and by_robot["b2"]["deadline"] == 146
+    (owed,) = by_robot["b2"]["missing"]
+    assert owed["act"] == "adjust-clock" and owed["args"] == {"state": "timed-penalty-10sec-left", "robot": "b2"}
+
+
+def test_forwarding_a_failing_message_violates_the_drop_once_and_closes_it():
+    m = Match().add(10, "b6", "send-message", receiver="h4", message="go 4")
+    m.add(12, "h4", "check-coach-message", message="go 4", verdict=False)
+    m.add(12, "h4", "inform", receiver="Players", content="'go 4'").add(12, "h4", "display", message="go 4")
+    m.add(20, "h4", "drop", message="go 4", reason="too late")
+    state = m.monitor().state(30)
+    drops = [o for g in state["obligations"].values() for o in g if o["norm"] == "drop-failing-message"]
+    assert [(o["status"], o["violated_at"], o["violated_by"]) for o in drops] == [("violated", 12, 3)]
+    assert drops[0]["late_fulfilment_at"] is None  # the forward made the drop impossible: a later drop fulfils nothing
+    assert [v["norm"] for v in state["violations"]].count("drop-failing-message") == 1
+    assert not [o for o in state["obligations"]["active"] if o["norm"] == "drop-failing-message"]
+
+
+def test_owed_acts_carry_the_bound_agents_not_placeholders():
+    state = Match().decide(100, "b3").monitor().state(101)
+    (ob,) = [o for o in state["obligations"]["active"] if o["norm"] == "N1"]
+    (owed,) = ob["missing"]
+    assert owed == {"act": "apply-penalty", "actor": "a-ref", "args": {"robot": "b3", "penalty": "standardRemovalPenalty"},
+                    "text": "apply-penalty(b3, standardRemovalPenalty)"}
+    assert ob["aims"] == ["DONE(a-ref, apply-penalty(b3, standardRemovalPenalty))"]
+
+
+def test_the_game_rules_come_from_the_spec(tmp_path):
+    """A rule set that writes a longer removal and a timed penalty of its own changes the monitor, no code."""
+    from webapp.society import SPEC_DIR
+    from webapp.society.spec import load_path
+
+    text = (SPEC_DIR / "thesis.yaml").read_text()
+    text = text.replace("  srpDuration: {value: 45,", "  srpDuration: {value: 60,", 1)
+    text = text.replace("  Penalty: [standardRemovalPenalty,", "  Penalty: [standardRemovalPenalty, playerPushing,", 1)
+    text = text.replace("      standardRemovalPenalty: {duration: $srpDuration, warning: $srpWarningAt,",
+                        "      playerPushing: {duration: $srpWarningAt, source: test}\n"
+                        "      standardRemovalPenalty: {duration: $srpDuration, warning: $srpWarningAt,", 1)
+    (tmp_path / "thesis.yaml").write_text(text)
+    society = load_path(tmp_path / "thesis.yaml")
+    m = Match(society).apply(100, "b3")
+    m.add(100, "h2", "apply-penalty", robot="b4", penalty="playerPushing")
+    state = m.monitor().state(150)
+    assert state["robots"]["b3"]["state"] == "penalized" and state["robots"]["b3"]["remaining"] == 10
+    assert state["robots"]["b4"]["state"] != "penalized"  # 35 s of its own, over at 135
+    default = Match().apply(100, "b3").monitor().state(150)
+    assert default["robots"]["b3"]["state"] != "penalized"  # 45 s in the thesis's rules

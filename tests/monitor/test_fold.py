@@ -22,20 +22,19 @@ def long_match():
 
 
 def _brute(m: Monitor, t: float) -> dict:
-    obs = Counter(o.status(t) for o in m.obligations if o.created_at <= t)
-    scenes = Counter(s.as_dict(t)["status"] for s in m.scenes if s.started_at <= t)
+    obs = Counter(o.status(t) for o in m.norms.instances if o.created_at <= t)
+    scenes = Counter(s.model(t).status for s in m.scenes.instances if s.started_at <= t)
     return {"obligations_active": obs["active"], "obligations_violated": obs["violated"], "obligations_fulfilled": obs["fulfilled"],
-            "obligations_inactive": obs["inactive"], "scenes_in_progress": scenes["in progress"],
-            "scenes_incomplete": scenes["incomplete"], "scenes_complete": scenes["complete"]}
+            "scenes_in_progress": scenes["in progress"], "scenes_incomplete": scenes["incomplete"], "scenes_complete": scenes["complete"]}
 
 
 def test_counts_and_lists_agree_with_reading_every_record(long_match):
     evs, m = long_match
     for t in [evs[i].t + d for i in (10, 500, 2222, 4000, 5999) for d in (0, 0.05, 7.3)]:
         state = m.state(t, limit=100000)
-        assert state["counts"] == _brute(m, t), t
-        active_ids = sorted(o["id"] for o in state["obligations"]["active"])
-        assert active_ids == sorted(o.id for o in m.obligations if o.created_at <= t and o.status(t) == "active")
+        assert state.counts.model_dump() == _brute(m, t), t
+        active_ids = sorted(o.id for o in state.obligations.active)
+        assert active_ids == sorted(o.id for o in m.norms.instances if o.created_at <= t and o.status(t) == "active")
 
 
 def test_incremental_and_replay_agree(long_match):
@@ -49,14 +48,13 @@ def test_the_past_does_not_depend_on_the_future(long_match):
     evs, m = long_match
     cut = evs[2500].t
     earlier = fold(SOCIETY, CONTRACTS, AGENTS, [e for e in evs if e.t <= cut])
-    assert earlier.state(cut)["counts"] == m.state(cut)["counts"]
-    assert earlier.state(cut)["obligations"]["active"] == m.state(cut)["obligations"]["active"]
+    assert earlier.state(cut) == m.state(cut)
 
 
 def test_every_scene_type_and_violations_appear(long_match):
     _, m = long_match
     state = m.state(limit=100000)
-    played = {s["scene"] for s in state["scenes"] if s["status"] == "complete"}
+    played = {s.scene for s in state.scenes if s.status == "complete"}
     assert {"penalty-decision", "apply-penalty", "maintain-robots", "request-decision", "apply-request", "message-tactics",
             "communicate-coach-message", "help-FP", "kick-off", "standard-removal-penalty"} <= played
-    assert {v["norm"] for v in state["violations"]} >= {"N1", "coach.norms[2]"}
+    assert {v.norm for v in state.violations} >= {"N1", "coach.norms[2]"}

@@ -9,6 +9,7 @@ from __future__ import annotations
 from functools import lru_cache
 
 from webapp.monitor.rules import compiled_for
+from webapp.monitor.state import Obligation
 from webapp.society import language as lang
 from webapp.society.spec import load_society
 
@@ -39,32 +40,11 @@ def _preds(tree) -> list[str]:
     return []
 
 
-def legal_acts(rule_set: str, role: str | None, owed: list[dict]) -> dict:
-    """The acts open to an agent now: what it owes (from its active obligations), then what its role may do."""
+def legal_acts(rule_set: str, role: str | None, owed: list[Obligation]) -> dict:
+    """The acts open to an agent now: what it owes (its active obligations' missing acts, with the arguments
+    their bindings fix), then what its role may do."""
     society = load_society(rule_set)
     acts = acts_of_roles(rule_set).get(role or "", [])
-    suggestions = []
-    for ob in owed:
-        for aim in ob["missing"]:
-            tree = lang.parse_formula(aim)
-            if isinstance(tree, lang.Done) and isinstance(tree.form, lang.Atom) and tree.form.pred in society.acts:
-                suggestions.append({"act": tree.form.pred, "obligation": ob, "args": _prefill(society, tree.form, ob["bindings"])})
+    suggestions = [{"act": m.act, "obligation": ob, "args": m.args, "text": m.text}
+                   for ob in owed for m in ob.missing if m.act in society.acts]
     return {"role": role, "acts": [society.acts[a] for a in acts], "owed": suggestions}
-
-
-def _prefill(society, atom, bindings: dict) -> dict:
-    spec = society.acts[atom.pred]
-    args = list(atom.args)
-    if len(args) == len(spec.pattern) + 1:
-        args = args[1:]
-    out = {}
-    for name, term in zip(spec.pattern, args):
-        if spec.arg(name) is None:
-            continue
-        if isinstance(term, lang.Name):
-            out[name] = bindings.get(term.text, term.text if not term.is_variable else "")
-        elif isinstance(term, lang.Str):
-            out[name] = term.text
-        elif isinstance(term, lang.Atom):
-            out[name] = lang.semiformal(lang.substitute(term, bindings))
-    return {k: v for k, v in out.items() if v}

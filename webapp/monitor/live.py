@@ -13,7 +13,7 @@ from sqlmodel import Session, col, select
 
 from webapp.contracts import store as contracts
 from webapp.models import Event, Match
-from webapp.monitor.fold import EventView, Monitor
+from webapp.monitor.fold import EventView, Monitor, replay_order
 from webapp.society.spec import load_society
 
 
@@ -58,17 +58,10 @@ class MonitorCache:
     def _replay(self, session: Session, match: Match, fingerprint: tuple) -> _Entry:
         society = load_society(match.rule_set)
         events = list(session.exec(select(Event).where(Event.match_id == match.id).order_by(col(Event.seq))).all())
-        corrected = {e.corrects_seq for e in events if e.corrects_seq is not None}
         monitor = Monitor(society, contracts.initial_map(session, match.id), contracts.agents_of(session, match.id))
-        for e in sorted(events, key=lambda e: (e.t, e.seq)):
-            if e.seq not in corrected:
-                monitor.apply(_view(e))
+        for e in replay_order(_view(e) for e in events):
+            monitor.apply(e)
         return _Entry(monitor, events[-1].seq if events else 0, max((e.t for e in events), default=0.0), fingerprint)
-
-    def forget(self, match_id: int) -> None:
-        with self._lock:
-            for key in [k for k in self._entries if k[1] == match_id]:
-                del self._entries[key]
 
 
 def _view(e: Event) -> EventView:

@@ -7,7 +7,6 @@ whatever b and P are bound to. Matching an event against a pattern extends a set
 
 from __future__ import annotations
 
-import re
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -15,7 +14,6 @@ from functools import lru_cache
 from webapp.society import language as lang
 from webapp.society.spec import Society
 
-_SHORT_VARIABLE = re.compile(r"^[a-z][0-9]?$")
 WILD = (lang.Bracket, lang.Bound, lang.Duration, lang.Param, lang.Number)
 
 
@@ -27,23 +25,16 @@ class ActPattern:
     conditions: tuple = ()  # (argument, value) from [X] = value next to the DONE
     text: str = ""
 
-    def describe(self) -> str:
-        return self.text
-
 
 @dataclass
-class Compiled:
+class FormulaPatterns:
     patterns: list[ActPattern] = field(default_factory=list)
     unobservable: list[str] = field(default_factory=list)  # conjuncts no act records, as text
 
 
-def is_variable(name: str, variables: frozenset[str]) -> bool:
-    return name[:1].isupper() or name in variables or bool(_SHORT_VARIABLE.match(name))
-
-
-def compile_formula(society: Society, formula, actor=None) -> Compiled:
+def compile_formula(society: Society, formula, actor=None) -> FormulaPatterns:
     """The observable conjuncts of a formula: DONE(x, act(...)) and, for a holder, act(...) itself."""
-    out = Compiled()
+    out = FormulaPatterns()
     conditions: list[tuple[str, object]] = []
     items = list(formula.items) if isinstance(formula, lang.And) else [formula]
     for item in items:
@@ -139,6 +130,25 @@ class Matcher:
         self._members = {n: frozenset(society.roles_of(n) or ()) for n in list(self.role_sets) + list(self.groups)}
         self._static_var: dict[str, bool] = {}
         self._types = {name: spec.pattern_types for name, spec in society.acts.items()}
+        self._memo: dict[tuple, tuple] = {}
+        self._shapes: dict[tuple, int] = {}  # an event's actor, act and arguments, as a small number
+        self._plans: dict[tuple, tuple] = {}
+        self._event: object = None
+        self._event_key: int | None = None
+
+    def types(self, act: str) -> tuple:
+        return self._types[act]
+
+    def is_placeholder(self, term, bindings: Mapping[str, str], variables: frozenset[str]) -> bool:
+        """Whether a pattern term names no one value under the bindings: a role, a set, an unbound variable, a
+        duration, or a formula with one of them inside."""
+        for node in lang.walk(term):
+            if isinstance(node, WILD):
+                return True
+            if isinstance(node, lang.Name) and node.text not in bindings and (
+                    node.text in self.roles or node.text in self._members or self.is_var(node.text, variables)):
+                return True
+        return False
 
     def is_var(self, name: str, variables: frozenset[str]) -> bool:
         if name in variables:
@@ -214,9 +224,62 @@ class Matcher:
 
     def match(self, pattern: ActPattern, event, roles: Mapping[str, str], bindings: Mapping[str, str],
               variables: frozenset[str], domains: Mapping[str, frozenset[str]] | None = None) -> dict | None:
-        """The bindings extended by this event, or None when the event is not an instance of the pattern."""
+        """The bindings extended by this event, or None when the event is not an instance of the pattern.
+
+        A pure function of the pattern, the event's actor and arguments, the contracts and the bindings: its
+        answers are remembered, since a match repeats the same acts by the same agents over and over. The
+        contracts are told apart by identity (the monitor makes a new mapping for every change of roles)."""
         if event.act != pattern.act:
             return None
+        if self.shape(event) is None:
+            return self._match(pattern, event, roles, bindings, variables, domains)
+        key = (id(pattern), self._event_key, id(roles), tuple(bindings.items()), domains is None)
+        known = self._memo.get(key)
+        if known is not None and known[0] is pattern and known[1] is roles:
+            return dict(known[2]) if known[2] is not None else None
+        found = self._match(pattern, event, roles, bindings, variables, domains)
+        if len(self._memo) >= 200_000:
+            self._memo.clear()
+            self._plans.clear()
+            self._shapes.clear()
+            self._event = None
+        self._memo[key] = (pattern, roles, found)
+        return dict(found) if found is not None else None
+
+    def could_match(self, pattern: ActPattern, event, roles: Mapping[str, str], variables: frozenset[str]) -> bool:
+        """Whether the event is an instance of the pattern under some bindings: matching with no bindings (and
+        no domains) only ever accepts more than matching with them."""
+        return self.match(pattern, event, roles, {}, variables, None) is not None
+
+    def planned(self, event, roles: Mapping[str, str], part: str, compute):
+        """What `compute` finds for this event, remembered for every event of the same shape under the same
+        contracts: what an event could match does not depend on when it happens."""
+        shape = self.shape(event)
+        if shape is None:
+            return compute()
+        key = (part, shape, id(roles))
+        known = self._plans.get(key)
+        if known is not None and known[0] is roles:
+            return known[1]
+        value = compute()
+        if len(self._plans) >= 100_000:
+            self._plans.clear()
+        self._plans[key] = (roles, value)
+        return value
+
+    def shape(self, event) -> int | None:
+        """The event's actor, act and arguments as a small number (None for an argument that is a list)."""
+        if event is not self._event:
+            self._event = event
+            shape = (event.actor, event.act, tuple(event.args.items()))
+            try:
+                self._event_key = self._shapes.setdefault(shape, len(self._shapes))
+            except TypeError:
+                self._event_key = None
+        return self._event_key
+
+    def _match(self, pattern: ActPattern, event, roles: Mapping[str, str], bindings: Mapping[str, str],
+               variables: frozenset[str], domains: Mapping[str, frozenset[str]] | None = None) -> dict | None:
         found = dict(bindings)
         if not self.agent(pattern.actor, event.actor, roles, found, variables, domains):
             return None

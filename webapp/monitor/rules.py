@@ -11,6 +11,7 @@ import re
 from dataclasses import dataclass, field
 from functools import lru_cache
 
+from webapp.monitor.game_rules import GameRules, compile_game
 from webapp.monitor.matching import ActPattern, compile_formula
 from webapp.society import language as lang
 from webapp.society import patterns as pat
@@ -60,11 +61,14 @@ class SceneRule:
 
 
 @dataclass
-class Compiled:
+class MonitorRules:
+    """The spec as the monitor reads it: the norms it checks, the scenes it follows, the game's rules."""
+
     rules: list[Rule] = field(default_factory=list)
     scenes: list[SceneRule] = field(default_factory=list)
     coverage: list[dict] = field(default_factory=list)
     permissions: list[dict] = field(default_factory=list)
+    game: GameRules | None = None
 
 
 def _norm_sources(society: Society):
@@ -213,12 +217,12 @@ def compile_scenes(society: Society) -> tuple[list[SceneRule], list[dict]]:
 
 
 @lru_cache
-def compiled_for(rule_set: str) -> Compiled:
+def compiled_for(rule_set: str) -> MonitorRules:
     return compile_society(load_society(rule_set))
 
 
-def compile_society(society: Society) -> Compiled:
-    out = Compiled()
+def compile_society(society: Society) -> MonitorRules:
+    out = MonitorRules(game=compile_game(society))
     seen: dict[str, str] = {}
     for rid, text, source in _norm_sources(society):
         key = lang.semiformal(text.tree)

@@ -37,11 +37,11 @@ class Penalized:
         from webapp.monitor.live import monitors
 
         with Session(engine) as session:
-            penalties = monitors.get(session, match).state(limit=5000)["penalties"]
+            penalties = monitors.get(session, match).state(limit=5000).penalties
         self.intervals: dict[str, list[tuple[float, float]]] = {}
         for p in penalties:
-            end = p["ended_at"] if p["ended_at"] is not None else (p["ends_at"] if p["ends_at"] is not None else float("inf"))
-            self.intervals.setdefault(p["robot"], []).append((p["applied_at"], end))
+            end = p.ended_at if p.ended_at is not None else (p.ends_at if p.ends_at is not None else float("inf"))
+            self.intervals.setdefault(p.robot, []).append((p.applied_at, end))
 
     def __call__(self, agent: str, t: float) -> bool:
         return any(start <= t < end for start, end in self.intervals.get(agent, ()))
@@ -148,8 +148,8 @@ class Viewer:
             self.marker_folder.remove()
         with Session(self.service.engine) as session:
             state = monitors.get(session, match).state(limit=50)
-        marks = [(p["applied_at"], f"penalty {p['robot']}") for p in state["penalties"]]
-        marks += [(s["completed_at"] or s["started_at"], s["scene"]) for s in state["scenes"]]
+        marks = [(p.applied_at, f"penalty {p.robot}") for p in state.penalties]
+        marks += [(s.completed_at or s.started_at, s.scene) for s in state.scenes]
         self.marker_folder = self.client.gui.add_folder("Markers")
         with self.marker_folder:
             for when, label in sorted(marks)[:40]:

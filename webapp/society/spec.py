@@ -277,6 +277,7 @@ class Society:
     monitor_norms: tuple[MonitoredNorm, ...] = ()
     timers: tuple[Timer, ...] = ()
     gamecontroller: dict = field(default_factory=dict)  # how control data becomes acts (webapp.gamecontroller.mapping)
+    game: dict = field(default_factory=dict)  # how acts change the game's state (webapp.monitor.rules.compile_game)
     texts: list[Text] = field(default_factory=list)
     duplicates: dict[str, list[str]] = field(default_factory=dict)
 
@@ -589,6 +590,7 @@ def _build(data: dict, file: str, problems: list[str]) -> Society:
     society.act_types = acts.get("types", {}) or {}
     society.tactics = list((data.get("tactics", {}) or {}).get("list", []) or [])
     society.gamecontroller = dict(data.get("gamecontroller", {}) or {})
+    society.game = dict(data.get("game", {}) or {})
     monitor = data.get("monitor", {}) or {}
     society.monitor_norms = tuple(
         MonitoredNorm(str(m.get("id")), t, str(m.get("source", "")))

@@ -931,7 +931,7 @@ acts:
     apply-request: {args: {applicant: agent, request: formula}, pattern: [applicant, request], right: handle-robots, source: "Table B.6"}
     decide-stoppage: {args: {stoppage: stoppage, phase: phase}, pattern: [stoppage, phase], right: decide-stoppage, source: "Table B.7"}
     inform: {args: {receiver: receiver, content: formula}, pattern: [receiver, content], source: "3.2.2 communicative acts: inform(sender, receiver, content)"}
-    adjust-clock: {args: {state: clock-state, robot: "robot?", violation: "violation?", penalty: "penalty?", remaining: "seconds?"}, pattern: [state, at], right: adjust-clock, source: "Table B.8; Table C.8 adjust-clock(timed-penalty-started, 0sec), with the penalty the GameController shows"}
+    adjust-clock: {args: {state: clock-state, robot: "robot?", violation: "violation?", penalty: "penalty?", remaining: "seconds?"}, pattern: [state, at, robot], right: adjust-clock, source: "Table B.8; Table C.8 adjust-clock(timed-penalty-started, 0sec), with the penalty the GameController shows"}
     check-coach-message: {args: {message: text, verdict: bool}, pattern: [message, requirements], conditions: {Msg-Requirements: verdict}, right: check-coach-message, source: "Tables B.8, C.5"}
     send-message: {args: {receiver: receiver, message: text}, pattern: [receiver, message], right: message-via-GC-op, source: "Table C.4"}
     drop: {args: {message: text, reason: "text?"}, pattern: [message], right: check-coach-message, source: "Table C.5"}
@@ -972,10 +972,10 @@ monitor:
       norm: "IF DONE(h-ref, decide-penalty(B, V, P)) THEN OBLIGED(a-ref, apply-penalty(B, P) BEFORE $applyDeadline)"
       source: "Tables 3.8 and B.6: the a-ref applies the h-ref's penalty decision; bound $applyDeadline (Touchline)"
     - id: srp-warning
-      norm: "IF DONE(a-ref, apply-penalty(B, standardRemovalPenalty)) THEN OBLIGED(GC-op, adjust-clock(timed-penalty-10sec-left) BEFORE $srpWarningAt)"
+      norm: "IF DONE(a-ref, apply-penalty(B, standardRemovalPenalty)) THEN OBLIGED(GC-op, adjust-clock(timed-penalty-10sec-left, $srpWarningAt, B) BEFORE $srpWarningAt)"
       source: "Table C.8: the GC-op announces 10 s left at 35 s"
     - id: srp-end
-      norm: "IF DONE(a-ref, apply-penalty(B, standardRemovalPenalty)) THEN OBLIGED(GC-op, adjust-clock(timed-penalty-ended) BEFORE $srpDuration)"
+      norm: "IF DONE(a-ref, apply-penalty(B, standardRemovalPenalty)) THEN OBLIGED(GC-op, adjust-clock(timed-penalty-ended, $srpDuration, B) BEFORE $srpDuration)"
       source: "Table C.8: the removal ends at 45 s"
     - id: kickoff-set
       norm: "IF DONE(GC-op, inform(GC-op, Robots, 'ready')) THEN OBLIGED(GC-op, inform(GC-op, Robots, 'set') BEFORE $kickoffReadyMax)"
@@ -997,6 +997,49 @@ monitor:
     - {id: fallen, start: fall, stop: get-up, after: $fallenGetUp, violation: Inactive, penalty: standardRemovalPenalty, source: "Appendix D, Inactive 1"}
     - {id: fallen-long, start: fall, stop: get-up, after: $fallenDefiniteRemoval, violation: Inactive, penalty: definiteRemoval, source: "Appendix D, Inactive 2"}
     - {id: ball-holding, start: hold-ball, stop: release-ball, after: $ballHoldingMax, violation: BallHolding, penalty: standardRemovalPenalty, source: "Table B.2; Appendix D, BallHolding"}
+
+# The game's state as the monitor keeps it (the GameController's view of the match): which acts change the
+# robots' states, the half and its clock, the score and the penalties' timers. Rule sets that extend this one
+# inherit it; a rule set of another year writes its own. The monitor reads only this, never a hard-coded rule.
+game:
+  source: "Tables B.8, C.7 and C.8; Appendix B, RobotState"
+  states:
+    act: inform
+    receivers: [Robots, Players]
+    values: [initial, ready, set, playing, finished]
+    initial: initial
+    running: [playing]
+    next_half: {from: finished, to: ready}
+    source: "Table B.8 and C.7: inform(GC-op, Robots, RobotState); the half's clock runs while the robots play"
+  half:
+    next: {act: adjust-clock, args: {state: half-game}}
+    duration: $halfDuration
+    source: "Table B.8: adjust-clock(half-game); SPL rulebook: halves of 10 minutes"
+  goal:
+    act: inform
+    situation: GoalScored
+    source: "Table B.8: inform(GC-op, society, gameSituation(GoalScored, team))"
+  decisions:
+    act: decide-penalty
+    source: "Table B.7: decide-penalty(h-ref, b, violation, penalty)"
+  penalties:
+    start:
+      - {act: apply-penalty, source: "Table B.6: the a-ref removes the robot"}
+      - {act: adjust-clock, args: {state: timed-penalty-started}, source: "Table C.8 λ2: the GC-op starts the penalty's clock"}
+    warn: {act: adjust-clock, args: {state: timed-penalty-10sec-left}, source: "Table C.8 λ3"}
+    end: {act: adjust-clock, args: {state: timed-penalty-ended}, source: "Table C.8 λ4"}
+    timed:
+      standardRemovalPenalty: {duration: $srpDuration, warning: $srpWarningAt, source: "Table C.8: 45 s off the field, 10 s left announced at 35 s"}
+    source: "Table C.8, the standard removal penalty; a penalty without a duration lasts until its end is announced"
+  requests:
+    ask: request
+    decide: decide-request
+    apply: apply-request
+    source: "Tables B.5 to B.7: request, decide-request, apply-request"
+  stuck:
+    after: $gameStuck
+    by: robot
+    source: "Appendix D, GameStuck: NOT game-changed('playing', > 15sec)"
 
 # The coach's tactic library (thesis 6.1.1: tactics are part of the implementation, not of the society): a
 # message per situation, each within the message requirements by construction (tests check it).

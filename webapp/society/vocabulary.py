@@ -25,7 +25,7 @@ def closest(society: Society, act: str, n: int = 4) -> list[str]:
     return near or sorted(names)[:n]
 
 
-def _allowed(society: Society, type_name: str) -> list[str] | None:
+def allowed_values(society: Society, type_name: str) -> list[str] | None:
     spec = society.act_types.get(type_name)
     if not spec:
         return None
@@ -60,11 +60,11 @@ def check_value(society: Society, type_name: str, value: Any, agents: Mapping[st
     if type_name == "receiver":
         if value in agents or value in society.roles or value in society.role_sets:
             return None
-        allowed = _allowed(society, "receiver") or []
+        allowed = allowed_values(society, "receiver") or []
         return None if value in allowed else f"'{value}' is no agent, role or group ({', '.join(allowed)})"
     if type_name == "formula":
         return _formula_problem(value)
-    allowed = _allowed(society, type_name)
+    allowed = allowed_values(society, type_name)
     if allowed is not None and value not in allowed:
         return f"'{value}' is not one of {', '.join(allowed)}"
     return None

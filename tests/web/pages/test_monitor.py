@@ -22,7 +22,7 @@ def test_society_view(client, played, htmx_headers, htmx):
     r = client.get(f"/matches/{played}/monitor", headers=htmx_headers if htmx else {})
     assert r.status_code == 200 and ("<html" in r.text) is (not htmx)
     assert 'data-scene="penalty-decision"' in r.text and "coach.norms[2]" in r.text
-    assert re.search(r"<strong>h2 or h3</strong> owes DONE\(a-ref, apply-penalty", r.text)  # the a-ref's N1
+    assert re.search(r"<strong>h2 or h3</strong> owes apply-penalty\(b3, standardRemovalPenalty\)", r.text)  # N1, bound
     assert re.search(r"6\.0 s left", r.text)  # its deadline is 62 + 10 s; the view stands at the newest event, 66
 
 

@@ -3,31 +3,32 @@
 import math
 
 from fastapi import APIRouter, Query
-from fastapi.responses import JSONResponse
+from fastapi.responses import Response
 
 from webapp import store
 from webapp.errors import InputError
 from webapp.gamecontroller.mapping import coverage_rows
 from webapp.monitor.live import monitors
 from webapp.monitor.rules import compiled_for
+from webapp.monitor.state import MatchState
 from webapp.web.deps import MatchId, SessionDep
 
 router = APIRouter(prefix="/matches/{match_id}", tags=["monitor"])
 
 
-def match_state(session, match_id: int, t: float | None, limit: int = 200) -> dict:
+def match_state(session, match_id: int, t: float | None, limit: int = 200) -> MatchState:
     if t is not None and not math.isfinite(t):
         raise InputError.at(["query", "t"], "must be a finite number")
     match = store.get_match(session, match_id)
     return monitors.get(session, match).state(t, limit=limit)
 
 
-@router.get("/state")
+@router.get("/state", response_model=MatchState)
 def get_state(match_id: MatchId, session: SessionDep, t: float | None = Query(None, ge=0, description="match time; default the latest event's"),
               limit: int = Query(200, ge=1, le=5000)):
     """Scenes with their landmark progress, obligations, violations, robots, clock and penalties at match time t."""
-    # The monitor answers plain JSON values: encoded as they are (the generic encoder walks every value again)
-    return JSONResponse(match_state(session, match_id, t, limit))
+    # The typed answer, encoded once by pydantic (the generic encoder would validate and walk it again)
+    return Response(match_state(session, match_id, t, limit).model_dump_json(), media_type="application/json")
 
 
 @router.get("/monitor/coverage")

@@ -28,7 +28,7 @@ def queue_context(session, match, error: str | None = None, error_id: int | None
     society = load_society(match.rule_set)
     pending = coach.messages(session, match.id, CoachMessageStatus.pending)
     decided = [m for m in coach.messages(session, match.id) if m.status is not CoachMessageStatus.pending][-20:]
-    checks = [o for o in monitor.state(now)["obligations"]["active"] if o["norm"] == "check-each-message"]
+    checks = [o for o in monitor.state(now).obligations.active if o.norm == "check-each-message"]
     return {"match": match, "pending": pending, "decided": list(reversed(decided)), "now": now, "error": error,
             "error_id": error_id, "waiting": checks, "society": society}
 

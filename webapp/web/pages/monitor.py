@@ -16,7 +16,7 @@ from webapp.gamecontroller.mapping import coverage_rows
 from webapp.monitor.live import monitors
 from webapp.monitor.rules import compiled_for
 from webapp.society.spec import load_society
-from webapp.society.vocabulary import _allowed
+from webapp.society.vocabulary import allowed_values
 from webapp.web.deps import HtmxDep, MatchId, SessionDep, render
 from webapp.web.forms import form_dict
 from webapp.web.security import Forbidden, PrincipalDep, check_acts
@@ -28,7 +28,7 @@ PAGE_LIMIT = 50  # the newest of each list on the page; the counts are whole, th
 def live_time(session, match, monitor) -> float:
     """Match time now: the newest event's time, plus the wall time since it when the clock runs in a live match."""
     t = monitor.now
-    if match.status is MatchStatus.live and monitor.phase_at(t) == "playing":
+    if match.status is MatchStatus.live and monitor.clock_runs(t):
         newest = store.list_events(session, match.id, limit=1, newest_first=True)
         if newest:
             recorded = newest[0].recorded_at
@@ -52,8 +52,8 @@ def _context(session, match, t: float | None):
     at = now if t is None else t
     state = monitor.state(at, limit=PAGE_LIMIT)
     owed: dict[str, list] = {}
-    for ob in state["obligations"]["active"]:
-        for h in ob["holders"]:
+    for ob in state.obligations.active:
+        for h in ob.holders:
             owed.setdefault(h, []).append(ob)
     return {"match": match, "state": state, "t": at, "now": now, "live": t is None, "owed": owed,
             "society": load_society(match.rule_set)}
@@ -95,7 +95,7 @@ def console_context(session, match, agent: str | None, error: str | None = None,
         "agent": sorted(kinds, key=lambda k: (k[0], int(k[1:]))),
     }
     for type_name in society.act_types:
-        choices[type_name] = _allowed(society, type_name) or []
+        choices[type_name] = allowed_values(society, type_name) or []
     return {"match": match, "agents": agents, "roles": roles, "agent": agent, "options": options, "now": now,
             "choices": choices, "error": error, "form": form or {}}
 

@@ -1,0 +1,302 @@
+"""The game as the GameController keeps it: the robots' states, the half and its clock, the score, penalties
+with their timers, requests and decisions, and robot conditions timed against their bounds (a fallen robot,
+a held ball). Which acts do what comes from the rule set (`game:` and `monitor.timers` in the spec).
+"""
+
+from __future__ import annotations
+
+import heapq
+from collections import defaultdict
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+from webapp.monitor import state as out
+from webapp.monitor.game_rules import GameRules
+from webapp.monitor.matching import parsed
+from webapp.monitor.timeline import Log, Spans
+from webapp.society import language as lang
+from webapp.society.spec import Society, Timer
+
+
+@dataclass(eq=False)
+class PenaltyRecord:
+    robot: str
+    names: Log[str]  # the penalty's name, which a later apply-penalty may give to a clock started first
+    applied_at: float
+    ends_at: float | None
+    warning_at: float | None
+    started_by: str  # the start act that began it; the other start act completes the same penalty
+    ended_at: float | None = None
+    warned_at: float | None = None
+
+    def active(self, t: float) -> bool:
+        if self.applied_at > t or (self.ended_at is not None and self.ended_at <= t):
+            return False
+        return self.ends_at is None or t < self.ends_at
+
+    def model(self, t: float) -> out.Penalty:
+        active = self.active(t)
+        return out.Penalty(robot=self.robot, penalty=self.names.at(t) or "", applied_at=self.applied_at, ends_at=self.ends_at,
+                           ended_at=self.ended_at if self.ended_at is not None and self.ended_at <= t else None,
+                           warned_at=self.warned_at if self.warned_at is not None and self.warned_at <= t else None,
+                           active=active, remaining=round(self.ends_at - t, 3) if active and self.ends_at is not None else None)
+
+
+@dataclass(eq=False)
+class TimerRecord:
+    timer: Timer
+    robot: str
+    started_at: float
+    start_seq: int
+    stopped_at: float | None = None
+    fired: bool = False
+
+    @property
+    def fire_at(self) -> float:
+        return self.started_at + self.timer.after
+
+    def running(self, t: float) -> bool:
+        return self.started_at <= t and (self.stopped_at is None or self.stopped_at > t)
+
+
+@dataclass(eq=False)
+class RequestRecord:
+    seq: int
+    t: float
+    by: str
+    text: str
+    decision: str | None = None
+    decided_at: float | None = None
+    applied_at: float | None = None
+
+    def model(self, t: float) -> out.Request:
+        decided = self.decided_at is not None and self.decided_at <= t
+        return out.Request(seq=self.seq, t=self.t, by=self.by, request=self.text, decision=self.decision if decided else None,
+                           decided_at=self.decided_at if decided else None,
+                           applied_at=self.applied_at if self.applied_at is not None and self.applied_at <= t else None)
+
+
+@dataclass(frozen=True)
+class ClockEntry:
+    t: float
+    half: int
+    phase: str
+    played: float  # of the half, when this entry began
+
+
+class GameBook:
+    def __init__(self, society: Society, rules: GameRules, agents: Mapping[str, str]):
+        self.rules = rules
+        self.agents = agents
+        self.robots = sorted((k for k, kind in agents.items() if kind == "robot"), key=_order)
+        self.clock = Log[ClockEntry](ClockEntry(float("-inf"), 1, rules.initial, 0.0))
+        self.phases = Log[str](rules.initial)  # when each state began
+        self.goals: dict[str, Log[int]] = {}
+        self.decisions = Log[out.Decision]()
+        self.requests = Log[RequestRecord]()
+        self._open_requests: dict[tuple[str, str], list[RequestRecord]] = defaultdict(list)
+        self.penalties = Log[PenaltyRecord]()
+        self._by_robot: dict[str, Log[PenaltyRecord]] = defaultdict(Log)
+        self.player_acts = Log[float]()
+        self._starts: dict[str, list[Timer]] = defaultdict(list)
+        self._stops: dict[str, list[Timer]] = defaultdict(list)
+        for timer in society.timers:
+            self._starts[timer.start].append(timer)
+            self._stops[timer.stop].append(timer)
+        self._running: dict[tuple[str, str], TimerRecord] = {}
+        self._due: list[tuple[float, int, TimerRecord]] = []  # a heap of running timers by when they fire
+        self._timers = Spans[TimerRecord]()
+        self._timer_count = 0
+
+    # ------------------------------------------------------------------------------------------ folding
+
+    def due(self, t: float) -> list[TimerRecord]:
+        """The timers that fire by t, in the order they fire (each once); stopped ones are skipped."""
+        fired = []
+        while self._due and self._due[0][0] <= t:
+            _, _, rec = heapq.heappop(self._due)
+            if rec.stopped_at is None:
+                rec.fired = True
+                fired.append(rec)
+        return fired
+
+    def pending(self, t: float) -> list[TimerRecord]:
+        """Timers due by t that no event has reached yet (a question about a time after the newest event)."""
+        return sorted((r for _, _, r in self._due if r.fire_at <= t and r.stopped_at is None), key=lambda r: (r.fire_at, r.start_seq))
+
+    def apply(self, event) -> None:
+        rules, act, args = self.rules, event.act, event.args
+        if self.agents.get(event.actor) == rules.stuck_by:
+            self.player_acts.add(event.t, event.t)
+        if act == rules.state_act and args.get("receiver") in rules.state_receivers:
+            content = _content(args)
+            if isinstance(content, (lang.Str, lang.Name)) and content.text in rules.states:
+                self._state(event.t, content.text)
+        if act == rules.goal_act:
+            content = _content(args)
+            if isinstance(content, lang.Atom) and content.pred == "gameSituation" and len(content.args) > 1 \
+                    and getattr(content.args[0], "text", "") == rules.goal_situation:
+                team = getattr(content.args[1], "text", "")
+                log = self.goals.setdefault(team, Log[int]())
+                log.add(event.t, len(log) + 1)
+        if any(s.matches(act, args) for s in rules.half_next):
+            self._half(event.t)
+        if act == rules.decision_act:
+            self.decisions.add(event.t, out.Decision(seq=event.seq, t=event.t, robot=args.get("robot"), violation=args.get("violation"),
+                                                     penalty=args.get("penalty"), by=event.actor))
+        self._penalty(event)
+        self._request(event)
+        self._timer_events(event)
+
+    def _state(self, t: float, phase: str) -> None:
+        now = self.clock.values[-1]
+        played = self._played(now, t)
+        if self.rules.next_half_to == phase and now.phase == self.rules.next_half_from:
+            self.clock.add(t, ClockEntry(t, now.half + 1, phase, 0.0))
+        else:
+            self.clock.add(t, ClockEntry(t, now.half, phase, played))
+        self.phases.add(t, phase)
+
+    def _half(self, t: float) -> None:
+        now = self.clock.values[-1]
+        self.clock.add(t, ClockEntry(t, now.half + 1, now.phase, 0.0))
+
+    def _played(self, entry: ClockEntry, t: float) -> float:
+        return entry.played + (max(0.0, t - entry.t) if entry.phase in self.rules.running else 0.0)
+
+    def _penalty(self, event) -> None:
+        rules, act, args = self.rules, event.act, event.args
+        robot = args.get("robot")
+        if not isinstance(robot, str):
+            return
+        if any(s.matches(act, args) for s in rules.penalty_start):
+            current = self._active(robot, event.t)
+            name = args.get("penalty")
+            if current is not None and act != current.started_by:
+                if isinstance(name, str) and name != current.names.values[-1]:
+                    current.names.add(event.t, name)  # the other half of one penalty: it names what the clock started
+                return
+            timed = rules.timed_penalty(name) if name else (rules.timed[0][1] if rules.timed else None)
+            remaining = args.get("remaining")
+            ends = event.t + float(remaining) if isinstance(remaining, (int, float)) else (event.t + timed.duration if timed else None)
+            names = Log[str]()
+            names.add(event.t, str(name or (rules.timed[0][0] if rules.timed and timed else "")))
+            rec = PenaltyRecord(robot, names, event.t, ends, event.t + timed.warning if timed and timed.warning is not None else None, act)
+            self.penalties.add(event.t, rec)
+            self._by_robot[robot].add(event.t, rec)
+        elif rules.penalty_warn is not None and rules.penalty_warn.matches(act, args):
+            current = self._active(robot, event.t)
+            if current is not None and current.warned_at is None:
+                current.warned_at = event.t
+        elif rules.penalty_end is not None and rules.penalty_end.matches(act, args):
+            current = self._active(robot, event.t)
+            if current is not None:
+                current.ended_at = event.t
+
+    def _active(self, robot: str, t: float) -> PenaltyRecord | None:
+        """The robot's penalty in force at t: the newest one applied by t that has not ended."""
+        log = self._by_robot.get(robot)
+        if log is None:
+            return None
+        for rec in reversed(log.last(t, 3)):
+            if rec.active(t):
+                return rec
+        return None
+
+    def _request(self, event) -> None:
+        rules, act, args = self.rules, event.act, event.args
+        if act == rules.request_ask:
+            content = _content(args)
+            if content is not None:
+                rec = RequestRecord(event.seq, event.t, event.actor, lang.semiformal(content))
+                self.requests.add(event.t, rec)
+                self._open_requests[rec.by, rec.text].append(rec)
+        elif act in (rules.request_decide, rules.request_apply) and isinstance(args.get("request"), str):
+            text = lang.semiformal(parsed(args["request"]))
+            records = self._open_requests.get((str(args.get("applicant")), text), [])
+            for rec in reversed(records):
+                if act == rules.request_decide and rec.decision is None:
+                    rec.decision, rec.decided_at = args.get("decision"), event.t
+                    break
+                if act == rules.request_apply and rec.applied_at is None:
+                    rec.applied_at = event.t
+                    records.remove(rec)  # applied: nothing more happens to it
+                    break
+
+    def _timer_events(self, event) -> None:
+        for timer in self._stops.get(event.act, ()):
+            rec = self._running.pop((timer.id, event.actor), None)
+            if rec is not None:
+                rec.stopped_at = event.t
+                self._timers.close(id(rec), event.t)
+        for timer in self._starts.get(event.act, ()):
+            if (timer.id, event.actor) in self._running:
+                continue  # still down from before: the first start counts
+            rec = TimerRecord(timer, event.actor, event.t, event.seq)
+            self._running[timer.id, event.actor] = rec
+            self._timer_count += 1
+            heapq.heappush(self._due, (rec.fire_at, self._timer_count, rec))
+            self._timers.open(id(rec), event.t, rec)
+
+    # ------------------------------------------------------------------------------------------ questions
+
+    def clock_at(self, t: float) -> out.Clock:
+        entry = self.clock.at(t)
+        played = self._played(entry, t)
+        return out.Clock(half=entry.half, phase=entry.phase, running=entry.phase in self.rules.running, played=round(played, 3),
+                         remaining=round(max(0.0, self.rules.half_duration - played), 3))
+
+    def score_at(self, t: float) -> dict[str, int]:
+        return {team: n for team, log in self.goals.items() if (n := log.count(t))}
+
+    def robots_at(self, t: float, roles: Mapping[str, str]) -> dict[str, out.RobotState]:
+        phase = self.phases.at(t) or self.rules.initial
+        conditions: dict[str, dict[str, float]] = defaultdict(dict)
+        for rec in self._timers.at(t):
+            if rec.running(t):
+                conditions[rec.robot][rec.timer.start] = round(t - rec.started_at, 3)
+        answer = {}
+        for key in self.robots:
+            penalty = self._active(key, t)
+            entry = out.RobotState(role=roles.get(key), state="penalized" if penalty else (phase if phase in self.rules.states else self.rules.initial))
+            if penalty is not None:
+                entry.penalty = penalty.names.at(t)
+                if penalty.ends_at is not None:
+                    entry.remaining = round(penalty.ends_at - t, 3)
+            entry.conditions = conditions.get(key, {})
+            answer[key] = entry
+        return answer
+
+    def alerts_at(self, t: float) -> list[out.Alert]:
+        alerts = []
+        for rec in sorted(self._timers.at(t), key=lambda r: (r.started_at, r.start_seq)):
+            if rec.running(t) and t >= rec.fire_at:
+                tm = rec.timer
+                alerts.append(out.Alert(kind=tm.id, robot=rec.robot, since=rec.started_at,
+                                        message=f"{rec.robot}: {tm.start} for {t - rec.started_at:.1f} s (> {tm.after:g} s): "
+                                                f"{tm.violation}, {tm.penalty} ({tm.source})"))
+        for key in self.robots:
+            p = self._active(key, t)
+            if p is not None and p.warning_at is not None and t >= p.warning_at and (p.warned_at is None or p.warned_at > t):
+                timed = self.rules.timed_penalty(p.names.at(t))
+                alerts.append(out.Alert(kind="penalty-warning", robot=key, since=p.applied_at,
+                                        message=f"{key}: {p.ends_at - t:.0f} s left of {p.names.at(t)}; the GC-op announces it"
+                                                f" ({timed.source if timed else ''})"))
+        entry = self.clock.at(t)
+        if entry.phase in self.rules.running and self.rules.stuck_after is not None:
+            i = self.phases.index_at(t)
+            since = max(self.phases.times[i], self.player_acts.at(t) or float("-inf"))
+            if t - since > self.rules.stuck_after:
+                alerts.append(out.Alert(kind="game-stuck", since=since,
+                                        message=f"no player has acted for {t - since:.1f} s (> {self.rules.stuck_after:g} s): the h-ref "
+                                                "decides a penalty or a stoppage (Appendix D, GameStuck)"))
+        return alerts
+
+
+def _content(args: Mapping):
+    value = args.get("content")
+    return parsed(value) if isinstance(value, str) else None
+
+
+def _order(key: str) -> tuple:
+    return (key[0], int(key[1:]) if key[1:].isdigit() else 0)

@@ -1,0 +1,321 @@
+"""Norms and their instances: obligations triggered by acts, fulfilled by acts, violated at their deadline or by
+the act that made them impossible; prohibitions violated by the forbidden act.
+
+Semantics (HOUSE.md, "Monitor semantics"): a deadline is inclusive; a norm has one instance per trigger and
+bindings while that instance is active (a second trigger with the same bindings creates none; other bindings
+get their own); an aim done before the trigger does not count; a violation is stamped at its deadline; an aim
+done after the violation leaves it violated and records the late fulfilment. An instance that is fulfilled (on
+time or late) or can no longer be (its event deadline happened) leaves every index, so the cost of an event does
+not grow with the match.
+"""
+
+from __future__ import annotations
+
+import bisect
+import heapq
+import math
+from collections import defaultdict
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+from webapp.monitor import state as out
+from webapp.monitor.matching import WILD, ActPattern, Matcher
+from webapp.monitor.rules import MonitorRules, Rule
+from webapp.monitor.timeline import Log, Spans
+from webapp.society import language as lang
+
+@dataclass(eq=False)
+class Instance:
+    """One instance of a norm, with the times of everything that happened to it."""
+
+    id: str
+    order: int
+    rule: Rule
+    bindings: dict[str, str]
+    holders: list[str]
+    trigger_seq: int | None
+    trigger: str | None  # None: the rule's trigger with the bindings, written when first asked
+    created_at: float
+    deadline: float | None
+    texts: tuple | None = None  # (aims, owed acts), written when first asked: most instances are never shown
+    done: list[tuple[int, float] | None] = field(default_factory=list)
+    fulfilled_at: float | None = None
+    closing_seq: int | None = None
+    violated_at: float | None = None  # by an event: the event deadline happened, or the forbidden act
+    violated_by: int | None = None
+    late_at: float | None = None
+
+    def violation_time(self) -> float | None:
+        if self.violated_at is not None:
+            return self.violated_at
+        if self.deadline is not None and (self.fulfilled_at is None or self.fulfilled_at > self.deadline):
+            return self.deadline
+        return None
+
+    def status(self, t: float) -> str:
+        if self.fulfilled_at is not None and self.fulfilled_at <= t:
+            return "fulfilled"
+        if self.violated_at is not None and self.violated_at <= t:
+            return "violated"
+        if self.deadline is not None and t > self.deadline:
+            return "violated"
+        return "active"
+
+    def model(self, t: float, matcher: Matcher) -> out.Obligation:
+        if self.texts is None:
+            self.texts = (
+                [lang.semiformal(lang.Done(bound_term(a.actor, self.bindings), _aim_tree(a, self.bindings))) for a in self.rule.aims],
+                [owed_act(matcher, a, self.bindings, self.rule.variables) for a in self.rule.aims],
+                self.trigger if self.trigger is not None else lang.semiformal(bound_term(_trigger_tree(self.rule), self.bindings)),
+            )
+        aims, owed, trigger = self.texts
+        status = self.status(t)
+        return out.Obligation(
+            id=self.id, norm=self.rule.id, kind=self.rule.kind, text=self.rule.text, source=self.rule.source,
+            bindings=self.bindings, holders=self.holders, trigger_seq=self.trigger_seq, trigger=trigger,
+            created_at=self.created_at, deadline=self.deadline, deadline_text=self.rule.deadline_text, status=status,
+            aims=aims, missing=[o for o, d in zip(owed, self.done) if d is None or d[1] > t],
+            closing_seq=self.closing_seq if status == "fulfilled" else None,
+            fulfilled_at=self.fulfilled_at if status == "fulfilled" else None,
+            violated_at=self.violation_time() if status == "violated" else None,
+            violated_by=self.violated_by if status == "violated" else None,
+            late_fulfilment_at=self.late_at if self.late_at is not None and self.late_at <= t else None,
+            remaining=round(self.deadline - t, 3) if status == "active" and self.deadline is not None else None,
+        )
+
+
+def bound_term(term, bindings: Mapping[str, str]):
+    return lang.substitute(term, dict(bindings)) if term is not None else None
+
+
+def owed_act(matcher: Matcher, pattern: ActPattern, bindings: Mapping[str, str], variables: frozenset[str]) -> out.OwedAct:
+    """The act a pattern asks for with what the bindings fix: agents and values, never a placeholder."""
+    args: dict[str, str] = {}
+    shown = []
+    for (name, _type), term in zip(matcher.types(pattern.act), pattern.args):
+        if term is None or isinstance(term, WILD):
+            continue
+        filled = bound_term(term, bindings)
+        shown.append(lang.semiformal(filled))
+        if not matcher.is_placeholder(term, bindings, variables):
+            args[name] = filled.text if isinstance(filled, (lang.Name, lang.Str)) else lang.semiformal(filled)
+    actor = bound_term(pattern.actor, bindings)
+    actor_text = lang.semiformal(actor) if actor is not None else ""
+    return out.OwedAct(act=pattern.act, actor=actor_text, args=args, text=f"{pattern.act}({', '.join(shown)})")
+
+
+class NormBook:
+    """The instances of every monitored norm of a rule set, fed events in match-time order."""
+
+    def __init__(self, rules: MonitorRules, matcher: Matcher):
+        self.matcher = matcher
+        self.instances: list[Instance] = []
+        self._triggers: dict[str, list[Rule]] = defaultdict(list)
+        self._prohibitions: dict[str, list[Rule]] = defaultdict(list)
+        self._rules_by_aim: dict[str, list[Rule]] = defaultdict(list)
+        self._rules_by_deadline: dict[str, list[Rule]] = defaultdict(list)
+        for rule in rules.rules:
+            if rule.kind == "obligation" and rule.trigger is not None:
+                self._triggers[rule.trigger.act].append(rule)
+                for act in {a.act for a in rule.aims}:
+                    self._rules_by_aim[act].append(rule)
+                if rule.deadline_event is not None:
+                    self._rules_by_deadline[rule.deadline_event.act].append(rule)
+            elif rule.kind == "prohibition":
+                for act in {a.act for a in rule.aims}:
+                    self._prohibitions[act].append(rule)
+        # the aims `_fits` knows; a robot timer's obligation has an aim of its own, matched without a plan
+        self._planned_aims = frozenset(id(a) for rs in self._rules_by_aim.values() for r in rs for a in r.aims)
+        # act -> the instances an event of that act may advance (an aim undone, or a deadline event to watch)
+        self._waiting: dict[str, dict[str, Instance]] = defaultdict(dict)
+        self._watching: dict[str, dict[str, Instance]] = defaultdict(dict)
+        self._current: dict[tuple, Instance] = {}  # (norm, bindings) -> its newest instance
+        self._deadlines: list[tuple[float, int, Instance]] = []  # a heap of time bounds still to pass
+        self._created: list[float] = []
+        self._fulfilled: Log[Instance] = Log()
+        self._violated_timed: Log[Instance] = Log()  # by their time deadline: violated just after it
+        self._violated_by_event: Log[Instance] = Log()  # by an act: violated from that act on
+        self._active = Spans[Instance]()
+
+    # ------------------------------------------------------------------------------------------ folding
+
+    def advance(self, t: float) -> None:
+        """Time bounds passed before t are violated: no event earlier than t is still to come."""
+        while self._deadlines and self._deadlines[0][0] < t:
+            deadline, _, inst = heapq.heappop(self._deadlines)
+            if inst.fulfilled_at is None and inst.violated_at is None:
+                self._violated_timed.add(deadline, inst)
+
+    def apply(self, event, roles: Mapping[str, str]) -> None:
+        if self._waiting.get(event.act):
+            self._fulfil(event, roles)
+        if self._watching.get(event.act):
+            self._deadline_events(event, roles)
+        if event.act in self._triggers:
+            self._trigger(event, roles)
+        if event.act in self._prohibitions:
+            self._prohibit(event, roles)
+
+    def _fits(self, event, roles: Mapping[str, str]) -> frozenset[int]:
+        """The aims and deadline events of this act that the event could be an instance of, by identity."""
+        def compute():
+            patterns = {id(a): (a, r) for r in self._rules_by_aim.get(event.act, ()) for a in r.aims if a.act == event.act}
+            patterns |= {id(r.deadline_event): (r.deadline_event, r) for r in self._rules_by_deadline.get(event.act, ())}
+            return frozenset(k for k, (p, r) in patterns.items() if self.matcher.could_match(p, event, roles, r.variables))
+
+        return self.matcher.planned(event, roles, "norms", compute)
+
+    def _fulfil(self, event, roles: Mapping[str, str]) -> None:
+        waiting = self._waiting[event.act]
+        fits = self._fits(event, roles)
+        for key, inst in list(waiting.items()):
+            if inst.trigger_seq == event.seq:
+                continue  # an aim done before (or by) the trigger does not count
+            if inst.holders and event.actor not in inst.holders:
+                continue
+            progressed = False
+            for i, aim in enumerate(inst.rule.aims):
+                if inst.done[i] is None and aim.act == event.act and (id(aim) in fits or id(aim) not in self._planned_aims) and \
+                        self.matcher.match(aim, event, roles, inst.bindings, inst.rule.variables, inst.rule.domains) is not None:
+                    inst.done[i] = (event.seq, event.t)
+                    progressed = True
+            if not progressed:
+                continue
+            if all(d is not None for d in inst.done):
+                if inst.deadline is not None and event.t > inst.deadline:
+                    inst.late_at = event.t
+                else:
+                    inst.fulfilled_at, inst.closing_seq = event.t, event.seq
+                    self._fulfilled.add(event.t, inst)
+                self._retire(inst, event.t)
+            elif not any(d is None and a.act == event.act for a, d in zip(inst.rule.aims, inst.done)):
+                del waiting[key]
+
+    def _deadline_events(self, event, roles: Mapping[str, str]) -> None:
+        fits = self._fits(event, roles)
+        for inst in list(self._watching[event.act].values()):
+            if inst.trigger_seq == event.seq or id(inst.rule.deadline_event) not in fits:
+                continue
+            if self.matcher.match(inst.rule.deadline_event, event, roles, inst.bindings, inst.rule.variables) is not None:
+                # the act the aim had to come before: the aim is impossible now, the instance is violated once
+                inst.violated_at, inst.violated_by = event.t, event.seq
+                self._violated_by_event.add(event.t, inst)
+                self._retire(inst, event.t)
+
+    def _trigger(self, event, roles: Mapping[str, str]) -> None:
+        def compute():
+            found = []
+            for rule in self._triggers[event.act]:
+                bindings = self.matcher.match(rule.trigger, event, roles, {}, rule.variables, rule.domains)
+                if bindings is not None:
+                    found.append((rule, bindings, (rule.id, tuple(sorted(bindings.items()))),
+                                  self.matcher.holders(rule.holder, roles, bindings, rule.variables)))
+            return found
+
+        for rule, bindings, key, holders in self.matcher.planned(event, roles, "triggers", compute):
+            current = self._current.get(key)
+            if current is not None and current.status(event.t) == "active":
+                continue  # one instance per trigger and bindings while it is active
+            deadline = event.t + rule.deadline_seconds if rule.deadline_seconds is not None else None
+            inst = self._new(f"{rule.id}@{event.seq}", rule, bindings, list(holders), event.seq, None, event.t, deadline)
+            self._register(inst, key)
+
+    def _prohibit(self, event, roles: Mapping[str, str]) -> None:
+        for rule in self._prohibitions.get(event.act, ()):
+            for i, aim in enumerate(rule.aims):
+                if aim.act != event.act:
+                    continue
+                bindings = self.matcher.match(aim, event, roles, {}, rule.variables, rule.domains)
+                if bindings is None:
+                    continue
+                holders = self.matcher.holders(rule.holder, roles, bindings, rule.variables)
+                if holders and event.actor not in holders:
+                    continue
+                inst = self._new(f"{rule.id}@{event.seq}" + (f".{i + 1}" if i else ""), rule, bindings, [event.actor], event.seq,
+                                 event_text(event), event.t, None)
+                inst.done = [(event.seq, event.t)]
+                inst.violated_at, inst.violated_by, inst.closing_seq = event.t, event.seq, event.seq
+                self._violated_by_event.add(event.t, inst)
+
+    def fire_timer(self, timer, robot: str, started_at: float, start_seq: int, roles: Mapping[str, str]) -> None:
+        """A robot condition lasted past its bound: the head referee owes the penalty the norm library names."""
+        inst = self.timer_instance(timer, robot, started_at, start_seq, roles)
+        self._register(inst, (inst.rule.id, robot, start_seq))
+
+    def timer_instance(self, timer, robot: str, started_at: float, start_seq: int, roles: Mapping[str, str],
+                       order: int | None = None) -> Instance:
+        fire_at = started_at + timer.after
+        aim = ActPattern(lang.Name("h-ref"), "decide-penalty", (lang.Name(robot), lang.Name(timer.violation), None), (),
+                         f"DONE(h-ref, decide-penalty({robot}, {timer.violation}, {timer.penalty}))")
+        text = (f"IF NOT DONE({robot}, {timer.stop}) BEFORE ${timer.after_param} "
+                f"THEN OBLIGED(h-ref, decide-penalty({robot}, {timer.violation}, {timer.penalty}))")
+        rule = Rule(f"timer:{timer.id}", "obligation", text, timer.source, lang.Name("h-ref"), None, (aim,), None, None, "",
+                    frozenset(), ())
+        holders = self.matcher.holders(lang.Name("h-ref"), roles, {}, frozenset())
+        return self._new(f"timer:{timer.id}:{robot}@{start_seq}", rule, {"robot": robot}, holders, start_seq,
+                         f"{robot}: {timer.start} at {started_at:g}, no {timer.stop} by {fire_at:g}", fire_at, None,
+                         register=order is None)
+
+    def _new(self, ident: str, rule: Rule, bindings: dict, holders: list[str], trigger_seq: int | None, trigger: str | None,
+             created_at: float, deadline: float | None, register: bool = True) -> Instance:
+        inst = Instance(ident, len(self.instances) if register else -1, rule, dict(bindings), holders, trigger_seq, trigger,
+                        created_at, deadline, None, [None] * len(rule.aims))
+        if register:
+            self.instances.append(inst)
+            self._created.append(created_at)
+        return inst
+
+    def _register(self, inst: Instance, key: tuple) -> None:
+        self._current[key] = inst
+        for act in {a.act for a in inst.rule.aims}:
+            self._waiting[act][inst.id] = inst
+        if inst.rule.deadline_event is not None:
+            self._watching[inst.rule.deadline_event.act][inst.id] = inst
+        if inst.deadline is not None:
+            heapq.heappush(self._deadlines, (inst.deadline, inst.order, inst))
+            self._active.add(inst.created_at, inst.deadline, inst)
+        else:
+            self._active.open(inst.id, inst.created_at, inst)
+
+    def _retire(self, inst: Instance, t: float) -> None:
+        """No act can fulfil the instance any more (or it is fulfilled): it leaves every index."""
+        for act in {a.act for a in inst.rule.aims}:
+            self._waiting[act].pop(inst.id, None)
+        if inst.rule.deadline_event is not None:
+            self._watching[inst.rule.deadline_event.act].pop(inst.id, None)
+        self._active.close(inst.id, t)
+
+    # ------------------------------------------------------------------------------------------ questions
+
+    def at(self, t: float, limit: int, due_timers: list[Instance]) -> tuple[out.Obligations, list[out.Obligation], dict[str, int]]:
+        """The obligations at t: every active one, the newest `limit` fulfilled and violated, and whole counts.
+        `due_timers` are the robot conditions past their bound at t that no event has reached yet."""
+        pending = [i for _, _, i in self._deadlines if i.deadline < t and i.fulfilled_at is None and i.violated_at is None]
+        active = [i for i in self._active.at(t) if i.created_at <= t and i.status(t) == "active"]
+        active = sorted(active + due_timers, key=lambda i: (i.created_at, i.order if i.order >= 0 else len(self.instances)))
+        violated = sorted(self._violated_timed.last(math.nextafter(t, -math.inf), limit) + self._violated_by_event.last(t, limit) + pending,
+                          key=lambda i: (i.violation_time(), i.order))[-limit:]
+        fulfilled = self._fulfilled.last(t, limit)
+        n_created = bisect.bisect_right(self._created, t) + len(due_timers)
+        n_fulfilled = self._fulfilled.count(t)
+        n_violated = bisect.bisect_left(self._violated_timed.times, t) + self._violated_by_event.count(t) + len(pending)
+        counts = {"obligations_active": n_created - n_fulfilled - n_violated, "obligations_violated": n_violated,
+                  "obligations_fulfilled": n_fulfilled}
+        violations = [i.model(t, self.matcher) for i in violated]
+        board = out.Obligations(active=[i.model(t, self.matcher) for i in active], violated=violations,
+                                fulfilled=[i.model(t, self.matcher) for i in fulfilled])
+        return board, violations, counts
+
+
+def _trigger_tree(rule: Rule):
+    p = rule.trigger
+    return lang.Done(p.actor, lang.Atom(p.act, tuple(a for a in p.args if a is not None))) if p is not None else lang.Name("")
+
+
+def _aim_tree(pattern: ActPattern, bindings: Mapping[str, str]):
+    return lang.Atom(pattern.act, tuple(bound_term(a, bindings) for a in pattern.args if a is not None))
+
+
+def event_text(event) -> str:
+    args = ", ".join(str(v) for v in event.args.values())
+    return f"{event.act}({event.actor}{', ' if args else ''}{args})"

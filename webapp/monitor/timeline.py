@@ -1,0 +1,83 @@
+"""Time-ordered records the monitor's parts keep, searched by bisection, so a question about any t costs the
+same early and late in a match.
+
+The fold applies events in match-time order, so every log here is appended in time order and stays sorted.
+"""
+
+from __future__ import annotations
+
+import bisect
+from collections import defaultdict
+from typing import Generic, TypeVar
+
+T = TypeVar("T")
+
+
+class Log(Generic[T]):
+    """Values stamped with the time they began to hold: the value at t, the entries up to t."""
+
+    def __init__(self, initial: T | None = None):
+        self.times: list[float] = []
+        self.values: list[T] = []
+        if initial is not None:
+            self.add(float("-inf"), initial)
+
+    def add(self, t: float, value: T) -> None:
+        self.times.append(t)
+        self.values.append(value)
+
+    def count(self, t: float) -> int:
+        """How many entries are stamped at or before t."""
+        return bisect.bisect_right(self.times, t)
+
+    def at(self, t: float) -> T | None:
+        i = self.count(t) - 1
+        return self.values[i] if i >= 0 else None
+
+    def index_at(self, t: float) -> int:
+        return self.count(t) - 1
+
+    def last(self, t: float, limit: int) -> list[T]:
+        """The newest `limit` entries stamped at or before t, oldest first."""
+        hi = self.count(t)
+        return self.values[max(0, hi - limit):hi]
+
+    def __len__(self) -> int:
+        return len(self.values)
+
+
+class Spans(Generic[T]):
+    """Records alive over a span [start, end]; the ones whose span holds t, found through fixed time buckets.
+
+    A record whose end is not known yet stays among the open ones until `close`. Candidates are returned for
+    the caller to test exactly: a bucket may also hold records that ended just before t."""
+
+    WIDTH = 16.0
+    WIDE = 1024.0  # long spans go into coarse buckets, so a span costs a few entries whatever its length
+
+    def __init__(self):
+        self._buckets: dict[int, list[tuple[float, float, T]]] = defaultdict(list)
+        self._wide: dict[int, list[tuple[float, float, T]]] = defaultdict(list)
+        self._open: dict[object, tuple[float, T]] = {}
+
+    def add(self, start: float, end: float, record: T) -> None:
+        width, buckets = (self.WIDTH, self._buckets) if end - start <= 4 * self.WIDTH else (self.WIDE, self._wide)
+        for b in range(int(start // width), int(end // width) + 1):
+            buckets[b].append((start, end, record))
+
+    def open(self, key: object, start: float, record: T) -> None:
+        self._open[key] = (start, record)
+
+    def close(self, key: object, end: float) -> None:
+        found = self._open.pop(key, None)
+        if found is not None:
+            self.add(found[0], end, found[1])
+
+    def is_open(self, key: object) -> bool:
+        return key in self._open
+
+    def at(self, t: float) -> list[T]:
+        out = [r for start, end, r in self._buckets.get(int(t // self.WIDTH), ()) if start <= t <= end]
+        out += [r for start, end, r in self._wide.get(int(t // self.WIDE), ()) if start <= t <= end]
+        out += [r for start, r in self._open.values() if start <= t]
+        return out
