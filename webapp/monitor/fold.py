@@ -45,6 +45,8 @@ class Monitor:
         self.society = society
         self.rules = rules or _rules(society)
         self.matcher = Matcher(society)
+        self.matcher.learn([p for r in self.rules.rules for p in (r.trigger, r.deadline_event, *r.aims) if p is not None]
+                           + [p for s in self.rules.scenes for lm in s.landmarks for p in lm.patterns], agents)
         self.agents = dict(agents)
         self.roles = dict(contracts)
         self.role_log = Log[dict[str, str]](self.roles)

@@ -103,6 +103,9 @@ class GameBook:
         for timer in society.timers:
             self._starts[timer.start].append(timer)
             self._stops[timer.stop].append(timer)
+        selectors = [*rules.half_next, *rules.penalty_start, rules.penalty_warn, rules.penalty_end]
+        self._acts = ({rules.state_act, rules.goal_act, rules.decision_act, rules.request_ask, rules.request_decide, rules.request_apply}
+                      | {s.act for s in selectors if s is not None} | set(self._starts) | set(self._stops))
         self._running: dict[tuple[str, str], TimerRecord] = {}
         self._due: list[tuple[float, int, TimerRecord]] = []  # a heap of running timers by when they fire
         self._timers = Spans[TimerRecord]()
@@ -128,6 +131,8 @@ class GameBook:
         rules, act, args = self.rules, event.act, event.args
         if self.agents.get(event.actor) == rules.stuck_by:
             self.player_acts.add(event.t, event.t)
+        if act not in self._acts:
+            return
         if act == rules.state_act and args.get("receiver") in rules.state_receivers:
             content = _content(args)
             if isinstance(content, (lang.Str, lang.Name)) and content.text in rules.states:

@@ -133,6 +133,10 @@ class Matcher:
         self._memo: dict[tuple, tuple] = {}
         self._shapes: dict[tuple, int] = {}  # an event's actor, act and arguments, as a small number
         self._plans: dict[tuple, tuple] = {}
+        self._words: frozenset[str] | None = None  # set by `learn`; until then every value stands for itself
+        self._forward: dict[str, str] = {}
+        self._back: dict[str, str] = {}
+        self._abstract_key: int = -1
         self._event: object = None
         self._event_key: int | None = None
 
@@ -231,20 +235,33 @@ class Matcher:
         contracts are told apart by identity (the monitor makes a new mapping for every change of roles)."""
         if event.act != pattern.act:
             return None
-        if self.shape(event) is None:
+        if (self._event_key if event is self._event else self.shape(event)) is None:
             return self._match(pattern, event, roles, bindings, variables, domains)
-        key = (id(pattern), self._event_key, id(roles), tuple(bindings.items()), domains is None)
+        # Values no pattern names (a coach message's text) stand for themselves only: the answer for one is the
+        # answer for any other in the same places, so they are remembered as tokens and put back after.
+        forward, back = self._forward, self._back
+        items = []
+        for k, v in bindings.items():
+            token = forward.get(v)
+            if token is None and self._opaque(v):
+                if back is self._back:
+                    forward, back = dict(forward), dict(back)
+                token = forward[v] = f"\x01{len(back)}"
+                back[token] = v
+            items.append((k, token if token is not None else v))
+        key = (id(pattern), self._abstract_key, id(roles), tuple(items), domains is None)
         known = self._memo.get(key)
         if known is not None and known[0] is pattern and known[1] is roles:
-            return dict(known[2]) if known[2] is not None else None
+            found = known[2]
+            return {k: back.get(v, v) for k, v in found.items()} if found is not None else None
         found = self._match(pattern, event, roles, bindings, variables, domains)
         if len(self._memo) >= 200_000:
             self._memo.clear()
             self._plans.clear()
             self._shapes.clear()
             self._event = None
-        self._memo[key] = (pattern, roles, found)
-        return dict(found) if found is not None else None
+        self._memo[key] = (pattern, roles, {k: forward.get(v, v) for k, v in found.items()} if found is not None else None)
+        return found
 
     def could_match(self, pattern: ActPattern, event, roles: Mapping[str, str], variables: frozenset[str]) -> bool:
         """Whether the event is an instance of the pattern under some bindings: matching with no bindings (and
@@ -254,7 +271,7 @@ class Matcher:
     def planned(self, event, roles: Mapping[str, str], part: str, compute):
         """What `compute` finds for this event, remembered for every event of the same shape under the same
         contracts: what an event could match does not depend on when it happens."""
-        shape = self.shape(event)
+        shape = self._event_key if event is self._event else self.shape(event)
         if shape is None:
             return compute()
         key = (part, shape, id(roles))
@@ -276,7 +293,37 @@ class Matcher:
                 self._event_key = self._shapes.setdefault(shape, len(self._shapes))
             except TypeError:
                 self._event_key = None
+            else:
+                self._abstract(event)
         return self._event_key
+
+    def learn(self, patterns, agents) -> None:
+        """The names the patterns and the match use: any other value is opaque to matching."""
+        words = set(self.constants) | self.roles | set(self._members) | set(self.society.outside) | set(agents)
+        for p in patterns:
+            for node in [p.actor, *p.args, *(v for _, v in p.conditions)]:
+                if node is not None and not isinstance(node, (str, bool)):
+                    words |= {n.text for n in lang.walk(node) if isinstance(n, (lang.Name, lang.Str))}
+                elif isinstance(node, str):
+                    words.add(node)
+        self._words = frozenset(words)
+
+    def _opaque(self, value) -> bool:
+        return self._words is not None and isinstance(value, str) and value not in self._words and "\x00" not in value
+
+    def _abstract(self, event) -> None:
+        forward: dict[str, str] = {}
+        compound = [v for v in event.args.values() if isinstance(v, str) and "(" in v]
+        items = []
+        for k, v in event.args.items():
+            plain = v[1:-1] if isinstance(v, str) and len(v) > 1 and v[0] == "'" == v[-1] and "'" not in v[1:-1] else v
+            if self._opaque(plain) and "(" not in plain and not any(plain in c for c in compound):
+                token = forward.setdefault(plain, f"\x00{len(forward)}")
+                v = token if plain is v else f"'{token}'"
+            items.append((k, v))
+        self._forward = forward
+        self._back = {t: v for v, t in forward.items()}
+        self._abstract_key = self._shapes.setdefault(("abstract", event.actor, event.act, tuple(items)), len(self._shapes))
 
     def _match(self, pattern: ActPattern, event, roles: Mapping[str, str], bindings: Mapping[str, str],
                variables: frozenset[str], domains: Mapping[str, frozenset[str]] | None = None) -> dict | None:

@@ -71,9 +71,11 @@ class SceneBook:
         self.instances: list[SceneInstance] = []
         self._index: dict[str, dict[str, list[tuple[SceneRule, int, int]]]] = defaultdict(dict)
         self._requirements: dict[tuple[str, str], object] = {}
+        self._after: dict[tuple[str, str], frozenset[str]] = {}  # the landmarks a landmark must come before
         for scene in rules.scenes:
             for li, lm in enumerate(scene.landmarks):
                 self._requirements[scene.id, lm.id] = pat.requirement(scene.pattern, lm.id)
+                self._after[scene.id, lm.id] = frozenset(r for r, earlier in scene.before.items() if lm.id in earlier)
                 for ci, p in enumerate(lm.patterns):
                     self._index[p.act].setdefault(scene.id, []).append((scene, li, ci))
         self._open: dict[str, list[SceneInstance]] = defaultdict(list)
@@ -123,7 +125,7 @@ class SceneBook:
             state = inst.landmarks[lm.id]
             if state.reached_at is not None or state.conjuncts[ci] is not None:
                 continue  # done already: a repeat is another occurrence
-            if any(lm.id in scene.before.get(r, ()) for r in inst.reached_now):
+            if inst.reached_now and not self._after[scene.id, lm.id].isdisjoint(inst.reached_now):
                 continue  # a step cannot come after one it precedes: this is another occurrence
             bindings = self.matcher.match(lm.patterns[ci], event, roles, inst.current(), scene.variables, scene.domains)
             if bindings is None:
