@@ -13,11 +13,12 @@ Run: `make bench` or `.venv/bin/python bench/monitor.py [--events N]`.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import statistics
 import sys
 import time
 
-from webapp.monitor.fold import EventView, Monitor, fold
+from webapp.monitor.fold import EventView, Monitor, fold, long_lived
 from webapp.monitor.synthetic import AGENTS, CONTRACTS, events
 from webapp.society.spec import load_society
 
@@ -75,19 +76,26 @@ def main() -> int:
     stream = events(args.events + args.appends)
     base, extra = stream[: args.events], stream[args.events:]
 
-    monitor = Monitor(society, CONTRACTS, AGENTS)
     window = min(10_000, len(base) // 2)
-    start = time.perf_counter()
-    for e in base[:window]:
-        monitor.apply(e)
-    early_s = time.perf_counter() - start
-    for e in base[window:len(base) - window]:
-        monitor.apply(e)
-    late_start = time.perf_counter()
-    for e in base[len(base) - window:]:
-        monitor.apply(e)
-    late_s = time.perf_counter() - late_start
-    fold_s = time.perf_counter() - start
+
+    def timed_fold(paused: bool) -> tuple[Monitor, float, float, float]:
+        monitor = Monitor(society, CONTRACTS, AGENTS)
+        with long_lived() if paused else contextlib.nullcontext():
+            start = time.perf_counter()
+            for e in base[:window]:
+                monitor.apply(e)
+            early_s = time.perf_counter() - start
+            for e in base[window:len(base) - window]:
+                monitor.apply(e)
+            late_start = time.perf_counter()
+            for e in base[len(base) - window:]:
+                monitor.apply(e)
+            late_s = time.perf_counter() - late_start
+            return monitor, time.perf_counter() - start, early_s, late_s
+
+    # As the server replays a match (the collector paused, webapp.monitor.fold.long_lived), and plainly beside it.
+    _, plain_s, plain_early, plain_late = timed_fold(paused=False)
+    monitor, fold_s, early_s, late_s = timed_fold(paused=True)
 
     start = time.perf_counter()
     for e in extra:
@@ -118,6 +126,8 @@ def main() -> int:
         "events": args.events,
         "fold_events_per_s": args.events / fold_s,
         "event_us": {"first_10k": early_s / window * 1e6, "last_10k": late_s / window * 1e6, "late_vs_early": late_s / early_s},
+        "plain_fold": {"events_per_s": args.events / plain_s, "first_10k_us": plain_early / window * 1e6,
+                       "last_10k_us": plain_late / window * 1e6, "late_vs_early": plain_late / plain_early},
         "append_one_ms": append_each * 1000,
         "refold_ms": refold * 1000,
         "append_vs_refold": append_each / refold,
@@ -134,7 +144,10 @@ def main() -> int:
         "goals": {"fold_events_per_s": 100_000, "late_vs_early": 1.3, "state_at_t_median_ms": 10},
     }
     write_result("monitor", result)
-    print(f"fold: {result['fold_events_per_s']:,.0f} events/s over {args.events:,} events (goal 100,000)")
+    print(f"fold: {result['fold_events_per_s']:,.0f} events/s over {args.events:,} events (goal 100,000), as the server replays")
+    plain = result["plain_fold"]
+    print(f"  plain, the collector running: {plain['events_per_s']:,.0f} events/s; {plain['first_10k_us']:.1f} us early, "
+          f"{plain['last_10k_us']:.1f} us late (late/early = {plain['late_vs_early']:.2f})")
     cost = result["event_us"]
     print(f"cost of an event: {cost['first_10k']:.1f} us over the first {window:,}, {cost['last_10k']:.1f} us over the last {window:,} "
           f"(late/early = {cost['late_vs_early']:.2f}, goal at most 1.3)")

@@ -11,7 +11,9 @@ depends on the events up to t only. The answer is a typed `state.MatchState`.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+import gc
+from collections.abc import Iterable, Iterator, Mapping
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 from webapp.monitor import state as out
@@ -146,9 +148,26 @@ def replay_order(events: Iterable[EventView]) -> list[EventView]:
     return [e for e in sorted(events, key=lambda e: (e.t, e.seq)) if e.seq not in corrected]
 
 
+@contextmanager
+def long_lived() -> Iterator[None]:
+    """A replay builds hundreds of thousands of records that live as long as the match: the cyclic collector
+    would scan them again and again (its passes grow with the heap, so late events would cost more than early
+    ones). It pauses during the replay, and what the replay built is moved out of its sight afterwards; the
+    records hold no reference cycles, so they are freed by reference counting when the monitor goes."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        gc.freeze()
+        if enabled:
+            gc.enable()
+
+
 def fold(society: Society, contracts: Mapping[str, str], agents: Mapping[str, str], events: Iterable[EventView]) -> Monitor:
     """The monitor after all events, replayed in match-time order; corrected events are replaced."""
     monitor = Monitor(society, contracts, agents)
-    for e in replay_order(events):
-        monitor.apply(e)
+    with long_lived():
+        for e in replay_order(events):
+            monitor.apply(e)
     return monitor

@@ -13,7 +13,7 @@ from sqlmodel import Session, col, select
 
 from webapp.contracts import store as contracts
 from webapp.models import Event, Match
-from webapp.monitor.fold import EventView, Monitor, replay_order
+from webapp.monitor.fold import EventView, Monitor, long_lived, replay_order
 from webapp.society.spec import load_society
 
 
@@ -59,8 +59,9 @@ class MonitorCache:
         society = load_society(match.rule_set)
         events = list(session.exec(select(Event).where(Event.match_id == match.id).order_by(col(Event.seq))).all())
         monitor = Monitor(society, contracts.initial_map(session, match.id), contracts.agents_of(session, match.id))
-        for e in replay_order(_view(e) for e in events):
-            monitor.apply(e)
+        with long_lived():
+            for e in replay_order(_view(e) for e in events):
+                monitor.apply(e)
         return _Entry(monitor, events[-1].seq if events else 0, max((e.t for e in events), default=0.0), fingerprint)
 
 

@@ -44,6 +44,10 @@ class Instance:
     violated_at: float | None = None  # by an event: the event deadline happened, or the forbidden act
     violated_by: int | None = None
     late_at: float | None = None
+    settled: tuple[float, out.Obligation] | None = None  # its answer from a time on, until it changes again
+
+    def changed(self) -> None:
+        self.settled = None
 
     def violation_time(self) -> float | None:
         if self.violated_at is not None:
@@ -61,16 +65,21 @@ class Instance:
             return "violated"
         return "active"
 
-    def model(self, t: float, matcher: Matcher) -> out.Obligation:
+    def model(self, t: float, matcher: Matcher, texts: dict) -> out.Obligation:
+        if self.settled is not None and t >= self.settled[0]:
+            return self.settled[1]
         if self.texts is None:
-            self.texts = (
-                [lang.semiformal(lang.Done(bound_term(a.actor, self.bindings), _aim_tree(a, self.bindings))) for a in self.rule.aims],
-                [owed_act(matcher, a, self.bindings, self.rule.variables) for a in self.rule.aims],
-                self.trigger if self.trigger is not None else lang.semiformal(bound_term(_trigger_tree(self.rule), self.bindings)),
-            )
+            key = (self.rule.id, self.trigger, tuple(self.bindings.items()))
+            self.texts = texts.get(key)
+            if self.texts is None:
+                self.texts = texts[key] = (
+                    [lang.semiformal(lang.Done(bound_term(a.actor, self.bindings), _aim_tree(a, self.bindings))) for a in self.rule.aims],
+                    [owed_act(matcher, a, self.bindings, self.rule.variables) for a in self.rule.aims],
+                    self.trigger if self.trigger is not None else lang.semiformal(bound_term(_trigger_tree(self.rule), self.bindings)),
+                )
         aims, owed, trigger = self.texts
         status = self.status(t)
-        return out.Obligation(
+        answer = out.Obligation(
             id=self.id, norm=self.rule.id, kind=self.rule.kind, text=self.rule.text, source=self.rule.source,
             bindings=self.bindings, holders=self.holders, trigger_seq=self.trigger_seq, trigger=trigger,
             created_at=self.created_at, deadline=self.deadline, deadline_text=self.rule.deadline_text, status=status,
@@ -82,6 +91,15 @@ class Instance:
             late_fulfilment_at=self.late_at if self.late_at is not None and self.late_at <= t else None,
             remaining=round(self.deadline - t, 3) if status == "active" and self.deadline is not None else None,
         )
+        if status != "active":
+            # closed: the same answer at every later t, until an act changes it (a late fulfilment)
+            times = [self.created_at, *(d[1] for d in self.done if d is not None)]
+            times += [x for x in (self.fulfilled_at, self.violated_at, self.late_at) if x is not None]
+            if status == "violated" and self.violated_at is None and self.deadline is not None:
+                times.append(math.nextafter(self.deadline, math.inf))
+            if t >= max(times):
+                self.settled = (max(times), answer)
+        return answer
 
 
 def bound_term(term, bindings: Mapping[str, str]):
@@ -136,6 +154,7 @@ class NormBook:
         self._violated_timed: Log[Instance] = Log()  # by their time deadline: violated just after it
         self._violated_by_event: Log[Instance] = Log()  # by an act: violated from that act on
         self._active = Spans[Instance]()
+        self._texts: dict[tuple, tuple] = {}  # (norm, trigger, bindings) -> the texts its instances show
 
     # ------------------------------------------------------------------------------------------ folding
 
@@ -178,6 +197,7 @@ class NormBook:
                 if inst.done[i] is None and aim.act == event.act and (id(aim) in fits or id(aim) not in self._planned_aims) and \
                         self.matcher.match(aim, event, roles, inst.bindings, inst.rule.variables, inst.rule.domains) is not None:
                     inst.done[i] = (event.seq, event.t)
+                    inst.changed()
                     progressed = True
             if not progressed:
                 continue
@@ -199,6 +219,7 @@ class NormBook:
             if self.matcher.match(inst.rule.deadline_event, event, roles, inst.bindings, inst.rule.variables) is not None:
                 # the act the aim had to come before: the aim is impossible now, the instance is violated once
                 inst.violated_at, inst.violated_by = event.t, event.seq
+                inst.changed()
                 self._violated_by_event.add(event.t, inst)
                 self._retire(inst, event.t)
 
@@ -301,9 +322,10 @@ class NormBook:
         n_violated = bisect.bisect_left(self._violated_timed.times, t) + self._violated_by_event.count(t) + len(pending)
         counts = {"obligations_active": n_created - n_fulfilled - n_violated, "obligations_violated": n_violated,
                   "obligations_fulfilled": n_fulfilled}
-        violations = [i.model(t, self.matcher) for i in violated]
-        board = out.Obligations(active=[i.model(t, self.matcher) for i in active], violated=violations,
-                                fulfilled=[i.model(t, self.matcher) for i in fulfilled])
+        texts = self._texts
+        violations = [i.model(t, self.matcher, texts) for i in violated]
+        board = out.Obligations(active=[i.model(t, self.matcher, texts) for i in active], violated=violations,
+                                fulfilled=[i.model(t, self.matcher, texts) for i in fulfilled])
         return board, violations, counts
 
 

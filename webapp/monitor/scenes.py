@@ -9,13 +9,14 @@ the pattern is, and is incomplete when the same scene begins again for the same 
 from __future__ import annotations
 
 import bisect
+import math
 from collections import defaultdict
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from webapp.monitor import state as out
 from webapp.monitor.matching import Matcher, parsed
-from webapp.monitor.rules import MonitorRules, SceneRule
+from webapp.monitor.rules import LandmarkRule, MonitorRules, SceneRule
 from webapp.monitor.timeline import Log, Spans
 from webapp.society import language as lang
 from webapp.society import patterns as pat
@@ -39,6 +40,7 @@ class SceneInstance:
     bindings: Log[dict[str, str]]  # the bindings grow as landmarks bind more: kept with their times
     keys: frozenset[str] = frozenset()  # the agents it is bound to now: which events may concern it
     reached_now: set[str] = field(default_factory=set)  # the landmarks reached so far (events come in time order)
+    settled: out.Scene | None = None
     follows: int | None = None
     completed_at: float | None = None
     superseded_at: float | None = None
@@ -47,10 +49,15 @@ class SceneInstance:
         return self.bindings.values[-1]
 
     def model(self, t: float) -> out.Scene:
+        if self.settled is not None and t >= self.started_at and (self.completed_at or self.superseded_at or math.inf) <= t:
+            return self.settled  # complete or begun again: nothing changes it any more
         marks = []
         for lm in self.scene.landmarks:
             s = self.landmarks[lm.id]
             reached = s.reached_at is not None and s.reached_at <= t
+            if not reached and all(c is None or c > t for c in s.conjuncts):
+                marks.append(_pending(lm))  # nothing of it done by t: the same answer for every instance
+                continue
             marks.append(out.Landmark(
                 id=lm.id, label=lm.label, status=("out of order" if s.out_of_order else "reached") if reached else "pending",
                 reached_at=s.reached_at if reached else None,
@@ -58,10 +65,24 @@ class SceneInstance:
                 unobservable=list(lm.unobservable)))
         complete = self.completed_at is not None and self.completed_at <= t
         superseded = self.superseded_at is not None and self.superseded_at <= t
-        return out.Scene(id=self.id, scene=self.scene.id, bindings=self.bindings.at(t) or {}, started_at=self.started_at,
-                         status="complete" if complete else "incomplete" if superseded else "in progress",
-                         completed_at=self.completed_at if complete else None,
-                         out_of_order=any(m.status == "out of order" for m in marks), follows=self.follows, landmarks=marks)
+        answer = out.Scene(id=self.id, scene=self.scene.id, bindings=self.bindings.at(t) or {}, started_at=self.started_at,
+                           status="complete" if complete else "incomplete" if superseded else "in progress",
+                           completed_at=self.completed_at if complete else None,
+                           out_of_order=any(m.status == "out of order" for m in marks), follows=self.follows, landmarks=marks)
+        if complete or superseded:
+            self.settled = answer
+        return answer
+
+
+_PENDING: dict[int, tuple[LandmarkRule, out.Landmark]] = {}
+
+
+def _pending(lm: LandmarkRule) -> out.Landmark:
+    known = _PENDING.get(id(lm))
+    if known is None or known[0] is not lm:
+        known = _PENDING[id(lm)] = (lm, out.Landmark(id=lm.id, label=lm.label, status="pending", reached_at=None, unobservable=list(lm.unobservable),
+                                                     conjuncts=[out.Conjunct(text=p.text, done_at=None) for p in lm.patterns]))
+    return known[1]
 
 
 class SceneBook:

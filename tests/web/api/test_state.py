@@ -47,3 +47,27 @@ def test_coverage_lists_what_is_not_monitored_and_why(client, match):
     assert by_id["N1"]["monitored"] and by_id["coach.norms[2]"]["monitored"]
     assert not by_id["coach.norms[1]"]["monitored"] and "not a recorded act" in by_id["coach.norms[1]"]["why"]
     assert all(i["why"] for i in items if not i["monitored"])
+
+
+def test_the_state_is_a_typed_model_in_the_schema(client, match):
+    """The answer's shape is the OpenAPI schema's MatchState, and every answer validates against it."""
+    from webapp.monitor.state import MatchState
+
+    schema = client.get("/openapi.json").json()
+    answer = schema["paths"]["/api/matches/{match_id}/state"]["get"]["responses"]["200"]["content"]["application/json"]["schema"]
+    assert answer == {"$ref": "#/components/schemas/MatchState"}
+    model = schema["components"]["schemas"]["MatchState"]
+    assert {"clock", "robots", "obligations", "scenes", "counts", "alerts", "requests"} <= set(model["properties"])
+    state = client.get(f"/api/matches/{match['id']}/state").json()
+    assert MatchState.model_validate(state).t == state["t"]
+
+
+def test_a_pickup_decided_later_is_undecided_before_over_http(client, match):
+    mid = match["id"]
+    client.post(f"/api/matches/{mid}/formation", json={"formation": "offensive"})
+    _events(client, mid, (300, "h5", "request", {"receiver": "h1", "content": "pickup(b4)"}),
+            (324, "h1", "decide-request", {"applicant": "h5", "request": "pickup(b4)", "decision": "accept"}))
+    (before,) = client.get(f"/api/matches/{mid}/state?t=321").json()["requests"]
+    assert before["decision"] is None and before["decided_at"] is None
+    (after,) = client.get(f"/api/matches/{mid}/state?t=330").json()["requests"]
+    assert after["decision"] == "accept" and after["decided_at"] == 324
