@@ -192,7 +192,7 @@ def _import_spl_status(args) -> int:
             else:
                 match = store.create_match(session, MatchCreate(
                     name=args.name or f"{path.stem} ({path.parent.name})", competition=args.competition,
-                    home_team=args.home_name, away_team=args.away_name, status=MatchStatus.finished))
+                    home_team=args.home_name, away_team=args.away_name, status=MatchStatus.finished, rule_set=args.rule_set))
 
             def progress(done: int, total: int) -> None:
                 print(f"  {path.name}: {done}/{total} poses ({100 * done // total} %)", flush=True)
@@ -365,6 +365,7 @@ def build_parser() -> argparse.ArgumentParser:
     spl.add_argument("--home-team", type=int, default=5, help="the SPL team number whose robots are b1, b2, ... (default 5, B-Human)")
     spl.add_argument("--home-name", default="B-Human")
     spl.add_argument("--away-name", default="HTWK Robots")
+    spl.add_argument("--rule-set", default="spl-2023", help="the rules the match was played under (default spl-2023: GameController 3's data)")
     spl.set_defaults(func=_import_spl_status)
 
     tracking = imports_sub.add_parser("tracking", help="tracking data kloppy reads (SkillCorner, TRACAB, ...) into a match's poses")

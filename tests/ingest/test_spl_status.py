@@ -45,3 +45,17 @@ def test_the_command_shows_progress(db_url):
     env = {"TOUCHLINE_DATABASE_URL": db_url, "PATH": "/usr/bin:/bin"}
     out = subprocess.run([exe, "import", "spl-status-csv", str(CSV)], capture_output=True, text=True, env=env, check=True).stdout
     assert "(100 %)" in out and "imported 8956 poses" in out
+
+
+def test_an_import_of_2023_data_is_judged_by_the_2023_rules(db_url):
+    """A match the import makes carries the rules of its data's year; hand-made matches keep the thesis's."""
+    from sqlmodel import Session, create_engine, select
+
+    from webapp.models import Match
+
+    exe = str(Path(sys.executable).with_name("touchline"))
+    env = {"TOUCHLINE_DATABASE_URL": db_url, "PATH": "/usr/bin:/bin"}
+    subprocess.run([exe, "import", "spl-status-csv", str(CSV)], capture_output=True, text=True, env=env, check=True)
+    with Session(create_engine(db_url)) as session:
+        (match,) = session.exec(select(Match)).all()
+    assert match.rule_set == "spl-2023"

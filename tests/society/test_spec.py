@@ -14,7 +14,7 @@ def thesis():
 
 
 def test_rule_sets():
-    assert rule_set_names() == ("thesis", "spl-2014")
+    assert rule_set_names() == ("thesis", "spl-2014", "spl-2023")
 
 
 def test_identifiers(thesis):
@@ -113,13 +113,31 @@ def test_spl_2014_overrides_only_the_coach_message_parameters(thesis):
     assert spl.roles.keys() == thesis.roles.keys() and spl.extends == "thesis"
 
 
-def test_a_rule_set_may_override_parameters_only(tmp_path):
+def test_a_derived_rule_set_changes_parameters_removes_and_replaces_only(tmp_path):
     (tmp_path / "thesis.yaml").write_text((SPEC_DIR / "thesis.yaml").read_text())
-    (tmp_path / "odd.yaml").write_text("rule_set: odd\nextends: thesis\nroles: []\nparameters:\n  shoeSize: {value: 3, unit: count, source: x}\n")
+    (tmp_path / "odd.yaml").write_text(
+        "rule_set: odd\nextends: thesis\nroles: []\nparameters:\n  shoeSize: {value: 3, unit: count, source: x}\n"
+        "added_parameters:\n  srpDuration: {value: 3, unit: s, source: x}\n"
+        "removed:\n  - {what: role, id: juggler, why: none}\n  - {what: scene, id: kick-off}\n"
+        "replaced:\n  nowhere: {why: x, with: 1}\n")
     with pytest.raises(SpecError) as info:
         load_path(tmp_path / "odd.yaml")
-    assert any("overrides parameters only; found roles" in p for p in info.value.problems)
-    assert any("overrides parameter shoeSize, which thesis does not define" in p for p in info.value.problems)
+    problems = info.value.problems
+    assert any("replaces whole sections only; found roles" in p for p in problems)
+    assert any("overrides parameter shoeSize, which thesis does not define" in p for p in problems)
+    assert any("adds parameter srpDuration, which thesis defines already" in p for p in problems)
+    assert any("removes role juggler, which thesis does not have" in p for p in problems)
+    assert any("needs what" in p and "kick-off" in p for p in problems)  # a removal without why
+    assert any("replaces nowhere, which thesis does not have" in p for p in problems)
+
+
+def test_spl_2023_takes_the_coach_out_with_everything_formal_that_names_it(thesis):
+    today = load_society("spl-2023")
+    assert set(thesis.roles) - set(today.roles) == {"coach"}
+    assert "message-tactics" not in today.scenes and "kick-off" in today.scenes
+    assert today.formations and all("coach" not in f["contracts"].values() for f in today.formations)
+    assert not [n for n in today.roles["GC-op"].norms if "coach" in n.text]
+    assert {m.id for m in thesis.monitor_norms} - {m.id for m in today.monitor_norms} == {"check-each-message", "drop-failing-message"}
 
 
 def test_norm_library(thesis):

@@ -59,6 +59,10 @@ def agent_with_role(session: Session, match_id: int, role: str, t: float) -> str
 
 def submit(session: Session, society: Society, match: Match, team: TeamSide, text: str, t: float | None,
            source: str = "api", by: str = "") -> CoachMessage:
+    if "coach" not in society.roles or "send-message" not in society.acts:
+        gone = next((d["why"] for d in society.departures if d["what"] == "role" and d["id"] == "coach"), "it has no coach role")
+        raise InputError.at(["path", "match_id"], f"the match is played under {society.rule_set}, which has no coach and no coach "
+                            f"messages: {gone}", "no_coach", status_code=409)
     text = msg_checks.cut_at_nul(text)
     at = contracts.current_time(session, match.id) if t is None else t
     found = msg_checks.check_message(society, text, at, last_passing_interval(session, match.id, team, at))

@@ -32,6 +32,11 @@ def agents_of(session: Session, match_id: int) -> dict[str, str]:
     return {a.key: a.kind.value for a in session.exec(select(Agent).where(Agent.match_id == match_id)).all()}
 
 
+def teams_of(session: Session, match_id: int) -> dict[str, str]:
+    """Agent key -> home or away, for the agents that belong to a team."""
+    return {a.key: a.team.value for a in session.exec(select(Agent).where(Agent.match_id == match_id)).all() if a.team is not None}
+
+
 def initial_contracts(session: Session, match_id: int) -> Sequence[SocialContract]:
     return session.exec(select(SocialContract).where(SocialContract.match_id == match_id).order_by(SocialContract.id)).all()
 

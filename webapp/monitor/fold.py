@@ -43,7 +43,8 @@ class EventView:
 class Monitor:
     """Feed events with `apply`, in match-time order; ask `state(t)`."""
 
-    def __init__(self, society: Society, contracts: Mapping[str, str], agents: Mapping[str, str], rules: MonitorRules | None = None):
+    def __init__(self, society: Society, contracts: Mapping[str, str], agents: Mapping[str, str], rules: MonitorRules | None = None,
+                 teams: Mapping[str, str] | None = None):
         self.society = society
         self.rules = rules or _rules(society)
         self.matcher = Matcher(society)
@@ -58,6 +59,8 @@ class Monitor:
         self.norms = NormBook(self.rules, self.matcher)
         self.scenes = SceneBook(self.rules, self.matcher, self.agents)
         self.game = GameBook(society, self.rules.game, self.agents)
+        self.teams = dict(teams or {})  # robot -> home or away; robots of no team count as the home team's
+        self.game.teams = self.teams
         # The state at a time, for the events applied so far, is one answer: kept until the next event (callers
         # read it and never change it), so many viewers of one match cost one computation.
         self._answers: dict[tuple[float, int], out.MatchState] = {}
@@ -72,6 +75,9 @@ class Monitor:
         if event.act in ROLE_CHANGES:
             self._switch(event)
         self.norms.apply(event, self.roles)
+        if event.act in self.norms.counted_acts:
+            robot = str(event.args.get("robot", ""))
+            self.norms.count(event, self.teams.get(robot, "home"), self.game.clock.values[-1].half)
         self.scenes.apply(event, self.roles)
         self.game.apply(event)
         self.now = max(self.now, event.t)
@@ -164,9 +170,10 @@ def long_lived() -> Iterator[None]:
             gc.enable()
 
 
-def fold(society: Society, contracts: Mapping[str, str], agents: Mapping[str, str], events: Iterable[EventView]) -> Monitor:
+def fold(society: Society, contracts: Mapping[str, str], agents: Mapping[str, str], events: Iterable[EventView],
+         teams: Mapping[str, str] | None = None) -> Monitor:
     """The monitor after all events, replayed in match-time order; corrected events are replaced."""
-    monitor = Monitor(society, contracts, agents)
+    monitor = Monitor(society, contracts, agents, teams=teams)
     with long_lived():
         for e in replay_order(events):
             monitor.apply(e)

@@ -98,13 +98,17 @@ class GameBook:
         self.penalties = Log[PenaltyRecord]()
         self._by_robot: dict[str, Log[PenaltyRecord]] = defaultdict(Log)
         self.player_acts = Log[float]()
+        self.set_plays = Log[tuple[str, str | None, float]]()  # (name, team, ends at)
+        self.teams: Mapping[str, str] = {}  # robot -> team, for the penalties that grow with the team's count
+        self._incremental: dict[str, int] = defaultdict(int)
         self._starts: dict[str, list[Timer]] = defaultdict(list)
         self._stops: dict[str, list[Timer]] = defaultdict(list)
         for timer in society.timers:
             self._starts[timer.start].append(timer)
             self._stops[timer.stop].append(timer)
         selectors = [*rules.half_next, *rules.penalty_start, rules.penalty_warn, rules.penalty_end]
-        self._acts = ({rules.state_act, rules.goal_act, rules.decision_act, rules.request_ask, rules.request_decide, rules.request_apply}
+        self._acts = ({rules.state_act, rules.goal_act, rules.decision_act, rules.request_ask, rules.request_decide, rules.request_apply,
+                       rules.set_play_act}
                       | {s.act for s in selectors if s is not None} | set(self._starts) | set(self._stops))
         self._running: dict[tuple[str, str], TimerRecord] = {}
         self._due: list[tuple[float, int, TimerRecord]] = []  # a heap of running timers by when they fire
@@ -144,6 +148,14 @@ class GameBook:
                 team = getattr(content.args[1], "text", "")
                 log = self.goals.setdefault(team, Log[int]())
                 log.add(event.t, len(log) + 1)
+        if act == rules.set_play_act and rules.set_plays:
+            content = _content(args)
+            if isinstance(content, lang.Atom) and content.pred == rules.set_play_predicate and content.args:
+                name = getattr(content.args[0], "text", "")
+                team = getattr(content.args[1], "text", None) if len(content.args) > 1 else None
+                duration = rules.set_play_duration(name)
+                if duration is not None:
+                    self.set_plays.add(event.t, (name, team, event.t + duration))
         if any(s.matches(act, args) for s in rules.half_next):
             self._half(event.t)
         if act == rules.decision_act:
@@ -183,7 +195,16 @@ class GameBook:
                 return
             timed = rules.timed_penalty(name) if name else (rules.timed[0][1] if rules.timed else None)
             remaining = args.get("remaining")
-            ends = event.t + float(remaining) if isinstance(remaining, (int, float)) else (event.t + timed.duration if timed else None)
+            if isinstance(remaining, (int, float)):
+                ends = event.t + float(remaining)  # the GameController's own count
+            elif timed is not None:
+                # incremental penalties grow by the increment for each earlier one of the robot's team (GC 3)
+                team = self.teams.get(robot, robot)
+                ends = event.t + timed.duration + timed.increment * self._incremental[team]
+                if timed.increment:
+                    self._incremental[team] += 1
+            else:
+                ends = None
             names = Log[str]()
             names.add(event.t, str(name or (rules.timed[0][0] if rules.timed and timed else "")))
             rec = PenaltyRecord(robot, names, event.t, ends, event.t + timed.warning if timed and timed.warning is not None else None, act)
@@ -248,8 +269,12 @@ class GameBook:
     def clock_at(self, t: float) -> out.Clock:
         entry = self.clock.at(t)
         played = self._played(entry, t)
-        return out.Clock(half=entry.half, phase=entry.phase, running=entry.phase in self.rules.running, played=round(played, 3),
-                         remaining=round(max(0.0, self.rules.half_duration - played), 3))
+        clock = out.Clock(half=entry.half, phase=entry.phase, running=entry.phase in self.rules.running, played=round(played, 3),
+                          remaining=round(max(0.0, self.rules.half_duration - played), 3))
+        play = self.set_plays.at(t)
+        if play is not None and t < play[2]:
+            clock.set_play, clock.set_play_team, clock.set_play_remaining = play[0], play[1], round(play[2] - t, 3)
+        return clock
 
     def score_at(self, t: float) -> dict[str, int]:
         return {team: n for team, log in self.goals.items() if (n := log.count(t))}

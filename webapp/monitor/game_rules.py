@@ -54,6 +54,12 @@ class GameRules:
     request_apply: str | None
     stuck_after: float | None
     stuck_by: str
+    set_play_act: str | None = None
+    set_play_predicate: str = "setPlay"
+    set_plays: tuple[tuple[str, float], ...] = ()  # name -> how long it lasts
+
+    def set_play_duration(self, name: str) -> float | None:
+        return next((d for n, d in self.set_plays if n == name), None)
 
     def timed_penalty(self, penalty: str | None) -> TimedPenalty | None:
         return next((p for name, p in self.timed if name == penalty), None)
@@ -117,6 +123,9 @@ def compile_game(society: Society) -> GameRules:
                                               str(entry.get("source", "")))))
     requests = raw.get("requests", {}) or {}
     stuck = raw.get("stuck", {}) or {}
+    plays = raw.get("set_plays", {}) or {}
+    set_plays = tuple((str(n), d) for n, v in (plays.get("durations", {}) or {}).items()
+                      if (d := seconds(v, f"set_plays.durations.{n}")) is not None)
     rules = GameRules(
         state_act=act(states.get("act", "inform"), "states.act") or "inform",
         state_receivers=frozenset(map(str, states.get("receivers", []) or [])),
@@ -140,6 +149,9 @@ def compile_game(society: Society) -> GameRules:
         request_apply=act(requests.get("apply"), "requests.apply"),
         stuck_after=seconds(stuck.get("after"), "stuck.after", False),
         stuck_by=str(stuck.get("by", "robot")),
+        set_play_act=act(plays.get("act"), "set_plays.act") if plays else None,
+        set_play_predicate=str(plays.get("predicate", "setPlay")),
+        set_plays=set_plays,
     )
     if problems:
         raise SpecError(problems)

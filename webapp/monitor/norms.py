@@ -155,6 +155,11 @@ class NormBook:
         self._violated_by_event: Log[Instance] = Log()  # by an act: violated from that act on
         self._active = Spans[Instance]()
         self._texts: dict[tuple, tuple] = {}  # (norm, trigger, bindings) -> the texts its instances show
+        self._counts: dict[str, list] = defaultdict(list)
+        for count in rules.counts:
+            self._counts[count.act].append(count)
+        self._counted: dict[tuple, int] = {}
+        self.counted_acts = frozenset(self._counts)
 
     # ------------------------------------------------------------------------------------------ folding
 
@@ -258,6 +263,33 @@ class NormBook:
                 inst.violated_at, inst.violated_by, inst.closing_seq = event.t, event.seq, event.seq
                 self._violated_by_event.add(event.t, inst)
 
+    def count(self, event, team: str, half: int) -> None:
+        """A decision of a counted violation: at an escalating count of the team (in the half) the decision must
+        name the escalated sanction; it fulfils the count's instance, or violates it, at once."""
+        for rule in self._counts.get(event.act, ()):
+            if event.args.get("violation") != rule.violation:
+                continue
+            key = (rule.id, team, half if rule.per_half else 0)
+            n = self._counted[key] = self._counted.get(key, 0) + 1
+            if not rule.escalates(n):
+                continue
+            robot = str(event.args.get("robot", ""))
+            aim = ActPattern(lang.Name("h-ref"), rule.act, (lang.Name(robot), lang.Name(rule.violation), lang.Name(rule.escalated)), (),
+                             f"DONE(h-ref, {rule.act}({robot}, {rule.violation}, {rule.escalated}))")
+            text = (f"IF DONE(h-ref, {rule.act}(B, {rule.violation}, P)) AND count({rule.violation}, team(B)"
+                    f"{', half' if rule.per_half else ''}) = {n} THEN OBLIGED(h-ref, {rule.act}(B, {rule.violation}, {rule.escalated}))")
+            norm = Rule(rule.id, "obligation", text, rule.source, lang.Name("h-ref"), None, (aim,), None, None, "", frozenset(), ())
+            inst = self._new(f"{rule.id}@{event.seq}", norm, {"B": robot, "count": str(n)}, [event.actor], event.seq,
+                             f"{event_text(event)}: the {_ordinal(n)} {rule.violation} of {team}" + (f" in half {half}" if rule.per_half else ""),
+                             event.t, None)
+            inst.done = [(event.seq, event.t) if event.args.get("penalty") == rule.escalated else None]
+            if inst.done[0] is not None:
+                inst.fulfilled_at, inst.closing_seq = event.t, event.seq
+                self._fulfilled.add(event.t, inst)
+            else:
+                inst.violated_at, inst.violated_by = event.t, event.seq
+                self._violated_by_event.add(event.t, inst)
+
     def fire_timer(self, timer, robot: str, started_at: float, start_seq: int, roles: Mapping[str, str]) -> None:
         """A robot condition lasted past its bound: the head referee owes the penalty the norm library names."""
         inst = self.timer_instance(timer, robot, started_at, start_seq, roles)
@@ -327,6 +359,10 @@ class NormBook:
         board = out.Obligations(active=[i.model(t, self.matcher, texts) for i in active], violated=violations,
                                 fulfilled=[i.model(t, self.matcher, texts) for i in fulfilled])
         return board, violations, counts
+
+
+def _ordinal(n: int) -> str:
+    return f"{n}{'th' if 10 <= n % 100 <= 20 else {1: 'st', 2: 'nd', 3: 'rd'}.get(n % 10, 'th')}"
 
 
 def _trigger_tree(rule: Rule):

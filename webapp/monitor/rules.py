@@ -60,6 +60,46 @@ class SceneRule:
     before: dict  # landmark -> every landmark the pattern puts before it
 
 
+@dataclass(frozen=True)
+class CountRule:
+    """A violation whose sanction escalates with the team's count of it (Appendix D, Pushing): the decision at
+    an escalating count must name the escalated sanction."""
+
+    id: str
+    violation: str
+    act: str
+    free: int
+    every: int
+    up_to: int | None
+    per_half: bool
+    escalated: str
+    text: str
+    source: str
+
+    def escalates(self, n: int) -> bool:
+        return n >= self.free and (n - self.free) % self.every == 0 and (self.up_to is None or n <= self.up_to)
+
+
+def compile_counts(society: Society) -> tuple[list[CountRule], list[dict]]:
+    rules, coverage = [], []
+    for v in society.violations:
+        raw = v.count_rule
+        if not raw:
+            continue
+        ident = f"{v.key}.count"
+        if "every" not in raw:
+            coverage.append({"id": ident, "text": str(raw.get("text", "")), "source": "Appendix D", "monitored": False,
+                             "why": "the count does not say what it changes"})
+            continue
+        free = raw.get("free")
+        free = society.parameters[str(free).lstrip("$")].value if isinstance(free, str) else free
+        rules.append(CountRule(ident, v.id, str(raw.get("act", "decide-penalty")), int(free), int(raw["every"]),
+                               int(raw["up_to"]) if raw.get("up_to") is not None else None, str(raw.get("per", "")) == "half",
+                               str(raw["escalated"]), str(raw.get("text", "")), f"Appendix D, {v.id}"))
+        coverage.append({"id": ident, "text": str(raw.get("text", "")), "source": f"Appendix D, {v.id}", "monitored": True, "why": ""})
+    return rules, coverage
+
+
 @dataclass
 class MonitorRules:
     """The spec as the monitor reads it: the norms it checks, the scenes it follows, the game's rules."""
@@ -69,6 +109,7 @@ class MonitorRules:
     coverage: list[dict] = field(default_factory=list)
     permissions: list[dict] = field(default_factory=list)
     game: GameRules | None = None
+    counts: list[CountRule] = field(default_factory=list)
 
 
 def _norm_sources(society: Society):
@@ -237,4 +278,6 @@ def compile_society(society: Society) -> MonitorRules:
         out.permissions += permissions
     out.scenes, scene_coverage = compile_scenes(society)
     out.coverage += scene_coverage
+    out.counts, count_coverage = compile_counts(society)
+    out.coverage += count_coverage
     return out

@@ -15,6 +15,9 @@ class Clock(BaseModel):
     running: bool = Field(description="whether the half's clock runs in this state")
     played: float = Field(description="seconds of the half played")
     remaining: float = Field(description="seconds of the half left")
+    set_play: str | None = Field(None, description="the set play under way at t (kickIn, goalKick, ...), where the rule set has them")
+    set_play_team: str | None = None
+    set_play_remaining: float | None = None
 
 
 class OwedAct(BaseModel):

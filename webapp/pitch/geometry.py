@@ -75,8 +75,9 @@ def field_lines(p: dict[str, float]) -> np.ndarray:
     for s in (-1, 1):
         segs += [((s * L, -pa_w), (s * (L - pa_l), -pa_w)), ((s * (L - pa_l), -pa_w), (s * (L - pa_l), pa_w)),
                  ((s * (L - pa_l), pa_w), (s * L, pa_w))]
-        segs += [((s * L, -ga_w), (s * (L - ga_l), -ga_w)), ((s * (L - ga_l), -ga_w), (s * (L - ga_l), ga_w)),
-                 ((s * (L - ga_l), ga_w), (s * L, ga_w))]
+        if ga_l > 0 and ga_w > 0:  # the 2014 field had one box, no goal area
+            segs += [((s * L, -ga_w), (s * (L - ga_l), -ga_w)), ((s * (L - ga_l), -ga_w), (s * (L - ga_l), ga_w)),
+                     ((s * (L - ga_l), ga_w), (s * L, ga_w))]
     out = [[(a[0], a[1], 0.002), (b[0], b[1], 0.002)] for a, b in segs]
     ring = circle(p["centreCircleDiameter"] * MM / 2) + [0, 0, 0.002]
     out += [[tuple(a), tuple(b)] for a, b in zip(ring[:-1], ring[1:])]

@@ -13,10 +13,11 @@ from pathlib import Path
 from typing import Any
 
 from webapp.society import SPEC_DIR
+from webapp.society.derive import derive
 from webapp.society import language as lang
 from webapp.society.source import Located, load_yaml
 
-EXTENDABLE = {"rule_set", "extends", "title", "description", "source", "parameters"}
+EXTENDABLE = {"rule_set", "extends", "title", "description", "source", "parameters", "added_parameters", "removed", "replaced"}
 
 
 class SpecError(ValueError):
@@ -278,6 +279,7 @@ class Society:
     timers: tuple[Timer, ...] = ()
     gamecontroller: dict = field(default_factory=dict)  # how control data becomes acts (webapp.gamecontroller.mapping)
     game: dict = field(default_factory=dict)  # how acts change the game's state (webapp.monitor.rules.compile_game)
+    departures: list[dict] = field(default_factory=list)  # what a derived rule set took out of its base, and why
     texts: list[Text] = field(default_factory=list)
     duplicates: dict[str, list[str]] = field(default_factory=dict)
 
@@ -415,21 +417,17 @@ def load_path(path: Path) -> Society:
     if base_name:
         extra = set(map(str, data)) - EXTENDABLE
         if extra:
-            problems.append(f"{path.name}: a rule set that extends another overrides parameters only; found {', '.join(sorted(extra))}")
+            problems.append(f"{path.name}: a rule set that extends another changes parameters, removes what no longer holds "
+                            f"and replaces whole sections only; found {', '.join(sorted(extra))}")
         base_path = path.with_name(f"{base_name}.yaml")
         if not base_path.exists():
             raise SpecError([f"{path.name}: extends unknown rule set '{base_name}'"])
-        base = load_yaml(base_path)
-        base_params = base.get("parameters", {})
-        for name in data.get("parameters", {}) or {}:
-            if name not in base_params:
-                problems.append(f"{where(name) or path.name}: overrides parameter {name}, which {base_name} does not define")
-        merged = dict(base)
-        merged.update({k: v for k, v in data.items() if k != "parameters"})
-        merged["parameters"] = {**base_params, **(data.get("parameters") or {})}
-        data = merged
+        data, departures = derive(load_yaml(base_path), data, problems, path.name)
+    else:
+        departures = []
     society = _build(data, path.name, problems)
     society.extends = str(base_name) if base_name else None
+    society.departures = departures
     return society
 
 

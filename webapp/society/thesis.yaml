@@ -34,14 +34,14 @@ parameters:
   pushingFreeCount: {value: 4, unit: count, source: "Appendix D, Pushing: countPerGameHalf <= 4"}
   applyDeadline: {value: 10, unit: s, source: "Touchline: the thesis bounds no apply-penalty obligation; 10 s keeps the 45 s removal (Table C.8) meaningful"}
   halfDuration: {value: 600, unit: s, source: "SPL rulebook: two halves of 10 minutes (the thesis's ClockState names half-game and end-game)"}
-  fieldLength: {value: 9000, unit: mm, source: "SPL rulebook field (9 x 6 m); the match data's field"}
+  fieldLength: {value: 9000, unit: mm, source: "SPL rulebook field (9 x 6 m, since 2013)"}
   fieldWidth: {value: 6000, unit: mm, source: "SPL rulebook field (9 x 6 m)"}
   lineWidth: {value: 50, unit: mm, source: "SPL rulebook field"}
   centreCircleDiameter: {value: 1500, unit: mm, source: "SPL rulebook field"}
-  penaltyAreaLength: {value: 1650, unit: mm, source: "SPL rulebook field"}
-  penaltyAreaWidth: {value: 4000, unit: mm, source: "SPL rulebook field"}
-  goalAreaLength: {value: 600, unit: mm, source: "SPL rulebook field"}
-  goalAreaWidth: {value: 2200, unit: mm, source: "SPL rulebook field"}
+  penaltyAreaLength: {value: 600, unit: mm, source: "SPL rulebook 2014 field: one box, the 'penalty area' of 600 x 2,200 mm"}
+  penaltyAreaWidth: {value: 2200, unit: mm, source: "SPL rulebook 2014 field: one box, the 'penalty area' of 600 x 2,200 mm"}
+  goalAreaLength: {value: 0, unit: mm, source: "SPL rulebook 2014 field: no goal area (it came with the field of 2020)"}
+  goalAreaWidth: {value: 0, unit: mm, source: "SPL rulebook 2014 field: no goal area (it came with the field of 2020)"}
   penaltyMarkDistance: {value: 1300, unit: mm, source: "SPL rulebook field: from the goal line"}
   goalWidth: {value: 1500, unit: mm, source: "SPL rulebook field"}
   goalHeight: {value: 800, unit: mm, source: "SPL rulebook field"}
@@ -712,9 +712,9 @@ scenes:
     results:
       - {id: r1, text: "forall s in {Players, Opponents}: DONE(GC-op, inform(GC-op, s, 'playing'))"}
     landmarks:
-      - {id: l1, label: "λ1", text: "DONE(GC-op, inform(GC-op, p, 'ready')) AND DONE(p, walk(p, legalPos(p, ownHalf, <= $kickoffReadyMax)))"}
-      - {id: l2, label: "λ2", text: "DONE(GC-op, inform(GC-op, p, 'set')) AND DONE(p, NOT walk(p, pos)) AND DONE(a-ref, place(a-ref, ball, center))"}
-      - {id: l3, label: "λ3", text: "DONE(h-ref, inform(h-ref, society, gameSituation(KickOff))) AND DONE(GC-op, inform(GC-op, p, 'playing'))"}
+      - {id: l1, label: "λ1", text: "DONE(GC-op, inform(GC-op, s, 'ready')) AND DONE(s, walk(s, legalPos(s, ownHalf, <= $kickoffReadyMax)))"}
+      - {id: l2, label: "λ2", text: "DONE(GC-op, inform(GC-op, s, 'set')) AND DONE(s, NOT walk(s, pos)) AND DONE(a-ref, place(a-ref, ball, center))"}
+      - {id: l3, label: "λ3", text: "DONE(h-ref, inform(h-ref, society, gameSituation(KickOff))) AND DONE(GC-op, inform(GC-op, s, 'playing'))"}
     pattern: "l1 BEFORE l2 BEFORE l3"
     norms:
       - "OBLIGED(GC-op, inform(GC-op, Robots, RobotState))"
@@ -875,7 +875,7 @@ norm_library:
       norm: "forall a in Attackers: IF DONE(a, in(ball, oppGoalArea)) AND (DONE(a, touches(a, {hand, arm}, ball)) OR gameSituation(KickOff)) THEN OBLIGED(h-ref, NOT counts(goal, GameSituation) AND inform(h-ref, society, 'notGoalScored'))"
       note: "A goal does not count when the ball was touched with hand or arm, or in the kick-off scene."
     - id: GameStuck
-      norm: "forall p in Players: IF NOT DONE(p, game-changed('playing', > $gameStuck)) THEN OBLIGED(h-ref, [decide-penalty(h-ref, nearest-to-ball(Players), standardRemovalPenalty)] OR [decide-stoppage(globalGameStuck, begin) AND gameSituation(kickOff, team(half-with-ball))])"
+      norm: "forall p in Players: IF NOT DONE(p, game-changed('playing', > $gameStuck)) THEN OBLIGED(h-ref, [decide-penalty(h-ref, nearest-to-ball(Players), Inactive, standardRemovalPenalty)] OR [decide-stoppage(globalGameStuck, begin) AND gameSituation(KickOff, team(half-with-ball))])"
       note: "team(half-with-ball): the team defending the half the ball is on at the decision kicks off."
   violations:
     - id: Locomotion
@@ -894,7 +894,9 @@ norm_library:
     - id: Pushing
       sanction: standardRemovalPenalty
       norm: "exists g in Goalkeepers: forall p in Players: forall o in Opponents: IF DONE(p, forceful-contact(p, o)) AND NOT (stationary(p) OR kicking(p) OR getting-up(p) OR chases(p, ball) OR is-stuck(ball, between(p, o))) AND NOT (p = g AND looking-at(p, ball) AND in(p, ownPenaltyArea)) THEN OBLIGED(h-ref, decide-penalty(p, Pushing, standardRemovalPenalty))"
-      count_rule: {free: $pushingFreeCount, text: "countPerGameHalf <= 4 OR 4 + 2 * count", note: "as printed in Appendix D; the thesis does not spell out what the count changes"}
+      count_rule: {act: decide-penalty, free: $pushingFreeCount, every: 2, up_to: 12, per: half, escalated: disqualification,
+                   text: "countPerGameHalf <= 4 OR 4 + 2 * count",
+                   note: "Appendix D's count: the team's 4th, 6th, ... push in a half escalates, as the 2014 GameController ejected the robot whose push was the team's 4th, 6th, 8th, 10th or 12th; the monitor judges the h-ref's decision against it"}
     - id: ArmPlay
       sanction: standardRemovalPenalty
       norm: "forall p in Players: IF DONE(p, touches(p, {arm, hand}, ball)) OR (p = goalkeeper AND NOT in(p, ownPenaltyArea) AND DONE(p, touches(p, {arm, hand}, ball))) THEN OBLIGED(h-ref, decide-penalty(p, ArmPlay, standardRemovalPenalty))"
@@ -1178,11 +1180,28 @@ errata:
     thesis: "count-aloud(last-5sec, {half-game, end-game})"
     spec: "count-aloud(last($countAloudLast), {half-game, end-game})"
     why: "The number becomes a rule-set parameter."
+  - where: "Table C.7, landmarks λ1-λ3"
+    line: 1680
+    thesis: "inform(GC-op, p, 'ready') AND DONE(p, walk(p, legalPos(p, ownHalf, ≤ 45 sec)))"
+    spec: "inform(GC-op, s, 'ready') AND DONE(s, walk(s, legalPos(s, ownHalf, <= $kickoffReadyMax)))"
+    why: "The scene binds s (forall s in {Players, Opponents}); p is unbound: the slip fixed in Jamming and Pushing, fixed here too."
+  - where: "Appendix D, GameStuck"
+    line: 1778
+    thesis: "decide-penalty(h-ref, Player(nearest-to-ball), SRP) ... gameSituation(kickOff, team(half-with-ball))"
+    spec: "decide-penalty(h-ref, nearest-to-ball(Players), Inactive, standardRemovalPenalty) ... gameSituation(KickOff, team(half-with-ball))"
+    why: "The two corrections made in C.7 (KickOff is the GameSituation's name) and C.8 (decide-penalty names the violation) made here too; a stuck robot is penalised as inactive, as the GameController's penalty 4 (inactive player: fallen, inactive, local game stuck) does."
+  - where: "Table B.5, the h-tm's norms"
+    line: 1395
+    thesis: "THEN PERMITTED(h-tm, request(h-tm, h-ref, TimeOut), t)"
+    spec: "THEN PERMITTED(h-tm, request(h-tm, h-ref, TimeOut))"
+    why: "The norm language's PERMITTED takes a holder and a form; the t is the time of the stoppage, which the condition DONE(h-ref, decide-stoppage(Stoppage, begin)) already fixes."
   - where: "Appendix D, Jamming"
+    line: 1794
     thesis: "D_r[...] and LEDcolor(r, 'orange')"
     spec: "DONE(b, ...) and LEDcolor(b, 'orange')"
     why: "The quantifier binds b; r is unbound."
   - where: "Appendix D, Pushing"
+    line: 1802
     thesis: "forceful-contact(p, y) ... is-stuck(ball, between(p, y))"
     spec: "forceful-contact(p, o) ... is-stuck(ball, between(p, o))"
     why: "The quantifier binds o in Opponents; y is unbound."

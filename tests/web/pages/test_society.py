@@ -11,7 +11,7 @@ PAGES = ["/society", "/society/roles", "/society/groups", "/society/dependencies
 
 
 @pytest.mark.parametrize("path", PAGES)
-@pytest.mark.parametrize("rule_set", ["thesis", "spl-2014"])
+@pytest.mark.parametrize("rule_set", ["thesis", "spl-2014", "spl-2023"])
 def test_every_page_renders(client, path, rule_set):
     r = client.get(f"{path}?rule_set={rule_set}")
     assert r.status_code == 200 and "<html" in r.text and f'?rule_set={rule_set}" aria-current' in r.text
@@ -60,3 +60,14 @@ def test_unknown_role_scene_and_rule_set_are_404_pages(client):
 def test_parameters_page_marks_what_a_rule_set_overrides(client):
     page = client.get("/society/parameters?rule_set=spl-2014").text
     assert re.search(r'<tr class="created"><td><code>\$msgMaxBytes</code></td><td>40 bytes</td>', page)
+
+
+def test_a_derived_rule_set_lists_what_it_took_out_and_why(client):
+    page = client.get("/society?rule_set=spl-2023").text
+    section = page[page.index('id="departures"'):]
+    assert "Differences from thesis" in section and "role <code>coach</code>" in section and "2018" in section
+    assert "formations[offensive].contracts.b6" in section  # what went with the coach
+    assert "<code>$penaltyIncrement</code></td><td>(new)</td><td>10 s</td>" in section
+    assert "<code>$penaltyAreaLength</code></td><td>600 mm</td><td>1650 mm</td>" in section
+    assert "verification page" in section
+    assert 'id="departures"' not in client.get("/society?rule_set=thesis").text

@@ -46,9 +46,19 @@ def finding_link(society: Society, f: Finding) -> str:
     return ""
 
 
+def parameter_changes(society: Society) -> list[dict]:
+    """The parameters a derived rule set changes or adds, against its base."""
+    if not society.extends:
+        return []
+    base = load_society(society.extends).parameters
+    return [{"name": n, "was": f"{base[n].value} {base[n].unit}" if n in base else "(new)", "now": f"{p.value} {p.unit}", "source": p.source}
+            for n, p in society.parameters.items() if n not in base or base[n].value != p.value or base[n].unit != p.unit]
+
+
 @router.get("")
 def overview(request: Request, rule_set: str = RuleSet):
-    return _page(request, "society/overview.html", _society(rule_set))
+    society = _society(rule_set)
+    return _page(request, "society/overview.html", society, changes=parameter_changes(society))
 
 
 @router.get("/roles")

@@ -1,0 +1,129 @@
+# The SPL as GameController 3 applies it in 2023 (its defaults at the Champions Cup): the thesis's society where it
+# still holds. The coach left the rules in 2018, so its role, its scenes, its messages and the norms about them
+# are removed (and everything formal that names them, listed on the society pages); the penalties are those of
+# the 2023 rules with their durations and increments; set plays have their times; the field is that of 2020 on.
+rule_set: spl-2023
+extends: thesis
+title: "SPL 2023 rules (GameController 3)"
+description: >
+  Today's Standard Platform League: seven robots a side, no coach, team messages within a budget, the 2023
+  penalties (incremental ones grow by 10 s with each further penalty of the team), set plays, the field of 2020.
+source: "RoboCup SPL rules 2023; GameController 3's 2023 defaults (shared/design/gamecontroller.md)"
+
+parameters:
+  penaltyAreaLength: {value: 1650, unit: mm, source: "SPL rules since 2020: penalty area 1,650 x 4,000 mm"}
+  penaltyAreaWidth: {value: 4000, unit: mm, source: "SPL rules since 2020: penalty area 1,650 x 4,000 mm"}
+  goalAreaLength: {value: 600, unit: mm, source: "SPL rules since 2020: goal area 600 x 2,200 mm"}
+  goalAreaWidth: {value: 2200, unit: mm, source: "SPL rules since 2020: goal area 600 x 2,200 mm"}
+  halfTimeBreak: {value: 10, unit: min, source: "GameController 3, 2023: half-time break 600 s"}
+  penaltyShootoutMax: {value: 3, unit: min, source: "GameController 3, 2023: 3 shots a team (then sudden death), 30 s each"}
+  kickoffReadyMax: {value: 45, unit: s, source: "GameController 3, 2023: the ready state lasts 45 s"}
+
+added_parameters:
+  playersPerTeam: {value: 7, unit: count, source: "GameController 3, 2023: 7 players a team (5 in the Challenge Shield)"}
+  penaltyIncrement: {value: 10, unit: s, source: "GameController 3, 2023: each further incremental penalty of the team adds 10 s"}
+  shortPenalty: {value: 15, unit: s, source: "GameController 3, 2023: illegal position in set and motion in set, 15 s"}
+  teamMessageBudget: {value: 1200, unit: count, source: "GameController 3, 2023: 1,200 team messages per team per game"}
+  teamMessageBudgetExtra: {value: 60, unit: count, source: "GameController 3, 2023: 60 more per minute of extra time"}
+  timeoutDuration: {value: 300, unit: s, source: "GameController 3, 2023: one timeout of 300 s per team"}
+  refereeTimeoutDuration: {value: 600, unit: s, source: "GameController 3, 2023: referee timeout 600 s"}
+  mercyRuleGoals: {value: 10, unit: count, source: "GameController 3, 2023: the mercy rule ends the game at a difference of 10 goals"}
+  delayedStateShown: {value: 15, unit: s, source: "GameController 3, 2023: after a goal and after the switch to playing, the players see the previous state for 15 s"}
+  kickOffDuration: {value: 10, unit: s, source: "GameController 3, 2023 set plays: kick-off 10 s (ready 45 s)"}
+  kickInDuration: {value: 30, unit: s, source: "GameController 3, 2023 set plays: kick-in 30 s"}
+  goalKickDuration: {value: 30, unit: s, source: "GameController 3, 2023 set plays: goal kick 30 s"}
+  cornerKickDuration: {value: 30, unit: s, source: "GameController 3, 2023 set plays: corner kick 30 s"}
+  pushingFreeKickDuration: {value: 30, unit: s, source: "GameController 3, 2023 set plays: pushing free kick 30 s"}
+  penaltyKickDuration: {value: 30, unit: s, source: "GameController 3, 2023 set plays: penalty kick 30 s (ready 30 s)"}
+
+removed:
+  - what: role
+    id: coach
+    why: "The coach was removed from the SPL rules in 2018: no robot sits beside the field and no coach message is sent."
+  - what: count-rule
+    id: Pushing
+    why: "The 2023 rules eject no one for repeated pushing: player pushing is an incremental penalty (45 s, 10 s more for each further penalty of the team)."
+  - what: objective
+    id: GC-op.o3
+    why: "The GC-op's objective of handling coach messages: there are none."
+  - what: scene
+    id: message-tactics
+    why: "The coach's scene: there is no coach."
+  - what: scene
+    id: communicate-coach-message
+    why: "Coach messages through the GC-op: there is no coach."
+  - what: monitor-norm
+    id: check-each-message
+    why: "No coach messages to check."
+  - what: monitor-norm
+    id: drop-failing-message
+    why: "No coach messages to drop."
+  - what: violation
+    id: CoachMotion
+    why: "A violation of the coach, who is no longer in the rules."
+  - what: act
+    id: send-message
+    why: "The coach's message to the GC-op; the players' team messages go over the network within a budget instead."
+  - what: act
+    id: decide-tactic
+    why: "The coach's decision."
+  - what: act
+    id: check-coach-message
+    why: "The GC-op no longer checks coach messages."
+  - what: act
+    id: display
+    why: "Coach messages are no longer shown."
+
+replaced:
+  sets.Penalty:
+    why: "The 2023 penalties, as the GameController names them; the thesis's standard removal penalty stays for the norm library's sanctions."
+    with: [standardRemovalPenalty, illegalBallContact, playerPushing, illegalMotionInSet, inactivePlayer, illegalPosition, leavingTheField,
+           requestForPickup, localGameStuck, illegalPositionInSet, playerStance, pickup-removal-noreturn, disqualification]
+  sets.Violations:
+    why: "The thesis's violations less the coach's."
+    with: [Locomotion, BallHolding, Jamming, IllegalDefender, Pushing, ArmPlay, LeavingField, DamagingField, Inactive]
+  game:
+    why: "The 2023 penalties with their durations and increments, and the set plays with their times."
+    with:
+      source: "GameController 3's 2023 defaults (shared/design/gamecontroller.md)"
+      states:
+        act: inform
+        receivers: [Robots, Players]
+        values: [initial, ready, set, playing, finished]
+        initial: initial
+        running: [playing]
+        next_half: {from: finished, to: ready}
+        source: "GameController 3, 2023: initial, ready (45 s), set, playing, finished (standby comes in 2024)"
+      half:
+        next: {act: adjust-clock, args: {state: half-game}}
+        duration: $halfDuration
+        source: "GameController 3, 2023: halves of 600 s"
+      goal: {act: inform, situation: GoalScored, source: "GameController 3: a goal"}
+      decisions: {act: decide-penalty, source: "Table B.7"}
+      set_plays:
+        act: inform
+        predicate: setPlay
+        durations: {kickOff: $kickOffDuration, kickIn: $kickInDuration, goalKick: $goalKickDuration, cornerKick: $cornerKickDuration,
+                    pushingFreeKick: $pushingFreeKickDuration, penaltyKick: $penaltyKickDuration}
+        source: "GameController 3, 2023 set plays: duration each"
+      penalties:
+        start:
+          - {act: apply-penalty, source: "the a-ref removes the robot"}
+          - {act: adjust-clock, args: {state: timed-penalty-started}, source: "the GameController starts the penalty's clock"}
+        warn: {act: adjust-clock, args: {state: timed-penalty-10sec-left}, source: "10 s left"}
+        end: {act: adjust-clock, args: {state: timed-penalty-ended}, source: "the robot may return"}
+        timed:
+          standardRemovalPenalty: {duration: $srpDuration, warning: $srpWarningAt, source: "45 s"}
+          requestForPickup: {duration: $srpDuration, source: "picked up: 45 s"}
+          inactivePlayer: {duration: $srpDuration, source: "fallen or inactive: 45 s"}
+          localGameStuck: {duration: $srpDuration, source: "local game stuck: 45 s"}
+          illegalPositionInSet: {duration: $shortPenalty, source: "illegal position in set: 15 s"}
+          illegalMotionInSet: {duration: $shortPenalty, source: "motion in set: 15 s"}
+          illegalPosition: {duration: $srpDuration, increment: $penaltyIncrement, source: "illegal position: 45 s, +10 s each further of the team"}
+          illegalBallContact: {duration: $srpDuration, increment: $penaltyIncrement, source: "ball holding, arms or hands: 45 s, incremental"}
+          playerStance: {duration: $srpDuration, increment: $penaltyIncrement, source: "player stance: 45 s, incremental"}
+          playerPushing: {duration: $srpDuration, increment: $penaltyIncrement, source: "player pushing: 45 s, incremental"}
+          leavingTheField: {duration: $srpDuration, increment: $penaltyIncrement, source: "leaving the field: 45 s, incremental"}
+        source: "GameController 3, 2023 penalties (\"+\" incremental: each further penalty of the team adds 10 s)"
+      requests: {ask: request, decide: decide-request, apply: apply-request, source: "Tables B.5 to B.7"}
+      stuck: {after: $gameStuck, by: robot, source: "Appendix D, GameStuck"}
