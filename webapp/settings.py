@@ -33,6 +33,9 @@ class Settings(BaseSettings):
     gc_monitor_port: int = Field(default=3636, ge=1, le=65535, description="the GameController's port for monitor requests (GC 3)")
     gc_coach_port: int = Field(default=3839, ge=1, le=65535, description="the GameController's port for coach messages (2014-2017)")
     gc_match: int | None = Field(default=None, description="the match the GameController feeds (default: the newest live match)")
+    gc_open_match: bool = Field(default=True, description="when no match is live and a GameController 3 sends, open a live match for it")
+    gc3_rule_set: str = Field(default="spl-2023", max_length=50,
+                              description="the rules of the matches opened for a GameController 3 (the rules it applies)")
     gc_receive_buffer: int = Field(default=4 << 20, ge=65536, le=1 << 28, description="receive buffer of the bridge's sockets, bytes")
     gc_delivery_seconds: float = Field(default=8.0, gt=0, le=120, description="how long a sent coach message may take to appear in the control data")
     sse_poll_seconds: float = Field(default=0.5, gt=0, description="how often a live stream looks for new rows")

@@ -354,3 +354,22 @@ def test_the_monitor_page_updates_from_packets_alone(field, browser):
     link = page.locator("#gc-link")
     assert "RGme version 9 (2015)" in link.inner_text() and "receiving" in link.inner_text()
     context.close()
+
+
+def test_a_gamecontroller_3_with_no_live_match_opens_one_under_the_2023_rules(field):
+    sides = ({"number": RED}, {"number": BLUE})
+    for n, state in enumerate([1, 1, 3]):
+        field.control(wire.control_18(packet_number=n, state=state, kicking_team=BLUE, secs_remaining=600, teams=sides))
+        time.sleep(0.02)
+    field.settle(lambda: any(m["status"] == "live" for m in field.get("/api/matches")))
+    (match,) = field.get("/api/matches")
+    assert match["rule_set"] == "spl-2023" and match["status"] == "live" and str(BLUE) in match["home_team"]
+    field.settle(lambda: len(field.gc_events(match["id"])) >= 2)
+    assert [e["args"]["content"] for e in field.gc_events(match["id"]) if e["act"] == "inform"][:2] == ["'ready'", "gameSituation(KickOff, home)"]
+    assert field.link()["counts"]["matches opened"] == 1
+
+
+def test_a_2015_gamecontroller_waits_for_a_match_made_by_hand(field):
+    field.packet_9(state=1, kick_off_team=BLUE, teams=teams())
+    field.settle(lambda: field.link()["counts"].get("no match to feed", 0) >= 1)
+    assert field.get("/api/matches") == []

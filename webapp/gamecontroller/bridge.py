@@ -28,11 +28,12 @@ from sqlmodel import Session, col, select
 from webapp import store
 from webapp.coach import udp
 from webapp.coach.store import agent_with_role
+from webapp.contracts.store import assign_role
 from webapp.errors import InputError
 from webapp.gamecontroller import packets as pk
 from webapp.gamecontroller.mapping import TIMEOUT, MappingError, View, mapping_for, robot_key, translate
-from webapp.models import (AgentCreate, CoachMessage, EventCreate, GameControllerLink, GameControllerView, Match, Pose, PoseCreate,
-                           utcnow)
+from webapp.models import (AgentCreate, CoachMessage, EventCreate, GameControllerLink, GameControllerView, Match, MatchCreate,
+                           MatchStatus, Pose, PoseCreate, utcnow)
 from webapp.settings import Settings
 from webapp.society.spec import load_society
 
@@ -337,6 +338,8 @@ class Bridge:
             return
         with Session(self.engine) as session:
             fed = self._fed_match(session)
+            if fed is None and packet.version == pk.VERSION_GC3 and self.settings.gc_open_match and self.settings.gc_match is None:
+                fed = self._open_match(session, packet)
             if fed is None:
                 stats.counts["no match to feed"] += 1
                 return
@@ -412,6 +415,24 @@ class Bridge:
         session.commit()
         self.views[match_id] = new
         self.stats.counts["events recorded"] += len(rows)
+
+    def _open_match(self, session: Session, packet: pk.ControlData) -> tuple[int, str]:
+        """A GameController 3 started and nothing is live: a live match under the rules it applies, with an
+        operator agent enacting the GC-op, so its changes are recorded from the first packet."""
+        by_side = {side: number for number, side in self.sides.items()}
+        rule_set = self.settings.gc3_rule_set
+        match = store.create_match(session, MatchCreate(
+            name=f"GameController 3: team {by_side.get('home')} v team {by_side.get('away')}", competition="",
+            home_team=f"team {by_side.get('home')}", away_team=f"team {by_side.get('away')}", rule_set=rule_set))
+        store.add_agents(session, match, [AgentCreate(key="h1", name="GameController operator")], ("gamecontroller",))
+        assign_role(session, load_society(rule_set), match, "h1", mapping_for(rule_set).actor)
+        match.status = MatchStatus.live  # set up, then started: contracts are made before a match starts
+        session.add(match)
+        session.commit()
+        self.stats.counts["matches opened"] += 1
+        log.info("opened match %s (%s) for the GameController 3 on the field network", match.id, rule_set)
+        self.fed, self.fed_checked = (match.id, rule_set), time.monotonic()
+        return self.fed
 
     def _ensure_robots(self, session: Session, match_id: int, keys) -> None:
         """The GameController is the authority on who plays: a robot it names joins the match's agents."""

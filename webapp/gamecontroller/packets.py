@@ -29,6 +29,7 @@ SIZE_9 = CONTROL_9.size + 2 * TEAM_9_SIZE
 
 # Control data, version 18: header, version u8, packetNumber, playersPerTeam, competitionPhase,
 # competitionType, gamePhase, state, setPlay, firstHalf, kickingTeam, secsRemaining i16, secondaryTime i16.
+VERSION_GC3 = 18  # GameController 3's control data
 CONTROL_18 = struct.Struct("<4sBBBBBBBBBBhh")
 TEAM_18 = struct.Struct("<BBBBBBHH")  # teamNumber, fieldPlayerColour, goalkeeperColour, goalkeeper, score, penaltyShot, singleShots, messageBudget
 ROBOT_18 = ROBOT_9

@@ -127,3 +127,31 @@ replaced:
         source: "GameController 3, 2023 penalties (\"+\" incremental: each further penalty of the team adds 10 s)"
       requests: {ask: request, decide: decide-request, apply: apply-request, source: "Tables B.5 to B.7"}
       stuck: {after: $gameStuck, by: robot, source: "Appendix D, GameStuck"}
+  gamecontroller.penalties:
+    why: "GameController 3 names the 2023 penalties: a packet's penalty becomes the penalty of these rules, so its duration and increment apply."
+    with:
+      9:
+        1: {name: "illegal ball contact", violation: BallHolding, penalty: standardRemovalPenalty}
+        2: {name: "player pushing", violation: Pushing, penalty: standardRemovalPenalty}
+        3: {name: "illegal motion in set", penalty: standardRemovalPenalty}
+        4: {name: "inactive player", violation: Inactive, penalty: standardRemovalPenalty}
+        5: {name: "illegal defender", violation: IllegalDefender, penalty: standardRemovalPenalty}
+        6: {name: "leaving the field", violation: LeavingField, penalty: standardRemovalPenalty}
+        7: {name: "kick-off goal", penalty: standardRemovalPenalty}
+        8: {name: "request for pick-up", penalty: standardRemovalPenalty}
+        14: {name: "substitute", substitute: true}
+        15: {name: "manual", penalty: HrefDecision}
+      18:
+        1: {name: "illegal ball contact", violation: BallHolding, penalty: illegalBallContact}
+        2: {name: "player pushing", violation: Pushing, penalty: playerPushing}
+        3: {name: "illegal motion in set", penalty: illegalMotionInSet}
+        4: {name: "inactive player", violation: Inactive, penalty: inactivePlayer}
+        5: {name: "illegal position", violation: IllegalDefender, penalty: illegalPosition}
+        6: {name: "leaving the field", violation: LeavingField, penalty: leavingTheField}
+        7: {name: "request for pick-up", penalty: requestForPickup}
+        8: {name: "local game stuck", violation: Inactive, penalty: localGameStuck}
+        9: {name: "illegal position in set", penalty: illegalPositionInSet}
+        10: {name: "player stance", penalty: playerStance}
+        11: {name: "illegal motion in standby (2024)", penalty: standardRemovalPenalty}
+        14: {name: "substitute", substitute: true}
+        15: {name: "manual", penalty: HrefDecision}

@@ -13,7 +13,7 @@ def test_verification_json(client):
 
 
 def test_rule_sets(client):
-    assert [r["rule_set"] for r in client.get("/api/society/rule-sets").json()] == ["thesis", "spl-2014"]
+    assert [r["rule_set"] for r in client.get("/api/society/rule-sets").json()] == ["thesis", "spl-2014", "spl-2023"]
 
 
 def test_unknown_rule_set_is_422_naming_the_field(client):
