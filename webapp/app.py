@@ -6,9 +6,10 @@ import logging
 from contextlib import asynccontextmanager
 from urllib.parse import quote
 
+from starlette.exceptions import HTTPException as StarletteHTTPException
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
-from fastapi.responses import JSONResponse, RedirectResponse
+from fastapi.responses import FileResponse, JSONResponse, RedirectResponse
 from fastapi.staticfiles import StaticFiles
 
 from webapp import PROJECT_ROOT
@@ -21,7 +22,7 @@ from webapp.web.body import register_body_schemas
 from webapp.web.deps import render
 from webapp.web.pages import router as pages_router
 from webapp.web.pages.auth import Throttle
-from webapp.web.security import Forbidden, LoginRequired, Unauthorized
+from webapp.web.security import SESSION_COOKIE, Forbidden, LoginRequired, Unauthorized
 from webapp.web.headers import SecurityHeaders
 from webapp.web.limits import RequestLimits
 
@@ -54,7 +55,47 @@ def coach_delivery(app: FastAPI):
 
 
 def _wants_json(request: Request) -> bool:
-    return request.url.path.startswith("/api/")
+    return request.url.path.startswith("/api/") or request.url.path in ("/openapi.json",)
+
+
+def _login_url(request: Request) -> str:
+    """Where a visitor without a valid session goes: the login page, told why and where they were going."""
+    why = "expired" if SESSION_COOKIE in request.cookies else "login"
+    return f"/login?next={quote(request.url.path)}&why={why}"
+
+
+TITLES = {400: "Bad request", 401: "Log in first", 403: "Not allowed", 404: "Not found", 405: "Not allowed here", 409: "Not now",
+          413: "Too large", 415: "Not a form", 422: "Not accepted"}
+
+
+def error_page(request: Request, status: int, problems: list[dict]):
+    """A refusal for a person: the layout's error page, or for htmx a message shown where the action was taken
+    (the page's alert region when the request's own target cannot show it)."""
+    rows = [{"field": _field_name(p.get("loc", [])), "msg": _words(p.get("msg", ""))} for p in problems]
+    title = TITLES.get(status, "Refused")
+    if request.headers.get("HX-Request"):
+        response = render(request, "flash.html", status_code=status, title=title, problems=rows)
+        response.headers["HX-Retarget"] = "#flash"
+        response.headers["HX-Reswap"] = "innerHTML"
+        return response
+    return render(request, "error.html", status_code=status, title=title, problems=rows)
+
+
+def _field_name(loc) -> str:
+    parts = [str(x) for x in loc if x not in ("body", "form", "query", "path")]
+    return ".".join(parts).replace("arg_", "")
+
+
+def _words(msg: str) -> str:
+    """Pydantic's messages, said as a person would read them."""
+    replacements = {"String should have at least 1 character": "cannot be empty",
+                    "Input should be a valid number, unable to parse string as a number": "must be a number",
+                    "Input should be a valid integer, unable to parse string as an integer": "must be a whole number",
+                    "Field required": "is needed"}
+    for old, new in replacements.items():
+        if msg.startswith(old):
+            return new + msg[len(old):]
+    return msg
 
 
 def create_app(settings: Settings | None = None, migrate: bool = True) -> FastAPI:
@@ -106,30 +147,44 @@ def create_app(settings: Settings | None = None, migrate: bool = True) -> FastAP
 
     @app.exception_handler(InputError)
     async def _input_error(request: Request, exc: InputError):
-        return JSONResponse({"detail": exc.problems}, status_code=exc.status_code)
+        if _wants_json(request):
+            return JSONResponse({"detail": exc.problems}, status_code=exc.status_code)
+        return error_page(request, exc.status_code, exc.problems)
 
     @app.exception_handler(NotFound)
     async def _not_found(request: Request, exc: NotFound):
         if _wants_json(request):
             return JSONResponse({"detail": f"{exc.what} not found"}, status_code=404)
+        if request.headers.get("HX-Request"):
+            return error_page(request, 404, [{"loc": [], "msg": f"there is no {exc.what}"}])
         return render(request, "not_found.html", status_code=404, what=exc.what)
+
+    @app.exception_handler(StarletteHTTPException)
+    async def _http_error(request: Request, exc: StarletteHTTPException):
+        if _wants_json(request):
+            return JSONResponse({"detail": exc.detail}, status_code=exc.status_code, headers=getattr(exc, "headers", None))
+        if exc.status_code == 404:
+            return render(request, "not_found.html", status_code=404, what=f"page {request.url.path}")
+        return error_page(request, exc.status_code, [{"loc": [], "msg": str(exc.detail)}])
 
     @app.exception_handler(Unauthorized)
     async def _unauthorized(request: Request, exc: Unauthorized):
         if _wants_json(request):
             return JSONResponse({"detail": exc.reason}, status_code=401, headers={"WWW-Authenticate": "Bearer"})
-        return RedirectResponse(f"/login?next={quote(request.url.path)}", status_code=303)
+        return RedirectResponse(_login_url(request), status_code=303)
 
     @app.exception_handler(LoginRequired)
     async def _login_required(request: Request, exc: LoginRequired):
         if request.method == "GET":
-            return RedirectResponse(f"/login?next={quote(request.url.path)}", status_code=303)
+            return RedirectResponse(_login_url(request), status_code=303)
         return render(request, "not_found.html", status_code=401, what="session: log in first")
 
     @app.exception_handler(Forbidden)
     async def _forbidden(request: Request, exc: Forbidden):
         if _wants_json(request):
             return JSONResponse({"detail": [{"loc": exc.loc, "msg": exc.reason, "type": "forbidden"}]}, status_code=403)
+        if request.headers.get("HX-Request"):
+            return error_page(request, 403, [{"loc": [], "msg": exc.reason}])
         return render(request, "forbidden.html", status_code=403, reason=exc.reason)
 
     @app.exception_handler(RequestValidationError)
@@ -138,7 +193,9 @@ def create_app(settings: Settings | None = None, migrate: bool = True) -> FastAP
             {"loc": list(e.get("loc", ())), "msg": e.get("msg", ""), "type": e.get("type", "value_error")}
             for e in exc.errors()
         ]
-        return JSONResponse({"detail": problems}, status_code=422)
+        if _wants_json(request):
+            return JSONResponse({"detail": problems}, status_code=422)
+        return error_page(request, 422, problems)
 
     app.add_middleware(RequestLimits, max_body_bytes=settings.max_body_bytes)
     app.add_middleware(SecurityHeaders)
@@ -146,6 +203,11 @@ def create_app(settings: Settings | None = None, migrate: bool = True) -> FastAP
     register_body_schemas(app)
     app.include_router(pages_router)
     app.mount("/static", StaticFiles(directory=str(PROJECT_ROOT / "static")), name="static")
+
+    @app.get("/favicon.ico", include_in_schema=False)
+    def favicon():
+        return FileResponse(PROJECT_ROOT / "static" / "favicon.svg", media_type="image/svg+xml",
+                            headers={"Cache-Control": "public, max-age=86400"})
 
     @app.get("/", include_in_schema=False)
     def index():

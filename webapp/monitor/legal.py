@@ -45,6 +45,21 @@ def legal_acts(rule_set: str, role: str | None, owed: list[Obligation]) -> dict:
     their bindings fix), then what its role may do."""
     society = load_society(rule_set)
     acts = acts_of_roles(rule_set).get(role or "", [])
-    suggestions = [{"act": m.act, "obligation": ob, "args": m.args, "text": m.text}
-                   for ob in owed for m in ob.missing if m.act in society.acts]
+    suggestions, seen = [], set()
+    for ob in owed:
+        for m in ob.missing:
+            if m.act not in society.acts or (m.act, tuple(sorted(m.args.items()))) in seen:
+                continue  # one button per act, however many obligations ask for it
+            seen.add((m.act, tuple(sorted(m.args.items()))))
+            needed = [a.name for a in society.acts[m.act].args if not a.optional and a.name not in m.args]
+            choosable = [n for n in needed if m.among.get(n)]
+            if len(needed) == 1 and choosable:
+                # one argument left, a role the norm names: a button for each agent who enacts it
+                arg = needed[0]
+                for agent in m.among[arg]:
+                    args = {**m.args, arg: agent}
+                    shown = ", ".join(args[n] for n in society.acts[m.act].pattern if n in args)
+                    suggestions.append({"act": m.act, "obligation": ob, "args": args, "needs": [], "text": f"{m.act}({shown})"})
+                continue
+            suggestions.append({"act": m.act, "obligation": ob, "args": m.args, "text": m.text, "needs": needed})
     return {"role": role, "acts": [society.acts[a] for a in acts], "owed": suggestions}

@@ -154,6 +154,11 @@ class Matcher:
                 return True
         return False
 
+    def enacting(self, name: str, roles: Mapping[str, str]) -> list[str]:
+        """The agents who enact a role, or a role of a set or group, under the contracts."""
+        wanted = {name} if name in self.roles else self._members.get(name)
+        return sorted((a for a, r in roles.items() if r in wanted), key=_order) if wanted else []
+
     def is_var(self, name: str, variables: frozenset[str]) -> bool:
         if name in variables:
             return name not in self.roles and name not in self._members
@@ -214,7 +219,13 @@ class Matcher:
             if name in self.roles:
                 return text == name or roles.get(text) == name
             if name in self._members:
-                return text == name or roles.get(text) in self._members[name]
+                if text == name:
+                    return True  # the set itself: said to all of them
+                if roles.get(text) not in self._members[name]:
+                    return False
+                # a member where the norm names the set (decide-penalty(Robots, ...)): the norm is about that one,
+                # so the set name binds to it like a variable, and the obligation names the robot, not the set
+                return self._bind(bindings, name, text)
             if self.is_var(name, variables):
                 return self._bind(bindings, name, text)
             return text == name

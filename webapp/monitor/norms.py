@@ -45,6 +45,7 @@ class Instance:
     violated_by: int | None = None
     late_at: float | None = None
     settled: tuple[float, out.Obligation] | None = None  # its answer from a time on, until it changes again
+    roles: Mapping[str, str] | None = None  # the contracts in force when it began: who may take a role it names
 
     def changed(self) -> None:
         self.settled = None
@@ -74,7 +75,7 @@ class Instance:
             if self.texts is None:
                 self.texts = texts[key] = (
                     [lang.semiformal(lang.Done(bound_term(a.actor, self.bindings), _aim_tree(a, self.bindings))) for a in self.rule.aims],
-                    [owed_act(matcher, a, self.bindings, self.rule.variables) for a in self.rule.aims],
+                    [owed_act(matcher, a, self.bindings, self.rule.variables, self.roles or {}) for a in self.rule.aims],
                     self.trigger if self.trigger is not None else lang.semiformal(bound_term(_trigger_tree(self.rule), self.bindings)),
                 )
         aims, owed, trigger = self.texts
@@ -106,9 +107,12 @@ def bound_term(term, bindings: Mapping[str, str]):
     return lang.substitute(term, dict(bindings)) if term is not None else None
 
 
-def owed_act(matcher: Matcher, pattern: ActPattern, bindings: Mapping[str, str], variables: frozenset[str]) -> out.OwedAct:
-    """The act a pattern asks for with what the bindings fix: agents and values, never a placeholder."""
+def owed_act(matcher: Matcher, pattern: ActPattern, bindings: Mapping[str, str], variables: frozenset[str],
+             roles: Mapping[str, str]) -> out.OwedAct:
+    """The act a pattern asks for with what the bindings fix: agents and values, never a placeholder. Where it
+    names a role (request(h-ref, a-ref, ...)), the agents who enact that role are the choices."""
     args: dict[str, str] = {}
+    among: dict[str, list[str]] = {}
     shown = []
     for (name, _type), term in zip(matcher.types(pattern.act), pattern.args):
         if term is None or isinstance(term, WILD):
@@ -117,9 +121,11 @@ def owed_act(matcher: Matcher, pattern: ActPattern, bindings: Mapping[str, str],
         shown.append(lang.semiformal(filled))
         if not matcher.is_placeholder(term, bindings, variables):
             args[name] = filled.text if isinstance(filled, (lang.Name, lang.Str)) else lang.semiformal(filled)
+        elif isinstance(term, lang.Name) and (agents := matcher.enacting(term.text, roles)):
+            among[name] = agents
     actor = bound_term(pattern.actor, bindings)
     actor_text = lang.semiformal(actor) if actor is not None else ""
-    return out.OwedAct(act=pattern.act, actor=actor_text, args=args, text=f"{pattern.act}({', '.join(shown)})")
+    return out.OwedAct(act=pattern.act, actor=actor_text, args=args, among=among, text=f"{pattern.act}({', '.join(shown)})")
 
 
 class NormBook:
@@ -159,6 +165,7 @@ class NormBook:
         for count in rules.counts:
             self._counts[count.act].append(count)
         self._counted: dict[tuple, int] = {}
+        self._roles: Mapping[str, str] = {}  # the contracts in force at the event being applied
         self.counted_acts = frozenset(self._counts)
 
     # ------------------------------------------------------------------------------------------ folding
@@ -171,6 +178,7 @@ class NormBook:
                 self._violated_timed.add(deadline, inst)
 
     def apply(self, event, roles: Mapping[str, str]) -> None:
+        self._roles = roles
         if self._waiting.get(event.act):
             self._fulfil(event, roles)
         if self._watching.get(event.act):
@@ -292,6 +300,7 @@ class NormBook:
 
     def fire_timer(self, timer, robot: str, started_at: float, start_seq: int, roles: Mapping[str, str]) -> None:
         """A robot condition lasted past its bound: the head referee owes the penalty the norm library names."""
+        self._roles = roles
         inst = self.timer_instance(timer, robot, started_at, start_seq, roles)
         self._register(inst, (inst.rule.id, robot, start_seq))
 
@@ -312,7 +321,7 @@ class NormBook:
     def _new(self, ident: str, rule: Rule, bindings: dict, holders: list[str], trigger_seq: int | None, trigger: str | None,
              created_at: float, deadline: float | None, register: bool = True) -> Instance:
         inst = Instance(ident, len(self.instances) if register else -1, rule, dict(bindings), holders, trigger_seq, trigger,
-                        created_at, deadline, None, [None] * len(rule.aims))
+                        created_at, deadline, None, [None] * len(rule.aims), roles=self._roles)
         if register:
             self.instances.append(inst)
             self._created.append(created_at)

@@ -26,6 +26,8 @@ class OwedAct(BaseModel):
     act: str
     actor: str = Field(description="who must do it: a role, or the agent it is bound to")
     args: dict[str, str] = Field(description="the act's arguments that the obligation fixes")
+    among: dict[str, list[str]] = Field(default_factory=dict,
+                                        description="arguments the norm gives as a role: the agents who enact it, to choose from")
     text: str = Field(description="the act with the bound agents and values, e.g. apply-penalty(b3, standardRemovalPenalty)")
 
 

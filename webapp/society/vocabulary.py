@@ -63,10 +63,30 @@ def check_value(society: Society, type_name: str, value: Any, agents: Mapping[st
         allowed = allowed_values(society, "receiver") or []
         return None if value in allowed else f"'{value}' is no agent, role or group ({', '.join(allowed)})"
     if type_name == "formula":
-        return _formula_problem(value)
+        return _formula_problem(value) or _placeholder_in(society, value, agents)
     allowed = allowed_values(society, type_name)
     if allowed is not None and value not in allowed:
         return f"'{value}' is not one of {', '.join(allowed)}"
+    return None
+
+
+def _placeholder_in(society: Society, value: str, agents: Mapping[str, str]) -> str | None:
+    """An act inside a formula that names a role, a set or a variable where it needs an agent of the match:
+    what was recorded would not say who (decide-penalty(Robots, ...))."""
+    if not agents:
+        return None
+    for node in lang.walk(lang.parse_formula(value)):
+        if not isinstance(node, lang.Atom) or node.pred not in society.acts:
+            continue
+        spec = society.acts[node.pred]
+        args = list(node.args)[1:] if len(node.args) == len(spec.pattern) + 1 else list(node.args)
+        for name, term in zip(spec.pattern, args):
+            arg = spec.arg(name)
+            if arg is None or arg.type not in ("robot", "agent") or not isinstance(term, lang.Name):
+                continue
+            if term.text not in agents:
+                return (f"{node.pred} in '{value}' names '{term.text}' as its {name}, which is no agent of this match: "
+                        f"record the agent's key ({', '.join(sorted(k for k, kind in agents.items() if arg.type == 'agent' or kind == 'robot')[:8])}, ...)")
     return None
 
 

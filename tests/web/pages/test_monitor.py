@@ -52,3 +52,18 @@ def test_console_records_an_act_and_shows_refusals(client, played, htmx_headers,
         "agent": "h1", "act": "decide-penalty", "t": "70", "arg_robot": "b3", "arg_violation": "Dancing"})
     assert bad.status_code == 422 and "'Dancing' is not one of" in html.unescape(bad.text)
     assert len(client.get(f"/api/matches/{played}/events").json()) == len(events)
+
+
+def test_the_console_records_bound_acts_and_offers_the_receivers_who_enact_the_role(client, played):
+    """The head referee owes the request to an assistant: a button per a-ref agent, each recording its key."""
+    page = client.get(f"/matches/{played}/console?agent=h1").text
+    owed = page[page.index("Owed now"):page.index("Acts of the")]
+    for agent in ("h2", "h3"):
+        assert f"Record request({agent}, apply-penalty(b3, standardRemovalPenalty))" in owed
+        assert f'name="arg_receiver" value="{agent}"' in owed
+    assert "Robots" not in owed and "(B" not in owed  # no placeholder is offered
+    assert '<option value="h2" >h2 (a-ref)</option>' in page.replace("selected", "")  # the request form names agents with roles
+    assert "Record decide-penalty" in page and "s of match time" in page
+    r = client.post(f"/matches/{played}/console", data={"agent": "h1", "act": "inform", "t": "63", "arg_receiver": "society",
+                                                        "arg_content": "decide-penalty(Robots, Pushing, standardRemovalPenalty)"})
+    assert r.status_code == 422 and "names &#39;Robots&#39; as its robot, which is no agent of this match" in r.text

@@ -9,7 +9,7 @@ from concurrent.futures import ThreadPoolExecutor
 import time
 from collections import OrderedDict, deque
 
-from fastapi import APIRouter, Request
+from fastapi import APIRouter, Query, Request
 from fastapi.responses import RedirectResponse
 
 from webapp.auth import accounts
@@ -73,9 +73,15 @@ def _safe_next(target: str | None) -> str:
 
 
 @router.get("/login")
-def login_page(request: Request, next: str | None = None):
+def login_page(request: Request, next: str | None = None, why: str | None = Query(None, max_length=20)):
     token = request.cookies.get(LOGIN_CSRF_COOKIE) or secrets.token_urlsafe(24)
-    response = render(request, "auth/login.html", next=_safe_next(next), login_csrf=token, error=None)
+    target = _safe_next(next)
+    reason = None
+    if why == "expired":
+        reason = f"Your session has ended (logged out, or idle too long): log in again to open {target}."
+    elif why == "login" or (next and target != "/matches"):
+        reason = f"{target} is for signed-in users: log in to open it."
+    response = render(request, "auth/login.html", next=target, login_csrf=token, error=None, reason=reason)
     response.set_cookie(LOGIN_CSRF_COOKIE, token, httponly=True, samesite="lax", secure=request.url.scheme == "https")
     return response
 

@@ -90,12 +90,16 @@ def console_context(session, match, agent: str | None, error: str | None = None,
     options = legal.legal_acts(match.rule_set, roles.get(agent), owed) if agent else None
     society = load_society(match.rule_set)
     kinds = contracts.agents_of(session, match.id)
-    choices = {
-        "robot": sorted([k for k, v in kinds.items() if v == "robot"], key=lambda k: (k[0], int(k[1:]))),
-        "agent": sorted(kinds, key=lambda k: (k[0], int(k[1:]))),
+    order = sorted(kinds, key=lambda k: (k[0], int(k[1:]) if k[1:].isdigit() else 0))
+    label = {k: f"{k} ({roles[k]})" if k in roles else k for k in order}
+    choices: dict[str, list[tuple[str, str]]] = {
+        "robot": [(k, label[k]) for k in order if kinds[k] == "robot"],
+        "agent": [(k, label[k]) for k in order],
     }
     for type_name in society.act_types:
-        choices[type_name] = allowed_values(society, type_name) or []
+        choices[type_name] = [(v, v) for v in allowed_values(society, type_name) or []]
+    # a message goes to an agent (the assistant, by key and role) or to everyone of a group
+    choices["receiver"] = [(k, label[k]) for k in order if k in roles] + choices.get("receiver", [])
     return {"match": match, "agents": agents, "roles": roles, "agent": agent, "options": options, "now": now,
             "choices": choices, "error": error, "form": form or {}}
 
