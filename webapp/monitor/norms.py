@@ -80,11 +80,13 @@ class Instance:
                 )
         aims, owed, trigger = self.texts
         status = self.status(t)
+        missing = [o for o, d in zip(owed, self.done) if d is None or d[1] > t]
         answer = out.Obligation(
+            sentence=sentence(self.holders, self.rule.kind, missing if status == "active" else owed, self.deadline, status),
             id=self.id, norm=self.rule.id, kind=self.rule.kind, text=self.rule.text, source=self.rule.source,
             bindings=self.bindings, holders=self.holders, trigger_seq=self.trigger_seq, trigger=trigger,
             created_at=self.created_at, deadline=self.deadline, deadline_text=self.rule.deadline_text, status=status,
-            aims=aims, missing=[o for o, d in zip(owed, self.done) if d is None or d[1] > t],
+            aims=aims, missing=missing,
             closing_seq=self.closing_seq if status == "fulfilled" else None,
             fulfilled_at=self.fulfilled_at if status == "fulfilled" else None,
             violated_at=self.violation_time() if status == "violated" else None,
@@ -125,7 +127,33 @@ def owed_act(matcher: Matcher, pattern: ActPattern, bindings: Mapping[str, str],
             among[name] = agents
     actor = bound_term(pattern.actor, bindings)
     actor_text = lang.semiformal(actor) if actor is not None else ""
-    return out.OwedAct(act=pattern.act, actor=actor_text, args=args, among=among, text=f"{pattern.act}({', '.join(shown)})")
+    spec = matcher.society.acts.get(pattern.act)
+    words = ""
+    if spec is not None and spec.words:
+        fill = {a.name: args.get(a.name) or " or ".join(among.get(a.name, [])) or "" for a in spec.args}
+        words = " ".join(spec.words.format_map(_Blank(fill)).split())
+    return out.OwedAct(act=pattern.act, actor=actor_text, args=args, among=among, text=f"{pattern.act}({', '.join(shown)})",
+                       words=words or f"{pattern.act}({', '.join(shown)})")
+
+
+class _Blank(dict):
+    def __missing__(self, key: str) -> str:
+        return ""
+
+
+def clock_text(seconds: float) -> str:
+    m, s = divmod(max(0.0, seconds), 60)
+    return f"{int(m)}:{s:04.1f}"
+
+
+def sentence(holders: list[str], kind: str, owed: list[out.OwedAct], deadline: float | None, status: str) -> str:
+    who = " or ".join(holders) or "nobody"
+    what = " and ".join(o.words for o in owed) or "nothing more"
+    if kind == "prohibition":
+        return f"{who} must not {what}"
+    when = f" by {clock_text(deadline)}" if deadline is not None else ""
+    verb = {"fulfilled": "did", "violated": "had to"}.get(status, "must")
+    return f"{who} {verb} {what}{when}"
 
 
 class NormBook:

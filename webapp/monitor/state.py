@@ -29,6 +29,7 @@ class OwedAct(BaseModel):
     among: dict[str, list[str]] = Field(default_factory=dict,
                                         description="arguments the norm gives as a role: the agents who enact it, to choose from")
     text: str = Field(description="the act with the bound agents and values, e.g. apply-penalty(b3, standardRemovalPenalty)")
+    words: str = Field("", description="the act in words: apply standardRemovalPenalty to b3")
 
 
 class Obligation(BaseModel):
@@ -45,6 +46,7 @@ class Obligation(BaseModel):
     deadline: float | None
     deadline_text: str
     status: str = Field(description="active, fulfilled or violated at t")
+    sentence: str = Field("", description="who must do what by when, in words with the bound agents")
     aims: list[str] = Field(description="what it asks, with the bound agents")
     missing: list[OwedAct] = Field(description="the aims not done by t")
     closing_seq: int | None = None

@@ -207,6 +207,7 @@ class ActSpec:
     right: str
     source: str
     conditions: dict
+    words: str = ""  # the act said in words, with {argument} places: "apply {penalty} to {robot}"
 
     def arg(self, name: str) -> ArgSpec | None:
         return next((a for a in self.args if a.name == name), None)
@@ -584,7 +585,7 @@ def _build(data: dict, file: str, problems: list[str]) -> Society:
     for name, raw in (acts.get("list", {}) or {}).items():
         args = tuple(ArgSpec(str(a), str(t).rstrip("?"), str(t).endswith("?")) for a, t in (raw.get("args", {}) or {}).items())
         society.acts[str(name)] = ActSpec(str(name), args, tuple(map(str, raw.get("pattern", []) or [])), str(raw.get("right", "")),
-                                          str(raw.get("source", "")), dict(raw.get("conditions", {}) or {}))
+                                          str(raw.get("source", "")), dict(raw.get("conditions", {}) or {}), str(raw.get("words", "")))
     society.act_types = acts.get("types", {}) or {}
     society.tactics = list((data.get("tactics", {}) or {}).get("list", []) or [])
     society.gamecontroller = dict(data.get("gamecontroller", {}) or {})

@@ -925,36 +925,36 @@ norm_library:
 acts:
   source: "The predicates of Appendix B, C and D"
   list:
-    check: {args: {robot: robot, violation: "violation?"}, pattern: [robot, violation], source: "Table C.1 penalty-decision λ1: check(h-ref, b, follow-rules(b, n))"}
-    decide-penalty: {args: {robot: robot, violation: violation, penalty: "penalty?"}, pattern: [robot, violation, penalty], right: decide-penalty, source: "Table B.7"}
-    apply-penalty: {args: {robot: robot, penalty: penalty}, pattern: [robot, penalty], right: handle-robots, source: "Table B.6"}
-    request: {args: {receiver: receiver, content: formula}, pattern: [receiver, content], source: "Tables B.5, B.7: request(sender, receiver, content)"}
-    decide-request: {args: {applicant: agent, request: formula, decision: decision}, pattern: [applicant, request, decision], right: decide-request, source: "Table B.7"}
-    apply-request: {args: {applicant: agent, request: formula}, pattern: [applicant, request], right: handle-robots, source: "Table B.6"}
-    decide-stoppage: {args: {stoppage: stoppage, phase: phase}, pattern: [stoppage, phase], right: decide-stoppage, source: "Table B.7"}
-    inform: {args: {receiver: receiver, content: formula}, pattern: [receiver, content], source: "3.2.2 communicative acts: inform(sender, receiver, content)"}
-    adjust-clock: {args: {state: clock-state, robot: "robot?", violation: "violation?", penalty: "penalty?", remaining: "seconds?"}, pattern: [state, at, robot], right: adjust-clock, source: "Table B.8; Table C.8 adjust-clock(timed-penalty-started, 0sec), with the penalty the GameController shows"}
-    check-coach-message: {args: {message: text, verdict: bool}, pattern: [message, requirements], conditions: {Msg-Requirements: verdict}, right: check-coach-message, source: "Tables B.8, C.5"}
-    send-message: {args: {receiver: receiver, message: text}, pattern: [receiver, message], right: message-via-GC-op, source: "Table C.4"}
-    drop: {args: {message: text, reason: "text?"}, pattern: [message], right: check-coach-message, source: "Table C.5"}
-    display: {args: {message: text}, pattern: [message], right: check-coach-message, source: "Table C.5"}
-    communicate: {args: {receiver: receiver, channel: channel}, pattern: [receiver, channel], source: "Appendix D: communicate(sender, receiver, (direct), ({wireless, acoustic, visual}))"}
-    decide-tactic: {args: {tactic: text, library: "text?"}, pattern: [library, tactic], right: decide-tactic, source: "Table B.1"}
-    place: {args: {object: text, pos: text}, pattern: [object, pos], right: handle-robots, source: "Appendix D: place(A-Ref, <object, robot>, <pos, area>)"}
-    repair: {args: {robot: robot}, pattern: [robot], source: "Table B.5, Table C.1"}
-    forfeit: {args: {}, pattern: [], right: forfeit, source: "Table B.5"}
-    finish-timeout: {args: {}, pattern: [], source: "Table B.5: finish(TimeOut)"}
-    ready-to-play: {args: {robot: "robot?"}, pattern: [robot], source: "Table B.5: ready-to-play(r)"}
-    fall: {args: {}, pattern: [], source: "Appendix D: falling(p)"}
-    get-up: {args: {}, pattern: [], source: "Appendix D: getting-up(p)"}
-    hold-ball: {args: {}, pattern: [], source: "Appendix D: holds(g, ball)"}
-    release-ball: {args: {}, pattern: [], source: "Appendix D: holds(g, ball) ends"}
-    walk: {args: {to: "text?"}, pattern: [to], source: "Appendix D: walk(id, area, (t))"}
-    gain-ballPossession: {args: {object: "text?"}, pattern: [object], source: "Tables B.3, C.6: gain-ballPossession(a1, ball)"}
-    block-player: {args: {opponent: "robot?"}, pattern: [opponent], source: "Tables B.3, C.6: block-player(a2, Opponent)"}
-    leave: {args: {area: "text?"}, pattern: [area], source: "Appendix D: leave(id, area)"}
-    switch-role: {args: {agent: agent, from: role, to: role, decided_by: text}, pattern: [], source: "3.2.3 role evolution"}
-    swap-roles: {args: {agents: agents, roles: roles, decided_by: text}, pattern: [], source: "3.2.3 role evolution"}
+    check: {args: {robot: robot, violation: "violation?"}, pattern: [robot, violation], words: "check {robot} for {violation}", source: "Table C.1 penalty-decision λ1: check(h-ref, b, follow-rules(b, n))"}
+    decide-penalty: {args: {robot: robot, violation: violation, penalty: "penalty?"}, pattern: [robot, violation, penalty], right: decide-penalty, words: "decide {penalty} for {robot} ({violation})", source: "Table B.7"}
+    apply-penalty: {args: {robot: robot, penalty: penalty}, pattern: [robot, penalty], right: handle-robots, words: "apply {penalty} to {robot}", source: "Table B.6"}
+    request: {args: {receiver: receiver, content: formula}, pattern: [receiver, content], words: "ask {receiver}: {content}", source: "Tables B.5, B.7: request(sender, receiver, content)"}
+    decide-request: {args: {applicant: agent, request: formula, decision: decision}, pattern: [applicant, request, decision], right: decide-request, words: "decide {applicant}'s request {request}", source: "Table B.7"}
+    apply-request: {args: {applicant: agent, request: formula}, pattern: [applicant, request], right: handle-robots, words: "carry out {applicant}'s request {request}", source: "Table B.6"}
+    decide-stoppage: {args: {stoppage: stoppage, phase: phase}, pattern: [stoppage, phase], right: decide-stoppage, words: "decide the stoppage {stoppage} ({phase})", source: "Table B.7"}
+    inform: {args: {receiver: receiver, content: formula}, pattern: [receiver, content], words: "tell {receiver}: {content}", source: "3.2.2 communicative acts: inform(sender, receiver, content)"}
+    adjust-clock: {args: {state: clock-state, robot: "robot?", violation: "violation?", penalty: "penalty?", remaining: "seconds?"}, pattern: [state, at, robot], right: adjust-clock, words: "set the clock: {state} {robot}", source: "Table B.8; Table C.8 adjust-clock(timed-penalty-started, 0sec), with the penalty the GameController shows"}
+    check-coach-message: {args: {message: text, verdict: bool}, pattern: [message, requirements], conditions: {Msg-Requirements: verdict}, right: check-coach-message, words: "check the coach message {message}", source: "Tables B.8, C.5"}
+    send-message: {args: {receiver: receiver, message: text}, pattern: [receiver, message], right: message-via-GC-op, words: "send {receiver} the message {message}", source: "Table C.4"}
+    drop: {args: {message: text, reason: "text?"}, pattern: [message], right: check-coach-message, words: "drop the coach message {message}", source: "Table C.5"}
+    display: {args: {message: text}, pattern: [message], right: check-coach-message, words: "show the coach message {message}", source: "Table C.5"}
+    communicate: {args: {receiver: receiver, channel: channel}, pattern: [receiver, channel], words: "communicate with {receiver} ({channel})", source: "Appendix D: communicate(sender, receiver, (direct), ({wireless, acoustic, visual}))"}
+    decide-tactic: {args: {tactic: text, library: "text?"}, pattern: [library, tactic], right: decide-tactic, words: "decide the tactic {tactic}", source: "Table B.1"}
+    place: {args: {object: text, pos: text}, pattern: [object, pos], right: handle-robots, words: "place {object} at {pos}", source: "Appendix D: place(A-Ref, <object, robot>, <pos, area>)"}
+    repair: {args: {robot: robot}, pattern: [robot], words: "repair {robot}", source: "Table B.5, Table C.1"}
+    forfeit: {args: {}, pattern: [], right: forfeit, words: "forfeit the match", source: "Table B.5"}
+    finish-timeout: {args: {}, pattern: [], words: "end the timeout", source: "Table B.5: finish(TimeOut)"}
+    ready-to-play: {args: {robot: "robot?"}, pattern: [robot], words: "say {robot} is ready to play", source: "Table B.5: ready-to-play(r)"}
+    fall: {args: {}, pattern: [], words: "fall", source: "Appendix D: falling(p)"}
+    get-up: {args: {}, pattern: [], words: "get up", source: "Appendix D: getting-up(p)"}
+    hold-ball: {args: {}, pattern: [], words: "hold the ball", source: "Appendix D: holds(g, ball)"}
+    release-ball: {args: {}, pattern: [], words: "release the ball", source: "Appendix D: holds(g, ball) ends"}
+    walk: {args: {to: "text?"}, pattern: [to], words: "walk to {to}", source: "Appendix D: walk(id, area, (t))"}
+    gain-ballPossession: {args: {object: "text?"}, pattern: [object], words: "gain the ball", source: "Tables B.3, C.6: gain-ballPossession(a1, ball)"}
+    block-player: {args: {opponent: "robot?"}, pattern: [opponent], words: "block {opponent}", source: "Tables B.3, C.6: block-player(a2, Opponent)"}
+    leave: {args: {area: "text?"}, pattern: [area], words: "leave {area}", source: "Appendix D: leave(id, area)"}
+    switch-role: {args: {agent: agent, from: role, to: role, decided_by: text}, pattern: [], words: "switch {agent} from {from} to {to}", source: "3.2.3 role evolution"}
+    swap-roles: {args: {agents: agents, roles: roles, decided_by: text}, pattern: [], words: "swap the roles of {agents}", source: "3.2.3 role evolution"}
   # The values the typed arguments may take.
   types:
     violation: {set: Violations}

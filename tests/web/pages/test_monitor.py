@@ -22,7 +22,7 @@ def test_society_view(client, played, htmx_headers, htmx):
     r = client.get(f"/matches/{played}/monitor", headers=htmx_headers if htmx else {})
     assert r.status_code == 200 and ("<html" in r.text) is (not htmx)
     assert 'data-scene="penalty-decision"' in r.text and "coach.norms[2]" in r.text
-    assert re.search(r"<strong>h2 or h3</strong> owes apply-penalty\(b3, standardRemovalPenalty\)", r.text)  # N1, bound
+    assert "<strong>h2 or h3 must apply standardRemovalPenalty to b3 by 1:12.0</strong>" in r.text  # N1, in words, bound
     assert re.search(r"6\.0 s left", r.text)  # its deadline is 62 + 10 s; the view stands at the newest event, 66
 
 
@@ -67,3 +67,19 @@ def test_the_console_records_bound_acts_and_offers_the_receivers_who_enact_the_r
     r = client.post(f"/matches/{played}/console", data={"agent": "h1", "act": "inform", "t": "63", "arg_receiver": "society",
                                                         "arg_content": "decide-penalty(Robots, Pushing, standardRemovalPenalty)"})
     assert r.status_code == 422 and "names &#39;Robots&#39; as its robot, which is no agent of this match" in r.text
+
+
+def test_the_monitor_reads_in_words_lists_each_instance_once_and_filters(client, played):
+    page = client.get(f"/matches/{played}/monitor").text
+    board = page[page.index('id="obligations"'):page.index('id="owed"')]
+    ids = re.findall(r'data-id="([^"]+)"', board)
+    assert ids and len(ids) == len(set(ids))  # each instance once
+    assert "<code>IF DONE(h-ref, decide-penalty(B, V, P)) THEN OBLIGED(a-ref, apply-penalty(B, P) BEFORE $applyDeadline)</code>" in board
+    assert page.index('id="obligations-section"') < page.index('id="robots"')  # beside the scenes, above the rest
+    mine = client.get(f"/matches/{played}/monitor?agent=h2").text
+    mine_board = mine[mine.index('id="obligations"'):mine.index('id="owed"')]
+    assert "h2 or h3 must apply" in mine_board and "b6 must not" not in mine_board
+    violated = client.get(f"/matches/{played}/monitor?state=violated").text
+    only = violated[violated.index('id="obligations"'):violated.index('id="owed"')]
+    assert "Violated" in only and "<h3>Active" not in only and "b6 must not communicate with b2 (direct)" in only
+    assert client.get(f"/matches/{played}/monitor?state=sleeping").status_code == 422

@@ -18,10 +18,10 @@ def test_an_obligation_appears_live_and_the_console_fulfils_it(live_server, brow
     view.wait_for_function("() => window.htmx !== undefined")
     httpx.post(headers=live_server.headers, url=f"{live_server.url}/api/matches/{mid}/events", json={"events": [
         {"t": 100, "actor": "h1", "act": "decide-penalty", "args": {"robot": "b3", "violation": "Pushing"}}]})
-    view.wait_for_selector("#obligations article.ob.active >> text=apply-penalty", timeout=10_000)
+    view.wait_for_selector("#obligations article.ob.active >> text=must apply standardRemovalPenalty to b3", timeout=10_000)
     console.goto(f"{live_server.url}/matches/{mid}/console?agent=h2")
-    console.click("form.act.owed button:has-text('apply-penalty')")
+    console.click("form.act.owed button:has-text('Record apply-penalty(b3')")
     console.wait_for_selector("#console")
-    view.wait_for_selector("#obligations article.ob.fulfilled >> text=apply-penalty", timeout=10_000)
+    view.wait_for_selector("#obligations article.ob.fulfilled >> text=did apply standardRemovalPenalty to b3", timeout=10_000)
     assert "h2" in view.locator("#obligations article.ob.fulfilled").first.inner_text()
     context.close()

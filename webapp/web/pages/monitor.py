@@ -1,6 +1,7 @@
 """The match's society view and console: scenes, obligations and violations live; the acts each role may take."""
 
 import math
+from typing import Literal
 from datetime import datetime, timezone
 
 from fastapi import APIRouter, Query, Request
@@ -46,7 +47,7 @@ def coverage_page(request: Request, match_id: MatchId, session: SessionDep):
                   gamecontroller=coverage_rows(match.rule_set))
 
 
-def _context(session, match, t: float | None):
+def _context(session, match, t: float | None, agent: str | None = None, status: str | None = None):
     monitor = monitors.get(session, match)
     now = live_time(session, match, monitor)
     at = now if t is None else t
@@ -55,17 +56,21 @@ def _context(session, match, t: float | None):
     for ob in state.obligations.active:
         for h in ob.holders:
             owed.setdefault(h, []).append(ob)
-    return {"match": match, "state": state, "t": at, "now": now, "live": t is None, "owed": owed,
-            "society": load_society(match.rule_set)}
+    board = state.obligations
+    if agent:
+        board = type(board)(**{k: [o for o in getattr(board, k) if agent in o.holders] for k in ("active", "violated", "fulfilled")})
+    return {"match": match, "state": state, "t": at, "now": now, "live": t is None, "owed": owed, "shown": board,
+            "filters": {"agent": agent, "state": status}, "society": load_society(match.rule_set)}
 
 
 @router.get("/matches/{match_id}/monitor")
 def monitor_page(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep,
-                 t: float | None = Query(None, ge=0)):
+                 t: float | None = Query(None, ge=0), agent: str | None = Query(None, max_length=3),
+                 state: Literal["", "active", "violated", "fulfilled"] | None = None):
     if t is not None and not math.isfinite(t):
         raise InputError.at(["query", "t"], "must be a finite number")
     match = store.get_match(session, match_id)
-    context = _context(session, match, t)
+    context = _context(session, match, t, agent or None, state or None)
     return render(request, "monitor/panel.html" if htmx else "monitor/get.html", **context)
 
 
