@@ -20,6 +20,7 @@ from webapp.settings import Settings, get_settings
 from webapp.web.api import router as api_router
 from webapp.web.body import register_body_schemas
 from webapp.web.deps import render
+from webapp.web.forms import in_words
 from webapp.web.pages import router as pages_router
 from webapp.web.pages.auth import Throttle
 from webapp.web.security import SESSION_COOKIE, Forbidden, LoginRequired, Unauthorized
@@ -71,7 +72,7 @@ TITLES = {400: "Bad request", 401: "Log in first", 403: "Not allowed", 404: "Not
 def error_page(request: Request, status: int, problems: list[dict]):
     """A refusal for a person: the layout's error page, or for htmx a message shown where the action was taken
     (the page's alert region when the request's own target cannot show it)."""
-    rows = [{"field": _field_name(p.get("loc", [])), "msg": _words(p.get("msg", ""))} for p in problems]
+    rows = [{"field": _field_name(p.get("loc", [])), "msg": in_words(p.get("msg", ""))} for p in problems]
     title = TITLES.get(status, "Refused")
     if request.headers.get("HX-Request"):
         response = render(request, "flash.html", status_code=status, title=title, problems=rows)
@@ -84,18 +85,6 @@ def error_page(request: Request, status: int, problems: list[dict]):
 def _field_name(loc) -> str:
     parts = [str(x) for x in loc if x not in ("body", "form", "query", "path")]
     return ".".join(parts).replace("arg_", "")
-
-
-def _words(msg: str) -> str:
-    """Pydantic's messages, said as a person would read them."""
-    replacements = {"String should have at least 1 character": "cannot be empty",
-                    "Input should be a valid number, unable to parse string as a number": "must be a number",
-                    "Input should be a valid integer, unable to parse string as an integer": "must be a whole number",
-                    "Field required": "is needed"}
-    for old, new in replacements.items():
-        if msg.startswith(old):
-            return new + msg[len(old):]
-    return msg
 
 
 def create_app(settings: Settings | None = None, migrate: bool = True) -> FastAPI:

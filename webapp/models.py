@@ -8,7 +8,7 @@ from datetime import datetime, timezone
 from enum import Enum
 from typing import Annotated, Any
 
-from pydantic import BaseModel, ConfigDict, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, ValidationInfo, field_validator, model_validator
 from pydantic import Field as PydanticField
 from sqlalchemy import JSON, Column, ForeignKeyConstraint, Index, MetaData, UniqueConstraint
 from sqlmodel import Field, SQLModel
@@ -35,7 +35,17 @@ AGENT_KEY = re.compile(r"^(?P<prefix>[bho])(?P<number>[1-9][0-9]?)$")
 class MatchStatus(str, Enum):
     scheduled = "scheduled"
     live = "live"
+    paused = "paused"
     finished = "finished"
+
+
+# What a match may become from each status: set up, then started; paused and resumed; finished once.
+MATCH_TRANSITIONS: dict[MatchStatus, tuple[MatchStatus, ...]] = {
+    MatchStatus.scheduled: (MatchStatus.live,),
+    MatchStatus.live: (MatchStatus.paused, MatchStatus.finished),
+    MatchStatus.paused: (MatchStatus.live, MatchStatus.finished),
+    MatchStatus.finished: (),
+}
 
 
 class AgentKind(str, Enum):
@@ -74,18 +84,13 @@ class MatchBase(SQLModel):
 class MatchCreate(MatchBase, Strict):
     @field_validator("name", "home_team", "away_team", "competition", "field")
     @classmethod
-    def _strip(cls, value: str) -> str:
-        return value.strip()
-
-    @model_validator(mode="after")
-    def _teams_differ(self) -> MatchCreate:
-        if not self.name:
-            raise ValueError("name must not be blank")
-        if not self.home_team or not self.away_team:
-            raise ValueError("home_team and away_team must not be blank")
-        if self.home_team.casefold() == self.away_team.casefold():
-            raise ValueError("home_team and away_team must be different teams")
-        return self
+    def _strip(cls, value: str, info: ValidationInfo) -> str:
+        value = value.strip()
+        if not value and info.field_name in ("name", "home_team", "away_team"):
+            raise ValueError("cannot be blank")
+        if info.field_name == "away_team" and value.casefold() == str(info.data.get("home_team", "")).casefold():
+            raise ValueError("must be another team than the home team")
+        return value
 
 
 class Match(MatchBase, table=True):
@@ -93,6 +98,10 @@ class Match(MatchBase, table=True):
     created_at: datetime = Field(default_factory=utcnow)
     # The seq of the newest event: reserved with one atomic UPDATE so concurrent writers never share a seq.
     last_seq: int = Field(default=0)
+
+
+class MatchUpdate(Strict):
+    status: MatchStatus
 
 
 class MatchPublic(MatchBase):

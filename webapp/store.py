@@ -13,6 +13,7 @@ from webapp.errors import InputError, NotFound
 from webapp.society import rule_set_names, vocabulary
 from webapp.society.spec import load_society
 from webapp.models import (
+    MATCH_TRANSITIONS,
     Agent,
     AgentCreate,
     Event,
@@ -41,6 +42,20 @@ def create_match(session: Session, data: MatchCreate) -> Match:
     if data.rule_set not in names:
         raise InputError.at(["body", "rule_set"], f"unknown rule set '{data.rule_set}'; known: {', '.join(names)}", "unknown_rule_set")
     match = Match.model_validate(data)
+    session.add(match)
+    session.commit()
+    session.refresh(match)
+    return match
+
+
+def change_status(session: Session, match: Match, status: MatchStatus, loc: Sequence[str | int] = ("body", "status")) -> Match:
+    """Start, pause, resume or finish a match; anything else is refused with the statuses it may go to."""
+    allowed = MATCH_TRANSITIONS[match.status]
+    if status is not match.status and status not in allowed:
+        options = " or ".join(s.value for s in allowed) or "nothing: it is over"
+        raise InputError.at(loc, f"the match is {match.status.value}: it can become {options}, not {status.value}",
+                            "status_change", status_code=409)
+    match.status = status
     session.add(match)
     session.commit()
     session.refresh(match)

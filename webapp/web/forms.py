@@ -13,6 +13,19 @@ async def form_dict(request: Request) -> dict[str, str]:
     return {k: v for k, v in form.items() if isinstance(v, str)}
 
 
+def in_words(msg: str) -> str:
+    """A validation message as a person reads it, not as the validator writes it."""
+    msg = msg.removeprefix("Value error, ")
+    replacements = {"String should have at least 1 character": "cannot be empty",
+                    "Input should be a valid number, unable to parse string as a number": "must be a number",
+                    "Input should be a valid integer, unable to parse string as an integer": "must be a whole number",
+                    "Field required": "is needed", "Input should be ": "must be "}
+    for old, new in replacements.items():
+        if msg.startswith(old):
+            return new + msg[len(old):]
+    return msg
+
+
 def parse_form(model: type[BaseModel], data: dict[str, Any]) -> tuple[BaseModel | None, dict[str, str]]:
     try:
         return model.model_validate(data), {}
@@ -20,5 +33,5 @@ def parse_form(model: type[BaseModel], data: dict[str, Any]) -> tuple[BaseModel 
         errors: dict[str, str] = {}
         for err in exc.errors():
             name = str(err["loc"][0]) if err["loc"] else "__all__"
-            errors.setdefault(name, err["msg"].removeprefix("Value error, "))
+            errors.setdefault(name, in_words(err["msg"]))
         return None, errors

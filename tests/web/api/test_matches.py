@@ -27,7 +27,7 @@ def test_create_list_and_get_a_match(client):
         ({"name": "x" * 201, "home_team": "A", "away_team": "B"}, "name", "at most 200 characters"),
         ({"name": 5, "home_team": "A", "away_team": "B"}, "name", "valid string"),
         ({"name": "m", "away_team": "B"}, "home_team", "Field required"),
-        ({"name": "m", "home_team": "A", "away_team": "B", "status": "paused"}, "status", "scheduled"),
+        ({"name": "m", "home_team": "A", "away_team": "B", "status": "asleep"}, "status", "scheduled"),
         ({"name": "m", "home_team": "A", "away_team": "B", "colour": "red"}, "colour", "Extra inputs"),
     ],
 )
@@ -41,7 +41,7 @@ def test_bad_match_fields_are_named(client, body, field, reason):
 
 def test_same_teams_and_unknown_rule_set_are_refused(client):
     r = client.post("/api/matches", json={"name": "m", "home_team": "HTWK", "away_team": "htwk"})
-    assert r.status_code == 422 and "different teams" in r.json()["detail"][0]["msg"]
+    assert r.status_code == 422 and r.json()["detail"][0]["loc"][-1] == "away_team" and "another team" in r.json()["detail"][0]["msg"]
     r = client.post("/api/matches", json={"name": "m", "home_team": "A", "away_team": "B", "rule_set": "spl-1999"})
     assert r.status_code == 422
     assert r.json()["detail"][0]["loc"] == ["body", "rule_set"] and "spl-2014" in r.json()["detail"][0]["msg"]

@@ -43,8 +43,8 @@ def test_create_with_htmx_returns_a_fresh_form_and_the_table_out_of_band(client,
 
 @pytest.mark.parametrize("htmx", [False, True])
 @pytest.mark.parametrize(("form", "field", "reason"), [
-    (_form(name=""), "name", "at least 1 character"),
-    (_form(home_team="HTWK", away_team="HTWK"), "__all__", "different teams"),
+    (_form(name=""), "name", "cannot be empty"),
+    (_form(home_team="HTWK", away_team="HTWK"), "away_team", "must be another team than the home team"),
     (_form(rule_set="spl-1999"), "rule_set", "unknown rule set"),
 ])
 def test_inline_validation_errors(client, htmx_headers, htmx, form, field, reason):

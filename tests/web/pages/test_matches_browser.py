@@ -26,7 +26,7 @@ def test_inline_errors_appear_without_a_reload(live_server, page):
     page.fill("input[name=away_team]", "HTWK")
     page.click("#match-form button[type=submit]")
     page.wait_for_selector("#match-form .error")
-    assert "different teams" in page.locator("#match-form").inner_text()
+    assert "must be another team than the home team" in page.locator("#match-form").inner_text()
     assert page.input_value("input[name=name]") == "Same teams"
 
 

@@ -53,3 +53,45 @@ def test_switch_history_on_a_timeline(client, match):
     page = client.get(f"/matches/{mid}/setup").text
     assert "b2 (defender) ⇄ b3 (attacker)" in page
     assert page.count('class="role-') >= 7  # 5 players, two of them in two roles
+
+
+@pytest.mark.parametrize("htmx", [False, True])
+def test_a_match_is_set_up_started_paused_and_finished_on_the_pages(client, htmx_headers, htmx):
+    mid = client.post("/api/matches", json={"name": "Semi", "home_team": "B-Human", "away_team": "rUNSWift"}).json()["id"]
+    headers = htmx_headers if htmx else {}
+    page = client.get(f"/matches/{mid}/setup").text
+    assert "Add the default agents (b1, b2, b3, b4, b5, b6, h1, h2, h3, h4, h5, o1" in page
+    r = client.post(f"/matches/{mid}/setup/agents", headers=headers, follow_redirects=True)
+    assert r.status_code == 200 and "Every default agent is there (17 agents)" in r.text
+    agents = {a["key"]: a for a in client.get(f"/api/matches/{mid}/agents").json()}
+    assert agents["b3"]["team"] == "home" and agents["o2"]["team"] == "away" and agents["h4"]["kind"] == "human"
+    client.post(f"/matches/{mid}/setup/formation", data={"formation": "offensive"})
+    r = client.post(f"/matches/{mid}/setup/link", headers=headers, data={"user": "admin", "agent": "h4"}, follow_redirects=True)
+    assert r.status_code == 200 and "admin → <code>h4</code>" in r.text
+    bad = client.post(f"/matches/{mid}/setup/interaction", headers=headers, data={"scene": "communicate-coach-message", "parties": "b6 coach"})
+    assert bad.status_code == 422 and "parties: write each party as agent=role" in bad.text
+    ok = client.post(f"/matches/{mid}/setup/interaction", headers=headers, follow_redirects=True,
+                     data={"scene": "communicate-coach-message", "parties": "b6=coach, h4=GC-op"})
+    assert ok.status_code == 200 and "communicate-coach-message: b6 as coach, h4 as GC-op" in ok.text
+    assert client.post(f"/matches/{mid}/setup/status", headers=headers, data={"status": "finished"}).status_code == 409
+    for status, button in (("live", "Pause the match"), ("paused", "Resume the match"), ("live", "Finish the match"), ("finished", "It is over")):
+        r = client.post(f"/matches/{mid}/setup/status", headers=headers, data={"status": status}, follow_redirects=True)
+        assert r.status_code == 200 and f"The match is {status}" in r.text and button in r.text
+    assert client.get(f"/api/matches/{mid}").json()["status"] == "finished"
+
+
+def test_the_status_over_the_api_admins_only(client, match, app):
+    mid = match["id"]
+    r = client.patch(f"/api/matches/{mid}", json={"status": "finished"})
+    assert r.status_code == 409 and "it can become live, not finished" in r.text
+    assert client.patch(f"/api/matches/{mid}", json={"status": "live"}).json()["status"] == "live"
+    assert client.patch(f"/api/matches/{mid}", json={"status": "asleep"}).status_code == 422
+    from sqlmodel import Session
+
+    from webapp.auth import accounts
+
+    with Session(app.state.engine) as session:
+        user = accounts.add_user(session, "ref", "referee-password-1", admin=False)
+        referee = accounts.create_token(session, "ref-token", user=user)
+    r = client.patch(f"/api/matches/{mid}", json={"status": "paused"}, headers={"Authorization": f"Bearer {referee}"})
+    assert r.status_code == 403 and client.get(f"/api/matches/{mid}").json()["status"] == "live"

@@ -1,7 +1,7 @@
 from fastapi import APIRouter, Query
 
 from webapp import store
-from webapp.models import MatchCreate, MatchPublic
+from webapp.models import MatchCreate, MatchPublic, MatchUpdate
 from webapp.web.deps import MatchId, SessionDep
 from webapp.web.security import AdminDep
 
@@ -21,3 +21,9 @@ def list_matches(session: SessionDep, limit: int = Query(200, ge=1, le=1000)):
 @router.get("/{match_id}", response_model=MatchPublic)
 def get_match(match_id: MatchId, session: SessionDep):
     return store.get_match(session, match_id)
+
+
+@router.patch("/{match_id}", response_model=MatchPublic)
+def update_match(match_id: MatchId, data: MatchUpdate, session: SessionDep, _admin: AdminDep):
+    """Start (scheduled -> live), pause and resume (live <-> paused), or finish a match; admins only."""
+    return store.change_status(session, store.get_match(session, match_id), data.status)

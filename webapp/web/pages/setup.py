@@ -2,12 +2,16 @@
 
 from fastapi import APIRouter, Request
 from fastapi.responses import RedirectResponse
+from pydantic import ValidationError
+from sqlmodel import select
 
 from webapp import store
 from webapp.contracts import rules
 from webapp.contracts import store as contracts
 from webapp.errors import InputError
-from webapp.models import MatchStatus
+from webapp.auth import accounts
+from webapp.models import (MATCH_TRANSITIONS, AgentCreate, AgentLink, InteractionContractCreate, InteractionParty, MatchStatus, TeamSide,
+                           User)
 from webapp.society.spec import load_society
 from webapp.web.deps import HtmxDep, MatchId, SessionDep, render
 from webapp.web.forms import form_dict
@@ -17,7 +21,7 @@ router = APIRouter()
 
 
 def setup_context(session, match, error_agent: str | None = None, error: str | None = None, formation_error: str | None = None,
-                  is_admin: bool = True):
+                  is_admin: bool = True, errors: dict[str, str] | None = None):
     society = load_society(match.rule_set)
     agents = contracts.agents_of(session, match.id)
     initial = contracts.initial_contracts(session, match.id)
@@ -39,10 +43,29 @@ def setup_context(session, match, error_agent: str | None = None, error: str | N
         "switches": switches,
         "timeline": timeline(society, {c.agent: c.role for c in initial}, switches, own, now),
         "editable": match.status is MatchStatus.scheduled and is_admin,
+        "is_admin": is_admin,
         "error_agent": error_agent,
         "error": error,
         "formation_error": formation_error,
+        "errors": errors or {},
+        "next_statuses": MATCH_TRANSITIONS[match.status],
+        "users": [u.name for u in session.exec(select(User).order_by(User.name)).all()] if is_admin else [],
+        "links": {link.agent: name for link, name in session.exec(
+            select(AgentLink, User.name).join(User, User.id == AgentLink.user_id).where(AgentLink.match_id == match.id)).all()},
+        "scripted": [s.id for s in society.scenes.values() if s.has_script],
+        "contracts_im": contracts.interaction_contracts(session, match.id),
+        "default_agents": default_agents(society, agents),
     }
+
+
+def default_agents(society, present) -> list[AgentCreate]:
+    """The thesis's agents (3.2.2): our robots b1.., the humans h1-h5, the opponent's robots o1..; those not there yet."""
+    players = int(society.parameters["playersPerTeam"].value) if "playersPerTeam" in society.parameters else len(
+        society.identifiers.get("sets", {}).get("Robots", [])) or 6
+    wanted = ([AgentCreate(key=f"b{n}", team=TeamSide.home) for n in range(1, players + 1)]
+              + [AgentCreate(key=f"h{n}") for n in range(1, 6)]
+              + [AgentCreate(key=f"o{n}", team=TeamSide.away) for n in range(1, players + 1)])
+    return [a for a in wanted if a.key not in present]
 
 
 def timeline(society, initial: dict, switches, agents, now: float) -> dict:
@@ -105,3 +128,68 @@ async def set_formation(request: Request, match_id: MatchId, session: SessionDep
     if error:
         return render(request, "setup/get.html", status, **setup_context(session, match, formation_error=error))
     return RedirectResponse(f"/matches/{match_id}/setup", status_code=303)
+
+
+SETUP_ACTIONS = ("status", "agents", "link", "interaction")
+
+
+@router.post("/matches/{match_id}/setup/{action}")
+async def setup_action(request: Request, match_id: MatchId, action: str, session: SessionDep, htmx: HtmxDep, _admin: AdminDep):
+    """Set-up from the page: start, pause and finish; add the default agents; link an account; an interaction contract."""
+    if action not in SETUP_ACTIONS:
+        raise InputError.at(["path", "action"], f"'{action}' is no set-up action ({', '.join(SETUP_ACTIONS)})")
+    form = await form_dict(request)
+    match = store.get_match(session, match_id)
+    society = load_society(match.rule_set)
+    errors: dict[str, str] = {}
+    try:
+        if action == "status":
+            try:
+                status = MatchStatus(form.get("status", ""))
+            except ValueError:
+                raise InputError.at(["form", "status"], f"'{form.get('status', '')}' is no status of a match") from None
+            store.change_status(session, match, status, loc=("form", "status"))
+        elif action == "agents":
+            missing = default_agents(society, contracts.agents_of(session, match.id))
+            if not missing:
+                raise InputError.at(["form", "agents"], "every default agent is there already")
+            store.add_agents(session, match, missing, ("form", "agents"))
+            session.commit()
+        elif action == "link":
+            agent = form.get("agent", "")
+            if agent not in contracts.agents_of(session, match.id):
+                raise InputError.at(["form", "agent"], f"choose an agent of this match, not '{agent}'")
+            accounts.link_agent(session, form.get("user", ""), match.id, agent)
+        else:
+            parties = []
+            for part in filter(None, (p.strip() for p in form.get("parties", "").split(","))):
+                agent, _, role = part.partition("=")
+                if not role:
+                    raise InputError.at(["form", "parties"], f"write each party as agent=role (b6=coach), not '{part}'")
+                parties.append(InteractionParty(agent=agent.strip(), role=role.strip()))
+            if not parties:
+                raise InputError.at(["form", "parties"], "name the parties as agent=role, separated by commas")
+            contracts.add_interaction_contract(session, society, match, InteractionContractCreate(
+                scene=form.get("scene", ""), parties=parties, t=contracts.current_time(session, match.id)))
+    except InputError as exc:
+        session.rollback()
+        errors[action] = "; ".join(_said(p.get("loc", []), p["msg"]) for p in exc.problems)
+        status_code = exc.status_code
+    except ValidationError as exc:
+        errors[action] = "; ".join(_said(e["loc"], e["msg"]) for e in exc.errors())
+        status_code = 422
+    else:
+        status_code = 200
+    session.refresh(match)
+    context = setup_context(session, match, is_admin=True, errors=errors)
+    if htmx:
+        return render(request, "setup/panel.html", status_code, **context)
+    if errors:
+        return render(request, "setup/get.html", status_code, **context)
+    return RedirectResponse(f"/matches/{match_id}/setup", status_code=303)
+
+
+def _said(loc, msg: str) -> str:
+    """A refusal in words, naming the field it is about (parties, scene, agent, ...)."""
+    fields = [str(x) for x in loc if not isinstance(x, int) and x not in ("body", "form")]
+    return f"{fields[-1]}: {msg}" if fields else msg
