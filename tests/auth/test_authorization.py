@@ -55,6 +55,8 @@ CASES = {
     ("POST", "/matches"): (lambda mid: {"data": {"name": "x", "home_team": "A", "away_team": "B"}}, "admin", "referee"),
     ("POST", "/matches/{match_id}/setup/contract"): (lambda mid: {"data": {"agent": "b5", "role": "defender"}}, "admin", "referee"),
     ("POST", "/matches/{match_id}/setup/formation"): (lambda mid: {"data": {"formation": "defensive"}}, "admin", "operator"),
+    ("POST", "/matches/{match_id}/setup/{action}"): (lambda mid: {"path": {"action": "status"}, "data": {"status": "live"}}, "admin", "referee"),
+    ("PATCH", "/api/matches/{match_id}"): (lambda mid: {"json": {"status": "live"}}, "admin", "operator"),
     ("POST", "/matches/{match_id}/console"): (lambda mid: {"data": {"agent": "h2", "act": "apply-penalty", "t": "12", "arg_robot": "b3", "arg_penalty": "standardRemovalPenalty"}}, "assistant", "coach"),
     ("POST", "/api/matches/{match_id}/coach-messages"): (lambda mid: {"json": {"team": "home", "text": "go left", "t": 20}}, "coach", "referee"),
     ("POST", "/api/matches/{match_id}/coach-messages/{message_id}/forward"): (lambda mid: {"json": {"t": 3}}, "operator", "coach"),
@@ -215,5 +217,5 @@ def test_pages_and_api_need_a_login(anon):
     assert anon.get("/api/health").status_code == 200
     assert anon.get("/api/matches").status_code == 401
     r = anon.get("/matches", follow_redirects=False)
-    assert r.status_code == 303 and r.headers["location"] == "/login?next=/matches"
+    assert r.status_code == 303 and r.headers["location"] == "/login?next=/matches&why=login"
     assert anon.get("/login").status_code == 200

@@ -44,3 +44,21 @@ def test_display_is_public_and_shows_only_the_match(anon, client, queued):
     assert r.status_code == 200 and "press left" in r.text and "pass to 3" not in r.text
     assert "Log out" not in r.text and "/matches/" not in r.text.replace(f"/matches/{queued}/display", "")
     assert anon.get(f"/matches/{queued}/coach-queue", follow_redirects=False).status_code == 303  # the queue is not public
+
+
+def test_people_who_may_not_decide_or_send_are_not_offered_the_buttons(app, client, queued):
+    from fastapi.testclient import TestClient
+    from sqlmodel import Session
+
+    from webapp.auth import accounts
+
+    with Session(app.state.engine) as s:
+        user = accounts.add_user(s, "referee", "a-password-9")
+        accounts.link_agent(s, "referee", queued, "h1")
+        token = accounts.create_token(s, "referee-token", user=user)
+    with TestClient(app, headers={"Authorization": f"Bearer {token}"}) as referee:
+        queue = referee.get(f"/matches/{queued}/coach-queue").text
+        assert 'value="forward"' not in queue and "Only the GC operator (h4) forwards or drops it." in queue
+        page = referee.get(f"/matches/{queued}/coach").text
+        assert "Send to the GC operator" not in page and "Only our coach (b6) sends messages." in page
+    assert 'value="forward"' in client.get(f"/matches/{queued}/coach-queue").text  # an admin may

@@ -22,21 +22,28 @@ router = APIRouter()
 public = APIRouter()
 
 
-def queue_context(session, match, error: str | None = None, error_id: int | None = None):
+def may_act_as(session, principal, match, role: str, t: float) -> tuple[bool, str | None]:
+    """Whether the principal may take the acts of a role now (admins may), and who enacts it."""
+    agent = coach.agent_with_role(session, match.id, role, t)
+    return principal.is_admin or (agent is not None and principal.agent_in(match.id) == agent), agent
+
+
+def queue_context(session, match, principal, error: str | None = None, error_id: int | None = None):
     monitor = monitors.get(session, match)
     now = live_time(session, match, monitor)
+    may_decide, operator = may_act_as(session, principal, match, "GC-op", now)
     society = load_society(match.rule_set)
     pending = coach.messages(session, match.id, CoachMessageStatus.pending)
     decided = [m for m in coach.messages(session, match.id) if m.status is not CoachMessageStatus.pending][-20:]
     checks = [o for o in monitor.state(now).obligations.active if o.norm == "check-each-message"]
     return {"match": match, "pending": pending, "decided": list(reversed(decided)), "now": now, "error": error,
-            "error_id": error_id, "waiting": checks, "society": society}
+            "error_id": error_id, "waiting": checks, "society": society, "may_decide": may_decide, "operator": operator}
 
 
 @router.get("/matches/{match_id}/coach-queue")
 def queue_page(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep):
     match = store.get_match(session, match_id)
-    return render(request, "coach/queue_panel.html" if htmx else "coach/queue.html", **queue_context(session, match),
+    return render(request, "coach/queue_panel.html" if htmx else "coach/queue.html", **queue_context(session, match, request.state.principal),
                   link=link_of(request.app.state))
 
 
@@ -61,16 +68,17 @@ async def decide(request: Request, match_id: MatchId, session: SessionDep, htmx:
     except Forbidden as exc:
         error, status = exc.reason, 403
     if htmx:
-        return render(request, "coach/queue_panel.html", status, **queue_context(session, match, error, message_id))
+        return render(request, "coach/queue_panel.html", status, **queue_context(session, match, principal, error, message_id))
     if error:
-        return render(request, "coach/queue.html", status, **queue_context(session, match, error, message_id),
+        return render(request, "coach/queue.html", status, **queue_context(session, match, principal, error, message_id),
                       link=link_of(request.app.state))
     return RedirectResponse(f"/matches/{match_id}/coach-queue", status_code=303)
 
 
-def coach_context(session, match, team: TeamSide, error: str | None = None, text: str = ""):
+def coach_context(session, match, team: TeamSide, principal, error: str | None = None, text: str = ""):
     monitor = monitors.get(session, match)
     now = live_time(session, match, monitor)
+    may_send, coach_agent = may_act_as(session, principal, match, "coach", now)
     society = load_society(match.rule_set)
     mine = list(reversed(coach.messages(session, match.id, team=team)))
     try:
@@ -78,13 +86,14 @@ def coach_context(session, match, team: TeamSide, error: str | None = None, text
     except InputError as exc:
         recognised = {"robots": {}, "suggestion": None, "missing": exc.problems[0]["msg"]}
     return {"match": match, "messages": mine, "now": now, "team": team, "error": error, "text": text,
-            "wait": coach.next_allowed(session, society, match.id, team, now), "society": society, "recognised": recognised}
+            "wait": coach.next_allowed(session, society, match.id, team, now), "society": society, "recognised": recognised,
+            "may_send": may_send and "coach" in society.roles, "coach_agent": coach_agent}
 
 
 @router.get("/matches/{match_id}/coach")
 def coach_page(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep):
     match = store.get_match(session, match_id)
-    return render(request, "coach/coach_panel.html" if htmx else "coach/coach.html", **coach_context(session, match, TeamSide.home))
+    return render(request, "coach/coach_panel.html" if htmx else "coach/coach.html", **coach_context(session, match, TeamSide.home, request.state.principal))
 
 
 @router.post("/matches/{match_id}/coach")
@@ -101,7 +110,7 @@ async def coach_send(request: Request, match_id: MatchId, session: SessionDep, h
         error, status = exc.reason, 403
     except InputError as exc:
         error, status = "; ".join(p["msg"] for p in exc.problems), exc.status_code
-    context = coach_context(session, match, TeamSide.home, error, text if error else "")
+    context = coach_context(session, match, TeamSide.home, principal, error, text if error else "")
     if htmx:
         return render(request, "coach/coach_panel.html", status, **context)
     if error:
