@@ -508,6 +508,7 @@ class CoachMessage(SQLModel, table=True):
     passed: bool = False
     status: CoachMessageStatus = Field(default=CoachMessageStatus.pending)
     decided_at: float | None = None
+    decided_wall_at: datetime | None = None  # when it was decided by the wall clock: its delivery delay runs then
     decided_by: str | None = Field(default=None, max_length=80)
     reason: str = Field(default="", max_length=400)
     override: bool = False

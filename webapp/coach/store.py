@@ -12,7 +12,7 @@ from webapp import store
 from webapp.coach import checks as msg_checks
 from webapp.contracts import store as contracts
 from webapp.errors import InputError, NotFound
-from webapp.models import CoachMessage, CoachMessageStatus, EventCreate, Match, TeamSide
+from webapp.models import CoachMessage, CoachMessageStatus, EventCreate, Match, TeamSide, utcnow
 from webapp.society.spec import Society
 
 
@@ -107,6 +107,7 @@ def forward(session: Session, match: Match, message: CoachMessage, operator: str
     if message.team is TeamSide.home:
         store.append_events(session, match.id, events, loc=("body",))
     message.status, message.decided_at, message.decided_by = CoachMessageStatus.forwarded, at, by or operator
+    message.decided_wall_at = utcnow()
     message.override, message.reason = bool(override and not message.passed), reason.strip()
     session.add(message)
     session.commit()
@@ -124,6 +125,7 @@ def drop(session: Session, match: Match, message: CoachMessage, operator: str, r
     if message.team is TeamSide.home:
         store.append_events(session, match.id, events, loc=("body",))
     message.status, message.decided_at, message.decided_by, message.reason = CoachMessageStatus.dropped, at, by or operator, reason.strip()
+    message.decided_wall_at = utcnow()
     session.add(message)
     session.commit()
     session.refresh(message)

@@ -62,3 +62,21 @@ def test_people_who_may_not_decide_or_send_are_not_offered_the_buttons(app, clie
         page = referee.get(f"/matches/{queued}/coach").text
         assert "Send to the GC operator" not in page and "Only our coach (b6) sends messages." in page
     assert 'value="forward"' in client.get(f"/matches/{queued}/coach-queue").text  # an admin may
+
+
+def test_the_displays_delay_elapses_by_the_wall_clock_while_the_match_clock_stands(client, app):
+    """Under the 2014 rules a forwarded message reaches the players 3-6 s later: with no new event and the clock
+    standing, it appears once that much wall time has passed."""
+    import time
+
+    mid = client.post("/api/matches", json={"name": "m", "home_team": "A", "away_team": "B", "rule_set": "spl-2014"}).json()["id"]
+    keys = [f"b{n}" for n in range(1, 7)] + [f"h{n}" for n in range(1, 6)]
+    client.post(f"/api/matches/{mid}/agents", json={"agents": [{"key": k} for k in keys]})
+    client.post(f"/api/matches/{mid}/formation", json={"formation": "offensive"})
+    message = client.post(f"/api/matches/{mid}/coach-messages", json={"team": "home", "text": "keep the shape", "t": 10}).json()
+    assert client.post(f"/api/matches/{mid}/coach-messages/{message['id']}/forward", json={"t": 10}).status_code == 200
+    assert "keep the shape" not in client.get(f"/matches/{mid}/display").text  # 3-6 s still to go
+    deadline = time.monotonic() + 10
+    while "keep the shape" not in client.get(f"/matches/{mid}/display").text:
+        assert time.monotonic() < deadline, "the message never reached the display"
+        time.sleep(0.5)

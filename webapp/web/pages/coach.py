@@ -1,5 +1,6 @@
 """The GC operator's queue, the coach's page, and the public display (like the GameStateVisualizer)."""
 
+from datetime import datetime, timezone
 from fastapi import APIRouter, Path, Request
 from fastapi.responses import RedirectResponse
 
@@ -118,6 +119,10 @@ async def coach_send(request: Request, match_id: MatchId, session: SessionDep, h
     return RedirectResponse(f"/matches/{match_id}/coach", status_code=303)
 
 
+def _aware(moment: datetime) -> datetime:
+    return moment if moment.tzinfo else moment.replace(tzinfo=timezone.utc)
+
+
 def display_context(session, match):
     monitor = monitors.get(session, match)
     now = live_time(session, match, monitor)
@@ -126,7 +131,9 @@ def display_context(session, match):
     shown = []
     for m in reversed(coach.messages(session, match.id, CoachMessageStatus.forwarded)):
         delay = msg_checks.delivery_delay(society, m.id)
-        if m.decided_at is not None and m.decided_at + delay <= now:
+        # the delay runs in match time while the clock runs, and by the wall clock when it stands (set, a timeout)
+        waited = (datetime.now(timezone.utc) - _aware(m.decided_wall_at)).total_seconds() if m.decided_wall_at else 0.0
+        if m.decided_at is not None and (m.decided_at + delay <= now or waited >= delay):
             shown.append(m)
         if len(shown) == 3:
             break

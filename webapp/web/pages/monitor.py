@@ -76,12 +76,15 @@ def monitor_page(request: Request, match_id: MatchId, session: SessionDep, htmx:
 
 @router.get("/matches/{match_id}/console")
 def console_page(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep, principal: PrincipalDep,
-                 agent: str | None = Query(None, max_length=3), error: str | None = None):
+                 agent: str | None = Query(None, max_length=3), error: str | None = None,
+                 part: Literal["owed"] | None = Query(None, description="owed: only what the agent owes now, for live updates")):
     match = store.get_match(session, match_id)
     if not principal.is_admin:
         agent = principal.agent_in(match_id)  # a person acts as the agent they are linked to, and only as that one
     context = console_context(session, match, agent, error)
     context["choose_agent"] = principal.is_admin
+    if part == "owed":
+        return render(request, "console/owed.html", **context)
     return render(request, "console/panel.html" if htmx else "console/get.html", **context)
 
 
@@ -91,7 +94,9 @@ def console_context(session, match, agent: str | None, error: str | None = None,
     roles = contracts.contracts_at(session, match.id, now)
     agents = [a for a in sorted(roles, key=lambda k: (k[0], int(k[1:])))]
     agent = agent if agent in roles else None
-    owed = monitor.owed_by(agent, now) if agent else []
+    state = monitor.state(now)
+    owed = state.owed_by(agent) if agent else []
+    missed = [o for o in state.violations if agent in o.holders][-5:] if agent else []
     options = legal.legal_acts(match.rule_set, roles.get(agent), owed) if agent else None
     society = load_society(match.rule_set)
     kinds = contracts.agents_of(session, match.id)
@@ -106,7 +111,7 @@ def console_context(session, match, agent: str | None, error: str | None = None,
     # a message goes to an agent (the assistant, by key and role) or to everyone of a group
     choices["receiver"] = [(k, label[k]) for k in order if k in roles] + choices.get("receiver", [])
     return {"match": match, "agents": agents, "roles": roles, "agent": agent, "options": options, "now": now,
-            "choices": choices, "error": error, "form": form or {}}
+            "choices": choices, "error": error, "form": form or {}, "missed": list(reversed(missed))}
 
 
 @router.post("/matches/{match_id}/console")
