@@ -1,7 +1,9 @@
-from sqlmodel import Session
+from sqlmodel import Session, select
 
 from webapp.db import make_engine, upgrade
-from webapp.demo import DEMO_NAME, load_demo, poses
+from webapp.models import RecognitionModel
+from webapp import PROJECT_ROOT
+from webapp.demo import ACKNOWLEDGMENT, DEMO_NAME, REAL_DATA, REAL_NAME, load_demo, poses
 
 
 def test_the_demo_is_deterministic_and_loaded_once(db_url, client):
@@ -11,7 +13,7 @@ def test_the_demo_is_deterministic_and_loaded_once(db_url, client):
         again, created_again = load_demo(session)
     engine.dispose()
     assert created and not created_again and again.id == match.id
-    assert [m["name"] for m in client.get("/api/matches").json()] == [DEMO_NAME]
+    assert [m["name"] for m in client.get("/api/matches").json()] == [REAL_NAME, DEMO_NAME] and match.id == 1
     agents = {a["key"] for a in client.get(f"/api/matches/{match.id}/agents").json()}
     assert {f"b{n}" for n in range(1, 7)} | {f"h{n}" for n in range(1, 6)} <= agents
     events = client.get(f"/api/matches/{match.id}/events?limit=1000").json()
@@ -45,3 +47,26 @@ def test_demo_page_is_not_empty(db_url, client):
     engine.dispose()
     page = client.get(f"/matches/{match.id}")
     assert "decide-penalty" in page.text and "poses stored" in page.text
+
+
+def test_the_real_first_half_ships_with_its_licence_and_is_the_second_demo_match(db_url, client):
+    """The RoboCup 2023 half, compressed, with its LICENSE and the acknowledgment it asks for; loaded by the demo
+    under the rules of its year, and the demo's recognition models are trained on it."""
+    assert REAL_DATA.exists() and REAL_DATA.stat().st_size < 300_000
+    licence = (REAL_DATA.parent / "LICENSE").read_text()
+    assert "SPQR Team" in licence and "Redistribution" in licence
+    assert ACKNOWLEDGMENT in (PROJECT_ROOT / "README.md").read_text() and ACKNOWLEDGMENT in (REAL_DATA.parent / "README.md").read_text()
+    engine = make_engine(db_url)
+    with Session(engine) as session:
+        load_demo(session)
+        models = session.exec(select(RecognitionModel)).all()
+    engine.dispose()
+    assert {m.task for m in models} == {"recognise", "role"} and all("real first half" in m.name for m in models)
+    (real,) = [m for m in client.get("/api/matches").json() if m["name"] == REAL_NAME]
+    assert real["rule_set"] == "spl-2023" and real["status"] == "finished"
+    agents = {a["key"]: a for a in client.get(f"/api/matches/{real['id']}/agents").json()}
+    assert {f"b{n}" for n in range(1, 10)} | {"o1", "o2", "o3", "o6", "o7"} <= set(agents)
+    poses = client.get(f"/api/matches/{real['id']}/poses?limit=100000").json()
+    assert len(poses) == 8956 and any(p["ball_x"] is not None for p in poses) and any(p["playing"] for p in poses)
+    contracts = {c["agent"]: c["role"] for c in client.get(f"/api/matches/{real['id']}/social-model?t=0").json()["contracts"]}
+    assert contracts["b1"] == "goalkeeper" and "coach" not in contracts.values()

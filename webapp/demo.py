@@ -10,7 +10,7 @@ import math
 import numpy as np
 from sqlmodel import Session, select
 
-from webapp import store
+from webapp import PROJECT_ROOT, store
 from webapp.coach import store as coach
 from webapp.contracts import store as contracts
 from webapp.models import AgentCreate, EventCreate, Match, MatchCreate, MatchStatus, PoseCreate, RoleSwitchCreate, TeamSide
@@ -143,8 +143,49 @@ def load_demo_users(session: Session, match: Match, password: str) -> list[str]:
     return made
 
 
+REAL_NAME = "Demo (real data): B-Human vs HTWK Robots, RoboCup 2023, first half"
+REAL_DATA = PROJECT_ROOT / "webapp" / "demo_data" / "spl-rc2023-bhuman-htwk" / "first-half.csv.gz"
+REAL_HOME_TEAM = 5  # B-Human's SPL team number: its robots are b1, b2, ...
+ACKNOWLEDGMENT = "This product includes software developed by SPQR Team (http://spqr.diag.uniroma1.it/)."
+
+
+def load_real_match(session: Session) -> tuple[Match, bool]:
+    """The second demo match: the real first half (the robots' own status messages), judged by the rules of its
+    year, with the robots' recorded poses, ball and game state; unless it exists."""
+    from webapp.ingest import spl_status
+
+    existing = session.exec(select(Match).where(Match.name == REAL_NAME)).first()
+    if existing is not None:
+        return existing, False
+    match = store.create_match(session, MatchCreate(
+        name=REAL_NAME, competition="RoboCup 2023 Bordeaux (data: GameController 3 log, extracted by the SPQR Team)", field="",
+        home_team="B-Human", away_team="HTWK Robots", rule_set="spl-2023"))
+    store.add_agents(session, match, [AgentCreate(key=k, name=n) for k, n in HUMANS], loc=("demo", "agents"))
+    spl_status.import_file(session, REAL_DATA, match, REAL_HOME_TEAM)
+    society = load_society(match.rule_set)
+    for agent, role in (("b1", "goalkeeper"), ("o1", None), ("h1", "h-ref"), ("h2", "a-ref"), ("h3", "a-ref"), ("h4", "GC-op"),
+                        ("h5", "h-tm")):
+        if role:
+            contracts.assign_role(session, society, match, agent, role)
+    for key in ("b2", "b3", "b4", "b5", "b6", "b7"):  # the field players; b8 and b9 are substitutes, parked all half
+        contracts.assign_role(session, society, match, key, "attacker" if int(key[1:]) % 2 else "defender")
+    match.status = MatchStatus.finished
+    session.add(match)
+    session.commit()
+    session.refresh(match)
+    return match, True
+
+
 def load_demo(session: Session) -> tuple[Match, bool]:
-    """Create the demo match unless it exists; answer the match and whether it was created."""
+    """Create the demo matches unless they exist (the scripted one first, the real one beside it); answer the
+    scripted match and whether it was created."""
+    match, created = _load_scripted(session)
+    load_real_match(session)
+    session.refresh(match)
+    return match, created
+
+
+def _load_scripted(session: Session) -> tuple[Match, bool]:
     existing = session.exec(select(Match).where(Match.name == DEMO_NAME)).first()
     if existing is not None:
         return existing, False
@@ -174,22 +215,23 @@ def load_demo(session: Session) -> tuple[Match, bool]:
     for start in range(0, len(all_poses), 5000):
         store.add_poses(session, match.id, all_poses[start:start + 5000], loc=("demo", "poses"))
     session.commit()
-    train_demo_model(session, all_poses)
+    train_demo_model(session)
     session.refresh(match)
     return match, True
 
 
-def train_demo_model(session: Session, all_poses: list[PoseCreate]) -> None:
-    """The demo's recognition models (behaviours and roles), trained on its own robots' tracks (labels derived as
-    for real data)."""
+def train_demo_model(session: Session) -> None:
+    """The demo's recognition models (behaviours and roles), trained on the real first half's robots (labels
+    derived as for any real data), so what the scripted demo shows is out of sample."""
+    from webapp.ingest import spl_status
     from webapp.recognition import online, team
     from webapp.recognition.labels import role_windows, tracks_from_poses, windows
 
-    society = load_society("thesis")
+    society = load_society("spl-2023")
     length, width = society.parameters["fieldLength"].value, society.parameters["fieldWidth"].value
-    tracks = tracks_from_poses(all_poses)
+    tracks = tracks_from_poses(spl_status.poses(spl_status.read(REAL_DATA), REAL_HOME_TEAM))
     team.attach(tracks)
     for task, found in (("recognise", windows(tracks, length / 2)), ("role", role_windows(tracks))):
         if len({w.label for w in found}) == 2:
-            online.store_model(session, f"demo {task} (trained on the demo's own tracks)", task,
-                               online.train(task, found, length / 2, length, width), found, ["demo"])
+            online.store_model(session, f"demo {task} (trained on the real first half, RoboCup 2023)", task,
+                               online.train(task, found, length / 2, length, width), found, ["spl-rc2023-bhuman-htwk first half"])

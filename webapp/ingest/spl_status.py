@@ -9,6 +9,7 @@ other team's o<jersey>.
 from __future__ import annotations
 
 import csv
+import gzip
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from itertools import groupby
@@ -35,7 +36,9 @@ class StatusRow:
 
 
 def read(path: Path) -> list[StatusRow]:
-    with path.open(newline="") as f:
+    """The rows of a status-message CSV (gzip-compressed when its name ends in .gz)."""
+    opened = gzip.open(path, "rt", newline="") if path.suffix == ".gz" else path.open(newline="")
+    with opened as f:
         return [
             StatusRow(r["playing"] in TRUE, int(r["player"]), int(r["team"]), r["fallen"] in TRUE, float(r["x"]), float(r["y"]),
                       float(r["theta"]), float(r["ballage"]), float(r["ballx"]), float(r["bally"]), int(r["secsremaining"]))

@@ -103,10 +103,13 @@ def derive(base: dict, data: dict, problems: list[str], name: str) -> tuple[dict
             problems.append(f"{name}: replaced.{section} needs 'why' and 'with'")
             continue
         *parents, last = str(section).split(".")
-        container = merged
+        container: Any = merged
         for key in parents:
-            container = container.setdefault(key, {})
-        if last not in container:
+            name, _, ident = key.partition("[")
+            container = container.setdefault(name, {})
+            if ident:  # roles[defender]: the list item of that id
+                container = next((i for i in container if isinstance(i, dict) and str(i.get("id")) == ident.rstrip("]")), {})
+        if not isinstance(container, dict) or last not in container:
             problems.append(f"{name}: replaces {section}, which {data.get('extends')} does not have")
             continue
         container[last] = entry["with"]

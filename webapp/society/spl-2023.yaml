@@ -75,6 +75,12 @@ removed:
     why: "Coach messages are no longer shown."
 
 replaced:
+  roles[attacker].cardinality:
+    why: "Seven players a team: beside the goalkeeper, six field players (the thesis's team had four, and a coach)."
+    with: {min: 0, max: 5, text: "6 - x", complement_of: defender, together: 6}
+  roles[defender].cardinality:
+    why: "Seven players a team: at least one defender among the six field players."
+    with: {min: 1, max: 6, text: "1 <= x <= 6"}
   sets.Penalty:
     why: "The 2023 penalties, as the GameController names them; the thesis's standard removal penalty stays for the norm library's sanctions."
     with: [standardRemovalPenalty, illegalBallContact, playerPushing, illegalMotionInSet, inactivePlayer, illegalPosition, leavingTheField,
