@@ -57,8 +57,9 @@ def test_the_coach_page_shows_behaviours_and_sends_the_suggestion(client, demo):
 
 def test_the_models_page_lists_the_trained_models(client, demo):
     page = client.get("/recognition").text
-    assert "demo recognise (trained on the demo" in page and "GoToOppGoal" in page
-    assert "demo role (trained on the demo" in page and "goalkeeper" in page
+    assert "demo recognise (trained on the real first half, RoboCup 2023)" in page and "GoToOppGoal" in page
+    assert "demo role (trained on the real first half, RoboCup 2023)" in page and "goalkeeper" in page
+    assert "decides from" in page  # each model's one decision rule, in words
 
 
 def test_beliefs_are_reused_until_a_pose_they_read_arrives(app, demo, monkeypatch):
@@ -86,3 +87,21 @@ def test_beliefs_are_reused_until_a_pose_they_read_arrives(app, demo, monkeypatc
         assert len(computed) == 2  # a pose that arrived late inside the window: computed afresh
         online.beliefs(session, demo, 61.0, row)
         assert len(computed) == 3
+
+
+
+def test_one_rule_gives_the_answer_and_its_confidence(client, demo):
+    """An undecided answer never shows a likeliest behaviour at the belief that would decide it; a decided one
+    shows its calibrated belief; the suggestion counts decided players only."""
+    beliefs = client.get(f"/api/matches/{demo}/beliefs").json()
+    robots = beliefs["robots"]
+    assert robots
+    for b in robots.values():
+        if b["behaviour"] == "undecided":
+            assert b["confidence"] < b["needs"] <= 1.0
+        else:
+            assert b["confidence"] >= b["needs"] and b["beliefs"][b["behaviour"]] == b["confidence"]
+    decided = [b["behaviour"] for b in robots.values() if b["behaviour"] != "undecided"]
+    if beliefs.get("suggestion"):
+        assert sum(beliefs["suggestion"]["counts"].values()) <= len(decided)
+        assert "undecided" not in beliefs["suggestion"]["counts"]

@@ -86,6 +86,9 @@ class MarkovChainClassifier:
     # the beliefs weigh the summed log-likelihood by this: transitions are not independent (smoothing, overlapping
     # moves), so the raw posterior is far too sure of itself; fit_temperature sets it on the training windows
     temperature: float = 1.0
+    # the online answer's one rule: the likeliest behaviour when its calibrated belief reaches this, else
+    # "undecided"; the confidence shown is that same belief (calibrate_belief sets it on the training windows)
+    min_belief: float = 0.5
     behaviours: dict[str, BehaviourModel] = field(default_factory=dict)
     log_prior: dict[str, float] = field(default_factory=dict)
 
@@ -185,6 +188,20 @@ class MarkovChainClassifier:
         margin = ranked[0][1] - ranked[1][1] if len(ranked) > 1 else float("inf")
         return (ranked[0][0] if margin >= self.margin else UNDECIDED), margin
 
+    def decide(self, track: Track, window: int = 10) -> tuple[str, float, dict[str, float]]:
+        """The answer, its confidence and the beliefs, by one rule: the calibrated posterior of the newest `window`
+        transitions names the likeliest behaviour, which is the answer when its belief reaches `min_belief`;
+        an undecided answer's confidence is that of the likeliest, so always below `min_belief`."""
+        post = self.beliefs(track, window)
+        top = max(post, key=post.get)
+        return (top if post[top] >= self.min_belief else UNDECIDED), post[top], post
+
+    def calibrate_belief(self, tracks: list[Track], share: float, window: int | None = None) -> float:
+        """The belief below which `share` of the training windows would be undecided (at least an even split)."""
+        tops = [max(self.beliefs(t, window or len(t)).values()) for t in tracks if len(t) >= 2]
+        self.min_belief = max(0.5, float(np.quantile(tops, share))) if tops and share > 0 else 0.5
+        return self.min_belief
+
     def beliefs(self, track: Track, window: int = 10) -> dict[str, float]:
         """The posterior over behaviours from the newest `window` transitions (online, 5.6)."""
         ll = self.transition_loglik(track)
@@ -208,7 +225,7 @@ def to_dict(model: MarkovChainClassifier) -> dict:
         "min_samples": model.min_samples, "use_priors": model.use_priors, "use_occupancy": model.use_occupancy,
         "margin": model.margin, "log_prior": model.log_prior, "context": list(model.context),
         "shrinkage": model.shrinkage, "angles": model.angles, "use_actions": model.use_actions,
-        "var_floor": model.var_floor, "temperature": model.temperature,
+        "var_floor": model.var_floor, "temperature": model.temperature, "min_belief": model.min_belief,
         "behaviours": {k: {"mean": m.mean.tolist(), "var": m.var.tolist(), "fallback": m.fallback.tolist(),
                            "occupancy": m.occupancy.tolist(), "samples": m.samples,
                            "context_mean": None if m.context_mean is None else m.context_mean.tolist(),
@@ -221,7 +238,7 @@ def from_dict(data: dict) -> MarkovChainClassifier:
     model = MarkovChainClassifier(data["goal_x"], Grid(**data["grid"]), data["min_samples"], data["use_priors"],
                                   data["use_occupancy"], data["margin"], tuple(data.get("context", ())),
                                   data.get("shrinkage", 0.0), data.get("angles", True), data.get("use_actions", True),
-                                  data.get("var_floor", 0.0), data.get("temperature", 1.0))
+                                  data.get("var_floor", 0.0), data.get("temperature", 1.0), data.get("min_belief", 0.5))
     model.log_prior = dict(data["log_prior"])
     for k, m in data["behaviours"].items():
         model.behaviours[k] = BehaviourModel(

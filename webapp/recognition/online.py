@@ -33,6 +33,8 @@ def train(task: str, windows: Sequence[Window], goal_x: float, length: float, wi
     model = chain_for(task, goal_x, length, width).fit(examples)
     calibrate_margin(model, [t for t, _ in examples], UNDECIDED_SHARE[task])
     model.fit_temperature(examples)
+    seen = int(round(SEEN_S / STEP)) if task != "role" else None
+    model.calibrate_belief([t for t, _ in examples], UNDECIDED_SHARE[task], seen)
     return model
 
 
@@ -42,7 +44,7 @@ def store_model(session: Session, name: str, task: str, model: MarkovChainClassi
         "sources": sources, "windows": len(windows), "labels": dict(Counter(w.label for w in windows)),
         "robots": sorted({w.agent for w in windows}), "seen_seconds": SEEN_S if task == "recognise" else ROLE_WINDOW_S,
         "grid": [model.grid.nx, model.grid.ny], "margin": model.margin, "context": list(model.context),
-        "temperature": model.temperature})
+        "temperature": model.temperature, "min_belief": model.min_belief})
     session.add(row)
     session.commit()
     session.refresh(row)
@@ -112,10 +114,9 @@ def _beliefs(session: Session, match_id: int, t: float, row: RecognitionModel) -
     seen_n = int(round(SEEN_S / STEP))
     out = {}
     for agent, track in _newest(_recent_tracks(session, match_id, t, HISTORY_S), t, 4).items():
-        post = model.beliefs(track, window=seen_n)
-        label, margin = model.classify(track.slice(max(0, len(track) - seen_n - 1), len(track)))
-        out[agent] = {"behaviour": label, "confidence": round(_confidence(post, label), 3), "likeliest": max(post, key=post.get),
-                      "beliefs": {k: round(v, 3) for k, v in post.items()}, "margin": round(margin, 2), "at": float(track.t[-1])}
+        label, confidence, post = model.decide(track, window=seen_n)
+        out[agent] = {"behaviour": label, "confidence": round(confidence, 3), "likeliest": max(post, key=post.get),
+                      "beliefs": {k: round(v, 3) for k, v in post.items()}, "needs": round(model.min_belief, 3), "at": float(track.t[-1])}
     return out
 
 
@@ -130,21 +131,16 @@ def _roles(session: Session, match_id: int, t: float, row: RecognitionModel) -> 
     team.attach(tracks)
     out = {}
     for agent, track in _newest(tracks, t, int(round(10.0 / STEP))).items():  # 10 s at least
-        post = model.beliefs(track, window=len(track))
-        label, margin = model.classify(track)
-        out[agent] = {"role": label, "confidence": round(_confidence(post, label), 3), "beliefs": {k: round(v, 3) for k, v in post.items()},
-                      "margin": round(margin, 2)}
+        label, confidence, post = model.decide(track, window=len(track))
+        out[agent] = {"role": label, "confidence": round(confidence, 3), "beliefs": {k: round(v, 3) for k, v in post.items()},
+                      "needs": round(model.min_belief, 3)}
     return out
-
-
-def _confidence(post: dict[str, float], label: str) -> float:
-    """The belief in the answer given; for "undecided", in the likeliest answer (how far from sure it is)."""
-    return post.get(label, max(post.values()))
 
 
 def suggestion(society, robot_beliefs: dict[str, dict], field_players: set[str]) -> dict | None:
     """A tactic from the library for what most field players are recognised to do."""
-    counts = Counter(b["behaviour"] for a, b in robot_beliefs.items() if a in field_players)
+    # only decided players count: an undecided one says nothing of what the team does
+    counts = Counter(b["behaviour"] for a, b in robot_beliefs.items() if a in field_players and b["behaviour"] != UNDECIDED)
     if not society.tactics:
         return None
     situation = counts.most_common(1)[0][0] if counts else UNDECIDED
