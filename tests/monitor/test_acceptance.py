@@ -220,7 +220,7 @@ def test_owed_acts_carry_the_bound_agents_not_placeholders():
     (ob,) = [o for o in state["obligations"]["active"] if o["norm"] == "N1"]
     (owed,) = ob["missing"]
     assert owed == {"act": "apply-penalty", "actor": "a-ref", "args": {"robot": "b3", "penalty": "standardRemovalPenalty"},
-                    "among": {}, "text": "apply-penalty(b3, standardRemovalPenalty)"}
+                    "among": {}, "text": "apply-penalty(b3, standardRemovalPenalty)", "words": "apply standardRemovalPenalty to b3"}
     assert ob["aims"] == ["DONE(a-ref, apply-penalty(b3, standardRemovalPenalty))"]
 
 

@@ -19,6 +19,7 @@ def viewer(client, app):
     service = PitchService(app.state.engine, "127.0.0.1", 0)
     # the server's own gui and scene stand in for one client's: the same handles, broadcast to every client
     v = Viewer(service, service.server)
+    v.match.value = f"{match.id}: {match.name}"  # the scripted demo match (the real one, newer, is listed first)
     yield v, match.id
     v.stop.set()
     service.close()

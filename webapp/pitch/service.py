@@ -198,7 +198,7 @@ def belief_markdown(robot: str, robot_beliefs: dict[str, dict], have_model: bool
     if b is None:
         return f"**{robot}**: no recent track at this time."
     rows = "\n".join(f"| {k} | {'#' * round(v * 20)} {v:.2f} |" for k, v in sorted(b["beliefs"].items(), key=lambda kv: -kv[1]))
-    return f"**{robot}**: {b['behaviour']} (margin {b['margin']})\n\n| behaviour | belief |\n|---|---|\n{rows}"
+    return (f"**{robot}**: {b['behaviour']} ({b['confidence']:.0%}; decided from {b['needs']:.0%})\n\n| behaviour | belief |\n|---|---|\n{rows}")
 
 
 class PitchService:
