@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from webapp.monitor import state as out
 from webapp.monitor.game import GameBook
 from webapp.monitor.matching import Matcher
-from webapp.monitor.norms import Instance, NormBook
+from webapp.monitor.norms import NormBook
 from webapp.monitor.rules import MonitorRules, compile_society, compiled_for
 from webapp.monitor.scenes import SceneBook
 from webapp.monitor.timeline import Log
@@ -132,10 +132,6 @@ class Monitor:
 
     def owed_by(self, agent: str, t: float | None = None) -> list[out.Obligation]:
         return self.state(t).owed_by(agent)
-
-    @property
-    def instances(self) -> list[Instance]:
-        return self.norms.instances
 
 
 def _rules(society: Society) -> MonitorRules:

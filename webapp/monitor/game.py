@@ -49,7 +49,6 @@ class TimerRecord:
     started_at: float
     start_seq: int
     stopped_at: float | None = None
-    fired: bool = False
 
     @property
     def fire_at(self) -> float:
@@ -123,7 +122,6 @@ class GameBook:
         while self._due and self._due[0][0] <= t:
             _, _, rec = heapq.heappop(self._due)
             if rec.stopped_at is None:
-                rec.fired = True
                 fired.append(rec)
         return fired
 

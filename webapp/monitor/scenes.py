@@ -9,7 +9,6 @@ the pattern is, and is incomplete when the same scene begins again for the same 
 from __future__ import annotations
 
 import bisect
-import math
 from collections import defaultdict
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -49,7 +48,8 @@ class SceneInstance:
         return self.bindings.values[-1]
 
     def model(self, t: float) -> out.Scene:
-        if self.settled is not None and t >= self.started_at and (self.completed_at or self.superseded_at or math.inf) <= t:
+        settled_at = self.completed_at if self.completed_at is not None else self.superseded_at
+        if self.settled is not None and settled_at is not None and settled_at <= t:
             return self.settled  # complete or begun again: nothing changes it any more
         marks = []
         for lm in self.scene.landmarks:

@@ -73,9 +73,6 @@ class Spans(Generic[T]):
         if found is not None:
             self.add(found[0], end, found[1])
 
-    def is_open(self, key: object) -> bool:
-        return key in self._open
-
     def at(self, t: float) -> list[T]:
         out = [r for start, end, r in self._buckets.get(int(t // self.WIDTH), ()) if start <= t <= end]
         out += [r for start, end, r in self._wide.get(int(t // self.WIDE), ()) if start <= t <= end]
