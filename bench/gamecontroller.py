@@ -26,11 +26,11 @@ from pathlib import Path
 import httpx
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from tests.gamecontroller import wire  # noqa: E402  (the field tables' byte layouts)
+from ingest import _admin_token, _free_port, _health_round_trip
+from report import write_result
 
-from ingest import _admin_token, _free_port, _health_round_trip  # noqa: E402
-from report import write_result  # noqa: E402
-from tests.serving import start_server  # noqa: E402
+from tests.gamecontroller import wire
+from tests.serving import start_server
 
 HOME, AWAY = 5, 13
 ROBOTS = [(team, player) for team in (HOME, AWAY) for player in range(1, 11)]  # 20 robots
@@ -50,8 +50,15 @@ class FakeGameController:
         if self.penalty is not None:
             home["players"][self.penalty - 1] = (2, 45)
         self.number += 1
-        return wire.control_18(header=b"RGTD", packet_number=self.number, state=3, kicking_team=HOME,
-                               secs_remaining=self.secs, teams=(home, {"number": AWAY}), players_per_team=10)
+        return wire.control_18(
+            header=b"RGTD",
+            packet_number=self.number,
+            state=3,
+            kicking_team=HOME,
+            secs_remaining=self.secs,
+            teams=(home, {"number": AWAY}),
+            players_per_team=10,
+        )
 
     def send(self) -> None:
         self.sock.sendto(self.packet(), ("127.0.0.1", self.port))
@@ -94,8 +101,19 @@ def offer_status(port: int, rate: int, seconds: float) -> tuple[int, float, floa
         while sent < due:
             for _ in range(min(chunk, due - sent)):
                 team, player = ROBOTS[i % len(ROBOTS)]
-                sock.sendto(wire.status_4(f"10.0.{team}.{player}", team, player, float(i % 4500), float(i % 3000), 0.5,
-                                          ball_age=0.3, ball=(200.0, 10.0)), ("127.0.0.1", port))
+                sock.sendto(
+                    wire.status_4(
+                        f"10.0.{team}.{player}",
+                        team,
+                        player,
+                        float(i % 4500),
+                        float(i % 3000),
+                        0.5,
+                        ball_age=0.3,
+                        ball=(200.0, 10.0),
+                    ),
+                    ("127.0.0.1", port),
+                )
                 sent, i = sent + 1, i + 1
         time.sleep(0.005)
     sock.close()
@@ -128,15 +146,24 @@ def raw_sqlite_poses(n: int) -> float:
         upgrade(f"sqlite:///{db}")
         conn = sqlite3.connect(db)
         conn.execute("PRAGMA journal_mode=WAL")
-        conn.execute("INSERT INTO match (name, competition, field, home_team, away_team, rule_set, status, created_at, last_seq) "
-                     "VALUES ('bench', '', '', 'A', 'B', 'thesis', 'live', '2026-01-01', 0)")
-        conn.executemany("INSERT INTO agent (match_id, key, kind, name) VALUES (1, ?, 'ROBOT', '')", [(f"b{i}",) for i in range(1, 21)])
+        conn.execute(
+            "INSERT INTO match (name, competition, field, home_team, away_team, rule_set, status, created_at, "
+            "last_seq) "
+            "VALUES ('bench', '', '', 'A', 'B', 'thesis', 'live', '2026-01-01', 0)"
+        )
+        conn.executemany(
+            "INSERT INTO agent (match_id, key, kind, name) VALUES (1, ?, 'ROBOT', '')",
+            [(f"b{i}",) for i in range(1, 21)],
+        )
         conn.commit()
         rows = [(f"b{i % 20 + 1}", i * 0.001, 1.0, 2.0, 0.5, 0, 0.3, 200.0, 10.0) for i in range(n)]
         start = time.perf_counter()
         for k in range(0, n, 500):
-            conn.executemany("INSERT INTO pose (match_id, agent, t, x, y, theta, fallen, ball_age, ball_x, ball_y) "
-                             "VALUES (1, ?, ?, ?, ?, ?, ?, ?, ?, ?)", rows[k:k + 500])
+            conn.executemany(
+                "INSERT INTO pose (match_id, agent, t, x, y, theta, fallen, ball_age, ball_x, ball_y) "
+                "VALUES (1, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                rows[k : k + 500],
+            )
             conn.commit()
         elapsed = time.perf_counter() - start
         conn.close()
@@ -152,11 +179,19 @@ def main() -> int:
     result: dict = {"goal": {"status_per_s": 2000, "latency_p95_s": 1.0}, "rates": []}
     with tempfile.TemporaryDirectory() as tmp:
         control, status, port = _free_port(), _free_port(), _free_port()
-        env = {**os.environ, "TOUCHLINE_DATABASE_URL": f"sqlite:///{tmp}/gc.db", "TOUCHLINE_COACH_UDP_PORT": "-1",
-               "TOUCHLINE_VIEWER_PORT": "-1", "TOUCHLINE_GC_HOST": "127.0.0.1", "TOUCHLINE_GC_CONTROL_PORT": str(control),
-               "TOUCHLINE_GC_STATUS_PORT": str(status), "TOUCHLINE_SPL_TEAMS": f"{HOME}:home,{AWAY}:away", "TOUCHLINE_GC_MATCH": "1"}
+        env = {
+            **os.environ,
+            "TOUCHLINE_DATABASE_URL": f"sqlite:///{tmp}/gc.db",
+            "TOUCHLINE_COACH_UDP_PORT": "-1",
+            "TOUCHLINE_VIEWER_PORT": "-1",
+            "TOUCHLINE_GC_HOST": "127.0.0.1",
+            "TOUCHLINE_GC_CONTROL_PORT": str(control),
+            "TOUCHLINE_GC_STATUS_PORT": str(status),
+            "TOUCHLINE_SPL_TEAMS": f"{HOME}:home,{AWAY}:away",
+            "TOUCHLINE_GC_MATCH": "1",
+        }
         token = _admin_token(env)
-        server_log = open(Path(tmp) / "server.log", "w+")
+        server_log = open(Path(tmp) / "server.log", "w+")  # noqa: SIM115  closed in the finally below, after its tail is read
         server = start_server(env, port, stderr=server_log)
         base = f"http://127.0.0.1:{port}"
         gc = FakeGameController(control)
@@ -170,7 +205,10 @@ def main() -> int:
                 c.post(f"/api/matches/{mid}/contracts", json={"agent": "h4", "role": "GC-op"}).raise_for_status()
                 gc.thread.start()
                 time.sleep(1.5)
-                pages = [threading.Thread(target=page_load, args=(base, token, mid, stop_pages, statuses), daemon=True) for _ in range(4)]
+                pages = [
+                    threading.Thread(target=page_load, args=(base, token, mid, stop_pages, statuses), daemon=True)
+                    for _ in range(4)
+                ]
                 for t in pages:
                     t.start()
                 time.sleep(1.0)
@@ -182,16 +220,28 @@ def main() -> int:
                     after = link(c)["counts"]
                     received = after.get("status datagrams", 0) - before.get("status datagrams", 0)
                     stored = after.get("poses stored", 0) - before.get("poses stored", 0)
-                    row = {"offered_per_s": rate, "sent": sent, "received": received, "stored": stored,
-                           "same_match_time": handled - stored, "lost_in_kernel": sent - received,
-                           "stored_per_s": round(stored / (max(last_stored, last_sent) - first), 1),
-                           "drain_after_last_send_s": round(max(0.0, last_stored - last_sent), 2)}
+                    row = {
+                        "offered_per_s": rate,
+                        "sent": sent,
+                        "received": received,
+                        "stored": stored,
+                        "same_match_time": handled - stored,
+                        "lost_in_kernel": sent - received,
+                        "stored_per_s": round(stored / (max(last_stored, last_sent) - first), 1),
+                        "drain_after_last_send_s": round(max(0.0, last_stored - last_sent), 2),
+                    }
                     result["rates"].append(row)
-                    print(f"offered {rate:,}/s for {args.seconds:g} s: sent {sent:,}, received {received:,}, stored {stored:,} "
-                          f"({row['stored_per_s']:,.0f}/s), same match time {row['same_match_time']:,}, lost {row['lost_in_kernel']:,}, "
-                          f"drained {row['drain_after_last_send_s']} s after the last")
+                    print(
+                        f"offered {rate:,}/s for {args.seconds:g} s: sent {sent:,}, received {received:,}, "
+                        f"stored {stored:,} "
+                        f"({row['stored_per_s']:,.0f}/s), same match time {row['same_match_time']:,}, lost "
+                        f"{row['lost_in_kernel']:,}, "
+                        f"drained {row['drain_after_last_send_s']} s after the last"
+                    )
                 # latency: a penalty in the control data until /state shows it, with status at 2,000/s and pages served
-                streaming = threading.Thread(target=offer_status, args=(status, 2000, args.latency_samples * 2.0 + 2), daemon=True)
+                streaming = threading.Thread(
+                    target=offer_status, args=(status, 2000, args.latency_samples * 2.0 + 2), daemon=True
+                )
                 streaming.start()
                 delays = []
                 with httpx.Client(base_url=base, timeout=30, headers={"Authorization": f"Bearer {token}"}) as watcher:
@@ -211,12 +261,21 @@ def main() -> int:
                 streaming.join()
                 health = _health_round_trip(port, 200)
                 delays.sort()
-                p95 = delays[min(len(delays) - 1, int(round(0.95 * (len(delays) - 1))))]
-                result["latency"] = {"samples": len(delays), "median_s": round(statistics.median(delays), 4), "p95_s": round(p95, 4),
-                                     "max_s": round(delays[-1], 4), "health_round_trip_s": round(health, 5),
-                                     "p95_over_health": round(p95 / health, 1)}
-                print(f"control packet to /state: median {result['latency']['median_s'] * 1000:.0f} ms, p95 {p95 * 1000:.0f} ms "
-                      f"(goal < 1000 ms), {result['latency']['p95_over_health']}x an empty round trip ({health * 1000:.2f} ms)")
+                p95 = delays[min(len(delays) - 1, round(0.95 * (len(delays) - 1)))]
+                result["latency"] = {
+                    "samples": len(delays),
+                    "median_s": round(statistics.median(delays), 4),
+                    "p95_s": round(p95, 4),
+                    "max_s": round(delays[-1], 4),
+                    "health_round_trip_s": round(health, 5),
+                    "p95_over_health": round(p95 / health, 1),
+                }
+                print(
+                    f"control packet to /state: median {result['latency']['median_s'] * 1000:.0f} ms, p95 "
+                    f"{p95 * 1000:.0f} ms "
+                    f"(goal < 1000 ms), {result['latency']['p95_over_health']}x an empty round trip "
+                    f"({health * 1000:.2f} ms)"
+                )
         finally:
             stop_pages.set()
             gc.stop.set()
@@ -232,12 +291,19 @@ def main() -> int:
     result["pages_failed_examples"] = failed[:5]
     raw = raw_sqlite_poses(100_000)
     result["raw_sqlite_poses_per_s"] = round(raw, 1)
-    best = max(r["stored_per_s"] for r in result["rates"] if r["lost_in_kernel"] == 0) if any(
-        r["lost_in_kernel"] == 0 for r in result["rates"]) else 0.0
+    best = (
+        max(r["stored_per_s"] for r in result["rates"] if r["lost_in_kernel"] == 0)
+        if any(r["lost_in_kernel"] == 0 for r in result["rates"])
+        else 0.0
+    )
     result["sustained_per_s"] = best
     result["sustained_over_raw"] = round(best / raw, 3)
-    print(f"pages served meanwhile: {result['pages_served']:,} ({result['pages_failed']} failed); raw sqlite3 executemany "
-          f"{raw:,.0f} poses/s; sustained without loss {best:,.0f}/s = {result['sustained_over_raw']} of raw (goal: 2,000/s)")
+    print(
+        f"pages served meanwhile: {result['pages_served']:,} ({result['pages_failed']} failed); raw sqlite3 "
+        "executemany "
+        f"{raw:,.0f} poses/s; sustained without loss {best:,.0f}/s = {result['sustained_over_raw']} of raw "
+        "(goal: 2,000/s)"
+    )
     write_result("gamecontroller", result)
     return 0
 

@@ -18,17 +18,16 @@ import sys
 import tempfile
 import threading
 import time
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 
 import httpx
+from report import write_result  # bench/ is on the path when a benchmark runs as a script
 
 from webapp.db import upgrade
 
-from report import write_result  # bench/ is on the path when a benchmark runs as a script
-
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from tests.serving import start_server  # noqa: E402
+from tests.serving import start_server
 
 AGENTS = [f"b{n}" for n in range(1, 7)] + [f"o{n}" for n in range(1, 6)] + [f"h{n}" for n in range(1, 6)]
 ROBOTS = AGENTS[:11]
@@ -39,8 +38,16 @@ def pose_rows(count: int) -> list[dict]:
     for i in range(count):
         agent = ROBOTS[i % len(ROBOTS)]
         t = (i // len(ROBOTS)) * 0.5
-        rows.append({"agent": agent, "t": t, "x": round(3000 * math.sin(i / 97), 1), "y": round(2000 * math.cos(i / 89), 1),
-                     "theta": round(math.sin(i / 13), 4), "fallen": i % 301 == 0})
+        rows.append(
+            {
+                "agent": agent,
+                "t": t,
+                "x": round(3000 * math.sin(i / 97), 1),
+                "y": round(2000 * math.cos(i / 89), 1),
+                "theta": round(math.sin(i / 13), 4),
+                "fallen": i % 301 == 0,
+            }
+        )
     return rows
 
 
@@ -48,7 +55,11 @@ def event_rows(count: int) -> list[dict]:
     """Acts of the vocabulary, as a referee, an assistant and the GC operator record them."""
     kinds = [
         lambda i: ("h1", "check", {"robot": ROBOTS[i % 6], "violation": "Pushing"}),
-        lambda i: ("h1", "decide-penalty", {"robot": ROBOTS[i % 6], "violation": "Pushing", "penalty": "standardRemovalPenalty"}),
+        lambda i: (
+            "h1",
+            "decide-penalty",
+            {"robot": ROBOTS[i % 6], "violation": "Pushing", "penalty": "standardRemovalPenalty"},
+        ),
         lambda i: ("h2", "apply-penalty", {"robot": ROBOTS[i % 6], "penalty": "standardRemovalPenalty"}),
         lambda i: ("h4", "adjust-clock", {"state": "timed-penalty-started", "robot": ROBOTS[i % 6]}),
     ]
@@ -61,7 +72,7 @@ def event_rows(count: int) -> list[dict]:
 
 def batches(rows: list, size: int):
     for start in range(0, len(rows), size):
-        yield rows[start:start + size]
+        yield rows[start : start + size]
 
 
 def _free_port() -> int:
@@ -72,8 +83,15 @@ def _free_port() -> int:
 
 def _admin_token(env: dict) -> str:
     exe = str(Path(sys.executable).with_name("touchline"))
-    subprocess.run([exe, "users", "add", "bench", "--admin", "--password", "bench-password"], env=env, check=True, capture_output=True)
-    out = subprocess.run([exe, "tokens", "create", "bench", "--user", "bench"], env=env, check=True, capture_output=True, text=True)
+    subprocess.run(
+        [exe, "users", "add", "bench", "--admin", "--password", "bench-password"],
+        env=env,
+        check=True,
+        capture_output=True,
+    )
+    out = subprocess.run(
+        [exe, "tokens", "create", "bench", "--user", "bench"], env=env, check=True, capture_output=True, text=True
+    )
     return out.stdout.strip().splitlines()[-1]
 
 
@@ -84,7 +102,12 @@ def _post_all(port: int, path: str, bodies: list[bytes], clients: int, token: st
     def worker(chunk: list[bytes]) -> None:
         conn = http.client.HTTPConnection("127.0.0.1", port, timeout=60)
         for body in chunk:
-            conn.request("POST", path, body=body, headers={"Content-Type": "application/json", "Authorization": f"Bearer {token}"})
+            conn.request(
+                "POST",
+                path,
+                body=body,
+                headers={"Content-Type": "application/json", "Authorization": f"Bearer {token}"},
+            )
             response = conn.getresponse()
             answer = response.read()
             if response.status != 201:
@@ -123,7 +146,11 @@ def through_app(db: Path, poses: list[dict], events: list[dict], clients: int) -
     finally:
         server.terminate()
         server.wait(timeout=10)
-    return {"poses_per_s": len(poses) / pose_s, "events_per_s": len(events) / event_s, "health_round_trip_ms": floor_s * 1000}
+    return {
+        "poses_per_s": len(poses) / pose_s,
+        "events_per_s": len(events) / event_s,
+        "health_round_trip_ms": floor_s * 1000,
+    }
 
 
 def _health_round_trip(port: int, n: int = 300) -> float:
@@ -141,16 +168,23 @@ def raw_sqlite(db: Path, poses: list[dict], events: list[dict]) -> dict:
     conn = sqlite3.connect(db)
     for pragma in ("journal_mode=WAL", "foreign_keys=ON", "synchronous=NORMAL"):
         conn.execute(f"PRAGMA {pragma}")
-    now = datetime.now(timezone.utc).isoformat()
-    conn.execute("INSERT INTO match (name, competition, field, home_team, away_team, rule_set, status, created_at, last_seq) "
-                 "VALUES ('bench', '', '', 'A', 'B', 'thesis', 'scheduled', ?, 0)", (now,))
-    conn.executemany("INSERT INTO agent (match_id, key, kind, name) VALUES (1, ?, ?, '')",
-                     [(k, "HUMAN" if k.startswith("h") else "ROBOT") for k in AGENTS])
+    now = datetime.now(UTC).isoformat()
+    conn.execute(
+        "INSERT INTO match (name, competition, field, home_team, away_team, rule_set, status, created_at, last_seq) "
+        "VALUES ('bench', '', '', 'A', 'B', 'thesis', 'scheduled', ?, 0)",
+        (now,),
+    )
+    conn.executemany(
+        "INSERT INTO agent (match_id, key, kind, name) VALUES (1, ?, ?, '')",
+        [(k, "HUMAN" if k.startswith("h") else "ROBOT") for k in AGENTS],
+    )
     conn.commit()
     start = time.perf_counter()
     for batch in batches(poses, 500):
-        conn.executemany("INSERT INTO pose (match_id, agent, t, x, y, theta, fallen) VALUES (1, ?, ?, ?, ?, ?, ?)",
-                         [(p["agent"], p["t"], p["x"], p["y"], p["theta"], p["fallen"]) for p in batch])
+        conn.executemany(
+            "INSERT INTO pose (match_id, agent, t, x, y, theta, fallen) VALUES (1, ?, ?, ?, ?, ?, ?)",
+            [(p["agent"], p["t"], p["x"], p["y"], p["theta"], p["fallen"]) for p in batch],
+        )
         conn.commit()
     pose_s = time.perf_counter() - start
     start = time.perf_counter()
@@ -161,8 +195,11 @@ def raw_sqlite(db: Path, poses: list[dict], events: list[dict]) -> dict:
             seq += 1
             rows.append((seq, e["t"], now, e["actor"], e["act"], json.dumps(e["args"]), "api"))
         conn.execute("UPDATE match SET last_seq = ? WHERE id = 1", (seq,))
-        conn.executemany("INSERT INTO event (match_id, seq, t, recorded_at, actor, act, args, source) "
-                         "VALUES (1, ?, ?, ?, ?, ?, ?, ?)", rows)
+        conn.executemany(
+            "INSERT INTO event (match_id, seq, t, recorded_at, actor, act, args, source) "
+            "VALUES (1, ?, ?, ?, ?, ?, ?, ?)",
+            rows,
+        )
         conn.commit()
     event_s = time.perf_counter() - start
     conn.close()
@@ -180,15 +217,19 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         raw = raw_sqlite(Path(tmp) / "raw.db", poses, events)
         result["raw_sqlite_executemany"] = raw
-        print(f"raw sqlite3 executemany: poses {raw['poses_per_s']:,.0f}/s (batches of 500), "
-              f"events {raw['events_per_s']:,.0f}/s (batches of 50)")
+        print(
+            f"raw sqlite3 executemany: poses {raw['poses_per_s']:,.0f}/s (batches of 500), "
+            f"events {raw['events_per_s']:,.0f}/s (batches of 50)"
+        )
         for clients in args.clients:
             app = through_app(Path(tmp) / f"app-{clients}.db", poses, events, clients)
             ratio = {k: app[k] / raw[k] for k in ("poses_per_s", "events_per_s")}
             result["runs"].append({"clients": clients, "app": app, "ratio": ratio})
-            print(f"app, {clients} client(s): poses {app['poses_per_s']:,.0f}/s ratio {ratio['poses_per_s']:.2f}; "
-                  f"events {app['events_per_s']:,.0f}/s ratio {ratio['events_per_s']:.2f}; "
-                  f"an empty round trip (GET /api/health) takes {app['health_round_trip_ms']:.2f} ms")
+            print(
+                f"app, {clients} client(s): poses {app['poses_per_s']:,.0f}/s ratio {ratio['poses_per_s']:.2f}; "
+                f"events {app['events_per_s']:,.0f}/s ratio {ratio['events_per_s']:.2f}; "
+                f"an empty round trip (GET /api/health) takes {app['health_round_trip_ms']:.2f} ms"
+            )
     write_result("ingest", result)
     print(f"goal: ratio >= {result['goal']}; written to bench/results/ingest.json")
     return 0

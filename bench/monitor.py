@@ -18,11 +18,11 @@ import statistics
 import sys
 import time
 
+from report import write_result  # bench/ is on the path when a benchmark runs as a script
+
 from webapp.monitor.fold import EventView, Monitor, fold, long_lived
 from webapp.monitor.synthetic import AGENTS, CONTRACTS, events
 from webapp.society.spec import load_society
-
-from report import write_result  # bench/ is on the path when a benchmark runs as a script
 
 ROBOT = "b3"
 
@@ -32,9 +32,9 @@ def ours_overdue(monitor: Monitor, t: float) -> bool:
     for o in monitor.norms.instances:
         if o.rule.id != "N1" or o.bindings.get("B") != ROBOT or o.created_at > t:
             continue
-        if o.deadline is not None and t > o.deadline and (o.fulfilled_at is None or o.fulfilled_at > t):
-            if o.late_at is None or o.late_at > t:
-                return True
+        unmet = o.fulfilled_at is None or o.fulfilled_at > t
+        if o.deadline is not None and t > o.deadline and unmet and (o.late_at is None or o.late_at > t):
+            return True
     return False
 
 
@@ -54,7 +54,9 @@ def reelay_verdicts(stream: list[EventView], samples: list[float]) -> tuple[dict
     value, changes, verdict = False, [], {}
     start = time.perf_counter()
     for tt in times:
-        out = monitor.update({"time": tt, "decide": points[tt].get("decide", False), "apply": points[tt].get("apply", False)})
+        out = monitor.update(
+            {"time": tt, "decide": points[tt].get("decide", False), "apply": points[tt].get("apply", False)}
+        )
         changes += out
     elapsed = time.perf_counter() - start
     changes.sort(key=lambda c: c["time"])
@@ -74,7 +76,7 @@ def main() -> int:
     args = parser.parse_args()
     society = load_society()
     stream = events(args.events + args.appends)
-    base, extra = stream[: args.events], stream[args.events:]
+    base, extra = stream[: args.events], stream[args.events :]
 
     window = min(10_000, len(base) // 2)
 
@@ -85,10 +87,10 @@ def main() -> int:
             for e in base[:window]:
                 monitor.apply(e)
             early_s = time.perf_counter() - start
-            for e in base[window:len(base) - window]:
+            for e in base[window : len(base) - window]:
                 monitor.apply(e)
             late_start = time.perf_counter()
-            for e in base[len(base) - window:]:
+            for e in base[len(base) - window :]:
                 monitor.apply(e)
             late_s = time.perf_counter() - late_start
             return monitor, time.perf_counter() - start, early_s, late_s
@@ -112,7 +114,9 @@ def main() -> int:
         monitor.state(end * frac)
         query_times.append(time.perf_counter() - start)
 
-    samples = sorted({e.t + 0.25 for e in stream[:20000]} | {e.t + 10.5 for e in stream[:20000] if e.act == "decide-penalty"})
+    samples = sorted(
+        {e.t + 0.25 for e in stream[:20000]} | {e.t + 10.5 for e in stream[:20000] if e.act == "decide-penalty"}
+    )
     small = Monitor(society, CONTRACTS, AGENTS)
     start = time.perf_counter()
     for e in stream[:20000]:
@@ -125,9 +129,17 @@ def main() -> int:
     result = {
         "events": args.events,
         "fold_events_per_s": args.events / fold_s,
-        "event_us": {"first_10k": early_s / window * 1e6, "last_10k": late_s / window * 1e6, "late_vs_early": late_s / early_s},
-        "plain_fold": {"events_per_s": args.events / plain_s, "first_10k_us": plain_early / window * 1e6,
-                       "last_10k_us": plain_late / window * 1e6, "late_vs_early": plain_late / plain_early},
+        "event_us": {
+            "first_10k": early_s / window * 1e6,
+            "last_10k": late_s / window * 1e6,
+            "late_vs_early": late_s / early_s,
+        },
+        "plain_fold": {
+            "events_per_s": args.events / plain_s,
+            "first_10k_us": plain_early / window * 1e6,
+            "last_10k_us": plain_late / window * 1e6,
+            "late_vs_early": plain_late / plain_early,
+        },
         "append_one_ms": append_each * 1000,
         "refold_ms": refold * 1000,
         "append_vs_refold": append_each / refold,
@@ -144,20 +156,38 @@ def main() -> int:
         "goals": {"fold_events_per_s": 100_000, "late_vs_early": 1.3, "state_at_t_median_ms": 10},
     }
     write_result("monitor", result)
-    print(f"fold: {result['fold_events_per_s']:,.0f} events/s over {args.events:,} events (goal 100,000), as the server replays")
+    print(
+        f"fold: {result['fold_events_per_s']:,.0f} events/s over {args.events:,} events (goal 100,000), as "
+        "the server replays"
+    )
     plain = result["plain_fold"]
-    print(f"  plain, the collector running: {plain['events_per_s']:,.0f} events/s; {plain['first_10k_us']:.1f} us early, "
-          f"{plain['last_10k_us']:.1f} us late (late/early = {plain['late_vs_early']:.2f})")
+    print(
+        f"  plain, the collector running: {plain['events_per_s']:,.0f} events/s; {plain['first_10k_us']:.1f} us early, "
+        f"{plain['last_10k_us']:.1f} us late (late/early = {plain['late_vs_early']:.2f})"
+    )
     cost = result["event_us"]
-    print(f"cost of an event: {cost['first_10k']:.1f} us over the first {window:,}, {cost['last_10k']:.1f} us over the last {window:,} "
-          f"(late/early = {cost['late_vs_early']:.2f}, goal at most 1.3)")
-    print(f"append one event: {result['append_one_ms']:.3f} ms; refold from scratch: {result['refold_ms']:,.0f} ms "
-          f"(append/refold = {result['append_vs_refold']:.2e})")
-    print(f"state at t: median {result['state_at_t_ms']['median']:.1f} ms, max {result['state_at_t_ms']['max']:.1f} ms (goal: median at most 10 ms)")
+    print(
+        f"cost of an event: {cost['first_10k']:.1f} us over the first {window:,}, {cost['last_10k']:.1f} us "
+        f"over the last {window:,} "
+        f"(late/early = {cost['late_vs_early']:.2f}, goal at most 1.3)"
+    )
+    print(
+        f"append one event: {result['append_one_ms']:.3f} ms; refold from scratch: {result['refold_ms']:,.0f} ms "
+        f"(append/refold = {result['append_vs_refold']:.2e})"
+    )
+    print(
+        f"state at t: median {result['state_at_t_ms']['median']:.1f} ms, max "
+        f"{result['state_at_t_ms']['max']:.1f} ms (goal: median at most 10 ms)"
+    )
     r = result["reelay"]
-    print(f"reelay cross-check on {r['samples']:,} samples ({r['overdue_samples']} overdue): {r['disagreements']} disagreements; "
-          f"reelay {r['reelay_updates_per_s']:,.0f} updates/s on one property vs Touchline {r['touchline_events_per_s_all_norms']:,.0f} "
-          f"events/s on every norm and scene (ratio {r['touchline_events_per_s_all_norms'] / r['reelay_updates_per_s']:.2f})")
+    print(
+        f"reelay cross-check on {r['samples']:,} samples ({r['overdue_samples']} overdue): "
+        f"{r['disagreements']} disagreements; "
+        f"reelay {r['reelay_updates_per_s']:,.0f} updates/s on one property vs Touchline "
+        f"{r['touchline_events_per_s_all_norms']:,.0f} "
+        "events/s on every norm and scene (ratio "
+        f"{r['touchline_events_per_s_all_norms'] / r['reelay_updates_per_s']:.2f})"
+    )
     return 0
 
 

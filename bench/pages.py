@@ -28,9 +28,10 @@ import httpx
 from sqlmodel import Session
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from ingest import _free_port  # noqa: E402
-from report import write_result  # noqa: E402
-from tests.serving import EXE, start_server  # noqa: E402
+from ingest import _free_port
+from report import write_result
+
+from tests.serving import EXE, start_server
 
 CSV = Path(__file__).resolve().parents[2] / "shared" / "data" / "spl-rc2023-bhuman-htwk" / "first-half.csv"
 PASSWORD = "bench-password-1"
@@ -50,7 +51,9 @@ def build_match(url: str) -> int:
     upgrade(url)
     engine = make_engine(url)
     with Session(engine) as session:
-        match = store.create_match(session, MatchCreate(name="Round robin, full size", home_team="B-Human", away_team="HTWK Robots"))
+        match = store.create_match(
+            session, MatchCreate(name="Round robin, full size", home_team="B-Human", away_team="HTWK Robots")
+        )
         spl_status.import_file(session, CSV, match, home_team=5)
         have = store.agent_keys(session, match.id)
         store.add_agents(session, match, [AgentCreate(key=k) for k in synthetic.CONTRACTS if k not in have], ("bench",))
@@ -59,9 +62,12 @@ def build_match(url: str) -> int:
             contracts.add_contract(session, society, match, SocialContractCreate(agent=agent, role=role))
         scripted = synthetic.events(1300)
         squeeze = min(1.0, (society.match_time_limit - 60) / scripted[-1].t)  # the whole script inside one match's time
-        rows = [EventCreate(t=round(e.t * squeeze, 2), actor=e.actor, act=e.act, args=e.args, source="bench") for e in scripted]
+        rows = [
+            EventCreate(t=round(e.t * squeeze, 2), actor=e.actor, act=e.act, args=e.args, source="bench")
+            for e in scripted
+        ]
         for start in range(0, len(rows), 500):
-            store.append_events(session, match.id, rows[start:start + 500], loc=("bench",))
+            store.append_events(session, match.id, rows[start : start + 500], loc=("bench",))
             session.commit()
         match.status = MatchStatus.live
         session.add(match)
@@ -69,8 +75,12 @@ def build_match(url: str) -> int:
         accounts.add_user(session, "bench", PASSWORD, admin=True)
         match_id, events = match.id, len(rows)
     engine.dispose()
-    subprocess.run([EXE, "recognition", "train", "--task", "recognise", "--train", str(CSV), "--name", "bench"],
-                   env={**os.environ, "TOUCHLINE_DATABASE_URL": url}, check=True, capture_output=True)
+    subprocess.run(
+        [EXE, "recognition", "train", "--task", "recognise", "--train", str(CSV), "--name", "bench"],
+        env={**os.environ, "TOUCHLINE_DATABASE_URL": url},
+        check=True,
+        capture_output=True,
+    )
     print(f"match {match_id}: {events} scripted events, the real first half's poses, a trained model")
     return match_id
 
@@ -103,7 +113,12 @@ def login_storm(base: str, clients: int) -> dict:
             token = re.search(r'name="csrf_token" value="([^"]+)"', c.get("/login").text).group(1)
             i = 0
             while not stop.is_set():
-                tries.append(c.post("/login", data={"username": f"nobody-{n}-{i}", "password": "wrong-password", "csrf_token": token}).status_code)
+                tries.append(
+                    c.post(
+                        "/login",
+                        data={"username": f"nobody-{n}-{i}", "password": "wrong-password", "csrf_token": token},
+                    ).status_code
+                )
                 i += 1
 
     threads = [threading.Thread(target=storm, args=(n,)) for n in range(clients)]
@@ -115,9 +130,15 @@ def login_storm(base: str, clients: int) -> dict:
     for t in threads:
         t.join()
     p95 = lambda ts: ts[int(0.95 * (len(ts) - 1))]  # noqa: E731
-    return {"logins_tried": len(tries), "refused_401": sum(1 for c in tries if c == 401), "quiet_p95_ms": round(p95(quiet) * 1000, 1),
-            "storm_p95_ms": round(p95(during) * 1000, 1), "storm_over_quiet": round(p95(during) / p95(quiet), 1),
-            "goal_ms": 50, "met": p95(during) < 0.05}
+    return {
+        "logins_tried": len(tries),
+        "refused_401": sum(1 for c in tries if c == 401),
+        "quiet_p95_ms": round(p95(quiet) * 1000, 1),
+        "storm_p95_ms": round(p95(during) * 1000, 1),
+        "storm_over_quiet": round(p95(during) / p95(quiet), 1),
+        "goal_ms": 50,
+        "met": p95(during) < 0.05,
+    }
 
 
 def main() -> int:
@@ -132,14 +153,25 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         url = f"sqlite:///{tmp}/pages.db"
         match_id = build_match(url)
-        pages = {"match page": f"/matches/{match_id}", "society view": f"/matches/{match_id}/monitor",
-                 "console": f"/matches/{match_id}/console?agent=h4", "coach queue": f"/matches/{match_id}/coach-queue",
-                 "coach page": f"/matches/{match_id}/coach", "display": f"/matches/{match_id}/display",
-                 "state API": f"/api/matches/{match_id}/state", "beliefs API": f"/api/matches/{match_id}/beliefs",
-                 "health": "/api/health"}
+        pages = {
+            "match page": f"/matches/{match_id}",
+            "society view": f"/matches/{match_id}/monitor",
+            "console": f"/matches/{match_id}/console?agent=h4",
+            "coach queue": f"/matches/{match_id}/coach-queue",
+            "coach page": f"/matches/{match_id}/coach",
+            "display": f"/matches/{match_id}/display",
+            "state API": f"/api/matches/{match_id}/state",
+            "beliefs API": f"/api/matches/{match_id}/beliefs",
+            "health": "/api/health",
+        }
         port = _free_port()
-        env = {**os.environ, "TOUCHLINE_DATABASE_URL": url, "TOUCHLINE_COACH_UDP_PORT": "-1",
-               "TOUCHLINE_LOGIN_ATTEMPTS": "1000000", "TOUCHLINE_LOGIN_ATTEMPTS_PER_ADDRESS": "1000000"}
+        env = {
+            **os.environ,
+            "TOUCHLINE_DATABASE_URL": url,
+            "TOUCHLINE_COACH_UDP_PORT": "-1",
+            "TOUCHLINE_LOGIN_ATTEMPTS": "1000000",
+            "TOUCHLINE_LOGIN_ATTEMPTS_PER_ADDRESS": "1000000",
+        }
         server = start_server(env, port)
         base = f"http://127.0.0.1:{port}"
         times: dict[str, list[float]] = {name: [] for name in pages}
@@ -153,7 +185,7 @@ def main() -> int:
             def load(c: httpx.Client, offset: int) -> None:
                 names = list(pages)
                 time.sleep(offset * args.pace / len(clients))  # the clients spread over the pace
-                for r in range(args.rounds):
+                for _r in range(args.rounds):
                     for k in range(len(names)):
                         name = names[(k + offset) % len(names)]
                         start = time.perf_counter()
@@ -176,20 +208,37 @@ def main() -> int:
             server.terminate()
             server.wait(timeout=30)
     health_p95 = sorted(times["health"])[int(0.95 * (len(times["health"]) - 1))]
-    result = {"clients": args.clients, "rounds": args.rounds, "pace_s": args.pace, "seconds": round(elapsed, 1), "goal_p95_s": 0.1,
-              "failures": failures[:10], "pages": {}}
-    print(f"{args.clients} clients, {sum(map(len, times.values())):,} requests in {elapsed:.1f} s; {len(failures)} failed")
+    result = {
+        "clients": args.clients,
+        "rounds": args.rounds,
+        "pace_s": args.pace,
+        "seconds": round(elapsed, 1),
+        "goal_p95_s": 0.1,
+        "failures": failures[:10],
+        "pages": {},
+    }
+    print(
+        f"{args.clients} clients, {sum(map(len, times.values())):,} requests in {elapsed:.1f} s; {len(failures)} failed"
+    )
     for name, ts in times.items():
         ts.sort()
         p95 = ts[int(0.95 * (len(ts) - 1))]
-        result["pages"][name] = {"median_ms": round(statistics.median(ts) * 1000, 1), "p95_ms": round(p95 * 1000, 1),
-                                 "p95_over_health": round(p95 / health_p95, 1), "met": p95 <= 0.1}
-        print(f"  {name:13s} median {statistics.median(ts) * 1000:6.1f} ms  p95 {p95 * 1000:6.1f} ms  "
-              f"({p95 / health_p95:5.1f}x health)  {'met' if p95 <= 0.1 else 'MISSED'}")
+        result["pages"][name] = {
+            "median_ms": round(statistics.median(ts) * 1000, 1),
+            "p95_ms": round(p95 * 1000, 1),
+            "p95_over_health": round(p95 / health_p95, 1),
+            "met": p95 <= 0.1,
+        }
+        print(
+            f"  {name:13s} median {statistics.median(ts) * 1000:6.1f} ms  p95 {p95 * 1000:6.1f} ms  "
+            f"({p95 / health_p95:5.1f}x health)  {'met' if p95 <= 0.1 else 'MISSED'}"
+        )
     result["login_storm"] = storm
-    print(f"login storm: {storm['logins_tried']} logins tried ({storm['refused_401']} real password checks refused); "
-          f"/api/health p95 {storm['storm_p95_ms']} ms during it against {storm['quiet_p95_ms']} ms quiet "
-          f"({storm['storm_over_quiet']}x; goal < 50 ms: {'met' if storm['met'] else 'MISSED'})")
+    print(
+        f"login storm: {storm['logins_tried']} logins tried ({storm['refused_401']} real password checks refused); "
+        f"/api/health p95 {storm['storm_p95_ms']} ms during it against {storm['quiet_p95_ms']} ms quiet "
+        f"({storm['storm_over_quiet']}x; goal < 50 ms: {'met' if storm['met'] else 'MISSED'})"
+    )
     write_result("pages", result)
     return 0
 

@@ -11,23 +11,22 @@ bytes per second each client receives. Run: `make bench` or
 from __future__ import annotations
 
 import argparse
+import multiprocessing as mp
 import socket
 import statistics
 import sys
-import multiprocessing as mp
 import time
 from pathlib import Path
 
 import numpy as np
 import viser
+from report import write_result  # bench/ is on the path when a benchmark runs as a script
 from websockets.sync.client import connect
 
 from webapp.ingest import spl_status
 from webapp.pitch import geometry as g
 from webapp.pitch.scene import TEAM_COLOURS, PitchScene
 from webapp.society.spec import load_society
-
-from report import write_result  # bench/ is on the path when a benchmark runs as a script
 
 ROOT = Path(__file__).resolve().parents[1]
 CSV = ROOT.parent / "shared" / "data" / "spl-rc2023-bhuman-htwk" / "first-half.csv"
@@ -50,7 +49,7 @@ def client(port: int, ready, stop, out) -> None:
             message = ws.recv(timeout=0.2)
         except TimeoutError:
             message = None
-        except Exception:
+        except Exception:  # noqa: BLE001  the socket closed in any way: stop counting
             break
         if message is not None and stop.value == 0:
             counted += len(message)  # only while streaming: not the initial scene
@@ -71,7 +70,8 @@ class PerRobotScene(PitchScene):
                 self.handles.pop(f"/robots/{team}").remove()
             for agent in agents:
                 self.handles[f"/robot/{agent}"] = self.server.scene.add_mesh_simple(
-                    f"/robot/{agent}", vertices, faces, color=TEAM_COLOURS[team])
+                    f"/robot/{agent}", vertices, faces, color=TEAM_COLOURS[team]
+                )
 
     def _show_robots(self, states: dict) -> None:
         for agent, (pos, wxyz, _) in states.items():
@@ -110,10 +110,15 @@ def run(scene_class, poses, params, seconds: float, start: float, clients: int) 
         received = [out.get(timeout=30) for _ in procs]
         for p in procs:
             p.join(10)
-        return {"robots": sum(len(a) for a in scene.teams.values()), "frames": frames,
-                "frame_ms_median": statistics.median(costs) * 1000, "frame_ms_p95": float(np.percentile(costs, 95)) * 1000,
-                "achieved_fps": frames / (wall - 0.3), "core_share": cpu / wall,
-                "bytes_per_s_per_client": [r / wall for r in received]}
+        return {
+            "robots": sum(len(a) for a in scene.teams.values()),
+            "frames": frames,
+            "frame_ms_median": statistics.median(costs) * 1000,
+            "frame_ms_p95": float(np.percentile(costs, 95)) * 1000,
+            "achieved_fps": frames / (wall - 0.3),
+            "core_share": cpu / wall,
+            "bytes_per_s_per_client": [r / wall for r in received],
+        }
     finally:
         server.stop()
 
@@ -131,15 +136,23 @@ def main() -> int:
     batched = run(PitchScene, poses, params, args.seconds, 300.0, args.clients)
     per_robot = run(PerRobotScene, poses, params, args.seconds, 300.0, args.clients)
     for name, r in (("batched meshes", batched), ("per-robot nodes", per_robot)):
-        print(f"{name:16s} {r['robots']} robots, {r['frames']} frames to {args.clients} clients: frame median "
-              f"{r['frame_ms_median']:.2f} ms, p95 {r['frame_ms_p95']:.2f} ms, {r['achieved_fps']:.1f} fps, "
-              f"{r['core_share']:.1%} of one core, "
-              f"per client {', '.join(f'{b / 1024:.0f}' for b in r['bytes_per_s_per_client'])} KiB/s")
+        print(
+            f"{name:16s} {r['robots']} robots, {r['frames']} frames to {args.clients} clients: frame median "
+            f"{r['frame_ms_median']:.2f} ms, p95 {r['frame_ms_p95']:.2f} ms, {r['achieved_fps']:.1f} fps, "
+            f"{r['core_share']:.1%} of one core, "
+            f"per client {', '.join(f'{b / 1024:.0f}' for b in r['bytes_per_s_per_client'])} KiB/s"
+        )
     print(f"ratio batched/per-robot frame cost: {batched['frame_ms_median'] / per_robot['frame_ms_median']:.2f}")
     print(f"the server's share of one core while streaming (goal at most 15%): {batched['core_share']:.1%}")
-    result = {"clients": args.clients, "fps": FPS, "batched": batched, "per_robot": per_robot,
-              "ratio_batched_per_robot": batched["frame_ms_median"] / per_robot["frame_ms_median"],
-              "core_share": batched["core_share"], "goal_core_share": 0.15}
+    result = {
+        "clients": args.clients,
+        "fps": FPS,
+        "batched": batched,
+        "per_robot": per_robot,
+        "ratio_batched_per_robot": batched["frame_ms_median"] / per_robot["frame_ms_median"],
+        "core_share": batched["core_share"],
+        "goal_core_share": 0.15,
+    }
     write_result("pitch", result)
     print("written to bench/results/pitch.json")
     return 0

@@ -14,13 +14,13 @@ import sys
 import time
 from pathlib import Path
 
+from report import write_result  # bench/ is on the path when a benchmark runs as a script
+
 from webapp.ingest import spl_status
 from webapp.recognition.evaluate import SEEN_S, TASKS, chain_for
 from webapp.recognition.labels import tracks_from_poses, windows
 from webapp.recognition.peers import HmmPeer
 from webapp.society.spec import load_society
-
-from report import write_result  # bench/ is on the path when a benchmark runs as a script
 
 ROOT = Path(__file__).resolve().parents[1]
 CSV = ROOT.parent / "shared" / "data" / "spl-rc2023-bhuman-htwk" / "first-half.csv"
@@ -60,21 +60,40 @@ def main() -> int:
     # online: as each sample of the longest track arrives, the posterior over the newest transitions
     longest = max(tracks, key=len)
     steps = range(seen_n + 1, len(longest))
-    online = {"chain": timed(lambda: [ours.beliefs(longest.slice(i - seen_n - 1, i), window=seen_n) for i in steps], 3) / len(steps),
-              "hmm": timed(lambda: [peer.predict(longest.slice(i - seen_n - 1, i)) for i in steps], 3) / len(steps)}
+    online = {
+        "chain": timed(lambda: [ours.beliefs(longest.slice(i - seen_n - 1, i), window=seen_n) for i in steps], 3)
+        / len(steps),
+        "hmm": timed(lambda: [peer.predict(longest.slice(i - seen_n - 1, i)) for i in steps], 3) / len(steps),
+    }
     tracks_seen = [track for track, _ in examples]
-    classify = {"chain": len(tracks_seen) / timed(lambda: [ours.classify(t) for t in tracks_seen]),
-                "hmm": len(tracks_seen) / timed(lambda: [peer.predict(t) for t in tracks_seen])}
-    result = {"windows": len(found), "online_samples": len(steps),
-              "train_s": train, "online_update_ms": {k: v * 1000 for k, v in online.items()}, "classify_per_s": classify,
-              "ratio": {"train_time": train["chain"] / train["hmm"], "online_update_cost": online["chain"] / online["hmm"],
-                        "classify_throughput": classify["chain"] / classify["hmm"]}}
-    print(f"training on the half: chain {train['chain'] * 1000:.1f} ms, HMM {train['hmm'] * 1000:.1f} ms, "
-          f"ratio {result['ratio']['train_time']:.2f}")
-    print(f"online update per sample ({len(steps)} samples): chain {online['chain'] * 1e6:.0f} us, "
-          f"HMM {online['hmm'] * 1e6:.0f} us, ratio {result['ratio']['online_update_cost']:.2f}")
-    print(f"classification: chain {classify['chain']:,.0f} windows/s, HMM {classify['hmm']:,.0f} windows/s, "
-          f"ratio {result['ratio']['classify_throughput']:.2f}")
+    classify = {
+        "chain": len(tracks_seen) / timed(lambda: [ours.classify(t) for t in tracks_seen]),
+        "hmm": len(tracks_seen) / timed(lambda: [peer.predict(t) for t in tracks_seen]),
+    }
+    result = {
+        "windows": len(found),
+        "online_samples": len(steps),
+        "train_s": train,
+        "online_update_ms": {k: v * 1000 for k, v in online.items()},
+        "classify_per_s": classify,
+        "ratio": {
+            "train_time": train["chain"] / train["hmm"],
+            "online_update_cost": online["chain"] / online["hmm"],
+            "classify_throughput": classify["chain"] / classify["hmm"],
+        },
+    }
+    print(
+        f"training on the half: chain {train['chain'] * 1000:.1f} ms, HMM {train['hmm'] * 1000:.1f} ms, "
+        f"ratio {result['ratio']['train_time']:.2f}"
+    )
+    print(
+        f"online update per sample ({len(steps)} samples): chain {online['chain'] * 1e6:.0f} us, "
+        f"HMM {online['hmm'] * 1e6:.0f} us, ratio {result['ratio']['online_update_cost']:.2f}"
+    )
+    print(
+        f"classification: chain {classify['chain']:,.0f} windows/s, HMM {classify['hmm']:,.0f} windows/s, "
+        f"ratio {result['ratio']['classify_throughput']:.2f}"
+    )
     write_result("recognition", result)
     print("written to bench/results/recognition.json")
     return 0

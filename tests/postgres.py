@@ -20,7 +20,7 @@ def main() -> int:
         with engine.connect() as connection:
             connection.execute(text("SELECT 1"))
         engine.dispose()
-    except Exception as exc:  # any failure means: not reachable from here
+    except Exception as exc:  # noqa: BLE001  any failure means: not reachable from here
         print(f"{url.split('@')[-1]}: {type(exc).__name__}", file=sys.stderr)
         return 1
     print(url)

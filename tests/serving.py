@@ -14,8 +14,9 @@ EXE = str(Path(sys.executable).with_name("touchline"))
 
 
 def start_server(env: dict, port: int, stderr=subprocess.DEVNULL, timeout: float = 30.0) -> subprocess.Popen:
-    server = subprocess.Popen([EXE, "serve", "--port", str(port), "--log-level", "warning"], env=env,
-                              stdout=subprocess.DEVNULL, stderr=stderr)
+    server = subprocess.Popen(
+        [EXE, "serve", "--port", str(port), "--log-level", "warning"], env=env, stdout=subprocess.DEVNULL, stderr=stderr
+    )
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         try:

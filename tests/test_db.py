@@ -37,13 +37,21 @@ def test_foreign_keys_refuse_an_event_of_an_unknown_agent(db_url):
     upgrade(db_url)
     engine = make_engine(db_url)
     with engine.begin() as conn:
-        conn.execute(text("INSERT INTO match (name, competition, field, home_team, away_team, rule_set, status, created_at, last_seq) "
-                          "VALUES ('m', '', '', 'a', 'b', 'thesis', 'scheduled', '2026-01-01', 0)"))
+        conn.execute(
+            text(
+                "INSERT INTO match (name, competition, field, home_team, away_team, rule_set, status, "
+                "created_at, last_seq) "
+                "VALUES ('m', '', '', 'a', 'b', 'thesis', 'scheduled', '2026-01-01', 0)"
+            )
+        )
     import pytest
     from sqlalchemy.exc import IntegrityError
 
-    with pytest.raises(IntegrityError):
-        with engine.begin() as conn:
-            conn.execute(text("INSERT INTO event (match_id, seq, t, recorded_at, actor, act, args, source) "
-                              "VALUES (1, 1, 0, '2026-01-01', 'b1', 'walk', '{}', 'api')"))
+    with pytest.raises(IntegrityError), engine.begin() as conn:
+        conn.execute(
+            text(
+                "INSERT INTO event (match_id, seq, t, recorded_at, actor, act, args, source) "
+                "VALUES (1, 1, 0, '2026-01-01', 'b1', 'walk', '{}', 'api')"
+            )
+        )
     engine.dispose()

@@ -1,9 +1,9 @@
 from sqlmodel import Session, select
 
-from webapp.db import make_engine, upgrade
-from webapp.models import RecognitionModel
 from webapp import PROJECT_ROOT
+from webapp.db import make_engine, upgrade
 from webapp.demo import ACKNOWLEDGMENT, DEMO_NAME, REAL_DATA, REAL_NAME, load_demo, poses
+from webapp.models import RecognitionModel
 
 
 def test_the_demo_is_deterministic_and_loaded_once(db_url, client):
@@ -26,16 +26,29 @@ def test_the_demo_is_deterministic_and_loaded_once(db_url, client):
     assert model["complete"] and model["fully_instantiated"]
     switches = client.get(f"/api/matches/{match.id}/role-switches").json()
     assert [s["act"] for s in switches] == ["swap-roles", "switch-role"]
-    assert {c["agent"]: c["role"] for c in client.get(f"/api/matches/{match.id}/social-model?t=150").json()["contracts"]}["b4"] == "defender"
+    assert {
+        c["agent"]: c["role"] for c in client.get(f"/api/matches/{match.id}/social-model?t=150").json()["contracts"]
+    }["b4"] == "defender"
     # coach messages of every fate: forwarded, dropped for each failed check, overridden
     messages = client.get(f"/api/matches/{match.id}/coach-messages").json()
     failed = {c["name"] for m in messages if m["status"] == "dropped" for c in m["checks"] if not c["verdict"]}
     assert failed == {"human-readable", "noNumbers", "interval"}
-    assert any(m["override"] and not m["passed"] for m in messages) and any(m["status"] == "forwarded" and m["passed"] for m in messages)
+    assert any(m["override"] and not m["passed"] for m in messages) and any(
+        m["status"] == "forwarded" and m["passed"] for m in messages
+    )
     # the monitor at work: every scene type played, and violations
     state = client.get(f"/api/matches/{match.id}/state").json()
-    assert {"kick-off", "penalty-decision", "apply-penalty", "standard-removal-penalty", "maintain-robots", "request-decision",
-            "apply-request", "help-FP", "communicate-coach-message"} <= {s["scene"] for s in state["scenes"] if s["status"] == "complete"}
+    assert {
+        "kick-off",
+        "penalty-decision",
+        "apply-penalty",
+        "standard-removal-penalty",
+        "maintain-robots",
+        "request-decision",
+        "apply-request",
+        "help-FP",
+        "communicate-coach-message",
+    } <= {s["scene"] for s in state["scenes"] if s["status"] == "complete"}
     assert {v["norm"] for v in state["violations"]} == {"N1", "coach.norms[2]", "drop-failing-message"}
 
 
@@ -55,7 +68,10 @@ def test_the_real_first_half_ships_with_its_licence_and_is_the_second_demo_match
     assert REAL_DATA.exists() and REAL_DATA.stat().st_size < 300_000
     licence = (REAL_DATA.parent / "LICENSE").read_text()
     assert "SPQR Team" in licence and "Redistribution" in licence
-    assert ACKNOWLEDGMENT in (PROJECT_ROOT / "README.md").read_text() and ACKNOWLEDGMENT in (REAL_DATA.parent / "README.md").read_text()
+    assert (
+        ACKNOWLEDGMENT in (PROJECT_ROOT / "README.md").read_text()
+        and ACKNOWLEDGMENT in (REAL_DATA.parent / "README.md").read_text()
+    )
     engine = make_engine(db_url)
     with Session(engine) as session:
         load_demo(session)
@@ -68,5 +84,7 @@ def test_the_real_first_half_ships_with_its_licence_and_is_the_second_demo_match
     assert {f"b{n}" for n in range(1, 10)} | {"o1", "o2", "o3", "o6", "o7"} <= set(agents)
     poses = client.get(f"/api/matches/{real['id']}/poses?limit=100000").json()
     assert len(poses) == 8956 and any(p["ball_x"] is not None for p in poses) and any(p["playing"] for p in poses)
-    contracts = {c["agent"]: c["role"] for c in client.get(f"/api/matches/{real['id']}/social-model?t=0").json()["contracts"]}
+    contracts = {
+        c["agent"]: c["role"] for c in client.get(f"/api/matches/{real['id']}/social-model?t=0").json()["contracts"]
+    }
     assert contracts["b1"] == "goalkeeper" and "coach" not in contracts.values()

@@ -6,11 +6,11 @@ import logging
 from contextlib import asynccontextmanager
 from urllib.parse import quote
 
-from starlette.exceptions import HTTPException as StarletteHTTPException
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import FileResponse, JSONResponse, RedirectResponse
 from fastapi.staticfiles import StaticFiles
+from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from webapp import PROJECT_ROOT
 from webapp.coach import udp
@@ -21,11 +21,11 @@ from webapp.web.api import router as api_router
 from webapp.web.body import register_body_schemas
 from webapp.web.deps import render
 from webapp.web.forms import in_words
+from webapp.web.headers import SecurityHeaders
+from webapp.web.limits import RequestLimits
 from webapp.web.pages import router as pages_router
 from webapp.web.pages.auth import Throttle
 from webapp.web.security import SESSION_COOKIE, Forbidden, LoginRequired, Unauthorized
-from webapp.web.headers import SecurityHeaders
-from webapp.web.limits import RequestLimits
 
 
 def coach_delivery(app: FastAPI):
@@ -48,8 +48,16 @@ def coach_delivery(app: FastAPI):
             side = sides.get(message.team)
             if side is None:
                 return "unknown team"
-            coach.submit(session, load_society(match.rule_set), match, TeamSide(side), message.text, None, source="udp",
-                         by=f"udp team {message.team}")
+            coach.submit(
+                session,
+                load_society(match.rule_set),
+                match,
+                TeamSide(side),
+                message.text,
+                None,
+                source="udp",
+                by=f"udp team {message.team}",
+            )
             return "accepted"
 
     return deliver
@@ -65,8 +73,17 @@ def _login_url(request: Request) -> str:
     return f"/login?next={quote(request.url.path)}&why={why}"
 
 
-TITLES = {400: "Bad request", 401: "Log in first", 403: "Not allowed", 404: "Not found", 405: "Not allowed here", 409: "Not now",
-          413: "Too large", 415: "Not a form", 422: "Not accepted"}
+TITLES = {
+    400: "Bad request",
+    401: "Log in first",
+    403: "Not allowed",
+    404: "Not found",
+    405: "Not allowed here",
+    409: "Not now",
+    413: "Too large",
+    415: "Not a form",
+    422: "Not accepted",
+}
 
 
 def error_page(request: Request, status: int, problems: list[dict]):
@@ -102,11 +119,14 @@ def create_app(settings: Settings | None = None, migrate: bool = True) -> FastAP
                 # on the loopback only: viewers reach it through the app's /viewer relay, behind the login
                 app.state.pitch = PitchService(app.state.engine, "127.0.0.1", settings.viewer_port)
             except OSError as exc:
-                logging.getLogger("touchline.pitch").error("the 3D viewer could not start on port %s: %s", settings.viewer_port, exc)
+                logging.getLogger("touchline.pitch").error(
+                    "the 3D viewer could not start on port %s: %s", settings.viewer_port, exc
+                )
         app.state.coach_listener = None
         if settings.coach_udp_port >= 0:
-            app.state.coach_listener = await udp.start(settings.coach_udp_host, settings.coach_udp_port, coach_delivery(app),
-                                                       settings.coach_udp_buffer)
+            app.state.coach_listener = await udp.start(
+                settings.coach_udp_host, settings.coach_udp_port, coach_delivery(app), settings.coach_udp_buffer
+            )
         app.state.gamecontroller = None
         if settings.gc_control_port >= 0 or settings.gc_status_port >= 0:
             from webapp.gamecontroller.bridge import Bridge
@@ -151,7 +171,9 @@ def create_app(settings: Settings | None = None, migrate: bool = True) -> FastAP
     @app.exception_handler(StarletteHTTPException)
     async def _http_error(request: Request, exc: StarletteHTTPException):
         if _wants_json(request):
-            return JSONResponse({"detail": exc.detail}, status_code=exc.status_code, headers=getattr(exc, "headers", None))
+            return JSONResponse(
+                {"detail": exc.detail}, status_code=exc.status_code, headers=getattr(exc, "headers", None)
+            )
         if exc.status_code == 404:
             return render(request, "not_found.html", status_code=404, what=f"page {request.url.path}")
         return error_page(request, exc.status_code, [{"loc": [], "msg": str(exc.detail)}])
@@ -195,8 +217,11 @@ def create_app(settings: Settings | None = None, migrate: bool = True) -> FastAP
 
     @app.get("/favicon.ico", include_in_schema=False)
     def favicon():
-        return FileResponse(PROJECT_ROOT / "static" / "favicon.svg", media_type="image/svg+xml",
-                            headers={"Cache-Control": "public, max-age=86400"})
+        return FileResponse(
+            PROJECT_ROOT / "static" / "favicon.svg",
+            media_type="image/svg+xml",
+            headers={"Cache-Control": "public, max-age=86400"},
+        )
 
     @app.get("/", include_in_schema=False)
     def index():

@@ -52,7 +52,10 @@ def _demo(args) -> int:
         made = load_demo_users(session, match, password)
         print(f"demo match {match.id} {'created' if created else 'already present'}: {match.name}")
         if made:
-            print(f"demo accounts {', '.join(made)} with the password {password!r} (set TOUCHLINE_DEMO_PASSWORD to choose another)")
+            print(
+                f"demo accounts {', '.join(made)} with the password {password!r} (set TOUCHLINE_DEMO_PASSWORD "
+                "to choose another)"
+            )
         else:
             print(f"demo accounts: {', '.join(n for n, _ in DEMO_USERS)} (they exist already)")
     engine.dispose()
@@ -79,7 +82,11 @@ def _verify(args) -> int:
     findings = verify(society)
     counts = summary(findings)
     if args.json:
-        print(json.dumps({"rule_set": society.rule_set, "summary": counts, "findings": [f.as_dict() for f in findings]}, indent=2))
+        print(
+            json.dumps(
+                {"rule_set": society.rule_set, "summary": counts, "findings": [f.as_dict() for f in findings]}, indent=2
+            )
+        )
     else:
         for f in findings:
             admitted = f" [admitted: {f.admitted_by}]" if f.admitted_by else ""
@@ -130,7 +137,7 @@ def _users_link(args) -> int:
                 raise InputError.at(["agent"], f"match {args.match} has no agent {args.agent}")
             accounts.link_agent(session, args.name, args.match, args.agent)
         except (InputError, NotFound) as exc:
-            print(getattr(exc, "problems", None) and exc.problems[0]["msg"] or str(exc), file=sys.stderr)
+            print((getattr(exc, "problems", None) and exc.problems[0]["msg"]) or str(exc), file=sys.stderr)
             return 2
     print(f"{args.name} acts as {args.agent} in match {args.match}")
     return 0
@@ -162,7 +169,11 @@ def _tokens_create(args) -> int:
                 print(f"match {args.match} has no agent {args.agent}", file=sys.stderr)
                 return 2
         token = accounts.create_token(session, args.name, user=user, match_id=args.match, agent=args.agent)
-    scope = f"acts as {args.agent} in match {args.match}" if args.agent else (f"acts as user {args.user}" if user else "reads only")
+    scope = (
+        f"acts as {args.agent} in match {args.match}"
+        if args.agent
+        else (f"acts as user {args.user}" if user else "reads only")
+    )
     print(f"token {args.name}: {scope}; shown once, stored hashed")
     print(token)
     return 0
@@ -190,12 +201,20 @@ def _import_spl_status(args) -> int:
             if args.match is not None:
                 match = store.get_match(session, args.match)
             else:
-                match = store.create_match(session, MatchCreate(
-                    name=args.name or f"{path.stem} ({path.parent.name})", competition=args.competition,
-                    home_team=args.home_name, away_team=args.away_name, status=MatchStatus.finished, rule_set=args.rule_set))
+                match = store.create_match(
+                    session,
+                    MatchCreate(
+                        name=args.name or f"{path.stem} ({path.parent.name})",
+                        competition=args.competition,
+                        home_team=args.home_name,
+                        away_team=args.away_name,
+                        status=MatchStatus.finished,
+                        rule_set=args.rule_set,
+                    ),
+                )
 
-            def progress(done: int, total: int) -> None:
-                print(f"  {path.name}: {done}/{total} poses ({100 * done // total} %)", flush=True)
+            def progress(done: int, total: int, name: str = path.name) -> None:
+                print(f"  {name}: {done}/{total} poses ({100 * done // total} %)", flush=True)
 
             n = spl_status.import_file(session, path, match, args.home_team, progress)
             print(f"imported {n} poses from {path} into match {match.id} ({match.name})")
@@ -212,9 +231,16 @@ def _import_tracking(args) -> int:
         return 2
     _, length, width = _field(args.rule_set)
     try:
-        recording = tracking.read(args.provider, args.raw, args.meta, length, width,
-                                  sample_rate=args.sample_rate, limit=args.limit,
-                                  progress=lambda done, total: print(f"  read {done}/{total} frames", flush=True))
+        recording = tracking.read(
+            args.provider,
+            args.raw,
+            args.meta,
+            length,
+            width,
+            sample_rate=args.sample_rate,
+            limit=args.limit,
+            progress=lambda done, total: print(f"  read {done}/{total} frames", flush=True),
+        )
     except (FileNotFoundError, ValueError) as exc:
         print(str(exc), file=sys.stderr)
         return 2
@@ -222,15 +248,26 @@ def _import_tracking(args) -> int:
         if args.match is not None:
             match = store.get_match(session, args.match)
         else:
-            match = store.create_match(session, MatchCreate(
-                name=args.name or f"{recording.home} vs {recording.away} ({args.provider})", competition=args.competition,
-                home_team=recording.home, away_team=recording.away, rule_set=args.rule_set, status=MatchStatus.finished))
+            match = store.create_match(
+                session,
+                MatchCreate(
+                    name=args.name or f"{recording.home} vs {recording.away} ({args.provider})",
+                    competition=args.competition,
+                    home_team=recording.home,
+                    away_team=recording.away,
+                    rule_set=args.rule_set,
+                    status=MatchStatus.finished,
+                ),
+            )
 
         def progress(done: int, total: int) -> None:
             print(f"  stored {done}/{total} poses ({100 * done // max(1, total)} %)", flush=True)
 
         n = tracking.import_recording(session, recording, match, progress)
-        print(f"imported {n} poses of {len(recording.players)} players from {args.raw} into match {match.id} ({match.name})")
+        print(
+            f"imported {n} poses of {len(recording.players)} players from {args.raw} into match {match.id} "
+            f"({match.name})"
+        )
     return 0
 
 
@@ -240,16 +277,29 @@ def _task_windows(task: str, specs: list[str], args, goal_x: float, length: floa
     from webapp.recognition.labels import role_windows, windows
 
     if task == "role":
+
         def label(rec):
             return role_windows(rec.tracks, rec.roles.get)
     else:
+
         def label(rec):
             return windows(rec.tracks, goal_x)
-    return recordings.windows_of(specs, label, home_team=args.home_team, length=length, width=width,
-                                 provider=args.provider, progress=progress, frames=args.frames)
+
+    return recordings.windows_of(
+        specs,
+        label,
+        home_team=args.home_team,
+        length=length,
+        width=width,
+        provider=args.provider,
+        progress=progress,
+        frames=args.frames,
+    )
 
 
-def _train_and_test_windows(args, goal_x: float, length: float, width: float, progress) -> tuple[list, list | None] | None:
+def _train_and_test_windows(
+    args, goal_x: float, length: float, width: float, progress
+) -> tuple[list, list | None] | None:
     """The windows of --train (and --test, when given); None, with the reason on stderr, when a recording is
     missing or --train gives fewer than two classes to learn."""
     try:
@@ -260,8 +310,10 @@ def _train_and_test_windows(args, goal_x: float, length: float, width: float, pr
         print(str(exc), file=sys.stderr)
         return None
     if len({w.label for w in train}) < 2:
-        print(f"--train: the recordings give {len(train)} labelled windows of fewer than two classes; nothing to learn",
-              file=sys.stderr)
+        print(
+            f"--train: the recordings give {len(train)} labelled windows of fewer than two classes; nothing to learn",
+            file=sys.stderr,
+        )
         return None
     return train, test
 
@@ -284,8 +336,16 @@ def _recognition_evaluate(args) -> int:
     if found is None:
         return 2
     train, test = found
-    report = ev.run(args.task, train, goal_x, length, width, test=test, folds=args.folds,
-                    progress=lambda what: print(f"evaluating: {what}", file=sys.stderr, flush=True))
+    report = ev.run(
+        args.task,
+        train,
+        goal_x,
+        length,
+        width,
+        test=test,
+        folds=args.folds,
+        progress=lambda what: print(f"evaluating: {what}", file=sys.stderr, flush=True),
+    )
     report["recordings"] = {"train": args.train, "test": args.test or []}
     if args.report:
         args.report.mkdir(parents=True, exist_ok=True)
@@ -318,7 +378,9 @@ def _recognition_train(args) -> int:
 def build_parser() -> argparse.ArgumentParser:
     from webapp.ingest.tracking import PROVIDERS as TRACKING_PROVIDERS
 
-    parser = argparse.ArgumentParser(prog="touchline", description="Touchline: RoboCup SPL matches as an OperA organisation.")
+    parser = argparse.ArgumentParser(
+        prog="touchline", description="Touchline: RoboCup SPL matches as an OperA organisation."
+    )
     sub = parser.add_subparsers(dest="command", required=True)
 
     serve = sub.add_parser("serve", help="migrate the database and serve the web app")
@@ -362,38 +424,67 @@ def build_parser() -> argparse.ArgumentParser:
     spl.add_argument("--match", type=int, default=None, help="add to this match (default: a new match per file)")
     spl.add_argument("--name", default=None)
     spl.add_argument("--competition", default="RoboCup 2023")
-    spl.add_argument("--home-team", type=int, default=5, help="the SPL team number whose robots are b1, b2, ... (default 5, B-Human)")
+    spl.add_argument(
+        "--home-team", type=int, default=5, help="the SPL team number whose robots are b1, b2, ... (default 5, B-Human)"
+    )
     spl.add_argument("--home-name", default="B-Human")
     spl.add_argument("--away-name", default="HTWK Robots")
-    spl.add_argument("--rule-set", default="spl-2023", help="the rules the match was played under (default spl-2023: GameController 3's data)")
+    spl.add_argument(
+        "--rule-set",
+        default="spl-2023",
+        help="the rules the match was played under (default spl-2023: GameController 3's data)",
+    )
     spl.set_defaults(func=_import_spl_status)
 
-    tracking = imports_sub.add_parser("tracking", help="tracking data kloppy reads (SkillCorner, TRACAB, ...) into a match's poses")
+    tracking = imports_sub.add_parser(
+        "tracking", help="tracking data kloppy reads (SkillCorner, TRACAB, ...) into a match's poses"
+    )
     tracking.add_argument("raw", type=Path, help="the raw tracking data file")
     tracking.add_argument("--provider", choices=TRACKING_PROVIDERS, default="skillcorner")
-    tracking.add_argument("--meta", type=Path, default=None, help="the meta-data file (default: found beside the raw file)")
+    tracking.add_argument(
+        "--meta", type=Path, default=None, help="the meta-data file (default: found beside the raw file)"
+    )
     tracking.add_argument("--match", type=int, default=None, help="add to this match (default: a new match)")
     tracking.add_argument("--name", default=None)
     tracking.add_argument("--competition", default="")
-    tracking.add_argument("--rule-set", default="thesis", help="whose field the pitch is scaled onto (default thesis: 9000 x 6000 mm)")
-    tracking.add_argument("--sample-rate", type=float, default=None, help="keep this share of the frames (kloppy's sample_rate)")
+    tracking.add_argument(
+        "--rule-set", default="thesis", help="whose field the pitch is scaled onto (default thesis: 9000 x 6000 mm)"
+    )
+    tracking.add_argument(
+        "--sample-rate", type=float, default=None, help="keep this share of the frames (kloppy's sample_rate)"
+    )
     tracking.add_argument("--limit", type=int, default=None, help="read at most this many frames")
     tracking.set_defaults(func=_import_tracking)
 
     recognition = sub.add_parser("recognition", help="plan recognition (thesis chapter 5)")
     rec_sub = recognition.add_subparsers(dest="recognition_command", required=True)
-    recording_help = ("recordings: SPL status-message CSVs (*.csv), tracking raw-data files (meta data beside them) or "
-                      "kloppy:skillcorner (the open-data match in kloppy's wheel)")
-    evaluate = rec_sub.add_parser("evaluate", help="train and test on recordings, split by player; JSON and a page with plots")
+    recording_help = (
+        "recordings: SPL status-message CSVs (*.csv), tracking raw-data files (meta data beside them) or "
+        "kloppy:skillcorner (the open-data match in kloppy's wheel)"
+    )
+    evaluate = rec_sub.add_parser(
+        "evaluate", help="train and test on recordings, split by player; JSON and a page with plots"
+    )
     evaluate.add_argument("--task", choices=["recognise", "anticipate", "role"], default="recognise")
     evaluate.add_argument("--train", nargs="+", required=True, help=recording_help)
-    evaluate.add_argument("--test", nargs="+", default=None, help="test on these (default: 80/20 and k-fold splits of --train by player)")
+    evaluate.add_argument(
+        "--test", nargs="+", default=None, help="test on these (default: 80/20 and k-fold splits of --train by player)"
+    )
     evaluate.add_argument("--folds", type=int, default=5)
-    evaluate.add_argument("--provider", choices=TRACKING_PROVIDERS, default="skillcorner", help="the format of tracking files")
+    evaluate.add_argument(
+        "--provider", choices=TRACKING_PROVIDERS, default="skillcorner", help="the format of tracking files"
+    )
     evaluate.add_argument("--frames", type=int, default=None, help="read only this many frames of each tracking file")
-    evaluate.add_argument("--home-team", type=int, default=5, help="SPL CSVs: the team number whose robots are b1, b2, ...")
+    evaluate.add_argument(
+        "--home-team", type=int, default=5, help="SPL CSVs: the team number whose robots are b1, b2, ..."
+    )
     evaluate.add_argument("--rule-set", default="thesis")
-    evaluate.add_argument("--report", type=Path, default=Path("reports"), help="write recognition-<task>.json and .html here (default reports/)")
+    evaluate.add_argument(
+        "--report",
+        type=Path,
+        default=Path("reports"),
+        help="write recognition-<task>.json and .html here (default reports/)",
+    )
     evaluate.add_argument("--json", action="store_true", help="print the JSON report instead of the summary")
     evaluate.set_defaults(func=_recognition_evaluate)
     train = rec_sub.add_parser("train", help="train the product's Markov chain on recordings and store it")
@@ -406,7 +497,9 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--rule-set", default="thesis")
     train.set_defaults(func=_recognition_train)
 
-    tokens = sub.add_parser("tokens", help="bearer tokens for machines (a robot coach, a GameController bridge, scripts)")
+    tokens = sub.add_parser(
+        "tokens", help="bearer tokens for machines (a robot coach, a GameController bridge, scripts)"
+    )
     tokens_sub = tokens.add_subparsers(dest="tokens_command", required=True)
     create = tokens_sub.add_parser("create", help="make a token; it is printed on the last line, once")
     create.add_argument("name")

@@ -13,15 +13,29 @@ from sqlmodel import Session, select
 from webapp import PROJECT_ROOT, store
 from webapp.coach import store as coach
 from webapp.contracts import store as contracts
-from webapp.models import AgentCreate, EventCreate, Match, MatchCreate, MatchStatus, PoseCreate, RoleSwitchCreate, TeamSide
+from webapp.models import (
+    AgentCreate,
+    EventCreate,
+    Match,
+    MatchCreate,
+    MatchStatus,
+    PoseCreate,
+    RoleSwitchCreate,
+    TeamSide,
+)
 from webapp.society.spec import load_society
 
 DEMO_NAME = "Demo: Touchline Robots vs Edinferno"
 DURATION = 180.0  # seconds of the demo half
 POSE_RATE = 2.0  # poses per robot per second, as the SPL status messages come
 
-HUMANS = [("h1", "Head referee"), ("h2", "Assistant referee"), ("h3", "Assistant referee"),
-          ("h4", "GameController operator"), ("h5", "Team member")]
+HUMANS = [
+    ("h1", "Head referee"),
+    ("h2", "Assistant referee"),
+    ("h3", "Assistant referee"),
+    ("h4", "GameController operator"),
+    ("h5", "Team member"),
+]
 
 # (t, actor, act, args): a kick-off, a pushing penalty played through, a pickup request, coach messages, two
 # attackers helping each other; and what goes wrong: a penalty applied late, the coach talking to a robot
@@ -117,14 +131,28 @@ def poses(seed: int = 2014) -> list[PoseCreate]:
             if n == 4:
                 fallen[(ts >= 95) & (ts < 99)] = True
             out += [
-                PoseCreate(agent=f"{team}{n}", t=float(t), x=round(float(xx), 1), y=round(float(yy), 1),
-                           theta=round(float(th), 4), fallen=bool(f), playing=bool(35 <= t < 180))
-                for t, xx, yy, th, f in zip(ts, x, y, theta, fallen)
+                PoseCreate(
+                    agent=f"{team}{n}",
+                    t=float(t),
+                    x=round(float(xx), 1),
+                    y=round(float(yy), 1),
+                    theta=round(float(th), 4),
+                    fallen=bool(f),
+                    playing=bool(35 <= t < 180),
+                )
+                for t, xx, yy, th, f in zip(ts, x, y, theta, fallen, strict=False)
             ]
     return out
 
 
-DEMO_USERS = [("admin", None), ("referee", "h1"), ("assistant", "h2"), ("assistant2", "h3"), ("operator", "h4"), ("teammember", "h5")]
+DEMO_USERS = [
+    ("admin", None),
+    ("referee", "h1"),
+    ("assistant", "h2"),
+    ("assistant2", "h3"),
+    ("operator", "h4"),
+    ("teammember", "h5"),
+]
 DEFAULT_DEMO_PASSWORD = "touchline-demo"
 
 
@@ -157,14 +185,29 @@ def load_real_match(session: Session) -> tuple[Match, bool]:
     existing = session.exec(select(Match).where(Match.name == REAL_NAME)).first()
     if existing is not None:
         return existing, False
-    match = store.create_match(session, MatchCreate(
-        name=REAL_NAME, competition="RoboCup 2023 Bordeaux (data: GameController 3 log, extracted by the SPQR Team)", field="",
-        home_team="B-Human", away_team="HTWK Robots", rule_set="spl-2023"))
+    match = store.create_match(
+        session,
+        MatchCreate(
+            name=REAL_NAME,
+            competition="RoboCup 2023 Bordeaux (data: GameController 3 log, extracted by the SPQR Team)",
+            field="",
+            home_team="B-Human",
+            away_team="HTWK Robots",
+            rule_set="spl-2023",
+        ),
+    )
     store.add_agents(session, match, [AgentCreate(key=k, name=n) for k, n in HUMANS], loc=("demo", "agents"))
     spl_status.import_file(session, REAL_DATA, match, REAL_HOME_TEAM)
     society = load_society(match.rule_set)
-    for agent, role in (("b1", "goalkeeper"), ("o1", None), ("h1", "h-ref"), ("h2", "a-ref"), ("h3", "a-ref"), ("h4", "GC-op"),
-                        ("h5", "h-tm")):
+    for agent, role in (
+        ("b1", "goalkeeper"),
+        ("o1", None),
+        ("h1", "h-ref"),
+        ("h2", "a-ref"),
+        ("h3", "a-ref"),
+        ("h4", "GC-op"),
+        ("h5", "h-tm"),
+    ):
         if role:
             contracts.assign_role(session, society, match, agent, role)
     for key in ("b2", "b3", "b4", "b5", "b6", "b7"):  # the field players; b8 and b9 are substitutes, parked all half
@@ -191,8 +234,14 @@ def _load_scripted(session: Session) -> tuple[Match, bool]:
         return existing, False
     match = store.create_match(
         session,
-        MatchCreate(name=DEMO_NAME, competition="Touchline demo", field="Field A",
-                    home_team="Touchline Robots", away_team="Edinferno", rule_set="thesis"),
+        MatchCreate(
+            name=DEMO_NAME,
+            competition="Touchline demo",
+            field="Field A",
+            home_team="Touchline Robots",
+            away_team="Edinferno",
+            rule_set="thesis",
+        ),
     )
     store.add_agents(session, match, agents(), loc=("demo", "agents"))
     society = load_society(match.rule_set)
@@ -213,7 +262,7 @@ def _load_scripted(session: Session) -> tuple[Match, bool]:
             coach.drop(session, match, message, "h4", reason, decided, by="demo operator")
     all_poses = poses()
     for start in range(0, len(all_poses), 5000):
-        store.add_poses(session, match.id, all_poses[start:start + 5000], loc=("demo", "poses"))
+        store.add_poses(session, match.id, all_poses[start : start + 5000], loc=("demo", "poses"))
     session.commit()
     train_demo_model(session)
     session.refresh(match)
@@ -233,5 +282,11 @@ def train_demo_model(session: Session) -> None:
     team.attach(tracks)
     for task, found in (("recognise", windows(tracks, length / 2)), ("role", role_windows(tracks))):
         if len({w.label for w in found}) == 2:
-            online.store_model(session, f"demo {task} (trained on the real first half, RoboCup 2023)", task,
-                               online.train(task, found, length / 2, length, width), found, ["spl-rc2023-bhuman-htwk first half"])
+            online.store_model(
+                session,
+                f"demo {task} (trained on the real first half, RoboCup 2023)",
+                task,
+                online.train(task, found, length / 2, length, width),
+                found,
+                ["spl-rc2023-bhuman-htwk first half"],
+            )

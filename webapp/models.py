@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import json
 import re
-from datetime import datetime, timezone
-from enum import Enum
+from datetime import UTC, datetime
+from enum import StrEnum
 from typing import Annotated, Any
 
 from pydantic import BaseModel, ConfigDict, ValidationInfo, field_validator, model_validator
@@ -25,14 +25,14 @@ metadata: MetaData = SQLModel.metadata
 
 
 def utcnow() -> datetime:
-    return datetime.now(timezone.utc)
+    return datetime.now(UTC)
 
 
 # Agent keys as in thesis 3.2.2: b1..b6 our robots, h1..h5 humans; "o" keys are the Opponent's robots.
 AGENT_KEY = re.compile(r"^(?P<prefix>[bho])(?P<number>[1-9][0-9]?)$")
 
 
-class MatchStatus(str, Enum):
+class MatchStatus(StrEnum):
     scheduled = "scheduled"
     live = "live"
     paused = "paused"
@@ -48,12 +48,12 @@ MATCH_TRANSITIONS: dict[MatchStatus, tuple[MatchStatus, ...]] = {
 }
 
 
-class AgentKind(str, Enum):
+class AgentKind(StrEnum):
     robot = "robot"
     human = "human"
 
 
-class TeamSide(str, Enum):
+class TeamSide(StrEnum):
     home = "home"
     away = "away"
 
@@ -174,11 +174,17 @@ class StrictInput(BaseModel):
 class EventCreate(StrictInput):
     t: MatchTime
     actor: str = PydanticField(min_length=1, max_length=3, description="agent key of the one who acted")
-    act: str = PydanticField(min_length=1, max_length=64, pattern=r"^[A-Za-z][A-Za-z0-9_-]*$",
-                             description="the act's name: a letter, then letters, digits, '-' or '_'")
+    act: str = PydanticField(
+        min_length=1,
+        max_length=64,
+        pattern=r"^[A-Za-z][A-Za-z0-9_-]*$",
+        description="the act's name: a letter, then letters, digits, '-' or '_'",
+    )
     args: dict[str, Any] = PydanticField(default_factory=dict)
     source: str = PydanticField(default="api", min_length=1, max_length=40)
-    corrects_seq: int | None = PydanticField(default=None, ge=1, le=DB_INT_MAX, description="seq of the event this one corrects")
+    corrects_seq: int | None = PydanticField(
+        default=None, ge=1, le=DB_INT_MAX, description="seq of the event this one corrects"
+    )
 
     @field_validator("args")
     @classmethod
@@ -228,8 +234,12 @@ class PoseCreate(StrictInput):
     theta: FiniteFloat = PydanticField(description="rad, 0 facing the opponent goal, counter-clockwise")
     fallen: bool = False
     playing: bool | None = PydanticField(default=None, description="whether the game state was PLAYING")
-    ball_age: FiniteFloat | None = PydanticField(default=None, description="s since the robot last saw the ball; -1: never")
-    ball_x: FiniteFloat | None = PydanticField(default=None, description="mm, the ball in the robot's frame (+x forward)")
+    ball_age: FiniteFloat | None = PydanticField(
+        default=None, description="s since the robot last saw the ball; -1: never"
+    )
+    ball_x: FiniteFloat | None = PydanticField(
+        default=None, description="mm, the ball in the robot's frame (+x forward)"
+    )
     ball_y: FiniteFloat | None = PydanticField(default=None, description="mm, the ball in the robot's frame")
 
 
@@ -305,9 +315,14 @@ class IdempotencyRecord(SQLModel, table=True):
 
 class SocialContractCreate(StrictInput):
     agent: str = PydanticField(min_length=1, max_length=3, description="the agent's key, e.g. b1 or h4")
-    role: str = PydanticField(min_length=1, max_length=20, description="a role of the society, e.g. goalkeeper or GC-op")
-    clauses: list[str] = PydanticField(default_factory=list, max_length=20,
-                                       description="norms in the norm language that refine how the agent enacts the role")
+    role: str = PydanticField(
+        min_length=1, max_length=20, description="a role of the society, e.g. goalkeeper or GC-op"
+    )
+    clauses: list[str] = PydanticField(
+        default_factory=list,
+        max_length=20,
+        description="norms in the norm language that refine how the agent enacts the role",
+    )
 
 
 class SocialContract(SQLModel, table=True):
@@ -334,16 +349,22 @@ class SocialContractPublic(SQLModel):
 
 
 class FormationApply(StrictInput):
-    formation: str = PydanticField(min_length=1, max_length=40, description="offensive or defensive (the spec's formations)")
+    formation: str = PydanticField(
+        min_length=1, max_length=40, description="offensive or defensive (the spec's formations)"
+    )
 
 
 class RoleSwitchCreate(StrictInput):
     t: MatchTime
     agent: str | None = PydanticField(default=None, min_length=1, max_length=3, description="the player that switches")
     role: str | None = PydanticField(default=None, min_length=1, max_length=20, description="its new role")
-    swap: list[str] | None = PydanticField(default=None, min_length=2, max_length=2, description="two players that swap roles")
+    swap: list[str] | None = PydanticField(
+        default=None, min_length=2, max_length=2, description="two players that swap roles"
+    )
     decided_by: str = PydanticField(description="dynamic-role-switching or coach (thesis 3.2.3)")
-    actor: str | None = PydanticField(default=None, max_length=3, description="who records it; the coach's key when the coach decided")
+    actor: str | None = PydanticField(
+        default=None, max_length=3, description="who records it; the coach's key when the coach decided"
+    )
 
     @model_validator(mode="after")
     def _switch_or_swap(self) -> RoleSwitchCreate:
@@ -363,7 +384,9 @@ class InteractionContractCreate(StrictInput):
     scene: str = PydanticField(min_length=1, max_length=60)
     parties: list[InteractionParty] = PydanticField(min_length=1, max_length=30)
     clauses: list[str] = PydanticField(default_factory=list, max_length=20)
-    protocol: str | None = PydanticField(default=None, max_length=40, description="default: the spec's protocol for the scene, else 'standard'")
+    protocol: str | None = PydanticField(
+        default=None, max_length=40, description="default: the spec's protocol for the scene, else 'standard'"
+    )
     t: MatchTime = PydanticField(default=0.0, description="the match time the parties' roles are read at")
 
 
@@ -431,7 +454,10 @@ class AgentLink(SQLModel, table=True):
     """A user acts in a match as one of its agents, through that agent's social contract."""
 
     __tablename__ = "agent_link"
-    __table_args__ = (UniqueConstraint("user_id", "match_id"), ForeignKeyConstraint(["match_id", "agent"], ["agent.match_id", "agent.key"]))
+    __table_args__ = (
+        UniqueConstraint("user_id", "match_id"),
+        ForeignKeyConstraint(["match_id", "agent"], ["agent.match_id", "agent.key"]),
+    )
     id: int | None = Field(default=None, primary_key=True)
     user_id: int = Field(foreign_key="user.id")
     match_id: int = Field(foreign_key="match.id")
@@ -483,7 +509,7 @@ ERROR_RESPONSES: dict[int | str, dict[str, Any]] = {
 # --- Coach messages (thesis Tables 3.4, C.4, C.5; Appendix E) --------------------------------------
 
 
-class CoachMessageStatus(str, Enum):
+class CoachMessageStatus(StrEnum):
     pending = "pending"
     forwarded = "forwarded"
     dropped = "dropped"
@@ -491,8 +517,12 @@ class CoachMessageStatus(str, Enum):
 
 class CoachMessageCreate(StrictInput):
     team: TeamSide
-    text: str = PydanticField(max_length=2000, description="the message; it ends at its first NUL, as the GameController read it")
-    t: float | None = PydanticField(default=None, ge=0, allow_inf_nan=False, description="match time of sending; default: now")
+    text: str = PydanticField(
+        max_length=2000, description="the message; it ends at its first NUL, as the GameController read it"
+    )
+    t: float | None = PydanticField(
+        default=None, ge=0, allow_inf_nan=False, description="match time of sending; default: now"
+    )
 
 
 class CoachMessage(SQLModel, table=True):
@@ -537,7 +567,9 @@ class CoachMessagePublic(SQLModel):
 
 
 class ForwardRequest(StrictInput):
-    override: bool = PydanticField(default=False, description="forward a message that fails a check anyway (recorded; a violation)")
+    override: bool = PydanticField(
+        default=False, description="forward a message that fails a check anyway (recorded; a violation)"
+    )
     reason: str = PydanticField(default="", max_length=400)
     t: float | None = PydanticField(default=None, ge=0, allow_inf_nan=False)
 

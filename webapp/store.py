@@ -10,8 +10,6 @@ from sqlalchemy.exc import IntegrityError
 from sqlmodel import Session, col, select
 
 from webapp.errors import InputError, NotFound
-from webapp.society import rule_set_names, vocabulary
-from webapp.society.spec import load_society
 from webapp.models import (
     MATCH_TRANSITIONS,
     Agent,
@@ -26,6 +24,8 @@ from webapp.models import (
     PoseCreate,
     utcnow,
 )
+from webapp.society import rule_set_names, vocabulary
+from webapp.society.spec import load_society
 
 IDEMPOTENCY_HEADER = "Idempotency-Key"
 
@@ -40,7 +40,9 @@ def get_match(session: Session, match_id: int) -> Match:
 def create_match(session: Session, data: MatchCreate) -> Match:
     names = rule_set_names()
     if data.rule_set not in names:
-        raise InputError.at(["body", "rule_set"], f"unknown rule set '{data.rule_set}'; known: {', '.join(names)}", "unknown_rule_set")
+        raise InputError.at(
+            ["body", "rule_set"], f"unknown rule set '{data.rule_set}'; known: {', '.join(names)}", "unknown_rule_set"
+        )
     match = Match.model_validate(data)
     session.add(match)
     session.commit()
@@ -48,13 +50,19 @@ def create_match(session: Session, data: MatchCreate) -> Match:
     return match
 
 
-def change_status(session: Session, match: Match, status: MatchStatus, loc: Sequence[str | int] = ("body", "status")) -> Match:
+def change_status(
+    session: Session, match: Match, status: MatchStatus, loc: Sequence[str | int] = ("body", "status")
+) -> Match:
     """Start, pause, resume or finish a match; anything else is refused with the statuses it may go to."""
     allowed = MATCH_TRANSITIONS[match.status]
     if status is not match.status and status not in allowed:
         options = " or ".join(s.value for s in allowed) or "nothing: it is over"
-        raise InputError.at(loc, f"the match is {match.status.value}: it can become {options}, not {status.value}",
-                            "status_change", status_code=409)
+        raise InputError.at(
+            loc,
+            f"the match is {match.status.value}: it can become {options}, not {status.value}",
+            "status_change",
+            status_code=409,
+        )
     match.status = status
     session.add(match)
     session.commit()
@@ -118,7 +126,9 @@ def agent_kinds(session: Session, match_id: int, keys: Sequence[str] = ()) -> di
     return known
 
 
-def check_agents(session: Session, match_id: int, keys: Sequence[str], loc: Sequence[str | int], field: str) -> dict[str, str]:
+def check_agents(
+    session: Session, match_id: int, keys: Sequence[str], loc: Sequence[str | int], field: str
+) -> dict[str, str]:
     known = agent_kinds(session, match_id, keys)
     if not known:
         get_match(session, match_id)  # an unknown match is a 404, not an unknown agent
@@ -131,9 +141,11 @@ def check_agents(session: Session, match_id: int, keys: Sequence[str], loc: Sequ
 def lock_match(session: Session, match_id: int) -> None:
     """Take the match's write lock for a check-then-write (a no-op UPDATE: SQLite's write lock, PostgreSQL's
     row lock), so two concurrent writers cannot both pass a check that only one of them may pass."""
-    found = session.connection().execute(
-        update(Match).where(col(Match.id) == match_id).values(last_seq=Match.last_seq).returning(Match.id)
-    ).scalar_one_or_none()
+    found = (
+        session.connection()
+        .execute(update(Match).where(col(Match.id) == match_id).values(last_seq=Match.last_seq).returning(Match.id))
+        .scalar_one_or_none()
+    )
     if found is None:
         session.rollback()
         raise NotFound(f"match {match_id}")
@@ -142,10 +154,16 @@ def lock_match(session: Session, match_id: int) -> None:
 def _reserve_seqs(session: Session, match_id: int, count: int) -> tuple[int, str]:
     """Reserve `count` seqs atomically; answer the first and the match's rule set. The UPDATE also takes
     SQLite's write lock, so the checks that follow see no concurrent writer."""
-    row = session.connection().execute(
-        update(Match).where(col(Match.id) == match_id).values(last_seq=Match.last_seq + count)
-        .returning(Match.last_seq, Match.rule_set)
-    ).first()
+    row = (
+        session.connection()
+        .execute(
+            update(Match)
+            .where(col(Match.id) == match_id)
+            .values(last_seq=Match.last_seq + count)
+            .returning(Match.last_seq, Match.rule_set)
+        )
+        .first()
+    )
     if row is None:
         session.rollback()
         raise NotFound(f"match {match_id}")
@@ -168,8 +186,13 @@ def append_events(
             if ev.t > society.match_time_limit:
                 problems.append(_beyond_the_match(society, ev.t, (*loc, i, "t")))
             if ev.corrects_seq is not None and ev.corrects_seq >= first + i:
-                problems.append({"loc": [*loc, i, "corrects_seq"], "type": "value_error",
-                                 "msg": f"event {ev.corrects_seq} does not exist yet: a correction names an earlier event"})
+                problems.append(
+                    {
+                        "loc": [*loc, i, "corrects_seq"],
+                        "type": "value_error",
+                        "msg": f"event {ev.corrects_seq} does not exist yet: a correction names an earlier event",
+                    }
+                )
             found, filled = vocabulary.check_event(society, ev.act, ev.args, kinds, (*loc, i))
             if own_endpoint:
                 found = [p for p in found if p["type"] != "own_endpoint"]
@@ -206,7 +229,12 @@ def append_events(
 
 
 def list_events(
-    session: Session, match_id: int, after_seq: int = 0, limit: int = 100, before_seq: int | None = None, newest_first=False
+    session: Session,
+    match_id: int,
+    after_seq: int = 0,
+    limit: int = 100,
+    before_seq: int | None = None,
+    newest_first=False,
 ) -> Sequence[Event]:
     query = select(Event).where(Event.match_id == match_id, Event.seq > after_seq)
     if before_seq is not None:
@@ -228,12 +256,20 @@ def _pose_insert_sql(dialect) -> tuple[str, tuple[str, ...] | None]:
 
 
 def _beyond_the_match(society, t: float, loc) -> dict:
-    return {"loc": list(loc), "type": "beyond_the_match",
-            "msg": f"{t:g} s is past the end of any match under rule set {society.rule_set} ({society.match_time_limit:g} s: "
-                   "two halves, the break, overtime, a shoot-out and a timeout each)"}
+    return {
+        "loc": list(loc),
+        "type": "beyond_the_match",
+        "msg": (
+            f"{t:g} s is past the end of any match under rule set {society.rule_set} "
+            f"({society.match_time_limit:g} s: "
+            "two halves, the break, overtime, a shoot-out and a timeout each)"
+        ),
+    }
 
 
-def add_poses(session: Session, match_id: int, poses: Sequence[PoseCreate], loc=("body", "poses"), bounded: bool = True) -> int:
+def add_poses(
+    session: Session, match_id: int, poses: Sequence[PoseCreate], loc=("body", "poses"), bounded: bool = True
+) -> int:
     """Store a batch of robot poses. `bounded`: within the rule set's match time (imports of other sports' tracking
     data, longer than an SPL match, pass False)."""
     kinds = check_agents(session, match_id, [p.agent for p in poses], loc, "agent")
@@ -245,10 +281,16 @@ def add_poses(session: Session, match_id: int, poses: Sequence[PoseCreate], loc=
     seen: dict[tuple[str, float], int] = {}
     for i, pose in enumerate(poses):
         if kinds[pose.agent] != "robot":
-            raise InputError.at([*loc, i, "agent"], f"{pose.agent} is a {kinds[pose.agent]}: poses are the robots' positions", "not_a_robot")
+            raise InputError.at(
+                [*loc, i, "agent"],
+                f"{pose.agent} is a {kinds[pose.agent]}: poses are the robots' positions",
+                "not_a_robot",
+            )
         if (pose.agent, pose.t) in seen:
             raise InputError.at(
-                [*loc, i, "t"], f"agent {pose.agent} has two poses at t={pose.t} in this batch (also item {seen[pose.agent, pose.t]})", "duplicate"
+                [*loc, i, "t"],
+                f"agent {pose.agent} has two poses at t={pose.t} in this batch (also item {seen[pose.agent, pose.t]})",
+                "duplicate",
             )
         seen[pose.agent, pose.t] = i
     connection = session.connection()

@@ -28,7 +28,9 @@ def society_match(client, app):
             tokens[name] = accounts.create_token(s, f"{name}-token", user=user)
         tokens["coach"] = accounts.create_token(s, "coach-robot", match_id=mid, agent="b6")
         tokens["robot"] = accounts.create_token(s, "robot-b3", match_id=mid, agent="b3")
-    message = client.post(f"/api/matches/{mid}/coach-messages", json={"team": "home", "text": "press left", "t": 1}).json()["id"]
+    message = client.post(
+        f"/api/matches/{mid}/coach-messages", json={"team": "home", "text": "press left", "t": 1}
+    ).json()["id"]
     return mid, tokens, message
 
 
@@ -42,26 +44,106 @@ def _event(t, actor, act, **args):
 
 # For every state-changing route: a request, who may make it, and one principal of a wrong role.
 CASES = {
-    ("POST", "/api/matches"): (lambda mid: {"json": {"name": "x", "home_team": "A", "away_team": "B"}}, "admin", "referee"),
-    ("POST", "/api/matches/{match_id}/agents"): (lambda mid: {"json": {"agents": [{"key": "o1"}]}}, "admin", "operator"),
-    ("POST", "/api/matches/{match_id}/contracts"): (lambda mid: {"json": {"agent": "b6", "role": "coach"}}, "admin", "referee"),
-    ("DELETE", "/api/matches/{match_id}/contracts/{agent}"): (lambda mid: {"path": {"agent": "b5"}}, "admin", "referee"),
-    ("POST", "/api/matches/{match_id}/formation"): (lambda mid: {"json": {"formation": "defensive"}}, "admin", "teammember"),
-    ("POST", "/api/matches/{match_id}/role-switches"): (lambda mid: {"json": {"t": 5, "swap": ["b2", "b3"], "decided_by": "coach"}}, "coach", "referee"),
-    ("POST", "/api/matches/{match_id}/interaction-contracts"): (lambda mid: {"json": {"scene": "apply-penalty", "parties": [{"agent": "h1", "role": "h-ref"}]}}, "admin", "assistant"),
-    ("POST", "/api/matches/{match_id}/links"): (lambda mid: {"json": {"user": "referee", "agent": "h1"}}, "admin", "referee"),
-    ("POST", "/api/matches/{match_id}/events"): (lambda mid: {"json": _event(10, "h1", "decide-penalty", robot="b3", violation="Pushing")}, "referee", "assistant"),
-    ("POST", "/api/matches/{match_id}/poses"): (lambda mid: {"json": {"poses": [{"agent": "b3", "t": 1, "x": 0, "y": 0, "theta": 0}]}}, "robot", "coach"),
+    ("POST", "/api/matches"): (
+        lambda mid: {"json": {"name": "x", "home_team": "A", "away_team": "B"}},
+        "admin",
+        "referee",
+    ),
+    ("POST", "/api/matches/{match_id}/agents"): (
+        lambda mid: {"json": {"agents": [{"key": "o1"}]}},
+        "admin",
+        "operator",
+    ),
+    ("POST", "/api/matches/{match_id}/contracts"): (
+        lambda mid: {"json": {"agent": "b6", "role": "coach"}},
+        "admin",
+        "referee",
+    ),
+    ("DELETE", "/api/matches/{match_id}/contracts/{agent}"): (
+        lambda mid: {"path": {"agent": "b5"}},
+        "admin",
+        "referee",
+    ),
+    ("POST", "/api/matches/{match_id}/formation"): (
+        lambda mid: {"json": {"formation": "defensive"}},
+        "admin",
+        "teammember",
+    ),
+    ("POST", "/api/matches/{match_id}/role-switches"): (
+        lambda mid: {"json": {"t": 5, "swap": ["b2", "b3"], "decided_by": "coach"}},
+        "coach",
+        "referee",
+    ),
+    ("POST", "/api/matches/{match_id}/interaction-contracts"): (
+        lambda mid: {"json": {"scene": "apply-penalty", "parties": [{"agent": "h1", "role": "h-ref"}]}},
+        "admin",
+        "assistant",
+    ),
+    ("POST", "/api/matches/{match_id}/links"): (
+        lambda mid: {"json": {"user": "referee", "agent": "h1"}},
+        "admin",
+        "referee",
+    ),
+    ("POST", "/api/matches/{match_id}/events"): (
+        lambda mid: {"json": _event(10, "h1", "decide-penalty", robot="b3", violation="Pushing")},
+        "referee",
+        "assistant",
+    ),
+    ("POST", "/api/matches/{match_id}/poses"): (
+        lambda mid: {"json": {"poses": [{"agent": "b3", "t": 1, "x": 0, "y": 0, "theta": 0}]}},
+        "robot",
+        "coach",
+    ),
     ("POST", "/matches"): (lambda mid: {"data": {"name": "x", "home_team": "A", "away_team": "B"}}, "admin", "referee"),
-    ("POST", "/matches/{match_id}/setup/contract"): (lambda mid: {"data": {"agent": "b5", "role": "defender"}}, "admin", "referee"),
-    ("POST", "/matches/{match_id}/setup/formation"): (lambda mid: {"data": {"formation": "defensive"}}, "admin", "operator"),
-    ("POST", "/matches/{match_id}/setup/{action}"): (lambda mid: {"path": {"action": "status"}, "data": {"status": "live"}}, "admin", "referee"),
+    ("POST", "/matches/{match_id}/setup/contract"): (
+        lambda mid: {"data": {"agent": "b5", "role": "defender"}},
+        "admin",
+        "referee",
+    ),
+    ("POST", "/matches/{match_id}/setup/formation"): (
+        lambda mid: {"data": {"formation": "defensive"}},
+        "admin",
+        "operator",
+    ),
+    ("POST", "/matches/{match_id}/setup/{action}"): (
+        lambda mid: {"path": {"action": "status"}, "data": {"status": "live"}},
+        "admin",
+        "referee",
+    ),
     ("PATCH", "/api/matches/{match_id}"): (lambda mid: {"json": {"status": "live"}}, "admin", "operator"),
-    ("POST", "/matches/{match_id}/console"): (lambda mid: {"data": {"agent": "h2", "act": "apply-penalty", "t": "12", "arg_robot": "b3", "arg_penalty": "standardRemovalPenalty"}}, "assistant", "coach"),
-    ("POST", "/api/matches/{match_id}/coach-messages"): (lambda mid: {"json": {"team": "home", "text": "go left", "t": 20}}, "coach", "referee"),
-    ("POST", "/api/matches/{match_id}/coach-messages/{message_id}/forward"): (lambda mid: {"json": {"t": 3}}, "operator", "coach"),
-    ("POST", "/api/matches/{match_id}/coach-messages/{message_id}/drop"): (lambda mid: {"json": {"reason": "no", "t": 3}}, "operator", "referee"),
-    ("POST", "/matches/{match_id}/coach-queue/{message_id}"): (lambda mid: {"data": {"decision": "drop", "reason": "no"}}, "operator", "coach"),
+    ("POST", "/matches/{match_id}/console"): (
+        lambda mid: {
+            "data": {
+                "agent": "h2",
+                "act": "apply-penalty",
+                "t": "12",
+                "arg_robot": "b3",
+                "arg_penalty": "standardRemovalPenalty",
+            }
+        },
+        "assistant",
+        "coach",
+    ),
+    ("POST", "/api/matches/{match_id}/coach-messages"): (
+        lambda mid: {"json": {"team": "home", "text": "go left", "t": 20}},
+        "coach",
+        "referee",
+    ),
+    ("POST", "/api/matches/{match_id}/coach-messages/{message_id}/forward"): (
+        lambda mid: {"json": {"t": 3}},
+        "operator",
+        "coach",
+    ),
+    ("POST", "/api/matches/{match_id}/coach-messages/{message_id}/drop"): (
+        lambda mid: {"json": {"reason": "no", "t": 3}},
+        "operator",
+        "referee",
+    ),
+    ("POST", "/matches/{match_id}/coach-queue/{message_id}"): (
+        lambda mid: {"data": {"decision": "drop", "reason": "no"}},
+        "operator",
+        "coach",
+    ),
     ("POST", "/matches/{match_id}/coach"): (lambda mid: {"data": {"text": "go right"}}, "coach", "referee"),
     ("POST", "/logout"): None,  # needs only a session (and its CSRF token): tested below
     ("POST", "/login"): None,  # public by design: tested below
@@ -72,7 +154,7 @@ def _routes(app):
     """(method, path) of every state-changing route, included routers and all."""
     found = set()
     for route in app.routes:
-        contexts = [route] if isinstance(route, APIRoute) else list(getattr(route, "effective_route_contexts", lambda: [])())
+        contexts = [route] if isinstance(route, APIRoute) else list(getattr(route, "effective_route_contexts", list)())
         for c in contexts:
             found |= {(m, c.path) for m in (c.methods or ()) if m in UNSAFE}
     assert found, "no state-changing route found: the route table changed shape"
@@ -110,19 +192,23 @@ def test_authorization_matrix(app, client, admin_token, society_match, route):
 
 
 def test_the_missing_right_is_named(app, society_match):
-    mid, tokens, message = society_match
+    mid, tokens, _message = society_match
     with _as(app, tokens["assistant"]) as c:
-        r = c.post(f"/api/matches/{mid}/events", json=_event(10, "h2", "decide-penalty", robot="b3", violation="Pushing"))
+        r = c.post(
+            f"/api/matches/{mid}/events", json=_event(10, "h2", "decide-penalty", robot="b3", violation="Pushing")
+        )
     assert r.status_code == 403
     msg = r.json()["detail"][0]["msg"]
     assert "h2 enacts a-ref, which lacks the right decide-penalty" in msg and "h-ref" in msg
     with _as(app, tokens["assistant"]) as c:
-        r = c.post(f"/api/matches/{mid}/events", json=_event(10, "h1", "decide-penalty", robot="b3", violation="Pushing"))
+        r = c.post(
+            f"/api/matches/{mid}/events", json=_event(10, "h1", "decide-penalty", robot="b3", violation="Pushing")
+        )
     assert r.status_code == 403 and "acts as h2, not as h1" in r.json()["detail"][0]["msg"]
 
 
 def test_an_authorised_act_that_breaks_a_norm_is_stored_and_judged(app, client, society_match):
-    mid, tokens, message = society_match
+    mid, tokens, _message = society_match
     with _as(app, tokens["coach"]) as c:
         r = c.post(f"/api/matches/{mid}/events", json=_event(20, "b6", "communicate", receiver="b3", channel="direct"))
     assert r.status_code == 201  # the coach may communicate; the norm forbids it directly to a robot
@@ -133,7 +219,11 @@ def test_an_authorised_act_that_breaks_a_norm_is_stored_and_judged(app, client, 
 def _login(c: TestClient, name: str, password: str):
     page = c.get("/login")
     token = re.search(r'name="csrf_token" value="([^"]+)"', page.text).group(1)
-    return c.post("/login", data={"username": name, "password": password, "csrf_token": token, "next": "/matches"}, follow_redirects=False)
+    return c.post(
+        "/login",
+        data={"username": name, "password": password, "csrf_token": token, "next": "/matches"},
+        follow_redirects=False,
+    )
 
 
 def test_csrf_is_required_for_session_writes(app, society_match, admin_token):
@@ -161,7 +251,9 @@ def test_session_cookie_is_renewed_at_login_and_flags(app, admin_token):
     with _as(app) as c:
         first = _login(c, "admin", ADMIN_PASSWORD)
         cookie1 = c.cookies.get("touchline_session")
-        assert "httponly" in first.headers["set-cookie"].lower() and "samesite=lax" in first.headers["set-cookie"].lower()
+        assert (
+            "httponly" in first.headers["set-cookie"].lower() and "samesite=lax" in first.headers["set-cookie"].lower()
+        )
         _login(c, "admin", ADMIN_PASSWORD)
         cookie2 = c.cookies.get("touchline_session")
         assert cookie1 and cookie2 and cookie1 != cookie2
@@ -188,7 +280,7 @@ def test_logout_ends_the_session(app, admin_token):
 
 
 def test_revoked_tokens_stop_working(app, client, society_match):
-    mid, tokens, message = society_match
+    mid, tokens, _message = society_match
     with _as(app, tokens["robot"]) as c:
         assert c.get(f"/api/matches/{mid}").status_code == 200
     with Session(app.state.engine) as s:
@@ -209,7 +301,10 @@ def test_login_is_throttled(app, admin_token):
 
 def test_security_headers(app, client):
     r = client.get("/matches")
-    assert "default-src 'self'" in r.headers["content-security-policy"] and "frame-ancestors 'none'" in r.headers["content-security-policy"]
+    assert (
+        "default-src 'self'" in r.headers["content-security-policy"]
+        and "frame-ancestors 'none'" in r.headers["content-security-policy"]
+    )
     assert r.headers["x-content-type-options"] == "nosniff" and r.headers["x-frame-options"] == "DENY"
 
 

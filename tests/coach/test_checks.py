@@ -12,7 +12,9 @@ def verdicts(society, text, t=100.0, previous=None):
     return {c.name: c.verdict for c in checks.check_message(society, text, t, previous)}
 
 
-@pytest.mark.parametrize(("text", "ok"), [("a" * 20, True), ("a" * 21, False), ("ä" * 10, True), ("a" * 19 + "ä", False)])
+@pytest.mark.parametrize(
+    ("text", "ok"), [("a" * 20, True), ("a" * 21, False), ("ä" * 10, True), ("a" * 19 + "ä", False)]
+)
 def test_size_in_utf8_bytes(text, ok):
     # "ä" takes 2 bytes: 19 + 2 = 21 crosses the limit of 20 with 20 characters
     assert verdicts(THESIS, text)["size"] is ok
@@ -22,17 +24,26 @@ def test_the_2014_rule_set_allows_40_bytes():
     assert verdicts(SPL, "a" * 40)["size"] and not verdicts(SPL, "a" * 41)["size"]
 
 
-@pytest.mark.parametrize(("text", "ok", "reason"), [
-    ("go left", True, "no digits"), ("two", False, "spells out a number: two"), ("2", False, "digit 2"),
-    ("Twenty", False, "twenty"), ("fiftyfive up", False, "fiftyfive"), ("someone", True, "no digits"),
-    ("attack ⅔", True, "no digits"),  # a vulgar fraction is not a decimal digit
-])
+@pytest.mark.parametrize(
+    ("text", "ok", "reason"),
+    [
+        ("go left", True, "no digits"),
+        ("two", False, "spells out a number: two"),
+        ("2", False, "digit 2"),
+        ("Twenty", False, "twenty"),
+        ("fiftyfive up", False, "fiftyfive"),
+        ("someone", True, "no digits"),
+        ("attack ⅔", True, "no digits"),  # a vulgar fraction is not a decimal digit
+    ],
+)
 def test_no_numbers(text, ok, reason):
     check = checks.no_numbers(text)
     assert check.verdict is ok and reason in check.reason
 
 
-@pytest.mark.parametrize(("text", "ok"), [("press left", True), ("\x07\x07", False), ("go\x1bnow", False), ("!!! ???", False), ("", False)])
+@pytest.mark.parametrize(
+    ("text", "ok"), [("press left", True), ("\x07\x07", False), ("go\x1bnow", False), ("!!! ???", False), ("", False)]
+)
 def test_human_readable(text, ok):
     assert checks.human_readable(text).verdict is ok
 

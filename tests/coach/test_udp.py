@@ -25,11 +25,17 @@ def test_version_3_of_2015():
     assert udp.build(3, 13, b"defend\x00junk", 7) == raw
 
 
-@pytest.mark.parametrize(("raw", "kind"), [
-    (b"", "truncated"), (b"SPL", "truncated"), (b"XXXX" + bytes([2, 5]) + bytes(40), "header"),
-    (b"SPLC" + bytes([9, 5]) + bytes(40), "version"), (b"SPLC" + bytes([2, 5]) + bytes(39), "truncated"),
-    (b"SPLC" + bytes([3, 5, 1]) + bytes(82), "oversized"),
-])
+@pytest.mark.parametrize(
+    ("raw", "kind"),
+    [
+        (b"", "truncated"),
+        (b"SPL", "truncated"),
+        (b"XXXX" + bytes([2, 5]) + bytes(40), "header"),
+        (b"SPLC" + bytes([9, 5]) + bytes(40), "version"),
+        (b"SPLC" + bytes([2, 5]) + bytes(39), "truncated"),
+        (b"SPLC" + bytes([3, 5, 1]) + bytes(82), "oversized"),
+    ],
+)
 def test_malformed_datagrams(raw, kind):
     with pytest.raises(udp.Malformed) as info:
         udp.parse(raw)
@@ -43,7 +49,12 @@ def test_the_listener_counts_drops_and_keeps_going():
         listener = await udp.start("127.0.0.1", 0, lambda m: received.append(m) or "accepted")
         port = listener.port
         sender = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        for raw in (b"garbage", udp.build(2, 5, b"first".ljust(40, b"\x00")), b"SPLC\x09", udp.build(3, 13, b"second".ljust(81, b"\x00"), 1)):
+        for raw in (
+            b"garbage",
+            udp.build(2, 5, b"first".ljust(40, b"\x00")),
+            b"SPLC\x09",
+            udp.build(3, 13, b"second".ljust(81, b"\x00"), 1),
+        ):
             sender.sendto(raw, ("127.0.0.1", port))
         deadline = time.monotonic() + 5
         while len(received) < 2 and time.monotonic() < deadline:
@@ -88,7 +99,9 @@ def test_a_burst_of_a_thousand_datagrams_is_received_whole():
         listener = await udp.start("127.0.0.1", 0, slow_store, receive_buffer=RECEIVE_BUFFER)
         sender = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         for i in range(1000):
-            sender.sendto(udp.build(3, 13, f"message {i}".encode().ljust(81, b"\x00"), i % 256), ("127.0.0.1", listener.port))
+            sender.sendto(
+                udp.build(3, 13, f"message {i}".encode().ljust(81, b"\x00"), i % 256), ("127.0.0.1", listener.port)
+            )
         deadline = time.monotonic() + 30
         while len(received) < 1000 and time.monotonic() < deadline:
             await asyncio.sleep(0.05)

@@ -6,8 +6,19 @@ from webapp.contracts import rules
 from webapp.society.spec import load_society
 
 SOCIETY = load_society()
-OFFENSIVE = {"b1": "goalkeeper", "b2": "defender", "b3": "attacker", "b4": "attacker", "b5": "attacker", "b6": "coach",
-             "h1": "h-ref", "h2": "a-ref", "h3": "a-ref", "h4": "GC-op", "h5": "h-tm"}
+OFFENSIVE = {
+    "b1": "goalkeeper",
+    "b2": "defender",
+    "b3": "attacker",
+    "b4": "attacker",
+    "b5": "attacker",
+    "b6": "coach",
+    "h1": "h-ref",
+    "h2": "a-ref",
+    "h3": "a-ref",
+    "h4": "GC-op",
+    "h5": "h-tm",
+}
 AGENTS = {k: rules.agent_kind(k) for k in OFFENSIVE}
 
 
@@ -16,8 +27,10 @@ def ev(t, seq, act, args):
 
 
 def test_contracts_at_apply_switches_in_match_time_order():
-    switches = [ev(90, 2, "swap-roles", {"agents": ["b2", "b3"], "roles": ["defender", "attacker"]}),
-                ev(140, 3, "switch-role", {"agent": "b4", "from": "attacker", "to": "defender"})]
+    switches = [
+        ev(90, 2, "swap-roles", {"agents": ["b2", "b3"], "roles": ["defender", "attacker"]}),
+        ev(140, 3, "switch-role", {"agent": "b4", "from": "attacker", "to": "defender"}),
+    ]
     assert rules.contracts_at(OFFENSIVE, switches, 89)["b2"] == "defender"
     at_90 = rules.contracts_at(OFFENSIVE, switches, 90)
     assert (at_90["b2"], at_90["b3"]) == ("attacker", "defender")
@@ -39,9 +52,16 @@ def test_a_swap_keeps_cardinalities_while_a_lone_switch_may_not():
 
 
 def test_clause_contradiction_names_the_pair():
-    (refusal,) = rules.check_clauses(SOCIETY, "b1", "goalkeeper", ["PERMITTED(b1, move(b1, NOT (bipedal AND human-like)))"], ("clauses",))
+    (refusal,) = rules.check_clauses(
+        SOCIETY, "b1", "goalkeeper", ["PERMITTED(b1, move(b1, NOT (bipedal AND human-like)))"], ("clauses",)
+    )
     assert "PROHIBITED(goalkeeper, move(goalkeeper, NOT (bipedal AND human-like)))" in refusal.msg
-    assert rules.check_clauses(SOCIETY, "h4", "GC-op", ["IF clockState(half-game) THEN PERMITTED(h4, leave-match)"], ("clauses",)) == []
+    assert (
+        rules.check_clauses(
+            SOCIETY, "h4", "GC-op", ["IF clockState(half-game) THEN PERMITTED(h4, leave-match)"], ("clauses",)
+        )
+        == []
+    )
 
 
 def test_protocol_p1_is_the_default_for_the_coach_scenes():

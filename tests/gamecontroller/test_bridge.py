@@ -32,9 +32,20 @@ def fake_gc():
 @pytest.fixture
 def settings(db_url, fake_gc) -> Settings:
     port = fake_gc.getsockname()[1]
-    return Settings(database_url=db_url, sse_poll_seconds=0.1, viewer_port=-1, coach_udp_port=-1, gc_host="127.0.0.1",
-                    gc_control_port=0, gc_status_port=0, spl_teams=f"{BLUE}:home,{RED}:away", gc_address="127.0.0.1",
-                    gc_coach_port=port, gc_monitor_port=port, gc_delivery_seconds=1.0)
+    return Settings(
+        database_url=db_url,
+        sse_poll_seconds=0.1,
+        viewer_port=-1,
+        coach_udp_port=-1,
+        gc_host="127.0.0.1",
+        gc_control_port=0,
+        gc_status_port=0,
+        spl_teams=f"{BLUE}:home,{RED}:away",
+        gc_address="127.0.0.1",
+        gc_coach_port=port,
+        gc_monitor_port=port,
+        gc_delivery_seconds=1.0,
+    )
 
 
 class Field:
@@ -97,7 +108,9 @@ class Field:
         raise AssertionError("the bridge did not get there in time")
 
     def new_match(self, live: bool = True) -> int:
-        m = self.post("/api/matches", {"name": "Round robin", "home_team": "Blue Spider", "away_team": "Crude Scientists"})
+        m = self.post(
+            "/api/matches", {"name": "Round robin", "home_team": "Blue Spider", "away_team": "Crude Scientists"}
+        )
         keys = [f"b{n}" for n in range(1, 7)] + [f"h{n}" for n in range(1, 6)] + [f"o{n}" for n in range(1, 6)]
         self.post(f"/api/matches/{m['id']}/agents", {"agents": [{"key": k} for k in keys]})
         for agent, role in (("h1", "h-ref"), ("h2", "a-ref"), ("h4", "GC-op"), ("b6", "coach")):
@@ -112,9 +125,16 @@ class Field:
 
 
 def teams(score=0, b3=(0, 0), seq=0, msg=b"", red_score=0):
-    return ({"number": BLUE, "score": score, "coach_sequence": seq, "coach_message": msg,
-             "players": [(0, 0), (0, 0), b3, (0, 0), (0, 0), (14, 0)]},
-            {"number": RED, "score": red_score})
+    return (
+        {
+            "number": BLUE,
+            "score": score,
+            "coach_sequence": seq,
+            "coach_message": msg,
+            "players": [(0, 0), (0, 0), b3, (0, 0), (0, 0), (14, 0)],
+        },
+        {"number": RED, "score": red_score},
+    )
 
 
 @pytest.fixture
@@ -138,11 +158,21 @@ def test_a_2015_sequence_becomes_events_once_and_the_monitor_follows_it(field):
     field.settle(lambda: len(field.gc_events(match_id)) >= 7)
     events = field.gc_events(match_id)
     assert [(e["t"], e["actor"], e["act"], e["args"].get("content") or e["args"].get("state")) for e in events] == [
-        (0.0, "h4", "inform", "'initial'"), (0.0, "h4", "inform", "'ready'"), (0.0, "h4", "inform", "gameSituation(KickOff, home)"),
-        (0.0, "h4", "inform", "'set'"), (10.0, "h4", "inform", "'playing'"),
-        (20.0, "h4", "inform", "'penalized'"), (20.0, "h4", "adjust-clock", "timed-penalty-started")]
-    assert events[-1]["args"] == {"state": "timed-penalty-started", "robot": "b3", "violation": "Pushing",
-                                  "penalty": "standardRemovalPenalty", "remaining": 45}
+        (0.0, "h4", "inform", "'initial'"),
+        (0.0, "h4", "inform", "'ready'"),
+        (0.0, "h4", "inform", "gameSituation(KickOff, home)"),
+        (0.0, "h4", "inform", "'set'"),
+        (10.0, "h4", "inform", "'playing'"),
+        (20.0, "h4", "inform", "'penalized'"),
+        (20.0, "h4", "adjust-clock", "timed-penalty-started"),
+    ]
+    assert events[-1]["args"] == {
+        "state": "timed-penalty-started",
+        "robot": "b3",
+        "violation": "Pushing",
+        "penalty": "standardRemovalPenalty",
+        "remaining": 45,
+    }
     state = field.get(f"/api/matches/{match_id}/state", t=30)
     assert state["robots"]["b3"]["state"] == "penalized" and state["robots"]["b3"]["remaining"] == 35
     assert state["clock"]["phase"] == "playing" and state["robots"]["b1"]["state"] == "playing"
@@ -150,14 +180,21 @@ def test_a_2015_sequence_becomes_events_once_and_the_monitor_follows_it(field):
     # the penalty's 10 s left, its end, and a goal; each packet twice, one straggler from the past, one repeat
     field.packet_9(state=3, kick_off_team=BLUE, secs_remaining=546, teams=teams(b3=(2, 11)))
     field.packet_9(state=3, kick_off_team=BLUE, secs_remaining=545, teams=teams(b3=(2, 10)))
-    field.packet_9(repeat=1, number=field.number - 5, state=3, kick_off_team=BLUE, secs_remaining=580, teams=teams(b3=(2, 45)))
+    field.packet_9(
+        repeat=1, number=field.number - 5, state=3, kick_off_team=BLUE, secs_remaining=580, teams=teams(b3=(2, 45))
+    )
     field.packet_9(state=3, kick_off_team=BLUE, secs_remaining=535, teams=teams())
     field.packet_9(state=1, kick_off_team=RED, secs_remaining=500, teams=teams(score=1))
     field.packet_9(repeat=1, number=field.number, state=1, kick_off_team=RED, secs_remaining=500, teams=teams(score=1))
     field.settle(lambda: len(field.gc_events(match_id)) >= 12)
     later = [(e["t"], e["args"].get("content") or e["args"].get("state")) for e in field.gc_events(match_id)[7:]]
-    assert later == [(55.0, "timed-penalty-10sec-left"), (65.0, "timed-penalty-ended"), (100.0, "'ready'"),
-                     (100.0, "gameSituation(KickOff, away)"), (100.0, "gameSituation(GoalScored, home)")]
+    assert later == [
+        (55.0, "timed-penalty-10sec-left"),
+        (65.0, "timed-penalty-ended"),
+        (100.0, "'ready'"),
+        (100.0, "gameSituation(KickOff, away)"),
+        (100.0, "gameSituation(GoalScored, home)"),
+    ]
     state = field.get(f"/api/matches/{match_id}/state")
     assert state["score"] == {"home": 1} and state["robots"]["b3"]["state"] == "ready"
     counts = field.link()["counts"]
@@ -194,15 +231,27 @@ def test_a_restart_of_touchline_or_of_the_gamecontroller_records_nothing_twice(f
         again.packet_9(repeat=1, number=7, state=3, kick_off_team=BLUE, secs_remaining=570, teams=teams(score=1))
         again.settle(lambda: len(again.gc_events(match_id)) == 9)
         assert [e["args"].get("state") or e["args"].get("content") for e in again.gc_events(match_id)[7:]] == [
-            "gameSituation(GoalScored, home)", "timed-penalty-ended"]
+            "gameSituation(GoalScored, home)",
+            "timed-penalty-ended",
+        ]
 
 
 def test_bad_datagrams_are_counted_and_never_stored(field):
     match_id = field.new_match()
-    for raw in (b"", b"garbage", wire.control_9(teams=teams())[:200], wire.control_9(teams=teams()) + b"x",
-                b"RGme" + bytes([7, 0]) + bytes(238), bytes(2000)):
+    for raw in (
+        b"",
+        b"garbage",
+        wire.control_9(teams=teams())[:200],
+        wire.control_9(teams=teams()) + b"x",
+        b"RGme" + bytes([7, 0]) + bytes(238),
+        bytes(2000),
+    ):
         field.control(raw)
-    for raw in (b"\x0a\x00\x00\x01RGme" + bytes(28), wire.status_4("10.0.0.1", BLUE, 2, 0, 0, 0)[:30], b"\x0a\x00\x00\x01RGrt\x03" + bytes(27)):
+    for raw in (
+        b"\x0a\x00\x00\x01RGme" + bytes(28),
+        wire.status_4("10.0.0.1", BLUE, 2, 0, 0, 0)[:30],
+        b"\x0a\x00\x00\x01RGrt\x03" + bytes(27),
+    ):
         field.status(raw)
     foreign = ({"number": 99}, {"number": RED})
     field.packet_9(state=3, teams=foreign)
@@ -215,8 +264,15 @@ def test_bad_datagrams_are_counted_and_never_stored(field):
     field.settle(lambda: len(field.gc_events(match_id)) == 1)
     link = field.link()
     assert link["alive"] == {"b4 alive": 3, "o2 penalise": 1}
-    assert link["malformed"] == {"control:truncated": 2, "control:oversized": 2, "control:version": 1, "control:header": 1,
-                                 "status:header": 1, "status:truncated": 1, "status:version": 1}
+    assert link["malformed"] == {
+        "control:truncated": 2,
+        "control:oversized": 2,
+        "control:version": 1,
+        "control:header": 1,
+        "status:header": 1,
+        "status:truncated": 1,
+        "status:version": 1,
+    }
     assert link["counts"]["foreign"] == 3 and link["counts"]["status: foreign"] == 1
     assert [e["args"]["content"] for e in field.gc_events(match_id)] == ["'ready'"]
     assert field.get(f"/api/matches/{match_id}/poses") == []
@@ -224,19 +280,36 @@ def test_bad_datagrams_are_counted_and_never_stored(field):
 
 def test_gamecontroller_3_true_data_and_status_messages_feed_poses(field, fake_gc):
     match_id = field.new_match()
-    field_sides = ({"number": RED}, {"number": BLUE, "players": [(0, 0), (0, 0), (0, 0), (0, 0), (0, 0), (0, 0), (0, 0)]})
+    field_sides = (
+        {"number": RED},
+        {"number": BLUE, "players": [(0, 0), (0, 0), (0, 0), (0, 0), (0, 0), (0, 0), (0, 0)]},
+    )
     request = fake_gc.recvfrom(64)[0]  # the bridge asks the GameController for monitor data
     assert request == b"RGTr\x00"
     # GC 3 shows the players the previous state for a while; the true data is what Touchline reads
-    for n, (header, state, secs) in enumerate([(b"RGTD", 1, 600), (b"RGme", 0, 600), (b"RGTD", 3, 600), (b"RGTD", 3, 599),
-                                               (b"RGme", 1, 599)]):
-        field.control(wire.control_18(header=header, packet_number=n, state=state, kicking_team=BLUE, secs_remaining=secs,
-                                      teams=field_sides))
+    for n, (header, state, secs) in enumerate(
+        [(b"RGTD", 1, 600), (b"RGme", 0, 600), (b"RGTD", 3, 600), (b"RGTD", 3, 599), (b"RGme", 1, 599)]
+    ):
+        field.control(
+            wire.control_18(
+                header=header, packet_number=n, state=state, kicking_team=BLUE, secs_remaining=secs, teams=field_sides
+            )
+        )
         time.sleep(0.02)
     for i in range(20):
         for player in (1, 7):
-            field.status(wire.status_4(f"10.0.35.{player}", BLUE, player, -4000.0 + 10 * i, 50.0 * player, 0.1 * i,
-                                       ball_age=0.5, ball=(300.0, 0.0)))
+            field.status(
+                wire.status_4(
+                    f"10.0.35.{player}",
+                    BLUE,
+                    player,
+                    -4000.0 + 10 * i,
+                    50.0 * player,
+                    0.1 * i,
+                    ball_age=0.5,
+                    ball=(300.0, 0.0),
+                )
+            )
         field.status(wire.status_4("10.0.23.2", RED, 2, 1000.0, -500.0, 3.1, fallen=1))
         time.sleep(0.01)
     field.settle(lambda: len(field.get(f"/api/matches/{match_id}/poses")) > 0)
@@ -270,7 +343,12 @@ def test_an_approved_coach_message_reaches_the_gamecontroller_and_is_delivered(f
     field.settle(lambda: field.get(f"/api/matches/{match_id}/coach-messages")[0]["relay_status"] == "delivered")
     # a message sent within the GameController's 10 s is never delivered, and says why
     second = field.post(f"/api/matches/{match_id}/coach-messages", {"team": "home", "text": "keep the shape", "t": 30})
-    field.post(f"/api/matches/{match_id}/coach-messages/{second['id']}/forward", {"override": True, "reason": "test"}, status=200)
+    field.post(
+        f"/api/matches/{match_id}/coach-messages/{second['id']}/forward",
+        {"override": True, "reason": "test"},
+        status=200,
+    )
+
     def still_playing_then_not_delivered():  # the GameController goes on sending, without the second message
         field.packet_9(repeat=1, state=3, secs_remaining=584, teams=teams(seq=1, msg=b"push up"))
         return field.get(f"/api/matches/{match_id}/coach-messages")[1]["relay_status"] == "not delivered"
@@ -281,7 +359,9 @@ def test_an_approved_coach_message_reaches_the_gamecontroller_and_is_delivered(f
     # a message the coach sent to the GameController past the queue becomes the GC-op's inform
     field.packet_9(state=3, secs_remaining=570, teams=teams(seq=2, msg=b"spread out wide"))
     field.settle(lambda: field.gc_events(match_id)[-1]["args"].get("content") == "'spread out wide'")
-    delivered_events = [e for e in field.events(match_id) if e["act"] == "inform" and e["args"].get("receiver") == "Players"]
+    delivered_events = [
+        e for e in field.events(match_id) if e["act"] == "inform" and e["args"].get("receiver") == "Players"
+    ]
     assert len(delivered_events) == 3  # the two forwards (recorded when sent) and the one past the queue
 
 
@@ -309,12 +389,15 @@ def test_the_pitch_draws_the_robots_the_gamecontroller_penalized_at_the_sideline
     play_2015_first_minutes(field)  # pushing on b3 at 20 s, for 45 s
     field.packet_9(state=3, kick_off_team=BLUE, secs_remaining=535, teams=teams())  # ... which ends at 65 s
     field.settle(lambda: len(field.gc_events(match_id)) == 8)
-    field.post(f"/api/matches/{match_id}/poses", {"poses": [{"agent": "b3", "t": t, "x": 1000.0, "y": 200.0, "theta": 0.0}
-                                                             for t in (10.0, 30.0, 70.0)]})
+    field.post(
+        f"/api/matches/{match_id}/poses",
+        {"poses": [{"agent": "b3", "t": t, "x": 1000.0, "y": 200.0, "theta": 0.0} for t in (10.0, 30.0, 70.0)]},
+    )
     with Session(field.app.state.engine) as session:
         match = session.get(Match, match_id)
-        from webapp.models import Pose
         from sqlmodel import select
+
+        from webapp.models import Pose
 
         poses = session.exec(select(Pose).where(Pose.match_id == match_id)).all()
     penalized = Penalized(field.app.state.engine, match)
@@ -365,7 +448,10 @@ def test_a_gamecontroller_3_with_no_live_match_opens_one_under_the_2023_rules(fi
     (match,) = field.get("/api/matches")
     assert match["rule_set"] == "spl-2023" and match["status"] == "live" and str(BLUE) in match["home_team"]
     field.settle(lambda: len(field.gc_events(match["id"])) >= 2)
-    assert [e["args"]["content"] for e in field.gc_events(match["id"]) if e["act"] == "inform"][:2] == ["'ready'", "gameSituation(KickOff, home)"]
+    assert [e["args"]["content"] for e in field.gc_events(match["id"]) if e["act"] == "inform"][:2] == [
+        "'ready'",
+        "gameSituation(KickOff, home)",
+    ]
     assert field.link()["counts"]["matches opened"] == 1
 
 

@@ -59,27 +59,56 @@ def test_a_broken_mapping_is_refused_with_its_reasons():
 
 
 def test_the_2015_sequence_becomes_the_thesis_acts():
-    teams = lambda score=0, b3=(0, 0), seq=0, msg=b"": ({"number": 35, "score": score, "coach_sequence": seq, "coach_message": msg,
-                                                       "players": [(0, 0), (0, 0), b3]}, {"number": 23})
-    view, changes = run([
-        packet_9(state=0, teams=teams()),
-        packet_9(state=1, kick_off_team=35, teams=teams()),
-        packet_9(state=2, kick_off_team=35, teams=teams()),
-        packet_9(state=3, kick_off_team=35, secs_remaining=590, teams=teams()),
-        packet_9(state=3, kick_off_team=35, secs_remaining=580, teams=teams(b3=(2, 45))),
-        packet_9(state=3, kick_off_team=35, secs_remaining=546, teams=teams(b3=(2, 11))),
-        packet_9(state=3, kick_off_team=35, secs_remaining=545, teams=teams(b3=(2, 10))),
-        packet_9(state=3, kick_off_team=35, secs_remaining=535, teams=teams(b3=(0, 0))),
-        packet_9(state=1, kick_off_team=23, secs_remaining=500, teams=teams(score=1)),
-        packet_9(state=1, kick_off_team=23, secs_remaining=500, teams=teams(score=1, seq=1, msg=b"push up")),
-    ])
+    def teams(score=0, b3=(0, 0), seq=0, msg=b""):
+        return (
+            {
+                "number": 35,
+                "score": score,
+                "coach_sequence": seq,
+                "coach_message": msg,
+                "players": [(0, 0), (0, 0), b3],
+            },
+            {"number": 23},
+        )
+
+    view, changes = run(
+        [
+            packet_9(state=0, teams=teams()),
+            packet_9(state=1, kick_off_team=35, teams=teams()),
+            packet_9(state=2, kick_off_team=35, teams=teams()),
+            packet_9(state=3, kick_off_team=35, secs_remaining=590, teams=teams()),
+            packet_9(state=3, kick_off_team=35, secs_remaining=580, teams=teams(b3=(2, 45))),
+            packet_9(state=3, kick_off_team=35, secs_remaining=546, teams=teams(b3=(2, 11))),
+            packet_9(state=3, kick_off_team=35, secs_remaining=545, teams=teams(b3=(2, 10))),
+            packet_9(state=3, kick_off_team=35, secs_remaining=535, teams=teams(b3=(0, 0))),
+            packet_9(state=1, kick_off_team=23, secs_remaining=500, teams=teams(score=1)),
+            packet_9(state=1, kick_off_team=23, secs_remaining=500, teams=teams(score=1, seq=1, msg=b"push up")),
+        ]
+    )
     contents = [a[1].get("content") or a[1].get("state") for a in acts(c for cs in changes for c in cs)]
-    assert contents == ["'initial'", "'ready'", "gameSituation(KickOff, home)", "'set'", "'playing'", "'penalized'",
-                        "timed-penalty-started", "timed-penalty-10sec-left", "timed-penalty-ended", "'ready'",
-                        "gameSituation(KickOff, away)", "gameSituation(GoalScored, home)", "'push up'"]
+    assert contents == [
+        "'initial'",
+        "'ready'",
+        "gameSituation(KickOff, home)",
+        "'set'",
+        "'playing'",
+        "'penalized'",
+        "timed-penalty-started",
+        "timed-penalty-10sec-left",
+        "timed-penalty-ended",
+        "'ready'",
+        "gameSituation(KickOff, away)",
+        "gameSituation(GoalScored, home)",
+        "'push up'",
+    ]
     started = acts(changes[4])[1][1]
-    assert started == {"state": "timed-penalty-started", "robot": "b3", "violation": "Pushing", "penalty": "standardRemovalPenalty",
-                       "remaining": 45}
+    assert started == {
+        "state": "timed-penalty-started",
+        "robot": "b3",
+        "violation": "Pushing",
+        "penalty": "standardRemovalPenalty",
+        "remaining": 45,
+    }
     assert acts(changes[4])[0][1] == {"receiver": "b3", "content": "'penalized'"}
     assert changes[5] == [] and view.t == 100.0
 
@@ -118,9 +147,15 @@ def test_gamecontroller_3_set_plays_and_kick_off_by_team_number():
         teams = kw.pop("teams", ({"number": 23}, {"number": 35}))  # the away team on the left this half
         return pk.parse_control(wire.control_18(teams=teams, **kw))
 
-    view, changes = run([p(state=1, kicking_team=23), p(state=3, kicking_team=23), p(state=3, set_play=4, kicking_team=35),
-                         p(state=3, set_play=0, kicking_team=35),
-                         p(state=3, teams=({"number": 23}, {"number": 35, "players": [(0, 0), (8, 45)]}))])
+    _view, changes = run(
+        [
+            p(state=1, kicking_team=23),
+            p(state=3, kicking_team=23),
+            p(state=3, set_play=4, kicking_team=35),
+            p(state=3, set_play=0, kicking_team=35),
+            p(state=3, teams=({"number": 23}, {"number": 35, "players": [(0, 0), (8, 45)]})),
+        ]
+    )
     assert [a[1]["content"] for a in acts(changes[0])] == ["'ready'", "gameSituation(KickOff, away)"]
     assert [a[1]["content"] for a in acts(changes[2])] == ["setPlay(kickIn, home)"]
     assert changes[3] == []
@@ -128,22 +163,43 @@ def test_gamecontroller_3_set_plays_and_kick_off_by_team_number():
 
 
 def test_substitutes_are_no_penalties():
-    view, changes = run([packet_9(teams=({"number": 35, "players": [(0, 0)] * 5 + [(14, 0)]}, {"number": 23})),
-                         packet_9(teams=({"number": 35}, {"number": 23}))])
+    _view, changes = run(
+        [
+            packet_9(teams=({"number": 35, "players": [(0, 0)] * 5 + [(14, 0)]}, {"number": 23})),
+            packet_9(teams=({"number": 35}, {"number": 23})),
+        ]
+    )
     assert [c.rule for c in changes[0]] == ["state"] and changes[1] == []
 
 
 # --- properties -----------------------------------------------------------------------------------------
 
 player = st.tuples(st.sampled_from([0, 0, 0, 1, 2, 4, 14, 15]), st.integers(0, 45))
-team = st.fixed_dictionaries({"score": st.integers(0, 4), "coach_sequence": st.integers(0, 3),
-                              "coach_message": st.sampled_from([b"", b"go left", b"push up"]),
-                              "players": st.lists(player, min_size=0, max_size=6)})
+team = st.fixed_dictionaries(
+    {
+        "score": st.integers(0, 4),
+        "coach_sequence": st.integers(0, 3),
+        "coach_message": st.sampled_from([b"", b"go left", b"push up"]),
+        "players": st.lists(player, min_size=0, max_size=6),
+    }
+)
 packet = st.builds(
     lambda state, half, phase, kick, secs, home, away: packet_9(
-        state=state, first_half=half, secondary_state=phase, kick_off_team=kick, secs_remaining=secs,
-        teams=({"number": 35, **home}, {"number": 23, **away})),
-    st.integers(0, 4), st.booleans(), st.integers(0, 3), st.sampled_from([35, 23, 255]), st.integers(0, 600), team, team)
+        state=state,
+        first_half=half,
+        secondary_state=phase,
+        kick_off_team=kick,
+        secs_remaining=secs,
+        teams=({"number": 35, **home}, {"number": 23, **away}),
+    ),
+    st.integers(0, 4),
+    st.booleans(),
+    st.integers(0, 3),
+    st.sampled_from([35, 23, 255]),
+    st.integers(0, 600),
+    team,
+    team,
+)
 
 
 @settings(max_examples=150, deadline=None)
@@ -165,7 +221,7 @@ def test_each_change_is_recorded_once_whatever_repeats_or_restarts(packets, data
 @settings(max_examples=150, deadline=None)
 @given(st.lists(packet, min_size=1, max_size=12))
 def test_what_is_recorded_adds_up_to_what_the_gamecontroller_shows(packets):
-    view, changes = run(packets)
+    _view, changes = run(packets)
     flat = [c for cs in changes for c in cs]
     last = packets[-1]
     for side, number in (("home", 35), ("away", 23)):

@@ -36,13 +36,31 @@ def test_coach_fields_of_version_9():
 
 
 def test_gamecontroller_3_and_its_true_data():
-    teams = ({"number": 13, "score": 1, "goalkeeper": 1, "message_budget": 1143, "players": [(0, 0), (5, 45)]},
-             {"number": 5, "players": [(0, 0)] * 6 + [(14, 0)]})
+    teams = (
+        {"number": 13, "score": 1, "goalkeeper": 1, "message_budget": 1143, "players": [(0, 0), (5, 45)]},
+        {"number": 5, "players": [(0, 0)] * 6 + [(14, 0)]},
+    )
     for header in (b"RGme", b"RGTD"):
-        packet = pk.parse_control(wire.control_18(header=header, packet_number=250, state=3, set_play=4, kicking_team=5,
-                                                  secs_remaining=-12, game_phase=2, teams=teams))
+        packet = pk.parse_control(
+            wire.control_18(
+                header=header,
+                packet_number=250,
+                state=3,
+                set_play=4,
+                kicking_team=5,
+                secs_remaining=-12,
+                game_phase=2,
+                teams=teams,
+            )
+        )
         assert (packet.header, packet.version, packet.packet_number) == (header.decode(), 18, 250)
-        assert (packet.state, packet.set_play, packet.kicking_team, packet.secs_remaining, packet.game_phase) == (3, 4, 5, -12, 2)
+        assert (packet.state, packet.set_play, packet.kicking_team, packet.secs_remaining, packet.game_phase) == (
+            3,
+            4,
+            5,
+            -12,
+            2,
+        )
         assert packet.teams[0].number == 13 and packet.team(13).message_budget == 1143
         assert packet.team(13).players[1] == pk.RobotInfo(5, 45) and packet.team(5).players[6] == pk.RobotInfo(14, 0)
         assert len(packet.team(5).players) == 20
@@ -62,31 +80,37 @@ def test_return_data_of_2015():
     assert pk.parse_return(wire.return_2(35, 4, 0)).message == "penalise"
 
 
-@pytest.mark.parametrize(("raw", "kind"), [
-    (b"", "truncated"),
-    (b"RGme\x09", "truncated"),
-    (b"XXXX" + bytes(240), "header"),
-    (wire.control_9(teams=TEAMS)[:-1], "truncated"),
-    (wire.control_9(teams=TEAMS) + b"\x00", "oversized"),
-    (b"RGme" + struct.pack("<H", 7) + bytes(238), "version"),
-    (b"RGme" + bytes([12]) + bytes(113), "version"),
-    (wire.control_18(teams=TEAMS)[:100], "truncated"),
-    (bytes(1000), "oversized"),
-])
+@pytest.mark.parametrize(
+    ("raw", "kind"),
+    [
+        (b"", "truncated"),
+        (b"RGme\x09", "truncated"),
+        (b"XXXX" + bytes(240), "header"),
+        (wire.control_9(teams=TEAMS)[:-1], "truncated"),
+        (wire.control_9(teams=TEAMS) + b"\x00", "oversized"),
+        (b"RGme" + struct.pack("<H", 7) + bytes(238), "version"),
+        (b"RGme" + bytes([12]) + bytes(113), "version"),
+        (wire.control_18(teams=TEAMS)[:100], "truncated"),
+        (bytes(1000), "oversized"),
+    ],
+)
 def test_malformed_control_data(raw, kind):
     with pytest.raises(pk.Malformed) as info:
         pk.parse_control(raw)
     assert info.value.kind == kind
 
 
-@pytest.mark.parametrize(("raw", "kind"), [
-    (b"\x0a\x00\x00\x01RGr", "truncated"),
-    (b"\x0a\x00\x00\x01" + b"RGme" + bytes(28), "header"),
-    (b"\x0a\x00\x00\x01RGrt" + bytes([3]) + bytes(27), "version"),
-    (wire.status_4("10.0.0.1", 1, 1, 0, 0, 0)[:-2], "truncated"),
-    (wire.status_4("10.0.0.1", 1, 1, float("nan"), 0, 0), "value"),
-    (wire.status_4("10.0.0.1", 1, 1, 0, 0, 0) + bytes(600), "oversized"),
-])
+@pytest.mark.parametrize(
+    ("raw", "kind"),
+    [
+        (b"\x0a\x00\x00\x01RGr", "truncated"),
+        (b"\x0a\x00\x00\x01" + b"RGme" + bytes(28), "header"),
+        (b"\x0a\x00\x00\x01RGrt" + bytes([3]) + bytes(27), "version"),
+        (wire.status_4("10.0.0.1", 1, 1, 0, 0, 0)[:-2], "truncated"),
+        (wire.status_4("10.0.0.1", 1, 1, float("nan"), 0, 0), "value"),
+        (wire.status_4("10.0.0.1", 1, 1, 0, 0, 0) + bytes(600), "oversized"),
+    ],
+)
 def test_malformed_status_data(raw, kind):
     with pytest.raises(pk.Malformed) as info:
         pk.parse_status(raw)

@@ -6,8 +6,18 @@ from __future__ import annotations
 import struct
 
 
-def control_9(*, packet_number=0, state=0, first_half=True, kick_off_team=255, secondary_state=0, secs_remaining=600,
-              secondary_time=0, teams, players_per_team=5) -> bytes:
+def control_9(
+    *,
+    packet_number=0,
+    state=0,
+    first_half=True,
+    kick_off_team=255,
+    secondary_state=0,
+    secs_remaining=600,
+    secondary_time=0,
+    teams,
+    players_per_team=5,
+) -> bytes:
     """2015, version 9, 244 bytes. teams: two dicts (number, score, coach_sequence, coach_message, players)."""
     out = bytearray(244)
     out[0:4] = b"RGme"
@@ -15,28 +25,40 @@ def control_9(*, packet_number=0, state=0, first_half=True, kick_off_team=255, s
     out[6], out[7], out[8], out[9] = packet_number % 256, players_per_team, 0, state
     out[10], out[11], out[12], out[13] = int(first_half), kick_off_team, secondary_state, 0
     struct.pack_into("<HHH", out, 14, 0xFFFF, secs_remaining, secondary_time)
-    for base, team in zip((20, 132), teams):
+    for base, team in zip((20, 132), teams, strict=False):
         out[base], out[base + 1], out[base + 2] = team["number"], team.get("colour", 0), team.get("score", 0)
         out[base + 3] = 0  # penaltyShot
         struct.pack_into("<H", out, base + 4, 0)  # singleShots
         out[base + 6] = team.get("coach_sequence", 0) % 256
         message = team.get("coach_message", b"")[:81]
-        out[base + 7:base + 7 + len(message)] = message
+        out[base + 7 : base + 7 + len(message)] = message
         # base + 88: the coach's RobotInfo, then 11 players' (penalty, secsTillUnpenalised)
         for i, (penalty, secs) in enumerate(team.get("players", [])):
             out[base + 90 + 2 * i], out[base + 91 + 2 * i] = penalty, secs
     return bytes(out)
 
 
-def control_18(*, header=b"RGme", packet_number=0, state=0, first_half=True, kicking_team=255, game_phase=0, set_play=0,
-               secs_remaining=600, secondary_time=0, teams, players_per_team=7) -> bytes:
+def control_18(
+    *,
+    header=b"RGme",
+    packet_number=0,
+    state=0,
+    first_half=True,
+    kicking_team=255,
+    game_phase=0,
+    set_play=0,
+    secs_remaining=600,
+    secondary_time=0,
+    teams,
+    players_per_team=7,
+) -> bytes:
     """GC 3, version 18, 118 bytes. teams in the order of the field sides (left goal first)."""
     out = bytearray(118)
     out[0:4] = header
     out[4], out[5], out[6], out[7], out[8] = 18, packet_number % 256, players_per_team, 0, 0
     out[9], out[10], out[11], out[12], out[13] = game_phase, state, set_play, int(first_half), kicking_team
     struct.pack_into("<hh", out, 14, secs_remaining, secondary_time)
-    for base, team in zip((18, 68), teams):
+    for base, team in zip((18, 68), teams, strict=False):
         out[base], out[base + 1], out[base + 2], out[base + 3] = team["number"], 0, 1, team.get("goalkeeper", 1)
         out[base + 4], out[base + 5] = team.get("score", 0), 0
         struct.pack_into("<HH", out, base + 6, 0, team.get("message_budget", 1200))
@@ -50,8 +72,18 @@ def return_2(team: int, player: int, message: int = 2) -> bytes:
     return b"RGrt" + bytes([2, team, player, message])
 
 
-def status_4(address: str, team: int, player: int, x: float, y: float, theta: float, *, fallen: int = 0,
-             ball_age: float = -1.0, ball=(0.0, 0.0)) -> bytes:
+def status_4(
+    address: str,
+    team: int,
+    player: int,
+    x: float,
+    y: float,
+    theta: float,
+    *,
+    fallen: int = 0,
+    ball_age: float = -1.0,
+    ball=(0.0, 0.0),
+) -> bytes:
     """A GC 3 status message as forwarded to monitors: the sender's IPv4, then RGrt version 4 (32 bytes)."""
     body = bytearray(32)
     body[0:4] = b"RGrt"

@@ -28,7 +28,9 @@ def test_rows_times_and_agents():
 
 
 def test_import_into_a_match_over_the_api(client, app, tmp_path):
-    mid = client.post("/api/matches", json={"name": "RC23", "home_team": "B-Human", "away_team": "HTWK Robots"}).json()["id"]
+    mid = client.post("/api/matches", json={"name": "RC23", "home_team": "B-Human", "away_team": "HTWK Robots"}).json()[
+        "id"
+    ]
     with Session(app.state.engine) as s:
         from webapp.store import get_match
 
@@ -43,7 +45,9 @@ def test_import_into_a_match_over_the_api(client, app, tmp_path):
 def test_the_command_shows_progress(db_url):
     exe = str(Path(sys.executable).with_name("touchline"))
     env = {"TOUCHLINE_DATABASE_URL": db_url, "PATH": "/usr/bin:/bin"}
-    out = subprocess.run([exe, "import", "spl-status-csv", str(CSV)], capture_output=True, text=True, env=env, check=True).stdout
+    out = subprocess.run(
+        [exe, "import", "spl-status-csv", str(CSV)], capture_output=True, text=True, env=env, check=True
+    ).stdout
     assert "(100 %)" in out and "imported 8956 poses" in out
 
 

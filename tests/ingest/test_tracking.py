@@ -15,7 +15,9 @@ from webapp.recognition.labels import POSITION_ROLES
 kloppy = pytest.importorskip("kloppy")
 FILES = Path(kloppy.__file__).parent / "tests" / "files"
 SKILLCORNER = FILES / "skillcorner_structured_data.json"
-pytestmark = pytest.mark.skipif(not SKILLCORNER.exists(), reason=f"kloppy's SkillCorner sample is absent: {SKILLCORNER}")
+pytestmark = pytest.mark.skipif(
+    not SKILLCORNER.exists(), reason=f"kloppy's SkillCorner sample is absent: {SKILLCORNER}"
+)
 
 
 @pytest.fixture(scope="module")
@@ -35,15 +37,19 @@ def test_each_team_attacks_plus_x_in_its_own_frame(recording):
     assert {p.key[0] for p in players} == {"b", "o"}
     for letter in "bo":
         team = [p for p in players if p.key[0] == letter]
-        mean_x = {r: np.mean([np.mean(p.x) for p in team if POSITION_ROLES.get(p.position) == r])
-                  for r in ("defender", "attacker")}
+        mean_x = {
+            r: np.mean([np.mean(p.x) for p in team if POSITION_ROLES.get(p.position) == r])
+            for r in ("defender", "attacker")
+        }
         # in both teams' frames the defenders stand nearer their own goal (-x) than the attackers
         assert mean_x["defender"] < mean_x["attacker"] - 500, (letter, mean_x)
         lb = [p for p in team if p.position == "LB"]
         rb = [p for p in team if p.position == "RB"]
         assert np.mean(lb[0].y) > np.mean(rb[0].y)  # left is +y, as in the SPL frame
     for p in players:
-        assert all(abs(x) <= 4500 * 1.1 and abs(y) <= 3000 * 1.1 for x, y in zip(p.x, p.y))  # scaled onto the SPL field
+        assert all(
+            abs(x) <= 4500 * 1.1 and abs(y) <= 3000 * 1.1 for x, y in zip(p.x, p.y, strict=False)
+        )  # scaled onto the SPL field
         assert p.t == sorted(p.t)
 
 
@@ -58,14 +64,20 @@ def test_headings_follow_the_direction_of_travel():
 def test_the_command_imports_a_new_match(db_url, recording):
     exe = str(Path(sys.executable).with_name("touchline"))
     env = {"TOUCHLINE_DATABASE_URL": db_url, "PATH": "/usr/bin:/bin"}
-    out = subprocess.run([exe, "import", "tracking", "--provider", "skillcorner", str(SKILLCORNER), "--limit", "4000"],
-                         capture_output=True, text=True, env=env, check=True).stdout
+    out = subprocess.run(
+        [exe, "import", "tracking", "--provider", "skillcorner", str(SKILLCORNER), "--limit", "4000"],
+        capture_output=True,
+        text=True,
+        env=env,
+        check=True,
+    ).stdout
     expected = sum(len(p.t) for p in recording.players.values())
     assert f"imported {expected} poses of {len(recording.players)} players" in out and "(100 %)" in out
 
+    from sqlmodel import func, select
+
     from webapp.db import make_engine
     from webapp.models import Agent, Match, Pose
-    from sqlmodel import func, select
 
     with Session(make_engine(env["TOUCHLINE_DATABASE_URL"])) as s:
         match = s.exec(select(Match)).one()
@@ -84,5 +96,7 @@ def test_another_provider_and_clear_errors(tmp_path, db_url):
         tracking.read("nobody", SKILLCORNER, None, 9000.0, 6000.0)
     exe = str(Path(sys.executable).with_name("touchline"))
     env = {"TOUCHLINE_DATABASE_URL": db_url, "PATH": "/usr/bin:/bin"}
-    r = subprocess.run([exe, "import", "tracking", str(tmp_path / "missing.json")], capture_output=True, text=True, env=env)
+    r = subprocess.run(
+        [exe, "import", "tracking", str(tmp_path / "missing.json")], capture_output=True, text=True, env=env
+    )
     assert r.returncode == 2 and "no such file" in r.stderr

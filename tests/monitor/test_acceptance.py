@@ -5,8 +5,19 @@ from webapp.monitor.fold import EventView, Monitor, fold
 from webapp.society.spec import load_society
 
 SOCIETY = load_society()
-OFFENSIVE = {"b1": "goalkeeper", "b2": "defender", "b3": "attacker", "b4": "attacker", "b5": "attacker", "b6": "coach",
-             "h1": "h-ref", "h2": "a-ref", "h3": "a-ref", "h4": "GC-op", "h5": "h-tm"}
+OFFENSIVE = {
+    "b1": "goalkeeper",
+    "b2": "defender",
+    "b3": "attacker",
+    "b4": "attacker",
+    "b5": "attacker",
+    "b6": "coach",
+    "h1": "h-ref",
+    "h2": "a-ref",
+    "h3": "a-ref",
+    "h4": "GC-op",
+    "h5": "h-tm",
+}
 AGENTS = {k: ("human" if k.startswith("h") else "robot") for k in OFFENSIVE}
 
 
@@ -98,9 +109,14 @@ def test_forward_the_coach_message_before_the_kick_off(tmp_path):
     from webapp.society.spec import load_path
 
     text = (SPEC_DIR / "thesis.yaml").read_text()
-    text = text.replace("  norms:\n    - id: N1\n", "  norms:\n    - id: forward-before-kickoff\n"
-                        "      norm: \"IF DONE(coach, send-message(coach, GC-op, Msg)) THEN OBLIGED(GC-op, inform(GC-op, Players, Msg) BEFORE DONE(h-ref, inform(h-ref, society, gameSituation(KickOff))))\"\n"
-                        "      source: test rule set\n    - id: N1\n", 1)
+    text = text.replace(
+        "  norms:\n    - id: N1\n",
+        "  norms:\n    - id: forward-before-kickoff\n"
+        '      norm: "IF DONE(coach, send-message(coach, GC-op, Msg)) THEN OBLIGED(GC-op, inform(GC-op, '
+        'Players, Msg) BEFORE DONE(h-ref, inform(h-ref, society, gameSituation(KickOff))))"\n'
+        "      source: test rule set\n    - id: N1\n",
+        1,
+    )
     (tmp_path / "thesis.yaml").write_text(text)
     society = load_path(tmp_path / "thesis.yaml")
     m = Match(society)
@@ -109,10 +125,19 @@ def test_forward_the_coach_message_before_the_kick_off(tmp_path):
     monitor = m.monitor()
     rows = [o for g in monitor.state(6)["obligations"].values() for o in g if o["norm"] == "forward-before-kickoff"]
     assert len(rows) == 1 and rows[0]["status"] == "violated" and rows[0]["violated_at"] == 5
-    assert [o["status"] for g in monitor.state(4.9)["obligations"].values() for o in g if o["norm"] == "forward-before-kickoff"] == ["active"]
+    assert [
+        o["status"]
+        for g in monitor.state(4.9)["obligations"].values()
+        for o in g
+        if o["norm"] == "forward-before-kickoff"
+    ] == ["active"]
     ok = Match(society).add(1, "b6", "send-message", receiver="h4", message="press left")
-    ok.add(3, "h4", "inform", receiver="Players", content="'press left'").add(5, "h1", "inform", receiver="society", content="gameSituation(KickOff)")
-    rows = [o for g in ok.monitor().state(6)["obligations"].values() for o in g if o["norm"] == "forward-before-kickoff"]
+    ok.add(3, "h4", "inform", receiver="Players", content="'press left'").add(
+        5, "h1", "inform", receiver="society", content="gameSituation(KickOff)"
+    )
+    rows = [
+        o for g in ok.monitor().state(6)["obligations"].values() for o in g if o["norm"] == "forward-before-kickoff"
+    ]
     assert rows[0]["status"] == "fulfilled" and rows[0]["fulfilled_at"] == 3
 
 
@@ -126,7 +151,7 @@ def test_a_pushing_penalty_scene_played_in_order_is_complete():
     state = m.monitor().state(70)
     (decision,) = _scene(state, "penalty-decision")
     assert decision["status"] == "complete" and not decision["out_of_order"] and decision["completed_at"] == 63
-    assert [l["reached_at"] for l in decision["landmarks"]] == [61, 62, 63]
+    assert [mark["reached_at"] for mark in decision["landmarks"]] == [61, 62, 63]
     (applied,) = _scene(state, "apply-penalty")
     assert applied["status"] == "complete" and applied["follows"] == decision["id"]  # Figure 3.5: penalties
 
@@ -136,7 +161,7 @@ def test_apply_before_decide_is_flagged_out_of_order_and_incomplete():
     state = m.monitor().state(70)
     (applied,) = _scene(state, "apply-penalty")
     assert applied["status"] == "in progress" and applied["out_of_order"]
-    assert [l["status"] for l in applied["landmarks"]] == ["pending", "out of order"]
+    assert [mark["status"] for mark in applied["landmarks"]] == ["pending", "out of order"]
     (decision,) = _scene(state, "penalty-decision")
     assert decision["out_of_order"] and decision["status"] == "in progress"  # decided before any check
 
@@ -152,7 +177,10 @@ def test_or_branches_complete_by_either_path():
     reject.add(124, "h1", "decide-request", applicant="h5", request="pickup(b4)", decision="reject")
     reject.add(124.5, "h1", "inform", receiver="society", content="decide-request(h-tm, pickup(b4), 'reject')")
     (scene,) = _scene(reject.monitor().state(130), "request-decision")
-    assert scene["status"] == "complete" and [l["status"] for l in scene["landmarks"]][4:] == ["reached", "reached"]
+    assert scene["status"] == "complete" and [mark["status"] for mark in scene["landmarks"]][4:] == [
+        "reached",
+        "reached",
+    ]
 
 
 def test_the_state_at_a_past_time_and_a_replay_agree():
@@ -161,13 +189,20 @@ def test_the_state_at_a_past_time_and_a_replay_agree():
     partial = Match()
     partial.events = [e for e in m.events if e.t <= 105]
     assert full.state(105)["obligations"] == partial.monitor().state(105)["obligations"]
-    assert fold(SOCIETY, OFFENSIVE, AGENTS, m.events).state(200) == fold(SOCIETY, OFFENSIVE, AGENTS, list(m.events)).state(200)
+    assert fold(SOCIETY, OFFENSIVE, AGENTS, m.events).state(200) == fold(
+        SOCIETY, OFFENSIVE, AGENTS, list(m.events)
+    ).state(200)
 
 
 def test_a_prohibited_direct_message_from_the_coach_is_a_violation():
     m = Match().add(50, "b6", "communicate", receiver="b3", channel="direct").monitor()
     (v,) = m.state(51)["violations"]
-    assert v["kind"] == "prohibition" and v["norm"] == "coach.norms[2]" and v["violated_at"] == 50 and v["holders"] == ["b6"]
+    assert (
+        v["kind"] == "prohibition"
+        and v["norm"] == "coach.norms[2]"
+        and v["violated_at"] == 50
+        and v["holders"] == ["b6"]
+    )
 
 
 def test_a_request_decided_later_is_undecided_before_its_decision():
@@ -219,8 +254,14 @@ def test_owed_acts_carry_the_bound_agents_not_placeholders():
     state = Match().decide(100, "b3").monitor().state(101)
     (ob,) = [o for o in state["obligations"]["active"] if o["norm"] == "N1"]
     (owed,) = ob["missing"]
-    assert owed == {"act": "apply-penalty", "actor": "a-ref", "args": {"robot": "b3", "penalty": "standardRemovalPenalty"},
-                    "among": {}, "text": "apply-penalty(b3, standardRemovalPenalty)", "words": "apply standardRemovalPenalty to b3"}
+    assert owed == {
+        "act": "apply-penalty",
+        "actor": "a-ref",
+        "args": {"robot": "b3", "penalty": "standardRemovalPenalty"},
+        "among": {},
+        "text": "apply-penalty(b3, standardRemovalPenalty)",
+        "words": "apply standardRemovalPenalty to b3",
+    }
     assert ob["aims"] == ["DONE(a-ref, apply-penalty(b3, standardRemovalPenalty))"]
 
 
@@ -232,9 +273,12 @@ def test_the_game_rules_come_from_the_spec(tmp_path):
     text = (SPEC_DIR / "thesis.yaml").read_text()
     text = text.replace("  srpDuration: {value: 45,", "  srpDuration: {value: 60,", 1)
     text = text.replace("  Penalty: [standardRemovalPenalty,", "  Penalty: [standardRemovalPenalty, playerPushing,", 1)
-    text = text.replace("      standardRemovalPenalty: {duration: $srpDuration, warning: $srpWarningAt,",
-                        "      playerPushing: {duration: $srpWarningAt, source: test}\n"
-                        "      standardRemovalPenalty: {duration: $srpDuration, warning: $srpWarningAt,", 1)
+    text = text.replace(
+        "      standardRemovalPenalty: {duration: $srpDuration, warning: $srpWarningAt,",
+        "      playerPushing: {duration: $srpWarningAt, source: test}\n"
+        "      standardRemovalPenalty: {duration: $srpDuration, warning: $srpWarningAt,",
+        1,
+    )
     (tmp_path / "thesis.yaml").write_text(text)
     society = load_path(tmp_path / "thesis.yaml")
     m = Match(society).apply(100, "b3")

@@ -10,15 +10,40 @@ from webapp.society.spec import load_society
 from webapp.society.vocabulary import allowed_values
 
 SOCIETY = load_society()
-CONTRACTS = {"b1": "goalkeeper", "b2": "defender", "b3": "attacker", "b4": "attacker", "b5": "attacker", "b6": "coach",
-             "h1": "h-ref", "h2": "a-ref", "h3": "a-ref", "h4": "GC-op", "h5": "h-tm"}
+CONTRACTS = {
+    "b1": "goalkeeper",
+    "b2": "defender",
+    "b3": "attacker",
+    "b4": "attacker",
+    "b5": "attacker",
+    "b6": "coach",
+    "h1": "h-ref",
+    "h2": "a-ref",
+    "h3": "a-ref",
+    "h4": "GC-op",
+    "h5": "h-tm",
+}
 AGENTS = {k: ("human" if k.startswith("h") else "robot") for k in CONTRACTS}
 ROBOTS = ["b2", "b3", "b5"]
 MESSAGES = ["push up", "tip 1", "keep 2"]
-FORMULAS = ["'ready'", "'set'", "'playing'", "'finished'", "'penalized'", "gameSituation(KickOff)", "gameSituation(GoalScored, home)",
-            "decide-penalty(b3, Pushing, standardRemovalPenalty)", "apply-penalty(b3, standardRemovalPenalty)",
-            "apply-penalty(b5, standardRemovalPenalty)", "pickup(b4)", "apply-request(h-tm, pickup(b4))",
-            "decide-request(h-tm, pickup(b4), 'accept')", "clockState(timed-penalty-10sec-left, b3)", "'push up'", "'tip 1'"]
+FORMULAS = [
+    "'ready'",
+    "'set'",
+    "'playing'",
+    "'finished'",
+    "'penalized'",
+    "gameSituation(KickOff)",
+    "gameSituation(GoalScored, home)",
+    "decide-penalty(b3, Pushing, standardRemovalPenalty)",
+    "apply-penalty(b3, standardRemovalPenalty)",
+    "apply-penalty(b5, standardRemovalPenalty)",
+    "pickup(b4)",
+    "apply-request(h-tm, pickup(b4))",
+    "decide-request(h-tm, pickup(b4), 'accept')",
+    "clockState(timed-penalty-10sec-left, b3)",
+    "'push up'",
+    "'tip 1'",
+]
 # Steps that land on deadlines exactly (10 s to apply, 35 s and 45 s of a removal, 5 s fallen) as well as between them.
 STEPS = [0.0, 0.0, 0.5, 1.0, 2.0, 5.0, 10.0, 35.0, 45.0]
 
@@ -47,11 +72,20 @@ ACTS = sorted(a for a in SOCIETY.acts if a not in ("switch-role", "swap-roles"))
 
 @st.composite
 def an_event(draw):
-    act = draw(st.sampled_from(ACTS + ["switch-role"]))
+    act = draw(st.sampled_from([*ACTS, "switch-role"]))
     actor = draw(st.sampled_from(sorted(CONTRACTS)))
     if act == "switch-role":
         agent = draw(st.sampled_from(ROBOTS))
-        return actor, act, {"agent": agent, "from": CONTRACTS[agent], "to": draw(st.sampled_from(["attacker", "defender"])), "decided_by": "coach"}
+        return (
+            actor,
+            act,
+            {
+                "agent": agent,
+                "from": CONTRACTS[agent],
+                "to": draw(st.sampled_from(["attacker", "defender"])),
+                "decided_by": "coach",
+            },
+        )
     spec = SOCIETY.acts[act]
     args = {}
     for arg in spec.args:
@@ -65,26 +99,39 @@ def _motifs(robot: str, message: str, verdict: bool, decision: str) -> list[list
     """Coherent runs of acts (what a match is made of), each (delay, actor, act, args)."""
     srp = "standardRemovalPenalty"
     return [
-        [(0, "h1", "decide-penalty", {"robot": robot, "violation": "Pushing", "penalty": srp}),
-         (1, "h1", "request", {"receiver": "h2", "content": f"apply-penalty({robot}, {srp})"}),
-         (5, "h2", "apply-penalty", {"robot": robot, "penalty": srp})],
-        [(0, "h2", "apply-penalty", {"robot": robot, "penalty": srp}),
-         (0, "h4", "adjust-clock", {"state": "timed-penalty-started", "robot": robot}),
-         (35, "h4", "adjust-clock", {"state": "timed-penalty-10sec-left", "robot": robot}),
-         (10, "h4", "adjust-clock", {"state": "timed-penalty-ended", "robot": robot})],
-        [(0, "h5", "request", {"receiver": "h1", "content": f"pickup({robot})"}),
-         (2, "h1", "decide-request", {"applicant": "h5", "request": f"pickup({robot})", "decision": decision}),
-         (1, "h3", "apply-request", {"applicant": "h5", "request": f"pickup({robot})"})],
-        [(0, "b6", "send-message", {"receiver": "h4", "message": message}),
-         (2, "h4", "check-coach-message", {"message": message, "verdict": verdict}),
-         (0, "h4", "inform", {"receiver": "Players", "content": f"'{message}'"})],
-        [(0, "b6", "send-message", {"receiver": "h4", "message": message}),
-         (2, "h4", "check-coach-message", {"message": message, "verdict": verdict}),
-         (0, "h4", "drop", {"message": message, "reason": "noNumbers"})],
-        [(0, "h4", "inform", {"receiver": "Robots", "content": "'ready'"}), (20, "h4", "inform", {"receiver": "Robots", "content": "'set'"}),
-         (5, "h4", "inform", {"receiver": "Robots", "content": "'playing'"}),
-         (3, "h1", "inform", {"receiver": "society", "content": "gameSituation(GoalScored, home)"}),
-         (30, "h4", "inform", {"receiver": "Robots", "content": "'finished'"})],
+        [
+            (0, "h1", "decide-penalty", {"robot": robot, "violation": "Pushing", "penalty": srp}),
+            (1, "h1", "request", {"receiver": "h2", "content": f"apply-penalty({robot}, {srp})"}),
+            (5, "h2", "apply-penalty", {"robot": robot, "penalty": srp}),
+        ],
+        [
+            (0, "h2", "apply-penalty", {"robot": robot, "penalty": srp}),
+            (0, "h4", "adjust-clock", {"state": "timed-penalty-started", "robot": robot}),
+            (35, "h4", "adjust-clock", {"state": "timed-penalty-10sec-left", "robot": robot}),
+            (10, "h4", "adjust-clock", {"state": "timed-penalty-ended", "robot": robot}),
+        ],
+        [
+            (0, "h5", "request", {"receiver": "h1", "content": f"pickup({robot})"}),
+            (2, "h1", "decide-request", {"applicant": "h5", "request": f"pickup({robot})", "decision": decision}),
+            (1, "h3", "apply-request", {"applicant": "h5", "request": f"pickup({robot})"}),
+        ],
+        [
+            (0, "b6", "send-message", {"receiver": "h4", "message": message}),
+            (2, "h4", "check-coach-message", {"message": message, "verdict": verdict}),
+            (0, "h4", "inform", {"receiver": "Players", "content": f"'{message}'"}),
+        ],
+        [
+            (0, "b6", "send-message", {"receiver": "h4", "message": message}),
+            (2, "h4", "check-coach-message", {"message": message, "verdict": verdict}),
+            (0, "h4", "drop", {"message": message, "reason": "noNumbers"}),
+        ],
+        [
+            (0, "h4", "inform", {"receiver": "Robots", "content": "'ready'"}),
+            (20, "h4", "inform", {"receiver": "Robots", "content": "'set'"}),
+            (5, "h4", "inform", {"receiver": "Robots", "content": "'playing'"}),
+            (3, "h1", "inform", {"receiver": "society", "content": "gameSituation(GoalScored, home)"}),
+            (30, "h4", "inform", {"receiver": "Robots", "content": "'finished'"}),
+        ],
         [(0, robot, "fall", {}), (6, robot, "get-up", {})],
         [(0, robot, "hold-ball", {}), (11, robot, "release-ball", {})],
     ]
@@ -92,11 +139,17 @@ def _motifs(robot: str, message: str, verdict: bool, decision: str) -> list[list
 
 @st.composite
 def a_motif(draw):
-    motifs = _motifs(draw(st.sampled_from(ROBOTS)), draw(st.sampled_from(MESSAGES)), draw(st.booleans()),
-                     draw(st.sampled_from(["accept", "reject"])))
+    motifs = _motifs(
+        draw(st.sampled_from(ROBOTS)),
+        draw(st.sampled_from(MESSAGES)),
+        draw(st.booleans()),
+        draw(st.sampled_from(["accept", "reject"])),
+    )
     steps = draw(st.sampled_from(motifs))
     keep = draw(st.lists(st.booleans(), min_size=len(steps), max_size=len(steps)))  # some acts never come
-    return [(delay, actor, act, args) for (delay, actor, act, args), k in zip(steps, keep) if k or delay == 0]
+    return [
+        (delay, actor, act, args) for (delay, actor, act, args), k in zip(steps, keep, strict=False) if k or delay == 0
+    ]
 
 
 @st.composite
@@ -128,8 +181,13 @@ def _monitor(events) -> Monitor:
 
 
 @settings(max_examples=250, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(events=scripts(), cut_at=st.floats(0, 1), shift=st.sampled_from([0.0, 0.0, 0.25, 1e-6, -1e-6]),
-       asked=st.lists(st.floats(0, 400), max_size=3), limit=st.sampled_from([1, 2, 200]))
+@given(
+    events=scripts(),
+    cut_at=st.floats(0, 1),
+    shift=st.sampled_from([0.0, 0.0, 0.25, 1e-6, -1e-6]),
+    asked=st.lists(st.floats(0, 400), max_size=3),
+    limit=st.sampled_from([1, 2, 200]),
+)
 def test_the_state_at_t_is_that_of_the_events_up_to_t(events, cut_at, shift, asked, limit):
     times = [e.t for e in events]
     t = max(0.0, times[int(cut_at * (len(times) - 1))] + shift)
@@ -147,7 +205,7 @@ def test_a_time_after_the_newest_event_is_that_of_a_monitor_fed_a_later_event(ev
     an event (an act no norm, scene or game rule names) arrived at t."""
     t = events[-1].t + later
     quiet = _monitor(events)
-    nudged = _monitor(events + [EventView(len(events) + 1, t, "h5", "forfeit", {})])
+    nudged = _monitor([*events, EventView(len(events) + 1, t, "h5", "forfeit", {})])
     a, b = quiet.state(t).model_dump(), nudged.state(t).model_dump()
     for answer in (a, b):
         answer.pop("last_seq")

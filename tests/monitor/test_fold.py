@@ -24,8 +24,14 @@ def long_match():
 def _brute(m: Monitor, t: float) -> dict:
     obs = Counter(o.status(t) for o in m.norms.instances if o.created_at <= t)
     scenes = Counter(s.model(t).status for s in m.scenes.instances if s.started_at <= t)
-    return {"obligations_active": obs["active"], "obligations_violated": obs["violated"], "obligations_fulfilled": obs["fulfilled"],
-            "scenes_in_progress": scenes["in progress"], "scenes_incomplete": scenes["incomplete"], "scenes_complete": scenes["complete"]}
+    return {
+        "obligations_active": obs["active"],
+        "obligations_violated": obs["violated"],
+        "obligations_fulfilled": obs["fulfilled"],
+        "scenes_in_progress": scenes["in progress"],
+        "scenes_incomplete": scenes["incomplete"],
+        "scenes_complete": scenes["complete"],
+    }
 
 
 def test_counts_and_lists_agree_with_reading_every_record(long_match):
@@ -55,6 +61,16 @@ def test_every_scene_type_and_violations_appear(long_match):
     _, m = long_match
     state = m.state(limit=100000)
     played = {s.scene for s in state.scenes if s.status == "complete"}
-    assert {"penalty-decision", "apply-penalty", "maintain-robots", "request-decision", "apply-request", "message-tactics",
-            "communicate-coach-message", "help-FP", "kick-off", "standard-removal-penalty"} <= played
+    assert {
+        "penalty-decision",
+        "apply-penalty",
+        "maintain-robots",
+        "request-decision",
+        "apply-request",
+        "message-tactics",
+        "communicate-coach-message",
+        "help-FP",
+        "kick-off",
+        "standard-removal-penalty",
+    } <= played
     assert {v.norm for v in state.violations} >= {"N1", "coach.norms[2]"}

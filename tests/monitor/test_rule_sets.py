@@ -7,8 +7,18 @@ from webapp.monitor.fold import EventView, fold
 from webapp.society.spec import load_society
 
 RULE_SETS = ["thesis", "spl-2014", "spl-2023"]
-CONTRACTS = {"b1": "goalkeeper", "b2": "defender", "b3": "attacker", "b4": "attacker", "b5": "attacker",
-             "h1": "h-ref", "h2": "a-ref", "h3": "a-ref", "h4": "GC-op", "h5": "h-tm"}
+CONTRACTS = {
+    "b1": "goalkeeper",
+    "b2": "defender",
+    "b3": "attacker",
+    "b4": "attacker",
+    "b5": "attacker",
+    "h1": "h-ref",
+    "h2": "a-ref",
+    "h3": "a-ref",
+    "h4": "GC-op",
+    "h5": "h-tm",
+}
 AGENTS = {k: ("human" if k.startswith("h") else "robot") for k in CONTRACTS}
 TEAMS = {k: "home" for k in CONTRACTS if k.startswith("b")}
 SRP = "standardRemovalPenalty"
@@ -18,10 +28,19 @@ def script() -> list[EventView]:
     steps = [(0, "h4", "inform", {"receiver": "Robots", "content": "'playing'"})]
     robots = ["b2", "b3", "b4", "b5", "b2", "b3"]
     for i, robot in enumerate(robots, 1):  # six pushes of the home team in the first half; the 6th is sanctioned right
-        steps.append((10 * i, "h1", "decide-penalty", {"robot": robot, "violation": "Pushing", "penalty": "disqualification" if i == 6 else SRP}))
-    steps += [(100, "h2", "apply-penalty", {"robot": "b2", "penalty": SRP}),
-              (100, "h2", "apply-penalty", {"robot": "b3", "penalty": "playerPushing"}),
-              (101, "h2", "apply-penalty", {"robot": "b4", "penalty": "playerPushing"})]
+        steps.append(
+            (
+                10 * i,
+                "h1",
+                "decide-penalty",
+                {"robot": robot, "violation": "Pushing", "penalty": "disqualification" if i == 6 else SRP},
+            )
+        )
+    steps += [
+        (100, "h2", "apply-penalty", {"robot": "b2", "penalty": SRP}),
+        (100, "h2", "apply-penalty", {"robot": "b3", "penalty": "playerPushing"}),
+        (101, "h2", "apply-penalty", {"robot": "b4", "penalty": "playerPushing"}),
+    ]
     return [EventView(seq, float(t), actor, act, args) for seq, (t, actor, act, args) in enumerate(steps, 1)]
 
 
@@ -30,14 +49,21 @@ def _state(rule_set: str, t: float):
 
 
 def _counts(state):
-    rows = [o for group in (state.obligations.active, state.obligations.violated, state.obligations.fulfilled) for o in group]
+    rows = [
+        o
+        for group in (state.obligations.active, state.obligations.violated, state.obligations.fulfilled)
+        for o in group
+    ]
     return sorted((o.bindings["count"], o.status) for o in rows if o.norm == "Pushing.count")
 
 
 @pytest.mark.parametrize("rule_set", ["thesis", "spl-2014"])
 def test_the_teams_4th_and_6th_push_escalate_under_the_2014_rules(rule_set):
     state = _state(rule_set, 70)
-    assert _counts(state) == [("4", "violated"), ("6", "fulfilled")]  # the 4th got the SRP, the 6th the escalated sanction
+    assert _counts(state) == [
+        ("4", "violated"),
+        ("6", "fulfilled"),
+    ]  # the 4th got the SRP, the 6th the escalated sanction
     (violation,) = [v for v in state.violations if v.norm == "Pushing.count"]
     assert violation.violated_at == 40 and violation.violated_by == 5 and violation.bindings["B"] == "b5"
     assert violation.missing[0].text == "decide-penalty(b5, Pushing, disqualification)"
@@ -51,8 +77,13 @@ def test_a_penalty_lasts_what_the_rule_set_says_and_grows_with_the_team_in_2023(
     thesis, today = _state("thesis", 101), _state("spl-2023", 101)
     assert thesis.robots["b2"].remaining == 44 and today.robots["b2"].remaining == 44  # 45 s in both
     assert today.robots["b3"].remaining == 44 and today.robots["b4"].remaining == 55  # the team's second pushing: +10 s
-    assert thesis.robots["b4"].state == "penalized" and thesis.robots["b4"].remaining is None  # no such timed penalty in 2014
-    assert _state("spl-2023", 146).robots["b4"].state == "penalized" and _state("spl-2023", 156).robots["b4"].state != "penalized"
+    assert (
+        thesis.robots["b4"].state == "penalized" and thesis.robots["b4"].remaining is None
+    )  # no such timed penalty in 2014
+    assert (
+        _state("spl-2023", 146).robots["b4"].state == "penalized"
+        and _state("spl-2023", 156).robots["b4"].state != "penalized"
+    )
 
 
 def test_every_rule_set_loads_its_game_and_the_2023_one_lists_its_departures():
@@ -62,18 +93,31 @@ def test_every_rule_set_loads_its_game_and_the_2023_one_lists_its_departures():
     assert "coach" not in society.roles and "send-message" not in society.acts
     gone = {(d["what"], d["id"]): d for d in society.departures}
     assert "2018" in gone["role", "coach"]["why"]
-    assert any("formations[offensive].contracts.b6" == a for a in gone["role", "coach"]["also"])
+    assert any(a == "formations[offensive].contracts.b6" for a in gone["role", "coach"]["also"])
     assert ("count-rule", "Pushing") in gone and ("section", "game") in gone
-    assert society.parameters["penaltyAreaLength"].value == 1650 and load_society("thesis").parameters["penaltyAreaLength"].value == 600
+    assert (
+        society.parameters["penaltyAreaLength"].value == 1650
+        and load_society("thesis").parameters["penaltyAreaLength"].value == 600
+    )
 
 
 def test_a_coach_message_under_a_rule_set_without_a_coach_is_refused_with_a_reason(client):
-    made = client.post("/api/matches", json={"name": "Today", "home_team": "B-Human", "away_team": "HTWK Robots", "rule_set": "spl-2023"})
+    made = client.post(
+        "/api/matches",
+        json={"name": "Today", "home_team": "B-Human", "away_team": "HTWK Robots", "rule_set": "spl-2023"},
+    )
     assert made.status_code == 201, made.text
     mid = made.json()["id"]
     r = client.post(f"/api/matches/{mid}/coach-messages", json={"team": "home", "text": "push up", "t": 5})
     assert r.status_code == 409, r.text
     assert "spl-2023" in r.text and "no coach" in r.text and "2018" in r.text
     assert client.get(f"/api/matches/{mid}/coach-messages").json() == []
-    thesis = client.post("/api/matches", json={"name": "Then", "home_team": "B-Human", "away_team": "HTWK Robots"}).json()
-    assert client.post(f"/api/matches/{thesis['id']}/coach-messages", json={"team": "home", "text": "push up", "t": 5}).status_code == 201
+    thesis = client.post(
+        "/api/matches", json={"name": "Then", "home_team": "B-Human", "away_team": "HTWK Robots"}
+    ).json()
+    assert (
+        client.post(
+            f"/api/matches/{thesis['id']}/coach-messages", json={"team": "home", "text": "push up", "t": 5}
+        ).status_code
+        == 201
+    )

@@ -27,12 +27,24 @@ def test_the_3d_view_renders_the_pitch(_playwright, db_url, tmp_path, admin_toke
     token = admin_token_for(app)
     with LiveServer(app, _free_port()) as server:
         h = {"Authorization": f"Bearer {token}"}
-        mid = httpx.post(f"{server.url}/api/matches", headers=h, json={"name": "m", "home_team": "A", "away_team": "B"}).json()["id"]
-        httpx.post(f"{server.url}/api/matches/{mid}/agents", headers=h, json={"agents": [{"key": k} for k in ("b1", "b2", "o1", "o2")]})
-        poses = [{"agent": a, "t": 0.0, "x": x, "y": y, "theta": 0.0} for a, x, y in (("b1", -3000, 0), ("b2", -1000, 800), ("o1", -2000, 500), ("o2", 0, -900))]
+        mid = httpx.post(
+            f"{server.url}/api/matches", headers=h, json={"name": "m", "home_team": "A", "away_team": "B"}
+        ).json()["id"]
+        httpx.post(
+            f"{server.url}/api/matches/{mid}/agents",
+            headers=h,
+            json={"agents": [{"key": k} for k in ("b1", "b2", "o1", "o2")]},
+        )
+        poses = [
+            {"agent": a, "t": 0.0, "x": x, "y": y, "theta": 0.0}
+            for a, x, y in (("b1", -3000, 0), ("b2", -1000, 800), ("o1", -2000, 500), ("o2", 0, -900))
+        ]
         httpx.post(f"{server.url}/api/matches/{mid}/poses", headers=h, json={"poses": poses})
-        browser = _playwright.chromium.launch(executable_path=CHROMIUM, headless=True,
-                                              args=CHROMIUM_ARGS + ["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--ignore-gpu-blocklist"])
+        browser = _playwright.chromium.launch(
+            executable_path=CHROMIUM,
+            headless=True,
+            args=[*CHROMIUM_ARGS, "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--ignore-gpu-blocklist"],
+        )
         page = browser.new_page(viewport={"width": 1280, "height": 1100})
         login(page, server.url, "admin", "admin-password-1")
         page.goto(f"{server.url}/matches/{mid}")

@@ -51,7 +51,9 @@ def test_scene_of_the_real_match(server):
     positions = np.asarray(home.batched_positions)
     for i, agent in enumerate(scene.teams["home"]):
         last = max((p for p in poses if p.agent == agent and p.t <= t), key=lambda p: p.t)
-        assert positions[i][0] == pytest.approx(last.x / 1000, abs=1e-3) and positions[i][1] == pytest.approx(last.y / 1000, abs=1e-3)
+        assert positions[i][0] == pytest.approx(last.x / 1000, abs=1e-3) and positions[i][1] == pytest.approx(
+            last.y / 1000, abs=1e-3
+        )
     away = np.asarray(scene.handles["/robots/away"].batched_positions)
     o1 = max((p for p in poses if p.agent == "o1" and p.t <= t), key=lambda p: p.t)
     assert away[0][0] == pytest.approx(-o1.x / 1000, abs=1e-3)  # turned into the home frame
@@ -61,7 +63,10 @@ def test_scene_of_the_real_match(server):
 
 def test_a_match_exports_as_a_viser_recording(client, match):
     mid = match["id"]
-    client.post(f"/api/matches/{mid}/poses", json={"poses": [{"agent": "b1", "t": float(t), "x": -4000 + 100 * t, "y": 0, "theta": 0} for t in range(5)]})
+    client.post(
+        f"/api/matches/{mid}/poses",
+        json={"poses": [{"agent": "b1", "t": float(t), "x": -4000 + 100 * t, "y": 0, "theta": 0} for t in range(5)]},
+    )
     r = client.get(f"/matches/{mid}/pitch.viser")
     assert r.status_code == 200 and r.headers["content-disposition"].endswith('.viser"') and len(r.content) > 1000
     player = client.get(f"/matches/{mid}/pitch.viser?player=true")

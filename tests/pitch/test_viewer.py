@@ -61,7 +61,9 @@ def test_one_robots_beliefs_and_switching_recognition_off(viewer):
     assert [h[0] for h in v.history] == [60.0, 61.0, 62.0, 63.0]
     times, *series = v.plot.data
     assert list(times) == [60.0, 61.0, 62.0, 63.0] and len(series) == 2
-    assert all(abs(a + b - 1) < 0.01 for a, b in zip(*series))  # beliefs over the two behaviours sum to one
+    assert all(
+        abs(a + b - 1) < 0.01 for a, b in zip(*series, strict=False)
+    )  # beliefs over the two behaviours sum to one
     v.t.value = 120.0  # a jump starts the plot afresh
     assert len(v.history) == 1 and v.plot is None
     v.recognise.value = False

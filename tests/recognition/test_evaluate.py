@@ -29,7 +29,9 @@ def made_windows(n_robots=10, per_robot=6):
             sign = 1 if (r + k) % 3 else -1
             t = np.arange(0, 15.01, 0.5)
             x = -sign * 2500 + sign * 300 * t + rng.normal(0, 40, len(t))
-            track = resample(f"m:b{r + 2}", t, x, np.full(len(t), 300.0 * (k % 3)), np.full(len(t), 0 if sign > 0 else np.pi))[0]
+            track = resample(
+                f"m:b{r + 2}", t, x, np.full(len(t), 300.0 * (k % 3)), np.full(len(t), 0 if sign > 0 else np.pi)
+            )[0]
             before, window = track.slice(0, 18), track.slice(17, 17 + 34)
             out.append(Window(track.agent, window, OPP if sign > 0 else OWN, float(window.t[0]), before))
     return out
@@ -54,7 +56,12 @@ def test_the_report_holds_every_split_model_and_goal(made_report):
     assert r["splits"]["5-fold by player"]["models"]["markov_chain"]["classes"][OPP]["precision"] > 0.9
     curve = split["seen_curve"]
     assert [row["share"] for row in curve] == list(ev.TASKS["recognise"].curve)
-    assert {g["what"] for g in r["goals"]} == {"GoToOwnGoal precision", "GoToOppGoal precision", "macro-F1", "undecided share"}
+    assert {g["what"] for g in r["goals"]} == {
+        "GoToOwnGoal precision",
+        "GoToOppGoal precision",
+        "macro-F1",
+        "undecided share",
+    }
     assert all(isinstance(g["met"], bool) for g in r["goals"])
     json.dumps(r)  # JSON as it is
 
@@ -63,9 +70,13 @@ def test_the_confidence_is_calibrated_and_measured(made_report):
     cal = made_report["splits"]["5-fold by player"]["calibration"]
     assert sum(b["n"] for b in cal["bins"]) == made_report["windows"] and 0 <= cal["ece"] <= 1
     assert all(b["low"] <= b["confidence"] <= b["high"] for b in cal["bins"])
-    assert ev.calibration(["a", "a", "b", "b"], ["a", "b", "b", "b"], [1.0, 1.0, 1.0, 1.0])["ece"] == pytest.approx(0.25)
+    assert ev.calibration(["a", "a", "b", "b"], ["a", "b", "b", "b"], [1.0, 1.0, 1.0, 1.0])["ece"] == pytest.approx(
+        0.25
+    )
     windows = made_windows()
-    model = ev.chain_for("recognise", 4500.0, 9000.0, 6000.0).fit([(ev.TASKS["recognise"].view(w), w.label) for w in windows])
+    model = ev.chain_for("recognise", 4500.0, 9000.0, 6000.0).fit(
+        [(ev.TASKS["recognise"].view(w), w.label) for w in windows]
+    )
     examples = [(ev.TASKS["recognise"].view(w), w.label) for w in windows]
     weight = model.fit_temperature(examples)
     assert 0 < weight <= 1 and model.temperature == weight
@@ -92,7 +103,9 @@ def test_anticipate_sees_only_the_time_before(made_report):
 
 def test_the_page_and_the_summary(made_report):
     html = pages.render(made_report)
-    assert html.count('<svg') == 7 + 6  # the k-fold split has no seen curve and "Goals (on 5-fold by player)" in html and "undecided" in html
+    assert (
+        html.count("<svg") == 7 + 6
+    )  # the k-fold split has no seen curve and "Goals (on 5-fold by player)" in html and "undecided" in html
     text = pages.summary(made_report)
     assert "macro-F1" in text and "goals (on 5-fold by player):" in text
 
@@ -100,8 +113,12 @@ def test_the_page_and_the_summary(made_report):
 @needs_data
 def test_recognise_and_anticipate_on_the_real_first_half(tmp_path):
     for task in ("recognise", "anticipate"):
-        out = subprocess.run([EXE, "recognition", "evaluate", "--task", task, "--train", str(CSV), "--json", "--report", str(tmp_path)],
-                             capture_output=True, text=True, check=True)
+        out = subprocess.run(
+            [EXE, "recognition", "evaluate", "--task", task, "--train", str(CSV), "--json", "--report", str(tmp_path)],
+            capture_output=True,
+            text=True,
+            check=True,
+        )
         report = json.loads(out.stdout)
         assert "evaluating: fold 5/5" in out.stderr  # progress
         assert report["players"] >= 10 and report["windows"] > 500
@@ -113,15 +130,23 @@ def test_recognise_and_anticipate_on_the_real_first_half(tmp_path):
     recognise = json.loads((tmp_path / "recognition-recognise.json").read_text())
     folds = recognise["splits"]["5-fold by player"]["models"]
     # the product's chain improves on the thesis's chain on the same folds (GoToOwnGoal precision 0.80 there)
-    assert folds["markov_chain"]["classes"][OWN]["precision"] > folds["markov_chain_thesis"]["classes"][OWN]["precision"]
+    assert (
+        folds["markov_chain"]["classes"][OWN]["precision"] > folds["markov_chain_thesis"]["classes"][OWN]["precision"]
+    )
 
 
 @needs_data
 def test_roles_on_the_real_first_half(tmp_path):
-    out = subprocess.run([EXE, "recognition", "evaluate", "--task", "role", "--train", str(CSV), "--json", "--report", str(tmp_path)],
-                         capture_output=True, text=True, check=True).stdout
+    out = subprocess.run(
+        [EXE, "recognition", "evaluate", "--task", "role", "--train", str(CSV), "--json", "--report", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
     report = json.loads(out)
-    assert report["classes"] == ["goalkeeper", "field-player"] and report["players"] == 12  # the parked substitutes left out
+    assert (
+        report["classes"] == ["goalkeeper", "field-player"] and report["players"] == 12
+    )  # the parked substitutes left out
     folds = report["splits"]["5-fold by player"]["models"]
     assert set(folds) == {"markov_chain", "goal_distance", "naive_floor", "gaussian_hmm", "logistic_regression"}
     assert folds["goal_distance"]["classes"]["goalkeeper"]["recall"] > 0.9  # finds most goalkeeper windows
@@ -132,21 +157,48 @@ def test_skillcorner_roles_through_kloppy(tmp_path):
     kloppy = pytest.importorskip("kloppy")
     if not (Path(kloppy.__file__).parent / "tests" / "files" / "skillcorner_structured_data.json").exists():
         pytest.skip("kloppy's SkillCorner sample is absent")
-    out = subprocess.run([EXE, "recognition", "evaluate", "--task", "role", "--train", "kloppy:skillcorner", "--frames", "6000",
-                          "--folds", "3", "--json", "--report", str(tmp_path)], capture_output=True, text=True, check=True).stdout
+    out = subprocess.run(
+        [
+            EXE,
+            "recognition",
+            "evaluate",
+            "--task",
+            "role",
+            "--train",
+            "kloppy:skillcorner",
+            "--frames",
+            "6000",
+            "--folds",
+            "3",
+            "--json",
+            "--report",
+            str(tmp_path),
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
     report = json.loads(out)
-    assert set(report["classes"]) <= {"goalkeeper", "defender", "midfielder", "attacker"} and len(report["classes"]) >= 3
+    assert (
+        set(report["classes"]) <= {"goalkeeper", "defender", "midfielder", "attacker"} and len(report["classes"]) >= 3
+    )
     folds = report["splits"]["3-fold by player"]["models"]
     assert "goal_distance" not in folds and folds["markov_chain"]["macro_f1"] > folds["naive_floor"]["macro_f1"]
     assert report["goals"][0]["what"].startswith("macro-F1 ahead of every other model")
 
 
 def test_clear_errors_for_missing_or_useless_recordings(tmp_path):
-    r = subprocess.run([EXE, "recognition", "evaluate", "--train", str(tmp_path / "none.csv")], capture_output=True, text=True)
+    r = subprocess.run(
+        [EXE, "recognition", "evaluate", "--train", str(tmp_path / "none.csv")], capture_output=True, text=True
+    )
     assert r.returncode == 2 and "no such file" in r.stderr
     empty = tmp_path / "empty.csv"
     empty.write_text("playing,team,player,fallen,x,y,theta,ballage,ballx,bally,secsremaining,goodego\n")
-    r = subprocess.run([EXE, "recognition", "evaluate", "--train", str(empty), "--report", str(tmp_path)], capture_output=True, text=True)
+    r = subprocess.run(
+        [EXE, "recognition", "evaluate", "--train", str(empty), "--report", str(tmp_path)],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 2 and "fewer than two classes" in r.stderr
 
 

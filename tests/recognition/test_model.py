@@ -83,7 +83,12 @@ def test_role_labels_from_the_jersey():
 def test_position_codes_name_roles_and_unknown_players_are_left_out():
     from webapp.recognition.labels import POSITION_ROLES, role_windows
 
-    assert [POSITION_ROLES[c] for c in ("GK", "LWB", "DM", "CF")] == ["goalkeeper", "defender", "midfielder", "attacker"]
+    assert [POSITION_ROLES[c] for c in ("GK", "LWB", "DM", "CF")] == [
+        "goalkeeper",
+        "defender",
+        "midfielder",
+        "attacker",
+    ]
     assert "UNK" not in POSITION_ROLES
     t = np.arange(0, 40, T.STEP)
     tracks = [T.Track(a, t, np.zeros_like(t), np.zeros_like(t), np.zeros_like(t)) for a in ("b4", "b30")]
@@ -103,8 +108,9 @@ def test_anticipate_windows_carry_the_five_seconds_before():
     found = windows([track], 4500.0)
     assert found and found[0].before is None  # the first window starts with the track: nothing before it
     later = [w for w in found if w.before is not None]
-    assert later and all(w.before.t[-1] == pytest.approx(w.start) and w.before.t[-1] - w.before.t[0] == pytest.approx(5.1)
-                         for w in later)
+    assert later and all(
+        w.before.t[-1] == pytest.approx(w.start) and w.before.t[-1] - w.before.t[0] == pytest.approx(5.1) for w in later
+    )
 
 
 def test_context_terms_count_only_what_is_known_and_round_trip():
@@ -152,6 +158,9 @@ def test_shrinkage_pulls_a_thin_cell_towards_the_field():
 def test_stratified_splits_hold_out_each_kind_of_player():
     ws = [Window(f"b{n}", walk(0, 10), "goalkeeper" if n in (1, 11) else "field-player", 0.0) for n in range(1, 15)]
     train, test = robot_split(ws)
-    assert {w.label for w in test} == {"goalkeeper", "field-player"} and {w.label for w in train} == {"goalkeeper", "field-player"}
-    for tr, te in robot_folds(ws, k=5):
+    assert {w.label for w in test} == {"goalkeeper", "field-player"} and {w.label for w in train} == {
+        "goalkeeper",
+        "field-player",
+    }
+    for tr, _te in robot_folds(ws, k=5):
         assert "goalkeeper" in {w.label for w in tr}  # no fold takes both goalkeepers away from training

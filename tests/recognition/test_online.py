@@ -89,7 +89,6 @@ def test_beliefs_are_reused_until_a_pose_they_read_arrives(app, demo, monkeypatc
         assert len(computed) == 3
 
 
-
 def test_one_rule_gives_the_answer_and_its_confidence(client, demo):
     """An undecided answer never shows a likeliest behaviour at the belief that would decide it; a decided one
     shows its calibrated belief; the suggestion counts decided players only."""

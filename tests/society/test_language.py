@@ -21,22 +21,39 @@ def test_every_text_in_the_spec_round_trips(rule_set):
 
 
 def test_the_tree_of_a_conditional_obligation():
-    tree = lang.parse_norm("IF DONE(h-ref, decide-penalty(b, Pushing, P)) THEN OBLIGED(a-ref, apply-penalty(b, P) BEFORE $applyDeadline)")
+    tree = lang.parse_norm(
+        "IF DONE(h-ref, decide-penalty(b, Pushing, P)) THEN OBLIGED(a-ref, apply-penalty(b, P) BEFORE $applyDeadline)"
+    )
     assert isinstance(tree, lang.Conditional)
-    assert tree.condition == lang.Done(lang.Name("h-ref"), lang.Atom("decide-penalty", (lang.Name("b"), lang.Name("Pushing"), lang.Name("P"))))
-    assert tree.norm.modality == "OBLIGED" and tree.norm.kind == "O" and tree.norm.deadline == lang.Param("applyDeadline")
+    assert tree.condition == lang.Done(
+        lang.Name("h-ref"), lang.Atom("decide-penalty", (lang.Name("b"), lang.Name("Pushing"), lang.Name("P")))
+    )
+    assert (
+        tree.norm.modality == "OBLIGED" and tree.norm.kind == "O" and tree.norm.deadline == lang.Param("applyDeadline")
+    )
 
 
-@pytest.mark.parametrize(("text", "expected"), [
-    ("PROHIBITED(goalkeeper, move(goalkeeper, NOT (bipedal AND human-like)))",
-     "F_goalkeeper(move(goalkeeper, ¬(bipedal ∧ human-like)))"),
-    ("IF DONE(goalkeeper, receive(goalkeeper, coach, Msg)) THEN OBLIGED(goalkeeper, apply(Msg))",
-     "D_goalkeeper receive(goalkeeper, coach, Msg) → O_goalkeeper(apply(Msg))"),
-    ("forall i in Reas: IF DONE(i, in(Ball, ownPenaltyArea)) AND DONE(goalkeeper, in(goalkeeper, ownPenaltyArea)) THEN PERMITTED(goalkeeper, hold(ball, < 10s))",
-     "∀i ∈ Reas: D_i in(Ball, ownPenaltyArea) ∧ D_goalkeeper in(goalkeeper, ownPenaltyArea) → P_goalkeeper(hold(ball, < 10s))"),
-    ("OBLIGED(a-ref, apply-penalty(b, P) BEFORE 10sec)", "O_a-ref(apply-penalty(b, P) ≤ 10sec)"),
-    ("PERMITTED(x, y >= 2)", "P_x(y ≥ 2)"),
-])
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        (
+            "PROHIBITED(goalkeeper, move(goalkeeper, NOT (bipedal AND human-like)))",
+            "F_goalkeeper(move(goalkeeper, ¬(bipedal ∧ human-like)))",
+        ),
+        (
+            "IF DONE(goalkeeper, receive(goalkeeper, coach, Msg)) THEN OBLIGED(goalkeeper, apply(Msg))",
+            "D_goalkeeper receive(goalkeeper, coach, Msg) → O_goalkeeper(apply(Msg))",
+        ),
+        (
+            "forall i in Reas: IF DONE(i, in(Ball, ownPenaltyArea)) AND DONE(goalkeeper, in(goalkeeper, "
+            "ownPenaltyArea)) THEN PERMITTED(goalkeeper, hold(ball, < 10s))",
+            "∀i ∈ Reas: D_i in(Ball, ownPenaltyArea) ∧ D_goalkeeper in(goalkeeper, ownPenaltyArea) → "
+            "P_goalkeeper(hold(ball, < 10s))",
+        ),
+        ("OBLIGED(a-ref, apply-penalty(b, P) BEFORE 10sec)", "O_a-ref(apply-penalty(b, P) ≤ 10sec)"),
+        ("PERMITTED(x, y >= 2)", "P_x(y ≥ 2)"),
+    ],
+)
 def test_formal_printer_matches_the_thesis_notation(text, expected):
     # Table B.9 is the thesis's own formal version of the goalkeeper.
     assert lang.formal(lang.parse_norm(text)) == expected
@@ -48,7 +65,9 @@ def test_formal_html_puts_holders_in_subscripts_and_escapes():
 
 
 def test_unicode_quantifiers_read_like_ascii_ones():
-    assert lang.parse_norm("∀b ∈ Robots: PROHIBITED(b, push(b))") == lang.parse_norm("forall b in Robots: PROHIBITED(b, push(b))")
+    assert lang.parse_norm("∀b ∈ Robots: PROHIBITED(b, push(b))") == lang.parse_norm(
+        "forall b in Robots: PROHIBITED(b, push(b))"
+    )
 
 
 def test_precedence_and_parentheses():
@@ -63,13 +82,16 @@ def test_precedence_and_parentheses():
     assert lang.parse_pattern("l1 BEFORE l2 OR l3") == p  # OR binds tighter than BEFORE
 
 
-@pytest.mark.parametrize(("text", "line", "column", "reason"), [
-    ("OBLIGED(coach", 1, 14, "ends too early"),
-    ("OBLIGED(coach, x @ y)", 1, 18, "unexpected character '@'"),
-    ("OBLIGE(coach, x)", 1, 1, "unexpected OBLIGE"),
-    ("IF DONE(a, b)\nTHEN OBLIGED(c d)", 2, 16, "unexpected d"),
-    ("OBLIGED(coach, x) AND", 1, 22, "ends too early"),
-])
+@pytest.mark.parametrize(
+    ("text", "line", "column", "reason"),
+    [
+        ("OBLIGED(coach", 1, 14, "ends too early"),
+        ("OBLIGED(coach, x @ y)", 1, 18, "unexpected character '@'"),
+        ("OBLIGE(coach, x)", 1, 1, "unexpected OBLIGE"),
+        ("IF DONE(a, b)\nTHEN OBLIGED(c d)", 2, 16, "unexpected d"),
+        ("OBLIGED(coach, x) AND", 1, 22, "ends too early"),
+    ],
+)
 def test_parse_errors_name_line_column_and_reason(text, line, column, reason):
     with pytest.raises(lang.NormSyntaxError) as info:
         lang.parse_norm(text)
@@ -78,13 +100,21 @@ def test_parse_errors_name_line_column_and_reason(text, line, column, reason):
 
 
 def test_a_mistake_in_the_spec_file_is_reported_with_file_line_and_column(broken_spec):
-    path = broken_spec(('"PROHIBITED(coach, communicate(coach, Robots, direct))"', '"PROHIBITED(coach, communicate(coach, Robots direct))"'))
+    path = broken_spec(
+        (
+            '"PROHIBITED(coach, communicate(coach, Robots, direct))"',
+            '"PROHIBITED(coach, communicate(coach, Robots direct))"',
+        )
+    )
     with pytest.raises(SpecError) as info:
         load_path(path)
     lines = path.read_text().splitlines()
-    row = next(i for i, l in enumerate(lines, 1) if "Robots direct))" in l)
+    row = next(i for i, line in enumerate(lines, 1) if "Robots direct))" in line)
     column = lines[row - 1].index("direct") + 1
-    assert info.value.problems == [f"broken.yaml:{row}:{column}: role coach norms[2]: unexpected direct; expected '(', ')', ',', ']', '}}', AND, BEFORE, OR, …".replace("}}", "}")]
+    assert info.value.problems == [
+        f"broken.yaml:{row}:{column}: role coach norms[2]: unexpected direct; "
+        "expected '(', ')', ',', ']', '}', AND, BEFORE, OR, …"
+    ]
 
 
 def test_an_unknown_parameter_is_a_load_error_at_its_place(broken_spec):
@@ -93,7 +123,7 @@ def test_an_unknown_parameter_is_a_load_error_at_its_place(broken_spec):
         load_path(path)
     (problem,) = info.value.problems
     lines = path.read_text().splitlines()
-    row = next(i for i, l in enumerate(lines, 1) if "$ballHoldMax" in l)
+    row = next(i for i, line in enumerate(lines, 1) if "$ballHoldMax" in line)
     assert problem.startswith(f"broken.yaml:{row}:{lines[row - 1].index('$ballHoldMax') + 1}: ")
     assert "unknown parameter $ballHoldMax" in problem
 
@@ -101,11 +131,13 @@ def test_an_unknown_parameter_is_a_load_error_at_its_place(broken_spec):
 def test_a_multi_line_text_maps_positions_to_its_own_line(tmp_path):
     spec = tmp_path / "thesis.yaml"
     text = (SPEC_DIR / "thesis.yaml").read_text()
-    text = text.replace('      - "PERMITTED(coach, have-clothes(anyColor, anyPattern))"',
-                        '      - PERMITTED(coach,\n        have-clothes(anyColor anyPattern))')
+    text = text.replace(
+        '      - "PERMITTED(coach, have-clothes(anyColor, anyPattern))"',
+        "      - PERMITTED(coach,\n        have-clothes(anyColor anyPattern))",
+    )
     spec.write_text(text)
     with pytest.raises(SpecError) as info:
         load_path(spec)
     lines = text.splitlines()
-    row = next(i for i, l in enumerate(lines, 1) if "have-clothes(anyColor anyPattern))" in l)
+    row = next(i for i, line in enumerate(lines, 1) if "have-clothes(anyColor anyPattern))" in line)
     assert info.value.problems[0].startswith(f"thesis.yaml:{row}:{lines[row - 1].index('anyPattern') + 1}:")

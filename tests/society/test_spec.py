@@ -28,17 +28,24 @@ def test_identifiers(thesis):
 
 def test_eight_roles_with_kind_type_and_cardinality(thesis):
     expected = {
-        "coach": ("robot", "operational", 1, 1), "goalkeeper": ("robot", "operational", 1, 1),
-        "defender": ("robot", "operational", 1, 4), "attacker": ("robot", "operational", 0, 3),
-        "h-tm": ("human", "operational", 1, None), "h-ref": ("human", "institutional", 1, 1),
-        "a-ref": ("human", "institutional", 2, 2), "GC-op": ("human", "institutional", 1, 1),
+        "coach": ("robot", "operational", 1, 1),
+        "goalkeeper": ("robot", "operational", 1, 1),
+        "defender": ("robot", "operational", 1, 4),
+        "attacker": ("robot", "operational", 0, 3),
+        "h-tm": ("human", "operational", 1, None),
+        "h-ref": ("human", "institutional", 1, 1),
+        "a-ref": ("human", "institutional", 2, 2),
+        "GC-op": ("human", "institutional", 1, 1),
     }
     assert set(thesis.roles) == set(expected)
     for rid, (kind, rtype, lo, hi) in expected.items():
         role = thesis.roles[rid]
         assert (role.kind, role.type, role.cardinality.min, role.cardinality.max) == (kind, rtype, lo, hi), rid
         assert role.objectives, rid
-    assert thesis.roles["attacker"].cardinality.complement_of == "defender" and thesis.roles["attacker"].cardinality.together == 4
+    assert (
+        thesis.roles["attacker"].cardinality.complement_of == "defender"
+        and thesis.roles["attacker"].cardinality.together == 4
+    )
 
 
 def test_role_tables_have_their_objectives_rights_and_norms(thesis):
@@ -48,8 +55,16 @@ def test_role_tables_have_their_objectives_rights_and_norms(thesis):
     assert [r.text for r in coach.rights] == ["message-via-GC-op", "decide-tactic(coach, Tactics)"]
     assert len(coach.norms) == 4
     counts = {rid: (len(r.objectives), len(r.rights), len(r.norms)) for rid, r in thesis.roles.items()}
-    assert counts == {"coach": (2, 2, 4), "goalkeeper": (2, 3, 4), "attacker": (3, 0, 9), "defender": (3, 0, 9),
-                      "h-tm": (2, 3, 5), "a-ref": (2, 2, 3), "h-ref": (4, 3, 8), "GC-op": (3, 2, 8)}
+    assert counts == {
+        "coach": (2, 2, 4),
+        "goalkeeper": (2, 3, 4),
+        "attacker": (3, 0, 9),
+        "defender": (3, 0, 9),
+        "h-tm": (2, 3, 5),
+        "a-ref": (2, 2, 3),
+        "h-ref": (4, 3, 8),
+        "GC-op": (3, 2, 8),
+    }
 
 
 def test_the_field_player_group(thesis):
@@ -69,7 +84,10 @@ def test_every_scene_of_table_3_7_and_appendix_c_with_its_result_predicates(thes
         "help-FP": [["help"]],
         "kick-off": [["inform"]],
         "standard-removal-penalty": [["apply-penalty"]],
-        "help-defend-goal": [], "block-player": [], "score-goal": [], "defend-goal": [],
+        "help-defend-goal": [],
+        "block-player": [],
+        "score-goal": [],
+        "defend-goal": [],
     }
     assert set(thesis.scenes) == set(expected)
     for sid, results in expected.items():
@@ -99,7 +117,12 @@ def test_timing_parameters_each_with_a_source(thesis):
     p = thesis.parameters
     assert (p["srpDuration"].seconds, p["srpWarningAt"].seconds, p["kickoffReadyMax"].seconds) == (45, 35, 45)
     assert (p["gameStuck"].seconds, p["timeoutMax"].seconds, p["readyToPlayMax"].seconds) == (15, 300, 120)
-    assert (p["ballHoldingMax"].seconds, p["fallenGetUp"].seconds, p["fallenDefiniteRemoval"].seconds, p["inactiveAfter"].seconds) == (10, 5, 20, 10)
+    assert (
+        p["ballHoldingMax"].seconds,
+        p["fallenGetUp"].seconds,
+        p["fallenDefiniteRemoval"].seconds,
+        p["inactiveAfter"].seconds,
+    ) == (10, 5, 20, 10)
     assert (p["msgMaxBytes"].value, p["msgMinInterval"].seconds) == (20, 10)
     assert all(param.source for param in p.values())
 
@@ -109,7 +132,11 @@ def test_spl_2014_overrides_only_the_coach_message_parameters(thesis):
     changed = {n for n in thesis.parameters if thesis.parameters[n] != spl.parameters[n]}
     assert changed == {"msgMaxBytes", "msgDelayMin", "msgDelayMax", "coachMessageVersion"}
     assert (thesis.parameters["coachMessageVersion"].value, spl.parameters["coachMessageVersion"].value) == (3, 2)
-    assert (spl.parameters["msgMaxBytes"].value, spl.parameters["msgDelayMin"].value, spl.parameters["msgDelayMax"].value) == (40, 3, 6)
+    assert (
+        spl.parameters["msgMaxBytes"].value,
+        spl.parameters["msgDelayMin"].value,
+        spl.parameters["msgDelayMax"].value,
+    ) == (40, 3, 6)
     assert spl.roles.keys() == thesis.roles.keys() and spl.extends == "thesis"
 
 
@@ -119,7 +146,8 @@ def test_a_derived_rule_set_changes_parameters_removes_and_replaces_only(tmp_pat
         "rule_set: odd\nextends: thesis\nroles: []\nparameters:\n  shoeSize: {value: 3, unit: count, source: x}\n"
         "added_parameters:\n  srpDuration: {value: 3, unit: s, source: x}\n"
         "removed:\n  - {what: role, id: juggler, why: none}\n  - {what: scene, id: kick-off}\n"
-        "replaced:\n  nowhere: {why: x, with: 1}\n")
+        "replaced:\n  nowhere: {why: x, with: 1}\n"
+    )
     with pytest.raises(SpecError) as info:
         load_path(tmp_path / "odd.yaml")
     problems = info.value.problems
@@ -137,16 +165,27 @@ def test_spl_2023_takes_the_coach_out_with_everything_formal_that_names_it(thesi
     assert "message-tactics" not in today.scenes and "kick-off" in today.scenes
     assert today.formations and all("coach" not in f["contracts"].values() for f in today.formations)
     assert not [n for n in today.roles["GC-op"].norms if "coach" in n.text]
-    assert {m.id for m in thesis.monitor_norms} - {m.id for m in today.monitor_norms} == {"check-each-message", "drop-failing-message"}
+    assert {m.id for m in thesis.monitor_norms} - {m.id for m in today.monitor_norms} == {
+        "check-each-message",
+        "drop-failing-message",
+    }
 
 
 def test_norm_library(thesis):
     assert thesis.violation_ids == [str(v) for v in thesis.sets["Violations"]]
     assert {v.key: v.sanction for v in thesis.violations} == {
-        "Locomotion": "HrefDecision", "BallHolding": "standardRemovalPenalty", "Jamming": "disqualification OR HrefDecision",
-        "IllegalDefender": "standardRemovalPenalty", "Pushing": "standardRemovalPenalty", "ArmPlay": "standardRemovalPenalty",
-        "LeavingField": "standardRemovalPenalty", "DamagingField": "standardRemovalPenalty", "CoachMotion": "disqualification",
-        "Inactive.1": "standardRemovalPenalty", "Inactive.2": "definiteRemoval"}
+        "Locomotion": "HrefDecision",
+        "BallHolding": "standardRemovalPenalty",
+        "Jamming": "disqualification OR HrefDecision",
+        "IllegalDefender": "standardRemovalPenalty",
+        "Pushing": "standardRemovalPenalty",
+        "ArmPlay": "standardRemovalPenalty",
+        "LeavingField": "standardRemovalPenalty",
+        "DamagingField": "standardRemovalPenalty",
+        "CoachMotion": "disqualification",
+        "Inactive.1": "standardRemovalPenalty",
+        "Inactive.2": "definiteRemoval",
+    }
     assert [g.id for g in thesis.game_situations] == ["GoalSaved", "GoalScored", "GoalScoredNotCounted", "GameStuck"]
     assert thesis.violation("Pushing").count_rule["free"] == "$pushingFreeCount"
     assert len(thesis.predicates) == 17

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import asyncio
+import contextlib
 import re
 import threading
 from datetime import timedelta
@@ -27,7 +29,9 @@ def _login_form(c: httpx.Client) -> str:
 
 def _logged_in(url: str, name: str = "admin", password: str = ADMIN_PASSWORD) -> httpx.Client:
     c = httpx.Client(base_url=url)
-    r = c.post("/login", data={"username": name, "password": password, "csrf_token": _login_form(c), "next": "/matches"})
+    r = c.post(
+        "/login", data={"username": name, "password": password, "csrf_token": _login_form(c), "next": "/matches"}
+    )
     assert r.status_code == 303, r.text
     return c
 
@@ -38,7 +42,6 @@ def _logged_in(url: str, name: str = "admin", password: str = ADMIN_PASSWORD) ->
 def test_password_checks_run_off_the_event_loop_one_at_a_time(live_server, monkeypatch):
     """The slow argon2 check never runs on the loop's thread (it would stall every other request), and never
     two at once (a storm would take both cores). The figure, health's p95 during a storm, is in bench/pages.py."""
-    import asyncio
 
     loop_threads, check_threads, running, overlaps = set(), [], [0], [0]
     lock = threading.Lock()
@@ -49,10 +52,8 @@ def test_password_checks_run_off_the_event_loop_one_at_a_time(live_server, monke
             running[0] += 1
             overlaps[0] = max(overlaps[0], running[0])
             check_threads.append(threading.get_ident())
-            try:
+            with contextlib.suppress(RuntimeError):  # no loop on this thread: as it should be
                 loop_threads.add(threading.get_ident() if asyncio.get_running_loop() else None)
-            except RuntimeError:
-                pass  # no loop on this thread: as it should be
         try:
             return original(password, stored)
         finally:
@@ -65,7 +66,12 @@ def test_password_checks_run_off_the_event_loop_one_at_a_time(live_server, monke
         with httpx.Client(base_url=live_server.url, timeout=30) as c:
             token = _login_form(c)
             for i in range(3):
-                assert c.post("/login", data={"username": f"nobody-{n}-{i}", "password": "x" * 12, "csrf_token": token}).status_code == 401
+                assert (
+                    c.post(
+                        "/login", data={"username": f"nobody-{n}-{i}", "password": "x" * 12, "csrf_token": token}
+                    ).status_code
+                    == 401
+                )
 
     threads = [threading.Thread(target=storm, args=(n,)) for n in range(6)]
     for t in threads:
@@ -92,8 +98,12 @@ def test_the_throttle_counts_per_user_and_per_address_in_bounded_memory():
 def test_one_address_trying_many_names_is_paused(live_server):
     with httpx.Client(base_url=live_server.url) as c:
         token = _login_form(c)
-        codes = [c.post("/login", data={"username": f"guess-{i}", "password": "wrong-password", "csrf_token": token}).status_code
-                 for i in range(32)]
+        codes = [
+            c.post(
+                "/login", data={"username": f"guess-{i}", "password": "wrong-password", "csrf_token": token}
+            ).status_code
+            for i in range(32)
+        ]
     assert codes[:30] == [401] * 30 and codes[30:] == [429, 429]
 
 
@@ -121,8 +131,20 @@ def test_sessions_end_when_idle_or_too_old(app, live_server):
 # --- event streams, the console, idempotency ---------------------------------------------------------------------
 
 
-@pytest.mark.parametrize(("header", "expected"), [
-    ("17", 17), ("", 3), ("١٢٣", 3), ("9" * 5000, 3), ("9" * 20, 3), ("-5", 3), ("4611686018427387905", 3), ("2147483648", 3), ("12a", 3)])
+@pytest.mark.parametrize(
+    ("header", "expected"),
+    [
+        ("17", 17),
+        ("", 3),
+        ("١٢٣", 3),
+        ("9" * 5000, 3),
+        ("9" * 20, 3),
+        ("-5", 3),
+        ("4611686018427387905", 3),
+        ("2147483648", 3),
+        ("12a", 3),
+    ],
+)
 def test_any_last_event_id_is_used_or_ignored(header, expected):
     assert resume_point(header, 3) == expected
 
@@ -130,7 +152,9 @@ def test_any_last_event_id_is_used_or_ignored(header, expected):
 def test_a_stream_with_a_strange_last_event_id_still_streams(live_server, match):
     url = f"{live_server.url}/matches/{match['id']}/events/stream"
     for header in ("١٢٣", "9" * 5000, "9" * 20):
-        with httpx.stream("GET", url, headers={**live_server.headers, "Last-Event-ID": header.encode()}, timeout=10) as r:
+        with httpx.stream(
+            "GET", url, headers={**live_server.headers, "Last-Event-ID": header.encode()}, timeout=10
+        ) as r:
             assert r.status_code == 200
             assert next(r.iter_text()).startswith(": connected")
 
@@ -141,7 +165,9 @@ def test_the_console_refuses_an_unlinked_user_with_403(app, client, match, live_
     c = _logged_in(live_server.url, "visitor", "visitor-password-1")
     page = c.get(f"/matches/{match['id']}/console")
     csrf = re.search(r'name="csrf_token" value="([^"]+)"', page.text).group(1)
-    r = c.post(f"/matches/{match['id']}/console", data={"csrf_token": csrf, "act": "check", "t": "abc", "arg_robot": "b1"})
+    r = c.post(
+        f"/matches/{match['id']}/console", data={"csrf_token": csrf, "act": "check", "t": "abc", "arg_robot": "b1"}
+    )
     assert r.status_code == 403 and "acts as no agent of this match" in r.text
     assert client.get(f"/api/matches/{match['id']}/events").json() == []
 
@@ -152,8 +178,11 @@ def test_idempotency_keys_belong_to_their_caller(app, client, match):
     body = {"events": [{"t": 5, "actor": "h1", "act": "check", "args": {"robot": "b1"}}]}
     first = client.post(f"/api/matches/{match['id']}/events", json=body, headers={"Idempotency-Key": "k-1"})
     again = client.post(f"/api/matches/{match['id']}/events", json=body, headers={"Idempotency-Key": "k-1"})
-    theirs = client.post(f"/api/matches/{match['id']}/events", json=body,
-                         headers={"Idempotency-Key": "k-1", "Authorization": f"Bearer {other}"})
+    theirs = client.post(
+        f"/api/matches/{match['id']}/events",
+        json=body,
+        headers={"Idempotency-Key": "k-1", "Authorization": f"Bearer {other}"},
+    )
     assert first.status_code == again.status_code == theirs.status_code == 201
     assert again.json() == first.json()  # the same caller's retry: the first answer
     assert theirs.json()["events"][0]["seq"] != first.json()["events"][0]["seq"]  # another caller's own write
@@ -164,8 +193,11 @@ def test_idempotency_keys_belong_to_their_caller(app, client, match):
 
 
 def test_json_routes_refuse_other_content_types_with_415(client):
-    r = client.post("/api/matches", content=b'{"name": "x", "home_team": "a", "away_team": "b"}',
-                    headers={"Content-Type": "text/plain"})
+    r = client.post(
+        "/api/matches",
+        content=b'{"name": "x", "home_team": "a", "away_team": "b"}',
+        headers={"Content-Type": "text/plain"},
+    )
     assert r.status_code == 415 and r.json()["detail"][0]["loc"] == ["header", "Content-Type"]
     assert client.get("/api/matches").json() == []
 
@@ -184,7 +216,7 @@ def test_a_body_past_the_limit_is_refused_before_it_is_parsed(db_url, admin_toke
 
         def chunks():
             for i in range(0, len(big), 4096):
-                yield big[i:i + 4096]
+                yield big[i : i + 4096]
 
         r = c.post(f"/api/matches/{mid}/poses", content=chunks(), headers={"Content-Type": "application/json"})
         assert r.status_code == 413
@@ -192,18 +224,28 @@ def test_a_body_past_the_limit_is_refused_before_it_is_parsed(db_url, admin_toke
 
 
 def test_poses_are_for_robots_only(client, match):
-    r = client.post(f"/api/matches/{match['id']}/poses", json={"poses": [{"agent": "h1", "t": 1, "x": 0, "y": 0, "theta": 0}]})
+    r = client.post(
+        f"/api/matches/{match['id']}/poses", json={"poses": [{"agent": "h1", "t": 1, "x": 0, "y": 0, "theta": 0}]}
+    )
     assert r.status_code == 422 and r.json()["detail"][0]["loc"] == ["body", "poses", 0, "agent"]
     assert "h1 is a human" in r.json()["detail"][0]["msg"]
 
 
 def test_match_time_is_bounded_by_the_rule_set(client, match):
-    r = client.post(f"/api/matches/{match['id']}/poses", json={"poses": [{"agent": "b1", "t": 100000, "x": 0, "y": 0, "theta": 0}]})
+    r = client.post(
+        f"/api/matches/{match['id']}/poses", json={"poses": [{"agent": "b1", "t": 100000, "x": 0, "y": 0, "theta": 0}]}
+    )
     assert r.status_code == 422 and r.json()["detail"][0]["loc"] == ["body", "poses", 0, "t"]
     assert "3600 s" in r.json()["detail"][0]["msg"]
-    r = client.post(f"/api/matches/{match['id']}/events", json={"events": [{"t": 3600.5, "actor": "h1", "act": "check", "args": {"robot": "b1"}}]})
+    r = client.post(
+        f"/api/matches/{match['id']}/events",
+        json={"events": [{"t": 3600.5, "actor": "h1", "act": "check", "args": {"robot": "b1"}}]},
+    )
     assert r.status_code == 422 and r.json()["detail"][0]["loc"] == ["body", "events", 0, "t"]
-    ok = client.post(f"/api/matches/{match['id']}/events", json={"events": [{"t": 3600, "actor": "h1", "act": "check", "args": {"robot": "b1"}}]})
+    ok = client.post(
+        f"/api/matches/{match['id']}/events",
+        json={"events": [{"t": 3600, "actor": "h1", "act": "check", "args": {"robot": "b1"}}]},
+    )
     assert ok.status_code == 201
 
 
@@ -214,8 +256,12 @@ def test_a_recording_is_bounded_whatever_the_poses(app, client, match, monkeypat
     from webapp.pitch import service
 
     with Session(app.state.engine) as session:  # an import of longer tracking data is not bounded by the rule set
-        store.add_poses(session, match["id"], [PoseCreate(agent="b1", t=t, x=0, y=0, theta=0) for t in (0.0, 100000.0)],
-                        bounded=False)
+        store.add_poses(
+            session,
+            match["id"],
+            [PoseCreate(agent="b1", t=t, x=0, y=0, theta=0) for t in (0.0, 100000.0)],
+            bounded=False,
+        )
         session.commit()
     shown = []
     original = service.PitchScene.show
@@ -242,10 +288,12 @@ def test_the_viewer_port_refuses_what_did_not_come_through_the_relay(served):
 
     app, _ = served
     direct = f"ws://127.0.0.1:{app.state.pitch.port}"
-    with connect(direct, subprotocols=[f"viser-v{viser.__version__}"], max_size=None) as ws:
-        with pytest.raises(ConnectionClosed) as closed:
-            while True:
-                ws.recv(timeout=10)
+    with (
+        connect(direct, subprotocols=[f"viser-v{viser.__version__}"], max_size=None) as ws,
+        pytest.raises(ConnectionClosed) as closed,
+    ):
+        while True:
+            ws.recv(timeout=10)
     assert closed.value.rcvd.code == 4403
     assert app.state.pitch.viewers == {}  # no scene was built, no match was read for it
 
@@ -253,7 +301,7 @@ def test_the_viewer_port_refuses_what_did_not_come_through_the_relay(served):
 def test_the_relay_checks_the_origin_and_logout_closes_its_sockets(served):
     import viser
 
-    app, server = served
+    _app, server = served
     ws_url = server.url.replace("http://", "ws://") + "/viewer"
     c = _logged_in(server.url)
     cookie = f"touchline_session={c.cookies['touchline_session']}"
@@ -262,8 +310,12 @@ def test_the_relay_checks_the_origin_and_logout_closes_its_sockets(served):
         connect(ws_url, subprotocols=[protocol], additional_headers={"Cookie": cookie, "Origin": "http://evil.example"})
     assert refused.value.response.status_code == 403
     host = server.url.removeprefix("http://")
-    with connect(ws_url, subprotocols=[protocol], additional_headers={"Cookie": cookie, "Origin": f"http://{host}"},
-                 max_size=None) as ws:
+    with connect(
+        ws_url,
+        subprotocols=[protocol],
+        additional_headers={"Cookie": cookie, "Origin": f"http://{host}"},
+        max_size=None,
+    ) as ws:
         ws.recv(timeout=10)  # the scene arrives
         token = re.search(r'"X-CSRF-Token": "([^"]+)"', c.get("/matches").text).group(1)
         assert c.post("/logout", headers={"X-CSRF-Token": token}).status_code == 303

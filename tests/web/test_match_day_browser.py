@@ -63,7 +63,9 @@ def test_a_match_day(live_server, browser, app):
     form.locator("select[name=arg_penalty]").select_option("standardRemovalPenalty")
     form.locator("input[name=t]").fill("100")
     form.locator("button:has-text('Record decide-penalty')").click()
-    referee.wait_for_selector("#owed-now >> text=Record request(h2, apply-penalty(b3, standardRemovalPenalty))", timeout=10_000)
+    referee.wait_for_selector(
+        "#owed-now >> text=Record request(h2, apply-penalty(b3, standardRemovalPenalty))", timeout=10_000
+    )
     referee.click("#owed-now button:has-text('Record request(h2, apply-penalty(b3, standardRemovalPenalty))')")
 
     # the assistant sees what is owed, live, and applies it
@@ -79,7 +81,9 @@ def test_a_match_day(live_server, browser, app):
     form.locator("select[name=arg_robot]").select_option("b2")
     form.locator("input[name=t]").fill("150")
     form.locator("button:has-text('Record check')").click()
-    operator.wait_for_selector("#owed-now .missed >> text=h4 had to set the clock: timed-penalty-10sec-left b3", timeout=10_000)
+    operator.wait_for_selector(
+        "#owed-now .missed >> text=h4 had to set the clock: timed-penalty-10sec-left b3", timeout=10_000
+    )
 
     # the coach sends a good message and one with a number; the operator forwards the first, drops the second
     coach.goto(f"{url}/matches/{mid}/coach")

@@ -18,13 +18,32 @@ def test_no_page_logs_an_error(_playwright, db_url, admin_token_for):
     admin_token_for(app)
     with Session(app.state.engine) as session:
         match_id = load_demo(session)[0].id
-    pages = ["/matches", f"/matches/{match_id}", f"/matches/{match_id}/setup", f"/matches/{match_id}/monitor",
-             f"/matches/{match_id}/monitor/coverage", f"/matches/{match_id}/console", f"/matches/{match_id}/coach-queue",
-             f"/matches/{match_id}/coach", f"/matches/{match_id}/display", "/society", "/society/roles", "/society/dependencies", "/society/scenes", "/recognition",
-             "/gamecontroller", "/docs", "/viewer/", f"/matches/{match_id}/pitch.viser?player=true"]
+    pages = [
+        "/matches",
+        f"/matches/{match_id}",
+        f"/matches/{match_id}/setup",
+        f"/matches/{match_id}/monitor",
+        f"/matches/{match_id}/monitor/coverage",
+        f"/matches/{match_id}/console",
+        f"/matches/{match_id}/coach-queue",
+        f"/matches/{match_id}/coach",
+        f"/matches/{match_id}/display",
+        "/society",
+        "/society/roles",
+        "/society/dependencies",
+        "/society/scenes",
+        "/recognition",
+        "/gamecontroller",
+        "/docs",
+        "/viewer/",
+        f"/matches/{match_id}/pitch.viser?player=true",
+    ]
     with LiveServer(app, _free_port()) as server:
-        browser = _playwright.chromium.launch(executable_path=CHROMIUM, headless=True,
-                                              args=CHROMIUM_ARGS + ["--use-angle=swiftshader", "--enable-unsafe-swiftshader"])
+        browser = _playwright.chromium.launch(
+            executable_path=CHROMIUM,
+            headless=True,
+            args=[*CHROMIUM_ARGS, "--use-angle=swiftshader", "--enable-unsafe-swiftshader"],
+        )
         try:
             page = browser.new_page(viewport={"width": 1280, "height": 900})
             login(page, server.url)
@@ -40,7 +59,9 @@ def test_no_page_logs_an_error(_playwright, db_url, admin_token_for):
                 assert "unsafe-inline" not in response.headers["content-security-policy"]
                 page.wait_for_load_state("networkidle")
                 if path == "/docs":
-                    page.wait_for_selector(".swagger-ui .info .title", timeout=15_000)  # the explorer rendered the schema
+                    page.wait_for_selector(
+                        ".swagger-ui .info .title", timeout=15_000
+                    )  # the explorer rendered the schema
                 if path.startswith("/viewer/") or "player=true" in path:
                     page.wait_for_selector("canvas", timeout=30_000)  # viser's client ran
                 page.wait_for_timeout(500)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import hashlib
 import secrets
 from dataclasses import dataclass, field
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 
 from pwdlib import PasswordHash
 from sqlmodel import Session, select
@@ -53,11 +53,13 @@ def verify_password(password: str, stored: str | None) -> bool:
     return ok and stored is not None
 
 
-
-def create_token(session: Session, name: str, user: User | None = None, match_id: int | None = None,
-                 agent: str | None = None) -> str:
+def create_token(
+    session: Session, name: str, user: User | None = None, match_id: int | None = None, agent: str | None = None
+) -> str:
     token = "tl_" + secrets.token_urlsafe(32)
-    session.add(ApiToken(name=name, token_hash=digest(token), user_id=user.id if user else None, match_id=match_id, agent=agent))
+    session.add(
+        ApiToken(name=name, token_hash=digest(token), user_id=user.id if user else None, match_id=match_id, agent=agent)
+    )
     session.commit()
     return token
 
@@ -75,7 +77,9 @@ def link_agent(session: Session, user_name: str, match_id: int, agent: str) -> A
     user = session.exec(select(User).where(User.name == user_name)).first()
     if user is None:
         raise InputError.at(["body", "user"], f"unknown user '{user_name}'", "unknown_user")
-    existing = session.exec(select(AgentLink).where(AgentLink.user_id == user.id, AgentLink.match_id == match_id)).first()
+    existing = session.exec(
+        select(AgentLink).where(AgentLink.user_id == user.id, AgentLink.match_id == match_id)
+    ).first()
     if existing:
         session.delete(existing)
         session.flush()
@@ -159,8 +163,9 @@ def principal_from_token(session: Session, token: str) -> Principal | None:
     return Principal(user=user, token=row, via="token", links=_links(session, user))
 
 
-def principal_from_session(session: Session, key: str, idle_seconds: float = 12 * 3600,
-                           max_seconds: float = 7 * 86400) -> Principal | None:
+def principal_from_session(
+    session: Session, key: str, idle_seconds: float = 12 * 3600, max_seconds: float = 7 * 86400
+) -> Principal | None:
     """The principal of a live session; an idle or too old one is ended here and answers None."""
     row = session.exec(select(UserSession).where(UserSession.key_hash == digest(key))).first()
     if row is None or row.ended_at is not None:
@@ -184,10 +189,12 @@ def principal_from_session(session: Session, key: str, idle_seconds: float = 12 
 
 
 def _aware(when: datetime) -> datetime:
-    return when if when.tzinfo else when.replace(tzinfo=timezone.utc)
+    return when if when.tzinfo else when.replace(tzinfo=UTC)
 
 
 def _links(session: Session, user: User | None) -> dict[int, str]:
     if user is None:
         return {}
-    return {l.match_id: l.agent for l in session.exec(select(AgentLink).where(AgentLink.user_id == user.id)).all()}
+    return {
+        link.match_id: link.agent for link in session.exec(select(AgentLink).where(AgentLink.user_id == user.id)).all()
+    }

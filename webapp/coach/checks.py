@@ -17,9 +17,36 @@ from dataclasses import dataclass
 from webapp.society.spec import Society
 
 NUMBER_WORDS = {
-    "zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten", "eleven", "twelve",
-    "thirteen", "fourteen", "fifteen", "sixteen", "seventeen", "eighteen", "nineteen", "twenty", "thirty", "forty",
-    "fifty", "sixty", "seventy", "eighty", "ninety", "hundred", "thousand",
+    "zero",
+    "one",
+    "two",
+    "three",
+    "four",
+    "five",
+    "six",
+    "seven",
+    "eight",
+    "nine",
+    "ten",
+    "eleven",
+    "twelve",
+    "thirteen",
+    "fourteen",
+    "fifteen",
+    "sixteen",
+    "seventeen",
+    "eighteen",
+    "nineteen",
+    "twenty",
+    "thirty",
+    "forty",
+    "fifty",
+    "sixty",
+    "seventy",
+    "eighty",
+    "ninety",
+    "hundred",
+    "thousand",
 }
 WORD = re.compile(r"[^\W\d_]+", re.UNICODE)
 
@@ -62,10 +89,7 @@ def _number_word(word: str) -> bool:
     # "twentyone", "fiftyfive": a number word may be glued to another.
     if word in NUMBER_WORDS:
         return True
-    for w in NUMBER_WORDS:
-        if word.startswith(w) and word[len(w):] in NUMBER_WORDS:
-            return True
-    return False
+    return any(word.startswith(w) and word[len(w) :] in NUMBER_WORDS for w in NUMBER_WORDS)
 
 
 def size(text: str, limit: int) -> Check:
@@ -80,8 +104,12 @@ def interval(t: float, previous_passed: float | None, minimum: float) -> Check:
         return Check("interval", True, "the team's first message")
     gap = t - previous_passed
     if gap < minimum:
-        return Check("interval", False, f"only {gap:.1f} s since the team's previous message at {previous_passed:g} s; "
-                                        f"at least {minimum:g} s must pass")
+        return Check(
+            "interval",
+            False,
+            f"only {gap:.1f} s since the team's previous message at {previous_passed:g} s; "
+            f"at least {minimum:g} s must pass",
+        )
     return Check("interval", True, f"{gap:.1f} s since the team's previous message")
 
 

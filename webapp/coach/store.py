@@ -15,7 +15,6 @@ from webapp.errors import InputError, NotFound
 from webapp.models import CoachMessage, CoachMessageStatus, EventCreate, Match, TeamSide, utcnow
 from webapp.society.spec import Society
 
-
 # Sends a forwarded message on to the robots (the GameController bridge's relay); it records how that went.
 Relay = Callable[[Session, Match, CoachMessage], None]
 
@@ -48,8 +47,11 @@ def get(session: Session, match_id: int, message_id: int) -> CoachMessage:
 
 def last_passing_interval(session: Session, match_id: int, team: TeamSide, before: float) -> float | None:
     """The time of the team's previous message that passed the interval check."""
-    times = [m.t for m in messages(session, match_id, team=team)
-             if m.t <= before and any(c["name"] == "interval" and c["verdict"] for c in m.checks)]
+    times = [
+        m.t
+        for m in messages(session, match_id, team=team)
+        if m.t <= before and any(c["name"] == "interval" and c["verdict"] for c in m.checks)
+    ]
     return max(times) if times else None
 
 
@@ -57,24 +59,58 @@ def agent_with_role(session: Session, match_id: int, role: str, t: float) -> str
     return next((a for a, r in sorted(contracts.contracts_at(session, match_id, t).items()) if r == role), None)
 
 
-def submit(session: Session, society: Society, match: Match, team: TeamSide, text: str, t: float | None,
-           source: str = "api", by: str = "") -> CoachMessage:
+def submit(
+    session: Session,
+    society: Society,
+    match: Match,
+    team: TeamSide,
+    text: str,
+    t: float | None,
+    source: str = "api",
+    by: str = "",
+) -> CoachMessage:
     if "coach" not in society.roles or "send-message" not in society.acts:
-        gone = next((d["why"] for d in society.departures if d["what"] == "role" and d["id"] == "coach"), "it has no coach role")
-        raise InputError.at(["path", "match_id"], f"the match is played under {society.rule_set}, which has no coach and no coach "
-                            f"messages: {gone}", "no_coach", status_code=409)
+        gone = next(
+            (d["why"] for d in society.departures if d["what"] == "role" and d["id"] == "coach"), "it has no coach role"
+        )
+        raise InputError.at(
+            ["path", "match_id"],
+            f"the match is played under {society.rule_set}, which has no coach and no coach messages: {gone}",
+            "no_coach",
+            status_code=409,
+        )
     text = msg_checks.cut_at_nul(text)
     at = contracts.current_time(session, match.id) if t is None else t
     found = msg_checks.check_message(society, text, at, last_passing_interval(session, match.id, team, at))
-    message = CoachMessage(match_id=match.id, team=team, text=text, t=at, source=source, submitted_by=by,
-                           checks=[c.as_dict() for c in found], passed=msg_checks.passed(found))
+    message = CoachMessage(
+        match_id=match.id,
+        team=team,
+        text=text,
+        t=at,
+        source=source,
+        submitted_by=by,
+        checks=[c.as_dict() for c in found],
+        passed=msg_checks.passed(found),
+    )
     session.add(message)
     session.flush()
     coach, operator = agent_with_role(session, match.id, "coach", at), agent_with_role(session, match.id, "GC-op", at)
     if team is TeamSide.home and coach and operator:
         # The society is our team's: our coach's message is an act the monitor follows (Table C.4).
-        store.append_events(session, match.id, [EventCreate(t=at, actor=coach, act="send-message", source=f"coach-{source}",
-                                                            args={"receiver": operator, "message": ref(message)})], loc=("body",))
+        store.append_events(
+            session,
+            match.id,
+            [
+                EventCreate(
+                    t=at,
+                    actor=coach,
+                    act="send-message",
+                    source=f"coach-{source}",
+                    args={"receiver": operator, "message": ref(message)},
+                )
+            ],
+            loc=("body",),
+        )
     session.commit()
     session.refresh(message)
     return message
@@ -82,28 +118,61 @@ def submit(session: Session, society: Society, match: Match, team: TeamSide, tex
 
 def _decide(session: Session, match: Match, message: CoachMessage, t: float | None, by_agent: str) -> float:
     if message.status is not CoachMessageStatus.pending:
-        raise InputError.at(["path", "message_id"], f"message {message.id} was {message.status.value} already at {message.decided_at:g} s",
-                            "decided", status_code=409)
+        raise InputError.at(
+            ["path", "message_id"],
+            f"message {message.id} was {message.status.value} already at {message.decided_at:g} s",
+            "decided",
+            status_code=409,
+        )
     at = max(message.t, contracts.current_time(session, match.id)) if t is None else t
     if at < message.t:
-        raise InputError.at(["body", "t"], f"the message was sent at {message.t:g} s; it cannot be decided before", "too_early")
+        raise InputError.at(
+            ["body", "t"], f"the message was sent at {message.t:g} s; it cannot be decided before", "too_early"
+        )
     return at
 
 
-def forward(session: Session, match: Match, message: CoachMessage, operator: str, override: bool, reason: str,
-            t: float | None = None, by: str = "", relay: Relay | None = None) -> CoachMessage:
+def forward(
+    session: Session,
+    match: Match,
+    message: CoachMessage,
+    operator: str,
+    override: bool,
+    reason: str,
+    t: float | None = None,
+    by: str = "",
+    relay: Relay | None = None,
+) -> CoachMessage:
     """Forward to the players: recorded as events, then handed to `relay` (a real GameController), if any."""
     at = _decide(session, match, message, t, operator)
     if not message.passed and not override:
         failed = ", ".join(c["name"] for c in message.checks if not c["verdict"])
-        raise InputError.at(["body", "override"], f"the message fails {failed}: the norm obliges the GC-op to drop it (Table B.8); "
-                            "forwarding it anyway takes override with a reason", "norm_obliges_drop")
+        raise InputError.at(
+            ["body", "override"],
+            f"the message fails {failed}: the norm obliges the GC-op to drop it (Table B.8); "
+            "forwarding it anyway takes override with a reason",
+            "norm_obliges_drop",
+        )
     if override and not message.passed and not reason.strip():
         raise InputError.at(["body", "reason"], "an override needs a reason", "missing")
     name = ref(message)
-    events = [EventCreate(t=at, actor=operator, act="check-coach-message", args={"message": name, "verdict": message.passed}, source="coach-queue"),
-              EventCreate(t=at, actor=operator, act="inform", args={"receiver": "Players", "content": f"'{name}'"}, source="coach-queue"),
-              EventCreate(t=at, actor=operator, act="display", args={"message": name}, source="coach-queue")]
+    events = [
+        EventCreate(
+            t=at,
+            actor=operator,
+            act="check-coach-message",
+            args={"message": name, "verdict": message.passed},
+            source="coach-queue",
+        ),
+        EventCreate(
+            t=at,
+            actor=operator,
+            act="inform",
+            args={"receiver": "Players", "content": f"'{name}'"},
+            source="coach-queue",
+        ),
+        EventCreate(t=at, actor=operator, act="display", args={"message": name}, source="coach-queue"),
+    ]
     if message.team is TeamSide.home:
         store.append_events(session, match.id, events, loc=("body",))
     message.status, message.decided_at, message.decided_by = CoachMessageStatus.forwarded, at, by or operator
@@ -117,14 +186,41 @@ def forward(session: Session, match: Match, message: CoachMessage, operator: str
     return message
 
 
-def drop(session: Session, match: Match, message: CoachMessage, operator: str, reason: str, t: float | None = None, by: str = "") -> CoachMessage:
+def drop(
+    session: Session,
+    match: Match,
+    message: CoachMessage,
+    operator: str,
+    reason: str,
+    t: float | None = None,
+    by: str = "",
+) -> CoachMessage:
     at = _decide(session, match, message, t, operator)
     name = ref(message)
-    events = [EventCreate(t=at, actor=operator, act="check-coach-message", args={"message": name, "verdict": message.passed}, source="coach-queue"),
-              EventCreate(t=at, actor=operator, act="drop", args={"message": name, "reason": reason.strip()[:200]}, source="coach-queue")]
+    events = [
+        EventCreate(
+            t=at,
+            actor=operator,
+            act="check-coach-message",
+            args={"message": name, "verdict": message.passed},
+            source="coach-queue",
+        ),
+        EventCreate(
+            t=at,
+            actor=operator,
+            act="drop",
+            args={"message": name, "reason": reason.strip()[:200]},
+            source="coach-queue",
+        ),
+    ]
     if message.team is TeamSide.home:
         store.append_events(session, match.id, events, loc=("body",))
-    message.status, message.decided_at, message.decided_by, message.reason = CoachMessageStatus.dropped, at, by or operator, reason.strip()
+    message.status, message.decided_at, message.decided_by, message.reason = (
+        CoachMessageStatus.dropped,
+        at,
+        by or operator,
+        reason.strip(),
+    )
     message.decided_wall_at = utcnow()
     session.add(message)
     session.commit()

@@ -93,7 +93,7 @@ class CoachListener(asyncio.DatagramProtocol):
         try:
             outcome = self.deliver(message)
             self.stats[outcome or "accepted"] += 1
-        except Exception as exc:  # a bad datagram's consequences never stop the listener
+        except Exception as exc:  # noqa: BLE001  a bad datagram's consequences never stop the listener
             self.stats["failed"] += 1
             log.error("coach datagram not stored: %s", exc)
 

@@ -48,20 +48,31 @@ def cardinality_refusal(society: Society, counts: Counter, role: str, loc: tuple
         word = {1: "a second", 2: "a third", 3: "a fourth", 4: "a fifth"}.get(n - 1, f"a {n}th")
         if spec.complement_of:
             other = society.roles[spec.complement_of].cardinality
-            why = f"there are {spec.text} {role}s, x being the {spec.complement_of}s ({other.text}), so at most {spec.max}"
+            why = (
+                f"there are {spec.text} {role}s, x being the {spec.complement_of}s ({other.text}), "
+                f"so at most {spec.max}"
+            )
         else:
             why = f"the society has {spec.text} {role}"
         return Refusal(loc, f"{word} {role} is refused: {why} (Table 3.3)", "cardinality")
     if spec.complement_of and spec.together is not None:
         total = n + counts[spec.complement_of]
         if total > spec.together:
-            return Refusal(loc, f"{role}s and {spec.complement_of}s together are at most {spec.together} field players "
-                                f"({role}: {spec.text}, Table 3.3); this would make {total}", "cardinality")
+            return Refusal(
+                loc,
+                f"{role}s and {spec.complement_of}s together are at most {spec.together} field players "
+                f"({role}: {spec.text}, Table 3.3); this would make {total}",
+                "cardinality",
+            )
     for other in society.roles.values():
         c = other.cardinality
         if c.complement_of == role and c.together is not None and n + counts[other.id] > c.together:
-            return Refusal(loc, f"{role}s and {other.id}s together are at most {c.together} field players "
-                                f"(Table 3.3); this would make {n + counts[other.id]}", "cardinality")
+            return Refusal(
+                loc,
+                f"{role}s and {other.id}s together are at most {c.together} field players "
+                f"(Table 3.3); this would make {n + counts[other.id]}",
+                "cardinality",
+            )
     return None
 
 
@@ -76,17 +87,43 @@ def check_social_contract(
 ) -> list[Refusal]:
     """Why social-contract(agent, role, clauses) may not be made now; [] when it may."""
     if agent not in agents:
-        return [Refusal((*loc, "agent"), f"unknown agent '{agent}': this match's agents are {', '.join(sorted(agents)) or 'none yet'}", "unknown_agent")]
+        return [
+            Refusal(
+                (*loc, "agent"),
+                f"unknown agent '{agent}': this match's agents are {', '.join(sorted(agents)) or 'none yet'}",
+                "unknown_agent",
+            )
+        ]
     if role not in society.roles:
-        return [Refusal((*loc, "role"), f"unknown role '{role}'; the roles are {', '.join(society.roles)}", "unknown_role")]
+        return [
+            Refusal((*loc, "role"), f"unknown role '{role}'; the roles are {', '.join(society.roles)}", "unknown_role")
+        ]
     spec = society.roles[role]
     if is_opponent(agent):
-        return [Refusal((*loc, "agent"), f"{agent} is the Opponent's robot; the society's roles are for the own team (3.2.2)", "opponent")]
+        return [
+            Refusal(
+                (*loc, "agent"),
+                f"{agent} is the Opponent's robot; the society's roles are for the own team (3.2.2)",
+                "opponent",
+            )
+        ]
     if agent in contracts:
-        return [Refusal((*loc, "agent"), f"{agent} already enacts {contracts[agent]}; every agent enacts one role and one role only (3.2.2)", "one_role")]
+        return [
+            Refusal(
+                (*loc, "agent"),
+                f"{agent} already enacts {contracts[agent]}; every agent enacts one role and one role only (3.2.2)",
+                "one_role",
+            )
+        ]
     kind = agents[agent]
     if kind != spec.kind:
-        return [Refusal((*loc, "role"), f"{agent} is a {kind}; {role} is a {spec.kind} role, and {kind}s enact only {kind} roles (3.5.2)", "kind")]
+        return [
+            Refusal(
+                (*loc, "role"),
+                f"{agent} is a {kind}; {role} is a {spec.kind} role, and {kind}s enact only {kind} roles (3.5.2)",
+                "kind",
+            )
+        ]
     refusal = cardinality_refusal(society, count_roles(contracts), role, (*loc, "role"))
     if refusal:
         return [refusal]
@@ -99,13 +136,29 @@ def check_clauses(society: Society, agent: str, role: str, clauses: Sequence[str
         try:
             clause = parse_clause(text)
         except lang.NormSyntaxError as exc:
-            refusals.append(Refusal((*loc, i), f"clause {i + 1} does not parse at {exc.line}:{exc.column}: {exc.reason}", "clause_syntax"))
+            refusals.append(
+                Refusal(
+                    (*loc, i),
+                    f"clause {i + 1} does not parse at {exc.line}:{exc.column}: {exc.reason}",
+                    "clause_syntax",
+                )
+            )
             continue
-        norms = list(society.roles[role].norms) + [n for g in society.groups.values() if role in g.roles for n in g.norms]
+        norms = list(society.roles[role].norms) + [
+            n for g in society.groups.values() if role in g.roles for n in g.norms
+        ]
         for norm in norms:
-            why = conflict(society, clause, norm, {agent: role, **{g.id: role for g in society.groups.values() if role in g.roles}})
+            why = conflict(
+                society, clause, norm, {agent: role, **{g.id: role for g in society.groups.values() if role in g.roles}}
+            )
             if why:
-                refusals.append(Refusal((*loc, i), f"clause '{text}' contradicts the {role} norm '{norm.text}': {why}", "clause_contradicts_norm"))
+                refusals.append(
+                    Refusal(
+                        (*loc, i),
+                        f"clause '{text}' contradicts the {role} norm '{norm.text}': {why}",
+                        "clause_contradicts_norm",
+                    )
+                )
                 break
     return refusals
 
@@ -125,7 +178,9 @@ class SocialModel:
     findings: list[str] = field(default_factory=list)
 
 
-def social_model(society: Society, agents: Mapping[str, str], contracts: Mapping[str, str], t: float = 0.0) -> SocialModel:
+def social_model(
+    society: Society, agents: Mapping[str, str], contracts: Mapping[str, str], t: float = 0.0
+) -> SocialModel:
     """Completeness (3.5.2): a contract for every role; full instantiation: every role within its cardinality."""
     counts = count_roles(contracts)
     missing = [r for r in society.roles if counts[r] == 0]
@@ -162,28 +217,54 @@ def check_switch(
     switchable = set(evolution.get("switchable", []))
     deciders = evolution.get("deciders", [])
     if decided_by not in deciders:
-        return [Refusal((*loc, "decided_by"), f"a role switch is decided by {' or '.join(deciders)} (3.2.3), not '{decided_by}'", "decider")]
+        return [
+            Refusal(
+                (*loc, "decided_by"),
+                f"a role switch is decided by {' or '.join(deciders)} (3.2.3), not '{decided_by}'",
+                "decider",
+            )
+        ]
     for agent, role in changes.items():
         field_name = "swap" if len(changes) > 1 else "agent"
         if agent not in contracts:
             return [Refusal((*loc, field_name), f"{agent} enacts no role, so it has none to switch", "no_contract")]
         current = contracts[agent]
         if current not in switchable:
-            return [Refusal((*loc, field_name), f"{agent} enacts {current}, which never evolves during a match: only "
-                                                f"{', '.join(sorted(switchable))} switch (3.3.4)", "role_fixed")]
+            return [
+                Refusal(
+                    (*loc, field_name),
+                    f"{agent} enacts {current}, which never evolves during a match: only "
+                    f"{', '.join(sorted(switchable))} switch (3.3.4)",
+                    "role_fixed",
+                )
+            ]
         if role not in society.roles:
             return [Refusal((*loc, "role"), f"unknown role '{role}'", "unknown_role")]
         if role not in switchable:
-            return [Refusal((*loc, "role" if len(changes) == 1 else "swap"), f"{agent} cannot switch to {role}: only "
-                                                                           f"{', '.join(sorted(switchable))} switch during a match (3.2.3)", "role_fixed")]
+            return [
+                Refusal(
+                    (*loc, "role" if len(changes) == 1 else "swap"),
+                    f"{agent} cannot switch to {role}: only "
+                    f"{', '.join(sorted(switchable))} switch during a match (3.2.3)",
+                    "role_fixed",
+                )
+            ]
         if role == current and len(changes) == 1:
             return [Refusal((*loc, "role"), f"{agent} already enacts {role}", "no_change")]
     counts = count_roles({**contracts, **changes})
-    broken = [f"{counts[rid]} {rid} (allowed: {society.roles[rid].cardinality.text})"
-              for rid in society.roles if rid in switchable and not _within(society.roles[rid].cardinality, counts[rid])]
+    broken = [
+        f"{counts[rid]} {rid} (allowed: {society.roles[rid].cardinality.text})"
+        for rid in society.roles
+        if rid in switchable and not _within(society.roles[rid].cardinality, counts[rid])
+    ]
     if broken:
-        return [Refusal((*loc, "role" if len(changes) == 1 else "swap"),
-                        f"after this switch the team would have {' and '.join(broken)} (Table 3.3)", "cardinality")]
+        return [
+            Refusal(
+                (*loc, "role" if len(changes) == 1 else "swap"),
+                f"after this switch the team would have {' and '.join(broken)} (Table 3.3)",
+                "cardinality",
+            )
+        ]
     return []
 
 
@@ -234,23 +315,54 @@ def check_interaction_contract(
 ) -> list[Refusal]:
     scene = society.scenes.get(scene_id)
     if scene is None:
-        return [Refusal((*loc, "scene"), f"unknown scene '{scene_id}'; scenes with scripts: "
-                                         f"{', '.join(s.id for s in society.scenes.values() if s.has_script)}", "unknown_scene")]
+        return [
+            Refusal(
+                (*loc, "scene"),
+                f"unknown scene '{scene_id}'; scenes with scripts: "
+                f"{', '.join(s.id for s in society.scenes.values() if s.has_script)}",
+                "unknown_scene",
+            )
+        ]
     if not scene.has_script:
-        return [Refusal((*loc, "scene"), f"scene {scene_id} has no script (Table 3.7 only), so there is nothing to contract", "no_script")]
+        return [
+            Refusal(
+                (*loc, "scene"),
+                f"scene {scene_id} has no script (Table 3.7 only), so there is nothing to contract",
+                "no_script",
+            )
+        ]
     allowed = scene_roles(society, scene)
     for i, (agent, role) in enumerate(parties):
         if contracts.get(agent) != role:
             enacts = f"enacts {contracts[agent]}" if agent in contracts else "enacts no role"
-            return [Refusal((*loc, "parties", i), f"{agent} {enacts}, not {role}: a party is a role-enacting agent, rea({agent}, {role}, {scene_id}) (3.3.2)", "not_rea")]
+            return [
+                Refusal(
+                    (*loc, "parties", i),
+                    f"{agent} {enacts}, not {role}: a party is a role-enacting agent, rea({agent}, {role}, "
+                    f"{scene_id}) (3.3.2)",
+                    "not_rea",
+                )
+            ]
         if role not in allowed:
-            return [Refusal((*loc, "parties", i, "role"), f"{role} takes no part in {scene_id} (its roles: {', '.join(sorted(allowed))})", "role_not_in_scene")]
+            return [
+                Refusal(
+                    (*loc, "parties", i, "role"),
+                    f"{role} takes no part in {scene_id} (its roles: {', '.join(sorted(allowed))})",
+                    "role_not_in_scene",
+                )
+            ]
     refusals = []
     for i, text in enumerate(clauses):
         try:
             parse_clause(text)
         except lang.NormSyntaxError as exc:
-            refusals.append(Refusal((*loc, "clauses", i), f"clause {i + 1} does not parse at {exc.line}:{exc.column}: {exc.reason}", "clause_syntax"))
+            refusals.append(
+                Refusal(
+                    (*loc, "clauses", i),
+                    f"clause {i + 1} does not parse at {exc.line}:{exc.column}: {exc.reason}",
+                    "clause_syntax",
+                )
+            )
     return refusals
 
 

@@ -34,11 +34,17 @@ def agents_of(session: Session, match_id: int) -> dict[str, str]:
 
 def teams_of(session: Session, match_id: int) -> dict[str, str]:
     """Agent key -> home or away, for the agents that belong to a team."""
-    return {a.key: a.team.value for a in session.exec(select(Agent).where(Agent.match_id == match_id)).all() if a.team is not None}
+    return {
+        a.key: a.team.value
+        for a in session.exec(select(Agent).where(Agent.match_id == match_id)).all()
+        if a.team is not None
+    }
 
 
 def initial_contracts(session: Session, match_id: int) -> Sequence[SocialContract]:
-    return session.exec(select(SocialContract).where(SocialContract.match_id == match_id).order_by(SocialContract.id)).all()
+    return session.exec(
+        select(SocialContract).where(SocialContract.match_id == match_id).order_by(SocialContract.id)
+    ).all()
 
 
 def initial_map(session: Session, match_id: int) -> dict[str, str]:
@@ -47,7 +53,9 @@ def initial_map(session: Session, match_id: int) -> dict[str, str]:
 
 def switch_events(session: Session, match_id: int) -> Sequence[Event]:
     return session.exec(
-        select(Event).where(Event.match_id == match_id, col(Event.act).in_(rules.SWITCH_ACTS)).order_by(Event.t, Event.seq)
+        select(Event)
+        .where(Event.match_id == match_id, col(Event.act).in_(rules.SWITCH_ACTS))
+        .order_by(Event.t, Event.seq)
     ).all()
 
 
@@ -56,20 +64,28 @@ def contracts_at(session: Session, match_id: int, t: float) -> dict[str, str]:
 
 
 def current_time(session: Session, match_id: int) -> float:
-    latest = session.exec(select(Event.t).where(Event.match_id == match_id).order_by(col(Event.t).desc()).limit(1)).first()
+    latest = session.exec(
+        select(Event.t).where(Event.match_id == match_id).order_by(col(Event.t).desc()).limit(1)
+    ).first()
     return float(latest) if latest is not None else 0.0
 
 
 def _require_set_up(match: Match) -> None:
     if match.status is not MatchStatus.scheduled:
-        raise InputError.at(["path", "match_id"], f"the match is {match.status.value}: initial contracts change only before it starts; "
-                            "during a match players change roles by a role switch", "match_started", status_code=409)
+        raise InputError.at(
+            ["path", "match_id"],
+            f"the match is {match.status.value}: initial contracts change only before it starts; "
+            "during a match players change roles by a role switch",
+            "match_started",
+            status_code=409,
+        )
 
 
 def add_contract(session: Session, society: Society, match: Match, data: SocialContractCreate) -> SocialContract:
     store.lock_match(session, match.id)
-    refusals = rules.check_social_contract(society, agents_of(session, match.id), initial_map(session, match.id),
-                                           data.agent, data.role, data.clauses)
+    refusals = rules.check_social_contract(
+        society, agents_of(session, match.id), initial_map(session, match.id), data.agent, data.role, data.clauses
+    )
     if refusals:
         session.rollback()
         raise _refuse(refusals)
@@ -80,14 +96,18 @@ def add_contract(session: Session, society: Society, match: Match, data: SocialC
     return contract
 
 
-def assign_role(session: Session, society: Society, match: Match, agent: str, role: str | None, clauses: Sequence[str] = ()) -> None:
+def assign_role(
+    session: Session, society: Society, match: Match, agent: str, role: str | None, clauses: Sequence[str] = ()
+) -> None:
     """Set-up: give an agent a role (replacing the one it had), or none; checked as one change."""
     _require_set_up(match)
     store.lock_match(session, match.id)
     current = {c.agent: c for c in initial_contracts(session, match.id)}
     others = {a: c.role for a, c in current.items() if a != agent}
     if role:
-        refusals = rules.check_social_contract(society, agents_of(session, match.id), others, agent, role, clauses, loc=("form",))
+        refusals = rules.check_social_contract(
+            society, agents_of(session, match.id), others, agent, role, clauses, loc=("form",)
+        )
         if refusals:
             session.rollback()
             raise _refuse(refusals)
@@ -101,7 +121,9 @@ def assign_role(session: Session, society: Society, match: Match, agent: str, ro
 
 def remove_contract(session: Session, match: Match, agent: str) -> None:
     _require_set_up(match)
-    contract = session.exec(select(SocialContract).where(SocialContract.match_id == match.id, SocialContract.agent == agent)).first()
+    contract = session.exec(
+        select(SocialContract).where(SocialContract.match_id == match.id, SocialContract.agent == agent)
+    ).first()
     if contract is None:
         raise NotFound(f"contract of {agent}")
     session.delete(contract)
@@ -114,17 +136,25 @@ def apply_formation(session: Session, society: Society, match: Match, formation_
     formation = next((f for f in society.formations if f.get("id") == formation_id), None)
     if formation is None:
         known = ", ".join(str(f.get("id")) for f in society.formations)
-        raise InputError.at(["body", "formation"], f"unknown formation '{formation_id}'; known: {known}", "unknown_formation")
+        raise InputError.at(
+            ["body", "formation"], f"unknown formation '{formation_id}'; known: {known}", "unknown_formation"
+        )
     assignment = {str(a): str(r) for a, r in formation["contracts"].items()}
     agents = agents_of(session, match.id)
     missing = [a for a in assignment if a not in agents]
     if missing:
-        raise InputError.at(["body", "formation"], f"the {formation_id} formation needs agents {', '.join(missing)}, which this match lacks", "missing_agents")
+        raise InputError.at(
+            ["body", "formation"],
+            f"the {formation_id} formation needs agents {', '.join(missing)}, which this match lacks",
+            "missing_agents",
+        )
     store.lock_match(session, match.id)
     kept = {c.agent: c.role for c in initial_contracts(session, match.id) if c.agent not in assignment}
     contracts: dict[str, str] = dict(kept)
     for agent, role in assignment.items():
-        refusals = rules.check_social_contract(society, agents, contracts, agent, role, [], loc=("body", "formation", agent))
+        refusals = rules.check_social_contract(
+            society, agents, contracts, agent, role, [], loc=("body", "formation", agent)
+        )
         if refusals:
             session.rollback()
             raise _refuse(refusals)
@@ -144,8 +174,12 @@ def record_switch(session: Session, society: Society, match: Match, data: RoleSw
     switches = switch_events(session, match.id)
     if switches and data.t < switches[-1].t:
         session.rollback()
-        raise InputError.at(["body", "t"], f"a role switch at {data.t} s comes before the last one (at {switches[-1].t} s): "
-                            "switches are recorded in the order of match time", "out_of_order")
+        raise InputError.at(
+            ["body", "t"],
+            f"a role switch at {data.t} s comes before the last one (at {switches[-1].t} s): "
+            "switches are recorded in the order of match time",
+            "out_of_order",
+        )
     now = rules.contracts_at(initial_map(session, match.id), switches, data.t)
     if data.swap is not None:
         a, b = data.swap
@@ -169,33 +203,55 @@ def record_switch(session: Session, society: Society, match: Match, data: RoleSw
         actor = actor or coach
         if actor != coach:
             session.rollback()
-            raise InputError.at(["body", "actor"], f"a switch the coach decides is the coach's act; the coach is {coach or 'nobody yet'}", "not_coach")
+            raise InputError.at(
+                ["body", "actor"],
+                f"a switch the coach decides is the coach's act; the coach is {coach or 'nobody yet'}",
+                "not_coach",
+            )
     else:
         actor = actor or next(iter(changes))
         if actor not in changes:
             session.rollback()
-            raise InputError.at(["body", "actor"], "dynamic role switching is the switching player's own act", "not_switching")
+            raise InputError.at(
+                ["body", "actor"], "dynamic role switching is the switching player's own act", "not_switching"
+            )
     if data.swap is not None:
         a, b = data.swap
-        event = EventCreate(t=data.t, actor=actor, act="swap-roles", source="contracts",
-                            args={"agents": [a, b], "roles": [now[a], now[b]], "decided_by": data.decided_by})
+        event = EventCreate(
+            t=data.t,
+            actor=actor,
+            act="swap-roles",
+            source="contracts",
+            args={"agents": [a, b], "roles": [now[a], now[b]], "decided_by": data.decided_by},
+        )
     else:
-        event = EventCreate(t=data.t, actor=actor, act="switch-role", source="contracts",
-                            args={"agent": data.agent, "from": now[data.agent], "to": data.role, "decided_by": data.decided_by})
+        event = EventCreate(
+            t=data.t,
+            actor=actor,
+            act="switch-role",
+            source="contracts",
+            args={"agent": data.agent, "from": now[data.agent], "to": data.role, "decided_by": data.decided_by},
+        )
     stored = store.append_events(session, match.id, [event], own_endpoint=True)
     session.commit()
     return stored[0]
 
 
-def add_interaction_contract(session: Session, society: Society, match: Match, data: InteractionContractCreate) -> InteractionContract:
+def add_interaction_contract(
+    session: Session, society: Society, match: Match, data: InteractionContractCreate
+) -> InteractionContract:
     now = contracts_at(session, match.id, data.t)
     parties = [(p.agent, p.role) for p in data.parties]
     refusals = rules.check_interaction_contract(society, now, data.scene, parties, data.clauses)
     if refusals:
         raise _refuse(refusals)
     contract = InteractionContract(
-        match_id=match.id, scene=data.scene, parties=[{"agent": a, "role": r} for a, r in parties], clauses=list(data.clauses),
-        protocol=data.protocol or rules.default_protocol(society, data.scene), t=data.t,
+        match_id=match.id,
+        scene=data.scene,
+        parties=[{"agent": a, "role": r} for a, r in parties],
+        clauses=list(data.clauses),
+        protocol=data.protocol or rules.default_protocol(society, data.scene),
+        t=data.t,
     )
     session.add(contract)
     session.commit()
@@ -204,4 +260,6 @@ def add_interaction_contract(session: Session, society: Society, match: Match, d
 
 
 def interaction_contracts(session: Session, match_id: int) -> Sequence[InteractionContract]:
-    return session.exec(select(InteractionContract).where(InteractionContract.match_id == match_id).order_by(InteractionContract.id)).all()
+    return session.exec(
+        select(InteractionContract).where(InteractionContract.match_id == match_id).order_by(InteractionContract.id)
+    ).all()

@@ -32,8 +32,19 @@ from webapp.contracts.store import assign_role
 from webapp.errors import InputError
 from webapp.gamecontroller import packets as pk
 from webapp.gamecontroller.mapping import TIMEOUT, MappingError, View, mapping_for, robot_key, translate
-from webapp.models import (AgentCreate, CoachMessage, EventCreate, GameControllerLink, GameControllerView, Match, MatchCreate,
-                           MatchStatus, Pose, PoseCreate, utcnow)
+from webapp.models import (
+    AgentCreate,
+    CoachMessage,
+    EventCreate,
+    GameControllerLink,
+    GameControllerView,
+    Match,
+    MatchCreate,
+    MatchStatus,
+    Pose,
+    PoseCreate,
+    utcnow,
+)
 from webapp.settings import Settings
 from webapp.society.spec import load_society
 
@@ -135,11 +146,21 @@ class LinkStats:
         key = f"{where}:{exc.kind}"
         self.malformed[key] += 1
         if self.malformed[key] in (1, 10, 100) or self.malformed[key] % 1000 == 0:
-            log.warning("dropped a malformed %s datagram from %s (%s; %d so far): %s", where, addr, exc.kind, self.malformed[key], exc)
+            log.warning(
+                "dropped a malformed %s datagram from %s (%s; %d so far): %s",
+                where,
+                addr,
+                exc.kind,
+                self.malformed[key],
+                exc,
+            )
 
     def as_dict(self, now: float) -> dict:
         with self.lock:
-            robots = [{"agent": k, "age": round(now - r["at"], 1), "fallen": r["fallen"]} for k, r in sorted(self.robots.items())]
+            robots = [
+                {"agent": k, "age": round(now - r["at"], 1), "fallen": r["fallen"]}
+                for k, r in sorted(self.robots.items())
+            ]
         return {
             "version": self.last_version,
             "header": self.last_header,
@@ -188,8 +209,13 @@ class Bridge:
         loop = asyncio.get_running_loop()
         s = self.settings
         if not self.sides:
-            log.warning("no SPL team numbers (TOUCHLINE_SPL_TEAMS, e.g. '5:home,13:away'): every packet counts as foreign")
-        for port, handler, name in ((s.gc_control_port, self._control_datagram, "control"), (s.gc_status_port, self._status_datagram, "status")):
+            log.warning(
+                "no SPL team numbers (TOUCHLINE_SPL_TEAMS, e.g. '5:home,13:away'): every packet counts as foreign"
+            )
+        for port, handler, name in (
+            (s.gc_control_port, self._control_datagram, "control"),
+            (s.gc_status_port, self._status_datagram, "status"),
+        ):
             if port < 0:
                 continue
             try:
@@ -205,9 +231,17 @@ class Bridge:
             else:
                 self.status_port = bound
             log.info("GameController %s data on %s:%s", name, s.gc_host, bound)
-        if s.gc_address and s.coach_udp_port == s.gc_coach_port and s.coach_udp_host in ("127.0.0.1", "0.0.0.0", s.gc_address):
-            log.warning("Touchline's coach listener uses port %s, the GameController's coach port: move it (TOUCHLINE_COACH_UDP_PORT) "
-                        "or turn it off (-1) when the GameController runs on this machine", s.coach_udp_port)
+        if (
+            s.gc_address
+            and s.coach_udp_port == s.gc_coach_port
+            and s.coach_udp_host in ("127.0.0.1", "0.0.0.0", s.gc_address)
+        ):
+            log.warning(
+                "Touchline's coach listener uses port %s, the GameController's coach port: move it "
+                "(TOUCHLINE_COACH_UDP_PORT) "
+                "or turn it off (-1) when the GameController runs on this machine",
+                s.coach_udp_port,
+            )
         self.worker.start()
         if s.gc_address and s.gc_status_port >= 0:
             self.requests = asyncio.create_task(self._ask_for_monitor_data())
@@ -232,7 +266,9 @@ class Bridge:
                 self.stats.counts["monitor request failed"] += 1
                 if "monitor-request" not in self.warned:
                     self.warned.add("monitor-request")
-                    log.warning("cannot ask the GameController at %s for monitor data: %s", self.settings.gc_address, exc)
+                    log.warning(
+                        "cannot ask the GameController at %s for monitor data: %s", self.settings.gc_address, exc
+                    )
             await asyncio.sleep(1.0)
 
     # --- receiving (on the event loop: parse, count, hand over) ----------------------------------------
@@ -291,8 +327,11 @@ class Bridge:
                         except queue.Empty:
                             break
                 now = time.monotonic()
-                if self.poses and (len(self.poses) >= POSE_BATCH or now - (self.poses_since or now) >= POSE_FLUSH_SECONDS
-                                   or self.stop.is_set()):
+                if self.poses and (
+                    len(self.poses) >= POSE_BATCH
+                    or now - (self.poses_since or now) >= POSE_FLUSH_SECONDS
+                    or self.stop.is_set()
+                ):
                     self._flush_poses()
                 if now - last_check >= 1.0:
                     last_check = now
@@ -338,7 +377,12 @@ class Bridge:
             return
         with Session(self.engine) as session:
             fed = self._fed_match(session)
-            if fed is None and packet.version == pk.VERSION_GC3 and self.settings.gc_open_match and self.settings.gc_match is None:
+            if (
+                fed is None
+                and packet.version == pk.VERSION_GC3
+                and self.settings.gc_open_match
+                and self.settings.gc_match is None
+            ):
                 fed = self._open_match(session, packet)
             if fed is None:
                 stats.counts["no match to feed"] += 1
@@ -379,7 +423,11 @@ class Bridge:
             self.stats.counts[f"no {mapping.actor} to record"] += 1
             if f"operator-{match_id}" not in self.warned:
                 self.warned.add(f"operator-{match_id}")
-                log.warning("match %s: no agent enacts %s, so the GameController's changes wait until one does", match_id, mapping.actor)
+                log.warning(
+                    "match %s: no agent enacts %s, so the GameController's changes wait until one does",
+                    match_id,
+                    mapping.actor,
+                )
             return  # the view stays: the changes are recorded once somebody enacts the role
         events: list[EventCreate] = []
         goals: list[tuple[int, str]] = []
@@ -389,8 +437,16 @@ class Bridge:
                 if self._delivered(session, match_id, change.team, change.message or "", new.t):
                     continue
             for act, args in change.acts:
-                events.append(EventCreate(t=new.t, actor=operator, act=act, args=args, source="gamecontroller",
-                                          corrects_seq=change.corrects))
+                events.append(
+                    EventCreate(
+                        t=new.t,
+                        actor=operator,
+                        act=act,
+                        args=args,
+                        source="gamecontroller",
+                        corrects_seq=change.corrects,
+                    )
+                )
                 if change.rule == "goal":
                     goals.append((len(events) - 1, change.team))
         try:
@@ -403,8 +459,8 @@ class Bridge:
             return
         for side in ("home", "away"):
             seqs = [rows[i]["seq"] for i, s in goals if s == side]
-            slots = [i for i, seq in enumerate(new.goals[side]) if seq is None][-len(seqs):] if seqs else []
-            for slot, seq in zip(slots, seqs):
+            slots = [i for i, seq in enumerate(new.goals[side]) if seq is None][-len(seqs) :] if seqs else []
+            for slot, seq in zip(slots, seqs, strict=False):
                 new.goals[side][slot] = seq
         row = session.get(GameControllerView, match_id)
         if row is None:
@@ -421,9 +477,16 @@ class Bridge:
         operator agent enacting the GC-op, so its changes are recorded from the first packet."""
         by_side = {side: number for number, side in self.sides.items()}
         rule_set = self.settings.gc3_rule_set
-        match = store.create_match(session, MatchCreate(
-            name=f"GameController 3: team {by_side.get('home')} v team {by_side.get('away')}", competition="",
-            home_team=f"team {by_side.get('home')}", away_team=f"team {by_side.get('away')}", rule_set=rule_set))
+        match = store.create_match(
+            session,
+            MatchCreate(
+                name=f"GameController 3: team {by_side.get('home')} v team {by_side.get('away')}",
+                competition="",
+                home_team=f"team {by_side.get('home')}",
+                away_team=f"team {by_side.get('away')}",
+                rule_set=rule_set,
+            ),
+        )
         store.add_agents(session, match, [AgentCreate(key="h1", name="GameController operator")], ("gamecontroller",))
         assign_role(session, load_society(rule_set), match, "h1", mapping_for(rule_set).actor)
         match.status = MatchStatus.live  # set up, then started: contracts are made before a match starts
@@ -439,7 +502,9 @@ class Bridge:
         missing = [k for k in keys if k not in store.agent_kinds(session, match_id, keys)]
         if missing:
             match = session.get(Match, match_id)
-            store.add_agents(session, match, [AgentCreate(key=k, jersey=int(k[1:])) for k in missing], ("gamecontroller",))
+            store.add_agents(
+                session, match, [AgentCreate(key=k, jersey=int(k[1:])) for k in missing], ("gamecontroller",)
+            )
             self.stats.counts["robots added"] += len(missing)
 
     # --- status messages ---------------------------------------------------------------------------------
@@ -459,9 +524,18 @@ class Bridge:
         if clock is None:
             self.stats.counts["status: no control data yet"] += 1
             return
-        pose = PoseCreate(agent=key, t=round(clock.at(at), 3), x=message.x, y=message.y, theta=message.theta,
-                          fallen=message.fallen, playing=clock.playing, ball_age=message.ball_age,
-                          ball_x=message.ball_x, ball_y=message.ball_y)
+        pose = PoseCreate(
+            agent=key,
+            t=round(clock.at(at), 3),
+            x=message.x,
+            y=message.y,
+            theta=message.theta,
+            fallen=message.fallen,
+            playing=clock.playing,
+            ball_age=message.ball_age,
+            ball_x=message.ball_x,
+            ball_y=message.ball_y,
+        )
         if not self.poses:
             self.poses_since = at
         self.poses.append((clock.match_id, pose))
@@ -499,7 +573,9 @@ class Bridge:
 
     def _last_pose_times(self, session: Session, match_id: int) -> dict[str, float]:
         if match_id not in self.last_pose_t:
-            rows = session.exec(select(Pose.agent, func.max(Pose.t)).where(Pose.match_id == match_id).group_by(Pose.agent)).all()
+            rows = session.exec(
+                select(Pose.agent, func.max(Pose.t)).where(Pose.match_id == match_id).group_by(Pose.agent)
+            ).all()
             self.last_pose_t[match_id] = {agent: float(t) for agent, t in rows}
         return self.last_pose_t[match_id]
 
@@ -513,14 +589,22 @@ class Bridge:
         number = next((n for n, side in self.sides.items() if side == message.team.value), None)
         version = int(load_society(match.rule_set).parameters["coachMessageVersion"].value)
         if number is None:
-            message.relay_status, message.relay_note = "not sent", f"no SPL team number for {message.team.value} (TOUCHLINE_SPL_TEAMS)"
+            message.relay_status, message.relay_note = (
+                "not sent",
+                f"no SPL team number for {message.team.value} (TOUCHLINE_SPL_TEAMS)",
+            )
         elif self.stats.last_version == 18:
-            message.relay_status, message.relay_note = "not sent", "GameController 3 carries no coach messages (the coach left the rules in 2018)"
+            message.relay_status, message.relay_note = (
+                "not sent",
+                "GameController 3 carries no coach messages (the coach left the rules in 2018)",
+            )
         else:
             size = 40 if version == 2 else 81
             text = message.text.encode("utf-8")[: size - (0 if version == 2 else 1)]
             self.coach_sequence[message.team.value] += 1
-            datagram = udp.build(version, number, text.ljust(size, b"\x00"), self.coach_sequence[message.team.value] % 256)
+            datagram = udp.build(
+                version, number, text.ljust(size, b"\x00"), self.coach_sequence[message.team.value] % 256
+            )
             try:
                 self.sender.sendto(datagram, (s.gc_address, s.gc_coach_port))
                 message.relay_status = "sent"
@@ -528,16 +612,25 @@ class Bridge:
                 self.stats.counts["coach messages sent"] += 1
                 self.awaiting_delivery = True
             except OSError as exc:
-                message.relay_status, message.relay_note = "not sent", f"could not send to {s.gc_address}:{s.gc_coach_port}: {exc}"
+                message.relay_status, message.relay_note = (
+                    "not sent",
+                    f"could not send to {s.gc_address}:{s.gc_coach_port}: {exc}",
+                )
         message.relayed_at = utcnow()
         session.add(message)
         session.commit()
 
     def _delivered(self, session: Session, match_id: int, side: str, text: str, t: float) -> bool:
         """A coach message in the control data: one the queue sent is now delivered (True); else it is news."""
-        sent = session.exec(select(CoachMessage).where(CoachMessage.match_id == match_id, CoachMessage.team == side,
-                                                       col(CoachMessage.relay_status).in_(("sent", "not delivered")))
-                            .order_by(col(CoachMessage.id).desc())).all()
+        sent = session.exec(
+            select(CoachMessage)
+            .where(
+                CoachMessage.match_id == match_id,
+                CoachMessage.team == side,
+                col(CoachMessage.relay_status).in_(("sent", "not delivered")),
+            )
+            .order_by(col(CoachMessage.id).desc())
+        ).all()
         for message in sent:
             if message.text.encode("utf-8")[:80].decode("utf-8", errors="ignore") == text[:80] or message.text == text:
                 message.relay_status = "delivered"
@@ -556,11 +649,16 @@ class Bridge:
             self.awaiting_delivery = bool(waiting)
             now = utcnow()
             for message in waiting:
-                sent_at = message.relayed_at if message.relayed_at.tzinfo else message.relayed_at.replace(tzinfo=now.tzinfo)
+                sent_at = (
+                    message.relayed_at if message.relayed_at.tzinfo else message.relayed_at.replace(tzinfo=now.tzinfo)
+                )
                 age = (now - sent_at).total_seconds()
                 if age < limit:
                     continue
-                message.relay_status, message.relay_note = "not delivered", self._why_not_delivered(message.team.value, sent_at, limit)
+                message.relay_status, message.relay_note = (
+                    "not delivered",
+                    self._why_not_delivered(message.team.value, sent_at, limit),
+                )
                 session.add(message)
                 self.stats.counts["coach messages not delivered"] += 1
             session.commit()
@@ -574,23 +672,32 @@ class Bridge:
         previous = self.last_delivery.get(side)
         sent = sent_at.timestamp()
         if previous is not None and 0 <= sent - previous < 10:
-            return (f"the GameController takes one message per team every 10 s; it delivered this team's previous message "
-                    f"{sent - previous:.1f} s before this one was sent")
-        return (f"the GameController did not carry it within {limit:g} s (it drops a message less than 10 s after the team's "
-                "previous one, from a team that is not playing, or while the coach is penalised)")
+            return (
+                f"the GameController takes one message per team every 10 s; it delivered this team's previous message "
+                f"{sent - previous:.1f} s before this one was sent"
+            )
+        return (
+            f"the GameController did not carry it within {limit:g} s (it drops a message less than 10 s after "
+            "the team's "
+            "previous one, from a team that is not playing, or while the coach is penalised)"
+        )
 
     # --- what the pages show -------------------------------------------------------------------------------
 
     def link(self) -> dict:
         s = self.settings
         out = self.stats.as_dict(time.monotonic())
-        out.update({
-            "control_port": self.control_port, "status_port": self.status_port, "gc_address": s.gc_address or None,
-            "coach_port": s.gc_coach_port if s.gc_address else None,
-            "teams": {str(n): side for n, side in sorted(self.sides.items())},
-            "match_id": self.fed[0] if self.fed else None,
-            "queued": self.inbox.qsize(),
-        })
+        out.update(
+            {
+                "control_port": self.control_port,
+                "status_port": self.status_port,
+                "gc_address": s.gc_address or None,
+                "coach_port": s.gc_coach_port if s.gc_address else None,
+                "teams": {str(n): side for n, side in sorted(self.sides.items())},
+                "match_id": self.fed[0] if self.fed else None,
+                "queued": self.inbox.qsize(),
+            }
+        )
         return out
 
 
@@ -621,4 +728,3 @@ def relay_for(app_state):
     """The bridge's coach relay, or None when no bridge runs (the coach queue's routes pass it on)."""
     bridge = getattr(app_state, "gamecontroller", None)
     return bridge.relay if bridge is not None else None
-

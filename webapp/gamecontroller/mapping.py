@@ -95,13 +95,31 @@ class Mapping:
 
     def rows(self) -> list[dict]:
         """The table as the coverage page shows it."""
-        return [{"id": c.id, "packet": c.packet, "source": c.source,
-                 "acts": [f"{a.act}({', '.join(f'{n}: {v}' for n, v in a.args)})" for a in c.acts],
-                 "values": {k: v for k, v in c.values.items()}} for c in self.changes.values()]
+        return [
+            {
+                "id": c.id,
+                "packet": c.packet,
+                "source": c.source,
+                "acts": [f"{a.act}({', '.join(f'{n}: {v}' for n, v in a.args)})" for a in c.acts],
+                "values": dict(c.values.items()),
+            }
+            for c in self.changes.values()
+        ]
 
 
-REQUIRED = ("state", "half", "game_phase", "set_play", "kick_off", "goal", "goal_undone", "penalty_started",
-            "penalty_warning", "penalty_ended", "coach_message")
+REQUIRED = (
+    "state",
+    "half",
+    "game_phase",
+    "set_play",
+    "kick_off",
+    "goal",
+    "goal_undone",
+    "penalty_started",
+    "penalty_warning",
+    "penalty_ended",
+    "coach_message",
+)
 
 
 def compile_mapping(society: Society) -> Mapping:
@@ -133,9 +151,15 @@ def compile_mapping(society: Society) -> Mapping:
                     problems.append(f"gamecontroller.{cid}: unknown placeholder {', '.join(sorted(unknown))}")
             acts.append(ActTemplate(name, args))
         values = {int(k): (None if v is None else str(v)) for k, v in (entry.get("values", {}) or {}).items()}
-        changes[cid] = ChangeRule(cid, str(entry.get("packet", "")), str(entry.get("source", "")), values, tuple(acts),
-                                  str(entry["corrects"]) if entry.get("corrects") else None,
-                                  int(entry["below"]) if entry.get("below") is not None else None)
+        changes[cid] = ChangeRule(
+            cid,
+            str(entry.get("packet", "")),
+            str(entry.get("source", "")),
+            values,
+            tuple(acts),
+            str(entry["corrects"]) if entry.get("corrects") else None,
+            int(entry["below"]) if entry.get("below") is not None else None,
+        )
     for cid in REQUIRED:
         if cid not in changes:
             problems.append(f"gamecontroller: no change '{cid}'")
@@ -146,16 +170,31 @@ def compile_mapping(society: Society) -> Mapping:
             violation = what.get("violation")
             penalty = what.get("penalty")
             if violation is not None and check_value(society, "violation", str(violation), {}):
-                problems.append(f"gamecontroller.penalties.{version}.{code}: '{violation}' is not a violation of the norm library")
+                problems.append(
+                    f"gamecontroller.penalties.{version}.{code}: '{violation}' is not a violation of the norm library"
+                )
             if penalty is not None and check_value(society, "penalty", str(penalty), {}):
                 problems.append(f"gamecontroller.penalties.{version}.{code}: '{penalty}' is not a penalty")
-            table[int(code)] = PenaltyCode(int(code), str(what.get("name", code)), None if violation is None else str(violation),
-                                           None if penalty is None else str(penalty), bool(what.get("substitute", False)))
+            table[int(code)] = PenaltyCode(
+                int(code),
+                str(what.get("name", code)),
+                None if violation is None else str(violation),
+                None if penalty is None else str(penalty),
+                bool(what.get("substitute", False)),
+            )
     if problems:
         raise MappingError(problems)
     params = society.parameters
-    return Mapping(society.rule_set, actor, str(raw.get("source", "")), str(raw.get("match_time", "")), changes, penalties,
-                   params["halfDuration"].seconds, params["overtimeHalfDuration"].seconds)
+    return Mapping(
+        society.rule_set,
+        actor,
+        str(raw.get("source", "")),
+        str(raw.get("match_time", "")),
+        changes,
+        penalties,
+        params["halfDuration"].seconds,
+        params["overtimeHalfDuration"].seconds,
+    )
 
 
 @lru_cache
@@ -169,10 +208,20 @@ def coverage_rows(rule_set: str) -> dict:
         mapping = mapping_for(rule_set)
     except MappingError as exc:
         return {"actor": None, "source": "", "match_time": "", "changes": [], "problems": exc.problems}
-    return {"actor": mapping.actor, "source": mapping.source, "match_time": mapping.match_time, "changes": mapping.rows(),
-            "penalties": {version: {code: {"name": c.name, "violation": c.violation, "penalty": c.penalty, "substitute": c.substitute}
-                                    for code, c in codes.items()} for version, codes in mapping.penalties.items()},
-            "problems": []}
+    return {
+        "actor": mapping.actor,
+        "source": mapping.source,
+        "match_time": mapping.match_time,
+        "changes": mapping.rows(),
+        "penalties": {
+            version: {
+                code: {"name": c.name, "violation": c.violation, "penalty": c.penalty, "substitute": c.substitute}
+                for code, c in codes.items()
+            }
+            for version, codes in mapping.penalties.items()
+        },
+        "problems": [],
+    }
 
 
 # --- the recorded view and the step --------------------------------------------------------------------
@@ -188,7 +237,9 @@ class View:
     game_phase: int | None = None
     set_play: int | None = None
     kicking: int | None = None
-    goals: dict[str, list[int | None]] = field(default_factory=lambda: {"home": [], "away": []})  # seqs of uncorrected goals
+    goals: dict[str, list[int | None]] = field(
+        default_factory=lambda: {"home": [], "away": []}
+    )  # seqs of uncorrected goals
     score_offset: dict[str, int] = field(default_factory=lambda: {"home": 0, "away": 0})
     scores: dict[str, int] = field(default_factory=dict)  # as the GameController last said
     penalties: dict[str, list] = field(default_factory=dict)  # robot -> [code, secs, warned]
@@ -240,7 +291,9 @@ def match_time(mapping: Mapping, packet: ControlData, period: int) -> float:
     return float(sum(lengths[:period]) + run)
 
 
-def translate(mapping: Mapping, view: View, packet: ControlData, sides: dict[int, str], restarted: bool = False) -> tuple[View, list[Change]]:
+def translate(
+    mapping: Mapping, view: View, packet: ControlData, sides: dict[int, str], restarted: bool = False
+) -> tuple[View, list[Change]]:
     """The changes `packet` brings against `view`, and the view after recording them. `sides` maps the match's
     SPL team numbers to home and away; the caller has checked that both of the packet's teams are in it."""
     new = View.from_json({k: _copy(v) for k, v in view.as_json().items()})
@@ -260,7 +313,9 @@ def translate(mapping: Mapping, view: View, packet: ControlData, sides: dict[int
         emit("half", {})
     if packet.game_phase != view.game_phase:
         if view.game_phase is not None or packet.game_phase != 0:
-            emit("game_phase", {"value": rules["game_phase"].values.get(packet.game_phase, f"phase{packet.game_phase}")})
+            emit(
+                "game_phase", {"value": rules["game_phase"].values.get(packet.game_phase, f"phase{packet.game_phase}")}
+            )
         new.game_phase = packet.game_phase
     if packet.state != view.state:
         emit("state", {"value": rules["state"].values.get(packet.state, f"state{packet.state}")})
@@ -294,7 +349,12 @@ def translate(mapping: Mapping, view: View, packet: ControlData, sides: dict[int
         if team.coach_sequence is not None:
             seen = view.coach_sequence.get(side)
             if seen is not None and seen != team.coach_sequence and team.coach_message:
-                emit("coach_message", {"message": quotable(team.coach_message)[:150]}, team=side, message=team.coach_message)
+                emit(
+                    "coach_message",
+                    {"message": quotable(team.coach_message)[:150]},
+                    team=side,
+                    message=team.coach_message,
+                )
             new.coach_sequence[side] = team.coach_sequence
     return new, changes
 
@@ -306,12 +366,20 @@ def _penalties(mapping: Mapping, packet: ControlData, players, side: str, view: 
         code = mapping.penalty(packet.version, robot.penalty) if robot.penalty else None
         penalized = code is not None and not code.substitute
         before = view.penalties.get(key)
-        was = before is not None and before[0] not in (0, None) and not mapping.penalty(packet.version, before[0]).substitute
+        was = (
+            before is not None
+            and before[0] not in (0, None)
+            and not mapping.penalty(packet.version, before[0]).substitute
+        )
         if was and (not penalized or before[0] != robot.penalty):
             emit("penalty_ended", {"robot": key}, robot=key)
         secs = robot.secs_till_unpenalised
         if penalized and (not was or before[0] != robot.penalty):
-            emit("penalty_started", {"robot": key, "violation": code.violation, "penalty": code.penalty, "remaining": secs}, robot=key)
+            emit(
+                "penalty_started",
+                {"robot": key, "violation": code.violation, "penalty": code.penalty, "remaining": secs},
+                robot=key,
+            )
             new.penalties[key] = [robot.penalty, secs, secs <= below]
         elif penalized:
             warned = bool(before[2])

@@ -22,7 +22,9 @@ MONITOR_REQUEST = b"RGTr" + bytes([0])  # GC 3: "send me the true data and the s
 # kickOffTeam, secondaryState, dropInTeam, dropInTime u16, secsRemaining u16, secondaryTime u16.
 CONTROL_9 = struct.Struct("<4sHBBBBBBBBHHH")
 ROBOT_9 = struct.Struct("<BB")  # penalty, secsTillUnpenalised
-TEAM_9 = struct.Struct("<BBBBHB81s")  # teamNumber, teamColour, score, penaltyShot, singleShots, coachSequence, coachMessage
+TEAM_9 = struct.Struct(
+    "<BBBBHB81s"
+)  # teamNumber, teamColour, score, penaltyShot, singleShots, coachSequence, coachMessage
 PLAYERS_9 = 11
 TEAM_9_SIZE = TEAM_9.size + ROBOT_9.size * (1 + PLAYERS_9)  # the coach's RobotInfo, then the players'
 SIZE_9 = CONTROL_9.size + 2 * TEAM_9_SIZE
@@ -31,7 +33,9 @@ SIZE_9 = CONTROL_9.size + 2 * TEAM_9_SIZE
 # competitionType, gamePhase, state, setPlay, firstHalf, kickingTeam, secsRemaining i16, secondaryTime i16.
 VERSION_GC3 = 18  # GameController 3's control data
 CONTROL_18 = struct.Struct("<4sBBBBBBBBBBhh")
-TEAM_18 = struct.Struct("<BBBBBBHH")  # teamNumber, fieldPlayerColour, goalkeeperColour, goalkeeper, score, penaltyShot, singleShots, messageBudget
+TEAM_18 = struct.Struct(
+    "<BBBBBBHH"
+)  # teamNumber, fieldPlayerColour, goalkeeperColour, goalkeeper, score, penaltyShot, singleShots, messageBudget
 ROBOT_18 = ROBOT_9
 PLAYERS_18 = 20
 TEAM_18_SIZE = TEAM_18.size + ROBOT_18.size * PLAYERS_18
@@ -137,29 +141,86 @@ def parse_control(data: bytes) -> ControlData:
 
 
 def _control_9(data: bytes) -> ControlData:
-    (_, version, number, per_team, _game_type, state, first_half, kick_off, secondary, _drop_team, _drop_time,
-     secs, secondary_time) = CONTROL_9.unpack_from(data)
+    (
+        _,
+        version,
+        number,
+        per_team,
+        _game_type,
+        state,
+        first_half,
+        kick_off,
+        secondary,
+        _drop_team,
+        _drop_time,
+        secs,
+        secondary_time,
+    ) = CONTROL_9.unpack_from(data)
     teams = []
     for side in range(2):
         offset = CONTROL_9.size + side * TEAM_9_SIZE
         team_number, _colour, score, _shot, _single, coach_sequence, coach_message = TEAM_9.unpack_from(data, offset)
         players = _robots(data, offset + TEAM_9.size + ROBOT_9.size, PLAYERS_9)  # past the coach's RobotInfo
         teams.append(TeamInfo(team_number, score, players, coach_sequence, _text(coach_message)))
-    return ControlData("RGme", version, number, per_team, state, bool(first_half), kick_off, secondary, 0, secs,
-                       secondary_time, (teams[0], teams[1]))
+    return ControlData(
+        "RGme",
+        version,
+        number,
+        per_team,
+        state,
+        bool(first_half),
+        kick_off,
+        secondary,
+        0,
+        secs,
+        secondary_time,
+        (teams[0], teams[1]),
+    )
 
 
 def _control_18(data: bytes) -> ControlData:
-    (header, version, number, per_team, _phase, _type, game_phase, state, set_play, first_half, kicking, secs,
-     secondary_time) = CONTROL_18.unpack_from(data)
+    (
+        header,
+        version,
+        number,
+        per_team,
+        _phase,
+        _type,
+        game_phase,
+        state,
+        set_play,
+        first_half,
+        kicking,
+        secs,
+        secondary_time,
+    ) = CONTROL_18.unpack_from(data)
     teams = []
     for side in range(2):
         offset = CONTROL_18.size + side * TEAM_18_SIZE
         team_number, _fp, _gk_colour, goalkeeper, score, _shot, _single, budget = TEAM_18.unpack_from(data, offset)
-        teams.append(TeamInfo(team_number, score, _robots(data, offset + TEAM_18.size, PLAYERS_18),
-                              goalkeeper=goalkeeper, message_budget=budget))
-    return ControlData(header.decode(), version, number, per_team, state, bool(first_half), kicking, game_phase, set_play,
-                       secs, secondary_time, (teams[0], teams[1]))
+        teams.append(
+            TeamInfo(
+                team_number,
+                score,
+                _robots(data, offset + TEAM_18.size, PLAYERS_18),
+                goalkeeper=goalkeeper,
+                message_budget=budget,
+            )
+        )
+    return ControlData(
+        header.decode(),
+        version,
+        number,
+        per_team,
+        state,
+        bool(first_half),
+        kicking,
+        game_phase,
+        set_play,
+        secs,
+        secondary_time,
+        (teams[0], teams[1]),
+    )
 
 
 def parse_return(data: bytes) -> ReturnData:
@@ -189,4 +250,6 @@ def parse_status(data: bytes) -> StatusMessage:
     if any(v != v or v in (float("inf"), float("-inf")) for v in values):
         raise Malformed("value", "a pose or ball value is not a finite number")
     address = ".".join(str(b) for b in data[:4])
-    return StatusMessage(address, team, player, None if fallen == 255 else bool(fallen), x, y, theta, ball_age, ball_x, ball_y)
+    return StatusMessage(
+        address, team, player, None if fallen == 255 else bool(fallen), x, y, theta, ball_age, ball_x, ball_y
+    )

@@ -37,11 +37,21 @@ class StatusRow:
 
 def read(path: Path) -> list[StatusRow]:
     """The rows of a status-message CSV (gzip-compressed when its name ends in .gz)."""
-    opened = gzip.open(path, "rt", newline="") if path.suffix == ".gz" else path.open(newline="")
-    with opened as f:
+    with gzip.open(path, "rt", newline="") if path.suffix == ".gz" else path.open(newline="") as f:
         return [
-            StatusRow(r["playing"] in TRUE, int(r["player"]), int(r["team"]), r["fallen"] in TRUE, float(r["x"]), float(r["y"]),
-                      float(r["theta"]), float(r["ballage"]), float(r["ballx"]), float(r["bally"]), int(r["secsremaining"]))
+            StatusRow(
+                r["playing"] in TRUE,
+                int(r["player"]),
+                int(r["team"]),
+                r["fallen"] in TRUE,
+                float(r["x"]),
+                float(r["y"]),
+                float(r["theta"]),
+                float(r["ballage"]),
+                float(r["ballx"]),
+                float(r["bally"]),
+                int(r["secsremaining"]),
+            )
             for r in csv.DictReader(f)
         ]
 
@@ -61,14 +71,25 @@ def agent_key(row: StatusRow, home_team: int) -> str:
 
 def poses(rows: list[StatusRow], home_team: int, half_seconds: int = 600) -> list[PoseCreate]:
     return [
-        PoseCreate(agent=agent_key(r, home_team), t=t, x=r.x, y=r.y, theta=r.theta, fallen=r.fallen, playing=r.playing,
-                   ball_age=r.ball_age, ball_x=r.ball_x, ball_y=r.ball_y)
+        PoseCreate(
+            agent=agent_key(r, home_team),
+            t=t,
+            x=r.x,
+            y=r.y,
+            theta=r.theta,
+            fallen=r.fallen,
+            playing=r.playing,
+            ball_age=r.ball_age,
+            ball_x=r.ball_x,
+            ball_y=r.ball_y,
+        )
         for t, r in timed(rows, half_seconds)
     ]
 
 
-def import_file(session, path: Path, match, home_team: int, progress: Callable[[int, int], None] | None = None,
-                batch: int = 5000) -> int:
+def import_file(
+    session, path: Path, match, home_team: int, progress: Callable[[int, int], None] | None = None, batch: int = 5000
+) -> int:
     """Add the file's robots as agents (when missing) and its poses; answer the number of poses stored."""
     from webapp import store
     from webapp.models import AgentCreate
@@ -81,7 +102,7 @@ def import_file(session, path: Path, match, home_team: int, progress: Callable[[
     if missing:
         store.add_agents(session, match, [AgentCreate(key=k, jersey=jerseys[k]) for k in missing], loc=("csv",))
     for start in range(0, len(found), batch):
-        store.add_poses(session, match.id, found[start:start + batch], loc=("csv",))
+        store.add_poses(session, match.id, found[start : start + batch], loc=("csv",))
         session.commit()
         if progress:
             progress(min(start + batch, len(found)), len(found))

@@ -56,8 +56,13 @@ class TrackingData:
 def meta_beside(raw: Path) -> Path:
     """The meta-data file that goes with a raw-data file, by the providers' and kloppy's naming."""
     name = raw.name
-    for a, b in (("structured_data", "match_data"), ("raw_data", "meta_data"), ("_raw", "_meta"), ("positional", "meta"),
-                 ("tracking", "metadata")):
+    for a, b in (
+        ("structured_data", "match_data"),
+        ("raw_data", "meta_data"),
+        ("_raw", "_meta"),
+        ("positional", "meta"),
+        ("tracking", "metadata"),
+    ):
         if a in name:
             found = raw.with_name(name.replace(a, b))
             for candidate in (found, found.with_suffix(".json"), found.with_suffix(".xml")):
@@ -90,8 +95,16 @@ def _loader(provider: str) -> Callable:
     raise ValueError(f"provider: {provider!r} is not one of {', '.join(PROVIDERS)}")
 
 
-def read(provider: str, raw: Path, meta: Path | None, length: float, width: float, sample_rate: float | None = None,
-         limit: int | None = None, progress: Callable[[int, int], None] | None = None) -> TrackingData:
+def read(
+    provider: str,
+    raw: Path,
+    meta: Path | None,
+    length: float,
+    width: float,
+    sample_rate: float | None = None,
+    limit: int | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> TrackingData:
     """Every player's positions in its own-team frame on a `length` x `width` mm field."""
     from kloppy.domain import BallState, Orientation
 
@@ -105,14 +118,20 @@ def read(provider: str, raw: Path, meta: Path | None, length: float, width: floa
             if p.jersey_no is None or not 1 <= int(p.jersey_no) <= 99:
                 continue
             code = p.starting_position.code if p.starting_position is not None else "UNK"
-            players[p.player_id] = PlayerTrack(f"{letter}{int(p.jersey_no)}", int(p.jersey_no), p.name or "", code or "UNK")
+            players[p.player_id] = PlayerTrack(
+                f"{letter}{int(p.jersey_no)}", int(p.jersey_no), p.name or "", code or "UNK"
+            )
     away_ids = {p.player_id for p in away_team.players}
     total = len(dataset.records)
     for i, frame in enumerate(dataset.records):
         t = (frame.period.id - 1) * PERIOD_S + frame.timestamp.total_seconds()
         alive = frame.ball_state is None or frame.ball_state == BallState.ALIVE
         b = frame.ball_coordinates
-        ball = ((b.x - 0.5) * length, (0.5 - b.y) * width) if b is not None and b.x is not None and b.y is not None else (np.nan, np.nan)
+        ball = (
+            ((b.x - 0.5) * length, (0.5 - b.y) * width)
+            if b is not None and b.x is not None and b.y is not None
+            else (np.nan, np.nan)
+        )
         for player, data in frame.players_data.items():
             c = data.coordinates
             track = players.get(player.player_id)
@@ -160,14 +179,25 @@ def poses(track: PlayerTrack) -> list:
     out = []
     for i, t in enumerate(track.t):
         seen = bool(np.isfinite(rel[i, 0]))
-        out.append(PoseCreate(agent=track.key, t=t, x=track.x[i], y=track.y[i], theta=float(track.theta[i]),
-                              playing=track.alive[i], ball_age=0.0 if seen else -1.0,
-                              ball_x=float(rel[i, 0]) if seen else None, ball_y=float(rel[i, 1]) if seen else None))
+        out.append(
+            PoseCreate(
+                agent=track.key,
+                t=t,
+                x=track.x[i],
+                y=track.y[i],
+                theta=float(track.theta[i]),
+                playing=track.alive[i],
+                ball_age=0.0 if seen else -1.0,
+                ball_x=float(rel[i, 0]) if seen else None,
+                ball_y=float(rel[i, 1]) if seen else None,
+            )
+        )
     return out
 
 
-def import_recording(session, recording: TrackingData, match, progress: Callable[[int, int], None] | None = None,
-                     batch: int = 5000) -> int:
+def import_recording(
+    session, recording: TrackingData, match, progress: Callable[[int, int], None] | None = None, batch: int = 5000
+) -> int:
     """Add the recording's players as agents and their samples as poses; answer the number of poses stored."""
     from webapp import store
     from webapp.models import AgentCreate
@@ -179,16 +209,20 @@ def import_recording(session, recording: TrackingData, match, progress: Callable
         raise ValueError("two players of one team wear the same number")
     missing = [p for p in tracks if p.key not in have]
     if missing:
-        store.add_agents(session, match, [AgentCreate(key=p.key, jersey=p.jersey, name=f"{p.name} ({p.position})"[:100])
-                                          for p in missing], loc=("tracking",))
+        store.add_agents(
+            session,
+            match,
+            [AgentCreate(key=p.key, jersey=p.jersey, name=f"{p.name} ({p.position})"[:100]) for p in missing],
+            loc=("tracking",),
+        )
     total = sum(len(p.t) for p in tracks)
     done = 0
     for p in tracks:
         rows = poses(p)
         for start in range(0, len(rows), batch):
-            store.add_poses(session, match.id, rows[start:start + batch], loc=("tracking", p.key), bounded=False)
+            store.add_poses(session, match.id, rows[start : start + batch], loc=("tracking", p.key), bounded=False)
             session.commit()
-            done += len(rows[start:start + batch])
+            done += len(rows[start : start + batch])
         if progress:
             progress(done, total)
     return done

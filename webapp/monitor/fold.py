@@ -43,13 +43,22 @@ class EventView:
 class Monitor:
     """Feed events with `apply`, in match-time order; ask `state(t)`."""
 
-    def __init__(self, society: Society, contracts: Mapping[str, str], agents: Mapping[str, str], rules: MonitorRules | None = None,
-                 teams: Mapping[str, str] | None = None):
+    def __init__(
+        self,
+        society: Society,
+        contracts: Mapping[str, str],
+        agents: Mapping[str, str],
+        rules: MonitorRules | None = None,
+        teams: Mapping[str, str] | None = None,
+    ):
         self.society = society
         self.rules = rules or _rules(society)
         self.matcher = Matcher(society)
-        self.matcher.learn([p for r in self.rules.rules for p in (r.trigger, r.deadline_event, *r.aims) if p is not None]
-                           + [p for s in self.rules.scenes for lm in s.landmarks for p in lm.patterns], agents)
+        self.matcher.learn(
+            [p for r in self.rules.rules for p in (r.trigger, r.deadline_event, *r.aims) if p is not None]
+            + [p for s in self.rules.scenes for lm in s.landmarks for p in lm.patterns],
+            agents,
+        )
         self.agents = dict(agents)
         self.roles = dict(contracts)
         self.role_log = Log[dict[str, str]](self.roles)
@@ -117,16 +126,27 @@ class Monitor:
 
     def _state(self, t: float, limit: int) -> out.MatchState:
         roles = self.roles_at(t)
-        due = [self.norms.timer_instance(r.timer, r.robot, r.started_at, r.start_seq, self.roles, order=-1)
-               for r in self.game.pending(t)]
+        due = [
+            self.norms.timer_instance(r.timer, r.robot, r.started_at, r.start_seq, self.roles, order=-1)
+            for r in self.game.pending(t)
+        ]
         board, violations, ob_counts = self.norms.at(t, limit, due)
         scenes, scene_counts = self.scenes.at(t, limit)
         game = self.game
         return out.MatchState(
-            t=t, last_seq=self.seq_log.at(t) or 0, clock=game.clock_at(t), score=game.score_at(t), robots=game.robots_at(t, roles),
-            contracts=roles, penalties=[p.model(t) for p in game.penalties.last(t, limit)],
-            decisions=game.decisions.last(t, limit), requests=[r.model(t) for r in game.requests.last(t, limit)],
-            scenes=scenes, counts=out.Counts(**ob_counts, **scene_counts), obligations=board, violations=violations,
+            t=t,
+            last_seq=self.seq_log.at(t) or 0,
+            clock=game.clock_at(t),
+            score=game.score_at(t),
+            robots=game.robots_at(t, roles),
+            contracts=roles,
+            penalties=[p.model(t) for p in game.penalties.last(t, limit)],
+            decisions=game.decisions.last(t, limit),
+            requests=[r.model(t) for r in game.requests.last(t, limit)],
+            scenes=scenes,
+            counts=out.Counts(**ob_counts, **scene_counts),
+            obligations=board,
+            violations=violations,
             alerts=game.alerts_at(t),
         )
 
@@ -166,8 +186,13 @@ def long_lived() -> Iterator[None]:
             gc.enable()
 
 
-def fold(society: Society, contracts: Mapping[str, str], agents: Mapping[str, str], events: Iterable[EventView],
-         teams: Mapping[str, str] | None = None) -> Monitor:
+def fold(
+    society: Society,
+    contracts: Mapping[str, str],
+    agents: Mapping[str, str],
+    events: Iterable[EventView],
+    teams: Mapping[str, str] | None = None,
+) -> Monitor:
     """The monitor after all events, replayed in match-time order; corrected events are replaced."""
     monitor = Monitor(society, contracts, agents, teams=teams)
     with long_lived():

@@ -36,10 +36,16 @@ class PenaltyRecord:
 
     def model(self, t: float) -> out.Penalty:
         active = self.active(t)
-        return out.Penalty(robot=self.robot, penalty=self.names.at(t) or "", applied_at=self.applied_at, ends_at=self.ends_at,
-                           ended_at=self.ended_at if self.ended_at is not None and self.ended_at <= t else None,
-                           warned_at=self.warned_at if self.warned_at is not None and self.warned_at <= t else None,
-                           active=active, remaining=round(self.ends_at - t, 3) if active and self.ends_at is not None else None)
+        return out.Penalty(
+            robot=self.robot,
+            penalty=self.names.at(t) or "",
+            applied_at=self.applied_at,
+            ends_at=self.ends_at,
+            ended_at=self.ended_at if self.ended_at is not None and self.ended_at <= t else None,
+            warned_at=self.warned_at if self.warned_at is not None and self.warned_at <= t else None,
+            active=active,
+            remaining=round(self.ends_at - t, 3) if active and self.ends_at is not None else None,
+        )
 
 
 @dataclass(eq=False)
@@ -70,9 +76,15 @@ class RequestRecord:
 
     def model(self, t: float) -> out.Request:
         decided = self.decided_at is not None and self.decided_at <= t
-        return out.Request(seq=self.seq, t=self.t, by=self.by, request=self.text, decision=self.decision if decided else None,
-                           decided_at=self.decided_at if decided else None,
-                           applied_at=self.applied_at if self.applied_at is not None and self.applied_at <= t else None)
+        return out.Request(
+            seq=self.seq,
+            t=self.t,
+            by=self.by,
+            request=self.text,
+            decision=self.decision if decided else None,
+            decided_at=self.decided_at if decided else None,
+            applied_at=self.applied_at if self.applied_at is not None and self.applied_at <= t else None,
+        )
 
 
 @dataclass(frozen=True)
@@ -106,9 +118,20 @@ class GameBook:
             self._starts[timer.start].append(timer)
             self._stops[timer.stop].append(timer)
         selectors = [*rules.half_next, *rules.penalty_start, rules.penalty_warn, rules.penalty_end]
-        self._acts = ({rules.state_act, rules.goal_act, rules.decision_act, rules.request_ask, rules.request_decide, rules.request_apply,
-                       rules.set_play_act}
-                      | {s.act for s in selectors if s is not None} | set(self._starts) | set(self._stops))
+        self._acts = (
+            {
+                rules.state_act,
+                rules.goal_act,
+                rules.decision_act,
+                rules.request_ask,
+                rules.request_decide,
+                rules.request_apply,
+                rules.set_play_act,
+            }
+            | {s.act for s in selectors if s is not None}
+            | set(self._starts)
+            | set(self._stops)
+        )
         self._running: dict[tuple[str, str], TimerRecord] = {}
         self._due: list[tuple[float, int, TimerRecord]] = []  # a heap of running timers by when they fire
         self._timers = Spans[TimerRecord]()
@@ -127,7 +150,10 @@ class GameBook:
 
     def pending(self, t: float) -> list[TimerRecord]:
         """Timers due by t that no event has reached yet (a question about a time after the newest event)."""
-        return sorted((r for _, _, r in self._due if r.fire_at <= t and r.stopped_at is None), key=lambda r: (r.fire_at, r.start_seq))
+        return sorted(
+            (r for _, _, r in self._due if r.fire_at <= t and r.stopped_at is None),
+            key=lambda r: (r.fire_at, r.start_seq),
+        )
 
     def apply(self, event) -> None:
         rules, act, args = self.rules, event.act, event.args
@@ -141,8 +167,12 @@ class GameBook:
                 self._state(event.t, content.text)
         if act == rules.goal_act:
             content = _content(args)
-            if isinstance(content, lang.Atom) and content.pred == "gameSituation" and len(content.args) > 1 \
-                    and getattr(content.args[0], "text", "") == rules.goal_situation:
+            if (
+                isinstance(content, lang.Atom)
+                and content.pred == "gameSituation"
+                and len(content.args) > 1
+                and getattr(content.args[0], "text", "") == rules.goal_situation
+            ):
                 team = getattr(content.args[1], "text", "")
                 log = self.goals.setdefault(team, Log[int]())
                 log.add(event.t, len(log) + 1)
@@ -157,8 +187,17 @@ class GameBook:
         if any(s.matches(act, args) for s in rules.half_next):
             self._half(event.t)
         if act == rules.decision_act:
-            self.decisions.add(event.t, out.Decision(seq=event.seq, t=event.t, robot=args.get("robot"), violation=args.get("violation"),
-                                                     penalty=args.get("penalty"), by=event.actor))
+            self.decisions.add(
+                event.t,
+                out.Decision(
+                    seq=event.seq,
+                    t=event.t,
+                    robot=args.get("robot"),
+                    violation=args.get("violation"),
+                    penalty=args.get("penalty"),
+                    by=event.actor,
+                ),
+            )
         self._penalty(event)
         self._request(event)
         self._timer_events(event)
@@ -205,7 +244,14 @@ class GameBook:
                 ends = None
             names = Log[str]()
             names.add(event.t, str(name or (rules.timed[0][0] if rules.timed and timed else "")))
-            rec = PenaltyRecord(robot, names, event.t, ends, event.t + timed.warning if timed and timed.warning is not None else None, act)
+            rec = PenaltyRecord(
+                robot,
+                names,
+                event.t,
+                ends,
+                event.t + timed.warning if timed and timed.warning is not None else None,
+                act,
+            )
             self.penalties.add(event.t, rec)
             self._by_robot[robot].add(event.t, rec)
         elif rules.penalty_warn is not None and rules.penalty_warn.matches(act, args):
@@ -267,8 +313,13 @@ class GameBook:
     def clock_at(self, t: float) -> out.Clock:
         entry = self.clock.at(t)
         played = self._played(entry, t)
-        clock = out.Clock(half=entry.half, phase=entry.phase, running=entry.phase in self.rules.running, played=round(played, 3),
-                          remaining=round(max(0.0, self.rules.half_duration - played), 3))
+        clock = out.Clock(
+            half=entry.half,
+            phase=entry.phase,
+            running=entry.phase in self.rules.running,
+            played=round(played, 3),
+            remaining=round(max(0.0, self.rules.half_duration - played), 3),
+        )
         play = self.set_plays.at(t)
         if play is not None and t < play[2]:
             clock.set_play, clock.set_play_team, clock.set_play_remaining = play[0], play[1], round(play[2] - t, 3)
@@ -286,7 +337,10 @@ class GameBook:
         answer = {}
         for key in self.robots:
             penalty = self._active(key, t)
-            entry = out.RobotState(role=roles.get(key), state="penalized" if penalty else (phase if phase in self.rules.states else self.rules.initial))
+            entry = out.RobotState(
+                role=roles.get(key),
+                state="penalized" if penalty else (phase if phase in self.rules.states else self.rules.initial),
+            )
             if penalty is not None:
                 entry.penalty = penalty.names.at(t)
                 if penalty.ends_at is not None:
@@ -300,24 +354,46 @@ class GameBook:
         for rec in sorted(self._timers.at(t), key=lambda r: (r.started_at, r.start_seq)):
             if rec.running(t) and t >= rec.fire_at:
                 tm = rec.timer
-                alerts.append(out.Alert(kind=tm.id, robot=rec.robot, since=rec.started_at,
-                                        message=f"{rec.robot}: {tm.start} for {t - rec.started_at:.1f} s (> {tm.after:g} s): "
-                                                f"{tm.violation}, {tm.penalty} ({tm.source})"))
+                alerts.append(
+                    out.Alert(
+                        kind=tm.id,
+                        robot=rec.robot,
+                        since=rec.started_at,
+                        message=f"{rec.robot}: {tm.start} for {t - rec.started_at:.1f} s (> {tm.after:g} s): "
+                        f"{tm.violation}, {tm.penalty} ({tm.source})",
+                    )
+                )
         for key in self.robots:
             p = self._active(key, t)
-            if p is not None and p.warning_at is not None and t >= p.warning_at and (p.warned_at is None or p.warned_at > t):
+            if (
+                p is not None
+                and p.warning_at is not None
+                and t >= p.warning_at
+                and (p.warned_at is None or p.warned_at > t)
+            ):
                 timed = self.rules.timed_penalty(p.names.at(t))
-                alerts.append(out.Alert(kind="penalty-warning", robot=key, since=p.applied_at,
-                                        message=f"{key}: {p.ends_at - t:.0f} s left of {p.names.at(t)}; the GC-op announces it"
-                                                f" ({timed.source if timed else ''})"))
+                alerts.append(
+                    out.Alert(
+                        kind="penalty-warning",
+                        robot=key,
+                        since=p.applied_at,
+                        message=f"{key}: {p.ends_at - t:.0f} s left of {p.names.at(t)}; the GC-op announces it"
+                        f" ({timed.source if timed else ''})",
+                    )
+                )
         entry = self.clock.at(t)
         if entry.phase in self.rules.running and self.rules.stuck_after is not None:
             i = self.phases.index_at(t)
             since = max(self.phases.times[i], self.player_acts.at(t) or float("-inf"))
             if t - since > self.rules.stuck_after:
-                alerts.append(out.Alert(kind="game-stuck", since=since,
-                                        message=f"no player has acted for {t - since:.1f} s (> {self.rules.stuck_after:g} s): the h-ref "
-                                                "decides a penalty or a stoppage (Appendix D, GameStuck)"))
+                alerts.append(
+                    out.Alert(
+                        kind="game-stuck",
+                        since=since,
+                        message=f"no player has acted for {t - since:.1f} s (> {self.rules.stuck_after:g} s): "
+                        "the h-ref decides a penalty or a stoppage (Appendix D, GameStuck)",
+                    )
+                )
         return alerts
 
 

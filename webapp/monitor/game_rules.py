@@ -116,16 +116,29 @@ def compile_game(society: Society) -> GameRules:
     timed = []
     for name, entry in (penalties.get("timed", {}) or {}).items():
         if str(name) not in society.penalties:
-            problems.append(f"game.penalties.timed: '{name}' is not a penalty of the rule set ({', '.join(society.penalties)})")
+            problems.append(
+                f"game.penalties.timed: '{name}' is not a penalty of the rule set ({', '.join(society.penalties)})"
+            )
         duration = seconds(entry.get("duration"), f"penalties.timed.{name}.duration")
-        timed.append((str(name), TimedPenalty(duration or 0.0, seconds(entry.get("warning"), f"penalties.timed.{name}.warning", False),
-                                              seconds(entry.get("increment", 0), f"penalties.timed.{name}.increment") or 0.0,
-                                              str(entry.get("source", "")))))
+        timed.append(
+            (
+                str(name),
+                TimedPenalty(
+                    duration or 0.0,
+                    seconds(entry.get("warning"), f"penalties.timed.{name}.warning", False),
+                    seconds(entry.get("increment", 0), f"penalties.timed.{name}.increment") or 0.0,
+                    str(entry.get("source", "")),
+                ),
+            )
+        )
     requests = raw.get("requests", {}) or {}
     stuck = raw.get("stuck", {}) or {}
     plays = raw.get("set_plays", {}) or {}
-    set_plays = tuple((str(n), d) for n, v in (plays.get("durations", {}) or {}).items()
-                      if (d := seconds(v, f"set_plays.durations.{n}")) is not None)
+    set_plays = tuple(
+        (str(n), d)
+        for n, v in (plays.get("durations", {}) or {}).items()
+        if (d := seconds(v, f"set_plays.durations.{n}")) is not None
+    )
     rules = GameRules(
         state_act=act(states.get("act", "inform"), "states.act") or "inform",
         state_receivers=frozenset(map(str, states.get("receivers", []) or [])),
@@ -134,13 +147,22 @@ def compile_game(society: Society) -> GameRules:
         running=running,
         next_half_from=str(next_half["from"]) if next_half.get("from") else None,
         next_half_to=str(next_half["to"]) if next_half.get("to") else None,
-        half_next=tuple(s for i, e in enumerate([half.get("next")] if isinstance(half.get("next"), dict) else half.get("next", []) or [])
-                        if (s := selector(e, f"half.next[{i}]")) is not None),
+        half_next=tuple(
+            s
+            for i, e in enumerate(
+                [half.get("next")] if isinstance(half.get("next"), dict) else half.get("next", []) or []
+            )
+            if (s := selector(e, f"half.next[{i}]")) is not None
+        ),
         half_duration=seconds(half.get("duration", "$halfDuration"), "half.duration") or 0.0,
         goal_act=act(goal.get("act"), "goal.act"),
         goal_situation=str(goal.get("situation", "GoalScored")),
         decision_act=act((raw.get("decisions", {}) or {}).get("act"), "decisions.act"),
-        penalty_start=tuple(s for i, e in enumerate(penalties.get("start", []) or []) if (s := selector(e, f"penalties.start[{i}]")) is not None),
+        penalty_start=tuple(
+            s
+            for i, e in enumerate(penalties.get("start", []) or [])
+            if (s := selector(e, f"penalties.start[{i}]")) is not None
+        ),
         penalty_warn=selector(penalties.get("warn"), "penalties.warn"),
         penalty_end=selector(penalties.get("end"), "penalties.end"),
         timed=tuple(timed),

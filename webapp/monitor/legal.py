@@ -22,7 +22,7 @@ def acts_of_roles(rule_set: str) -> dict[str, list[str]]:
     for rid, role in society.roles.items():
         rights = {p for t in role.rights for p in _preds(t.tree)}
         out[rid] |= {a for a, spec in society.acts.items() if spec.right and spec.right in rights}
-    patterns = [p for s in compiled.scenes for l in s.landmarks for p in l.patterns]
+    patterns = [p for s in compiled.scenes for mark in s.landmarks for p in mark.patterns]
     patterns += [a for r in compiled.rules for a in r.aims] + [r.trigger for r in compiled.rules if r.trigger]
     for p in patterns:
         if isinstance(p.actor, lang.Name):
@@ -59,7 +59,9 @@ def legal_acts(rule_set: str, role: str | None, owed: list[Obligation]) -> dict:
                 for agent in m.among[arg]:
                     args = {**m.args, arg: agent}
                     shown = ", ".join(args[n] for n in society.acts[m.act].pattern if n in args)
-                    suggestions.append({"act": m.act, "obligation": ob, "args": args, "needs": [], "text": f"{m.act}({shown})"})
+                    suggestions.append(
+                        {"act": m.act, "obligation": ob, "args": args, "needs": [], "text": f"{m.act}({shown})"}
+                    )
                 continue
             suggestions.append({"act": m.act, "obligation": ob, "args": m.args, "text": m.text, "needs": needed})
     return {"role": role, "acts": [society.acts[a] for a in acts], "owed": suggestions}

@@ -33,18 +33,24 @@ class MonitorCache:
     def get(self, session: Session, match: Match) -> Monitor:
         key = (str(session.get_bind().url), match.id)
         # The initial contracts and the agents are the fold's inputs too: a change to either starts afresh.
-        fingerprint = (tuple(sorted(contracts.initial_map(session, match.id).items())),
-                       tuple(sorted(contracts.agents_of(session, match.id).items())),
-                       tuple(sorted(contracts.teams_of(session, match.id).items())))
+        fingerprint = (
+            tuple(sorted(contracts.initial_map(session, match.id).items())),
+            tuple(sorted(contracts.agents_of(session, match.id).items())),
+            tuple(sorted(contracts.teams_of(session, match.id).items())),
+        )
         with self._lock:
             entry = self._entries.get(key)
             if entry is not None and entry.fingerprint != fingerprint:
                 entry = None
             if entry is not None and entry.last_seq == match.last_seq:
                 return entry.monitor
-            new = list(session.exec(
-                select(Event).where(Event.match_id == match.id, Event.seq > (entry.last_seq if entry else 0)).order_by(Event.seq)
-            ).all())
+            new = list(
+                session.exec(
+                    select(Event)
+                    .where(Event.match_id == match.id, Event.seq > (entry.last_seq if entry else 0))
+                    .order_by(Event.seq)
+                ).all()
+            )
             needs_replay = entry is None or any(e.corrects_seq is not None or e.t < entry.last_t for e in new)
             if needs_replay:
                 entry = self._replay(session, match, fingerprint)
@@ -59,8 +65,12 @@ class MonitorCache:
     def _replay(self, session: Session, match: Match, fingerprint: tuple) -> _Entry:
         society = load_society(match.rule_set)
         events = list(session.exec(select(Event).where(Event.match_id == match.id).order_by(col(Event.seq))).all())
-        monitor = Monitor(society, contracts.initial_map(session, match.id), contracts.agents_of(session, match.id),
-                          teams=contracts.teams_of(session, match.id))
+        monitor = Monitor(
+            society,
+            contracts.initial_map(session, match.id),
+            contracts.agents_of(session, match.id),
+            teams=contracts.teams_of(session, match.id),
+        )
         with long_lived():
             for e in replay_order(_view(e) for e in events):
                 monitor.apply(e)

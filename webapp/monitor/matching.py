@@ -61,7 +61,7 @@ def compile_formula(society: Society, formula, actor=None) -> FormulaPatterns:
             arg = society.acts[p.act].conditions.get(name)
             if arg:
                 expected = {"true": True, "false": False}.get(getattr(value, "text", ""), getattr(value, "text", None))
-                out.patterns[i] = ActPattern(p.actor, p.act, p.args, p.conditions + ((arg, expected),), p.text)
+                out.patterns[i] = ActPattern(p.actor, p.act, p.args, (*p.conditions, (arg, expected)), p.text)
                 break
         else:
             out.unobservable.append(f"[{name}] = {lang.semiformal(value)}")
@@ -149,8 +149,11 @@ class Matcher:
         for node in lang.walk(term):
             if isinstance(node, WILD):
                 return True
-            if isinstance(node, lang.Name) and node.text not in bindings and (
-                    node.text in self.roles or node.text in self._members or self.is_var(node.text, variables)):
+            if (
+                isinstance(node, lang.Name)
+                and node.text not in bindings
+                and (node.text in self.roles or node.text in self._members or self.is_var(node.text, variables))
+            ):
                 return True
         return False
 
@@ -164,12 +167,23 @@ class Matcher:
             return name not in self.roles and name not in self._members
         static = self._static_var.get(name)
         if static is None:
-            static = name not in self.roles and name not in self._members and (name[:1].isupper() or name not in self.constants)
+            static = (
+                name not in self.roles
+                and name not in self._members
+                and (name[:1].isupper() or name not in self.constants)
+            )
             self._static_var[name] = static
         return static
 
-    def agent(self, term, key: str, roles: Mapping[str, str], bindings: dict, variables: frozenset[str],
-              domains: Mapping[str, frozenset[str]] | None = None) -> bool:
+    def agent(
+        self,
+        term,
+        key: str,
+        roles: Mapping[str, str],
+        bindings: dict,
+        variables: frozenset[str],
+        domains: Mapping[str, frozenset[str]] | None = None,
+    ) -> bool:
         if not isinstance(term, lang.Name):
             return True
         name = term.text
@@ -193,7 +207,9 @@ class Matcher:
         bindings[name] = value
         return True
 
-    def value(self, term, value, arg_type: str, roles: Mapping[str, str], bindings: dict, variables: frozenset[str]) -> bool:
+    def value(
+        self, term, value, arg_type: str, roles: Mapping[str, str], bindings: dict, variables: frozenset[str]
+    ) -> bool:
         if term is None or isinstance(term, WILD):
             return True
         if value is None:
@@ -204,8 +220,13 @@ class Matcher:
             return self.term(term, parsed(value), roles, bindings, variables)
         if isinstance(term, lang.Atom):
             return True  # a predicate where the act records a plain value: the value stands for it
-        return self.term(term, lang.Name(str(value)) if not isinstance(value, bool) else lang.Name(str(value).lower()),
-                         roles, bindings, variables)
+        return self.term(
+            term,
+            lang.Name(str(value)) if not isinstance(value, bool) else lang.Name(str(value).lower()),
+            roles,
+            bindings,
+            variables,
+        )
 
     def term(self, pattern, value, roles: Mapping[str, str], bindings: dict, variables: frozenset[str]) -> bool:
         pattern = lang.strip_brackets(pattern)
@@ -234,11 +255,20 @@ class Matcher:
         if isinstance(pattern, lang.Atom):
             if not isinstance(value, lang.Atom) or value.pred != pattern.pred or len(value.args) != len(pattern.args):
                 return False
-            return all(self.term(p, v, roles, bindings, variables) for p, v in zip(pattern.args, value.args))
+            return all(
+                self.term(p, v, roles, bindings, variables) for p, v in zip(pattern.args, value.args, strict=False)
+            )
         return lang.semiformal(pattern) == _value_text(value)
 
-    def match(self, pattern: ActPattern, event, roles: Mapping[str, str], bindings: Mapping[str, str],
-              variables: frozenset[str], domains: Mapping[str, frozenset[str]] | None = None) -> dict | None:
+    def match(
+        self,
+        pattern: ActPattern,
+        event,
+        roles: Mapping[str, str],
+        bindings: Mapping[str, str],
+        variables: frozenset[str],
+        domains: Mapping[str, frozenset[str]] | None = None,
+    ) -> dict | None:
         """The bindings extended by this event, or None when the event is not an instance of the pattern.
 
         A pure function of the pattern, the event's actor and arguments, the contracts and the bindings: its
@@ -271,7 +301,11 @@ class Matcher:
             self._plans.clear()
             self._shapes.clear()
             self._event = None
-        self._memo[key] = (pattern, roles, {k: forward.get(v, v) for k, v in found.items()} if found is not None else None)
+        self._memo[key] = (
+            pattern,
+            roles,
+            {k: forward.get(v, v) for k, v in found.items()} if found is not None else None,
+        )
         return found
 
     def could_match(self, pattern: ActPattern, event, roles: Mapping[str, str], variables: frozenset[str]) -> bool:
@@ -334,15 +368,24 @@ class Matcher:
             items.append((k, v))
         self._forward = forward
         self._back = {t: v for v, t in forward.items()}
-        self._abstract_key = self._shapes.setdefault(("abstract", event.actor, event.act, tuple(items)), len(self._shapes))
+        self._abstract_key = self._shapes.setdefault(
+            ("abstract", event.actor, event.act, tuple(items)), len(self._shapes)
+        )
 
-    def _match(self, pattern: ActPattern, event, roles: Mapping[str, str], bindings: Mapping[str, str],
-               variables: frozenset[str], domains: Mapping[str, frozenset[str]] | None = None) -> dict | None:
+    def _match(
+        self,
+        pattern: ActPattern,
+        event,
+        roles: Mapping[str, str],
+        bindings: Mapping[str, str],
+        variables: frozenset[str],
+        domains: Mapping[str, frozenset[str]] | None = None,
+    ) -> dict | None:
         found = dict(bindings)
         if not self.agent(pattern.actor, event.actor, roles, found, variables, domains):
             return None
         args = event.args
-        for (name, arg_type), term in zip(self._types[event.act], pattern.args):
+        for (name, arg_type), term in zip(self._types[event.act], pattern.args, strict=False):
             if term is not None and not self.value(term, args.get(name), arg_type, roles, found, variables):
                 return None
         for arg, expected in pattern.conditions:
@@ -350,7 +393,9 @@ class Matcher:
                 return None
         return found
 
-    def holders(self, term, roles: Mapping[str, str], bindings: Mapping[str, str], variables: frozenset[str]) -> list[str]:
+    def holders(
+        self, term, roles: Mapping[str, str], bindings: Mapping[str, str], variables: frozenset[str]
+    ) -> list[str]:
         """The agents that hold a norm whose holder is `term`, through the contracts in force."""
         if not isinstance(term, lang.Name):
             return []

@@ -24,6 +24,7 @@ from webapp.monitor.rules import MonitorRules, Rule
 from webapp.monitor.timeline import Log, Spans
 from webapp.society import language as lang
 
+
 @dataclass(eq=False)
 class Instance:
     """One instance of a norm, with the times of everything that happened to it."""
@@ -74,19 +75,40 @@ class Instance:
             self.texts = texts.get(key)
             if self.texts is None:
                 self.texts = texts[key] = (
-                    [lang.semiformal(lang.Done(bound_term(a.actor, self.bindings), _aim_tree(a, self.bindings))) for a in self.rule.aims],
-                    [owed_act(matcher, a, self.bindings, self.rule.variables, self.roles or {}) for a in self.rule.aims],
-                    self.trigger if self.trigger is not None else lang.semiformal(bound_term(_trigger_tree(self.rule), self.bindings)),
+                    [
+                        lang.semiformal(lang.Done(bound_term(a.actor, self.bindings), _aim_tree(a, self.bindings)))
+                        for a in self.rule.aims
+                    ],
+                    [
+                        owed_act(matcher, a, self.bindings, self.rule.variables, self.roles or {})
+                        for a in self.rule.aims
+                    ],
+                    self.trigger
+                    if self.trigger is not None
+                    else lang.semiformal(bound_term(_trigger_tree(self.rule), self.bindings)),
                 )
         aims, owed, trigger = self.texts
         status = self.status(t)
-        missing = [o for o, d in zip(owed, self.done) if d is None or d[1] > t]
+        missing = [o for o, d in zip(owed, self.done, strict=False) if d is None or d[1] > t]
         answer = out.Obligation(
-            sentence=sentence(self.holders, self.rule.kind, missing if status == "active" else owed, self.deadline, status),
-            id=self.id, norm=self.rule.id, kind=self.rule.kind, text=self.rule.text, source=self.rule.source,
-            bindings=self.bindings, holders=self.holders, trigger_seq=self.trigger_seq, trigger=trigger,
-            created_at=self.created_at, deadline=self.deadline, deadline_text=self.rule.deadline_text, status=status,
-            aims=aims, missing=missing,
+            sentence=sentence(
+                self.holders, self.rule.kind, missing if status == "active" else owed, self.deadline, status
+            ),
+            id=self.id,
+            norm=self.rule.id,
+            kind=self.rule.kind,
+            text=self.rule.text,
+            source=self.rule.source,
+            bindings=self.bindings,
+            holders=self.holders,
+            trigger_seq=self.trigger_seq,
+            trigger=trigger,
+            created_at=self.created_at,
+            deadline=self.deadline,
+            deadline_text=self.rule.deadline_text,
+            status=status,
+            aims=aims,
+            missing=missing,
             closing_seq=self.closing_seq if status == "fulfilled" else None,
             fulfilled_at=self.fulfilled_at if status == "fulfilled" else None,
             violated_at=self.violation_time() if status == "violated" else None,
@@ -109,14 +131,19 @@ def bound_term(term, bindings: Mapping[str, str]):
     return lang.substitute(term, dict(bindings)) if term is not None else None
 
 
-def owed_act(matcher: Matcher, pattern: ActPattern, bindings: Mapping[str, str], variables: frozenset[str],
-             roles: Mapping[str, str]) -> out.OwedAct:
+def owed_act(
+    matcher: Matcher,
+    pattern: ActPattern,
+    bindings: Mapping[str, str],
+    variables: frozenset[str],
+    roles: Mapping[str, str],
+) -> out.OwedAct:
     """The act a pattern asks for with what the bindings fix: agents and values, never a placeholder. Where it
     names a role (request(h-ref, a-ref, ...)), the agents who enact that role are the choices."""
     args: dict[str, str] = {}
     among: dict[str, list[str]] = {}
     shown = []
-    for (name, _type), term in zip(matcher.types(pattern.act), pattern.args):
+    for (name, _type), term in zip(matcher.types(pattern.act), pattern.args, strict=False):
         if term is None or isinstance(term, WILD):
             continue
         filled = bound_term(term, bindings)
@@ -132,8 +159,14 @@ def owed_act(matcher: Matcher, pattern: ActPattern, bindings: Mapping[str, str],
     if spec is not None and spec.words:
         fill = {a.name: args.get(a.name) or " or ".join(among.get(a.name, [])) or "" for a in spec.args}
         words = " ".join(spec.words.format_map(_Blank(fill)).split())
-    return out.OwedAct(act=pattern.act, actor=actor_text, args=args, among=among, text=f"{pattern.act}({', '.join(shown)})",
-                       words=words or f"{pattern.act}({', '.join(shown)})")
+    return out.OwedAct(
+        act=pattern.act,
+        actor=actor_text,
+        args=args,
+        among=among,
+        text=f"{pattern.act}({', '.join(shown)})",
+        words=words or f"{pattern.act}({', '.join(shown)})",
+    )
 
 
 class _Blank(dict):
@@ -218,10 +251,17 @@ class NormBook:
 
     def _fits(self, event, roles: Mapping[str, str]) -> frozenset[int]:
         """The aims and deadline events of this act that the event could be an instance of, by identity."""
+
         def compute():
-            patterns = {id(a): (a, r) for r in self._rules_by_aim.get(event.act, ()) for a in r.aims if a.act == event.act}
-            patterns |= {id(r.deadline_event): (r.deadline_event, r) for r in self._rules_by_deadline.get(event.act, ())}
-            return frozenset(k for k, (p, r) in patterns.items() if self.matcher.could_match(p, event, roles, r.variables))
+            patterns = {
+                id(a): (a, r) for r in self._rules_by_aim.get(event.act, ()) for a in r.aims if a.act == event.act
+            }
+            patterns |= {
+                id(r.deadline_event): (r.deadline_event, r) for r in self._rules_by_deadline.get(event.act, ())
+            }
+            return frozenset(
+                k for k, (p, r) in patterns.items() if self.matcher.could_match(p, event, roles, r.variables)
+            )
 
         return self.matcher.planned(event, roles, "norms", compute)
 
@@ -235,8 +275,13 @@ class NormBook:
                 continue
             progressed = False
             for i, aim in enumerate(inst.rule.aims):
-                if inst.done[i] is None and aim.act == event.act and (id(aim) in fits or id(aim) not in self._planned_aims) and \
-                        self.matcher.match(aim, event, roles, inst.bindings, inst.rule.variables, inst.rule.domains) is not None:
+                if (
+                    inst.done[i] is None
+                    and aim.act == event.act
+                    and (id(aim) in fits or id(aim) not in self._planned_aims)
+                    and self.matcher.match(aim, event, roles, inst.bindings, inst.rule.variables, inst.rule.domains)
+                    is not None
+                ):
                     inst.done[i] = (event.seq, event.t)
                     inst.changed()
                     progressed = True
@@ -249,7 +294,7 @@ class NormBook:
                     inst.fulfilled_at, inst.closing_seq = event.t, event.seq
                     self._fulfilled.add(event.t, inst)
                 self._retire(inst, event.t)
-            elif not any(d is None and a.act == event.act for a, d in zip(inst.rule.aims, inst.done)):
+            elif not any(d is None and a.act == event.act for a, d in zip(inst.rule.aims, inst.done, strict=False)):
                 del waiting[key]
 
     def _deadline_events(self, event, roles: Mapping[str, str]) -> None:
@@ -257,7 +302,10 @@ class NormBook:
         for inst in list(self._watching[event.act].values()):
             if inst.trigger_seq == event.seq or id(inst.rule.deadline_event) not in fits:
                 continue
-            if self.matcher.match(inst.rule.deadline_event, event, roles, inst.bindings, inst.rule.variables) is not None:
+            if (
+                self.matcher.match(inst.rule.deadline_event, event, roles, inst.bindings, inst.rule.variables)
+                is not None
+            ):
                 # the act the aim had to come before: the aim is impossible now, the instance is violated once
                 inst.violated_at, inst.violated_by = event.t, event.seq
                 inst.changed()
@@ -270,8 +318,14 @@ class NormBook:
             for rule in self._triggers[event.act]:
                 bindings = self.matcher.match(rule.trigger, event, roles, {}, rule.variables, rule.domains)
                 if bindings is not None:
-                    found.append((rule, bindings, (rule.id, tuple(sorted(bindings.items()))),
-                                  self.matcher.holders(rule.holder, roles, bindings, rule.variables)))
+                    found.append(
+                        (
+                            rule,
+                            bindings,
+                            (rule.id, tuple(sorted(bindings.items()))),
+                            self.matcher.holders(rule.holder, roles, bindings, rule.variables),
+                        )
+                    )
             return found
 
         for rule, bindings, key, holders in self.matcher.planned(event, roles, "triggers", compute):
@@ -279,7 +333,9 @@ class NormBook:
             if current is not None and current.status(event.t) == "active":
                 continue  # one instance per trigger and bindings while it is active
             deadline = event.t + rule.deadline_seconds if rule.deadline_seconds is not None else None
-            inst = self._new(f"{rule.id}@{event.seq}", rule, bindings, list(holders), event.seq, None, event.t, deadline)
+            inst = self._new(
+                f"{rule.id}@{event.seq}", rule, bindings, list(holders), event.seq, None, event.t, deadline
+            )
             self._register(inst, key)
 
     def _prohibit(self, event, roles: Mapping[str, str]) -> None:
@@ -293,8 +349,16 @@ class NormBook:
                 holders = self.matcher.holders(rule.holder, roles, bindings, rule.variables)
                 if holders and event.actor not in holders:
                     continue
-                inst = self._new(f"{rule.id}@{event.seq}" + (f".{i + 1}" if i else ""), rule, bindings, [event.actor], event.seq,
-                                 event_text(event), event.t, None)
+                inst = self._new(
+                    f"{rule.id}@{event.seq}" + (f".{i + 1}" if i else ""),
+                    rule,
+                    bindings,
+                    [event.actor],
+                    event.seq,
+                    event_text(event),
+                    event.t,
+                    None,
+                )
                 inst.done = [(event.seq, event.t)]
                 inst.violated_at, inst.violated_by, inst.closing_seq = event.t, event.seq, event.seq
                 self._violated_by_event.add(event.t, inst)
@@ -310,14 +374,43 @@ class NormBook:
             if not rule.escalates(n):
                 continue
             robot = str(event.args.get("robot", ""))
-            aim = ActPattern(lang.Name("h-ref"), rule.act, (lang.Name(robot), lang.Name(rule.violation), lang.Name(rule.escalated)), (),
-                             f"DONE(h-ref, {rule.act}({robot}, {rule.violation}, {rule.escalated}))")
-            text = (f"IF DONE(h-ref, {rule.act}(B, {rule.violation}, P)) AND count({rule.violation}, team(B)"
-                    f"{', half' if rule.per_half else ''}) = {n} THEN OBLIGED(h-ref, {rule.act}(B, {rule.violation}, {rule.escalated}))")
-            norm = Rule(rule.id, "obligation", text, rule.source, lang.Name("h-ref"), None, (aim,), None, None, "", frozenset(), ())
-            inst = self._new(f"{rule.id}@{event.seq}", norm, {"B": robot, "count": str(n)}, [event.actor], event.seq,
-                             f"{event_text(event)}: the {_ordinal(n)} {rule.violation} of {team}" + (f" in half {half}" if rule.per_half else ""),
-                             event.t, None)
+            aim = ActPattern(
+                lang.Name("h-ref"),
+                rule.act,
+                (lang.Name(robot), lang.Name(rule.violation), lang.Name(rule.escalated)),
+                (),
+                f"DONE(h-ref, {rule.act}({robot}, {rule.violation}, {rule.escalated}))",
+            )
+            text = (
+                f"IF DONE(h-ref, {rule.act}(B, {rule.violation}, P)) AND count({rule.violation}, team(B)"
+                f"{', half' if rule.per_half else ''}) = {n} THEN OBLIGED(h-ref, {rule.act}(B, "
+                f"{rule.violation}, {rule.escalated}))"
+            )
+            norm = Rule(
+                rule.id,
+                "obligation",
+                text,
+                rule.source,
+                lang.Name("h-ref"),
+                None,
+                (aim,),
+                None,
+                None,
+                "",
+                frozenset(),
+                (),
+            )
+            inst = self._new(
+                f"{rule.id}@{event.seq}",
+                norm,
+                {"B": robot, "count": str(n)},
+                [event.actor],
+                event.seq,
+                f"{event_text(event)}: the {_ordinal(n)} {rule.violation} of {team}"
+                + (f" in half {half}" if rule.per_half else ""),
+                event.t,
+                None,
+            )
             inst.done = [(event.seq, event.t) if event.args.get("penalty") == rule.escalated else None]
             if inst.done[0] is not None:
                 inst.fulfilled_at, inst.closing_seq = event.t, event.seq
@@ -332,24 +425,74 @@ class NormBook:
         inst = self.timer_instance(timer, robot, started_at, start_seq, roles)
         self._register(inst, (inst.rule.id, robot, start_seq))
 
-    def timer_instance(self, timer, robot: str, started_at: float, start_seq: int, roles: Mapping[str, str],
-                       order: int | None = None) -> Instance:
+    def timer_instance(
+        self, timer, robot: str, started_at: float, start_seq: int, roles: Mapping[str, str], order: int | None = None
+    ) -> Instance:
         fire_at = started_at + timer.after
-        aim = ActPattern(lang.Name("h-ref"), "decide-penalty", (lang.Name(robot), lang.Name(timer.violation), None), (),
-                         f"DONE(h-ref, decide-penalty({robot}, {timer.violation}, {timer.penalty}))")
-        text = (f"IF NOT DONE({robot}, {timer.stop}) BEFORE ${timer.after_param} "
-                f"THEN OBLIGED(h-ref, decide-penalty({robot}, {timer.violation}, {timer.penalty}))")
-        rule = Rule(f"timer:{timer.id}", "obligation", text, timer.source, lang.Name("h-ref"), None, (aim,), None, None, "",
-                    frozenset(), ())
+        aim = ActPattern(
+            lang.Name("h-ref"),
+            "decide-penalty",
+            (lang.Name(robot), lang.Name(timer.violation), None),
+            (),
+            f"DONE(h-ref, decide-penalty({robot}, {timer.violation}, {timer.penalty}))",
+        )
+        text = (
+            f"IF NOT DONE({robot}, {timer.stop}) BEFORE ${timer.after_param} "
+            f"THEN OBLIGED(h-ref, decide-penalty({robot}, {timer.violation}, {timer.penalty}))"
+        )
+        rule = Rule(
+            f"timer:{timer.id}",
+            "obligation",
+            text,
+            timer.source,
+            lang.Name("h-ref"),
+            None,
+            (aim,),
+            None,
+            None,
+            "",
+            frozenset(),
+            (),
+        )
         holders = self.matcher.holders(lang.Name("h-ref"), roles, {}, frozenset())
-        return self._new(f"timer:{timer.id}:{robot}@{start_seq}", rule, {"robot": robot}, holders, start_seq,
-                         f"{robot}: {timer.start} at {started_at:g}, no {timer.stop} by {fire_at:g}", fire_at, None,
-                         register=order is None)
+        return self._new(
+            f"timer:{timer.id}:{robot}@{start_seq}",
+            rule,
+            {"robot": robot},
+            holders,
+            start_seq,
+            f"{robot}: {timer.start} at {started_at:g}, no {timer.stop} by {fire_at:g}",
+            fire_at,
+            None,
+            register=order is None,
+        )
 
-    def _new(self, ident: str, rule: Rule, bindings: dict, holders: list[str], trigger_seq: int | None, trigger: str | None,
-             created_at: float, deadline: float | None, register: bool = True) -> Instance:
-        inst = Instance(ident, len(self.instances) if register else -1, rule, dict(bindings), holders, trigger_seq, trigger,
-                        created_at, deadline, None, [None] * len(rule.aims), roles=self._roles)
+    def _new(
+        self,
+        ident: str,
+        rule: Rule,
+        bindings: dict,
+        holders: list[str],
+        trigger_seq: int | None,
+        trigger: str | None,
+        created_at: float,
+        deadline: float | None,
+        register: bool = True,
+    ) -> Instance:
+        inst = Instance(
+            ident,
+            len(self.instances) if register else -1,
+            rule,
+            dict(bindings),
+            holders,
+            trigger_seq,
+            trigger,
+            created_at,
+            deadline,
+            None,
+            [None] * len(rule.aims),
+            roles=self._roles,
+        )
         if register:
             self.instances.append(inst)
             self._created.append(created_at)
@@ -377,24 +520,40 @@ class NormBook:
 
     # ------------------------------------------------------------------------------------------ questions
 
-    def at(self, t: float, limit: int, due_timers: list[Instance]) -> tuple[out.Obligations, list[out.Obligation], dict[str, int]]:
+    def at(
+        self, t: float, limit: int, due_timers: list[Instance]
+    ) -> tuple[out.Obligations, list[out.Obligation], dict[str, int]]:
         """The obligations at t: every active one, the newest `limit` fulfilled and violated, and whole counts.
         `due_timers` are the robot conditions past their bound at t that no event has reached yet."""
-        pending = [i for _, _, i in self._deadlines if i.deadline < t and i.fulfilled_at is None and i.violated_at is None]
+        pending = [
+            i for _, _, i in self._deadlines if i.deadline < t and i.fulfilled_at is None and i.violated_at is None
+        ]
         active = [i for i in self._active.at(t) if i.created_at <= t and i.status(t) == "active"]
-        active = sorted(active + due_timers, key=lambda i: (i.created_at, i.order if i.order >= 0 else len(self.instances)))
-        violated = sorted(self._violated_timed.last(math.nextafter(t, -math.inf), limit) + self._violated_by_event.last(t, limit) + pending,
-                          key=lambda i: (i.violation_time(), i.order))[-limit:]
+        active = sorted(
+            active + due_timers, key=lambda i: (i.created_at, i.order if i.order >= 0 else len(self.instances))
+        )
+        violated = sorted(
+            self._violated_timed.last(math.nextafter(t, -math.inf), limit)
+            + self._violated_by_event.last(t, limit)
+            + pending,
+            key=lambda i: (i.violation_time(), i.order),
+        )[-limit:]
         fulfilled = self._fulfilled.last(t, limit)
         n_created = bisect.bisect_right(self._created, t) + len(due_timers)
         n_fulfilled = self._fulfilled.count(t)
         n_violated = bisect.bisect_left(self._violated_timed.times, t) + self._violated_by_event.count(t) + len(pending)
-        counts = {"obligations_active": n_created - n_fulfilled - n_violated, "obligations_violated": n_violated,
-                  "obligations_fulfilled": n_fulfilled}
+        counts = {
+            "obligations_active": n_created - n_fulfilled - n_violated,
+            "obligations_violated": n_violated,
+            "obligations_fulfilled": n_fulfilled,
+        }
         texts = self._texts
         violations = [i.model(t, self.matcher, texts) for i in violated]
-        board = out.Obligations(active=[i.model(t, self.matcher, texts) for i in active], violated=violations,
-                                fulfilled=[i.model(t, self.matcher, texts) for i in fulfilled])
+        board = out.Obligations(
+            active=[i.model(t, self.matcher, texts) for i in active],
+            violated=violations,
+            fulfilled=[i.model(t, self.matcher, texts) for i in fulfilled],
+        )
         return board, violations, counts
 
 
@@ -404,7 +563,11 @@ def _ordinal(n: int) -> str:
 
 def _trigger_tree(rule: Rule):
     p = rule.trigger
-    return lang.Done(p.actor, lang.Atom(p.act, tuple(a for a in p.args if a is not None))) if p is not None else lang.Name("")
+    return (
+        lang.Done(p.actor, lang.Atom(p.act, tuple(a for a in p.args if a is not None)))
+        if p is not None
+        else lang.Name("")
+    )
 
 
 def _aim_tree(pattern: ActPattern, bindings: Mapping[str, str]):

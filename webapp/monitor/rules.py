@@ -88,15 +88,41 @@ def compile_counts(society: Society) -> tuple[list[CountRule], list[dict]]:
             continue
         ident = f"{v.key}.count"
         if "every" not in raw:
-            coverage.append({"id": ident, "text": str(raw.get("text", "")), "source": "Appendix D", "monitored": False,
-                             "why": "the count does not say what it changes"})
+            coverage.append(
+                {
+                    "id": ident,
+                    "text": str(raw.get("text", "")),
+                    "source": "Appendix D",
+                    "monitored": False,
+                    "why": "the count does not say what it changes",
+                }
+            )
             continue
         free = raw.get("free")
         free = society.parameters[str(free).lstrip("$")].value if isinstance(free, str) else free
-        rules.append(CountRule(ident, v.id, str(raw.get("act", "decide-penalty")), int(free), int(raw["every"]),
-                               int(raw["up_to"]) if raw.get("up_to") is not None else None, str(raw.get("per", "")) == "half",
-                               str(raw["escalated"]), str(raw.get("text", "")), f"Appendix D, {v.id}"))
-        coverage.append({"id": ident, "text": str(raw.get("text", "")), "source": f"Appendix D, {v.id}", "monitored": True, "why": ""})
+        rules.append(
+            CountRule(
+                ident,
+                v.id,
+                str(raw.get("act", "decide-penalty")),
+                int(free),
+                int(raw["every"]),
+                int(raw["up_to"]) if raw.get("up_to") is not None else None,
+                str(raw.get("per", "")) == "half",
+                str(raw["escalated"]),
+                str(raw.get("text", "")),
+                f"Appendix D, {v.id}",
+            )
+        )
+        coverage.append(
+            {
+                "id": ident,
+                "text": str(raw.get("text", "")),
+                "source": f"Appendix D, {v.id}",
+                "monitored": True,
+                "why": "",
+            }
+        )
     return rules, coverage
 
 
@@ -154,8 +180,16 @@ def compile_norm(society: Society, rid: str, text: Text, source: str) -> tuple[l
         qvars = frozenset(q[1] for q in quantifiers)
         why = None
         if deontic.kind == "P":
-            permissions.append({"id": ident, "text": text.text, "source": source, "holder": lang.semiformal(deontic.holder),
-                                "form": lang.semiformal(deontic.form), "conditional": bool(conditions)})
+            permissions.append(
+                {
+                    "id": ident,
+                    "text": text.text,
+                    "source": source,
+                    "holder": lang.semiformal(deontic.holder),
+                    "form": lang.semiformal(deontic.form),
+                    "conditional": bool(conditions),
+                }
+            )
             why = "a permission: shown, never violated"
         elif len(conditions) > 1:
             why = "nested conditions"
@@ -169,7 +203,9 @@ def compile_norm(society: Society, rid: str, text: Text, source: str) -> tuple[l
             else:
                 trigger = cond.patterns[0]
         if why is None and (aims.unobservable or not aims.patterns):
-            why = f"what it asks is not a recorded act ({', '.join(aims.unobservable) or lang.semiformal(deontic.form)})"
+            why = (
+                f"what it asks is not a recorded act ({', '.join(aims.unobservable) or lang.semiformal(deontic.form)})"
+            )
         if why is None and deontic.kind == "O" and trigger is None:
             why = "a standing obligation with no act to trigger it (the monitor checks its triggered forms)"
         if why is None and deontic.kind == "F" and trigger is not None:
@@ -190,10 +226,28 @@ def compile_norm(society: Society, rid: str, text: Text, source: str) -> tuple[l
             continue
         variables = qvars | frozenset(v for v in _variables_in(text.tree) if v[:1].isupper())
         aim_vars = tuple(sorted(set().union(*(pattern_names(a) for a in aims.patterns))))
-        domains = {q[1]: frozenset(society.roles_of(q[2].text) or ()) for q in quantifiers
-                   if isinstance(q[2], lang.Name) and society.roles_of(q[2].text)}
-        rules.append(Rule(ident, "obligation" if deontic.kind == "O" else "prohibition", text.text, source, deontic.holder,
-                          trigger, tuple(aims.patterns), deadline_seconds, deadline_event, deadline_text, variables, aim_vars, domains))
+        domains = {
+            q[1]: frozenset(society.roles_of(q[2].text) or ())
+            for q in quantifiers
+            if isinstance(q[2], lang.Name) and society.roles_of(q[2].text)
+        }
+        rules.append(
+            Rule(
+                ident,
+                "obligation" if deontic.kind == "O" else "prohibition",
+                text.text,
+                source,
+                deontic.holder,
+                trigger,
+                tuple(aims.patterns),
+                deadline_seconds,
+                deadline_event,
+                deadline_text,
+                variables,
+                aim_vars,
+                domains,
+            )
+        )
     return rules, coverage, permissions
 
 
@@ -240,20 +294,45 @@ def compile_scenes(society: Society) -> tuple[list[SceneRule], list[dict]]:
         if scene.pattern is None:
             continue
         variables = frozenset(_scene_variables(scene.bindings))
-        domains = {v: frozenset(society.roles_of(d) or ()) for v, d in _DOMAIN.findall(scene.bindings) if society.roles_of(d)}
+        domains = {
+            v: frozenset(society.roles_of(d) or ()) for v, d in _DOMAIN.findall(scene.bindings) if society.roles_of(d)
+        }
         landmarks = []
-        for l in scene.landmarks:
-            compiled = compile_formula(society, l.text.tree)
-            landmarks.append(LandmarkRule(l.id, l.label, tuple(compiled.patterns), tuple(compiled.unobservable), l.always))
+        for mark in scene.landmarks:
+            compiled = compile_formula(society, mark.text.tree)
+            landmarks.append(
+                LandmarkRule(mark.id, mark.label, tuple(compiled.patterns), tuple(compiled.unobservable), mark.always)
+            )
             if compiled.unobservable:
-                coverage.append({"id": f"{scene.id}.{l.id}", "text": l.text.text, "source": f"Table {scene.table}",
-                                 "monitored": bool(compiled.patterns) or l.always,
-                                 "why": ("always holds" if l.always else
-                                         f"not recorded: {', '.join(compiled.unobservable)}" + ("" if compiled.patterns else "; taken as reached"))})
-        assumed = frozenset(l.id for l in landmarks if not l.patterns)
+                coverage.append(
+                    {
+                        "id": f"{scene.id}.{mark.id}",
+                        "text": mark.text.text,
+                        "source": f"Table {scene.table}",
+                        "monitored": bool(compiled.patterns) or mark.always,
+                        "why": (
+                            "always holds"
+                            if mark.always
+                            else f"not recorded: {', '.join(compiled.unobservable)}"
+                            + ("" if compiled.patterns else "; taken as reached")
+                        ),
+                    }
+                )
+        assumed = frozenset(mark.id for mark in landmarks if not mark.patterns)
         starts = _first_observable(scene.pattern.tree, assumed)
-        out.append(SceneRule(scene.id, scene.pattern.tree, tuple(landmarks), variables, frozenset(starts),
-                             tuple(connections.get(scene.id, [])), domains, assumed, _ancestors(scene.pattern.tree)))
+        out.append(
+            SceneRule(
+                scene.id,
+                scene.pattern.tree,
+                tuple(landmarks),
+                variables,
+                frozenset(starts),
+                tuple(connections.get(scene.id, [])),
+                domains,
+                assumed,
+                _ancestors(scene.pattern.tree),
+            )
+        )
     return out, coverage
 
 
@@ -268,8 +347,15 @@ def compile_society(society: Society) -> MonitorRules:
     for rid, text, source in _norm_sources(society):
         key = lang.semiformal(text.tree)
         if key in seen:
-            out.coverage.append({"id": rid, "text": text.text, "source": source, "monitored": False,
-                                 "why": f"the same norm as {seen[key]}"})
+            out.coverage.append(
+                {
+                    "id": rid,
+                    "text": text.text,
+                    "source": source,
+                    "monitored": False,
+                    "why": f"the same norm as {seen[key]}",
+                }
+            )
             continue
         seen[key] = rid
         rules, coverage, permissions = compile_norm(society, rid, text, source)

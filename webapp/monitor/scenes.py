@@ -58,17 +58,32 @@ class SceneInstance:
             if not reached and all(c is None or c > t for c in s.conjuncts):
                 marks.append(_pending(lm))  # nothing of it done by t: the same answer for every instance
                 continue
-            marks.append(out.Landmark(
-                id=lm.id, label=lm.label, status=("out of order" if s.out_of_order else "reached") if reached else "pending",
-                reached_at=s.reached_at if reached else None,
-                conjuncts=[out.Conjunct(text=p.text, done_at=c if c is not None and c <= t else None) for p, c in zip(lm.patterns, s.conjuncts)],
-                unobservable=list(lm.unobservable)))
+            marks.append(
+                out.Landmark(
+                    id=lm.id,
+                    label=lm.label,
+                    status=("out of order" if s.out_of_order else "reached") if reached else "pending",
+                    reached_at=s.reached_at if reached else None,
+                    conjuncts=[
+                        out.Conjunct(text=p.text, done_at=c if c is not None and c <= t else None)
+                        for p, c in zip(lm.patterns, s.conjuncts, strict=False)
+                    ],
+                    unobservable=list(lm.unobservable),
+                )
+            )
         complete = self.completed_at is not None and self.completed_at <= t
         superseded = self.superseded_at is not None and self.superseded_at <= t
-        answer = out.Scene(id=self.id, scene=self.scene.id, bindings=self.bindings.at(t) or {}, started_at=self.started_at,
-                           status="complete" if complete else "incomplete" if superseded else "in progress",
-                           completed_at=self.completed_at if complete else None,
-                           out_of_order=any(m.status == "out of order" for m in marks), follows=self.follows, landmarks=marks)
+        answer = out.Scene(
+            id=self.id,
+            scene=self.scene.id,
+            bindings=self.bindings.at(t) or {},
+            started_at=self.started_at,
+            status="complete" if complete else "incomplete" if superseded else "in progress",
+            completed_at=self.completed_at if complete else None,
+            out_of_order=any(m.status == "out of order" for m in marks),
+            follows=self.follows,
+            landmarks=marks,
+        )
         if complete or superseded:
             self.settled = answer
         return answer
@@ -80,8 +95,17 @@ _PENDING: dict[int, tuple[LandmarkRule, out.Landmark]] = {}
 def _pending(lm: LandmarkRule) -> out.Landmark:
     known = _PENDING.get(id(lm))
     if known is None or known[0] is not lm:
-        known = _PENDING[id(lm)] = (lm, out.Landmark(id=lm.id, label=lm.label, status="pending", reached_at=None, unobservable=list(lm.unobservable),
-                                                     conjuncts=[out.Conjunct(text=p.text, done_at=None) for p in lm.patterns]))
+        known = _PENDING[id(lm)] = (
+            lm,
+            out.Landmark(
+                id=lm.id,
+                label=lm.label,
+                status="pending",
+                reached_at=None,
+                unobservable=list(lm.unobservable),
+                conjuncts=[out.Conjunct(text=p.text, done_at=None) for p in lm.patterns],
+            ),
+        )
     return known[1]
 
 
@@ -130,7 +154,11 @@ class SceneBook:
             found = []
             for entries in by_scene.values():
                 scene = entries[0][0]
-                fits = [e for e in entries if self.matcher.could_match(scene.landmarks[e[1]].patterns[e[2]], event, roles, scene.variables)]
+                fits = [
+                    e
+                    for e in entries
+                    if self.matcher.could_match(scene.landmarks[e[1]].patterns[e[2]], event, roles, scene.variables)
+                ]
                 if fits:
                     found.append((scene, fits))
             return found
@@ -170,9 +198,14 @@ class SceneBook:
                 continue
             bound = Log[dict[str, str]]()
             bound.add(event.t, bindings)
-            inst = SceneInstance(len(self.instances) + 1, scene, event.t,
-                                 {m.id: LandmarkState(conjuncts=[None] * len(m.patterns)) for m in scene.landmarks}, bound,
-                                 self._keys(bindings))
+            inst = SceneInstance(
+                len(self.instances) + 1,
+                scene,
+                event.t,
+                {m.id: LandmarkState(conjuncts=[None] * len(m.patterns)) for m in scene.landmarks},
+                bound,
+                self._keys(bindings),
+            )
             inst.follows = self._followed(scene, inst.keys)
             for m in scene.landmarks:
                 if m.always or m.id in scene.assumed:
@@ -186,7 +219,7 @@ class SceneBook:
                     self._in_progress.close(old.id, event.t)
                 else:
                     still_open.append(old)
-            self._open[scene.id] = still_open + [inst]
+            self._open[scene.id] = [*still_open, inst]
             self.instances.append(inst)
             self._started.append(event.t)
             self._in_progress.open(inst.id, event.t, inst)
@@ -209,7 +242,9 @@ class SceneBook:
                 if value in self.agents:
                     found.add(value)
                 elif "(" in value:
-                    found |= {n.text for n in lang.walk(parsed(value)) if isinstance(n, lang.Name) and n.text in self.agents}
+                    found |= {
+                        n.text for n in lang.walk(parsed(value)) if isinstance(n, lang.Name) and n.text in self.agents
+                    }
         return found
 
     def _keys(self, bindings: Mapping[str, str]) -> frozenset[str]:
@@ -243,12 +278,20 @@ class SceneBook:
 
     def at(self, t: float, limit: int) -> tuple[list[out.Scene], dict[str, int]]:
         """The scenes at t: every one in progress, the newest `limit` complete and incomplete; whole counts."""
-        in_progress = [i for i in self._in_progress.at(t) if i.started_at <= t and
-                       (i.completed_at is None or i.completed_at > t) and (i.superseded_at is None or i.superseded_at > t)]
+        in_progress = [
+            i
+            for i in self._in_progress.at(t)
+            if i.started_at <= t
+            and (i.completed_at is None or i.completed_at > t)
+            and (i.superseded_at is None or i.superseded_at > t)
+        ]
         picked = sorted(in_progress, key=lambda i: i.id)[-limit:]
         picked += self._superseded.last(t, limit) + self._completed.last(t, limit)
         n_complete, n_incomplete = self._completed.count(t), self._superseded.count(t)
         n_started = bisect.bisect_right(self._started, t)
-        counts = {"scenes_in_progress": n_started - n_complete - n_incomplete, "scenes_incomplete": n_incomplete,
-                  "scenes_complete": n_complete}
+        counts = {
+            "scenes_in_progress": n_started - n_complete - n_incomplete,
+            "scenes_incomplete": n_incomplete,
+            "scenes_complete": n_complete,
+        }
         return [i.model(t) for i in sorted(picked, key=lambda i: i.id)], counts

@@ -11,11 +11,15 @@ from pydantic import BaseModel, Field
 
 class Clock(BaseModel):
     half: int = Field(description="1, 2, ... (overtime and shoot-out continue the count)")
-    phase: str = Field(description="the game state the GC-op announced last: initial, ready, set, playing, finished, ...")
+    phase: str = Field(
+        description="the game state the GC-op announced last: initial, ready, set, playing, finished, ..."
+    )
     running: bool = Field(description="whether the half's clock runs in this state")
     played: float = Field(description="seconds of the half played")
     remaining: float = Field(description="seconds of the half left")
-    set_play: str | None = Field(None, description="the set play under way at t (kickIn, goalKick, ...), where the rule set has them")
+    set_play: str | None = Field(
+        None, description="the set play under way at t (kickIn, goalKick, ...), where the rule set has them"
+    )
     set_play_team: str | None = None
     set_play_remaining: float | None = None
 
@@ -26,9 +30,12 @@ class OwedAct(BaseModel):
     act: str
     actor: str = Field(description="who must do it: a role, or the agent it is bound to")
     args: dict[str, str] = Field(description="the act's arguments that the obligation fixes")
-    among: dict[str, list[str]] = Field(default_factory=dict,
-                                        description="arguments the norm gives as a role: the agents who enact it, to choose from")
-    text: str = Field(description="the act with the bound agents and values, e.g. apply-penalty(b3, standardRemovalPenalty)")
+    among: dict[str, list[str]] = Field(
+        default_factory=dict, description="arguments the norm gives as a role: the agents who enact it, to choose from"
+    )
+    text: str = Field(
+        description="the act with the bound agents and values, e.g. apply-penalty(b3, standardRemovalPenalty)"
+    )
     words: str = Field("", description="the act in words: apply standardRemovalPenalty to b3")
 
 
@@ -105,8 +112,10 @@ class RobotState(BaseModel):
     state: str
     penalty: str | None = None
     remaining: float | None = Field(None, description="seconds left of a timed penalty")
-    conditions: dict[str, float] = Field(default_factory=dict,
-                                         description="timed robot conditions running at t (fall, hold-ball): seconds since each began")
+    conditions: dict[str, float] = Field(
+        default_factory=dict,
+        description="timed robot conditions running at t (fall, hold-ball): seconds since each began",
+    )
 
 
 class Decision(BaseModel):

@@ -12,8 +12,19 @@ from collections.abc import Iterator
 
 from webapp.monitor.fold import EventView
 
-CONTRACTS = {"b1": "goalkeeper", "b2": "defender", "b3": "attacker", "b4": "attacker", "b5": "attacker", "b6": "coach",
-             "h1": "h-ref", "h2": "a-ref", "h3": "a-ref", "h4": "GC-op", "h5": "h-tm"}
+CONTRACTS = {
+    "b1": "goalkeeper",
+    "b2": "defender",
+    "b3": "attacker",
+    "b4": "attacker",
+    "b5": "attacker",
+    "b6": "coach",
+    "h1": "h-ref",
+    "h2": "a-ref",
+    "h3": "a-ref",
+    "h4": "GC-op",
+    "h5": "h-tm",
+}
 AGENTS = {k: ("human" if k.startswith("h") else "robot") for k in CONTRACTS}
 SRP = "standardRemovalPenalty"
 
@@ -48,21 +59,46 @@ def rounds(seed: int = 7) -> Iterator[list[tuple]]:
                 (t_apply, "h4", "inform", {"receiver": robot, "content": "'penalized'"}),
                 (t_apply, "h4", "adjust-clock", {"state": "timed-penalty-started", "robot": robot}),
                 (t_apply + 35, "h4", "adjust-clock", {"state": "timed-penalty-10sec-left", "robot": robot}),
-                (t_apply + 35, "h4", "inform", {"receiver": "society", "content": f"clockState(timed-penalty-10sec-left, {robot})"}),
+                (
+                    t_apply + 35,
+                    "h4",
+                    "inform",
+                    {"receiver": "society", "content": f"clockState(timed-penalty-10sec-left, {robot})"},
+                ),
                 (t_apply + 45, "h4", "adjust-clock", {"state": "timed-penalty-ended", "robot": robot}),
-                (t_apply + 45, "h4", "inform", {"receiver": "society", "content": f"clockState(timed-penalty-ended, {robot})"}),
+                (
+                    t_apply + 45,
+                    "h4",
+                    "inform",
+                    {"receiver": "society", "content": f"clockState(timed-penalty-ended, {robot})"},
+                ),
                 (t_apply + 45, "h2", "place", {"object": robot, "pos": "returnPos"}),
             ]
         accept = rng.random() < 0.7
         steps += [
             (60, "h5", "request", {"receiver": "h1", "content": f"pickup({helper})"}),
-            (62, "h1", "decide-request", {"applicant": "h5", "request": f"pickup({helper})", "decision": "accept" if accept else "reject"}),
-            (62, "h1", "inform", {"receiver": "society", "content": f"decide-request(h-tm, pickup({helper}), '{'accept' if accept else 'reject'}')"}),
+            (
+                62,
+                "h1",
+                "decide-request",
+                {"applicant": "h5", "request": f"pickup({helper})", "decision": "accept" if accept else "reject"},
+            ),
+            (
+                62,
+                "h1",
+                "inform",
+                {
+                    "receiver": "society",
+                    "content": f"decide-request(h-tm, pickup({helper}), '{'accept' if accept else 'reject'}')",
+                },
+            ),
         ]
         if accept:
-            steps += [(63, "h1", "request", {"receiver": "h3", "content": f"apply-request(h-tm, pickup({helper}))"}),
-                      (66, "h3", "apply-request", {"applicant": "h5", "request": f"pickup({helper})"}),
-                      (80, "h5", "repair", {"robot": helper})]
+            steps += [
+                (63, "h1", "request", {"receiver": "h3", "content": f"apply-request(h-tm, pickup({helper}))"}),
+                (66, "h3", "apply-request", {"applicant": "h5", "request": f"pickup({helper})"}),
+                (80, "h5", "repair", {"robot": helper}),
+            ]
         message = f"tip {n}"
         good = rng.random() < 0.8
         steps += [
@@ -70,8 +106,14 @@ def rounds(seed: int = 7) -> Iterator[list[tuple]]:
             (71, "b6", "send-message", {"receiver": "h4", "message": message}),
             (73, "h4", "check-coach-message", {"message": message, "verdict": good}),
         ]
-        steps += ([(74, "h4", "inform", {"receiver": "Players", "content": f"'{message}'"}), (74, "h4", "display", {"message": message})]
-                  if good else [(74, "h4", "drop", {"message": message, "reason": "noNumbers"})])
+        steps += (
+            [
+                (74, "h4", "inform", {"receiver": "Players", "content": f"'{message}'"}),
+                (74, "h4", "display", {"message": message}),
+            ]
+            if good
+            else [(74, "h4", "drop", {"message": message, "reason": "noNumbers"})]
+        )
         steps += [(75, "b2", "fall", {}), (78, "b2", "get-up", {})]
         if rng.random() < 0.1:
             steps.append((79, "b6", "communicate", {"receiver": "b3", "channel": "direct"}))

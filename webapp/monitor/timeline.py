@@ -40,7 +40,7 @@ class Log(Generic[T]):
     def last(self, t: float, limit: int) -> list[T]:
         """The newest `limit` entries stamped at or before t, oldest first."""
         hi = self.count(t)
-        return self.values[max(0, hi - limit):hi]
+        return self.values[max(0, hi - limit) : hi]
 
     def __len__(self) -> int:
         return len(self.values)

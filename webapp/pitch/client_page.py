@@ -12,7 +12,10 @@ from pathlib import Path
 # Where the loader is patched; a viser release that changes its loader fails here, loudly, not in a browser.
 ANCHORS = (
     ("<script data-p=", '<script nonce="{nonce}" data-p='),
-    ("const d=document.currentScript.dataset;", "const d=document.currentScript.dataset;const N=document.currentScript.nonce;"),
+    (
+        "const d=document.currentScript.dataset;",
+        "const d=document.currentScript.dataset;const N=document.currentScript.nonce;",
+    ),
     ('e=document.createElement("style");', 'e=document.createElement("style");e.nonce=N;'),
     ('const e=document.createElement("script");', 'const e=document.createElement("script");e.nonce=N;'),
 )

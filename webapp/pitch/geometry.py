@@ -6,6 +6,7 @@ poses turn by half a turn about the centre.
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -29,15 +30,41 @@ def lying_wxyz(theta: float) -> tuple[float, float, float, float]:
     pitch = np.array((math.cos(math.pi / 4), 0.0, math.sin(math.pi / 4), 0.0))
     w1, x1, y1, z1 = yaw
     w2, x2, y2, z2 = pitch
-    q = (w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-         w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2)
+    q = (
+        w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
+        w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+        w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+        w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
+    )
     return tuple(float(v) for v in q)
 
 
-def box_mesh(sx: float, sy: float, sz: float, cx: float = 0.0, cy: float = 0.0, cz: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+def box_mesh(
+    sx: float, sy: float, sz: float, cx: float = 0.0, cy: float = 0.0, cz: float = 0.0
+) -> tuple[np.ndarray, np.ndarray]:
     x, y, z = sx / 2, sy / 2, sz / 2
-    v = np.array([[-x, -y, -z], [x, -y, -z], [x, y, -z], [-x, y, -z], [-x, -y, z], [x, -y, z], [x, y, z], [-x, y, z]]) + [cx, cy, cz]
-    f = np.array([[0, 2, 1], [0, 3, 2], [4, 5, 6], [4, 6, 7], [0, 1, 5], [0, 5, 4], [1, 2, 6], [1, 6, 5], [2, 3, 7], [2, 7, 6], [3, 0, 4], [3, 4, 7]])
+    v = [
+        *np.array([[-x, -y, -z], [x, -y, -z], [x, y, -z], [-x, y, -z], [-x, -y, z], [x, -y, z], [x, y, z], [-x, y, z]]),
+        cx,
+        cy,
+        cz,
+    ]
+    f = np.array(
+        [
+            [0, 2, 1],
+            [0, 3, 2],
+            [4, 5, 6],
+            [4, 6, 7],
+            [0, 1, 5],
+            [0, 5, 4],
+            [1, 2, 6],
+            [1, 6, 5],
+            [2, 3, 7],
+            [2, 7, 6],
+            [3, 0, 4],
+            [3, 4, 7],
+        ]
+    )
     return v.astype(np.float32), f.astype(np.uint32)
 
 
@@ -53,9 +80,11 @@ def merge(*meshes: tuple[np.ndarray, np.ndarray]) -> tuple[np.ndarray, np.ndarra
 def nao_mesh() -> tuple[np.ndarray, np.ndarray]:
     """A NAO-sized figure (about 0.57 m tall): legs, torso, head, and a nose that shows its heading."""
     return merge(
-        box_mesh(0.08, 0.05, 0.26, 0.0, 0.05, 0.13), box_mesh(0.08, 0.05, 0.26, 0.0, -0.05, 0.13),  # legs
+        box_mesh(0.08, 0.05, 0.26, 0.0, 0.05, 0.13),
+        box_mesh(0.08, 0.05, 0.26, 0.0, -0.05, 0.13),  # legs
         box_mesh(0.10, 0.18, 0.20, 0.0, 0.0, 0.36),  # torso
-        box_mesh(0.04, 0.04, 0.18, 0.0, 0.12, 0.36), box_mesh(0.04, 0.04, 0.18, 0.0, -0.12, 0.36),  # arms
+        box_mesh(0.04, 0.04, 0.18, 0.0, 0.12, 0.36),
+        box_mesh(0.04, 0.04, 0.18, 0.0, -0.12, 0.36),  # arms
         box_mesh(0.12, 0.12, 0.11, 0.0, 0.0, 0.515),  # head
         box_mesh(0.05, 0.03, 0.03, 0.085, 0.0, 0.51),  # nose: the heading marker
     )
@@ -73,12 +102,18 @@ def field_lines(p: dict[str, float]) -> np.ndarray:
     ga_l, ga_w = p["goalAreaLength"] * MM, p["goalAreaWidth"] * MM / 2
     segs = [((-L, -W), (L, -W)), ((L, -W), (L, W)), ((L, W), (-L, W)), ((-L, W), (-L, -W)), ((0, -W), (0, W))]
     for s in (-1, 1):
-        segs += [((s * L, -pa_w), (s * (L - pa_l), -pa_w)), ((s * (L - pa_l), -pa_w), (s * (L - pa_l), pa_w)),
-                 ((s * (L - pa_l), pa_w), (s * L, pa_w))]
+        segs += [
+            ((s * L, -pa_w), (s * (L - pa_l), -pa_w)),
+            ((s * (L - pa_l), -pa_w), (s * (L - pa_l), pa_w)),
+            ((s * (L - pa_l), pa_w), (s * L, pa_w)),
+        ]
         if ga_l > 0 and ga_w > 0:  # the 2014 field had one box, no goal area
-            segs += [((s * L, -ga_w), (s * (L - ga_l), -ga_w)), ((s * (L - ga_l), -ga_w), (s * (L - ga_l), ga_w)),
-                     ((s * (L - ga_l), ga_w), (s * L, ga_w))]
+            segs += [
+                ((s * L, -ga_w), (s * (L - ga_l), -ga_w)),
+                ((s * (L - ga_l), -ga_w), (s * (L - ga_l), ga_w)),
+                ((s * (L - ga_l), ga_w), (s * L, ga_w)),
+            ]
     out = [[(a[0], a[1], 0.002), (b[0], b[1], 0.002)] for a, b in segs]
-    ring = circle(p["centreCircleDiameter"] * MM / 2) + [0, 0, 0.002]
-    out += [[tuple(a), tuple(b)] for a, b in zip(ring[:-1], ring[1:])]
+    ring = [*circle(p["centreCircleDiameter"] * MM / 2), 0, 0, 0.002]
+    out += [[tuple(a), tuple(b)] for a, b in itertools.pairwise(ring)]
     return np.array(out, dtype=np.float32)

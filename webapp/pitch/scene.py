@@ -7,6 +7,7 @@ Updating the robots is one batched update per team inside `server.atomic()`.
 from __future__ import annotations
 
 import bisect
+import itertools
 import zlib
 from collections.abc import Iterable
 from dataclasses import dataclass, field
@@ -54,7 +55,15 @@ def series(poses: Iterable) -> dict[str, PoseSeries]:
 
 
 def _row(p) -> tuple:
-    return (p.x, p.y, p.theta, p.fallen, getattr(p, "ball_age", None), getattr(p, "ball_x", None), getattr(p, "ball_y", None))
+    return (
+        p.x,
+        p.y,
+        p.theta,
+        p.fallen,
+        getattr(p, "ball_age", None),
+        getattr(p, "ball_x", None),
+        getattr(p, "ball_y", None),
+    )
 
 
 class PitchScene:
@@ -62,7 +71,10 @@ class PitchScene:
         self.server = server
         self.p = parameters
         self.series = series(poses)
-        self.teams = {"home": sorted(a for a in self.series if a.startswith("b")), "away": sorted(a for a in self.series if a.startswith("o"))}
+        self.teams = {
+            "home": sorted(a for a in self.series if a.startswith("b")),
+            "away": sorted(a for a in self.series if a.startswith("o")),
+        }
         self.penalized_at = penalized_at or (lambda agent, t: False)
         self.handles: dict[str, object] = {}
         self._build_static()
@@ -71,12 +83,24 @@ class PitchScene:
         p, scene = self.p, self.server.scene
         L, W = p["fieldLength"] * g.MM, p["fieldWidth"] * g.MM
         border = p["borderStrip"] * g.MM
-        scene.add_box("/field/border", dimensions=(L + 2 * border, W + 2 * border, 0.01), color=BORDER_GREEN, position=(0, 0, -0.006))
+        scene.add_box(
+            "/field/border",
+            dimensions=(L + 2 * border, W + 2 * border, 0.01),
+            color=BORDER_GREEN,
+            position=(0, 0, -0.006),
+        )
         scene.add_box("/field/grass", dimensions=(L, W, 0.002), color=FIELD_GREEN, position=(0, 0, -0.001))
-        scene.add_line_segments("/field/lines", points=g.field_lines(p), colors=WHITE, thickness=3.0, thickness_units="screen")
+        scene.add_line_segments(
+            "/field/lines", points=g.field_lines(p), colors=WHITE, thickness=3.0, thickness_units="screen"
+        )
         mark = p["penaltyMarkDistance"] * g.MM
         for side, sx in (("own", -1), ("opp", 1)):
-            scene.add_box(f"/field/penalty-mark-{side}", dimensions=(0.1, 0.1, 0.004), color=WHITE, position=(sx * (L / 2 - mark), 0, 0.002))
+            scene.add_box(
+                f"/field/penalty-mark-{side}",
+                dimensions=(0.1, 0.1, 0.004),
+                color=WHITE,
+                position=(sx * (L / 2 - mark), 0, 0.002),
+            )
             self._goal(side, sx)
         vertices, faces = g.nao_mesh()
         for team, agents in self.teams.items():
@@ -84,19 +108,33 @@ class PitchScene:
                 continue
             n = len(agents)
             self.handles[f"/robots/{team}"] = scene.add_batched_meshes_simple(
-                f"/robots/{team}", vertices, faces, batched_wxyzs=np.tile((1.0, 0, 0, 0), (n, 1)),
-                batched_positions=np.zeros((n, 3)), batched_colors=np.tile(TEAM_COLOURS[team], (n, 1)).astype(np.uint8))
+                f"/robots/{team}",
+                vertices,
+                faces,
+                batched_wxyzs=np.tile((1.0, 0, 0, 0), (n, 1)),
+                batched_positions=np.zeros((n, 3)),
+                batched_colors=np.tile(TEAM_COLOURS[team], (n, 1)).astype(np.uint8),
+            )
             for agent in agents:
-                self.handles[f"/labels/{agent}"] = scene.add_label(f"/labels/{agent}", text=agent[1:], position=(0, 0, 0.75))
-        self.handles["/ball"] = scene.add_icosphere("/ball", radius=0.05, color=(255, 140, 0), position=(0, 0, 0.05), visible=False)
+                self.handles[f"/labels/{agent}"] = scene.add_label(
+                    f"/labels/{agent}", text=agent[1:], position=(0, 0, 0.75)
+                )
+        self.handles["/ball"] = scene.add_icosphere(
+            "/ball", radius=0.05, color=(255, 140, 0), position=(0, 0, 0.05), visible=False
+        )
         self.handles["/trails"] = None
         everyone = [a for agents in self.teams.values() for a in agents]
         if everyone:
             pad_v, pad_f = g.box_mesh(0.36, 0.36, 0.006, cz=0.004)
             self.handles["/behaviours"] = scene.add_batched_meshes_simple(
-                "/behaviours", pad_v, pad_f, batched_wxyzs=np.tile((1.0, 0, 0, 0), (len(everyone), 1)),
+                "/behaviours",
+                pad_v,
+                pad_f,
+                batched_wxyzs=np.tile((1.0, 0, 0, 0), (len(everyone), 1)),
                 batched_positions=np.zeros((len(everyone), 3)),
-                batched_colors=np.tile(UNDECIDED_COLOUR, (len(everyone), 1)).astype(np.uint8), visible=False)
+                batched_colors=np.tile(UNDECIDED_COLOUR, (len(everyone), 1)).astype(np.uint8),
+                visible=False,
+            )
         self.behaviours: dict[str, tuple[str, float]] = {}  # agent: (recognised behaviour, confidence)
 
     def _goal(self, side: str, sx: int) -> None:
@@ -105,10 +143,25 @@ class PitchScene:
         half, height, depth = p["goalWidth"] * g.MM / 2, p["goalHeight"] * g.MM, p["goalDepth"] * g.MM
         post = p["goalPostDiameter"] * g.MM
         for y in (-half, half):
-            scene.add_box(f"/goals/{side}/post{'L' if y > 0 else 'R'}", dimensions=(post, post, height), color=WHITE, position=(x + sx * post / 2, y, height / 2))
-        scene.add_box(f"/goals/{side}/crossbar", dimensions=(post, 2 * half, post), color=WHITE, position=(x + sx * post / 2, 0, height))
-        scene.add_box(f"/goals/{side}/net", dimensions=(depth, 2 * half, height), color=(220, 220, 220), opacity=0.25,
-                      position=(x + sx * (post + depth / 2), 0, height / 2))
+            scene.add_box(
+                f"/goals/{side}/post{'L' if y > 0 else 'R'}",
+                dimensions=(post, post, height),
+                color=WHITE,
+                position=(x + sx * post / 2, y, height / 2),
+            )
+        scene.add_box(
+            f"/goals/{side}/crossbar",
+            dimensions=(post, 2 * half, post),
+            color=WHITE,
+            position=(x + sx * post / 2, 0, height),
+        )
+        scene.add_box(
+            f"/goals/{side}/net",
+            dimensions=(depth, 2 * half, height),
+            color=(220, 220, 220),
+            opacity=0.25,
+            position=(x + sx * (post + depth / 2), 0, height / 2),
+        )
 
     def extend(self, poses: Iterable) -> None:
         """Newer poses of the robots already in the scene (live)."""
@@ -131,7 +184,11 @@ class PitchScene:
                     continue
                 x, y, theta = g.to_home_frame(row[0], row[1], row[2], team == "home")
                 fallen = bool(row[3])
-                out[agent] = ((x, y, 0.06 if fallen else 0.0), g.lying_wxyz(theta) if fallen else g.yaw_wxyz(theta), fallen)
+                out[agent] = (
+                    (x, y, 0.06 if fallen else 0.0),
+                    g.lying_wxyz(theta) if fallen else g.yaw_wxyz(theta),
+                    fallen,
+                )
         return out
 
     def ball_at(self, t: float) -> tuple[float, float] | None:
@@ -157,7 +214,7 @@ class PitchScene:
                 s = self.series[agent]
                 lo, hi = bisect.bisect_left(s.t, t - seconds), bisect.bisect_right(s.t, t)
                 pts = [g.to_home_frame(r[0], r[1], r[2], team == "home")[:2] for r in s.rows[lo:hi]]
-                for k, (a, b) in enumerate(zip(pts, pts[1:])):
+                for k, (a, b) in enumerate(itertools.pairwise(pts)):
                     fade = (k + 1) / max(1, len(pts) - 1)
                     segs.append([(a[0], a[1], 0.01), (b[0], b[1], 0.01)])
                     base = np.array(TEAM_COLOURS[team])
@@ -185,8 +242,9 @@ class PitchScene:
             self.handles["/trails"].remove()
             self.handles["/trails"] = None
         if len(segs):
-            self.handles["/trails"] = self.server.scene.add_line_segments("/trails", points=segs, colors=colours,
-                                                                          thickness=2.0, thickness_units="screen")
+            self.handles["/trails"] = self.server.scene.add_line_segments(
+                "/trails", points=segs, colors=colours, thickness=2.0, thickness_units="screen"
+            )
 
     def _show_robots(self, states: dict) -> None:
         for team, agents in self.teams.items():
@@ -208,8 +266,10 @@ class PitchScene:
             return
         agents = [a for team in self.teams.values() for a in team]
         pads.batched_positions = np.array([(states[a][0][0], states[a][0][1], 0.0) for a in agents], dtype=np.float32)
-        colours = np.array([behaviour_colour(self.behaviours[a][0]) if a in self.behaviours else UNDECIDED_COLOUR
-                            for a in agents], dtype=np.uint8)
+        colours = np.array(
+            [behaviour_colour(self.behaviours[a][0]) if a in self.behaviours else UNDECIDED_COLOUR for a in agents],
+            dtype=np.uint8,
+        )
         if not np.array_equal(colours, getattr(self, "_pad_colours", None)):
             pads.batched_colors = colours
             self._pad_colours = colours

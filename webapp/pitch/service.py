@@ -14,7 +14,6 @@ import threading
 import time
 
 import numpy as np
-
 from sqlmodel import Session, col, select
 
 from webapp.models import Match, Pose
@@ -136,8 +135,10 @@ class Viewer:
             return
         names = sorted(history[-1][1])
         data = (np.array([h[0] for h in history]), *(np.array([h[1].get(n, 0.0) for h in history]) for n in names))
-        series = (uplot.Series(label="t (s)"), *(uplot.Series(label=n, stroke="rgb({},{},{})".format(*behaviour_colour(n)), width=2)
-                                                  for n in names))
+        series = (
+            uplot.Series(label="t (s)"),
+            *(uplot.Series(label=n, stroke="rgb({},{},{})".format(*behaviour_colour(n)), width=2) for n in names),
+        )
         self.plot = self.client.gui.add_uplot(data, series, title=f"{self.robot.value}: beliefs over time", aspect=2.0)
 
     def _markers(self, match) -> None:
@@ -197,8 +198,11 @@ def belief_markdown(robot: str, robot_beliefs: dict[str, dict], have_model: bool
     b = robot_beliefs.get(robot)
     if b is None:
         return f"**{robot}**: no recent track at this time."
-    rows = "\n".join(f"| {k} | {'#' * round(v * 20)} {v:.2f} |" for k, v in sorted(b["beliefs"].items(), key=lambda kv: -kv[1]))
-    return (f"**{robot}**: {b['behaviour']} ({b['confidence']:.0%}; decided from {b['needs']:.0%})\n\n| behaviour | belief |\n|---|---|\n{rows}")
+    rows = "\n".join(
+        f"| {k} | {'#' * round(v * 20)} {v:.2f} |" for k, v in sorted(b["beliefs"].items(), key=lambda kv: -kv[1])
+    )
+    head = f"**{robot}**: {b['behaviour']} ({b['confidence']:.0%}; decided from {b['needs']:.0%})"
+    return f"{head}\n\n| behaviour | belief |\n|---|---|\n{rows}"
 
 
 class PitchService:
@@ -245,7 +249,7 @@ class PitchService:
     def _start_viewer(self, client) -> None:
         try:
             self.viewers[client.client_id] = Viewer(self, client)
-        except Exception as exc:  # a viewer that fails to load leaves the others and the app running
+        except Exception as exc:  # noqa: BLE001  a viewer that fails to load leaves the others and the app running
             log.error("a 3D viewer could not start: %s", exc)
 
     def _disconnect(self, client) -> None:

@@ -46,9 +46,9 @@ class Task:
         share = self.default_share if share is None else share
         if self.name == "anticipate":
             n = len(w.before)
-            k = max(3, int(round(share * (n - 1))) + 1)
+            k = max(3, round(share * (n - 1)) + 1)
             return w.before.slice(n - k, n)  # the newest part of the 5 s before
-        k = max(3, int(round(share * (len(w.track) - 1))) + 1)
+        k = max(3, round(share * (len(w.track) - 1)) + 1)
         return w.track.slice(0, k)
 
     def usable(self, windows: Sequence[Window]) -> list[Window]:
@@ -87,7 +87,7 @@ def robot_split(windows: Sequence[Window], test_share: float = 0.2, seed: int = 
     test: set[str] = set()
     for kind in sorted(set(label.values())):
         group = [a for a in order if label[a] == kind]
-        n = int(round(test_share * len(group))) or (1 if len(group) >= 2 else 0)
+        n = round(test_share * len(group)) or (1 if len(group) >= 2 else 0)
         test.update(group[:n])
     test = test or {order[0]}
     return [w for w in windows if w.agent not in test], [w for w in windows if w.agent in test]
@@ -102,7 +102,9 @@ def robot_folds(windows: Sequence[Window], k: int = 5, seed: int = 0) -> list[tu
 # --- models -----------------------------------------------------------------------------------------
 
 
-def chain_for(task: str, goal_x: float, length: float, width: float, config: dict | None = None) -> MarkovChainClassifier:
+def chain_for(
+    task: str, goal_x: float, length: float, width: float, config: dict | None = None
+) -> MarkovChainClassifier:
     c = dict(CHAINS[task] if config is None else config)
     nx, ny = c.pop("grid")
     if "context" in c:
@@ -138,7 +140,10 @@ def nearest_mean_position(train: Sequence[tuple[Track, str]]) -> Callable[[Track
 
 def goal_distance(train: Sequence[tuple[Track, str]], goal_x: float) -> Callable[[Track], str]:
     """Goalkeeper when the mean distance to the own goal is below the midpoint of the roles' means."""
-    d = {c: np.mean([_own_goal_distance(t, goal_x) for t, label in train if label == c]) for c in (GOALKEEPER, FIELD_PLAYER)}
+    d = {
+        c: np.mean([_own_goal_distance(t, goal_x) for t, label in train if label == c])
+        for c in (GOALKEEPER, FIELD_PLAYER)
+    }
     threshold = (d[GOALKEEPER] + d[FIELD_PLAYER]) / 2
     return lambda t: GOALKEEPER if _own_goal_distance(t, goal_x) < threshold else FIELD_PLAYER
 
@@ -154,7 +159,10 @@ def _peers(task: str, goal_x: float):
     except ImportError:
         return []
     kind = "role" if task == "role" else ("ball" if task == "anticipate" else "motion")
-    return [("gaussian_hmm", lambda: HmmPeer(goal_x, kind)), ("logistic_regression", lambda: LogisticPeer(goal_x, kind))]
+    return [
+        ("gaussian_hmm", lambda: HmmPeer(goal_x, kind)),
+        ("logistic_regression", lambda: LogisticPeer(goal_x, kind)),
+    ]
 
 
 @dataclass
@@ -165,8 +173,16 @@ class SplitAnswers:
     confidence: list[float]  # its belief in each answer it gave (for undecided: in the likeliest answer)
 
 
-def predict_split(task: Task, train: Sequence[Window], test: Sequence[Window], goal_x: float, length: float, width: float,
-                  share: float | None = None, peers: bool = True) -> SplitAnswers:
+def predict_split(
+    task: Task,
+    train: Sequence[Window],
+    test: Sequence[Window],
+    goal_x: float,
+    length: float,
+    width: float,
+    share: float | None = None,
+    peers: bool = True,
+) -> SplitAnswers:
     """Every model trained on `train`, and its answers on `test`."""
     examples = [(task.view(w, share), w.label) for w in train]
     views = [task.view(w, share) for w in test]
@@ -177,7 +193,7 @@ def predict_split(task: Task, train: Sequence[Window], test: Sequence[Window], g
     answers = [chain.classify(v) for v in views]
     out["markov_chain"] = [a for a, _ in answers]
     beliefs = [chain.beliefs(v, window=len(v)) for v in views]
-    confidence = [b.get(a, max(b.values())) for b, (a, _) in zip(beliefs, answers)]
+    confidence = [b.get(a, max(b.values())) for b, (a, _) in zip(beliefs, answers, strict=False)]
     if task.name != "role":
         thesis = chain_for(task.name, goal_x, length, width, THESIS_CHAIN).fit(examples)
         out["markov_chain_thesis"] = [thesis.classify(v)[0] for v in views]
@@ -199,37 +215,52 @@ def predict_split(task: Task, train: Sequence[Window], test: Sequence[Window], g
 def calibration(truth: Sequence[str], answers: Sequence[str], confidence: Sequence[float], bins: int = 10) -> dict:
     """How well the chain's confidence says how often it is right: per confidence bin, the share of right answers
     (undecided answers count as wrong), and the expected calibration error (the bins' gaps weighted by size)."""
-    right = np.array([t == a for t, a in zip(truth, answers)], dtype=float)
+    right = np.array([t == a for t, a in zip(truth, answers, strict=False)], dtype=float)
     conf = np.asarray(confidence, dtype=float)
     rows, ece = [], 0.0
     for i in range(bins):
         lo, hi = i / bins, (i + 1) / bins
         inside = (conf >= lo) & ((conf < hi) | (i == bins - 1))
         if inside.any():
-            rows.append({"low": lo, "high": hi, "n": int(inside.sum()), "confidence": float(conf[inside].mean()),
-                         "right": float(right[inside].mean())})
+            rows.append(
+                {
+                    "low": lo,
+                    "high": hi,
+                    "n": int(inside.sum()),
+                    "confidence": float(conf[inside].mean()),
+                    "right": float(right[inside].mean()),
+                }
+            )
             ece += inside.mean() * abs(conf[inside].mean() - right[inside].mean())
-    return {"bins": rows, "ece": float(ece), "mean_confidence": float(conf.mean()) if len(conf) else 0.0,
-            "right": float(right.mean()) if len(right) else 0.0}
+    return {
+        "bins": rows,
+        "ece": float(ece),
+        "mean_confidence": float(conf.mean()) if len(conf) else 0.0,
+        "right": float(right.mean()) if len(right) else 0.0,
+    }
 
 
 def metrics(truth: Sequence[str], predicted: Sequence[str], classes: Sequence[str] = (OWN, OPP)) -> dict:
     per = {}
     for c in classes:
-        tp = sum(t == c and p == c for t, p in zip(truth, predicted))
-        fp = sum(t != c and p == c for t, p in zip(truth, predicted))
-        fn = sum(t == c and p != c for t, p in zip(truth, predicted))
+        tp = sum(t == c and p == c for t, p in zip(truth, predicted, strict=False))
+        fp = sum(t != c and p == c for t, p in zip(truth, predicted, strict=False))
+        fn = sum(t == c and p != c for t, p in zip(truth, predicted, strict=False))
         precision = tp / (tp + fp) if tp + fp else 0.0
         recall = tp / (tp + fn) if tp + fn else 0.0
         f1 = 2 * precision * recall / (precision + recall) if precision + recall else 0.0
         per[c] = {"precision": precision, "recall": recall, "f1": f1, "support": sum(t == c for t in truth)}
     columns = [*classes, UNDECIDED]
-    counts = Counter(zip(truth, predicted))
+    counts = Counter(zip(truth, predicted, strict=False))
     return {
         "classes": per,
         "macro_f1": float(np.mean([per[c]["f1"] for c in classes])),
         "undecided": sum(p == UNDECIDED for p in predicted) / max(1, len(predicted)),
-        "confusion": {"rows": list(classes), "columns": columns, "counts": [[counts[(t, p)] for p in columns] for t in classes]},
+        "confusion": {
+            "rows": list(classes),
+            "columns": columns,
+            "counts": [[counts[(t, p)] for p in columns] for t in classes],
+        },
         "n": len(truth),
     }
 
@@ -241,19 +272,33 @@ def _all_metrics(truth: Sequence[str], predictions: dict[str, list[str]], classe
 # --- the run ----------------------------------------------------------------------------------------
 
 
-def run(task_name: str, windows: Sequence[Window], goal_x: float, length: float, width: float,
-        test: Sequence[Window] | None = None, folds: int = 5, curve: bool = True,
-        progress: Callable[[str], None] = lambda _: None) -> dict:
+def run(
+    task_name: str,
+    windows: Sequence[Window],
+    goal_x: float,
+    length: float,
+    width: float,
+    test: Sequence[Window] | None = None,
+    folds: int = 5,
+    curve: bool = True,
+    progress: Callable[[str], None] = lambda _: None,
+) -> dict:
     """The whole evaluation of one task as one JSON-able report."""
     task = TASKS[task_name]
     windows = task.usable(windows)
     test = None if test is None else task.usable(test)
     every = list(windows) + list(test or [])
     classes = _classes(every)
-    report = {"task": task_name, "classes": classes, "windows": len(every),
-              "players": len({w.agent for w in every}), "labels": dict(Counter(w.label for w in every)),
-              "chain": {k: list(v) if isinstance(v, tuple) else v for k, v in CHAINS[task_name].items()},
-              "undecided_share_in_training": UNDECIDED_SHARE[task_name], "splits": {}}
+    report = {
+        "task": task_name,
+        "classes": classes,
+        "windows": len(every),
+        "players": len({w.agent for w in every}),
+        "labels": dict(Counter(w.label for w in every)),
+        "chain": {k: list(v) if isinstance(v, tuple) else v for k, v in CHAINS[task_name].items()},
+        "undecided_share_in_training": UNDECIDED_SHARE[task_name],
+        "splits": {},
+    }
     if task_name == "recognise":
         report["thesis"] = THESIS
     if test is not None:
@@ -275,10 +320,14 @@ def run(task_name: str, windows: Sequence[Window], goal_x: float, length: float,
             for name, p in found.answers.items():
                 pooled.setdefault(name, []).extend(p)
                 per_fold.setdefault(name, []).append(metrics([w.label for w in te], p, classes)["macro_f1"])
-        report["splits"][headline] = {"models": _all_metrics(truth, pooled, classes), "margins": margins,
-                                      "calibration": calibration(truth, pooled["markov_chain"], confidence),
-                                      "undecided_below": float(np.median(thresholds)), "per_fold_macro_f1": per_fold,
-                                      "folds": folds}
+        report["splits"][headline] = {
+            "models": _all_metrics(truth, pooled, classes),
+            "margins": margins,
+            "calibration": calibration(truth, pooled["markov_chain"], confidence),
+            "undecided_below": float(np.median(thresholds)),
+            "per_fold_macro_f1": per_fold,
+            "folds": folds,
+        }
     report["headline"] = headline
     report["goals"] = goals(task_name, classes, report["splits"][headline]["models"])
     return report
@@ -287,10 +336,14 @@ def run(task_name: str, windows: Sequence[Window], goal_x: float, length: float,
 def _split(task: Task, train, test, classes, goal_x, length, width, curve: bool) -> dict:
     found = predict_split(task, train, test, goal_x, length, width)
     truth = [w.label for w in test]
-    out = {"models": _all_metrics(truth, found.answers, classes), "margins": found.margins,
-           "undecided_below": found.undecided_below,
-           "calibration": calibration(truth, found.answers["markov_chain"], found.confidence),
-           "train_players": sorted({w.agent for w in train}), "test_players": sorted({w.agent for w in test})}
+    out = {
+        "models": _all_metrics(truth, found.answers, classes),
+        "margins": found.margins,
+        "undecided_below": found.undecided_below,
+        "calibration": calibration(truth, found.answers["markov_chain"], found.confidence),
+        "train_players": sorted({w.agent for w in train}),
+        "test_players": sorted({w.agent for w in test}),
+    }
     if curve:
         out["seen_curve"] = []
         for share in task.curve:
@@ -298,8 +351,11 @@ def _split(task: Task, train, test, classes, goal_x, length, width, curve: bool)
             row = {"share": share}
             for name in ("markov_chain", "naive_floor"):
                 m = metrics(truth, at[name], classes)
-                row[name] = {"precision": {c: v["precision"] for c, v in m["classes"].items()},
-                             "macro_f1": m["macro_f1"], "undecided": m["undecided"]}
+                row[name] = {
+                    "precision": {c: v["precision"] for c, v in m["classes"].items()},
+                    "macro_f1": m["macro_f1"],
+                    "undecided": m["undecided"],
+                }
             out["seen_curve"].append(row)
     return out
 
@@ -330,6 +386,11 @@ def goals(task: str, classes: Sequence[str], models: dict) -> list[dict]:
         goal("goalkeeper precision", gk["precision"], 0.99)
     else:
         best_peer = max((m["macro_f1"], name) for name, m in models.items() if name != "markov_chain")
-        goal(f"macro-F1 ahead of every other model (the best of them: {best_peer[1]})", chain["macro_f1"], best_peer[0], strictly=True)
+        goal(
+            f"macro-F1 ahead of every other model (the best of them: {best_peer[1]})",
+            chain["macro_f1"],
+            best_peer[0],
+            strictly=True,
+        )
     goal("undecided share", chain["undecided"], 0.10, at_least=False)
     return out

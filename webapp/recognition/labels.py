@@ -43,7 +43,7 @@ def window_label(track: Track, goal_x: float) -> str | None:
 
 
 def windows(tracks: Iterable[Track], goal_x: float) -> list[Window]:
-    size, every, back = int(round(WINDOW_S / STEP)) + 1, int(round(EVERY_S / STEP)), int(round(BEFORE_S / STEP))
+    size, every, back = round(WINDOW_S / STEP) + 1, round(EVERY_S / STEP), round(BEFORE_S / STEP)
     out = []
     for track in tracks:
         for start in range(0, len(track) - size + 1, every):
@@ -106,12 +106,14 @@ POSITION_ROLES = {
 def role_windows(tracks: Iterable[Track], role: Callable[[str], str | None] = role_of) -> list[Window]:
     """30-s windows of each player's play, one starting every 3 s, labelled with the player's role (players whose
     role is None are left out)."""
-    size, every = int(round(ROLE_WINDOW_S / STEP)) + 1, int(round(ROLE_EVERY_S / STEP))
+    size, every = round(ROLE_WINDOW_S / STEP) + 1, round(ROLE_EVERY_S / STEP)
     out = []
     for track in tracks:
         label = role(track.agent)
         if label is None:
             continue
-        out += [Window(track.agent, track.slice(start, start + size), label, float(track.t[start]))
-                for start in range(0, len(track) - size + 1, every)]
+        out += [
+            Window(track.agent, track.slice(start, start + size), label, float(track.t[start]))
+            for start in range(0, len(track) - size + 1, every)
+        ]
     return out

@@ -95,7 +95,11 @@ class MarkovChainClassifier:
     def _prepare(self, track: Track) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         s = states(track, self.goal_x)
         a = actions(s)
-        return (a if self.angles else a[:, [0, 2]]), self.grid.cell(track.x[:-1], track.y[:-1]), context_features(track, s, self.context)
+        return (
+            (a if self.angles else a[:, [0, 2]]),
+            self.grid.cell(track.x[:-1], track.y[:-1]),
+            context_features(track, s, self.context),
+        )
 
     def fit(self, examples: list[tuple[Track, str]]) -> MarkovChainClassifier:
         unknown = set(self.context) - set(CONTEXTS)
@@ -107,8 +111,9 @@ class MarkovChainClassifier:
                 by_label.setdefault(label, []).append(self._prepare(track))
         total = sum(len(v) for v in by_label.values())
         pooled = [np.concatenate([p[k] for parts in by_label.values() for p in parts]) for k in (0, 2)]
-        floor_a, floor_z = (self.var_floor * np.nan_to_num(np.nanvar(v, axis=0)) if len(v) and v.shape[1] else 0.0
-                            for v in pooled)
+        floor_a, floor_z = (
+            self.var_floor * np.nan_to_num(np.nanvar(v, axis=0)) if len(v) and v.shape[1] else 0.0 for v in pooled
+        )
         for label, parts in by_label.items():
             a, c, z = (np.concatenate([p[k] for p in parts]) for k in range(3))
             mean, var, fallback = self._cell_gaussians(a, c, floor_a)
@@ -121,7 +126,9 @@ class MarkovChainClassifier:
             self.log_prior[label] = float(np.log(len(parts) / total))
         return self
 
-    def _cell_gaussians(self, values: np.ndarray, cells: np.ndarray, floor=0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _cell_gaussians(
+        self, values: np.ndarray, cells: np.ndarray, floor=0.0
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Per cell the mean and variance of each column over its known (finite) values, the field-wide ones
         where a cell has fewer than min_samples; and which cells fell back. No variance goes below `floor`."""
         k = values.shape[1]
@@ -205,8 +212,10 @@ class MarkovChainClassifier:
     def beliefs(self, track: Track, window: int = 10) -> dict[str, float]:
         """The posterior over behaviours from the newest `window` transitions (online, 5.6)."""
         ll = self.transition_loglik(track)
-        total = {k: self.temperature * float(v[-window:].sum()) + (self.log_prior[k] if self.use_priors else 0.0)
-                 for k, v in ll.items()}
+        total = {
+            k: self.temperature * float(v[-window:].sum()) + (self.log_prior[k] if self.use_priors else 0.0)
+            for k, v in ll.items()
+        }
         top = max(total.values())
         z = sum(np.exp(v - top) for v in total.values())
         return {k: float(np.exp(v - top) / z) for k, v in total.items()}
@@ -222,26 +231,57 @@ def to_dict(model: MarkovChainClassifier) -> dict:
     return {
         "goal_x": model.goal_x,
         "grid": {"nx": model.grid.nx, "ny": model.grid.ny, "length": model.grid.length, "width": model.grid.width},
-        "min_samples": model.min_samples, "use_priors": model.use_priors, "use_occupancy": model.use_occupancy,
-        "margin": model.margin, "log_prior": model.log_prior, "context": list(model.context),
-        "shrinkage": model.shrinkage, "angles": model.angles, "use_actions": model.use_actions,
-        "var_floor": model.var_floor, "temperature": model.temperature, "min_belief": model.min_belief,
-        "behaviours": {k: {"mean": m.mean.tolist(), "var": m.var.tolist(), "fallback": m.fallback.tolist(),
-                           "occupancy": m.occupancy.tolist(), "samples": m.samples,
-                           "context_mean": None if m.context_mean is None else m.context_mean.tolist(),
-                           "context_var": None if m.context_var is None else m.context_var.tolist()}
-                       for k, m in model.behaviours.items()},
+        "min_samples": model.min_samples,
+        "use_priors": model.use_priors,
+        "use_occupancy": model.use_occupancy,
+        "margin": model.margin,
+        "log_prior": model.log_prior,
+        "context": list(model.context),
+        "shrinkage": model.shrinkage,
+        "angles": model.angles,
+        "use_actions": model.use_actions,
+        "var_floor": model.var_floor,
+        "temperature": model.temperature,
+        "min_belief": model.min_belief,
+        "behaviours": {
+            k: {
+                "mean": m.mean.tolist(),
+                "var": m.var.tolist(),
+                "fallback": m.fallback.tolist(),
+                "occupancy": m.occupancy.tolist(),
+                "samples": m.samples,
+                "context_mean": None if m.context_mean is None else m.context_mean.tolist(),
+                "context_var": None if m.context_var is None else m.context_var.tolist(),
+            }
+            for k, m in model.behaviours.items()
+        },
     }
 
 
 def from_dict(data: dict) -> MarkovChainClassifier:
-    model = MarkovChainClassifier(data["goal_x"], Grid(**data["grid"]), data["min_samples"], data["use_priors"],
-                                  data["use_occupancy"], data["margin"], tuple(data.get("context", ())),
-                                  data.get("shrinkage", 0.0), data.get("angles", True), data.get("use_actions", True),
-                                  data.get("var_floor", 0.0), data.get("temperature", 1.0), data.get("min_belief", 0.5))
+    model = MarkovChainClassifier(
+        data["goal_x"],
+        Grid(**data["grid"]),
+        data["min_samples"],
+        data["use_priors"],
+        data["use_occupancy"],
+        data["margin"],
+        tuple(data.get("context", ())),
+        data.get("shrinkage", 0.0),
+        data.get("angles", True),
+        data.get("use_actions", True),
+        data.get("var_floor", 0.0),
+        data.get("temperature", 1.0),
+        data.get("min_belief", 0.5),
+    )
     model.log_prior = dict(data["log_prior"])
     for k, m in data["behaviours"].items():
         model.behaviours[k] = BehaviourModel(
-            np.array(m["mean"]), np.array(m["var"]), np.array(m["fallback"], dtype=bool), np.array(m["occupancy"]),
-            m["samples"], *(None if m.get(f) is None else np.array(m[f]) for f in ("context_mean", "context_var")))
+            np.array(m["mean"]),
+            np.array(m["var"]),
+            np.array(m["fallback"], dtype=bool),
+            np.array(m["occupancy"]),
+            m["samples"],
+            *(None if m.get(f) is None else np.array(m[f]) for f in ("context_mean", "context_var")),
+        )
     return model

@@ -1,10 +1,10 @@
 """Recognition in the product: train and store a model, and each robot's beliefs at a match time.
 
 Beliefs are computed from each robot's newest poses, and reused while nothing they read has changed: the same
-match time, the same model, and the same poses in their window (their count and newest row, one indexed query;
-poses are never changed, only added, so a pose that arrives late changes the key). Two models serve the coach: the newest
-"recognise" model (what each robot is doing: the newest 3 s) and the newest "role" model (goalkeeper or field
-player: the newest 30 s, each robot among its team-mates).
+match time, the same model, and the same poses in their window (their count and newest row, one indexed
+query; poses are never changed, only added, so a pose that arrives late changes the key). Two models serve the
+coach: the newest "recognise" model (what each robot is doing: the newest 3 s) and the newest "role" model
+(goalkeeper or field player: the newest 30 s, each robot among its team-mates).
 """
 
 from __future__ import annotations
@@ -33,18 +33,31 @@ def train(task: str, windows: Sequence[Window], goal_x: float, length: float, wi
     model = chain_for(task, goal_x, length, width).fit(examples)
     calibrate_margin(model, [t for t, _ in examples], UNDECIDED_SHARE[task])
     model.fit_temperature(examples)
-    seen = int(round(SEEN_S / STEP)) if task != "role" else None
+    seen = round(SEEN_S / STEP) if task != "role" else None
     model.calibrate_belief([t for t, _ in examples], UNDECIDED_SHARE[task], seen)
     return model
 
 
-def store_model(session: Session, name: str, task: str, model: MarkovChainClassifier, windows: Sequence[Window],
-                sources: list[str]) -> RecognitionModel:
-    row = RecognitionModel(name=name, task=task, parameters=to_dict(model), training={
-        "sources": sources, "windows": len(windows), "labels": dict(Counter(w.label for w in windows)),
-        "robots": sorted({w.agent for w in windows}), "seen_seconds": SEEN_S if task == "recognise" else ROLE_WINDOW_S,
-        "grid": [model.grid.nx, model.grid.ny], "margin": model.margin, "context": list(model.context),
-        "temperature": model.temperature, "min_belief": model.min_belief})
+def store_model(
+    session: Session, name: str, task: str, model: MarkovChainClassifier, windows: Sequence[Window], sources: list[str]
+) -> RecognitionModel:
+    row = RecognitionModel(
+        name=name,
+        task=task,
+        parameters=to_dict(model),
+        training={
+            "sources": sources,
+            "windows": len(windows),
+            "labels": dict(Counter(w.label for w in windows)),
+            "robots": sorted({w.agent for w in windows}),
+            "seen_seconds": SEEN_S if task == "recognise" else ROLE_WINDOW_S,
+            "grid": [model.grid.nx, model.grid.ny],
+            "margin": model.margin,
+            "context": list(model.context),
+            "temperature": model.temperature,
+            "min_belief": model.min_belief,
+        },
+    )
     session.add(row)
     session.commit()
     session.refresh(row)
@@ -52,13 +65,15 @@ def store_model(session: Session, name: str, task: str, model: MarkovChainClassi
 
 
 def newest_model(session: Session, task: str = "recognise") -> RecognitionModel | None:
-    return session.exec(select(RecognitionModel).where(RecognitionModel.task == task)
-                        .order_by(col(RecognitionModel.id).desc())).first()
+    return session.exec(
+        select(RecognitionModel).where(RecognitionModel.task == task).order_by(col(RecognitionModel.id).desc())
+    ).first()
 
 
 def _recent_tracks(session: Session, match_id: int, t: float, seconds: float) -> list:
-    poses = session.exec(select(Pose).where(Pose.match_id == match_id, Pose.t <= t, Pose.t >= t - seconds)
-                         .order_by(Pose.agent, Pose.t)).all()
+    poses = session.exec(
+        select(Pose).where(Pose.match_id == match_id, Pose.t <= t, Pose.t >= t - seconds).order_by(Pose.agent, Pose.t)
+    ).all()
     return tracks_from_poses(poses, playing_only=False)
 
 
@@ -66,7 +81,11 @@ def _newest(tracks: list, t: float, at_least: int) -> dict:
     """Each robot's newest track, when it reaches up to t (give or take a message) and is long enough."""
     out = {}
     for track in tracks:
-        if len(track) >= at_least and track.t[-1] >= t - 1.5 and (track.agent not in out or track.t[-1] > out[track.agent].t[-1]):
+        if (
+            len(track) >= at_least
+            and track.t[-1] >= t - 1.5
+            and (track.agent not in out or track.t[-1] > out[track.agent].t[-1])
+        ):
             out[track.agent] = track
     return out
 
@@ -78,8 +97,9 @@ REUSED_MAX = 256
 
 
 def _window_key(session: Session, kind: str, match_id: int, t: float, seconds: float, row: RecognitionModel) -> tuple:
-    count, newest = session.exec(select(func.count(), func.max(Pose.id)).where(
-        Pose.match_id == match_id, Pose.t <= t, Pose.t >= t - seconds)).one()
+    count, newest = session.exec(
+        select(func.count(), func.max(Pose.id)).where(Pose.match_id == match_id, Pose.t <= t, Pose.t >= t - seconds)
+    ).one()
     return (kind, str(session.get_bind().url), match_id, t, row.id, count, newest)
 
 
@@ -106,23 +126,33 @@ def _model(session: Session, row: RecognitionModel) -> MarkovChainClassifier:
 
 def beliefs(session: Session, match_id: int, t: float, row: RecognitionModel) -> dict[str, dict]:
     """Per robot: the posterior over behaviours from its newest transitions, the answer, and its confidence."""
-    return _reuse(_window_key(session, "beliefs", match_id, t, HISTORY_S, row), lambda: _beliefs(session, match_id, t, row))
+    return _reuse(
+        _window_key(session, "beliefs", match_id, t, HISTORY_S, row), lambda: _beliefs(session, match_id, t, row)
+    )
 
 
 def _beliefs(session: Session, match_id: int, t: float, row: RecognitionModel) -> dict[str, dict]:
     model = _model(session, row)
-    seen_n = int(round(SEEN_S / STEP))
+    seen_n = round(SEEN_S / STEP)
     out = {}
     for agent, track in _newest(_recent_tracks(session, match_id, t, HISTORY_S), t, 4).items():
         label, confidence, post = model.decide(track, window=seen_n)
-        out[agent] = {"behaviour": label, "confidence": round(confidence, 3), "likeliest": max(post, key=post.get),
-                      "beliefs": {k: round(v, 3) for k, v in post.items()}, "needs": round(model.min_belief, 3), "at": float(track.t[-1])}
+        out[agent] = {
+            "behaviour": label,
+            "confidence": round(confidence, 3),
+            "likeliest": max(post, key=post.get),
+            "beliefs": {k: round(v, 3) for k, v in post.items()},
+            "needs": round(model.min_belief, 3),
+            "at": float(track.t[-1]),
+        }
     return out
 
 
 def roles(session: Session, match_id: int, t: float, row: RecognitionModel) -> dict[str, dict]:
     """Per robot: the posterior over roles from its newest 30 s among its team-mates, the answer, its confidence."""
-    return _reuse(_window_key(session, "roles", match_id, t, ROLE_WINDOW_S, row), lambda: _roles(session, match_id, t, row))
+    return _reuse(
+        _window_key(session, "roles", match_id, t, ROLE_WINDOW_S, row), lambda: _roles(session, match_id, t, row)
+    )
 
 
 def _roles(session: Session, match_id: int, t: float, row: RecognitionModel) -> dict[str, dict]:
@@ -130,20 +160,27 @@ def _roles(session: Session, match_id: int, t: float, row: RecognitionModel) -> 
     tracks = _recent_tracks(session, match_id, t, ROLE_WINDOW_S)
     team.attach(tracks)
     out = {}
-    for agent, track in _newest(tracks, t, int(round(10.0 / STEP))).items():  # 10 s at least
+    for agent, track in _newest(tracks, t, round(10.0 / STEP)).items():  # 10 s at least
         label, confidence, post = model.decide(track, window=len(track))
-        out[agent] = {"role": label, "confidence": round(confidence, 3), "beliefs": {k: round(v, 3) for k, v in post.items()},
-                      "needs": round(model.min_belief, 3)}
+        out[agent] = {
+            "role": label,
+            "confidence": round(confidence, 3),
+            "beliefs": {k: round(v, 3) for k, v in post.items()},
+            "needs": round(model.min_belief, 3),
+        }
     return out
 
 
 def suggestion(society, robot_beliefs: dict[str, dict], field_players: set[str]) -> dict | None:
     """A tactic from the library for what most field players are recognised to do."""
     # only decided players count: an undecided one says nothing of what the team does
-    counts = Counter(b["behaviour"] for a, b in robot_beliefs.items() if a in field_players and b["behaviour"] != UNDECIDED)
+    counts = Counter(
+        b["behaviour"] for a, b in robot_beliefs.items() if a in field_players and b["behaviour"] != UNDECIDED
+    )
     if not society.tactics:
         return None
     situation = counts.most_common(1)[0][0] if counts else UNDECIDED
     tactic = next((t for t in society.tactics if t.get("when") == situation), None) or next(
-        (t for t in society.tactics if t.get("when") == UNDECIDED), None)
+        (t for t in society.tactics if t.get("when") == UNDECIDED), None
+    )
     return None if tactic is None else {**tactic, "counts": dict(counts)}

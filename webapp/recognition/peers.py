@@ -2,7 +2,8 @@
 window features (scikit-learn). They are the yardsticks for the Markov chain, not parts of the product.
 
 What they see depends on the task: "motion" (the states and actions of the thesis), "ball" (the same and where the
-robot last saw the ball, relative to itself), "role" (where on the field and among its team-mates the player is, and how it moves).
+robot last saw the ball, relative to itself), "role" (where on the field and among its team-mates the player is,
+and how it moves).
 """
 
 from __future__ import annotations
@@ -32,8 +33,9 @@ def _features(track: Track, goal_x: float, kind: str) -> np.ndarray:
         team = _team(track)
         known = np.isfinite(team[:, 0])
         mates = np.nanmean(team[known], axis=0) if known.any() else np.zeros(3)
-        return np.array([track.x.mean(), track.y.mean(), np.abs(track.y).mean(), track.x.std(), track.y.std(), speed.mean(),
-                         *mates])
+        return np.array(
+            [track.x.mean(), track.y.mean(), np.abs(track.y).mean(), track.x.std(), track.y.std(), speed.mean(), *mates]
+        )
     s = states(track, goal_x)
     a = actions(s)
     out = [s[0], s[-1] - s[0], a.mean(axis=0), a.std(axis=0)]
@@ -62,7 +64,9 @@ class LogisticPeer:
         self.model = make_pipeline(StandardScaler(), LogisticRegression(max_iter=2000))
 
     def fit(self, examples: Sequence[tuple[Track, str]]) -> LogisticPeer:
-        self.model.fit(np.array([_features(t, self.goal_x, self.kind) for t, _ in examples]), [label for _, label in examples])
+        self.model.fit(
+            np.array([_features(t, self.goal_x, self.kind) for t, _ in examples]), [label for _, label in examples]
+        )
         return self
 
     def predict(self, track: Track) -> str:
@@ -77,7 +81,13 @@ class HmmPeer:
     training windows: the same samples, without the repeats."""
 
     def __init__(self, goal_x: float, kind: str = "motion", states_n: int = 2, seed: int = 0, max_sequences: int = 400):
-        self.goal_x, self.kind, self.states_n, self.seed, self.max_sequences = goal_x, kind, states_n, seed, max_sequences
+        self.goal_x, self.kind, self.states_n, self.seed, self.max_sequences = (
+            goal_x,
+            kind,
+            states_n,
+            seed,
+            max_sequences,
+        )
         self.models: dict[str, object] = {}
 
     def fit(self, examples: Sequence[tuple[Track, str]]) -> HmmPeer:

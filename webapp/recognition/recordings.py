@@ -20,7 +20,9 @@ from webapp.recognition.tracks import Track, resample
 # Broadcast tracking loses players whenever they leave the camera's view; spells off camera up to this long are
 # bridged (interpolated) so that 30-s role windows exist at all, goalkeepers included.
 TRACKING_MAX_GAP_S = 10.0
-KLOPPY_SAMPLES = {"kloppy:skillcorner": ("skillcorner", "skillcorner_structured_data.json", "skillcorner_match_data.json")}
+KLOPPY_SAMPLES = {
+    "kloppy:skillcorner": ("skillcorner", "skillcorner_structured_data.json", "skillcorner_match_data.json")
+}
 
 
 @dataclass
@@ -45,8 +47,15 @@ def resolve(spec: str, provider: str = "skillcorner") -> tuple[str, Path, Path |
     return ("spl-status", path, None) if path.suffix.lower() == ".csv" else (provider, path, None)
 
 
-def read(spec: str, home_team: int = 5, length: float = 9000.0, width: float = 6000.0, provider: str = "skillcorner",
-         progress=sys.stderr, frames: int | None = None) -> Recording:
+def read(
+    spec: str,
+    home_team: int = 5,
+    length: float = 9000.0,
+    width: float = 6000.0,
+    provider: str = "skillcorner",
+    progress=sys.stderr,
+    frames: int | None = None,
+) -> Recording:
     """The recording's tracks (each with its team context) and roles; `frames` reads only that many frames of
     tracking data."""
     kind, raw, meta = resolve(spec, provider)
@@ -64,8 +73,15 @@ def read(spec: str, home_team: int = 5, length: float = 9000.0, width: float = 6
     else:
         from webapp.ingest import tracking
 
-        rec = tracking.read(kind, raw, meta, length, width, limit=frames,
-                            progress=lambda done, total: print(f"  {done}/{total} frames", file=progress, flush=True))
+        rec = tracking.read(
+            kind,
+            raw,
+            meta,
+            length,
+            width,
+            limit=frames,
+            progress=lambda done, total: print(f"  {done}/{total} frames", file=progress, flush=True),
+        )
         tracks, roles = [], {}
         for p in rec.players.values():
             tracks += resample(p.key, p.t, p.x, p.y, p.theta, max_gap=TRACKING_MAX_GAP_S)

@@ -15,9 +15,11 @@ MODEL_NAMES = {
     "gaussian_hmm": "Gaussian HMM (hmmlearn)",
     "logistic_regression": "logistic regression (scikit-learn)",
 }
-WHAT_IS_SEEN = {"recognise": "share of the 10-s window seen (from its start)",
-                "anticipate": "share of the 5 s before the window seen (the newest part)",
-                "role": "share of the 30-s window seen (from its start)"}
+WHAT_IS_SEEN = {
+    "recognise": "share of the 10-s window seen (from its start)",
+    "anticipate": "share of the 5 s before the window seen (the newest part)",
+    "role": "share of the 30-s window seen (from its start)",
+}
 
 
 def charts(report: dict) -> dict:
@@ -29,20 +31,33 @@ def charts(report: dict) -> dict:
         c = {}
         for measure in ("precision", "recall", "f1"):
             marks = report.get("thesis") if measure == "precision" else None
-            c[measure] = plots.bars(f"{measure} per class ({split_name})", classes,
-                                    {MODEL_NAMES.get(m, m): [v["classes"][k][measure] for k in classes] for m, v in models.items()},
-                                    marks=marks)
-        c["macro_f1"] = plots.bars(f"macro-F1 and undecided share ({split_name})", ["macro-F1", "undecided"],
-                                   {MODEL_NAMES.get(m, m): [v["macro_f1"], v["undecided"]] for m, v in models.items()})
-        c["margins"] = plots.histogram(f"the chain's margin between its two best answers ({split_name})", split["margins"],
-                                       mark=split.get("undecided_below"), mark_label="below this: undecided")
+            c[measure] = plots.bars(
+                f"{measure} per class ({split_name})",
+                classes,
+                {MODEL_NAMES.get(m, m): [v["classes"][k][measure] for k in classes] for m, v in models.items()},
+                marks=marks,
+            )
+        c["macro_f1"] = plots.bars(
+            f"macro-F1 and undecided share ({split_name})",
+            ["macro-F1", "undecided"],
+            {MODEL_NAMES.get(m, m): [v["macro_f1"], v["undecided"]] for m, v in models.items()},
+        )
+        c["margins"] = plots.histogram(
+            f"the chain's margin between its two best answers ({split_name})",
+            split["margins"],
+            mark=split.get("undecided_below"),
+            mark_label="below this: undecided",
+        )
         if split.get("calibration") and split["calibration"]["bins"]:
             bins = split["calibration"]["bins"]
             centres = [(b["low"] + b["high"]) / 2 for b in bins]
             c["calibration"] = plots.lines(
-                f"the chain's confidence against how often it is right ({split_name}; ECE {split['calibration']['ece']:.3f})",
-                centres, {"share of answers right": [b["right"] for b in bins], "perfect calibration": centres},
-                x_label="confidence bin (the belief in the answer given)")
+                f"the chain's confidence against how often it is right ({split_name}; ECE "
+                f"{split['calibration']['ece']:.3f})",
+                centres,
+                {"share of answers right": [b["right"] for b in bins], "perfect calibration": centres},
+                x_label="confidence bin (the belief in the answer given)",
+            )
         if split.get("seen_curve"):
             curve = split["seen_curve"]
             xs = [row["share"] for row in curve]
@@ -50,22 +65,30 @@ def charts(report: dict) -> dict:
             for name in ("markov_chain", "naive_floor"):
                 for k in classes:
                     series[f"{MODEL_NAMES[name]}: {k}"] = [row[name]["precision"][k] for row in curve]
-            c["seen"] = plots.lines(f"precision against how much was seen ({split_name})", xs, series, x_label=WHAT_IS_SEEN[report["task"]])
+            c["seen"] = plots.lines(
+                f"precision against how much was seen ({split_name})", xs, series, x_label=WHAT_IS_SEEN[report["task"]]
+            )
         out[split_name] = c
     return out
 
 
 def render(report: dict) -> str:
     env = Environment(loader=FileSystemLoader(str(PROJECT_ROOT / "templates")), autoescape=select_autoescape())
-    return env.get_template("recognition/evaluation.html").render(report=report, charts=charts(report), names=MODEL_NAMES)
+    return env.get_template("recognition/evaluation.html").render(
+        report=report, charts=charts(report), names=MODEL_NAMES
+    )
 
 
 def summary(report: dict) -> str:
-    lines = [f"task {report['task']}: {report['windows']} windows of {report['players']} players; labels {report['labels']}"]
+    lines = [
+        f"task {report['task']}: {report['windows']} windows of {report['players']} players; labels {report['labels']}"
+    ]
     for split_name, split in report["splits"].items():
         for name, m in split["models"].items():
             per = "; ".join(f"{k} P {v['precision']:.3f} R {v['recall']:.3f}" for k, v in m["classes"].items())
-            lines.append(f"{split_name:18} {name:20} {per}; macro-F1 {m['macro_f1']:.3f}; undecided {m['undecided']:.1%}")
+            lines.append(
+                f"{split_name:18} {name:20} {per}; macro-F1 {m['macro_f1']:.3f}; undecided {m['undecided']:.1%}"
+            )
     lines.append(f"goals (on {report['headline']}):")
     for g in report["goals"]:
         lines.append(f"  {'met ' if g['met'] else 'MISSED'} {g['what']}: {g['value']:.3f} (target {g['target']:.3f})")

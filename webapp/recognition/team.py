@@ -56,7 +56,7 @@ def attach(tracks: Sequence[Track], team: Callable[[str], str] = team_of) -> Non
         if not mates or not len(tr):
             tr.team = np.full((len(tr), 3), np.nan)
             continue
-        xs, ys = zip(*(where[a].at(tr.t) for a in mates))
+        xs, ys = zip(*(where[a].at(tr.t) for a in mates), strict=False)
         mx, my = np.array(xs), np.array(ys)  # (mates, n)
         seen = np.isfinite(mx)
         n = seen.sum(axis=0)
@@ -64,5 +64,10 @@ def attach(tracks: Sequence[Track], team: Callable[[str], str] = team_of) -> Non
         cx = (np.where(seen, mx, 0).sum(axis=0) + tr.x) / (n + 1)
         cy = (np.where(seen, my, 0).sum(axis=0) + tr.y) / (n + 1)
         alone = n == 0
-        tr.team = np.column_stack([np.where(alone, np.nan, deeper / np.maximum(n, 1)),
-                                   np.where(alone, np.nan, tr.x - cx), np.where(alone, np.nan, np.abs(tr.y - cy))])
+        tr.team = np.column_stack(
+            [
+                np.where(alone, np.nan, deeper / np.maximum(n, 1)),
+                np.where(alone, np.nan, tr.x - cx),
+                np.where(alone, np.nan, np.abs(tr.y - cy)),
+            ]
+        )

@@ -9,13 +9,16 @@ coordinates the other way round from its own orientation convention (5.3.2); Tou
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.signal import savgol_filter
 
 STEP = 0.3  # s between states (5.2)
-MAX_GAP = 3.5  # s without a message: the track is split there (the status messages come at 1-2 Hz; 99% of gaps are shorter)
+MAX_GAP = (
+    3.5  # s without a message: the track is split there (the status messages come at 1-2 Hz; 99% of gaps are shorter)
+)
 WINDOW, ORDER = 13, 3  # the thesis's Savitzky-Golay window and polynomial order
 
 
@@ -41,8 +44,15 @@ class Track:
         return len(self.t)
 
     def slice(self, start: int, stop: int) -> Track:
-        return Track(self.agent, self.t[start:stop], self.x[start:stop], self.y[start:stop], self.theta[start:stop],
-                     None if self.ball is None else self.ball[start:stop], None if self.team is None else self.team[start:stop])
+        return Track(
+            self.agent,
+            self.t[start:stop],
+            self.x[start:stop],
+            self.y[start:stop],
+            self.theta[start:stop],
+            None if self.ball is None else self.ball[start:stop],
+            None if self.team is None else self.team[start:stop],
+        )
 
 
 def segments(t: np.ndarray, max_gap: float = MAX_GAP) -> list[slice]:
@@ -50,10 +60,12 @@ def segments(t: np.ndarray, max_gap: float = MAX_GAP) -> list[slice]:
         return []
     cuts = np.flatnonzero(np.diff(t) > max_gap) + 1
     bounds = [0, *cuts.tolist(), len(t)]
-    return [slice(a, b) for a, b in zip(bounds, bounds[1:]) if b - a >= 2]
+    return [slice(a, b) for a, b in itertools.pairwise(bounds) if b - a >= 2]
 
 
-def resample(agent: str, t, x, y, theta, ball=None, step: float = STEP, max_gap: float = MAX_GAP, smooth: bool = True) -> list[Track]:
+def resample(
+    agent: str, t, x, y, theta, ball=None, step: float = STEP, max_gap: float = MAX_GAP, smooth: bool = True
+) -> list[Track]:
     """Tracks on a regular 0.3 s grid, one per stretch without gaps."""
     t, x, y, theta = (np.asarray(v, dtype=float) for v in (t, x, y, theta))
     order = np.argsort(t, kind="stable")

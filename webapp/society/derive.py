@@ -14,11 +14,46 @@ import re
 from typing import Any
 
 # Fields that say something formal: a list item whose formal field names a removed thing goes with it.
-FORMAL = {"id", "role", "roles", "objective", "objectives", "from", "to", "agent", "scene", "scenes", "text", "norm", "norms",
-          "depends_on", "among", "between", "parties", "contracts", "subjects", "violation", "rights", "connections",
-          "fixed", "switchable", "deciders", "when", "relations", "landmarks", "results", "pattern", "bindings"}
-WHERE = {"role": ("roles",), "scene": ("scenes",), "monitor-norm": ("monitor", "norms"),
-         "violation": ("norm_library", "violations"), "act": ("acts", "list")}
+FORMAL = {
+    "id",
+    "role",
+    "roles",
+    "objective",
+    "objectives",
+    "from",
+    "to",
+    "agent",
+    "scene",
+    "scenes",
+    "text",
+    "norm",
+    "norms",
+    "depends_on",
+    "among",
+    "between",
+    "parties",
+    "contracts",
+    "subjects",
+    "violation",
+    "rights",
+    "connections",
+    "fixed",
+    "switchable",
+    "deciders",
+    "when",
+    "relations",
+    "landmarks",
+    "results",
+    "pattern",
+    "bindings",
+}
+WHERE = {
+    "role": ("roles",),
+    "scene": ("scenes",),
+    "monitor-norm": ("monitor", "norms"),
+    "violation": ("norm_library", "violations"),
+    "act": ("acts", "list"),
+}
 
 
 def mentions(word: str, text: str) -> bool:
@@ -43,7 +78,9 @@ def _scrub(node: Any, word: str, taken: list[str], path: str) -> Any:
             label = item.get("id", i) if isinstance(item, dict) else i
             if isinstance(item, str) and mentions(word, item):
                 taken.append(f"{path}: {item}")
-            elif isinstance(item, dict) and any(str(k) in FORMAL and isinstance(v, str) and mentions(word, v) for k, v in item.items()):
+            elif isinstance(item, dict) and any(
+                str(k) in FORMAL and isinstance(v, str) and mentions(word, v) for k, v in item.items()
+            ):
                 taken.append(f"{path}[{label}]")
             elif isinstance(item, list) and _formal_mentions(word, item):
                 taken.append(f"{path}: {item}")
@@ -92,10 +129,16 @@ def derive(base: dict, data: dict, problems: list[str], name: str) -> tuple[dict
     base_params = dict(base.get("parameters", {}) or {})
     for p in data.get("parameters", {}) or {}:
         if p not in base_params:
-            problems.append(f"{name}: overrides parameter {p}, which {data.get('extends')} does not define (add it under added_parameters)")
+            problems.append(
+                f"{name}: overrides parameter {p}, which {data.get('extends')} does not define (add it under "
+                "added_parameters)"
+            )
     for p in data.get("added_parameters", {}) or {}:
         if p in base_params:
-            problems.append(f"{name}: adds parameter {p}, which {data.get('extends')} defines already (override it under parameters)")
+            problems.append(
+                f"{name}: adds parameter {p}, which {data.get('extends')} defines already (override it under "
+                "parameters)"
+            )
     merged["parameters"] = {**base_params, **(data.get("parameters") or {}), **(data.get("added_parameters") or {})}
     departures: list[dict] = []
     for section, entry in (data.get("replaced", {}) or {}).items():
@@ -108,7 +151,9 @@ def derive(base: dict, data: dict, problems: list[str], name: str) -> tuple[dict
             name, _, ident = key.partition("[")
             container = container.setdefault(name, {})
             if ident:  # roles[defender]: the list item of that id
-                container = next((i for i in container if isinstance(i, dict) and str(i.get("id")) == ident.rstrip("]")), {})
+                container = next(
+                    (i for i in container if isinstance(i, dict) and str(i.get("id")) == ident.rstrip("]")), {}
+                )
         if not isinstance(container, dict) or last not in container:
             problems.append(f"{name}: replaces {section}, which {data.get('extends')} does not have")
             continue
@@ -116,12 +161,21 @@ def derive(base: dict, data: dict, problems: list[str], name: str) -> tuple[dict
         departures.append({"what": "section", "id": str(section), "why": str(entry["why"]), "also": []})
     # Scenes, norms and acts go before roles: what a removed role takes with it is then what is left of it elsewhere.
     order = ["count-rule", "objective", "scene", "monitor-norm", "act", "violation", "role"]
-    removals = sorted(data.get("removed", []) or [], key=lambda e: order.index(str(e.get("what"))) if str(e.get("what")) in order else -1)
+    removals = sorted(
+        data.get("removed", []) or [],
+        key=lambda e: order.index(str(e.get("what"))) if str(e.get("what")) in order else -1,
+    )
     for entry in removals:
         what, ident, why = str(entry.get("what", "")), str(entry.get("id", "")), str(entry.get("why", ""))
         if what == "count-rule" and why:
-            entry_v = next((v for v in (merged.get("norm_library", {}) or {}).get("violations", []) or []
-                            if isinstance(v, dict) and str(v.get("id")) == ident and v.get("count_rule")), None)
+            entry_v = next(
+                (
+                    v
+                    for v in (merged.get("norm_library", {}) or {}).get("violations", []) or []
+                    if isinstance(v, dict) and str(v.get("id")) == ident and v.get("count_rule")
+                ),
+                None,
+            )
             if entry_v is None:
                 problems.append(f"{name}: removes the count rule of {ident}, which has none in {data.get('extends')}")
                 continue
@@ -129,7 +183,9 @@ def derive(base: dict, data: dict, problems: list[str], name: str) -> tuple[dict
             departures.append({"what": what, "id": ident, "why": why, "also": []})
             continue
         if what == "objective" and why:
-            departures.append({"what": what, "id": ident, "why": why, "also": _remove_objective(merged, ident, problems, name)})
+            departures.append(
+                {"what": what, "id": ident, "why": why, "also": _remove_objective(merged, ident, problems, name)}
+            )
             continue
         if what not in WHERE or not ident or not why:
             problems.append(f"{name}: removed entry {dict(entry)} needs what (one of {', '.join(WHERE)}), id and why")
@@ -138,7 +194,10 @@ def derive(base: dict, data: dict, problems: list[str], name: str) -> tuple[dict
             problems.append(f"{name}: removes {what} {ident}, which {data.get('extends')} does not have")
             continue
         if not _has(merged, WHERE[what], ident):
-            earlier = next((d["what"] + " " + d["id"] for d in departures if any(ident in a for a in d["also"])), "an earlier removal")
+            earlier = next(
+                (d["what"] + " " + d["id"] for d in departures if any(ident in a for a in d["also"])),
+                "an earlier removal",
+            )
             departures.append({"what": what, "id": ident, "why": why, "also": [f"(went already with {earlier})"]})
             continue
         container = merged

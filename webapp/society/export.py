@@ -35,29 +35,51 @@ def society_json(s: Society) -> dict[str, Any]:
         "sets": s.sets,
         "roles": [
             {
-                "id": r.id, "name": r.name, "table": r.table, "kind": r.kind, "type": r.type,
-                "cardinality": {"min": r.cardinality.min, "max": r.cardinality.max, "text": r.cardinality.text,
-                                "complement_of": r.cardinality.complement_of, "together": r.cardinality.together},
-                "relation": r.relation, "note": r.note,
+                "id": r.id,
+                "name": r.name,
+                "table": r.table,
+                "kind": r.kind,
+                "type": r.type,
+                "cardinality": {
+                    "min": r.cardinality.min,
+                    "max": r.cardinality.max,
+                    "text": r.cardinality.text,
+                    "complement_of": r.cardinality.complement_of,
+                    "together": r.cardinality.together,
+                },
+                "relation": r.relation,
+                "note": r.note,
                 "objectives": [{"id": o.id, **text(o.text)} for o in r.objectives],
-                "sub_objectives": [{"id": so.id, "of": so.of, "note": so.note, "items": _texts(so.items)} for so in r.sub_objectives],
+                "sub_objectives": [
+                    {"id": so.id, "of": so.of, "note": so.note, "items": _texts(so.items)} for so in r.sub_objectives
+                ],
                 "rights": _texts(r.rights),
                 "norms": _texts(r.norms),
                 "dependencies": [{"objective": d.objective, "on": list(d.on)} for d in r.dependencies],
             }
             for r in s.roles.values()
         ],
-        "groups": [{"id": g.id, "name": g.name, "table": g.table, "roles": list(g.roles), "norms": _texts(g.norms)}
-                   for g in s.groups.values()],
+        "groups": [
+            {"id": g.id, "name": g.name, "table": g.table, "roles": list(g.roles), "norms": _texts(g.norms)}
+            for g in s.groups.values()
+        ],
         "dependencies": dependency_edges(s),
         "scenes": [
             {
-                "id": sc.id, "alias": sc.alias, "table": sc.table, "description": sc.description, "special": sc.special,
-                "overview": sc.overview, "has_script": sc.has_script,
+                "id": sc.id,
+                "alias": sc.alias,
+                "table": sc.table,
+                "description": sc.description,
+                "special": sc.special,
+                "overview": sc.overview,
+                "has_script": sc.has_script,
                 "roles": [{"role": r.role, "count": r.count} for r in sc.roles],
                 "bindings": sc.bindings,
                 "results": [{"id": r.id, "when": r.when, **text(r.text)} for r in sc.results],
-                "landmarks": [{"id": l.id, "label": l.label, "always": l.always, **text(l.text)} for l in sc.landmarks],
+                "landmarks": [
+                    {"id": mark.id, "label": mark.label, "always": mark.always, **text(mark.text)}
+                    for mark in sc.landmarks
+                ],
                 "pattern": text(sc.pattern),
                 "order": sorted(map(list, patterns.order_edges(sc.pattern.tree))) if sc.pattern else [],
                 "norms": _texts(sc.norms),
@@ -71,9 +93,13 @@ def society_json(s: Society) -> dict[str, Any]:
         "norm_analysis": [{**a, "norm": text(s.norm_analysis_norms.get(str(a.get("id"))))} for a in s.norm_analysis],
         "norm_library": {
             "predicates": s.predicates,
-            "game_situations": [{"id": g.id, "name": g.name, "note": g.note, "norm": text(g.norm)} for g in s.game_situations],
-            "violations": [{"id": v.id, "form": v.form, "sanction": v.sanction, "note": v.note, "norm": text(v.norm)}
-                           for v in s.violations],
+            "game_situations": [
+                {"id": g.id, "name": g.name, "note": g.note, "norm": text(g.norm)} for g in s.game_situations
+            ],
+            "violations": [
+                {"id": v.id, "form": v.form, "sanction": v.sanction, "note": v.note, "norm": text(v.norm)}
+                for v in s.violations
+            ],
         },
         "protocols": s.protocols,
         "errata": s.errata,

@@ -13,7 +13,6 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 from html import escape
 from pathlib import Path
-from typing import Union
 
 from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken, VisitError
@@ -65,7 +64,7 @@ class Param:
     name: str
 
 
-Value = Union[Number, Duration, Param]
+Value = Number | Duration | Param
 
 
 @dataclass(frozen=True)
@@ -205,19 +204,45 @@ class NormSyntaxError(ValueError):
 
 
 _TOKEN_WORDS = {
-    "LPAR": "'('", "RPAR": "')'", "LSQB": "'['", "RSQB": "']'", "LBRACE": "'{'", "RBRACE": "'}'", "COMMA": "','",
-    "COLON": "':'", "NAME": "a name", "STRING": "a quoted string", "NUMBER": "a number", "DURATION": "a duration",
-    "PARAM": "a $parameter", "COMP": "a comparison", "$END": "the end of the text", "BEFORE": "BEFORE", "AND": "AND",
-    "OR": "OR", "NOT": "NOT", "THEN": "THEN", "IF": "IF", "DONE": "DONE", "IN": "in", "ELEMENT": "∈",
-    "OBLIGED": "OBLIGED", "PERMITTED": "PERMITTED", "FORBIDDEN": "FORBIDDEN", "PROHIBITED": "PROHIBITED",
-    "FORALL": "forall", "EXISTS": "exists", "U_FORALL": "∀", "U_EXISTS": "∃",
+    "LPAR": "'('",
+    "RPAR": "')'",
+    "LSQB": "'['",
+    "RSQB": "']'",
+    "LBRACE": "'{'",
+    "RBRACE": "'}'",
+    "COMMA": "','",
+    "COLON": "':'",
+    "NAME": "a name",
+    "STRING": "a quoted string",
+    "NUMBER": "a number",
+    "DURATION": "a duration",
+    "PARAM": "a $parameter",
+    "COMP": "a comparison",
+    "$END": "the end of the text",
+    "BEFORE": "BEFORE",
+    "AND": "AND",
+    "OR": "OR",
+    "NOT": "NOT",
+    "THEN": "THEN",
+    "IF": "IF",
+    "DONE": "DONE",
+    "IN": "in",
+    "ELEMENT": "∈",
+    "OBLIGED": "OBLIGED",
+    "PERMITTED": "PERMITTED",
+    "FORBIDDEN": "FORBIDDEN",
+    "PROHIBITED": "PROHIBITED",
+    "FORALL": "forall",
+    "EXISTS": "exists",
+    "U_FORALL": "∀",
+    "U_EXISTS": "∃",
 }
 
 
 def _expected(names) -> str:
     words = sorted({_TOKEN_WORDS.get(n, n) for n in names})
     if len(words) > 8:
-        words = words[:8] + ["…"]
+        words = [*words[:8], "…"]
     return ", ".join(words)
 
 
@@ -350,7 +375,9 @@ def _parse(text: str, start: str, source: str | None):
     except UnexpectedEOF as exc:
         line = text.count("\n") + 1
         column = len(text.rsplit("\n", 1)[-1]) + 1
-        raise NormSyntaxError(f"the text ends too early; expected {_expected(exc.expected)}", text, line, column, source) from None
+        raise NormSyntaxError(
+            f"the text ends too early; expected {_expected(exc.expected)}", text, line, column, source
+        ) from None
     except UnexpectedToken as exc:
         if exc.token.type == "$END":
             line = text.count("\n") + 1
@@ -474,7 +501,9 @@ def _norm(node, style: _Style, nested: bool = False) -> str:
         text = style.implies(_formula(node.condition, style), _norm(node.norm, style))
         return f"({text})" if nested else text
     if isinstance(node, QuantifiedNorm):
-        text = style.quant(node.kind, _text(node.var, style), _term_or_formula(node.domain, style), _norm(node.body, style))
+        text = style.quant(
+            node.kind, _text(node.var, style), _term_or_formula(node.domain, style), _norm(node.body, style)
+        )
         return f"({text})" if nested else text
     if isinstance(node, NormAnd):
         text = f" {style.and_} ".join(_norm(i, style, nested=True) for i in node.items)
@@ -603,9 +632,9 @@ def deontics(node) -> Iterator[tuple[Deontic, tuple, tuple]]:
         if isinstance(n, Deontic):
             yield n, conditions, quantifiers
         elif isinstance(n, Conditional):
-            yield from go(n.norm, conditions + (n.condition,), quantifiers)
+            yield from go(n.norm, (*conditions, n.condition), quantifiers)
         elif isinstance(n, QuantifiedNorm):
-            yield from go(n.body, conditions, quantifiers + ((n.kind, n.var, n.domain),))
+            yield from go(n.body, conditions, (*quantifiers, (n.kind, n.var, n.domain)))
         elif isinstance(n, NormAnd):
             for item in n.items:
                 yield from go(item, conditions, quantifiers)

@@ -34,7 +34,7 @@ def order_edges(node) -> set[tuple[str, str]]:
     for item in node.items:
         edges |= order_edges(item)
     if isinstance(node, PBefore):
-        for left, right in zip(node.items, node.items[1:]):
+        for left, right in zip(node.items, node.items[1:], strict=False):
             edges |= {(a, b) for a in exits(left) for b in entries(right)}
     return edges
 
@@ -107,7 +107,7 @@ def or_branches(node) -> list[list[set[str]]]:
 def layers(names: Iterable[str], edges: set[tuple[str, str]]) -> dict[str, int]:
     """Longest-path layering of a DAG, for drawing it left to right."""
     names = list(names)
-    layer = {n: 0 for n in names}
+    layer = dict.fromkeys(names, 0)
     for _ in range(len(names)):
         changed = False
         for a, b in edges:

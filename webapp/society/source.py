@@ -67,7 +67,9 @@ def _construct_str(loader: _Loader, node: yaml.ScalarNode) -> Located:
     value.line = node.start_mark.line + 1
     value.column = node.start_mark.column + 1
     value.style = node.style
-    value.raw = node.start_mark.buffer[node.start_mark.index : node.end_mark.index] if node.start_mark.buffer else str(value)
+    value.raw = (
+        node.start_mark.buffer[node.start_mark.index : node.end_mark.index] if node.start_mark.buffer else str(value)
+    )
     return value
 
 

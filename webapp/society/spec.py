@@ -13,11 +13,21 @@ from pathlib import Path
 from typing import Any
 
 from webapp.society import SPEC_DIR
-from webapp.society.derive import derive
 from webapp.society import language as lang
+from webapp.society.derive import derive
 from webapp.society.source import Located, load_yaml
 
-EXTENDABLE = {"rule_set", "extends", "title", "description", "source", "parameters", "added_parameters", "removed", "replaced"}
+EXTENDABLE = {
+    "rule_set",
+    "extends",
+    "title",
+    "description",
+    "source",
+    "parameters",
+    "added_parameters",
+    "removed",
+    "replaced",
+}
 
 
 class SpecError(ValueError):
@@ -172,7 +182,7 @@ class Scene:
         return bool(self.results or self.landmarks)
 
     def landmark(self, lid: str) -> Landmark | None:
-        return next((l for l in self.landmarks if l.id == lid), None)
+        return next((mark for mark in self.landmarks if mark.id == lid), None)
 
 
 @dataclass(frozen=True)
@@ -316,8 +326,13 @@ class Society:
         """The latest match time the rule set allows: both halves, the break, overtime, the shoot-out and a
         timeout for each team. A later time is no time of this match (and would make replays unbounded)."""
         p = self.parameters
-        return (2 * p["halfDuration"].seconds + p["halfTimeBreak"].seconds + 2 * p["overtimeHalfDuration"].seconds
-                + p["penaltyShootoutMax"].seconds + 2 * p["timeoutMax"].seconds)
+        return (
+            2 * p["halfDuration"].seconds
+            + p["halfTimeBreak"].seconds
+            + 2 * p["overtimeHalfDuration"].seconds
+            + p["penaltyShootoutMax"].seconds
+            + 2 * p["timeoutMax"].seconds
+        )
 
     @property
     def violation_ids(self) -> list[str]:
@@ -350,7 +365,9 @@ class _Reader:
         try:
             tree = parse(str(value))
         except lang.NormSyntaxError as exc:
-            line, column = (value.position(exc.line, exc.column) if isinstance(value, Located) else (exc.line, exc.column))
+            line, column = (
+                value.position(exc.line, exc.column) if isinstance(value, Located) else (exc.line, exc.column)
+            )
             self.problems.append(f"{self.file}:{line}:{column}: {what}: {exc.reason}")
             return None
         for name in sorted(lang.params_used(tree)):
@@ -418,8 +435,10 @@ def load_path(path: Path) -> Society:
     if base_name:
         extra = set(map(str, data)) - EXTENDABLE
         if extra:
-            problems.append(f"{path.name}: a rule set that extends another changes parameters, removes what no longer holds "
-                            f"and replaces whole sections only; found {', '.join(sorted(extra))}")
+            problems.append(
+                f"{path.name}: a rule set that extends another changes parameters, removes what no longer holds "
+                f"and replaces whole sections only; found {', '.join(sorted(extra))}"
+            )
         base_path = path.with_name(f"{base_name}.yaml")
         if not base_path.exists():
             raise SpecError([f"{path.name}: extends unknown rule set '{base_name}'"])
@@ -448,12 +467,18 @@ def _build(data: dict, file: str, problems: list[str]) -> Society:
             if (t := r.text(o.get("text"), "formula", f"{what} objective {o.get('id')}")) is not None
         )
         subs = tuple(
-            SubObjectives(str(s.get("id", "")), str(s.get("of", "")), r.texts_of(s.get("items"), "formula", f"{what} {s.get('id')}"),
-                          str(s.get("note", "")))
+            SubObjectives(
+                str(s.get("id", "")),
+                str(s.get("of", "")),
+                r.texts_of(s.get("items"), "formula", f"{what} {s.get('id')}"),
+                str(s.get("note", "")),
+            )
             for s in raw.get("sub_objectives", []) or []
         )
-        deps = tuple(Dependency(str(d.get("objective", "")), tuple(map(str, d.get("depends_on", []) or [])))
-                     for d in raw.get("dependencies", []) or [])
+        deps = tuple(
+            Dependency(str(d.get("objective", "")), tuple(map(str, d.get("depends_on", []) or [])))
+            for d in raw.get("dependencies", []) or []
+        )
         role = Role(
             id=rid,
             name=str(raw.get("name", rid)),
@@ -475,8 +500,14 @@ def _build(data: dict, file: str, problems: list[str]) -> Society:
         roles[rid] = role
 
     groups = {
-        str(g["id"]): Group(str(g["id"]), str(g.get("name", "")), str(g.get("table", "")), tuple(map(str, g.get("roles", []))),
-                            r.texts_of(g.get("norms"), "norm", f"group {g['id']} norms"), str(g.get("note", "")))
+        str(g["id"]): Group(
+            str(g["id"]),
+            str(g.get("name", "")),
+            str(g.get("table", "")),
+            tuple(map(str, g.get("roles", []))),
+            r.texts_of(g.get("norms"), "norm", f"group {g['id']} norms"),
+            str(g.get("note", "")),
+        )
         for g in data.get("groups", []) or []
         if isinstance(g, dict) and "id" in g
     }
@@ -527,8 +558,14 @@ def _build(data: dict, file: str, problems: list[str]) -> Society:
         if (t := r.text(g.get("norm"), "norm", f"game situation {g.get('id')}")) is not None
     )
     violations = tuple(
-        LibraryNorm(str(v["id"]), t, sanction=str(v.get("sanction", "")), form=v.get("form"), note=str(v.get("note", "")),
-                    count_rule=v.get("count_rule"))
+        LibraryNorm(
+            str(v["id"]),
+            t,
+            sanction=str(v.get("sanction", "")),
+            form=v.get("form"),
+            note=str(v.get("note", "")),
+            count_rule=v.get("count_rule"),
+        )
         for v in library.get("violations", []) or []
         if (t := r.text(v.get("norm"), "norm", f"violation {v.get('id')}")) is not None
     )
@@ -571,7 +608,9 @@ def _build(data: dict, file: str, problems: list[str]) -> Society:
         protocols=data.get("protocols", []) or [],
         norm_analysis=analysis,
         norm_analysis_norms={
-            str(a.get("id")): t for a in analysis if (t := r.text(a.get("norm"), "norm", f"norm analysis {a.get('id')}")) is not None
+            str(a.get("id")): t
+            for a in analysis
+            if (t := r.text(a.get("norm"), "norm", f"norm analysis {a.get('id')}")) is not None
         },
         predicates=library.get("predicates", []) or [],
         game_situations=game_situations,
@@ -581,11 +620,20 @@ def _build(data: dict, file: str, problems: list[str]) -> Society:
         texts=r.texts,
     )
     society.duplicates = {"roles": duplicate_roles, "scenes": duplicate_scenes}
-    acts = (data.get("acts", {}) or {})
+    acts = data.get("acts", {}) or {}
     for name, raw in (acts.get("list", {}) or {}).items():
-        args = tuple(ArgSpec(str(a), str(t).rstrip("?"), str(t).endswith("?")) for a, t in (raw.get("args", {}) or {}).items())
-        society.acts[str(name)] = ActSpec(str(name), args, tuple(map(str, raw.get("pattern", []) or [])), str(raw.get("right", "")),
-                                          str(raw.get("source", "")), dict(raw.get("conditions", {}) or {}), str(raw.get("words", "")))
+        args = tuple(
+            ArgSpec(str(a), str(t).rstrip("?"), str(t).endswith("?")) for a, t in (raw.get("args", {}) or {}).items()
+        )
+        society.acts[str(name)] = ActSpec(
+            str(name),
+            args,
+            tuple(map(str, raw.get("pattern", []) or [])),
+            str(raw.get("right", "")),
+            str(raw.get("source", "")),
+            dict(raw.get("conditions", {}) or {}),
+            str(raw.get("words", "")),
+        )
     society.act_types = acts.get("types", {}) or {}
     society.tactics = list((data.get("tactics", {}) or {}).get("list", []) or [])
     society.gamecontroller = dict(data.get("gamecontroller", {}) or {})
@@ -601,8 +649,18 @@ def _build(data: dict, file: str, problems: list[str]) -> Society:
         if ref not in parameters:
             problems.append(f"{where(raw.get('after')) or file}: timer {raw.get('id')}: unknown parameter ${ref}")
             continue
-        society.timers += (Timer(str(raw["id"]), str(raw["start"]), str(raw["stop"]), parameters[ref].seconds, ref,
-                                 str(raw.get("violation", "")), str(raw.get("penalty", "")), str(raw.get("source", ""))),)
+        society.timers += (
+            Timer(
+                str(raw["id"]),
+                str(raw["start"]),
+                str(raw["stop"]),
+                parameters[ref].seconds,
+                ref,
+                str(raw.get("violation", "")),
+                str(raw.get("penalty", "")),
+                str(raw.get("source", "")),
+            ),
+        )
     if problems:
         raise SpecError(problems)
     return society

@@ -57,7 +57,7 @@ def stems(word: str) -> set[str]:
 def same_predicate(a: str, b: str) -> bool:
     """decided-penalty ~ decide-penalty, messaged-tactics ~ message-tactics: the same act in another tense."""
     pa, pb = a.split("-"), b.split("-")
-    return len(pa) == len(pb) and all(stems(x) & stems(y) for x, y in zip(pa, pb))
+    return len(pa) == len(pb) and all(stems(x) & stems(y) for x, y in zip(pa, pb, strict=False))
 
 
 def top_predicates(tree) -> list[str]:
@@ -140,7 +140,8 @@ def _om2(society: Society):
                     yield Finding(
                         "om2-result-is-objective",
                         f"{scene.id}.{result.id}:{pred}",
-                        f"result {result.id} of {scene.id} achieves {pred}, which is no objective or sub-objective of its roles ({', '.join(sorted(roles))})",
+                        f"result {result.id} of {scene.id} achieves {pred}, which is no objective or "
+                        f"sub-objective of its roles ({', '.join(sorted(roles))})",
                         scene.table,
                     )
 
@@ -153,7 +154,8 @@ def _check_correspondence(society: Society, scene, result, roles):
         yield Finding(
             "om2-result-is-objective",
             f"{scene.id}.{result.id}",
-            f"result {result.id} of {scene.id} names {link.get('role')}: {link.get('item')}, which is not a sub-objective of a role in the scene",
+            f"result {result.id} of {scene.id} names {link.get('role')}: {link.get('item')}, which is not a "
+            "sub-objective of a role in the scene",
             scene.table,
         )
 
@@ -186,7 +188,8 @@ def _om3(society: Society):
                 yield Finding(
                     "om3-objective-has-scene",
                     f"{role.id}.{objective.id}",
-                    f"objective {objective.id} of {role.id} ({objective.text.text}) is the result of no scene the role enacts",
+                    f"objective {objective.id} of {role.id} ({objective.text.text}) is the result of no scene "
+                    "the role enacts",
                     f"Table {role.table}",
                 )
 
@@ -197,15 +200,22 @@ def _om4(society: Society):
         for rid in group.roles:
             role = society.roles.get(rid)
             if role is None:
-                yield Finding("om4-group-norms-consistent", f"{group.id}:{rid}", f"group {group.id} names unknown role {rid}",
-                              f"Table {group.table}")
+                yield Finding(
+                    "om4-group-norms-consistent",
+                    f"{group.id}:{rid}",
+                    f"group {group.id} names unknown role {rid}",
+                    f"Table {group.table}",
+                )
                 continue
             for g_norm, r_norm in itertools.product(group.norms, role.norms):
                 clash = conflict(society, g_norm, r_norm, {group.id: rid})
                 if clash:
-                    yield Finding("om4-group-norms-consistent", f"{group.id}/{rid}",
-                                  f"group {group.id}'s norm '{g_norm.text}' clashes with {rid}'s '{r_norm.text}': {clash}",
-                                  f"Table {group.table}, Table {role.table}")
+                    yield Finding(
+                        "om4-group-norms-consistent",
+                        f"{group.id}/{rid}",
+                        f"group {group.id}'s norm '{g_norm.text}' clashes with {rid}'s '{r_norm.text}': {clash}",
+                        f"Table {group.table}, Table {role.table}",
+                    )
 
 
 # ------------------------------------------------------------------------------------------- design checks
@@ -224,8 +234,12 @@ def _role_identity(society: Society):
     for role in society.roles.values():
         key = frozenset(o.text.text for o in role.objectives)
         if key and key in seen:
-            yield Finding("role-identity", f"{seen[key]}={role.id}",
-                          f"roles {seen[key]} and {role.id} have the same objectives", f"Table {role.table}")
+            yield Finding(
+                "role-identity",
+                f"{seen[key]}={role.id}",
+                f"roles {seen[key]} and {role.id} have the same objectives",
+                f"Table {role.table}",
+            )
         seen.setdefault(key, role.id)
 
 
@@ -236,11 +250,13 @@ def _unique(society: Society):
             yield Finding("unique-ids", dup, f"two {kind} have the id {dup}", society.file)
     for role in society.roles.values():
         for dup in _dups(o.id for o in role.objectives):
-            yield Finding("unique-ids", f"{role.id}.{dup}", f"role {role.id} has two objectives {dup}", f"Table {role.table}")
+            yield Finding(
+                "unique-ids", f"{role.id}.{dup}", f"role {role.id} has two objectives {dup}", f"Table {role.table}"
+            )
     for scene in society.scenes.values():
         for dup in _dups(r.id for r in scene.results):
             yield Finding("unique-ids", f"{scene.id}.{dup}", f"scene {scene.id} has two results {dup}", scene.table)
-        for dup in _dups(l.id for l in scene.landmarks):
+        for dup in _dups(mark.id for mark in scene.landmarks):
             yield Finding("unique-ids", f"{scene.id}.{dup}", f"scene {scene.id} has two landmarks {dup}", scene.table)
 
 
@@ -262,8 +278,12 @@ def _scene_results(society: Society):
             continue
         key = frozenset(lang.semiformal(r.text.tree) for r in scene.results)
         if key and key in seen:
-            yield Finding("scene-results", f"{seen[key]}={scene.id}", f"scenes {seen[key]} and {scene.id} have the same results",
-                          scene.table)
+            yield Finding(
+                "scene-results",
+                f"{seen[key]}={scene.id}",
+                f"scenes {seen[key]} and {scene.id} have the same results",
+                scene.table,
+            )
         if key:
             seen.setdefault(key, scene.id)
 
@@ -272,8 +292,12 @@ def _scene_results(society: Society):
 def _scene_script(society: Society):
     for scene in society.scenes.values():
         if not scene.has_script:
-            yield Finding("scene-has-script", scene.id, f"scene {scene.id} is in the overview (Table 3.7) but has no script",
-                          (scene.overview or {}).get("source", "Table 3.7"))
+            yield Finding(
+                "scene-has-script",
+                scene.id,
+                f"scene {scene.id} is in the overview (Table 3.7) but has no script",
+                (scene.overview or {}).get("source", "Table 3.7"),
+            )
 
 
 @rule("landmark-connected", "Every landmark stands in its scene's pattern, and the pattern names only landmarks")
@@ -285,16 +309,28 @@ def _landmarks(society: Society):
             yield Finding("landmark-connected", scene.id, f"scene {scene.id} has landmarks but no pattern", scene.table)
             continue
         refs = lang.landmark_refs(scene.pattern.tree)
-        defined = {l.id for l in scene.landmarks}
+        defined = {mark.id for mark in scene.landmarks}
         for lid in sorted(defined - set(refs)):
-            yield Finding("landmark-connected", f"{scene.id}.{lid}", f"landmark {lid} of {scene.id} is not in its pattern",
-                          scene.pattern.at or scene.table)
+            yield Finding(
+                "landmark-connected",
+                f"{scene.id}.{lid}",
+                f"landmark {lid} of {scene.id} is not in its pattern",
+                scene.pattern.at or scene.table,
+            )
         for ref in sorted(set(refs) - defined):
-            yield Finding("landmark-connected", f"{scene.id}.{ref}", f"the pattern of {scene.id} names {ref}, which is no landmark",
-                          scene.pattern.at or scene.table)
+            yield Finding(
+                "landmark-connected",
+                f"{scene.id}.{ref}",
+                f"the pattern of {scene.id} names {ref}, which is no landmark",
+                scene.pattern.at or scene.table,
+            )
         for dup in sorted({r for r in refs if refs.count(r) > 1}):
-            yield Finding("landmark-connected", f"{scene.id}.{dup}", f"the pattern of {scene.id} names {dup} twice",
-                          scene.pattern.at or scene.table)
+            yield Finding(
+                "landmark-connected",
+                f"{scene.id}.{dup}",
+                f"the pattern of {scene.id} names {dup} twice",
+                scene.pattern.at or scene.table,
+            )
 
 
 @rule("role-enacted", "Every role is enacted in some scene")
@@ -316,8 +352,12 @@ def _norm_holder(society: Society):
                 roles = society.roles_of(name)
                 if name in bound or (roles is not None and role.id in roles):
                     continue
-                yield Finding("norm-holder-in-role", f"{role.id}.norms[{i}]",
-                              f"norm {i} of {role.id} ('{norm.text}') binds {name}, not {role.id}", f"Table {role.table}")
+                yield Finding(
+                    "norm-holder-in-role",
+                    f"{role.id}.norms[{i}]",
+                    f"norm {i} of {role.id} ('{norm.text}') binds {name}, not {role.id}",
+                    f"Table {role.table}",
+                )
 
 
 @rule("role-obliged-and-forbidden", "No role is both obliged (or permitted) and forbidden the same thing")
@@ -331,8 +371,12 @@ def _obliged_and_forbidden(society: Society):
         for a, b in itertools.combinations(norms, 2):
             clash = conflict(society, a, b, mapping)
             if clash:
-                yield Finding("role-obliged-and-forbidden", role.id, f"{role.id}: '{a.text}' and '{b.text}': {clash}",
-                              f"Table {role.table}")
+                yield Finding(
+                    "role-obliged-and-forbidden",
+                    role.id,
+                    f"{role.id}: '{a.text}' and '{b.text}': {clash}",
+                    f"Table {role.table}",
+                )
 
 
 @rule("sanction-in-penalty-set", "The norm library's default sanctions are penalties of the Penalty set")
@@ -341,9 +385,12 @@ def _sanctions(society: Society):
     for violation in society.violations:
         for part in (p.strip() for p in violation.sanction.split(" OR ")):
             if part and part not in penalties:
-                yield Finding("sanction-in-penalty-set", f"{violation.key}:{part}",
-                              f"violation {violation.key} has default sanction {part}, which is not in the Penalty set",
-                              "Appendix D")
+                yield Finding(
+                    "sanction-in-penalty-set",
+                    f"{violation.key}:{part}",
+                    f"violation {violation.key} has default sanction {part}, which is not in the Penalty set",
+                    "Appendix D",
+                )
 
 
 def rsct_type(society: Society, source: str, target: str) -> str | None:
@@ -354,9 +401,13 @@ def rsct_type(society: Society, source: str, target: str) -> str | None:
         kind = relation.get("type")
         if kind == "network" and {source, target} <= set(relation.get("among", [])):
             return kind
-        if kind in ("hierarchy", "market") and source == relation.get("from"):
-            if relation.get("to") == "*" and target != source or relation.get("to") == target:
-                return kind
+        to = relation.get("to")
+        if (
+            kind in ("hierarchy", "market")
+            and source == relation.get("from")
+            and (to == target or (to == "*" and target != source))
+        ):
+            return kind
     return None
 
 
@@ -373,10 +424,16 @@ def dependency_edges(society: Society) -> list[dict]:
                 for target in sorted(targets):
                     if target == role.id:
                         continue
-                    edges.append({
-                        "from": role.id, "to": target, "objective": dep.objective, "via": name,
-                        "type": rsct_type(society, role.id, target), "in_figure": dep.objective not in omitted,
-                    })
+                    edges.append(
+                        {
+                            "from": role.id,
+                            "to": target,
+                            "objective": dep.objective,
+                            "via": name,
+                            "type": rsct_type(society, role.id, target),
+                            "in_figure": dep.objective not in omitted,
+                        }
+                    )
     return edges
 
 
@@ -386,9 +443,12 @@ def _dependency_targets(society: Society):
         for dep in role.dependencies:
             for name in dep.on:
                 if society.roles_of(name) is None and name not in society.outside:
-                    yield Finding("dependency-targets-exist", f"{role.id}->{name}",
-                                  f"{role.id} depends on '{name}' for {dep.objective}: no role, group or set of that name",
-                                  "Table 3.3")
+                    yield Finding(
+                        "dependency-targets-exist",
+                        f"{role.id}->{name}",
+                        f"{role.id} depends on '{name}' for {dep.objective}: no role, group or set of that name",
+                        "Table 3.3",
+                    )
 
 
 @rule("dependency-typed-by-rsct", "Every dependency has a type under the coordination type (RSCT)")
@@ -398,8 +458,12 @@ def _dependency_typed(society: Society):
         key = f"{edge['from']}->{edge['to']}"
         if edge["type"] is None and key not in seen:
             seen.add(key)
-            yield Finding("dependency-typed-by-rsct", key,
-                          f"{edge['from']} depends on {edge['to']} ({edge['objective']}), a pair RSCT gives no type", "Table 3.3; 3.2.3")
+            yield Finding(
+                "dependency-typed-by-rsct",
+                key,
+                f"{edge['from']} depends on {edge['to']} ({edge['objective']}), a pair RSCT gives no type",
+                "Table 3.3; 3.2.3",
+            )
 
 
 @rule("rsct-prose-agrees", "The prose account of RSCT agrees with its definition")
@@ -409,14 +473,22 @@ def _rsct_prose(society: Society):
         kind, between = statement.get("type"), set(statement.get("between", []))
         relation = relations.get(kind)
         if relation is None:
-            yield Finding("rsct-prose-agrees", str(kind), f"the prose names a {kind} relation the definition lacks",
-                          statement.get("source", "3.2.3"))
+            yield Finding(
+                "rsct-prose-agrees",
+                str(kind),
+                f"the prose names a {kind} relation the definition lacks",
+                statement.get("source", "3.2.3"),
+            )
             continue
         defined = set(relation.get("among", [])) or {relation.get("from"), relation.get("to")}
         if "*" not in defined and not between <= defined:
-            yield Finding("rsct-prose-agrees", str(kind),
-                          f"the prose puts the {kind} relation between {' and '.join(sorted(between))}; the definition between {' and '.join(sorted(d for d in defined if d))}",
-                          statement.get("source", "3.2.3"))
+            yield Finding(
+                "rsct-prose-agrees",
+                str(kind),
+                f"the prose puts the {kind} relation between {' and '.join(sorted(between))}; the definition "
+                f"between {' and '.join(sorted(d for d in defined if d))}",
+                statement.get("source", "3.2.3"),
+            )
 
 
 @rule("formations-valid", "Formations bind each agent to one role within the role cardinalities")
@@ -426,20 +498,32 @@ def _formations(society: Society):
         for agent, rid in (formation.get("contracts") or {}).items():
             role = society.roles.get(str(rid))
             if role is None:
-                yield Finding("formations-valid", f"{formation.get('id')}:{agent}", f"formation {formation.get('id')} gives {agent} unknown role {rid}",
-                              str(formation.get("source", "")))
+                yield Finding(
+                    "formations-valid",
+                    f"{formation.get('id')}:{agent}",
+                    f"formation {formation.get('id')} gives {agent} unknown role {rid}",
+                    str(formation.get("source", "")),
+                )
                 continue
             kind = "human" if str(agent).startswith("h") else "robot"
             if role.kind != kind:
-                yield Finding("formations-valid", f"{formation.get('id')}:{agent}",
-                              f"formation {formation.get('id')} gives {kind} {agent} the {role.kind} role {rid}", str(formation.get("source", "")))
+                yield Finding(
+                    "formations-valid",
+                    f"{formation.get('id')}:{agent}",
+                    f"formation {formation.get('id')} gives {kind} {agent} the {role.kind} role {rid}",
+                    str(formation.get("source", "")),
+                )
             counts[role.id] = counts.get(role.id, 0) + 1
         for role in society.roles.values():
             n = counts.get(role.id, 0)
             c = role.cardinality
             if n < c.min or (c.max is not None and n > c.max):
-                yield Finding("formations-valid", f"{formation.get('id')}:{role.id}",
-                              f"formation {formation.get('id')} has {n} {role.id} (allowed: {c.text})", str(formation.get("source", "")))
+                yield Finding(
+                    "formations-valid",
+                    f"{formation.get('id')}:{role.id}",
+                    f"formation {formation.get('id')} has {n} {role.id} (allowed: {c.text})",
+                    str(formation.get("source", "")),
+                )
 
 
 # ------------------------------------------------------------------------------------------- norm conflicts
@@ -470,13 +554,13 @@ def _unify(society: Society, a, b, wild: set[str]) -> bool:
         args_a, args_b = list(a.args), list(b.args)
         if len(args_a) != len(args_b):
             return False
-        return all(_unify(society, x, y, wild) for x, y in zip(args_a, args_b))
+        return all(_unify(society, x, y, wild) for x, y in zip(args_a, args_b, strict=False))
     if type(a) is not type(b):
         return False
     ca, cb = lang.children(a), lang.children(b)
     if not ca and not cb:
         return a == b
-    return len(ca) == len(cb) and all(_unify(society, x, y, wild) for x, y in zip(ca, cb))
+    return len(ca) == len(cb) and all(_unify(society, x, y, wild) for x, y in zip(ca, cb, strict=False))
 
 
 def _literals(society: Society, condition, wild: set[str]) -> list[tuple[bool, object]]:
@@ -505,7 +589,7 @@ def _literals(society: Society, condition, wild: set[str]) -> list[tuple[bool, o
 
 def _condition_literals(society: Society, conditions: tuple, quantifiers: tuple) -> list[tuple[bool, object]]:
     """A norm's conditions as literals; a norm under `forall v in S:` holds its condition for every member."""
-    literals = [l for c in conditions for l in _literals(society, c, set())]
+    literals = [lit for c in conditions for lit in _literals(society, c, set())]
     for kind, var, domain in quantifiers:
         members = society.roles_of(domain.text) if kind == "forall" and isinstance(domain, lang.Name) else None
         if not members:
@@ -591,8 +675,15 @@ def verify(society: Society) -> list[Finding]:
             found.add(key)
     for key, source in admitted.items():
         if key not in found:
-            findings.append(Finding("known-gap-found", f"{key[0]}:{key[1]}",
-                                    f"the spec lists a gap ({key[0]}, {key[1]}) that verification does not find", source, WARNING))
+            findings.append(
+                Finding(
+                    "known-gap-found",
+                    f"{key[0]}:{key[1]}",
+                    f"the spec lists a gap ({key[0]}, {key[1]}) that verification does not find",
+                    source,
+                    WARNING,
+                )
+            )
     order = {ERROR: 0, WARNING: 1, INFO: 2}
     findings.sort(key=lambda f: (order[f.severity], f.rule, f.subject))
     return findings

@@ -8,8 +8,8 @@ sanction fills a penalty left out of decide-penalty.
 from __future__ import annotations
 
 import difflib
-from functools import lru_cache
 from collections.abc import Mapping, Sequence
+from functools import lru_cache
 from typing import Any
 
 from webapp.society import language as lang
@@ -80,13 +80,16 @@ def _placeholder_in(society: Society, value: str, agents: Mapping[str, str]) -> 
             continue
         spec = society.acts[node.pred]
         args = list(node.args)[1:] if len(node.args) == len(spec.pattern) + 1 else list(node.args)
-        for name, term in zip(spec.pattern, args):
+        for name, term in zip(spec.pattern, args, strict=False):
             arg = spec.arg(name)
             if arg is None or arg.type not in ("robot", "agent") or not isinstance(term, lang.Name):
                 continue
             if term.text not in agents:
-                return (f"{node.pred} in '{value}' names '{term.text}' as its {name}, which is no agent of this match: "
-                        f"record the agent's key ({', '.join(sorted(k for k, kind in agents.items() if arg.type == 'agent' or kind == 'robot')[:8])}, ...)")
+                keys = sorted(k for k, kind in agents.items() if arg.type == "agent" or kind == "robot")
+                return (
+                    f"{node.pred} in '{value}' names '{term.text}' as its {name}, which is no agent of this match: "
+                    f"record the agent's key ({', '.join(keys[:8])}, ...)"
+                )
     return None
 
 
@@ -100,22 +103,40 @@ def _formula_problem(value: str) -> str | None:
     return None
 
 
-def check_event(society: Society, act: str, args: dict, agents: Mapping[str, str], loc: Sequence) -> tuple[list[dict], dict]:
+def check_event(
+    society: Society, act: str, args: dict, agents: Mapping[str, str], loc: Sequence
+) -> tuple[list[dict], dict]:
     """Problems of one event (FastAPI's shape) and its args with defaults filled in."""
     if act in OWN_ENDPOINT:
-        return [{"loc": [*loc, "act"], "msg": f"record {act} through POST /api/matches/{{id}}{OWN_ENDPOINT[act]}, which checks the role rules",
-                 "type": "own_endpoint"}], args
+        return [
+            {
+                "loc": [*loc, "act"],
+                "msg": f"record {act} through POST /api/matches/{{id}}{OWN_ENDPOINT[act]}, which checks the role rules",
+                "type": "own_endpoint",
+            }
+        ], args
     spec: ActSpec | None = society.acts.get(act)
     if spec is None:
-        return [{"loc": [*loc, "act"], "msg": f"unknown act '{act}'; the closest are {', '.join(closest(society, act))}",
-                 "type": "unknown_act", "ctx": {"closest": closest(society, act)}}], args
+        return [
+            {
+                "loc": [*loc, "act"],
+                "msg": f"unknown act '{act}'; the closest are {', '.join(closest(society, act))}",
+                "type": "unknown_act",
+                "ctx": {"closest": closest(society, act)},
+            }
+        ], args
     problems = []
     known = {a.name for a in spec.args}
     for name in args:
         if name not in known:
             listed = ", ".join(sorted(known)) or "none"
-            problems.append({"loc": [*loc, "args", name], "msg": f"{act} takes no argument '{name}'; its arguments are {listed}",
-                             "type": "unknown_argument"})
+            problems.append(
+                {
+                    "loc": [*loc, "args", name],
+                    "msg": f"{act} takes no argument '{name}'; its arguments are {listed}",
+                    "type": "unknown_argument",
+                }
+            )
     filled = dict(args)
     if act == "decide-penalty" and "penalty" not in filled and isinstance(filled.get("violation"), str):
         default = default_sanction(society, filled["violation"])
@@ -124,7 +145,13 @@ def check_event(society: Society, act: str, args: dict, agents: Mapping[str, str
     for arg in spec.args:
         if arg.name not in filled:
             if not arg.optional:
-                problems.append({"loc": [*loc, "args", arg.name], "msg": f"{act} needs '{arg.name}' ({arg.type})", "type": "missing"})
+                problems.append(
+                    {
+                        "loc": [*loc, "args", arg.name],
+                        "msg": f"{act} needs '{arg.name}' ({arg.type})",
+                        "type": "missing",
+                    }
+                )
             continue
         why = check_value(society, arg.type, filled[arg.name], agents)
         if why:

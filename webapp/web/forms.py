@@ -16,13 +16,16 @@ async def form_dict(request: Request) -> dict[str, str]:
 def in_words(msg: str) -> str:
     """A validation message as a person reads it, not as the validator writes it."""
     msg = msg.removeprefix("Value error, ")
-    replacements = {"String should have at least 1 character": "cannot be empty",
-                    "Input should be a valid number, unable to parse string as a number": "must be a number",
-                    "Input should be a valid integer, unable to parse string as an integer": "must be a whole number",
-                    "Field required": "is needed", "Input should be ": "must be "}
+    replacements = {
+        "String should have at least 1 character": "cannot be empty",
+        "Input should be a valid number, unable to parse string as a number": "must be a number",
+        "Input should be a valid integer, unable to parse string as an integer": "must be a whole number",
+        "Field required": "is needed",
+        "Input should be ": "must be ",
+    }
     for old, new in replacements.items():
         if msg.startswith(old):
-            return new + msg[len(old):]
+            return new + msg[len(old) :]
     return msg
 
 

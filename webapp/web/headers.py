@@ -8,8 +8,10 @@ import secrets
 
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-CSP = ("default-src 'self'; img-src 'self' data: blob:; style-src 'self'; script-src 'self'; connect-src 'self'; "
-       "frame-ancestors 'none'; base-uri 'self'; form-action 'self'")
+CSP = (
+    "default-src 'self'; img-src 'self' data: blob:; style-src 'self'; script-src 'self'; connect-src 'self'; "
+    "frame-ancestors 'none'; base-uri 'self'; form-action 'self'"
+)
 # The 3D view is the one page meant to sit in a frame: the match page embeds /viewer/ from the same origin.
 FRAMED_PREFIXES = ("/viewer",)
 
@@ -26,9 +28,12 @@ def nonce_policy(nonce: str, framed: bool = False, style_hashes: tuple[str, ...]
     nothing a visitor wrote."""
     ancestors = "'self'" if framed else "'none'"
     styles = " ".join(f"'sha256-{h}'" for h in style_hashes)
-    return (f"default-src 'self'; script-src 'nonce-{nonce}' 'strict-dynamic' 'wasm-unsafe-eval' 'unsafe-eval'; "
-            f"style-src 'self' 'nonce-{nonce}' {styles}; img-src 'self' data: blob:; font-src 'self' data:; "
-            f"worker-src 'self' blob:; connect-src 'self' data: blob:; frame-ancestors {ancestors}; base-uri 'self'; form-action 'self'")
+    return (
+        f"default-src 'self'; script-src 'nonce-{nonce}' 'strict-dynamic' 'wasm-unsafe-eval' 'unsafe-eval'; "
+        f"style-src 'self' 'nonce-{nonce}' {styles}; img-src 'self' data: blob:; font-src 'self' data:; "
+        f"worker-src 'self' blob:; connect-src 'self' data: blob:; frame-ancestors {ancestors}; base-uri "
+        "'self'; form-action 'self'"
+    )
 
 
 class SecurityHeaders:
@@ -44,8 +49,11 @@ class SecurityHeaders:
         async def send_with_headers(message: Message) -> None:
             if message["type"] == "http.response.start":
                 headers = list(message.get("headers", []))
-                extra = [(b"x-content-type-options", b"nosniff"), (b"referrer-policy", b"same-origin"),
-                         (b"x-frame-options", b"SAMEORIGIN" if framed else b"DENY")]
+                extra = [
+                    (b"x-content-type-options", b"nosniff"),
+                    (b"referrer-policy", b"same-origin"),
+                    (b"x-frame-options", b"SAMEORIGIN" if framed else b"DENY"),
+                ]
                 if not any(name.lower() == b"content-security-policy" for name, _ in headers):
                     csp = CSP.replace("frame-ancestors 'none'", "frame-ancestors 'self'") if framed else CSP
                     extra.append((b"content-security-policy", csp.encode()))

@@ -57,8 +57,12 @@ class RequestLimits:
                 await _answer(send, *self._too_large())
 
     def _too_large(self):
-        return _problem(413, ["header", "Content-Length"], f"the body is larger than {self.limit:,} bytes, the most one request may send",
-                        "body_too_large")
+        return _problem(
+            413,
+            ["header", "Content-Length"],
+            f"the body is larger than {self.limit:,} bytes, the most one request may send",
+            "body_too_large",
+        )
 
     def _refusal(self, scope: Scope, headers: dict[str, str]):
         length = headers.get("content-length", "")
@@ -71,12 +75,21 @@ class RequestLimits:
         if scope.get("path", "").startswith("/api/") and scope.get("method") in WRITES and has_body:
             media = headers.get("content-type", "").split(";", 1)[0].strip().lower()
             if media != "application/json" and not media.endswith("+json"):
-                return _problem(415, ["header", "Content-Type"],
-                                f"the API reads JSON: send Content-Type: application/json (not '{media or 'none'}')", "unsupported_media_type")
+                return _problem(
+                    415,
+                    ["header", "Content-Type"],
+                    f"the API reads JSON: send Content-Type: application/json (not '{media or 'none'}')",
+                    "unsupported_media_type",
+                )
         return None
 
 
 async def _answer(send: Send, status: int, body: bytes) -> None:
-    await send({"type": "http.response.start", "status": status,
-                "headers": [(b"content-type", b"application/json"), (b"content-length", str(len(body)).encode())]})
+    await send(
+        {
+            "type": "http.response.start",
+            "status": status,
+            "headers": [(b"content-type", b"application/json"), (b"content-length", str(len(body)).encode())],
+        }
+    )
     await send({"type": "http.response.body", "body": body})

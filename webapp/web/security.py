@@ -6,6 +6,7 @@ that breaks a norm is stored, and the monitor shows the violation.
 
 from __future__ import annotations
 
+import contextlib
 import hmac
 from typing import Annotated
 
@@ -98,10 +99,8 @@ class LiveSockets:
     async def close_session(self, key: str, reason: str) -> int:
         sockets = self._by_session.pop(accounts.digest(key), set())
         for websocket in list(sockets):
-            try:
+            with contextlib.suppress(RuntimeError):  # closed meanwhile
                 await websocket.close(code=4401, reason=reason)
-            except RuntimeError:  # closed meanwhile
-                pass
         return len(sockets)
 
 
@@ -119,12 +118,16 @@ def principal_from_cookie(connection, session: Session) -> Principal | None:
 
 async def _check_csrf(request: Request, principal: Principal) -> None:
     sent = request.headers.get(CSRF_HEADER)
-    if sent is None and request.headers.get("content-type", "").startswith(("application/x-www-form-urlencoded", "multipart/form-data")):
+    if sent is None and request.headers.get("content-type", "").startswith(
+        ("application/x-www-form-urlencoded", "multipart/form-data")
+    ):
         form = await request.form()
         value = form.get(CSRF_FIELD)
         sent = value if isinstance(value, str) else None
     if not sent:
-        raise Forbidden("the CSRF token is missing: forms and htmx requests send the page's token", ["header", CSRF_HEADER])
+        raise Forbidden(
+            "the CSRF token is missing: forms and htmx requests send the page's token", ["header", CSRF_HEADER]
+        )
     if not hmac.compare_digest(sent, principal.csrf_token or ""):
         raise Forbidden("the CSRF token is wrong for this session", ["header", CSRF_HEADER])
 
@@ -160,7 +163,9 @@ UserDep = Annotated[Principal, Depends(require_user)]
 AdminDep = Annotated[Principal, Depends(require_admin)]
 
 
-def check_acts(session: Session, principal: Principal, match, acts: list[tuple[str, str, float]], loc=("body", "events")) -> None:
+def check_acts(
+    session: Session, principal: Principal, match, acts: list[tuple[str, str, float]], loc=("body", "events")
+) -> None:
     """Each (actor, act, t) must be the principal's own agent, whose role at t has the right to the act."""
     if principal.is_admin:
         return
@@ -174,13 +179,18 @@ def check_acts(session: Session, principal: Principal, match, acts: list[tuple[s
             raise Forbidden(f"{principal.name} acts as {own}, not as {actor}", [*loc, i, "actor"])
         role = contracts.contracts_at(session, match.id, t).get(actor)
         if role is None:
-            raise Forbidden(f"{actor} enacts no role at t={t}: without a social contract it has no rights", [*loc, i, "actor"])
+            raise Forbidden(
+                f"{actor} enacts no role at t={t}: without a social contract it has no rights", [*loc, i, "actor"]
+            )
         if act not in capable.get(role, []):
             spec = society.acts.get(act)
             right = spec.right if spec and spec.right else act
             holders = [r for r, acts_ in capable.items() if act in acts_]
-            raise Forbidden(f"{actor} enacts {role}, which lacks the right {right}"
-                            + (f" (the society gives it to {', '.join(holders)})" if holders else ""), [*loc, i, "act"])
+            raise Forbidden(
+                f"{actor} enacts {role}, which lacks the right {right}"
+                + (f" (the society gives it to {', '.join(holders)})" if holders else ""),
+                [*loc, i, "act"],
+            )
 
 
 def csrf_token_for(request: Request) -> str:
@@ -188,4 +198,13 @@ def csrf_token_for(request: Request) -> str:
     return principal.csrf_token if principal is not None and principal.csrf_token else ""
 
 
-__all__ = ["AdminDep", "Forbidden", "PrincipalDep", "Unauthorized", "UserDep", "check_acts", "get_principal", "InputError"]
+__all__ = [
+    "AdminDep",
+    "Forbidden",
+    "InputError",
+    "PrincipalDep",
+    "Unauthorized",
+    "UserDep",
+    "check_acts",
+    "get_principal",
+]

@@ -7,8 +7,10 @@ def _match(client):
 
 def test_agents_get_their_kind_and_team_from_the_key(client):
     mid = _match(client)
-    r = client.post(f"/api/matches/{mid}/agents", json={"agents": [
-        {"key": "b1", "jersey": 1}, {"key": "o3", "jersey": 3}, {"key": "h1", "name": "Stewart"}]})
+    r = client.post(
+        f"/api/matches/{mid}/agents",
+        json={"agents": [{"key": "b1", "jersey": 1}, {"key": "o3", "jersey": 3}, {"key": "h1", "name": "Stewart"}]},
+    )
     assert r.status_code == 201, r.text
     by_key = {a["key"]: a for a in client.get(f"/api/matches/{mid}/agents").json()}
     assert by_key["b1"]["kind"] == "robot" and by_key["b1"]["team"] == "home"

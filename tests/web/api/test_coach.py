@@ -41,8 +41,12 @@ def test_submit_answers_the_checks_each_with_a_reason(app, client, channel):
 def test_forward_records_the_acts_and_a_failing_one_needs_an_override(app, client, channel):
     mid, coach_token, operator_token = channel
     with _as(app, coach_token) as coach:
-        good = coach.post(f"/api/matches/{mid}/coach-messages", json={"team": "home", "text": "press left", "t": 10}).json()
-        bad = coach.post(f"/api/matches/{mid}/coach-messages", json={"team": "home", "text": "pass to 3", "t": 30}).json()
+        good = coach.post(
+            f"/api/matches/{mid}/coach-messages", json={"team": "home", "text": "press left", "t": 10}
+        ).json()
+        bad = coach.post(
+            f"/api/matches/{mid}/coach-messages", json={"team": "home", "text": "pass to 3", "t": 30}
+        ).json()
     with _as(app, operator_token) as op:
         r = op.post(f"/api/matches/{mid}/coach-messages/{good['id']}/forward", json={"t": 12})
         assert r.status_code == 200 and r.json()["status"] == "forwarded"
@@ -50,7 +54,10 @@ def test_forward_records_the_acts_and_a_failing_one_needs_an_override(app, clien
         assert refused.status_code == 422 and "norm obliges the GC-op to drop it" in refused.json()["detail"][0]["msg"]
         no_reason = op.post(f"/api/matches/{mid}/coach-messages/{bad['id']}/forward", json={"override": True})
         assert no_reason.status_code == 422 and no_reason.json()["detail"][0]["loc"] == ["body", "reason"]
-        forced = op.post(f"/api/matches/{mid}/coach-messages/{bad['id']}/forward", json={"override": True, "reason": "the h-ref allowed it", "t": 33})
+        forced = op.post(
+            f"/api/matches/{mid}/coach-messages/{bad['id']}/forward",
+            json={"override": True, "reason": "the h-ref allowed it", "t": 33},
+        )
         assert forced.status_code == 200 and forced.json()["override"]
         again = op.post(f"/api/matches/{mid}/coach-messages/{bad['id']}/drop", json={"reason": "late"})
         assert again.status_code == 409
@@ -65,7 +72,9 @@ def test_drop_with_a_reason(app, client, channel):
     with _as(app, coach_token) as coach:
         m = coach.post(f"/api/matches/{mid}/coach-messages", json={"team": "home", "text": "\x07\x07", "t": 5}).json()
     with _as(app, operator_token) as op:
-        assert op.post(f"/api/matches/{mid}/coach-messages/{m['id']}/drop", json={}).status_code == 422  # needs a reason
+        assert (
+            op.post(f"/api/matches/{mid}/coach-messages/{m['id']}/drop", json={}).status_code == 422
+        )  # needs a reason
         r = op.post(f"/api/matches/{mid}/coach-messages/{m['id']}/drop", json={"reason": "binary"})
     assert r.status_code == 200 and r.json()["status"] == "dropped" and r.json()["reason"] == "binary"
     assert [m["status"] for m in client.get(f"/api/matches/{mid}/coach-messages?status=dropped").json()] == ["dropped"]
@@ -87,8 +96,15 @@ def test_only_the_coach_sends_and_only_the_gc_op_decides(app, channel):
 def test_the_interval_counts_from_the_last_message_that_passed_it(app, channel):
     mid, coach_token, _ = channel
     with _as(app, coach_token) as coach:
-        post = lambda t: {c["name"]: c["verdict"] for c in coach.post(f"/api/matches/{mid}/coach-messages",
-                                                                     json={"team": "home", "text": "go", "t": t}).json()["checks"]}
+
+        def post(t):
+            return {
+                c["name"]: c["verdict"]
+                for c in coach.post(
+                    f"/api/matches/{mid}/coach-messages", json={"team": "home", "text": "go", "t": t}
+                ).json()["checks"]
+            }
+
         assert post(100)["interval"]
         assert not post(109.9)["interval"]
         assert post(110.0)["interval"]  # 10 s after 100: the 109.9 one failed the check, so it does not count
@@ -96,7 +112,11 @@ def test_the_interval_counts_from_the_last_message_that_passed_it(app, channel):
 
 def test_bad_input(client, channel):
     mid, _, _ = channel
-    for body, field in (({"team": "left", "text": "x"}, "team"), ({"team": "home"}, "text"), ({"team": "home", "text": "x", "t": -1}, "t")):
+    for body, field in (
+        ({"team": "left", "text": "x"}, "team"),
+        ({"team": "home"}, "text"),
+        ({"team": "home", "text": "x", "t": -1}, "t"),
+    ):
         r = client.post(f"/api/matches/{mid}/coach-messages", json=body)
         assert r.status_code == 422 and r.json()["detail"][0]["loc"][-1] == field
     assert client.post(f"/api/matches/{mid}/coach-messages/999/forward", json={}).status_code == 404

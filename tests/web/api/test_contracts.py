@@ -17,8 +17,18 @@ def test_the_offensive_formation_is_one_action(client, match):
     r = client.post(f"/api/matches/{mid}/formation", json={"formation": "offensive"})
     assert r.status_code == 200
     assert {c["agent"]: c["role"] for c in r.json()} == {
-        "b1": "goalkeeper", "b2": "defender", "b3": "attacker", "b4": "attacker", "b5": "attacker", "b6": "coach",
-        "h1": "h-ref", "h2": "a-ref", "h3": "a-ref", "h4": "GC-op", "h5": "h-tm"}
+        "b1": "goalkeeper",
+        "b2": "defender",
+        "b3": "attacker",
+        "b4": "attacker",
+        "b5": "attacker",
+        "b6": "coach",
+        "h1": "h-ref",
+        "h2": "a-ref",
+        "h3": "a-ref",
+        "h4": "GC-op",
+        "h5": "h-tm",
+    }
     model = client.get(f"/api/matches/{mid}/social-model").json()
     assert model["complete"] and model["fully_instantiated"] and model["missing_roles"] == []
     r = client.post(f"/api/matches/{mid}/formation", json={"formation": "defensive"})
@@ -36,13 +46,16 @@ def test_completeness_names_the_missing_roles(client, match):
     assert any("role coach has no contract" in f for f in model["findings"])
 
 
-@pytest.mark.parametrize(("agent", "role", "field", "reason", "rule"), [
-    ("b9", "goalkeeper", "agent", "unknown agent 'b9'", "unknown_agent"),
-    ("b1", "striker", "role", "unknown role 'striker'", "unknown_role"),
-    ("b2", "h-ref", "role", "b2 is a robot; h-ref is a human role", "kind"),
-    ("h2", "attacker", "role", "h2 is a human; attacker is a robot role", "kind"),
-    ("o1", "attacker", "agent", "Opponent's robot", "opponent"),
-])
+@pytest.mark.parametrize(
+    ("agent", "role", "field", "reason", "rule"),
+    [
+        ("b9", "goalkeeper", "agent", "unknown agent 'b9'", "unknown_agent"),
+        ("b1", "striker", "role", "unknown role 'striker'", "unknown_role"),
+        ("b2", "h-ref", "role", "b2 is a robot; h-ref is a human role", "kind"),
+        ("h2", "attacker", "role", "h2 is a human; attacker is a robot role", "kind"),
+        ("o1", "attacker", "agent", "Opponent's robot", "opponent"),
+    ],
+)
 def test_refusals_name_the_rule(client, match, agent, role, field, reason, rule):
     r = _contract(client, match["id"], agent, role)
     assert r.status_code == 422
@@ -71,14 +84,20 @@ def test_one_role_only_and_cardinalities(client, match):
 def test_clauses_must_parse_and_not_contradict_the_role(client, match):
     mid = match["id"]
     ok = _contract(client, mid, "h4", "GC-op", ["IF clockState(half-game) THEN PERMITTED(h4, leave-match)"])
-    assert ok.status_code == 201 and ok.json()["clauses"] == ["IF clockState(half-game) THEN PERMITTED(h4, leave-match)"]
+    assert ok.status_code == 201 and ok.json()["clauses"] == [
+        "IF clockState(half-game) THEN PERMITTED(h4, leave-match)"
+    ]
     bad = _contract(client, mid, "b6", "coach", ["PERMITTED(b6, communicate(b6, Robots, direct))"])
     assert bad.status_code == 422
     problem = bad.json()["detail"][0]
     assert problem["loc"] == ["body", "clauses", 0] and problem["type"] == "clause_contradicts_norm"
     assert "PROHIBITED(coach, communicate(coach, Robots, direct))" in problem["msg"]
     syntax = _contract(client, mid, "b6", "coach", ["PERMITTED(b6, leave"])
-    assert syntax.status_code == 422 and syntax.json()["detail"][0]["type"] == "clause_syntax" and "1:20" in syntax.json()["detail"][0]["msg"]
+    assert (
+        syntax.status_code == 422
+        and syntax.json()["detail"][0]["type"] == "clause_syntax"
+        and "1:20" in syntax.json()["detail"][0]["msg"]
+    )
 
 
 def test_role_switches_are_events_and_contracts_at_t(client, formed):
@@ -86,25 +105,48 @@ def test_role_switches_are_events_and_contracts_at_t(client, formed):
     r = client.post(f"/api/matches/{mid}/role-switches", json={"t": 90, "swap": ["b2", "b3"], "decided_by": "coach"})
     assert r.status_code == 201, r.text
     event = r.json()
-    assert event["act"] == "swap-roles" and event["actor"] == "b6" and event["args"]["roles"] == ["defender", "attacker"]
-    r = client.post(f"/api/matches/{mid}/role-switches", json={"t": 140, "agent": "b4", "role": "defender", "decided_by": "dynamic-role-switching"})
+    assert (
+        event["act"] == "swap-roles" and event["actor"] == "b6" and event["args"]["roles"] == ["defender", "attacker"]
+    )
+    r = client.post(
+        f"/api/matches/{mid}/role-switches",
+        json={"t": 140, "agent": "b4", "role": "defender", "decided_by": "dynamic-role-switching"},
+    )
     assert r.status_code == 201 and r.json()["actor"] == "b4"
-    roles = lambda t: {c["agent"]: c["role"] for c in client.get(f"/api/matches/{mid}/social-model?t={t}").json()["contracts"]}
+
+    def roles(t):
+        return {c["agent"]: c["role"] for c in client.get(f"/api/matches/{mid}/social-model?t={t}").json()["contracts"]}
+
     assert roles(89.9)["b2"] == "defender" and roles(90)["b2"] == "attacker" and roles(90)["b3"] == "defender"
     assert roles(139)["b4"] == "attacker" and roles(140)["b4"] == "defender"
     assert [e["act"] for e in client.get(f"/api/matches/{mid}/events").json()] == ["swap-roles", "switch-role"]
 
 
-@pytest.mark.parametrize(("body", "field", "reason"), [
-    ({"t": 10, "agent": "b6", "role": "attacker", "decided_by": "coach"}, "agent", "coach, which never evolves"),
-    ({"t": 10, "agent": "h1", "role": "a-ref", "decided_by": "coach"}, "agent", "h-ref, which never evolves"),
-    ({"t": 10, "agent": "b3", "role": "coach", "decided_by": "coach"}, "role", "only attacker, defender, goalkeeper switch"),
-    ({"t": 10, "agent": "b1", "role": "attacker", "decided_by": "coach"}, "role", "would have 0 goalkeeper"),
-    ({"t": 10, "agent": "b3", "role": "goalkeeper", "decided_by": "referee"}, "decided_by", "decided by dynamic-role-switching or coach"),
-    ({"t": 10, "agent": "b3", "role": "defender", "decided_by": "coach", "actor": "b3"}, "actor", "the coach is b6"),
-    ({"t": 10, "swap": ["b3", "b3"], "decided_by": "coach"}, "swap", "two different players"),
-    ({"t": 10, "agent": "b3", "decided_by": "coach"}, "body", "give agent and role"),
-])
+@pytest.mark.parametrize(
+    ("body", "field", "reason"),
+    [
+        ({"t": 10, "agent": "b6", "role": "attacker", "decided_by": "coach"}, "agent", "coach, which never evolves"),
+        ({"t": 10, "agent": "h1", "role": "a-ref", "decided_by": "coach"}, "agent", "h-ref, which never evolves"),
+        (
+            {"t": 10, "agent": "b3", "role": "coach", "decided_by": "coach"},
+            "role",
+            "only attacker, defender, goalkeeper switch",
+        ),
+        ({"t": 10, "agent": "b1", "role": "attacker", "decided_by": "coach"}, "role", "would have 0 goalkeeper"),
+        (
+            {"t": 10, "agent": "b3", "role": "goalkeeper", "decided_by": "referee"},
+            "decided_by",
+            "decided by dynamic-role-switching or coach",
+        ),
+        (
+            {"t": 10, "agent": "b3", "role": "defender", "decided_by": "coach", "actor": "b3"},
+            "actor",
+            "the coach is b6",
+        ),
+        ({"t": 10, "swap": ["b3", "b3"], "decided_by": "coach"}, "swap", "two different players"),
+        ({"t": 10, "agent": "b3", "decided_by": "coach"}, "body", "give agent and role"),
+    ],
+)
 def test_role_evolution_refusals(client, formed, body, field, reason):
     r = client.post(f"/api/matches/{formed}/role-switches", json=body)
     assert r.status_code == 422, r.text
@@ -114,9 +156,13 @@ def test_role_evolution_refusals(client, formed, body, field, reason):
 
 
 def test_switches_come_in_time_order(client, formed):
-    ok = client.post(f"/api/matches/{formed}/role-switches", json={"t": 50, "swap": ["b2", "b4"], "decided_by": "coach"})
+    ok = client.post(
+        f"/api/matches/{formed}/role-switches", json={"t": 50, "swap": ["b2", "b4"], "decided_by": "coach"}
+    )
     assert ok.status_code == 201
-    late = client.post(f"/api/matches/{formed}/role-switches", json={"t": 40, "swap": ["b2", "b5"], "decided_by": "coach"})
+    late = client.post(
+        f"/api/matches/{formed}/role-switches", json={"t": 40, "swap": ["b2", "b5"], "decided_by": "coach"}
+    )
     assert late.status_code == 422 and late.json()["detail"][0]["loc"] == ["body", "t"]
 
 
@@ -151,17 +197,48 @@ def test_unknown_formation_and_missing_agents(client):
 
 def test_interaction_contracts_and_im_completeness(client, formed):
     mid = formed
-    r = client.post(f"/api/matches/{mid}/interaction-contracts", json={
-        "scene": "message-tactics", "parties": [{"agent": "b6", "role": "coach"}, {"agent": "h4", "role": "GC-op"}, {"agent": "b3", "role": "attacker"}]})
+    r = client.post(
+        f"/api/matches/{mid}/interaction-contracts",
+        json={
+            "scene": "message-tactics",
+            "parties": [
+                {"agent": "b6", "role": "coach"},
+                {"agent": "h4", "role": "GC-op"},
+                {"agent": "b3", "role": "attacker"},
+            ],
+        },
+    )
     assert r.status_code == 201 and r.json()["protocol"] == "P1"  # Appendix E's standard protocol
-    r = client.post(f"/api/matches/{mid}/interaction-contracts", json={"scene": "apply-penalty",
-        "parties": [{"agent": "h1", "role": "h-ref"}, {"agent": "h2", "role": "a-ref"}, {"agent": "b3", "role": "attacker"}]})
+    r = client.post(
+        f"/api/matches/{mid}/interaction-contracts",
+        json={
+            "scene": "apply-penalty",
+            "parties": [
+                {"agent": "h1", "role": "h-ref"},
+                {"agent": "h2", "role": "a-ref"},
+                {"agent": "b3", "role": "attacker"},
+            ],
+        },
+    )
     assert r.status_code == 201 and r.json()["protocol"] == "standard"
     listing = client.get(f"/api/matches/{mid}/interaction-contracts").json()
-    assert not listing["complete"] and "penalty-decision" in listing["missing_scenes"] and "apply-penalty" not in listing["missing_scenes"]
-    bad = client.post(f"/api/matches/{mid}/interaction-contracts", json={"scene": "message-tactics", "parties": [{"agent": "b3", "role": "coach"}]})
+    assert (
+        not listing["complete"]
+        and "penalty-decision" in listing["missing_scenes"]
+        and "apply-penalty" not in listing["missing_scenes"]
+    )
+    bad = client.post(
+        f"/api/matches/{mid}/interaction-contracts",
+        json={"scene": "message-tactics", "parties": [{"agent": "b3", "role": "coach"}]},
+    )
     assert bad.status_code == 422 and "rea(b3, coach, message-tactics)" in bad.json()["detail"][0]["msg"]
-    bad = client.post(f"/api/matches/{mid}/interaction-contracts", json={"scene": "defend-goal", "parties": [{"agent": "b1", "role": "goalkeeper"}]})
+    bad = client.post(
+        f"/api/matches/{mid}/interaction-contracts",
+        json={"scene": "defend-goal", "parties": [{"agent": "b1", "role": "goalkeeper"}]},
+    )
     assert bad.status_code == 422 and "no script" in bad.json()["detail"][0]["msg"]
-    bad = client.post(f"/api/matches/{mid}/interaction-contracts", json={"scene": "message-tactics", "parties": [{"agent": "h1", "role": "h-ref"}]})
+    bad = client.post(
+        f"/api/matches/{mid}/interaction-contracts",
+        json={"scene": "message-tactics", "parties": [{"agent": "h1", "role": "h-ref"}]},
+    )
     assert bad.status_code == 422 and "takes no part" in bad.json()["detail"][0]["msg"]

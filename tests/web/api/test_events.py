@@ -52,7 +52,9 @@ def test_a_reused_key_with_another_body_is_refused_and_stores_nothing(client, ma
 
 def test_a_failed_keyed_batch_leaves_the_key_free(client, match):
     mid = match["id"]
-    bad = client.post(f"/api/matches/{mid}/events", json={"events": [_ev(actor="b9")]}, headers={"Idempotency-Key": "k2"})
+    bad = client.post(
+        f"/api/matches/{mid}/events", json={"events": [_ev(actor="b9")]}, headers={"Idempotency-Key": "k2"}
+    )
     assert bad.status_code == 422
     good = client.post(f"/api/matches/{mid}/events", json={"events": [_ev()]}, headers={"Idempotency-Key": "k2"})
     assert good.status_code == 201 and good.json()["events"][0]["seq"] == 1
@@ -84,14 +86,21 @@ def test_bad_event_fields_are_named_and_nothing_is_stored(client, match, event, 
     r = client.post(f"/api/matches/{mid}/events", json={"events": [_ev(t=1.0), event]})
     assert r.status_code == 422, r.text
     problems = r.json()["detail"]
-    assert any(p["loc"][:3] == ["body", "events", 1] and p["loc"][-1] == field and reason in p["msg"] for p in problems), problems
+    assert any(
+        p["loc"][:3] == ["body", "events", 1] and p["loc"][-1] == field and reason in p["msg"] for p in problems
+    ), problems
     assert client.get(f"/api/matches/{mid}/events").json() == []
     assert client.get(f"/api/matches/{mid}").json()["last_seq"] == 0
 
 
-@pytest.mark.parametrize("raw", [b'{"events": [{"t": NaN, "actor": "h1", "act": "x"}]}',
-                                 b'{"events": [{"t": Infinity, "actor": "h1", "act": "x"}]}',
-                                 b'{"events": [{"t": 1e999, "actor": "h1", "act": "x"}]}'])
+@pytest.mark.parametrize(
+    "raw",
+    [
+        b'{"events": [{"t": NaN, "actor": "h1", "act": "x"}]}',
+        b'{"events": [{"t": Infinity, "actor": "h1", "act": "x"}]}',
+        b'{"events": [{"t": 1e999, "actor": "h1", "act": "x"}]}',
+    ],
+)
 def test_non_finite_times_are_refused(client, match, raw):
     r = client.post(f"/api/matches/{match['id']}/events", content=raw, headers={"content-type": "application/json"})
     assert r.status_code == 422 and r.json()["detail"][0]["loc"][-1] == "t"
@@ -103,9 +112,15 @@ def test_nan_inside_args_is_refused(client, match):
     assert r.status_code == 422 and r.json()["detail"][0]["loc"][-1] == "args"
 
 
-@pytest.mark.parametrize(("body", "reason"), [({"events": []}, "at least 1 item"),
-                                              ({"events": [_ev()] * (MAX_EVENT_BATCH + 1)}, f"at most {MAX_EVENT_BATCH} items"),
-                                              ({}, "Field required"), ({"events": "all"}, "valid array")])
+@pytest.mark.parametrize(
+    ("body", "reason"),
+    [
+        ({"events": []}, "at least 1 item"),
+        ({"events": [_ev()] * (MAX_EVENT_BATCH + 1)}, f"at most {MAX_EVENT_BATCH} items"),
+        ({}, "Field required"),
+        ({"events": "all"}, "valid array"),
+    ],
+)
 def test_empty_missing_and_oversized_batches_are_refused(client, match, body, reason):
     r = client.post(f"/api/matches/{match['id']}/events", json=body)
     assert r.status_code == 422 and reason in r.json()["detail"][0]["msg"]
@@ -119,14 +134,19 @@ def test_bad_paging_is_422(client, match):
 
 
 def test_a_bad_idempotency_key_is_refused(client, match):
-    r = client.post(f"/api/matches/{match['id']}/events", json={"events": [_ev()]}, headers={"Idempotency-Key": "k" * 201})
+    r = client.post(
+        f"/api/matches/{match['id']}/events", json={"events": [_ev()]}, headers={"Idempotency-Key": "k" * 201}
+    )
     assert r.status_code == 422 and r.json()["detail"][0]["loc"] == ["header", "Idempotency-Key"]
 
 
 def test_corrections_name_an_earlier_event(client, match):
     mid = match["id"]
     client.post(f"/api/matches/{mid}/events", json={"events": [_ev()]})
-    r = client.post(f"/api/matches/{mid}/events", json={"events": [_ev(corrects_seq=1, args={"robot": "b4", "violation": "Pushing"})]})
+    r = client.post(
+        f"/api/matches/{mid}/events",
+        json={"events": [_ev(corrects_seq=1, args={"robot": "b4", "violation": "Pushing"})]},
+    )
     assert r.status_code == 201 and r.json()["events"][0]["corrects_seq"] == 1
 
 
@@ -146,8 +166,11 @@ def test_concurrent_writers_get_distinct_gapless_seqs(live_server, match):
     def writer(n: int):
         with httpx.Client(base_url=live_server.url, headers=live_server.headers) as c:
             for i in range(10):
-                r = c.post(f"/api/matches/{mid}/events", json={"events": [_ev(t=float(n * 100 + i))] * 3},
-                           headers={"Idempotency-Key": f"w{n}-{i}"})
+                r = c.post(
+                    f"/api/matches/{mid}/events",
+                    json={"events": [_ev(t=float(n * 100 + i))] * 3},
+                    headers={"Idempotency-Key": f"w{n}-{i}"},
+                )
                 if r.status_code != 201:
                     errors.append(r.text)
 
@@ -157,7 +180,12 @@ def test_concurrent_writers_get_distinct_gapless_seqs(live_server, match):
     for th in threads:
         th.join()
     assert errors == []
-    seqs = [e["seq"] for e in httpx.get(headers=live_server.headers, url=f"{live_server.url}/api/matches/{mid}/events?limit=1000").json()]
+    seqs = [
+        e["seq"]
+        for e in httpx.get(
+            headers=live_server.headers, url=f"{live_server.url}/api/matches/{mid}/events?limit=1000"
+        ).json()
+    ]
     assert seqs == list(range(1, 121))
 
 
@@ -175,17 +203,28 @@ def test_an_agent_added_later_is_accepted(client, match):
     assert client.post(f"/api/matches/{mid}/events", json={"events": [_ev(actor="o2")]}).status_code == 201
 
 
-@pytest.mark.parametrize(("event", "field", "reason"), [
-    (_ev(act="decide-penalti"), "act", "closest are decide-penalty"),
-    (_ev(act="aply-penalty"), "act", "closest are apply-penalty"),
-    (_ev(args={"robot": "b3"}), "violation", "decide-penalty needs 'violation'"),
-    (_ev(args={"robot": "b3", "violation": "Dancing"}), "violation", "'Dancing' is not one of Locomotion"),
-    (_ev(args={"robot": "h2", "violation": "Pushing"}), "robot", "'h2' is not a robot of this match"),
-    (_ev(args={"robot": "b3", "violation": "Pushing", "colour": "red"}), "colour", "takes no argument 'colour'"),
-    (_ev(act="request", args={"receiver": "h2", "content": "apply-penalty(b3"}), "content", "not a formula of the norm language"),
-    (_ev(act="decide-request", args={"applicant": "h5", "request": "pickup(b4)", "decision": "maybe"}), "decision", "accept, reject"),
-    (_ev(act="switch-role", args={}), "act", "/role-switches"),
-])
+@pytest.mark.parametrize(
+    ("event", "field", "reason"),
+    [
+        (_ev(act="decide-penalti"), "act", "closest are decide-penalty"),
+        (_ev(act="aply-penalty"), "act", "closest are apply-penalty"),
+        (_ev(args={"robot": "b3"}), "violation", "decide-penalty needs 'violation'"),
+        (_ev(args={"robot": "b3", "violation": "Dancing"}), "violation", "'Dancing' is not one of Locomotion"),
+        (_ev(args={"robot": "h2", "violation": "Pushing"}), "robot", "'h2' is not a robot of this match"),
+        (_ev(args={"robot": "b3", "violation": "Pushing", "colour": "red"}), "colour", "takes no argument 'colour'"),
+        (
+            _ev(act="request", args={"receiver": "h2", "content": "apply-penalty(b3"}),
+            "content",
+            "not a formula of the norm language",
+        ),
+        (
+            _ev(act="decide-request", args={"applicant": "h5", "request": "pickup(b4)", "decision": "maybe"}),
+            "decision",
+            "accept, reject",
+        ),
+        (_ev(act="switch-role", args={}), "act", "/role-switches"),
+    ],
+)
 def test_acts_are_checked_against_the_vocabulary(client, match, event, field, reason):
     r = client.post(f"/api/matches/{match['id']}/events", json={"events": [event]})
     assert r.status_code == 422, r.text

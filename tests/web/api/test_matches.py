@@ -8,8 +8,16 @@ def test_health(client):
 
 
 def test_create_list_and_get_a_match(client):
-    r = client.post("/api/matches", json={"name": " Final ", "home_team": "B-Human", "away_team": "HTWK Robots",
-                                          "competition": "RoboCup 2023", "field": "Field A"})
+    r = client.post(
+        "/api/matches",
+        json={
+            "name": " Final ",
+            "home_team": "B-Human",
+            "away_team": "HTWK Robots",
+            "competition": "RoboCup 2023",
+            "field": "Field A",
+        },
+    )
     assert r.status_code == 201, r.text
     created = r.json()
     assert created["name"] == "Final" and created["rule_set"] == "thesis" and created["status"] == "scheduled"
@@ -41,15 +49,20 @@ def test_bad_match_fields_are_named(client, body, field, reason):
 
 def test_same_teams_and_unknown_rule_set_are_refused(client):
     r = client.post("/api/matches", json={"name": "m", "home_team": "HTWK", "away_team": "htwk"})
-    assert r.status_code == 422 and r.json()["detail"][0]["loc"][-1] == "away_team" and "another team" in r.json()["detail"][0]["msg"]
+    assert (
+        r.status_code == 422
+        and r.json()["detail"][0]["loc"][-1] == "away_team"
+        and "another team" in r.json()["detail"][0]["msg"]
+    )
     r = client.post("/api/matches", json={"name": "m", "home_team": "A", "away_team": "B", "rule_set": "spl-1999"})
     assert r.status_code == 422
     assert r.json()["detail"][0]["loc"] == ["body", "rule_set"] and "spl-2014" in r.json()["detail"][0]["msg"]
     assert client.get("/api/matches").json() == []
 
 
-@pytest.mark.parametrize("path", ["/api/matches/999", "/api/matches/999/agents", "/api/matches/999/events",
-                                  "/api/matches/999/poses"])
+@pytest.mark.parametrize(
+    "path", ["/api/matches/999", "/api/matches/999/agents", "/api/matches/999/events", "/api/matches/999/poses"]
+)
 def test_unknown_match_is_404(client, path):
     r = client.get(path)
     assert r.status_code == 404 and "match 999" in r.json()["detail"]

@@ -54,8 +54,10 @@ def test_bad_pose_fields_are_named(client, match, pose, field, reason):
     mid = match["id"]
     r = client.post(f"/api/matches/{mid}/poses", json={"poses": [_pose(t=0.5), pose]})
     assert r.status_code == 422
-    assert any(p["loc"][:3] == ["body", "poses", 1] and p["loc"][-1] == field and reason in p["msg"]
-               for p in r.json()["detail"]), r.json()
+    assert any(
+        p["loc"][:3] == ["body", "poses", 1] and p["loc"][-1] == field and reason in p["msg"]
+        for p in r.json()["detail"]
+    ), r.json()
     assert client.get(f"/api/matches/{mid}/poses").json() == []
 
 
@@ -66,12 +68,16 @@ def test_non_finite_coordinates_are_refused(client, match):
 
 
 def test_oversized_pose_batch_is_refused(client, match):
-    r = client.post(f"/api/matches/{match['id']}/poses", json={"poses": [_pose(t=float(i)) for i in range(MAX_POSE_BATCH + 1)]})
+    r = client.post(
+        f"/api/matches/{match['id']}/poses", json={"poses": [_pose(t=float(i)) for i in range(MAX_POSE_BATCH + 1)]}
+    )
     assert r.status_code == 422 and r.json()["detail"][0]["loc"] == ["body", "poses"]
 
 
-@pytest.mark.parametrize(("query", "field"), [("t0=-1", "t0"), ("t0=5&t1=2", "t1"), ("agent=b9", "agent"), ("t0=nan", "t0"),
-                                              ("limit=0", "limit")])
+@pytest.mark.parametrize(
+    ("query", "field"),
+    [("t0=-1", "t0"), ("t0=5&t1=2", "t1"), ("agent=b9", "agent"), ("t0=nan", "t0"), ("limit=0", "limit")],
+)
 def test_bad_pose_queries_are_named(client, match, query, field):
     r = client.get(f"/api/matches/{match['id']}/poses?{query}")
     assert r.status_code == 422 and r.json()["detail"][0]["loc"][-1] == field

@@ -24,11 +24,10 @@ def _fuzzed(url):
     from webapp.demo import load_demo
 
     app = create_app(Settings(database_url=url))
-    with TestClient(app):
-        with Session(app.state.engine) as s:
-            load_demo(s)
-            user = accounts.add_user(s, "fuzzer", "fuzzer-password", admin=True)
-            token = accounts.create_token(s, "fuzz", user=user)
+    with TestClient(app), Session(app.state.engine) as s:
+        load_demo(s)
+        user = accounts.add_user(s, "fuzzer", "fuzzer-password", admin=True)
+        token = accounts.create_token(s, "fuzz", user=user)
     yield app, token
     app.state.engine.dispose()
 
@@ -46,12 +45,17 @@ def test_the_api_keeps_its_schema(fuzzed_app):
         def run(case):
             response = case.call(headers={"Authorization": f"Bearer {token}"})
             assert response.status_code < 500, f"{case.method} {case.formatted_path}: {response.status_code}"
-            case.validate_response(response, checks=(schemathesis.checks.not_a_server_error,
-                                                     schemathesis.checks.status_code_conformance,
-                                                     schemathesis.checks.response_schema_conformance))
+            case.validate_response(
+                response,
+                checks=(
+                    schemathesis.checks.not_a_server_error,
+                    schemathesis.checks.status_code_conformance,
+                    schemathesis.checks.response_schema_conformance,
+                ),
+            )
 
         try:
             run()
-        except Exception as exc:  # collect every operation's failure, then report them all
+        except Exception as exc:  # noqa: BLE001  collect every operation's failure, then report them all
             failures.append(f"{op.method.upper()} {op.path}: {str(exc)[:400]}")
     assert failures == []

@@ -22,10 +22,18 @@ def test_queue_page(client, queued, htmx_headers, htmx):
 @pytest.mark.parametrize("htmx", [False, True])
 def test_forward_from_the_queue_page(client, queued, htmx_headers, htmx):
     messages = client.get(f"/api/matches/{queued}/coach-messages").json()
-    r = client.post(f"/matches/{queued}/coach-queue/{messages[0]['id']}", data={"decision": "forward"},
-                    headers=htmx_headers if htmx else {}, follow_redirects=False)
+    r = client.post(
+        f"/matches/{queued}/coach-queue/{messages[0]['id']}",
+        data={"decision": "forward"},
+        headers=htmx_headers if htmx else {},
+        follow_redirects=False,
+    )
     assert r.status_code == (200 if htmx else 303)
-    refused = client.post(f"/matches/{queued}/coach-queue/{messages[1]['id']}", data={"decision": "forward"}, headers=htmx_headers if htmx else {})
+    refused = client.post(
+        f"/matches/{queued}/coach-queue/{messages[1]['id']}",
+        data={"decision": "forward"},
+        headers=htmx_headers if htmx else {},
+    )
     assert refused.status_code == 422 and "takes override with a reason" in refused.text
     assert [m["status"] for m in client.get(f"/api/matches/{queued}/coach-messages").json()] == ["forwarded", "pending"]
 
@@ -43,7 +51,9 @@ def test_display_is_public_and_shows_only_the_match(anon, client, queued):
     r = anon.get(f"/matches/{queued}/display")
     assert r.status_code == 200 and "press left" in r.text and "pass to 3" not in r.text
     assert "Log out" not in r.text and "/matches/" not in r.text.replace(f"/matches/{queued}/display", "")
-    assert anon.get(f"/matches/{queued}/coach-queue", follow_redirects=False).status_code == 303  # the queue is not public
+    assert (
+        anon.get(f"/matches/{queued}/coach-queue", follow_redirects=False).status_code == 303
+    )  # the queue is not public
 
 
 def test_people_who_may_not_decide_or_send_are_not_offered_the_buttons(app, client, queued):
@@ -69,11 +79,15 @@ def test_the_displays_delay_elapses_by_the_wall_clock_while_the_match_clock_stan
     standing, it appears once that much wall time has passed."""
     import time
 
-    mid = client.post("/api/matches", json={"name": "m", "home_team": "A", "away_team": "B", "rule_set": "spl-2014"}).json()["id"]
+    mid = client.post(
+        "/api/matches", json={"name": "m", "home_team": "A", "away_team": "B", "rule_set": "spl-2014"}
+    ).json()["id"]
     keys = [f"b{n}" for n in range(1, 7)] + [f"h{n}" for n in range(1, 6)]
     client.post(f"/api/matches/{mid}/agents", json={"agents": [{"key": k} for k in keys]})
     client.post(f"/api/matches/{mid}/formation", json={"formation": "offensive"})
-    message = client.post(f"/api/matches/{mid}/coach-messages", json={"team": "home", "text": "keep the shape", "t": 10}).json()
+    message = client.post(
+        f"/api/matches/{mid}/coach-messages", json={"team": "home", "text": "keep the shape", "t": 10}
+    ).json()
     assert client.post(f"/api/matches/{mid}/coach-messages/{message['id']}/forward", json={"t": 10}).status_code == 200
     assert "keep the shape" not in client.get(f"/matches/{mid}/display").text  # 3-6 s still to go
     deadline = time.monotonic() + 10

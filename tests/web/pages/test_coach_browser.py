@@ -13,7 +13,11 @@ pytestmark = pytest.mark.browser
 
 def test_message_to_queue_to_display(live_server, browser, app, match):
     mid = match["id"]
-    httpx.post(headers=live_server.headers, url=f"{live_server.url}/api/matches/{mid}/formation", json={"formation": "offensive"})
+    httpx.post(
+        headers=live_server.headers,
+        url=f"{live_server.url}/api/matches/{mid}/formation",
+        json={"formation": "offensive"},
+    )
     with Session(app.state.engine) as s:
         accounts.add_user(s, "operator", "operator-password")
         accounts.link_agent(s, "operator", mid, "h4")
@@ -23,8 +27,11 @@ def test_message_to_queue_to_display(live_server, browser, app, match):
     login(queue, live_server.url, "operator", "operator-password")
     queue.goto(f"{live_server.url}/matches/{mid}/coach-queue")
     queue.wait_for_function("() => window.htmx !== undefined")
-    r = httpx.post(f"{live_server.url}/api/matches/{mid}/coach-messages", headers={"Authorization": f"Bearer {coach_token}"},
-                   json={"team": "home", "text": "press left wing", "t": 40})
+    r = httpx.post(
+        f"{live_server.url}/api/matches/{mid}/coach-messages",
+        headers={"Authorization": f"Bearer {coach_token}"},
+        json={"team": "home", "text": "press left wing", "t": 40},
+    )
     assert r.status_code == 201
     message = queue.locator(f"#message-{r.json()['id']}")
     message.wait_for(timeout=10_000)

@@ -6,7 +6,9 @@ def test_bad_page_urls_answer_html_pages_with_the_reason(client, match):
     r = client.get("/matches/abc")
     assert r.status_code == 422 and "<html" in r.text and "Not accepted" in r.text and "match_id" in r.text
     r = client.get(f"/matches/{match['id']}/monitor?t=abc")
-    assert r.status_code == 422 and "<html" in r.text and "<strong>t</strong>" in r.text and "must be a number" in r.text
+    assert (
+        r.status_code == 422 and "<html" in r.text and "<strong>t</strong>" in r.text and "must be a number" in r.text
+    )
     r = client.get("/no/such/page")
     assert r.status_code == 404 and "<html" in r.text and "There is no page /no/such/page" in r.text
     api = client.get("/api/matches/abc")

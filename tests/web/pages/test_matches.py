@@ -6,8 +6,14 @@ import pytest
 
 
 def _form(**over):
-    data = {"name": "Semi-final", "home_team": "B-Human", "away_team": "Nao Devils", "competition": "RoboCup 2024",
-            "field": "Field B", "rule_set": "thesis"}
+    data = {
+        "name": "Semi-final",
+        "home_team": "B-Human",
+        "away_team": "Nao Devils",
+        "competition": "RoboCup 2024",
+        "field": "Field B",
+        "rule_set": "thesis",
+    }
     data.update(over)
     return data
 
@@ -42,11 +48,14 @@ def test_create_with_htmx_returns_a_fresh_form_and_the_table_out_of_band(client,
 
 
 @pytest.mark.parametrize("htmx", [False, True])
-@pytest.mark.parametrize(("form", "field", "reason"), [
-    (_form(name=""), "name", "cannot be empty"),
-    (_form(home_team="HTWK", away_team="HTWK"), "away_team", "must be another team than the home team"),
-    (_form(rule_set="spl-1999"), "rule_set", "unknown rule set"),
-])
+@pytest.mark.parametrize(
+    ("form", "field", "reason"),
+    [
+        (_form(name=""), "name", "cannot be empty"),
+        (_form(home_team="HTWK", away_team="HTWK"), "away_team", "must be another team than the home team"),
+        (_form(rule_set="spl-1999"), "rule_set", "unknown rule set"),
+    ],
+)
 def test_inline_validation_errors(client, htmx_headers, htmx, form, field, reason):
     r = client.post("/matches", data=form, headers=htmx_headers if htmx else {})
     assert r.status_code == 422
@@ -59,8 +68,12 @@ def test_inline_validation_errors(client, htmx_headers, htmx, form, field, reaso
 
 def test_match_page_shows_agents_and_the_event_log_newest_first(client, match):
     mid = match["id"]
-    client.post(f"/api/matches/{mid}/events", json={"events": [
-        {"t": float(i), "actor": "h1", "act": "check", "args": {"robot": "b2"}} for i in range(1, 61)]})
+    client.post(
+        f"/api/matches/{mid}/events",
+        json={
+            "events": [{"t": float(i), "actor": "h1", "act": "check", "args": {"robot": "b2"}} for i in range(1, 61)]
+        },
+    )
     page = client.get(f"/matches/{mid}")
     assert page.status_code == 200 and "<code>b1</code>" in page.text
     seqs = [int(s) for s in re.findall(r'data-seq="(\d+)"', page.text)]
@@ -72,7 +85,10 @@ def test_match_page_shows_agents_and_the_event_log_newest_first(client, match):
 @pytest.mark.parametrize("htmx", [False, True])
 def test_older_events_page(client, match, htmx_headers, htmx):
     mid = match["id"]
-    client.post(f"/api/matches/{mid}/events", json={"events": [{"t": float(i), "actor": "b1", "act": "walk"} for i in range(60)]})
+    client.post(
+        f"/api/matches/{mid}/events",
+        json={"events": [{"t": float(i), "actor": "b1", "act": "walk"} for i in range(60)]},
+    )
     r = client.get(f"/matches/{mid}/events?before_seq=11", headers=htmx_headers if htmx else {})
     assert r.status_code == 200 and ("<html" in r.text) is (not htmx)
     assert [int(s) for s in re.findall(r'data-seq="(\d+)"', r.text)] == list(range(10, 0, -1))
@@ -88,10 +104,19 @@ def test_the_event_stream_sends_new_events_as_rows(live_server, match):
     import httpx
 
     mid = match["id"]
-    httpx.post(headers=live_server.headers, url=f"{live_server.url}/api/matches/{mid}/events", json={"events": [{"t": 1.0, "actor": "h1", "act": "check", "args": {"robot": "b5"}}]})
-    with httpx.stream("GET", headers=live_server.headers, url=f"{live_server.url}/matches/{mid}/events/stream?after_seq=1", timeout=10) as stream:
-        httpx.post(headers=live_server.headers, url=f"{live_server.url}/api/matches/{mid}/events",
-                   json={"events": [{"t": 2.0, "actor": "h4", "act": "adjust-clock", "args": {"state": "half-game"}}]})
+    httpx.post(
+        headers=live_server.headers,
+        url=f"{live_server.url}/api/matches/{mid}/events",
+        json={"events": [{"t": 1.0, "actor": "h1", "act": "check", "args": {"robot": "b5"}}]},
+    )
+    with httpx.stream(
+        "GET", headers=live_server.headers, url=f"{live_server.url}/matches/{mid}/events/stream?after_seq=1", timeout=10
+    ) as stream:
+        httpx.post(
+            headers=live_server.headers,
+            url=f"{live_server.url}/api/matches/{mid}/events",
+            json={"events": [{"t": 2.0, "actor": "h4", "act": "adjust-clock", "args": {"state": "half-game"}}]},
+        )
         received = ""
         for chunk in stream.iter_text():
             received += chunk

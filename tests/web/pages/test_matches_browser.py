@@ -35,7 +35,14 @@ def test_a_new_event_appears_on_the_match_page_live(live_server, page, match):
     page.goto(f"{live_server.url}/matches/{mid}")
     page.wait_for_function("() => window.htmx !== undefined")
     page.wait_for_timeout(500)
-    httpx.post(headers=live_server.headers, url=f"{live_server.url}/api/matches/{mid}/events",
-               json={"events": [{"t": 61.0, "actor": "h1", "act": "decide-penalty", "args": {"robot": "b3", "violation": "Pushing"}}]})
+    httpx.post(
+        headers=live_server.headers,
+        url=f"{live_server.url}/api/matches/{mid}/events",
+        json={
+            "events": [
+                {"t": 61.0, "actor": "h1", "act": "decide-penalty", "args": {"robot": "b3", "violation": "Pushing"}}
+            ]
+        },
+    )
     page.wait_for_selector("#event-1", timeout=10_000)
     assert "decide-penalty" in page.locator("#event-rows tr").first.inner_text()

@@ -10,10 +10,16 @@ import pytest
 def played(client, match):
     mid = match["id"]
     client.post(f"/api/matches/{mid}/formation", json={"formation": "offensive"})
-    client.post(f"/api/matches/{mid}/events", json={"events": [
-        {"t": 61, "actor": "h1", "act": "check", "args": {"robot": "b3", "violation": "Pushing"}},
-        {"t": 62, "actor": "h1", "act": "decide-penalty", "args": {"robot": "b3", "violation": "Pushing"}},
-        {"t": 66, "actor": "b6", "act": "communicate", "args": {"receiver": "b2", "channel": "direct"}}]})
+    client.post(
+        f"/api/matches/{mid}/events",
+        json={
+            "events": [
+                {"t": 61, "actor": "h1", "act": "check", "args": {"robot": "b3", "violation": "Pushing"}},
+                {"t": 62, "actor": "h1", "act": "decide-penalty", "args": {"robot": "b3", "violation": "Pushing"}},
+                {"t": 66, "actor": "b6", "act": "communicate", "args": {"receiver": "b2", "channel": "direct"}},
+            ]
+        },
+    )
     return mid
 
 
@@ -22,7 +28,9 @@ def test_society_view(client, played, htmx_headers, htmx):
     r = client.get(f"/matches/{played}/monitor", headers=htmx_headers if htmx else {})
     assert r.status_code == 200 and ("<html" in r.text) is (not htmx)
     assert 'data-scene="penalty-decision"' in r.text and "coach.norms[2]" in r.text
-    assert "<strong>h2 or h3 must apply standardRemovalPenalty to b3 by 1:12.0</strong>" in r.text  # N1, in words, bound
+    assert (
+        "<strong>h2 or h3 must apply standardRemovalPenalty to b3 by 1:12.0</strong>" in r.text
+    )  # N1, in words, bound
     assert re.search(r"6\.0 s left", r.text)  # its deadline is 62 + 10 s; the view stands at the newest event, 66
 
 
@@ -43,13 +51,26 @@ def test_console_lists_the_acts_of_the_role_and_what_it_owes(client, played, htm
 
 @pytest.mark.parametrize("htmx", [False, True])
 def test_console_records_an_act_and_shows_refusals(client, played, htmx_headers, htmx):
-    ok = client.post(f"/matches/{played}/console", headers=htmx_headers if htmx else {}, follow_redirects=False, data={
-        "agent": "h2", "act": "apply-penalty", "t": "65", "arg_robot": "b3", "arg_penalty": "standardRemovalPenalty"})
+    ok = client.post(
+        f"/matches/{played}/console",
+        headers=htmx_headers if htmx else {},
+        follow_redirects=False,
+        data={
+            "agent": "h2",
+            "act": "apply-penalty",
+            "t": "65",
+            "arg_robot": "b3",
+            "arg_penalty": "standardRemovalPenalty",
+        },
+    )
     assert ok.status_code == (200 if htmx else 303)
     events = client.get(f"/api/matches/{played}/events").json()
     assert events[-1]["act"] == "apply-penalty" and events[-1]["source"] == "console" and events[-1]["actor"] == "h2"
-    bad = client.post(f"/matches/{played}/console", headers=htmx_headers if htmx else {}, data={
-        "agent": "h1", "act": "decide-penalty", "t": "70", "arg_robot": "b3", "arg_violation": "Dancing"})
+    bad = client.post(
+        f"/matches/{played}/console",
+        headers=htmx_headers if htmx else {},
+        data={"agent": "h1", "act": "decide-penalty", "t": "70", "arg_robot": "b3", "arg_violation": "Dancing"},
+    )
     assert bad.status_code == 422 and "'Dancing' is not one of" in html.unescape(bad.text)
     assert len(client.get(f"/api/matches/{played}/events").json()) == len(events)
 
@@ -57,29 +78,42 @@ def test_console_records_an_act_and_shows_refusals(client, played, htmx_headers,
 def test_the_console_records_bound_acts_and_offers_the_receivers_who_enact_the_role(client, played):
     """The head referee owes the request to an assistant: a button per a-ref agent, each recording its key."""
     page = client.get(f"/matches/{played}/console?agent=h1").text
-    owed = page[page.index("Owed now"):page.index("Acts of the")]
+    owed = page[page.index("Owed now") : page.index("Acts of the")]
     for agent in ("h2", "h3"):
         assert f"Record request({agent}, apply-penalty(b3, standardRemovalPenalty))" in owed
         assert f'name="arg_receiver" value="{agent}"' in owed
     assert "Robots" not in owed and "(B" not in owed  # no placeholder is offered
-    assert '<option value="h2" >h2 (a-ref)</option>' in page.replace("selected", "")  # the request form names agents with roles
+    assert '<option value="h2" >h2 (a-ref)</option>' in page.replace(
+        "selected", ""
+    )  # the request form names agents with roles
     assert "Record decide-penalty" in page and "s of match time" in page
-    r = client.post(f"/matches/{played}/console", data={"agent": "h1", "act": "inform", "t": "63", "arg_receiver": "society",
-                                                        "arg_content": "decide-penalty(Robots, Pushing, standardRemovalPenalty)"})
+    r = client.post(
+        f"/matches/{played}/console",
+        data={
+            "agent": "h1",
+            "act": "inform",
+            "t": "63",
+            "arg_receiver": "society",
+            "arg_content": "decide-penalty(Robots, Pushing, standardRemovalPenalty)",
+        },
+    )
     assert r.status_code == 422 and "names &#39;Robots&#39; as its robot, which is no agent of this match" in r.text
 
 
 def test_the_monitor_reads_in_words_lists_each_instance_once_and_filters(client, played):
     page = client.get(f"/matches/{played}/monitor").text
-    board = page[page.index('id="obligations"'):page.index('id="owed"')]
+    board = page[page.index('id="obligations"') : page.index('id="owed"')]
     ids = re.findall(r'data-id="([^"]+)"', board)
     assert ids and len(ids) == len(set(ids))  # each instance once
-    assert "<code>IF DONE(h-ref, decide-penalty(B, V, P)) THEN OBLIGED(a-ref, apply-penalty(B, P) BEFORE $applyDeadline)</code>" in board
+    assert (
+        "<code>IF DONE(h-ref, decide-penalty(B, V, P)) THEN OBLIGED(a-ref, apply-penalty(B, P) BEFORE "
+        "$applyDeadline)</code>" in board
+    )
     assert page.index('id="obligations-section"') < page.index('id="robots"')  # beside the scenes, above the rest
     mine = client.get(f"/matches/{played}/monitor?agent=h2").text
-    mine_board = mine[mine.index('id="obligations"'):mine.index('id="owed"')]
+    mine_board = mine[mine.index('id="obligations"') : mine.index('id="owed"')]
     assert "h2 or h3 must apply" in mine_board and "b6 must not" not in mine_board
     violated = client.get(f"/matches/{played}/monitor?state=violated").text
-    only = violated[violated.index('id="obligations"'):violated.index('id="owed"')]
+    only = violated[violated.index('id="obligations"') : violated.index('id="owed"')]
     assert "Violated" in only and "<h3>Active" not in only and "b6 must not communicate with b2 (direct)" in only
     assert client.get(f"/matches/{played}/monitor?state=sleeping").status_code == 422

@@ -15,8 +15,12 @@ def test_setup_page_full_and_fragment(client, match, htmx_headers, htmx):
 
 @pytest.mark.parametrize("htmx", [False, True])
 def test_formation_button(client, match, htmx_headers, htmx):
-    r = client.post(f"/matches/{match['id']}/setup/formation", data={"formation": "offensive"},
-                    headers=htmx_headers if htmx else {}, follow_redirects=False)
+    r = client.post(
+        f"/matches/{match['id']}/setup/formation",
+        data={"formation": "offensive"},
+        headers=htmx_headers if htmx else {},
+        follow_redirects=False,
+    )
     if htmx:
         assert r.status_code == 200 and "social model complete" in r.text and "fully instantiated" in r.text
     else:
@@ -28,7 +32,9 @@ def test_formation_button(client, match, htmx_headers, htmx):
 def test_a_refused_choice_says_why_inline(client, match, htmx_headers, htmx):
     mid = match["id"]
     client.post(f"/matches/{mid}/setup/contract", data={"agent": "h1", "role": "h-ref"})
-    r = client.post(f"/matches/{mid}/setup/contract", data={"agent": "h2", "role": "h-ref"}, headers=htmx_headers if htmx else {})
+    r = client.post(
+        f"/matches/{mid}/setup/contract", data={"agent": "h2", "role": "h-ref"}, headers=htmx_headers if htmx else {}
+    )
     assert r.status_code == 422 and ("<html" in r.text) is (not htmx)
     row = re.search(r'<tr id="agent-h2" class="refused">.*?</tr>', r.text, re.S).group(0)
     assert "a second h-ref is refused" in row
@@ -57,7 +63,9 @@ def test_switch_history_on_a_timeline(client, match):
 
 @pytest.mark.parametrize("htmx", [False, True])
 def test_a_match_is_set_up_started_paused_and_finished_on_the_pages(client, htmx_headers, htmx):
-    mid = client.post("/api/matches", json={"name": "Semi", "home_team": "B-Human", "away_team": "rUNSWift"}).json()["id"]
+    mid = client.post("/api/matches", json={"name": "Semi", "home_team": "B-Human", "away_team": "rUNSWift"}).json()[
+        "id"
+    ]
     headers = htmx_headers if htmx else {}
     page = client.get(f"/matches/{mid}/setup").text
     assert "Add the default agents (b1, b2, b3, b4, b5, b6, h1, h2, h3, h4, h5, o1" in page
@@ -66,15 +74,30 @@ def test_a_match_is_set_up_started_paused_and_finished_on_the_pages(client, htmx
     agents = {a["key"]: a for a in client.get(f"/api/matches/{mid}/agents").json()}
     assert agents["b3"]["team"] == "home" and agents["o2"]["team"] == "away" and agents["h4"]["kind"] == "human"
     client.post(f"/matches/{mid}/setup/formation", data={"formation": "offensive"})
-    r = client.post(f"/matches/{mid}/setup/link", headers=headers, data={"user": "admin", "agent": "h4"}, follow_redirects=True)
+    r = client.post(
+        f"/matches/{mid}/setup/link", headers=headers, data={"user": "admin", "agent": "h4"}, follow_redirects=True
+    )
     assert r.status_code == 200 and "admin → <code>h4</code>" in r.text
-    bad = client.post(f"/matches/{mid}/setup/interaction", headers=headers, data={"scene": "communicate-coach-message", "parties": "b6 coach"})
+    bad = client.post(
+        f"/matches/{mid}/setup/interaction",
+        headers=headers,
+        data={"scene": "communicate-coach-message", "parties": "b6 coach"},
+    )
     assert bad.status_code == 422 and "parties: write each party as agent=role" in bad.text
-    ok = client.post(f"/matches/{mid}/setup/interaction", headers=headers, follow_redirects=True,
-                     data={"scene": "communicate-coach-message", "parties": "b6=coach, h4=GC-op"})
+    ok = client.post(
+        f"/matches/{mid}/setup/interaction",
+        headers=headers,
+        follow_redirects=True,
+        data={"scene": "communicate-coach-message", "parties": "b6=coach, h4=GC-op"},
+    )
     assert ok.status_code == 200 and "communicate-coach-message: b6 as coach, h4 as GC-op" in ok.text
     assert client.post(f"/matches/{mid}/setup/status", headers=headers, data={"status": "finished"}).status_code == 409
-    for status, button in (("live", "Pause the match"), ("paused", "Resume the match"), ("live", "Finish the match"), ("finished", "It is over")):
+    for status, button in (
+        ("live", "Pause the match"),
+        ("paused", "Resume the match"),
+        ("live", "Finish the match"),
+        ("finished", "It is over"),
+    ):
         r = client.post(f"/matches/{mid}/setup/status", headers=headers, data={"status": status}, follow_redirects=True)
         assert r.status_code == 200 and f"The match is {status}" in r.text and button in r.text
     assert client.get(f"/api/matches/{mid}").json()["status"] == "finished"

@@ -6,8 +6,18 @@ import pytest
 
 from webapp.society.spec import load_society
 
-PAGES = ["/society", "/society/roles", "/society/groups", "/society/dependencies", "/society/scenes", "/society/norm-library",
-         "/society/norm-analysis", "/society/ontology", "/society/parameters", "/society/verification"]
+PAGES = [
+    "/society",
+    "/society/roles",
+    "/society/groups",
+    "/society/dependencies",
+    "/society/scenes",
+    "/society/norm-library",
+    "/society/norm-analysis",
+    "/society/ontology",
+    "/society/parameters",
+    "/society/verification",
+]
 
 
 @pytest.mark.parametrize("path", PAGES)
@@ -64,7 +74,7 @@ def test_parameters_page_marks_what_a_rule_set_overrides(client):
 
 def test_a_derived_rule_set_lists_what_it_took_out_and_why(client):
     page = client.get("/society?rule_set=spl-2023").text
-    section = page[page.index('id="departures"'):]
+    section = page[page.index('id="departures"') :]
     assert "Differences from thesis" in section and "role <code>coach</code>" in section and "2018" in section
     assert "formations[offensive].contracts.b6" in section  # what went with the coach
     assert "<code>$penaltyIncrement</code></td><td>(new)</td><td>10 s</td>" in section

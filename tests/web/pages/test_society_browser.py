@@ -12,7 +12,7 @@ def test_dependency_graph_and_scene_pattern_render(live_server, page):
     assert box and box["width"] > 300 and box["height"] > 200
     assert page.locator("svg.graph g.node").count() == 8
     page.click("nav.subnav >> text=Scenes")
-    page.click("#scene-table a:text-is(\"request-decision\")")
+    page.click('#scene-table a:text-is("request-decision")')
     page.wait_for_selector("svg.pattern")
     assert page.locator("svg.pattern g.landmark").count() == 8
     assert "l1 BEFORE (l2 BEFORE l3 AND l4) OR l5 AND l6" in page.locator("#scene-request-decision").inner_text()

@@ -28,13 +28,15 @@ def served(db_url, admin_token_for):
 def _logged_in(url: str) -> httpx.Client:
     c = httpx.Client(base_url=url)
     token = re.search(r'name="csrf_token" value="([^"]+)"', c.get("/login").text).group(1)
-    r = c.post("/login", data={"username": "admin", "password": ADMIN_PASSWORD, "csrf_token": token, "next": "/matches"})
+    r = c.post(
+        "/login", data={"username": "admin", "password": ADMIN_PASSWORD, "csrf_token": token, "next": "/matches"}
+    )
     assert r.status_code in (200, 303)
     return c
 
 
 def test_the_viewer_page_needs_the_login(served):
-    app, server = served
+    _app, server = served
     anonymous = httpx.get(f"{server.url}/viewer/", follow_redirects=False)
     assert anonymous.status_code in (302, 303) and "/login" in anonymous.headers["location"]
     c = _logged_in(server.url)
@@ -50,7 +52,7 @@ def test_the_viewer_page_needs_the_login(served):
 
 
 def test_the_websocket_is_relayed_for_a_signed_in_viewer_only(served):
-    app, server = served
+    _app, server = served
     ws_url = server.url.replace("http://", "ws://") + "/viewer"
     protocol = f"viser-v{viser.__version__}"
     with pytest.raises(InvalidStatus) as refused:
@@ -76,10 +78,20 @@ def _camera_message() -> bytes:
     """What a browser's viser client sends first: its camera; viser counts the client as a viewer from then on."""
     import msgspec
 
-    return msgspec.msgpack.encode({
-        "type": "ViewerCameraMessage", "wxyz": [1.0, 0.0, 0.0, 0.0], "position": [0.0, -8.0, 6.0], "fov": 1.0,
-        "near": 0.01, "far": 100.0, "image_height": 480, "image_width": 640, "look_at": [0.0, 0.0, 0.0],
-        "up_direction": [0.0, 0.0, 1.0]})
+    return msgspec.msgpack.encode(
+        {
+            "type": "ViewerCameraMessage",
+            "wxyz": [1.0, 0.0, 0.0, 0.0],
+            "position": [0.0, -8.0, 6.0],
+            "fov": 1.0,
+            "near": 0.01,
+            "far": 100.0,
+            "image_height": 480,
+            "image_width": 640,
+            "look_at": [0.0, 0.0, 0.0],
+            "up_direction": [0.0, 0.0, 1.0],
+        }
+    )
 
 
 def _wait_for(condition, seconds: float = 10.0) -> None:
@@ -97,17 +109,28 @@ def test_two_viewers_watch_different_matches_and_a_closed_one_is_released(served
     csrf = re.search(r'"X-CSRF-Token": "([^"]+)"', c.get("/matches").text).group(1)
     ids = []
     for name, agents in (("first", ("b1", "o1")), ("second", ("b1", "b2", "b3", "o1"))):
-        mid = c.post("/api/matches", json={"name": name, "home_team": "A", "away_team": "B"}, headers={"X-CSRF-Token": csrf}).json()["id"]
-        c.post(f"/api/matches/{mid}/agents", json={"agents": [{"key": k} for k in agents]}, headers={"X-CSRF-Token": csrf})
-        c.post(f"/api/matches/{mid}/poses", headers={"X-CSRF-Token": csrf},
-               json={"poses": [{"agent": a, "t": 0.0, "x": 500.0 * i, "y": 0.0, "theta": 0.0} for i, a in enumerate(agents)]})
+        mid = c.post(
+            "/api/matches", json={"name": name, "home_team": "A", "away_team": "B"}, headers={"X-CSRF-Token": csrf}
+        ).json()["id"]
+        c.post(
+            f"/api/matches/{mid}/agents", json={"agents": [{"key": k} for k in agents]}, headers={"X-CSRF-Token": csrf}
+        )
+        c.post(
+            f"/api/matches/{mid}/poses",
+            headers={"X-CSRF-Token": csrf},
+            json={
+                "poses": [{"agent": a, "t": 0.0, "x": 500.0 * i, "y": 0.0, "theta": 0.0} for i, a in enumerate(agents)]
+            },
+        )
         ids.append(mid)
     cookie = f"touchline_session={c.cookies['touchline_session']}"
     c.close()
     ws_url = server.url.replace("http://", "ws://") + "/viewer"
     protocol = f"viser-v{viser.__version__}"
     pitch = app.state.pitch
-    sockets = [connect(ws_url, subprotocols=[protocol], additional_headers={"Cookie": cookie}, max_size=None) for _ in range(2)]
+    sockets = [
+        connect(ws_url, subprotocols=[protocol], additional_headers={"Cookie": cookie}, max_size=None) for _ in range(2)
+    ]
     for ws in sockets:
         ws.send(_camera_message())
     _wait_for(lambda: len(pitch.viewers) == 2)

@@ -2,8 +2,21 @@
 
 from fastapi import APIRouter, Depends
 
-from webapp.web.api import agents, coach, contracts, events, gamecontroller, health, links, matches, poses, recognition, society, state
 from webapp.models import ERROR_RESPONSES
+from webapp.web.api import (
+    agents,
+    coach,
+    contracts,
+    events,
+    gamecontroller,
+    health,
+    links,
+    matches,
+    poses,
+    recognition,
+    society,
+    state,
+)
 from webapp.web.security import require_user
 
 router = APIRouter(prefix="/api")

@@ -31,17 +31,26 @@ def submitter(session, principal, match, team: TeamSide, t: float) -> str:
         return principal.name
     coach_agent = coach.agent_with_role(session, match.id, "coach", t)
     if team is not TeamSide.home or principal.agent_in(match.id) != coach_agent:
-        raise Forbidden(f"only our coach ({coach_agent or 'nobody yet'}) sends our team's messages; {principal.name} acts as "
-                        f"{principal.agent_in(match.id) or 'no agent'} (Table B.1: message-via-GC-op)")
+        raise Forbidden(
+            f"only our coach ({coach_agent or 'nobody yet'}) sends our team's messages; {principal.name} acts as "
+            f"{principal.agent_in(match.id) or 'no agent'} (Table B.1: message-via-GC-op)"
+        )
     return principal.name
 
 
 def operator_of(session, principal, match, t: float) -> str:
     operator = coach.agent_with_role(session, match.id, "GC-op", t)
     if operator is None:
-        raise InputError.at(["path", "match_id"], "the match has no GameController operator: give an agent the GC-op role", "no_operator", status_code=409)
+        raise InputError.at(
+            ["path", "match_id"],
+            "the match has no GameController operator: give an agent the GC-op role",
+            "no_operator",
+            status_code=409,
+        )
     if not principal.is_admin and principal.agent_in(match.id) != operator:
-        raise Forbidden(f"only the GC-op ({operator}) forwards or drops coach messages (Table B.8: check-coach-message)")
+        raise Forbidden(
+            f"only the GC-op ({operator}) forwards or drops coach messages (Table B.8: check-coach-message)"
+        )
     return operator
 
 
@@ -61,15 +70,30 @@ def list_messages(match_id: MatchId, session: SessionDep, status: CoachMessageSt
 
 
 @router.post("/{message_id}/forward", response_model=CoachMessagePublic)
-def forward(request: Request, match_id: MatchId, message_id: MessageId, data: ForwardRequest, session: SessionDep,
-            principal: PrincipalDep):
+def forward(
+    request: Request,
+    match_id: MatchId,
+    message_id: MessageId,
+    data: ForwardRequest,
+    session: SessionDep,
+    principal: PrincipalDep,
+):
     """Forward to the players and display: recorded as check-coach-message, inform(GC-op, Players, msg) and
     display(GC-op, msg). A message that fails a check needs {"override": true, "reason": ...}."""
     match = store.get_match(session, match_id)
     message = coach.get(session, match_id, message_id)
     operator = operator_of(session, principal, match, data.t if data.t is not None else message.t)
-    return coach.forward(session, match, message, operator, data.override, data.reason, data.t, by=principal.name,
-                         relay=relay_for(request.app.state))
+    return coach.forward(
+        session,
+        match,
+        message,
+        operator,
+        data.override,
+        data.reason,
+        data.t,
+        by=principal.name,
+        relay=relay_for(request.app.state),
+    )
 
 
 @router.post("/{message_id}/drop", response_model=CoachMessagePublic)

@@ -62,11 +62,17 @@ def record_switch(match_id: MatchId, data: RoleSwitchCreate, session: SessionDep
     match = store.get_match(session, match_id)
     if not principal.is_admin:
         own = principal.agent_in(match_id)
-        allowed = {data.actor} if data.actor else ({"coach"} if data.decided_by == "coach" else set(data.swap or [data.agent]))
+        allowed = (
+            {data.actor}
+            if data.actor
+            else ({"coach"} if data.decided_by == "coach" else set(data.swap or [data.agent]))
+        )
         roles = contracts.contracts_at(session, match_id, data.t)
         if own is None or not (own in allowed or roles.get(own) in allowed):
-            raise Forbidden(f"a role switch decided by {data.decided_by} is recorded by "
-                            f"{'the coach' if data.decided_by == 'coach' else 'the switching player'}, not by {principal.name}")
+            raise Forbidden(
+                f"a role switch decided by {data.decided_by} is recorded by "
+                f"{'the coach' if data.decided_by == 'coach' else 'the switching player'}, not by {principal.name}"
+            )
         data = data.model_copy(update={"actor": own})
     return contracts.record_switch(session, _society(match), match, data)
 
@@ -90,7 +96,10 @@ def social_model(match_id: MatchId, session: SessionDep, t: float | None = Query
     clauses = {c.agent: c.clauses for c in contracts.initial_contracts(session, match_id)}
     return {
         "t": at,
-        "contracts": [{"agent": a, "role": r, "clauses": clauses.get(a, [])} for a, r in sorted(in_force.items(), key=lambda x: rules._key_order(x[0]))],
+        "contracts": [
+            {"agent": a, "role": r, "clauses": clauses.get(a, [])}
+            for a, r in sorted(in_force.items(), key=lambda x: rules._key_order(x[0]))
+        ],
         "complete": model.complete,
         "missing_roles": model.missing_roles,
         "fully_instantiated": model.fully_instantiated,

@@ -13,7 +13,9 @@ router = APIRouter(prefix="/matches/{match_id}/events", tags=["events"])
 
 IdempotencyKey = Annotated[
     str | None,
-    Header(alias="Idempotency-Key", description="a retried request with the same key is stored once and answered the same"),
+    Header(
+        alias="Idempotency-Key", description="a retried request with the same key is stored once and answered the same"
+    ),
 ]
 
 
@@ -35,7 +37,9 @@ def append_events(
     def produce():
         return 201, {"events": store.append_events(session, match_id, body.value.events)}
 
-    status, answer = store.idempotent(session, match_id, f"events:{principal.identity}", idempotency_key, body.digest, produce)
+    status, answer = store.idempotent(
+        session, match_id, f"events:{principal.identity}", idempotency_key, body.digest, produce
+    )
     return JSONResponse(answer, status_code=status)
 
 

@@ -27,11 +27,17 @@ def add_poses(
         own = principal.agent_in(match_id)
         for i, pose in enumerate(body.value.poses):
             if pose.agent != own:
-                raise Forbidden(f"{principal.name} reports the poses of {own or 'no agent'}, not of {pose.agent}", ["body", "poses", i, "agent"])
+                raise Forbidden(
+                    f"{principal.name} reports the poses of {own or 'no agent'}, not of {pose.agent}",
+                    ["body", "poses", i, "agent"],
+                )
+
     def produce():
         return 201, {"stored": store.add_poses(session, match_id, body.value.poses)}
 
-    status, answer = store.idempotent(session, match_id, f"poses:{principal.identity}", idempotency_key, body.digest, produce)
+    status, answer = store.idempotent(
+        session, match_id, f"poses:{principal.identity}", idempotency_key, body.digest, produce
+    )
     return JSONResponse(answer, status_code=status)
 
 

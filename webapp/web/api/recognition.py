@@ -18,7 +18,12 @@ def match_beliefs(session, match, t: float | None) -> dict:
     at = contracts.current_time(session, match.id) if t is None else t
     row = online.newest_model(session)
     if row is None:
-        raise InputError.at(["path", "match_id"], "no recognition model is trained yet: run touchline recognition train", "no_model", status_code=409)
+        raise InputError.at(
+            ["path", "match_id"],
+            "no recognition model is trained yet: run touchline recognition train",
+            "no_model",
+            status_code=409,
+        )
     robots = online.beliefs(session, match.id, at, row)
     role_row = online.newest_model(session, "role")
     recognised = online.roles(session, match.id, at, role_row) if role_row is not None else {}
@@ -27,9 +32,13 @@ def match_beliefs(session, match, t: float | None) -> dict:
     for agent, b in robots.items():
         b["role"] = roles.get(agent)
         b["recognised_role"] = recognised.get(agent)
-    return {"t": at, "model": {"id": row.id, "name": row.name},
-            "role_model": None if role_row is None else {"id": role_row.id, "name": role_row.name}, "robots": robots,
-            "suggestion": online.suggestion(load_society(match.rule_set), robots, field_players)}
+    return {
+        "t": at,
+        "model": {"id": row.id, "name": row.name},
+        "role_model": None if role_row is None else {"id": role_row.id, "name": role_row.name},
+        "robots": robots,
+        "suggestion": online.suggestion(load_society(match.rule_set), robots, field_players),
+    }
 
 
 @router.get("")

@@ -10,7 +10,9 @@ router = APIRouter(prefix="/society", tags=["society"])
 
 def society_for(rule_set: str, loc=("query", "rule_set")) -> Society:
     if rule_set not in rule_set_names():
-        raise InputError.at(list(loc), f"unknown rule set '{rule_set}'; known: {', '.join(rule_set_names())}", "unknown_rule_set")
+        raise InputError.at(
+            list(loc), f"unknown rule set '{rule_set}'; known: {', '.join(rule_set_names())}", "unknown_rule_set"
+        )
     return load_society(rule_set)
 
 
@@ -28,4 +30,6 @@ def get_verification(rule_set: str = Query("thesis", max_length=50)) -> dict:
 
 @router.get("/rule-sets")
 def list_rule_sets() -> list[dict]:
-    return [{"rule_set": n, "title": load_society(n).title, "extends": load_society(n).extends} for n in rule_set_names()]
+    return [
+        {"rule_set": n, "title": load_society(n).title, "extends": load_society(n).extends} for n in rule_set_names()
+    ]

@@ -24,8 +24,12 @@ def match_state(session, match_id: int, t: float | None, limit: int = 200) -> Ma
 
 
 @router.get("/state", response_model=MatchState)
-def get_state(match_id: MatchId, session: SessionDep, t: float | None = Query(None, ge=0, description="match time; default the latest event's"),
-              limit: int = Query(200, ge=1, le=5000)):
+def get_state(
+    match_id: MatchId,
+    session: SessionDep,
+    t: float | None = Query(None, ge=0, description="match time; default the latest event's"),
+    limit: int = Query(200, ge=1, le=5000),
+):
     """Scenes with their landmark progress, obligations, violations, robots, clock and penalties at match time t."""
     # The typed answer, encoded once by pydantic (the generic encoder would validate and walk it again)
     return Response(match_state(session, match_id, t, limit).model_dump_json(), media_type="application/json")
@@ -36,5 +40,9 @@ def coverage(match_id: MatchId, session: SessionDep):
     """Which norms and landmarks of the rule set the monitor checks, and why the others are not."""
     match = store.get_match(session, match_id)
     compiled = compiled_for(match.rule_set)
-    return {"rule_set": match.rule_set, "items": compiled.coverage, "permissions": compiled.permissions,
-            "gamecontroller": coverage_rows(match.rule_set)}
+    return {
+        "rule_set": match.rule_set,
+        "items": compiled.coverage,
+        "permissions": compiled.permissions,
+        "gamecontroller": coverage_rows(match.rule_set),
+    }

@@ -2,7 +2,19 @@
 
 from fastapi import APIRouter, Depends
 
-from webapp.web.pages import auth, coach, docs, events, gamecontroller, matches, monitor, recognition, setup, society, viewer
+from webapp.web.pages import (
+    auth,
+    coach,
+    docs,
+    events,
+    gamecontroller,
+    matches,
+    monitor,
+    recognition,
+    setup,
+    society,
+    viewer,
+)
 from webapp.web.security import require_page_user
 
 router = APIRouter(include_in_schema=False)

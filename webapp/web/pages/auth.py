@@ -3,14 +3,16 @@
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import secrets
 import threading
-from concurrent.futures import ThreadPoolExecutor
 import time
 from collections import OrderedDict, deque
+from concurrent.futures import ThreadPoolExecutor
 
 from fastapi import APIRouter, Query, Request
 from fastapi.responses import RedirectResponse
+from itsdangerous import BadData
 
 from webapp.auth import accounts
 from webapp.web.deps import SessionDep, render
@@ -43,8 +45,11 @@ class Throttle:
         """Seconds to wait, given each key with its limit (0: go ahead)."""
         now = time.monotonic()
         with self._lock:
-            waits = [window - (now - q[0]) for key, limit in keys.items()
-                     if (q := self._recent(key, now, window)) is not None and len(q) >= limit]
+            waits = [
+                window - (now - q[0])
+                for key, limit in keys.items()
+                if (q := self._recent(key, now, window)) is not None and len(q) >= limit
+            ]
         return max(waits, default=0.0)
 
     def fail(self, keys) -> None:
@@ -93,34 +98,54 @@ async def login(request: Request, session: SessionDep):
     nxt = _safe_next(form.get("next"))
     cookie_token = request.cookies.get(LOGIN_CSRF_COOKIE, "")
     if not cookie_token or not secrets.compare_digest(cookie_token, form.get("csrf_token", "")):
-        return render(request, "auth/login.html", 403, next=nxt, login_csrf=cookie_token or secrets.token_urlsafe(24),
-                      error="The form has expired; please log in again.")
+        return render(
+            request,
+            "auth/login.html",
+            403,
+            next=nxt,
+            login_csrf=cookie_token or secrets.token_urlsafe(24),
+            error="The form has expired; please log in again.",
+        )
     settings = request.app.state.settings
     address = request.client.host if request.client else ""
     keys = {f"user:{name[:200]}": settings.login_attempts, f"address:{address}": settings.login_attempts_per_address}
     throttle = request.app.state.login_throttle
     wait = throttle.wait(keys, settings.login_window_seconds)
     if wait > 0:
-        return render(request, "auth/login.html", 429, headers={"Retry-After": str(int(wait) + 1)}, next=nxt,
-                      login_csrf=cookie_token, error=f"Too many failed logins; try again in {int(wait) + 1} s.")
+        return render(
+            request,
+            "auth/login.html",
+            429,
+            headers={"Retry-After": str(int(wait) + 1)},
+            next=nxt,
+            login_csrf=cookie_token,
+            error=f"Too many failed logins; try again in {int(wait) + 1} s.",
+        )
     stored = accounts.password_hash_of(session, name)
     # argon2 takes tens of milliseconds of CPU on purpose: off the event loop, and one at a time, so a storm of
     # logins waits in line while the server keeps a core for answering everything else
-    if not await asyncio.get_running_loop().run_in_executor(PASSWORD_CHECKS, accounts.verify_password, password, stored):
+    if not await asyncio.get_running_loop().run_in_executor(
+        PASSWORD_CHECKS, accounts.verify_password, password, stored
+    ):
         throttle.fail(keys)
-        return render(request, "auth/login.html", 401, next=nxt, login_csrf=cookie_token, error="Wrong user name or password.")
+        return render(
+            request, "auth/login.html", 401, next=nxt, login_csrf=cookie_token, error="Wrong user name or password."
+        )
     user = accounts.user_named(session, name)
     throttle.clear(f"user:{name[:200]}")
     old = request.cookies.get(SESSION_COOKIE)
     if old:
-        try:
+        with contextlib.suppress(BadData):  # a forged or stale cookie: it is replaced below anyway
             accounts.end_session(session, serializer(request, session).loads(old))
-        except Exception:  # a forged or stale cookie: it is replaced below anyway
-            pass
     key_, _csrf = accounts.start_session(session, user)
     response = RedirectResponse(nxt, status_code=303)
-    response.set_cookie(SESSION_COOKIE, serializer(request, session).dumps(key_), httponly=True, samesite="lax",
-                        secure=request.url.scheme == "https")
+    response.set_cookie(
+        SESSION_COOKIE,
+        serializer(request, session).dumps(key_),
+        httponly=True,
+        samesite="lax",
+        secure=request.url.scheme == "https",
+    )
     response.delete_cookie(LOGIN_CSRF_COOKIE)
     return response
 

@@ -1,6 +1,7 @@
 """The GC operator's queue, the coach's page, and the public display (like the GameStateVisualizer)."""
 
-from datetime import datetime, timezone
+from datetime import UTC, datetime
+
 from fastapi import APIRouter, Path, Request
 from fastapi.responses import RedirectResponse
 
@@ -37,20 +38,40 @@ def queue_context(session, match, principal, error: str | None = None, error_id:
     pending = coach.messages(session, match.id, CoachMessageStatus.pending)
     decided = [m for m in coach.messages(session, match.id) if m.status is not CoachMessageStatus.pending][-20:]
     checks = [o for o in monitor.state(now).obligations.active if o.norm == "check-each-message"]
-    return {"match": match, "pending": pending, "decided": list(reversed(decided)), "now": now, "error": error,
-            "error_id": error_id, "waiting": checks, "society": society, "may_decide": may_decide, "operator": operator}
+    return {
+        "match": match,
+        "pending": pending,
+        "decided": list(reversed(decided)),
+        "now": now,
+        "error": error,
+        "error_id": error_id,
+        "waiting": checks,
+        "society": society,
+        "may_decide": may_decide,
+        "operator": operator,
+    }
 
 
 @router.get("/matches/{match_id}/coach-queue")
 def queue_page(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep):
     match = store.get_match(session, match_id)
-    return render(request, "coach/queue_panel.html" if htmx else "coach/queue.html", **queue_context(session, match, request.state.principal),
-                  link=link_of(request.app.state))
+    return render(
+        request,
+        "coach/queue_panel.html" if htmx else "coach/queue.html",
+        **queue_context(session, match, request.state.principal),
+        link=link_of(request.app.state),
+    )
 
 
 @router.post("/matches/{match_id}/coach-queue/{message_id}")
-async def decide(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep, principal: PrincipalDep,
-                 message_id: int = Path(ge=1, le=DB_INT_MAX)):
+async def decide(
+    request: Request,
+    match_id: MatchId,
+    session: SessionDep,
+    htmx: HtmxDep,
+    principal: PrincipalDep,
+    message_id: int = Path(ge=1, le=DB_INT_MAX),
+):
     form = await form_dict(request)
     match = store.get_match(session, match_id)
     error, status = None, 200
@@ -58,10 +79,20 @@ async def decide(request: Request, match_id: MatchId, session: SessionDep, htmx:
         message = coach.get(session, match_id, message_id)
         operator = operator_of(session, principal, match, message.t)
         if form.get("decision") == "forward":
-            coach.forward(session, match, message, operator, form.get("override") == "yes", form.get("reason", ""), by=principal.name,
-                          relay=relay_for(request.app.state))
+            coach.forward(
+                session,
+                match,
+                message,
+                operator,
+                form.get("override") == "yes",
+                form.get("reason", ""),
+                by=principal.name,
+                relay=relay_for(request.app.state),
+            )
         elif form.get("decision") == "drop":
-            coach.drop(session, match, message, operator, form.get("reason", "") or "dropped by the GC-op", by=principal.name)
+            coach.drop(
+                session, match, message, operator, form.get("reason", "") or "dropped by the GC-op", by=principal.name
+            )
         else:
             raise InputError.at(["form", "decision"], "choose forward or drop")
     except InputError as exc:
@@ -69,10 +100,17 @@ async def decide(request: Request, match_id: MatchId, session: SessionDep, htmx:
     except Forbidden as exc:
         error, status = exc.reason, 403
     if htmx:
-        return render(request, "coach/queue_panel.html", status, **queue_context(session, match, principal, error, message_id))
+        return render(
+            request, "coach/queue_panel.html", status, **queue_context(session, match, principal, error, message_id)
+        )
     if error:
-        return render(request, "coach/queue.html", status, **queue_context(session, match, principal, error, message_id),
-                      link=link_of(request.app.state))
+        return render(
+            request,
+            "coach/queue.html",
+            status,
+            **queue_context(session, match, principal, error, message_id),
+            link=link_of(request.app.state),
+        )
     return RedirectResponse(f"/matches/{match_id}/coach-queue", status_code=303)
 
 
@@ -86,15 +124,29 @@ def coach_context(session, match, team: TeamSide, principal, error: str | None =
         recognised = match_beliefs(session, match, now)
     except InputError as exc:
         recognised = {"robots": {}, "suggestion": None, "missing": exc.problems[0]["msg"]}
-    return {"match": match, "messages": mine, "now": now, "team": team, "error": error, "text": text,
-            "wait": coach.next_allowed(session, society, match.id, team, now), "society": society, "recognised": recognised,
-            "may_send": may_send and "coach" in society.roles, "coach_agent": coach_agent}
+    return {
+        "match": match,
+        "messages": mine,
+        "now": now,
+        "team": team,
+        "error": error,
+        "text": text,
+        "wait": coach.next_allowed(session, society, match.id, team, now),
+        "society": society,
+        "recognised": recognised,
+        "may_send": may_send and "coach" in society.roles,
+        "coach_agent": coach_agent,
+    }
 
 
 @router.get("/matches/{match_id}/coach")
 def coach_page(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep):
     match = store.get_match(session, match_id)
-    return render(request, "coach/coach_panel.html" if htmx else "coach/coach.html", **coach_context(session, match, TeamSide.home, request.state.principal))
+    return render(
+        request,
+        "coach/coach_panel.html" if htmx else "coach/coach.html",
+        **coach_context(session, match, TeamSide.home, request.state.principal),
+    )
 
 
 @router.post("/matches/{match_id}/coach")
@@ -120,7 +172,7 @@ async def coach_send(request: Request, match_id: MatchId, session: SessionDep, h
 
 
 def _aware(moment: datetime) -> datetime:
-    return moment if moment.tzinfo else moment.replace(tzinfo=timezone.utc)
+    return moment if moment.tzinfo else moment.replace(tzinfo=UTC)
 
 
 def display_context(session, match):
@@ -132,7 +184,7 @@ def display_context(session, match):
     for m in reversed(coach.messages(session, match.id, CoachMessageStatus.forwarded)):
         delay = msg_checks.delivery_delay(society, m.id)
         # the delay runs in match time while the clock runs, and by the wall clock when it stands (set, a timeout)
-        waited = (datetime.now(timezone.utc) - _aware(m.decided_wall_at)).total_seconds() if m.decided_wall_at else 0.0
+        waited = (datetime.now(UTC) - _aware(m.decided_wall_at)).total_seconds() if m.decided_wall_at else 0.0
         if m.decided_at is not None and (m.decided_at + delay <= now or waited >= delay):
             shown.append(m)
         if len(shown) == 3:
@@ -144,4 +196,6 @@ def display_context(session, match):
 def display_page(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep):
     """Public by design: score, clock, robot states and the latest forwarded coach messages, nothing else."""
     match = store.get_match(session, match_id)
-    return render(request, "coach/display_panel.html" if htmx else "coach/display.html", **display_context(session, match))
+    return render(
+        request, "coach/display_panel.html" if htmx else "coach/display.html", **display_context(session, match)
+    )

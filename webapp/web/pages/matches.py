@@ -2,8 +2,8 @@ from fastapi import APIRouter, Query, Request
 from fastapi.responses import RedirectResponse
 
 from webapp import store
-from webapp.gamecontroller.bridge import link_of
 from webapp.errors import InputError
+from webapp.gamecontroller.bridge import link_of
 from webapp.models import DB_INT_MAX, MatchCreate, Pose
 from webapp.society import rule_set_names
 from webapp.web.deps import HtmxDep, MatchId, SessionDep, render
@@ -26,7 +26,9 @@ def _list_context(session, form=None, errors=None, created=None, created_match=N
 
 
 @router.get("/matches")
-def matches_page(request: Request, session: SessionDep, htmx: HtmxDep, created: int | None = Query(None, ge=1, le=DB_INT_MAX)):
+def matches_page(
+    request: Request, session: SessionDep, htmx: HtmxDep, created: int | None = Query(None, ge=1, le=DB_INT_MAX)
+):
     if htmx:
         return render(request, "matches/table.html", matches=store.list_matches(session), created=created)
     return render(request, "matches/list.html", **_list_context(session, created=created))
@@ -35,7 +37,9 @@ def matches_page(request: Request, session: SessionDep, htmx: HtmxDep, created: 
 @router.post("/matches")
 async def create_match(request: Request, session: SessionDep, htmx: HtmxDep, _admin: AdminDep):
     form = await form_dict(request)
-    data, errors = parse_form(MatchCreate, {k: v for k, v in form.items() if k in MatchCreate.model_fields and k != "csrf_token"})
+    data, errors = parse_form(
+        MatchCreate, {k: v for k, v in form.items() if k in MatchCreate.model_fields and k != "csrf_token"}
+    )
     match = None
     if data is not None:
         try:
@@ -90,7 +94,16 @@ def pitch_recording(request: Request, match_id: MatchId, session: SessionDep, pl
         # The player page is viser's own, with its scripts inline: they run under a nonce of this answer's.
         nonce = new_nonce()
         html = player_with_nonce(record(request.app.state.engine, match.id, as_html=True), nonce)
-        return HTMLResponse(html, headers={"X-Touchline-Player": "viser", "Content-Security-Policy": nonce_policy(nonce, False, STYLE_HASHES)})
+        return HTMLResponse(
+            html,
+            headers={
+                "X-Touchline-Player": "viser",
+                "Content-Security-Policy": nonce_policy(nonce, False, STYLE_HASHES),
+            },
+        )
     data = record(request.app.state.engine, match.id)
-    return Response(data, media_type="application/octet-stream",
-                    headers={"Content-Disposition": f'attachment; filename="match-{match.id}.viser"'})
+    return Response(
+        data,
+        media_type="application/octet-stream",
+        headers={"Content-Disposition": f'attachment; filename="match-{match.id}.viser"'},
+    )

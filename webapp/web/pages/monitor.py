@@ -1,19 +1,19 @@
 """The match's society view and console: scenes, obligations and violations live; the acts each role may take."""
 
 import math
+from datetime import UTC, datetime
 from typing import Literal
-from datetime import datetime, timezone
 
 from fastapi import APIRouter, Query, Request
-from pydantic import ValidationError
 from fastapi.responses import RedirectResponse
+from pydantic import ValidationError
 
 from webapp import store
 from webapp.contracts import store as contracts
 from webapp.errors import InputError
+from webapp.gamecontroller.mapping import coverage_rows
 from webapp.models import EventCreate, MatchStatus
 from webapp.monitor import legal
-from webapp.gamecontroller.mapping import coverage_rows
 from webapp.monitor.live import monitors
 from webapp.monitor.rules import compiled_for
 from webapp.society.spec import load_society
@@ -33,8 +33,8 @@ def live_time(session, match, monitor) -> float:
         newest = store.list_events(session, match.id, limit=1, newest_first=True)
         if newest:
             recorded = newest[0].recorded_at
-            recorded = recorded if recorded.tzinfo else recorded.replace(tzinfo=timezone.utc)
-            t += max(0.0, (datetime.now(timezone.utc) - recorded).total_seconds())
+            recorded = recorded if recorded.tzinfo else recorded.replace(tzinfo=UTC)
+            t += max(0.0, (datetime.now(UTC) - recorded).total_seconds())
     return round(t, 1)
 
 
@@ -43,8 +43,14 @@ def coverage_page(request: Request, match_id: MatchId, session: SessionDep):
     """What the monitor checks of the rule set, and how the GameController's packets become its acts."""
     match = store.get_match(session, match_id)
     compiled = compiled_for(match.rule_set)
-    return render(request, "monitor/coverage.html", match=match, items=compiled.coverage, permissions=compiled.permissions,
-                  gamecontroller=coverage_rows(match.rule_set))
+    return render(
+        request,
+        "monitor/coverage.html",
+        match=match,
+        items=compiled.coverage,
+        permissions=compiled.permissions,
+        gamecontroller=coverage_rows(match.rule_set),
+    )
 
 
 def _context(session, match, t: float | None, agent: str | None = None, status: str | None = None):
@@ -58,15 +64,32 @@ def _context(session, match, t: float | None, agent: str | None = None, status: 
             owed.setdefault(h, []).append(ob)
     board = state.obligations
     if agent:
-        board = type(board)(**{k: [o for o in getattr(board, k) if agent in o.holders] for k in ("active", "violated", "fulfilled")})
-    return {"match": match, "state": state, "t": at, "now": now, "live": t is None, "owed": owed, "shown": board,
-            "filters": {"agent": agent, "state": status}, "society": load_society(match.rule_set)}
+        board = type(board)(
+            **{k: [o for o in getattr(board, k) if agent in o.holders] for k in ("active", "violated", "fulfilled")}
+        )
+    return {
+        "match": match,
+        "state": state,
+        "t": at,
+        "now": now,
+        "live": t is None,
+        "owed": owed,
+        "shown": board,
+        "filters": {"agent": agent, "state": status},
+        "society": load_society(match.rule_set),
+    }
 
 
 @router.get("/matches/{match_id}/monitor")
-def monitor_page(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep,
-                 t: float | None = Query(None, ge=0), agent: str | None = Query(None, max_length=3),
-                 state: Literal["", "active", "violated", "fulfilled"] | None = None):
+def monitor_page(
+    request: Request,
+    match_id: MatchId,
+    session: SessionDep,
+    htmx: HtmxDep,
+    t: float | None = Query(None, ge=0),
+    agent: str | None = Query(None, max_length=3),
+    state: Literal["", "active", "violated", "fulfilled"] | None = None,
+):
     if t is not None and not math.isfinite(t):
         raise InputError.at(["query", "t"], "must be a finite number")
     match = store.get_match(session, match_id)
@@ -75,9 +98,16 @@ def monitor_page(request: Request, match_id: MatchId, session: SessionDep, htmx:
 
 
 @router.get("/matches/{match_id}/console")
-def console_page(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep, principal: PrincipalDep,
-                 agent: str | None = Query(None, max_length=3), error: str | None = None,
-                 part: Literal["owed"] | None = Query(None, description="owed: only what the agent owes now, for live updates")):
+def console_page(
+    request: Request,
+    match_id: MatchId,
+    session: SessionDep,
+    htmx: HtmxDep,
+    principal: PrincipalDep,
+    agent: str | None = Query(None, max_length=3),
+    error: str | None = None,
+    part: Literal["owed"] | None = Query(None, description="owed: only what the agent owes now, for live updates"),
+):
     match = store.get_match(session, match_id)
     if not principal.is_admin:
         agent = principal.agent_in(match_id)  # a person acts as the agent they are linked to, and only as that one
@@ -92,7 +122,7 @@ def console_context(session, match, agent: str | None, error: str | None = None,
     monitor = monitors.get(session, match)
     now = live_time(session, match, monitor)
     roles = contracts.contracts_at(session, match.id, now)
-    agents = [a for a in sorted(roles, key=lambda k: (k[0], int(k[1:])))]
+    agents = sorted(roles, key=lambda k: (k[0], int(k[1:])))
     agent = agent if agent in roles else None
     state = monitor.state(now)
     owed = state.owed_by(agent) if agent else []
@@ -110,8 +140,18 @@ def console_context(session, match, agent: str | None, error: str | None = None,
         choices[type_name] = [(v, v) for v in allowed_values(society, type_name) or []]
     # a message goes to an agent (the assistant, by key and role) or to everyone of a group
     choices["receiver"] = [(k, label[k]) for k in order if k in roles] + choices.get("receiver", [])
-    return {"match": match, "agents": agents, "roles": roles, "agent": agent, "options": options, "now": now,
-            "choices": choices, "error": error, "form": form or {}, "missed": list(reversed(missed))}
+    return {
+        "match": match,
+        "agents": agents,
+        "roles": roles,
+        "agent": agent,
+        "options": options,
+        "now": now,
+        "choices": choices,
+        "error": error,
+        "form": form or {},
+        "missed": list(reversed(missed)),
+    }
 
 
 @router.post("/matches/{match_id}/console")
@@ -143,7 +183,9 @@ async def console_act(request: Request, match_id: MatchId, session: SessionDep, 
         try:
             event = EventCreate(t=t, actor=agent, act=act, args=args, source="console")
         except ValidationError as exc:
-            raise InputError([{"loc": ["form", *e["loc"]], "msg": e["msg"], "type": e["type"]} for e in exc.errors()]) from None
+            raise InputError(
+                [{"loc": ["form", *e["loc"]], "msg": e["msg"], "type": e["type"]} for e in exc.errors()]
+            ) from None
         check_acts(session, principal, match, [(agent, act, t)], loc=("form",))
         store.append_events(session, match.id, [event], loc=("form",))
         session.commit()

@@ -6,12 +6,20 @@ from pydantic import ValidationError
 from sqlmodel import select
 
 from webapp import store
+from webapp.auth import accounts
 from webapp.contracts import rules
 from webapp.contracts import store as contracts
 from webapp.errors import InputError
-from webapp.auth import accounts
-from webapp.models import (MATCH_TRANSITIONS, AgentCreate, AgentLink, InteractionContractCreate, InteractionParty, MatchStatus, TeamSide,
-                           User)
+from webapp.models import (
+    MATCH_TRANSITIONS,
+    AgentCreate,
+    AgentLink,
+    InteractionContractCreate,
+    InteractionParty,
+    MatchStatus,
+    TeamSide,
+    User,
+)
 from webapp.society.spec import load_society
 from webapp.web.deps import HtmxDep, MatchId, SessionDep, render
 from webapp.web.forms import form_dict
@@ -20,8 +28,15 @@ from webapp.web.security import AdminDep
 router = APIRouter()
 
 
-def setup_context(session, match, error_agent: str | None = None, error: str | None = None, formation_error: str | None = None,
-                  is_admin: bool = True, errors: dict[str, str] | None = None):
+def setup_context(
+    session,
+    match,
+    error_agent: str | None = None,
+    error: str | None = None,
+    formation_error: str | None = None,
+    is_admin: bool = True,
+    errors: dict[str, str] | None = None,
+):
     society = load_society(match.rule_set)
     agents = contracts.agents_of(session, match.id)
     initial = contracts.initial_contracts(session, match.id)
@@ -50,8 +65,14 @@ def setup_context(session, match, error_agent: str | None = None, error: str | N
         "errors": errors or {},
         "next_statuses": MATCH_TRANSITIONS[match.status],
         "users": [u.name for u in session.exec(select(User).order_by(User.name)).all()] if is_admin else [],
-        "links": {link.agent: name for link, name in session.exec(
-            select(AgentLink, User.name).join(User, User.id == AgentLink.user_id).where(AgentLink.match_id == match.id)).all()},
+        "links": {
+            link.agent: name
+            for link, name in session.exec(
+                select(AgentLink, User.name)
+                .join(User, User.id == AgentLink.user_id)
+                .where(AgentLink.match_id == match.id)
+            ).all()
+        },
         "scripted": [s.id for s in society.scenes.values() if s.has_script],
         "contracts_im": contracts.interaction_contracts(session, match.id),
         "default_agents": default_agents(society, agents),
@@ -59,12 +80,18 @@ def setup_context(session, match, error_agent: str | None = None, error: str | N
 
 
 def default_agents(society, present) -> list[AgentCreate]:
-    """The thesis's agents (3.2.2): our robots b1.., the humans h1-h5, the opponent's robots o1..; those not there yet."""
-    players = int(society.parameters["playersPerTeam"].value) if "playersPerTeam" in society.parameters else len(
-        society.identifiers.get("sets", {}).get("Robots", [])) or 6
-    wanted = ([AgentCreate(key=f"b{n}", team=TeamSide.home) for n in range(1, players + 1)]
-              + [AgentCreate(key=f"h{n}") for n in range(1, 6)]
-              + [AgentCreate(key=f"o{n}", team=TeamSide.away) for n in range(1, players + 1)])
+    """The thesis's agents (3.2.2): our robots b1.., the humans h1-h5, the opponent's robots o1..; those not
+    there yet."""
+    players = (
+        int(society.parameters["playersPerTeam"].value)
+        if "playersPerTeam" in society.parameters
+        else len(society.identifiers.get("sets", {}).get("Robots", [])) or 6
+    )
+    wanted = (
+        [AgentCreate(key=f"b{n}", team=TeamSide.home) for n in range(1, players + 1)]
+        + [AgentCreate(key=f"h{n}") for n in range(1, 6)]
+        + [AgentCreate(key=f"o{n}", team=TeamSide.away) for n in range(1, players + 1)]
+    )
     return [a for a in wanted if a.key not in present]
 
 
@@ -74,7 +101,7 @@ def timeline(society, initial: dict, switches, agents, now: float) -> dict:
     players = [a for a in agents if initial.get(a) in society.role_evolution.get("switchable", [])]
     segments = {a: [] for a in players}
     roles = dict(initial)
-    start = {a: 0.0 for a in players}
+    start = dict.fromkeys(players, 0.0)
     for e in switches:
         for agent, role in rules.switch_changes(e.act, e.args).items():
             if agent in segments:
@@ -107,7 +134,9 @@ async def set_role(request: Request, match_id: MatchId, session: SessionDep, htm
     else:
         status = 200
     if htmx:
-        return render(request, "setup/panel.html", status, **setup_context(session, match, agent if error else None, error))
+        return render(
+            request, "setup/panel.html", status, **setup_context(session, match, agent if error else None, error)
+        )
     if error:
         return render(request, "setup/get.html", status, **setup_context(session, match, agent, error))
     return RedirectResponse(f"/matches/{match_id}/setup", status_code=303)
@@ -134,8 +163,11 @@ SETUP_ACTIONS = ("status", "agents", "link", "interaction")
 
 
 @router.post("/matches/{match_id}/setup/{action}")
-async def setup_action(request: Request, match_id: MatchId, action: str, session: SessionDep, htmx: HtmxDep, _admin: AdminDep):
-    """Set-up from the page: start, pause and finish; add the default agents; link an account; an interaction contract."""
+async def setup_action(
+    request: Request, match_id: MatchId, action: str, session: SessionDep, htmx: HtmxDep, _admin: AdminDep
+):
+    """Set-up from the page: start, pause and finish; add the default agents; link an account; an interaction
+    contract."""
     if action not in SETUP_ACTIONS:
         raise InputError.at(["path", "action"], f"'{action}' is no set-up action ({', '.join(SETUP_ACTIONS)})")
     form = await form_dict(request)
@@ -169,8 +201,14 @@ async def setup_action(request: Request, match_id: MatchId, action: str, session
                 parties.append(InteractionParty(agent=agent.strip(), role=role.strip()))
             if not parties:
                 raise InputError.at(["form", "parties"], "name the parties as agent=role, separated by commas")
-            contracts.add_interaction_contract(session, society, match, InteractionContractCreate(
-                scene=form.get("scene", ""), parties=parties, t=contracts.current_time(session, match.id)))
+            contracts.add_interaction_contract(
+                session,
+                society,
+                match,
+                InteractionContractCreate(
+                    scene=form.get("scene", ""), parties=parties, t=contracts.current_time(session, match.id)
+                ),
+            )
     except InputError as exc:
         session.rollback()
         errors[action] = "; ".join(_said(p.get("loc", []), p["msg"]) for p in exc.problems)

@@ -23,8 +23,15 @@ def _society(rule_set: str) -> Society:
 
 def _page(request: Request, name: str, society: Society, **context):
     findings = verify(society)
-    return render(request, name, society=society, rule_sets=rule_set_names(), P=society.param_display(),
-                  counts=summary(findings), **context)
+    return render(
+        request,
+        name,
+        society=society,
+        rule_sets=rule_set_names(),
+        P=society.param_display(),
+        counts=summary(findings),
+        **context,
+    )
 
 
 def finding_link(society: Society, f: Finding) -> str:
@@ -51,8 +58,16 @@ def parameter_changes(society: Society) -> list[dict]:
     if not society.extends:
         return []
     base = load_society(society.extends).parameters
-    return [{"name": n, "was": f"{base[n].value} {base[n].unit}" if n in base else "(new)", "now": f"{p.value} {p.unit}", "source": p.source}
-            for n, p in society.parameters.items() if n not in base or base[n].value != p.value or base[n].unit != p.unit]
+    return [
+        {
+            "name": n,
+            "was": f"{base[n].value} {base[n].unit}" if n in base else "(new)",
+            "now": f"{p.value} {p.unit}",
+            "source": p.source,
+        }
+        for n, p in society.parameters.items()
+        if n not in base or base[n].value != p.value or base[n].unit != p.unit
+    ]
 
 
 @router.get("")
@@ -87,8 +102,14 @@ def dependencies(request: Request, rule_set: str = RuleSet):
     society = _society(rule_set)
     edges = dependency_edges(society)
     svg = drawing.dependency_graph(list(society.roles), edges)
-    return _page(request, "society/dependencies.html", society, svg=svg, edges=edges,
-                 omitted=society.dependency_graph.get("omitted_objectives", {}))
+    return _page(
+        request,
+        "society/dependencies.html",
+        society,
+        svg=svg,
+        edges=edges,
+        omitted=society.dependency_graph.get("omitted_objectives", {}),
+    )
 
 
 @router.get("/scenes")
@@ -137,4 +158,6 @@ def parameters(request: Request, rule_set: str = RuleSet):
 def verification(request: Request, rule_set: str = RuleSet):
     society = _society(rule_set)
     findings = [(f, finding_link(society, f)) for f in verify(society)]
-    return _page(request, "society/verification.html", society, findings=findings, rules={k: v[0] for k, v in RULES.items()})
+    return _page(
+        request, "society/verification.html", society, findings=findings, rules={k: v[0] for k, v in RULES.items()}
+    )

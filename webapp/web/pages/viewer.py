@@ -37,7 +37,9 @@ def viewer_page(request: Request):
     if getattr(request.app.state, "pitch", None) is None:
         return HTMLResponse("<p>The 3D viewer is off (TOUCHLINE_VIEWER_PORT=-1).</p>", status_code=503)
     nonce = new_nonce()
-    return HTMLResponse(with_nonce(client_html(), nonce), headers={"Content-Security-Policy": nonce_policy(nonce, True, STYLE_HASHES)})
+    return HTMLResponse(
+        with_nonce(client_html(), nonce), headers={"Content-Security-Policy": nonce_policy(nonce, True, STYLE_HASHES)}
+    )
 
 
 def _upstream(app) -> str:
@@ -61,8 +63,13 @@ async def viewer_socket(websocket: WebSocket) -> None:
         await websocket.close(code=LOG_IN_FIRST, reason="log in to the dashboard first")
         return
     protocols = [p.strip() for p in websocket.headers.get("sec-websocket-protocol", "").split(",") if p.strip()]
-    async with connect(_upstream(app), subprotocols=protocols or None, max_size=None, compression=None,
-                       additional_headers={RELAY_HEADER: app.state.pitch.relay_secret}) as upstream:
+    async with connect(
+        _upstream(app),
+        subprotocols=protocols or None,
+        max_size=None,
+        compression=None,
+        additional_headers={RELAY_HEADER: app.state.pitch.relay_secret},
+    ) as upstream:
         await websocket.accept(subprotocol=upstream.subprotocol)
         live_sockets.add(key, websocket)
 
