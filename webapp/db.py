@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
 from pathlib import Path
 
 from alembic import command
@@ -45,10 +44,11 @@ def alembic_config(database_url: str) -> Config:
     return cfg
 
 
+def database_key(session: Session) -> str:
+    """Which database a session speaks to, as a key for caches that outlive one request."""
+    return str(session.get_bind().engine.url)
+
+
 def upgrade(database_url: str, revision: str = "head") -> None:
     command.upgrade(alembic_config(database_url), revision)
 
-
-def session_scope(engine: Engine) -> Iterator[Session]:
-    with Session(engine) as session:
-        yield session

@@ -94,7 +94,7 @@ class MatchCreate(MatchBase, Strict):
 
 
 class Match(MatchBase, table=True):
-    id: int | None = Field(default=None, primary_key=True)
+    id: int = Field(default=None, primary_key=True)  # None only until the row is flushed
     created_at: datetime = Field(default_factory=utcnow)
     # The seq of the newest event: reserved with one atomic UPDATE so concurrent writers never share a seq.
     last_seq: int = Field(default=0)
@@ -145,7 +145,7 @@ class AgentCreate(AgentBase, Strict):
 
 class Agent(AgentBase, table=True):
     __table_args__ = (UniqueConstraint("match_id", "key"),)
-    id: int | None = Field(default=None, primary_key=True)
+    id: int = Field(default=None, primary_key=True)  # None only until the row is flushed
     match_id: int = Field(foreign_key="match.id", index=True)
 
 
@@ -200,7 +200,7 @@ class Event(SQLModel, table=True):
         UniqueConstraint("match_id", "seq"),
         ForeignKeyConstraint(["match_id", "actor"], ["agent.match_id", "agent.key"]),
     )
-    id: int | None = Field(default=None, primary_key=True)
+    id: int = Field(default=None, primary_key=True)  # None only until the row is flushed
     match_id: int = Field(foreign_key="match.id")
     seq: int
     t: float
@@ -249,7 +249,7 @@ class Pose(SQLModel, table=True):
         ForeignKeyConstraint(["match_id", "agent"], ["agent.match_id", "agent.key"]),
         Index("ix_pose_match_t", "match_id", "t"),
     )
-    id: int | None = Field(default=None, primary_key=True)
+    id: int = Field(default=None, primary_key=True)  # None only until the row is flushed
     match_id: int = Field(foreign_key="match.id")
     agent: str = Field(max_length=3)
     t: float
@@ -300,7 +300,7 @@ class IdempotencyRecord(SQLModel, table=True):
 
     __tablename__ = "idempotency_record"
     __table_args__ = (UniqueConstraint("match_id", "scope", "key"),)
-    id: int | None = Field(default=None, primary_key=True)
+    id: int = Field(default=None, primary_key=True)  # None only until the row is flushed
     match_id: int = Field(foreign_key="match.id")
     scope: str = Field(max_length=40)
     key: str = Field(max_length=200)
@@ -333,7 +333,7 @@ class SocialContract(SQLModel, table=True):
         UniqueConstraint("match_id", "agent"),
         ForeignKeyConstraint(["match_id", "agent"], ["agent.match_id", "agent.key"]),
     )
-    id: int | None = Field(default=None, primary_key=True)
+    id: int = Field(default=None, primary_key=True)  # None only until the row is flushed
     match_id: int = Field(foreign_key="match.id", index=True)
     agent: str = Field(max_length=3)
     role: str = Field(max_length=20)
@@ -394,7 +394,7 @@ class InteractionContract(SQLModel, table=True):
     """interaction-contract(parties, scene, clauses, protocol) (thesis 3.4.1)."""
 
     __tablename__ = "interaction_contract"
-    id: int | None = Field(default=None, primary_key=True)
+    id: int = Field(default=None, primary_key=True)  # None only until the row is flushed
     match_id: int = Field(foreign_key="match.id", index=True)
     scene: str = Field(max_length=60)
     parties: list[dict] = Field(default_factory=list, sa_column=Column(JSON, nullable=False))
@@ -418,7 +418,7 @@ class InteractionContractPublic(SQLModel):
 
 
 class User(SQLModel, table=True):
-    id: int | None = Field(default=None, primary_key=True)
+    id: int = Field(default=None, primary_key=True)  # None only until the row is flushed
     name: str = Field(max_length=80, unique=True, index=True)
     password_hash: str = Field(max_length=200)
     is_admin: bool = False
@@ -429,7 +429,7 @@ class ApiToken(SQLModel, table=True):
     """A machine's bearer token, stored as a hash; with a match and agent it acts as that agent."""
 
     __tablename__ = "api_token"
-    id: int | None = Field(default=None, primary_key=True)
+    id: int = Field(default=None, primary_key=True)  # None only until the row is flushed
     name: str = Field(max_length=80)
     token_hash: str = Field(max_length=64, unique=True, index=True)
     user_id: int | None = Field(default=None, foreign_key="user.id")
@@ -441,7 +441,7 @@ class ApiToken(SQLModel, table=True):
 
 class UserSession(SQLModel, table=True):
     __tablename__ = "user_session"
-    id: int | None = Field(default=None, primary_key=True)
+    id: int = Field(default=None, primary_key=True)  # None only until the row is flushed
     key_hash: str = Field(max_length=64, unique=True, index=True)
     user_id: int = Field(foreign_key="user.id")
     csrf_token: str = Field(max_length=64)
@@ -458,7 +458,7 @@ class AgentLink(SQLModel, table=True):
         UniqueConstraint("user_id", "match_id"),
         ForeignKeyConstraint(["match_id", "agent"], ["agent.match_id", "agent.key"]),
     )
-    id: int | None = Field(default=None, primary_key=True)
+    id: int = Field(default=None, primary_key=True)  # None only until the row is flushed
     user_id: int = Field(foreign_key="user.id")
     match_id: int = Field(foreign_key="match.id")
     agent: str = Field(max_length=3)
@@ -468,7 +468,7 @@ class AppSecret(SQLModel, table=True):
     """The key that signs session cookies, made once per store unless TOUCHLINE_SECRET_KEY gives one."""
 
     __tablename__ = "app_secret"
-    id: int | None = Field(default=None, primary_key=True)
+    id: int = Field(default=None, primary_key=True)  # None only until the row is flushed
     value: str = Field(max_length=128)
 
 
@@ -527,7 +527,7 @@ class CoachMessageCreate(StrictInput):
 
 class CoachMessage(SQLModel, table=True):
     __tablename__ = "coach_message"
-    id: int | None = Field(default=None, primary_key=True)
+    id: int = Field(default=None, primary_key=True)  # None only until the row is flushed
     match_id: int = Field(foreign_key="match.id", index=True)
     team: TeamSide
     text: str = Field(max_length=2000)
@@ -586,7 +586,7 @@ class RecognitionModel(SQLModel, table=True):
     """A trained parameterized Markov chain: its parameters and how it was trained."""
 
     __tablename__ = "recognition_model"
-    id: int | None = Field(default=None, primary_key=True)
+    id: int = Field(default=None, primary_key=True)  # None only until the row is flushed
     name: str = Field(max_length=120)
     task: str = Field(max_length=20)
     parameters: dict = Field(default_factory=dict, sa_column=Column(JSON, nullable=False))

@@ -9,6 +9,7 @@ from sqlalchemy import func, insert, update
 from sqlalchemy.exc import IntegrityError
 from sqlmodel import Session, col, select
 
+from webapp.db import database_key
 from webapp.errors import InputError, NotFound
 from webapp.models import (
     MATCH_TRANSITIONS,
@@ -87,7 +88,7 @@ def agent_keys(session: Session, match_id: int) -> set[str]:
 
 
 def list_agents(session: Session, match_id: int) -> Sequence[Agent]:
-    return session.exec(select(Agent).where(Agent.match_id == match_id).order_by(Agent.id)).all()
+    return session.exec(select(Agent).where(Agent.match_id == match_id).order_by(col(Agent.id))).all()
 
 
 def add_agents(session: Session, match: Match, agents: Sequence[AgentCreate], loc: Sequence[str | int]) -> list[Agent]:
@@ -117,7 +118,7 @@ _known_agents: dict[tuple[str, int], dict[str, str]] = {}
 
 def agent_kinds(session: Session, match_id: int, keys: Sequence[str] = ()) -> dict[str, str]:
     """The match's agents and their kinds (robot or human), from the cache when it knows every key asked."""
-    cache_key = (str(session.get_bind().url), match_id)
+    cache_key = (database_key(session), match_id)
     known = _known_agents.get(cache_key)
     if known is None or not set(keys) <= known.keys():
         rows = session.exec(select(Agent.key, Agent.kind).where(Agent.match_id == match_id)).all()
@@ -143,7 +144,7 @@ def lock_match(session: Session, match_id: int) -> None:
     row lock), so two concurrent writers cannot both pass a check that only one of them may pass."""
     found = (
         session.connection()
-        .execute(update(Match).where(col(Match.id) == match_id).values(last_seq=Match.last_seq).returning(Match.id))
+        .execute(update(Match).where(col(Match.id) == match_id).values(last_seq=Match.last_seq).returning(col(Match.id)))
         .scalar_one_or_none()
     )
     if found is None:
@@ -159,8 +160,8 @@ def _reserve_seqs(session: Session, match_id: int, count: int) -> tuple[int, str
         .execute(
             update(Match)
             .where(col(Match.id) == match_id)
-            .values(last_seq=Match.last_seq + count)
-            .returning(Match.last_seq, Match.rule_set)
+            .values(last_seq=col(Match.last_seq) + count)
+            .returning(col(Match.last_seq), col(Match.rule_set))
         )
         .first()
     )
@@ -331,7 +332,7 @@ def list_poses(
         query = query.where(Pose.t >= t0)
     if t1 is not None:
         query = query.where(Pose.t <= t1)
-    return session.exec(query.order_by(Pose.t, Pose.agent).limit(limit)).all()
+    return session.exec(query.order_by(col(Pose.t), col(Pose.agent)).limit(limit)).all()
 
 
 def count_rows(session: Session, table, match_id: int) -> int:

@@ -43,7 +43,7 @@ def teams_of(session: Session, match_id: int) -> dict[str, str]:
 
 def initial_contracts(session: Session, match_id: int) -> Sequence[SocialContract]:
     return session.exec(
-        select(SocialContract).where(SocialContract.match_id == match_id).order_by(SocialContract.id)
+        select(SocialContract).where(SocialContract.match_id == match_id).order_by(col(SocialContract.id))
     ).all()
 
 
@@ -55,7 +55,7 @@ def switch_events(session: Session, match_id: int) -> Sequence[Event]:
     return session.exec(
         select(Event)
         .where(Event.match_id == match_id, col(Event.act).in_(rules.SWITCH_ACTS))
-        .order_by(Event.t, Event.seq)
+        .order_by(col(Event.t), col(Event.seq))
     ).all()
 
 
@@ -261,5 +261,5 @@ def add_interaction_contract(
 
 def interaction_contracts(session: Session, match_id: int) -> Sequence[InteractionContract]:
     return session.exec(
-        select(InteractionContract).where(InteractionContract.match_id == match_id).order_by(InteractionContract.id)
+        select(InteractionContract).where(InteractionContract.match_id == match_id).order_by(col(InteractionContract.id))
     ).all()

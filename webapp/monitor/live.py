@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from sqlmodel import Session, col, select
 
 from webapp.contracts import store as contracts
+from webapp.db import database_key
 from webapp.models import Event, Match
 from webapp.monitor.fold import EventView, Monitor, long_lived, replay_order
 from webapp.society.spec import load_society
@@ -31,7 +32,7 @@ class MonitorCache:
         self._lock = threading.Lock()
 
     def get(self, session: Session, match: Match) -> Monitor:
-        key = (str(session.get_bind().url), match.id)
+        key = (database_key(session), match.id)
         # The initial contracts and the agents are the fold's inputs too: a change to either starts afresh.
         fingerprint = (
             tuple(sorted(contracts.initial_map(session, match.id).items())),
@@ -48,7 +49,7 @@ class MonitorCache:
                 session.exec(
                     select(Event)
                     .where(Event.match_id == match.id, Event.seq > (entry.last_seq if entry else 0))
-                    .order_by(Event.seq)
+                    .order_by(col(Event.seq))
                 ).all()
             )
             needs_replay = entry is None or any(e.corrects_seq is not None or e.t < entry.last_t for e in new)

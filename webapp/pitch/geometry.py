@@ -43,12 +43,8 @@ def box_mesh(
     sx: float, sy: float, sz: float, cx: float = 0.0, cy: float = 0.0, cz: float = 0.0
 ) -> tuple[np.ndarray, np.ndarray]:
     x, y, z = sx / 2, sy / 2, sz / 2
-    v = [
-        *np.array([[-x, -y, -z], [x, -y, -z], [x, y, -z], [-x, y, -z], [-x, -y, z], [x, -y, z], [x, y, z], [-x, y, z]]),
-        cx,
-        cy,
-        cz,
-    ]
+    corners = [[-x, -y, -z], [x, -y, -z], [x, y, -z], [-x, y, -z], [-x, -y, z], [x, -y, z], [x, y, z], [-x, y, z]]
+    v = np.array(corners) + np.array([cx, cy, cz])
     f = np.array(
         [
             [0, 2, 1],
@@ -114,6 +110,6 @@ def field_lines(p: dict[str, float]) -> np.ndarray:
                 ((s * (L - ga_l), ga_w), (s * L, ga_w)),
             ]
     out = [[(a[0], a[1], 0.002), (b[0], b[1], 0.002)] for a, b in segs]
-    ring = [*circle(p["centreCircleDiameter"] * MM / 2), 0, 0, 0.002]
+    ring = circle(p["centreCircleDiameter"] * MM / 2) + np.array([0, 0, 0.002])
     out += [[tuple(a), tuple(b)] for a, b in itertools.pairwise(ring)]
     return np.array(out, dtype=np.float32)

@@ -17,6 +17,7 @@ from collections.abc import Sequence
 from sqlalchemy import func
 from sqlmodel import Session, col, select
 
+from webapp.db import database_key
 from webapp.models import Pose, RecognitionModel
 from webapp.recognition import team
 from webapp.recognition.evaluate import SEEN_S, TASKS, UNDECIDED_SHARE, calibrate_margin, chain_for
@@ -72,7 +73,7 @@ def newest_model(session: Session, task: str = "recognise") -> RecognitionModel 
 
 def _recent_tracks(session: Session, match_id: int, t: float, seconds: float) -> list:
     poses = session.exec(
-        select(Pose).where(Pose.match_id == match_id, Pose.t <= t, Pose.t >= t - seconds).order_by(Pose.agent, Pose.t)
+        select(Pose).where(Pose.match_id == match_id, Pose.t <= t, Pose.t >= t - seconds).order_by(col(Pose.agent), col(Pose.t))
     ).all()
     return tracks_from_poses(poses, playing_only=False)
 
@@ -100,7 +101,7 @@ def _window_key(session: Session, kind: str, match_id: int, t: float, seconds: f
     count, newest = session.exec(
         select(func.count(), func.max(Pose.id)).where(Pose.match_id == match_id, Pose.t <= t, Pose.t >= t - seconds)
     ).one()
-    return (kind, str(session.get_bind().url), match_id, t, row.id, count, newest)
+    return (kind, database_key(session), match_id, t, row.id, count, newest)
 
 
 def _reuse(key: tuple, compute) -> dict[str, dict]:
@@ -118,7 +119,7 @@ def _reuse(key: tuple, compute) -> dict[str, dict]:
 
 
 def _model(session: Session, row: RecognitionModel) -> MarkovChainClassifier:
-    key = (str(session.get_bind().url), row.id)  # a stored model is never changed
+    key = (database_key(session), row.id)  # a stored model is never changed
     if key not in _models:
         _models[key] = from_dict(row.parameters)
     return _models[key]

@@ -39,14 +39,6 @@ def order_edges(node) -> set[tuple[str, str]]:
     return edges
 
 
-def predecessors(node) -> dict[str, set[str]]:
-    """For each landmark, the parts of the pattern that must be complete before it (as landmark sets)."""
-    preds: dict[str, set[str]] = {}
-    for a, b in order_edges(node):
-        preds.setdefault(b, set()).add(a)
-    return preds
-
-
 def requirement(node, target: str):
     """What must hold before `target` can be reached in order: a pattern part (or None if nothing)."""
     if isinstance(node, PRef):

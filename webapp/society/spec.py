@@ -181,9 +181,6 @@ class Scene:
     def has_script(self) -> bool:
         return bool(self.results or self.landmarks)
 
-    def landmark(self, lid: str) -> Landmark | None:
-        return next((mark for mark in self.landmarks if mark.id == lid), None)
-
 
 @dataclass(frozen=True)
 class LibraryNorm:
@@ -317,9 +314,6 @@ class Society:
 
     def param_display(self) -> dict[str, str]:
         return {name: p.display for name, p in self.parameters.items()}
-
-    def parameter(self, name: str) -> Parameter:
-        return self.parameters[name]
 
     @property
     def match_time_limit(self) -> float:

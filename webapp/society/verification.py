@@ -533,13 +533,6 @@ def _norm_pred(pred: str) -> str:
     return "in" if pred in ("in", "is-in") else pred
 
 
-def _bind(society: Society, node, roles_of_holder: dict[str, str]):
-    """Replace a group name by the role compared against (FP -> attacker)."""
-    if isinstance(node, lang.Name) and node.text in roles_of_holder:
-        return lang.Name(roles_of_holder[node.text])
-    return node
-
-
 def _unify(society: Society, a, b, wild: set[str]) -> bool:
     a, b = lang.strip_brackets(a), lang.strip_brackets(b)
     if isinstance(a, lang.Name) and (a.is_variable or a.text in wild):

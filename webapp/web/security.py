@@ -193,11 +193,6 @@ def check_acts(
             )
 
 
-def csrf_token_for(request: Request) -> str:
-    principal = getattr(request.state, "principal", None)
-    return principal.csrf_token if principal is not None and principal.csrf_token else ""
-
-
 __all__ = [
     "AdminDep",
     "Forbidden",

@@ -3,7 +3,7 @@
 from fastapi import APIRouter, Request
 from fastapi.responses import RedirectResponse
 from pydantic import ValidationError
-from sqlmodel import select
+from sqlmodel import col, select
 
 from webapp import store
 from webapp.auth import accounts
@@ -69,7 +69,7 @@ def setup_context(
             link.agent: name
             for link, name in session.exec(
                 select(AgentLink, User.name)
-                .join(User, User.id == AgentLink.user_id)
+                .join(User, col(User.id) == col(AgentLink.user_id))
                 .where(AgentLink.match_id == match.id)
             ).all()
         },
