@@ -137,7 +137,7 @@ def _users_link(args) -> int:
                 raise InputError.at(["agent"], f"match {args.match} has no agent {args.agent}")
             accounts.link_agent(session, args.name, args.match, args.agent)
         except (InputError, NotFound) as exc:
-            print((getattr(exc, "problems", None) and exc.problems[0]["msg"]) or str(exc), file=sys.stderr)
+            print(exc.problems[0]["msg"] if isinstance(exc, InputError) and exc.problems else str(exc), file=sys.stderr)
             return 2
     print(f"{args.name} acts as {args.agent} in match {args.match}")
     return 0

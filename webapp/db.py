@@ -51,4 +51,3 @@ def database_key(session: Session) -> str:
 
 def upgrade(database_url: str, revision: str = "head") -> None:
     command.upgrade(alembic_config(database_url), revision)
-

@@ -24,6 +24,15 @@ class InputError(Exception):
         return cls([problem], status_code=status_code)
 
 
+class Forbidden(Exception):
+    """An act the society's rights do not give the caller (403); names the field where it can."""
+
+    def __init__(self, reason: str, loc: Loc | None = None):
+        super().__init__(reason)
+        self.reason = reason
+        self.loc = list(loc or [])
+
+
 class NotFound(Exception):
     def __init__(self, what: str):
         super().__init__(what)

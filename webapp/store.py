@@ -9,6 +9,7 @@ from sqlalchemy import func, insert, update
 from sqlalchemy.exc import IntegrityError
 from sqlmodel import Session, col, select
 
+from webapp.agents import in_order
 from webapp.db import database_key
 from webapp.errors import InputError, NotFound
 from webapp.models import (
@@ -107,7 +108,7 @@ def add_agents(session: Session, match: Match, agents: Sequence[AgentCreate], lo
 
 
 def _unknown_actor(key: str, known: set[str]) -> str:
-    listed = ", ".join(sorted(known, key=lambda k: (k[0], int(k[1:])))) or "none yet"
+    listed = ", ".join(in_order(known)) or "none yet"
     return f"unknown agent '{key}': this match's agents are {listed}"
 
 
@@ -144,7 +145,9 @@ def lock_match(session: Session, match_id: int) -> None:
     row lock), so two concurrent writers cannot both pass a check that only one of them may pass."""
     found = (
         session.connection()
-        .execute(update(Match).where(col(Match.id) == match_id).values(last_seq=Match.last_seq).returning(col(Match.id)))
+        .execute(
+            update(Match).where(col(Match.id) == match_id).values(last_seq=Match.last_seq).returning(col(Match.id))
+        )
         .scalar_one_or_none()
     )
     if found is None:
@@ -252,7 +255,8 @@ def _pose_insert_sql(dialect) -> tuple[str, tuple[str, ...] | None]:
     # Poses are plain numbers and text: the driver's own executemany, with SQL compiled once per dialect.
     if dialect.name not in _pose_insert:
         compiled = insert(Pose).compile(dialect=dialect, column_keys=list(POSE_COLUMNS))
-        _pose_insert[dialect.name] = (compiled.string, tuple(compiled.positiontup) if compiled.positional else None)
+        order = tuple(compiled.positiontup or ()) if compiled.positional else None
+        _pose_insert[dialect.name] = (compiled.string, order)
     return _pose_insert[dialect.name]
 
 
@@ -298,7 +302,7 @@ def add_poses(
     sql, order = _pose_insert_sql(connection.dialect)
     if order is not None:
         values = {"match_id": match_id}
-        params = [tuple(values[c] if c == "match_id" else getattr(p, c) for c in order) for p in poses]
+        params: list = [tuple(values[c] if c == "match_id" else getattr(p, c) for c in order) for p in poses]
     else:
         params = [{"match_id": match_id, **{c: getattr(p, c) for c in POSE_COLUMNS[1:]}} for p in poses]
     try:

@@ -2,7 +2,9 @@
 
 from types import SimpleNamespace
 
+from webapp import agents as agent_keys
 from webapp.contracts import rules
+from webapp.contracts.timeline import RoleTimeline
 from webapp.society.spec import load_society
 
 SOCIETY = load_society()
@@ -19,7 +21,7 @@ OFFENSIVE = {
     "h4": "GC-op",
     "h5": "h-tm",
 }
-AGENTS = {k: rules.agent_kind(k) for k in OFFENSIVE}
+AGENTS = {k: agent_keys.kind(k) for k in OFFENSIVE}
 
 
 def ev(t, seq, act, args):
@@ -31,11 +33,17 @@ def test_contracts_at_apply_switches_in_match_time_order():
         ev(90, 2, "swap-roles", {"agents": ["b2", "b3"], "roles": ["defender", "attacker"]}),
         ev(140, 3, "switch-role", {"agent": "b4", "from": "attacker", "to": "defender"}),
     ]
-    assert rules.contracts_at(OFFENSIVE, switches, 89)["b2"] == "defender"
-    at_90 = rules.contracts_at(OFFENSIVE, switches, 90)
+    roles = RoleTimeline(OFFENSIVE, switches)
+    assert roles.at(89)["b2"] == "defender"
+    at_90 = roles.at(90)
     assert (at_90["b2"], at_90["b3"]) == ("attacker", "defender")
-    assert rules.contracts_at(OFFENSIVE, switches, 200)["b4"] == "defender"
-    assert rules.contracts_at(OFFENSIVE, list(reversed(switches)), 200) == rules.contracts_at(OFFENSIVE, switches, 200)
+    assert roles.at(200)["b4"] == "defender"
+    assert RoleTimeline(OFFENSIVE, list(reversed(switches))).at(200) == roles.at(200)
+    assert roles.holder("goalkeeper", 200) == "b1" and roles.role_of("b4", 139.9) == "attacker"
+    assert roles.segments(["b2", "b4"], 300) == {
+        "b2": [(0.0, 90, "defender"), (90, 300, "attacker")],
+        "b4": [(0.0, 140, "attacker"), (140, 300, "defender")],
+    }
 
 
 def test_the_offensive_formation_is_a_complete_full_instantiation():

@@ -125,7 +125,7 @@ class Principal:
     user: User | None = None
     token: ApiToken | None = None
     csrf_token: str | None = None
-    via: str = "anonymous"  # session | token | anonymous
+    via: str = "anonymous"  # session | token | field (the UDP listeners) | anonymous
     links: dict[int, str] = field(default_factory=dict)  # match id -> agent key
 
     @property
@@ -147,7 +147,9 @@ class Principal:
     def name(self) -> str:
         if self.user:
             return self.user.name
-        return self.token.name if self.token else "anonymous"
+        if self.token:
+            return self.token.name
+        return "the field network" if self.via == "field" else "anonymous"
 
     def agent_in(self, match_id: int) -> str | None:
         if self.token is not None and self.token.agent is not None:

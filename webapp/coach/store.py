@@ -9,6 +9,9 @@ from collections.abc import Callable
 from sqlmodel import Session, col, select
 
 from webapp import store
+from webapp.acts import policy
+from webapp.acts.clock import at_or_now, match_now
+from webapp.auth.accounts import Principal
 from webapp.coach import checks as msg_checks
 from webapp.contracts import store as contracts
 from webapp.errors import InputError, NotFound
@@ -55,10 +58,6 @@ def last_passing_interval(session: Session, match_id: int, team: TeamSide, befor
     return max(times) if times else None
 
 
-def agent_with_role(session: Session, match_id: int, role: str, t: float) -> str | None:
-    return next((a for a, r in sorted(contracts.contracts_at(session, match_id, t).items()) if r == role), None)
-
-
 def submit(
     session: Session,
     society: Society,
@@ -66,9 +65,12 @@ def submit(
     team: TeamSide,
     text: str,
     t: float | None,
+    principal: Principal | None = None,
     source: str = "api",
     by: str = "",
 ) -> CoachMessage:
+    """Store a message with its checks, whatever its fate; our team's is also the coach's send-message act,
+    which the principal (by default the field network, acting as the coach) must have the right to record."""
     if "coach" not in society.roles or "send-message" not in society.acts:
         gone = next(
             (d["why"] for d in society.departures if d["what"] == "role" and d["id"] == "coach"), "it has no coach role"
@@ -80,7 +82,7 @@ def submit(
             status_code=409,
         )
     text = msg_checks.cut_at_nul(text)
-    at = contracts.current_time(session, match.id) if t is None else t
+    at = at_or_now(session, match, t)
     found = msg_checks.check_message(society, text, at, last_passing_interval(session, match.id, team, at))
     message = CoachMessage(
         match_id=match.id,
@@ -94,9 +96,12 @@ def submit(
     )
     session.add(message)
     session.flush()
-    coach, operator = agent_with_role(session, match.id, "coach", at), agent_with_role(session, match.id, "GC-op", at)
+    roles = contracts.timeline(session, match.id)
+    coach, operator = roles.holder("coach", at), roles.holder("GC-op", at)
     if team is TeamSide.home and coach and operator:
         # The society is our team's: our coach's message is an act the monitor follows (Table C.4).
+        acting = principal or policy.field_network(match.id, coach)
+        policy.authorize_acts(session, acting, match, [(coach, "send-message", at)], loc=("body",))
         store.append_events(
             session,
             match.id,
@@ -124,12 +129,17 @@ def _decide(session: Session, match: Match, message: CoachMessage, t: float | No
             "decided",
             status_code=409,
         )
-    at = max(message.t, contracts.current_time(session, match.id)) if t is None else t
+    at = max(message.t, match_now(session, match)) if t is None else t
     if at < message.t:
         raise InputError.at(
             ["body", "t"], f"the message was sent at {message.t:g} s; it cannot be decided before", "too_early"
         )
     return at
+
+
+def _authorize(session: Session, principal: Principal | None, match: Match, operator: str, events) -> None:
+    acting = principal or policy.field_network(match.id, operator)
+    policy.authorize_acts(session, acting, match, [(e.actor, e.act, e.t) for e in events], loc=("body",))
 
 
 def forward(
@@ -142,6 +152,7 @@ def forward(
     t: float | None = None,
     by: str = "",
     relay: Relay | None = None,
+    principal: Principal | None = None,
 ) -> CoachMessage:
     """Forward to the players: recorded as events, then handed to `relay` (a real GameController), if any."""
     at = _decide(session, match, message, t, operator)
@@ -174,6 +185,7 @@ def forward(
         EventCreate(t=at, actor=operator, act="display", args={"message": name}, source="coach-queue"),
     ]
     if message.team is TeamSide.home:
+        _authorize(session, principal, match, operator, events)
         store.append_events(session, match.id, events, loc=("body",))
     message.status, message.decided_at, message.decided_by = CoachMessageStatus.forwarded, at, by or operator
     message.decided_wall_at = utcnow()
@@ -194,6 +206,7 @@ def drop(
     reason: str,
     t: float | None = None,
     by: str = "",
+    principal: Principal | None = None,
 ) -> CoachMessage:
     at = _decide(session, match, message, t, operator)
     name = ref(message)
@@ -214,6 +227,7 @@ def drop(
         ),
     ]
     if message.team is TeamSide.home:
+        _authorize(session, principal, match, operator, events)
         store.append_events(session, match.id, events, loc=("body",))
     message.status, message.decided_at, message.decided_by, message.reason = (
         CoachMessageStatus.dropped,

@@ -23,6 +23,11 @@ LAYOUTS = {
 }
 
 
+def _log_failure(future: asyncio.Future) -> None:
+    if future.exception() is not None:
+        log.error("coach datagram not stored: %s", future.exception())
+
+
 class Malformed(ValueError):
     def __init__(self, kind: str, detail: str):
         super().__init__(detail)
@@ -87,7 +92,7 @@ class CoachListener(asyncio.DatagramProtocol):
             return
         loop = asyncio.get_running_loop()
         future = loop.run_in_executor(None, self._deliver, message)
-        future.add_done_callback(lambda f: f.exception() and log.error("coach datagram not stored: %s", f.exception()))
+        future.add_done_callback(_log_failure)
 
     def _deliver(self, message: CoachDatagram) -> None:
         try:
@@ -110,7 +115,7 @@ def bind_udp(host: str, port: int, receive_buffer: int = 4 << 20, reuse: bool = 
         if reuse:
             sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         try:  # past the kernel's cap (net.core.rmem_max) where the process may (root): a burst must fit
-            sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUFFORCE, receive_buffer)
+            sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUFFORCE, receive_buffer)  # type: ignore[attr-defined]  # Linux only
         except (AttributeError, PermissionError):
             sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, receive_buffer)
         sock.setsockopt(socket.SOL_SOCKET, socket.SO_BROADCAST, 1)

@@ -9,6 +9,7 @@ from collections import Counter
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 
+from webapp import agents as agent_keys
 from webapp.society import language as lang
 from webapp.society.spec import Society, Text
 from webapp.society.verification import conflict, scene_roles
@@ -22,14 +23,6 @@ class Refusal:
 
     def problem(self) -> dict:
         return {"loc": list(self.loc), "msg": self.msg, "type": self.rule}
-
-
-def agent_kind(key: str) -> str:
-    return "human" if key.startswith("h") else "robot"
-
-
-def is_opponent(key: str) -> bool:
-    return key.startswith("o")
 
 
 def parse_clause(text: str, where: str = "") -> Text:
@@ -64,13 +57,13 @@ def cardinality_refusal(society: Society, counts: Counter, role: str, loc: tuple
                 f"({role}: {spec.text}, Table 3.3); this would make {total}",
                 "cardinality",
             )
-    for other in society.roles.values():
-        c = other.cardinality
-        if c.complement_of == role and c.together is not None and n + counts[other.id] > c.together:
+    for peer in society.roles.values():
+        c = peer.cardinality
+        if c.complement_of == role and c.together is not None and n + counts[peer.id] > c.together:
             return Refusal(
                 loc,
-                f"{role}s and {other.id}s together are at most {c.together} field players "
-                f"(Table 3.3); this would make {n + counts[other.id]}",
+                f"{role}s and {peer.id}s together are at most {c.together} field players "
+                f"(Table 3.3); this would make {n + counts[peer.id]}",
                 "cardinality",
             )
     return None
@@ -99,7 +92,7 @@ def check_social_contract(
             Refusal((*loc, "role"), f"unknown role '{role}'; the roles are {', '.join(society.roles)}", "unknown_role")
         ]
     spec = society.roles[role]
-    if is_opponent(agent):
+    if agent_keys.is_opponent(agent):
         return [
             Refusal(
                 (*loc, "agent"),
@@ -191,15 +184,13 @@ def social_model(
             under[rid] = f"{counts[rid]} of {c.text}"
         elif c.max is not None and counts[rid] > c.max:
             under[rid] = f"{counts[rid]}, more than {c.text}"
-    unassigned = sorted((a for a in agents if a not in contracts and not is_opponent(a)), key=_key_order)
+    unassigned = sorted(
+        (a for a in agents if a not in contracts and not agent_keys.is_opponent(a)), key=agent_keys.order
+    )
     findings = [f"role {r} has no contract: the social model is not complete (3.5.2)" for r in missing]
     findings += [f"{r}: {why} (Table 3.3)" for r, why in under.items() if r not in missing]
     findings += [f"agent {a} enacts no role; every agent enacts one role (3.2.2)" for a in unassigned]
     return SocialModel(t, dict(contracts), not missing, missing, not missing and not under, under, unassigned, findings)
-
-
-def _key_order(key: str) -> tuple:
-    return (key[0], int(key[1:]) if key[1:].isdigit() else 0)
 
 
 # ---------------------------------------------------------------------------------------------- role evolution
@@ -270,29 +261,6 @@ def check_switch(
 
 def _within(cardinality, n: int) -> bool:
     return n >= cardinality.min and (cardinality.max is None or n <= cardinality.max)
-
-
-def contracts_at(initial: Mapping[str, str], switches: Iterable, t: float) -> dict[str, str]:
-    """The roles in force at match time t: the initial contracts, then every switch event with time <= t."""
-    roles = dict(initial)
-    for event in sorted(switches, key=lambda e: (e.t, e.seq)):
-        if event.t > t:
-            break
-        roles.update(switch_changes(event.act, event.args))
-    return roles
-
-
-def switch_changes(act: str, args: Mapping) -> dict[str, str]:
-    if act == "switch-role":
-        return {args["agent"]: args["to"]}
-    if act == "swap-roles":
-        a, b = args["agents"]
-        ra, rb = args["roles"]
-        return {a: rb, b: ra}
-    return {}
-
-
-SWITCH_ACTS = ("switch-role", "swap-roles")
 
 
 # ---------------------------------------------------------------------------------------------- interaction

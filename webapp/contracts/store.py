@@ -8,6 +8,7 @@ from sqlmodel import Session, col, select
 
 from webapp import store
 from webapp.contracts import rules
+from webapp.contracts.timeline import SWITCH_ACTS, RoleTimeline
 from webapp.errors import InputError, NotFound
 from webapp.models import (
     Agent,
@@ -54,20 +55,18 @@ def initial_map(session: Session, match_id: int) -> dict[str, str]:
 def switch_events(session: Session, match_id: int) -> Sequence[Event]:
     return session.exec(
         select(Event)
-        .where(Event.match_id == match_id, col(Event.act).in_(rules.SWITCH_ACTS))
+        .where(Event.match_id == match_id, col(Event.act).in_(SWITCH_ACTS))
         .order_by(col(Event.t), col(Event.seq))
     ).all()
 
 
+def timeline(session: Session, match_id: int) -> RoleTimeline:
+    """The match's role timeline, read once (two queries); ask it for the roles at any t."""
+    return RoleTimeline(initial_map(session, match_id), switch_events(session, match_id))
+
+
 def contracts_at(session: Session, match_id: int, t: float) -> dict[str, str]:
-    return rules.contracts_at(initial_map(session, match_id), switch_events(session, match_id), t)
-
-
-def current_time(session: Session, match_id: int) -> float:
-    latest = session.exec(
-        select(Event.t).where(Event.match_id == match_id).order_by(col(Event.t).desc()).limit(1)
-    ).first()
-    return float(latest) if latest is not None else 0.0
+    return dict(timeline(session, match_id).at(t))
 
 
 def _require_set_up(match: Match) -> None:
@@ -180,7 +179,7 @@ def record_switch(session: Session, society: Society, match: Match, data: RoleSw
             "switches are recorded in the order of match time",
             "out_of_order",
         )
-    now = rules.contracts_at(initial_map(session, match.id), switches, data.t)
+    now = dict(RoleTimeline(initial_map(session, match.id), switches).at(data.t))
     if data.swap is not None:
         a, b = data.swap
         if a == b:
@@ -191,8 +190,10 @@ def record_switch(session: Session, society: Society, match: Match, data: RoleSw
                 session.rollback()
                 raise InputError.at(["body", "swap"], f"{key} enacts no role, so it has none to swap", "no_contract")
         changes = {a: now[b], b: now[a]}
-    else:
+    elif data.agent is not None and data.role is not None:
         changes = {data.agent: data.role}
+    else:  # the model's validator asks for one or the other
+        raise InputError.at(["body"], "give agent and role for a switch, or swap with two agents")
     refusals = rules.check_switch(society, now, changes, data.decided_by)
     if refusals:
         session.rollback()
@@ -225,12 +226,13 @@ def record_switch(session: Session, society: Society, match: Match, data: RoleSw
             args={"agents": [a, b], "roles": [now[a], now[b]], "decided_by": data.decided_by},
         )
     else:
+        (agent,) = changes
         event = EventCreate(
             t=data.t,
             actor=actor,
             act="switch-role",
             source="contracts",
-            args={"agent": data.agent, "from": now[data.agent], "to": data.role, "decided_by": data.decided_by},
+            args={"agent": agent, "from": now[agent], "to": changes[agent], "decided_by": data.decided_by},
         )
     stored = store.append_events(session, match.id, [event], own_endpoint=True)
     session.commit()
@@ -261,5 +263,7 @@ def add_interaction_contract(
 
 def interaction_contracts(session: Session, match_id: int) -> Sequence[InteractionContract]:
     return session.exec(
-        select(InteractionContract).where(InteractionContract.match_id == match_id).order_by(col(InteractionContract.id))
+        select(InteractionContract)
+        .where(InteractionContract.match_id == match_id)
+        .order_by(col(InteractionContract.id))
     ).all()

@@ -14,6 +14,7 @@ and reordered packets from a GameController that restarted; a change is recorded
 from __future__ import annotations
 
 import asyncio
+import functools
 import logging
 import queue
 import socket
@@ -25,13 +26,16 @@ from dataclasses import dataclass
 from sqlalchemy import func
 from sqlmodel import Session, col, select
 
+from webapp import agents as agent_keys
 from webapp import store
+from webapp.acts import policy
+from webapp.agents import robot_key
 from webapp.coach import udp
-from webapp.coach.store import agent_with_role
+from webapp.contracts import store as contracts
 from webapp.contracts.store import assign_role
-from webapp.errors import InputError
+from webapp.errors import Forbidden, InputError
 from webapp.gamecontroller import packets as pk
-from webapp.gamecontroller.mapping import TIMEOUT, MappingError, View, mapping_for, robot_key, translate
+from webapp.gamecontroller.mapping import TIMEOUT, MappingError, View, mapping_for, translate
 from webapp.models import (
     AgentCreate,
     CoachMessage,
@@ -223,7 +227,7 @@ class Bridge:
             except OSError as exc:
                 log.error("the GameController %s listener could not bind %s:%s: %s", name, s.gc_host, port, exc)
                 continue
-            transport, _ = await loop.create_datagram_endpoint(lambda h=handler: _Protocol(h), sock=sock)
+            transport, _ = await loop.create_datagram_endpoint(functools.partial(_Protocol, handler), sock=sock)
             self.transports.append(transport)
             bound = transport.get_extra_info("sockname")[1]
             if name == "control":
@@ -418,7 +422,7 @@ class Bridge:
     def _record(self, session: Session, match_id: int, mapping, new: View, changes, at: float) -> None:
         robots = sorted({c.robot for c in changes if c.robot})
         self._ensure_robots(session, match_id, robots)
-        operator = agent_with_role(session, match_id, mapping.actor, new.t) if changes else None
+        operator = contracts.timeline(session, match_id).holder(mapping.actor, new.t) if changes else None
         if changes and operator is None:
             self.stats.counts[f"no {mapping.actor} to record"] += 1
             if f"operator-{match_id}" not in self.warned:
@@ -449,6 +453,14 @@ class Bridge:
                 )
                 if change.rule == "goal":
                     goals.append((len(events) - 1, change.team))
+        try:
+            if events and operator is not None:
+                acting, acts = policy.field_network(match_id, operator), [(e.actor, e.act, e.t) for e in events]
+                policy.authorize_acts(session, acting, store.get_match(session, match_id), acts, ("gamecontroller",))
+        except Forbidden as exc:
+            self.stats.counts["refused by the rights"] += 1
+            log.error("match %s: the GameController's acts lack a right of %s: %s", match_id, mapping.actor, exc)
+            return
         try:
             rows = store.append_events(session, match_id, events, loc=("gamecontroller",)) if events else []
         except InputError as exc:
@@ -501,9 +513,9 @@ class Bridge:
         """The GameController is the authority on who plays: a robot it names joins the match's agents."""
         missing = [k for k in keys if k not in store.agent_kinds(session, match_id, keys)]
         if missing:
-            match = session.get(Match, match_id)
+            match = store.get_match(session, match_id)
             store.add_agents(
-                session, match, [AgentCreate(key=k, jersey=int(k[1:])) for k in missing], ("gamecontroller",)
+                session, match, [AgentCreate(key=k, jersey=agent_keys.number(k)) for k in missing], ("gamecontroller",)
             )
             self.stats.counts["robots added"] += len(missing)
 
@@ -649,6 +661,8 @@ class Bridge:
             self.awaiting_delivery = bool(waiting)
             now = utcnow()
             for message in waiting:
+                if message.relayed_at is None:
+                    continue
                 sent_at = (
                     message.relayed_at if message.relayed_at.tzinfo else message.relayed_at.replace(tzinfo=now.tzinfo)
                 )

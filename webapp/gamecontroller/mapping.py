@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Any
 
+from webapp.agents import robot_key
 from webapp.coach.store import quotable
 from webapp.gamecontroller.packets import ControlData
 from webapp.society.spec import Society, load_society
@@ -269,10 +270,6 @@ class Change:
     corrects: int | None = None  # goal_undone: the seq of the side's newest goal, which it corrects
 
 
-def robot_key(side: str, jersey: int) -> str:
-    return f"{'b' if side == 'home' else 'o'}{jersey}"
-
-
 def period_of(packet: ControlData, previous: int) -> int:
     if packet.game_phase == SHOOTOUT:
         return 4
@@ -366,15 +363,13 @@ def _penalties(mapping: Mapping, packet: ControlData, players, side: str, view: 
         code = mapping.penalty(packet.version, robot.penalty) if robot.penalty else None
         penalized = code is not None and not code.substitute
         before = view.penalties.get(key)
-        was = (
-            before is not None
-            and before[0] not in (0, None)
-            and not mapping.penalty(packet.version, before[0]).substitute
-        )
-        if was and (not penalized or before[0] != robot.penalty):
+        prior_code = before[0] if before is not None else None
+        prior = mapping.penalty(packet.version, prior_code) if prior_code else None
+        was = prior is not None and not prior.substitute
+        if was and (not penalized or prior_code != robot.penalty):
             emit("penalty_ended", {"robot": key}, robot=key)
         secs = robot.secs_till_unpenalised
-        if penalized and (not was or before[0] != robot.penalty):
+        if code is not None and penalized and (not was or prior_code != robot.penalty):
             emit(
                 "penalty_started",
                 {"robot": key, "violation": code.violation, "penalty": code.penalty, "remaining": secs},
@@ -382,7 +377,7 @@ def _penalties(mapping: Mapping, packet: ControlData, players, side: str, view: 
             )
             new.penalties[key] = [robot.penalty, secs, secs <= below]
         elif penalized:
-            warned = bool(before[2])
+            warned = before is not None and bool(before[2])
             if not warned and secs <= below:
                 emit("penalty_warning", {"robot": key}, robot=key)
                 warned = True

@@ -35,7 +35,7 @@ class PlayerTrack:
     y: list[float] = field(default_factory=list)
     alive: list[bool] = field(default_factory=list)  # the ball was in play
     ball: list[tuple[float, float]] = field(default_factory=list)  # the ball on the field (nan when not tracked)
-    theta: np.ndarray | None = None
+    theta: np.ndarray = field(default_factory=lambda: np.zeros(0))  # filled once the track is complete
 
     def ball_relative(self) -> np.ndarray:
         """(n, 2) the ball in the player's frame (+x along its heading), nan where the ball was not tracked."""

@@ -16,6 +16,7 @@ from collections.abc import Iterable, Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass
 
+from webapp.contracts.timeline import SWITCH_ACTS, RoleTimeline
 from webapp.monitor import state as out
 from webapp.monitor.game import GameBook
 from webapp.monitor.matching import Matcher
@@ -24,8 +25,6 @@ from webapp.monitor.rules import MonitorRules, compile_society, compiled_for
 from webapp.monitor.scenes import SceneBook
 from webapp.monitor.timeline import Log
 from webapp.society.spec import Society, load_society
-
-ROLE_CHANGES = ("switch-role", "swap-roles")
 
 
 @dataclass
@@ -60,8 +59,8 @@ class Monitor:
             agents,
         )
         self.agents = dict(agents)
-        self.roles = dict(contracts)
-        self.role_log = Log[dict[str, str]](self.roles)
+        self.timeline = RoleTimeline(contracts)
+        self.roles = self.timeline.newest
         self.seq_log = Log[int](0)  # the newest seq among the events up to each time
         self.now = 0.0
         self.out_of_order_input = False
@@ -81,8 +80,8 @@ class Monitor:
         self.norms.advance(event.t)
         for rec in self.game.due(event.t):
             self.norms.fire_timer(rec.timer, rec.robot, rec.started_at, rec.start_seq, self.roles)
-        if event.act in ROLE_CHANGES:
-            self._switch(event)
+        if event.act in SWITCH_ACTS:
+            self.roles = self.timeline.add(event)
         self.norms.apply(event, self.roles)
         if event.act in self.norms.counted_acts:
             robot = str(event.args.get("robot", ""))
@@ -92,17 +91,6 @@ class Monitor:
         self.now = max(self.now, event.t)
         self.seq_log.add(event.t, max(event.seq, self.seq_log.values[-1]))
 
-    def _switch(self, event: EventView) -> None:
-        roles = dict(self.roles)  # a new mapping: the matcher tells contracts apart by identity
-        if event.act == "switch-role":
-            roles[event.args["agent"]] = event.args["to"]
-        else:
-            a, b = event.args["agents"]
-            ra, rb = event.args["roles"]
-            roles[a], roles[b] = rb, ra
-        self.roles = roles
-        self.role_log.add(event.t, roles)
-
     # ------------------------------------------------------------------------------------------ questions
 
     def clock_runs(self, t: float) -> bool:
@@ -110,7 +98,7 @@ class Monitor:
         return self.game.clock_at(t).running
 
     def roles_at(self, t: float) -> dict[str, str]:
-        return dict(self.role_log.at(t) or {})
+        return dict(self.timeline.at(t))
 
     def state(self, t: float | None = None, limit: int = 200) -> out.MatchState:
         """The state at match time t (default: the newest event's). The work grows with what is live around t

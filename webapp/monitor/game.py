@@ -10,6 +10,7 @@ from collections import defaultdict
 from collections.abc import Mapping
 from dataclasses import dataclass
 
+from webapp import agents as agent_keys
 from webapp.monitor import state as out
 from webapp.monitor.game_rules import GameRules
 from webapp.monitor.matching import parsed
@@ -99,7 +100,7 @@ class GameBook:
     def __init__(self, society: Society, rules: GameRules, agents: Mapping[str, str]):
         self.rules = rules
         self.agents = agents
-        self.robots = sorted((k for k, kind in agents.items() if kind == "robot"), key=_order)
+        self.robots = sorted((k for k, kind in agents.items() if kind == "robot"), key=agent_keys.order)
         self.clock = Log[ClockEntry](ClockEntry(float("-inf"), 1, rules.initial, 0.0))
         self.phases = Log[str](rules.initial)  # when each state began
         self.goals: dict[str, Log[int]] = {}
@@ -311,7 +312,7 @@ class GameBook:
     # ------------------------------------------------------------------------------------------ questions
 
     def clock_at(self, t: float) -> out.Clock:
-        entry = self.clock.at(t)
+        entry = self.clock.holding(t)
         played = self._played(entry, t)
         clock = out.Clock(
             half=entry.half,
@@ -377,11 +378,11 @@ class GameBook:
                         kind="penalty-warning",
                         robot=key,
                         since=p.applied_at,
-                        message=f"{key}: {p.ends_at - t:.0f} s left of {p.names.at(t)}; the GC-op announces it"
+                        message=f"{key}: {(p.ends_at or t) - t:.0f} s left of {p.names.at(t)}; the GC-op announces it"
                         f" ({timed.source if timed else ''})",
                     )
                 )
-        entry = self.clock.at(t)
+        entry = self.clock.holding(t)
         if entry.phase in self.rules.running and self.rules.stuck_after is not None:
             i = self.phases.index_at(t)
             since = max(self.phases.times[i], self.player_acts.at(t) or float("-inf"))
@@ -400,7 +401,3 @@ class GameBook:
 def _content(args: Mapping):
     value = args.get("content")
     return parsed(value) if isinstance(value, str) else None
-
-
-def _order(key: str) -> tuple:
-    return (key[0], int(key[1:]) if key[1:].isdigit() else 0)

@@ -52,8 +52,7 @@ class MonitorCache:
                     .order_by(col(Event.seq))
                 ).all()
             )
-            needs_replay = entry is None or any(e.corrects_seq is not None or e.t < entry.last_t for e in new)
-            if needs_replay:
+            if entry is None or any(e.corrects_seq is not None or e.t < entry.last_t for e in new):
                 entry = self._replay(session, match, fingerprint)
             else:
                 for e in new:

@@ -11,6 +11,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import lru_cache
 
+from webapp import agents as agent_keys
 from webapp.society import language as lang
 from webapp.society.spec import Society
 
@@ -35,7 +36,7 @@ class FormulaPatterns:
 def compile_formula(society: Society, formula, actor=None) -> FormulaPatterns:
     """The observable conjuncts of a formula: DONE(x, act(...)) and, for a holder, act(...) itself."""
     out = FormulaPatterns()
-    conditions: list[tuple[str, object]] = []
+    conditions: list[tuple[object, object]] = []
     items = list(formula.items) if isinstance(formula, lang.And) else [formula]
     for item in items:
         item = lang.strip_brackets(item) if not isinstance(item, lang.Compare) else item
@@ -160,7 +161,7 @@ class Matcher:
     def enacting(self, name: str, roles: Mapping[str, str]) -> list[str]:
         """The agents who enact a role, or a role of a set or group, under the contracts."""
         wanted = {name} if name in self.roles else self._members.get(name)
-        return sorted((a for a, r in roles.items() if r in wanted), key=_order) if wanted else []
+        return sorted((a for a, r in roles.items() if r in wanted), key=agent_keys.order) if wanted else []
 
     def is_var(self, name: str, variables: frozenset[str]) -> bool:
         if name in variables:
@@ -402,13 +403,9 @@ class Matcher:
         name = term.text
         if name in self.society.roles or name in self.society.role_sets or name in self.society.groups:
             allowed = self.society.roles_of(name) or set()
-            return sorted((a for a, r in roles.items() if r in allowed), key=_order)
+            return sorted((a for a, r in roles.items() if r in allowed), key=agent_keys.order)
         if name in bindings:
             return [bindings[name]]
-        if self.is_var(name, variables) and not name.startswith(("b", "h", "o")):
+        if self.is_var(name, variables) and not agent_keys.is_key(name):
             return []
         return [name]
-
-
-def _order(key: str) -> tuple:
-    return (key[0], int(key[1:]) if key[1:].isdigit() else 0)

@@ -257,7 +257,9 @@ class NormBook:
                 id(a): (a, r) for r in self._rules_by_aim.get(event.act, ()) for a in r.aims if a.act == event.act
             }
             patterns |= {
-                id(r.deadline_event): (r.deadline_event, r) for r in self._rules_by_deadline.get(event.act, ())
+                id(r.deadline_event): (r.deadline_event, r)
+                for r in self._rules_by_deadline.get(event.act, ())
+                if r.deadline_event is not None
             }
             return frozenset(
                 k for k, (p, r) in patterns.items() if self.matcher.could_match(p, event, roles, r.variables)
@@ -302,9 +304,10 @@ class NormBook:
         for inst in list(self._watching[event.act].values()):
             if inst.trigger_seq == event.seq or id(inst.rule.deadline_event) not in fits:
                 continue
+            deadline = inst.rule.deadline_event
             if (
-                self.matcher.match(inst.rule.deadline_event, event, roles, inst.bindings, inst.rule.variables)
-                is not None
+                deadline is not None
+                and self.matcher.match(deadline, event, roles, inst.bindings, inst.rule.variables) is not None
             ):
                 # the act the aim had to come before: the aim is impossible now, the instance is violated once
                 inst.violated_at, inst.violated_by = event.t, event.seq
@@ -316,6 +319,8 @@ class NormBook:
         def compute():
             found = []
             for rule in self._triggers[event.act]:
+                if rule.trigger is None:  # indexed by its trigger's act, so it has one
+                    continue
                 bindings = self.matcher.match(rule.trigger, event, roles, {}, rule.variables, rule.domains)
                 if bindings is not None:
                     found.append(
@@ -525,9 +530,7 @@ class NormBook:
     ) -> tuple[out.Obligations, list[out.Obligation], dict[str, int]]:
         """The obligations at t: every active one, the newest `limit` fulfilled and violated, and whole counts.
         `due_timers` are the robot conditions past their bound at t that no event has reached yet."""
-        pending = [
-            i for _, _, i in self._deadlines if i.deadline < t and i.fulfilled_at is None and i.violated_at is None
-        ]
+        pending = [i for d, _, i in self._deadlines if d < t and i.fulfilled_at is None and i.violated_at is None]
         active = [i for i in self._active.at(t) if i.created_at <= t and i.status(t) == "active"]
         active = sorted(
             active + due_timers, key=lambda i: (i.created_at, i.order if i.order >= 0 else len(self.instances))

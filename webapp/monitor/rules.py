@@ -100,6 +100,8 @@ def compile_counts(society: Society) -> tuple[list[CountRule], list[dict]]:
             continue
         free = raw.get("free")
         free = society.parameters[str(free).lstrip("$")].value if isinstance(free, str) else free
+        if free is None:
+            raise ValueError(f"count rule {ident} gives no free count")
         rules.append(
             CountRule(
                 ident,
@@ -130,11 +132,11 @@ def compile_counts(society: Society) -> tuple[list[CountRule], list[dict]]:
 class MonitorRules:
     """The spec as the monitor reads it: the norms it checks, the scenes it follows, the game's rules."""
 
+    game: GameRules
     rules: list[Rule] = field(default_factory=list)
     scenes: list[SceneRule] = field(default_factory=list)
     coverage: list[dict] = field(default_factory=list)
     permissions: list[dict] = field(default_factory=list)
-    game: GameRules | None = None
     counts: list[CountRule] = field(default_factory=list)
 
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 import random
 from collections.abc import Iterator
 
+from webapp import agents as agent_keys
 from webapp.monitor.fold import EventView
 
 CONTRACTS = {
@@ -25,7 +26,7 @@ CONTRACTS = {
     "h4": "GC-op",
     "h5": "h-tm",
 }
-AGENTS = {k: ("human" if k.startswith("h") else "robot") for k in CONTRACTS}
+AGENTS = {k: agent_keys.kind(k) for k in CONTRACTS}
 SRP = "standardRemovalPenalty"
 
 
@@ -38,7 +39,7 @@ def rounds(seed: int = 7) -> Iterator[list[tuple]]:
         helper = "b4" if robot != "b4" else "b5"
         late = rng.random() < 0.2
         missing = rng.random() < 0.1
-        steps = [
+        steps: list[tuple[float, str, str, dict[str, object]]] = [
             (0, "h4", "inform", {"receiver": "Robots", "content": "'ready'"}),
             (2, "b1", "walk", {"to": "legalPos"}),
             (20, "h4", "inform", {"receiver": "Robots", "content": "'set'"}),

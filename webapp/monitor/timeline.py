@@ -34,6 +34,13 @@ class Log(Generic[T]):
         i = self.count(t) - 1
         return self.values[i] if i >= 0 else None
 
+    def holding(self, t: float) -> T:
+        """The value at t of a log that began with an initial value, so one always holds."""
+        value = self.at(t)
+        if value is None:
+            raise LookupError("this log began with no value")
+        return value
+
     def index_at(self, t: float) -> int:
         return self.count(t) - 1
 

@@ -36,7 +36,7 @@ def lying_wxyz(theta: float) -> tuple[float, float, float, float]:
         w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
         w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
     )
-    return tuple(float(v) for v in q)
+    return float(q[0]), float(q[1]), float(q[2]), float(q[3])
 
 
 def box_mesh(
@@ -65,7 +65,9 @@ def box_mesh(
 
 
 def merge(*meshes: tuple[np.ndarray, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
-    vertices, faces, offset = [], [], 0
+    vertices: list[np.ndarray] = []
+    faces: list[np.ndarray] = []
+    offset = 0
     for v, f in meshes:
         vertices.append(v)
         faces.append(f + offset)

@@ -11,9 +11,11 @@ import itertools
 import zlib
 from collections.abc import Iterable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
+from webapp import agents as agent_keys
 from webapp.frames import ball_on_field
 from webapp.pitch import geometry as g
 
@@ -72,11 +74,13 @@ class PitchScene:
         self.p = parameters
         self.series = series(poses)
         self.teams = {
-            "home": sorted(a for a in self.series if a.startswith("b")),
-            "away": sorted(a for a in self.series if a.startswith("o")),
+            side: agent_keys.in_order(a for a in self.series if agent_keys.team(a) == side)
+            for side in (agent_keys.HOME, agent_keys.AWAY)
         }
         self.penalized_at = penalized_at or (lambda agent, t: False)
-        self.handles: dict[str, object] = {}
+        self.handles: dict[str, Any] = {}  # viser's handles, one kind per node
+        self._trail_key: int | None = None
+        self._pad_colours: np.ndarray | None = None
         self._build_static()
 
     def _build_static(self) -> None:
@@ -206,7 +210,7 @@ class PitchScene:
                     best = (age, hx, hy)
         return None if best is None or best[0] > BALL_MAX_AGE else (best[1], best[2])
 
-    def trails(self, t: float, seconds: float = TRAIL_S) -> np.ndarray:
+    def trails(self, t: float, seconds: float = TRAIL_S) -> tuple[np.ndarray, np.ndarray]:
         """(n, 2, 3) segments of each robot's recent positions, for a fading trail."""
         segs, colours = [], []
         for team, agents in self.teams.items():
@@ -235,7 +239,7 @@ class PitchScene:
             handle.position = (ball[0], ball[1], 0.05)
         segs, colours = self.trails(t)
         key = hash((segs.tobytes(), colours.tobytes()))
-        if key == getattr(self, "_trail_key", None):
+        if key == self._trail_key:
             return  # the poses between frames did not change: nothing to resend
         self._trail_key = key
         if self.handles["/trails"] is not None:
@@ -270,7 +274,7 @@ class PitchScene:
             [behaviour_colour(self.behaviours[a][0]) if a in self.behaviours else UNDECIDED_COLOUR for a in agents],
             dtype=np.uint8,
         )
-        if not np.array_equal(colours, getattr(self, "_pad_colours", None)):
+        if self._pad_colours is None or not np.array_equal(colours, self._pad_colours):
             pads.batched_colors = colours
             self._pad_colours = colours
 

@@ -12,10 +12,12 @@ import logging
 import secrets
 import threading
 import time
+from typing import Any, Literal, overload
 
 import numpy as np
 from sqlmodel import Session, col, select
 
+from webapp.errors import NotFound
 from webapp.models import Match, Pose
 from webapp.pitch.scene import PitchScene, behaviour_colour
 from webapp.recognition.online import beliefs, newest_model
@@ -66,6 +68,12 @@ class Viewer:
         self.robot = gui.add_dropdown("Robot's beliefs", options=["none"], initial_value="none")
         self.belief_text = gui.add_markdown("")
         self.beliefs_t: float | None = None
+        self.match_id = 0
+        self.history: list[tuple[float, dict[str, float]]] = []
+        self.history_of = "none"
+        self.plot: Any = None
+        self.marker_folder: Any = None
+        self.penalties_seq: int | None = None
         self.match.on_update(lambda _: self.load())
         self.t.on_update(lambda _: self.scene and self._frame(self.t.value))
         self.recognise.on_update(lambda _: self._behaviours(self.t.value, force=True))
@@ -82,6 +90,8 @@ class Viewer:
         with Session(self.service.engine) as session:
             match = session.get(Match, match_id)
             poses = session.exec(select(Pose).where(Pose.match_id == match_id)).all()
+        if match is None:  # removed since the list was made
+            return
         params = {n: p.value for n, p in load_society(match.rule_set).parameters.items()}
         self.client.scene.reset()
         self.match_id = match_id
@@ -98,7 +108,8 @@ class Viewer:
 
     def _frame(self, t: float) -> None:
         self._behaviours(t)
-        self.scene.show(t)
+        if self.scene is not None:
+            self.scene.show(t)
 
     def _behaviours(self, t: float, force: bool = False) -> None:
         """The coach's view: each robot's recognised behaviour, refreshed once per match second (and on a jump)."""
@@ -122,13 +133,13 @@ class Viewer:
         """The chosen robot's beliefs over the last minute of match time, as a plot (a jump starts it afresh)."""
         from viser import uplot
 
-        history = getattr(self, "history", [])
+        history = self.history
         if robot is None or (history and (self.robot.value != self.history_of or not 0 < t - history[-1][0] <= 5.0)):
             history = []
         if robot is not None:
             history = [*history, (t, robot["beliefs"])][-60:]
         self.history, self.history_of = history, self.robot.value
-        if getattr(self, "plot", None) is not None:
+        if self.plot is not None:
             self.plot.remove()
             self.plot = None
         if len(history) < 2:
@@ -145,7 +156,7 @@ class Viewer:
         """The monitor's landmarks and penalties as buttons that jump to their time."""
         from webapp.monitor.live import monitors
 
-        if getattr(self, "marker_folder", None) is not None:
+        if self.marker_folder is not None:
             self.marker_folder.remove()
         with Session(self.service.engine) as session:
             state = monitors.get(session, match).state(limit=50)
@@ -163,7 +174,9 @@ class Viewer:
             newer = session.exec(select(Pose).where(Pose.match_id == self.match_id, Pose.t > self.end)).all()
         with Session(self.service.engine) as session:
             match = session.get(Match, self.match_id)
-        if match.last_seq != getattr(self, "penalties_seq", None):  # new events may start or end penalties
+        if match is None or self.scene is None:
+            return
+        if match.last_seq != self.penalties_seq:  # new events may start or end penalties
             self.scene.penalized_at, self.penalties_seq = Penalized(self.service.engine, match), match.last_seq
         if newer:
             self.scene.extend(newer)
@@ -263,6 +276,10 @@ class PitchService:
         self.server.stop()
 
 
+@overload
+def record(engine, match_id: int, fps: float = ..., as_html: Literal[False] = ...) -> bytes: ...
+@overload
+def record(engine, match_id: int, fps: float = ..., *, as_html: Literal[True]) -> str: ...
 def record(engine, match_id: int, fps: float = 5.0, as_html: bool = False) -> bytes | str:
     """A `.viser` recording of a match's poses (viser's scene serializer), or the same as a standalone player page.
 
@@ -272,6 +289,8 @@ def record(engine, match_id: int, fps: float = 5.0, as_html: bool = False) -> by
 
     with Session(engine) as session:
         match = session.get(Match, match_id)
+        if match is None:
+            raise NotFound(f"match {match_id}")
         poses = session.exec(select(Pose).where(Pose.match_id == match_id)).all()
     params = {n: p.value for n, p in load_society(match.rule_set).parameters.items()}
     server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)

@@ -14,6 +14,7 @@ from __future__ import annotations
 from collections import Counter
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -45,6 +46,8 @@ class Task:
     def view(self, w: Window, share: float | None = None) -> Track:
         share = self.default_share if share is None else share
         if self.name == "anticipate":
+            if w.before is None:
+                raise ValueError(f"window {w.agent}@{w.start} has nothing before it to anticipate from")
             n = len(w.before)
             k = max(3, round(share * (n - 1)) + 1)
             return w.before.slice(n - k, n)  # the newest part of the 5 s before
@@ -289,7 +292,7 @@ def run(
     test = None if test is None else task.usable(test)
     every = list(windows) + list(test or [])
     classes = _classes(every)
-    report = {
+    report: dict[str, Any] = {
         "task": task_name,
         "classes": classes,
         "windows": len(every),
@@ -309,7 +312,12 @@ def run(
         progress("80/20 by player")
         report["splits"]["80/20 by player"] = _split(task, *robot_split(windows), classes, goal_x, length, width, curve)
         headline = f"{folds}-fold by player"
-        truth, pooled, margins, per_fold, thresholds, confidence = [], {}, [], {}, [], []
+        truth: list[str] = []
+        pooled: dict[str, list[str]] = {}
+        per_fold: dict[str, list[float]] = {}
+        margins: list[float] = []
+        thresholds: list[float] = []
+        confidence: list[float] = []
         for i, (tr, te) in enumerate(robot_folds(windows, folds)):
             progress(f"fold {i + 1}/{folds}")
             found = predict_split(task, tr, te, goal_x, length, width)
@@ -336,7 +344,7 @@ def run(
 def _split(task: Task, train, test, classes, goal_x, length, width, curve: bool) -> dict:
     found = predict_split(task, train, test, goal_x, length, width)
     truth = [w.label for w in test]
-    out = {
+    out: dict[str, Any] = {
         "models": _all_metrics(truth, found.answers, classes),
         "margins": found.margins,
         "undecided_below": found.undecided_below,
@@ -348,7 +356,7 @@ def _split(task: Task, train, test, classes, goal_x, length, width, curve: bool)
         out["seen_curve"] = []
         for share in task.curve:
             at = predict_split(task, train, test, goal_x, length, width, share=share, peers=False).answers
-            row = {"share": share}
+            row: dict[str, Any] = {"share": share}
             for name in ("markov_chain", "naive_floor"):
                 m = metrics(truth, at[name], classes)
                 row[name] = {

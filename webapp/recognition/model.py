@@ -161,7 +161,7 @@ class MarkovChainClassifier:
             ll = _log_density(a, m.mean[c], m.var[c]) if self.use_actions else np.zeros(len(c))
             if self.use_occupancy:
                 ll = ll + m.occupancy[c]
-            if m.context_mean is not None:
+            if m.context_mean is not None and m.context_var is not None:
                 ll = ll + _log_density(z, m.context_mean[c], m.context_var[c])
             out[label] = ll
         return out
@@ -200,7 +200,7 @@ class MarkovChainClassifier:
         transitions names the likeliest behaviour, which is the answer when its belief reaches `min_belief`;
         an undecided answer's confidence is that of the likeliest, so always below `min_belief`."""
         post = self.beliefs(track, window)
-        top = max(post, key=post.get)
+        top = max(post, key=lambda k: post[k])
         return (top if post[top] >= self.min_belief else UNDECIDED), post[top], post
 
     def calibrate_belief(self, tracks: list[Track], share: float, window: int | None = None) -> float:

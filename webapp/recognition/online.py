@@ -17,13 +17,16 @@ from collections.abc import Sequence
 from sqlalchemy import func
 from sqlmodel import Session, col, select
 
+from webapp.contracts import store as contracts
 from webapp.db import database_key
-from webapp.models import Pose, RecognitionModel
+from webapp.errors import InputError
+from webapp.models import Match, Pose, RecognitionModel
 from webapp.recognition import team
 from webapp.recognition.evaluate import SEEN_S, TASKS, UNDECIDED_SHARE, calibrate_margin, chain_for
 from webapp.recognition.labels import ROLE_WINDOW_S, Window, tracks_from_poses
 from webapp.recognition.model import UNDECIDED, MarkovChainClassifier, from_dict, to_dict
-from webapp.recognition.tracks import STEP
+from webapp.recognition.tracks import STEP, Track
+from webapp.society.spec import load_society
 
 HISTORY_S = 6.0  # how far back a robot's track is read for its behaviour
 
@@ -73,14 +76,16 @@ def newest_model(session: Session, task: str = "recognise") -> RecognitionModel 
 
 def _recent_tracks(session: Session, match_id: int, t: float, seconds: float) -> list:
     poses = session.exec(
-        select(Pose).where(Pose.match_id == match_id, Pose.t <= t, Pose.t >= t - seconds).order_by(col(Pose.agent), col(Pose.t))
+        select(Pose)
+        .where(Pose.match_id == match_id, Pose.t <= t, Pose.t >= t - seconds)
+        .order_by(col(Pose.agent), col(Pose.t))
     ).all()
     return tracks_from_poses(poses, playing_only=False)
 
 
 def _newest(tracks: list, t: float, at_least: int) -> dict:
     """Each robot's newest track, when it reaches up to t (give or take a message) and is long enough."""
-    out = {}
+    out: dict[str, Track] = {}
     for track in tracks:
         if (
             len(track) >= at_least
@@ -141,7 +146,7 @@ def _beliefs(session: Session, match_id: int, t: float, row: RecognitionModel) -
         out[agent] = {
             "behaviour": label,
             "confidence": round(confidence, 3),
-            "likeliest": max(post, key=post.get),
+            "likeliest": max(post, key=lambda k: post[k]),
             "beliefs": {k: round(v, 3) for k, v in post.items()},
             "needs": round(model.min_belief, 3),
             "at": float(track.t[-1]),
@@ -185,3 +190,32 @@ def suggestion(society, robot_beliefs: dict[str, dict], field_players: set[str])
         (t for t in society.tactics if t.get("when") == UNDECIDED), None
     )
     return None if tactic is None else {**tactic, "counts": dict(counts)}
+
+
+def match_beliefs(session: Session, match: Match, at: float) -> dict:
+    """What the coach reads at match time `at`: each robot's belief with its contracted and recognised role, and
+    a tactic for what the decided field players do. 409 when no model is trained yet."""
+    row = newest_model(session)
+    if row is None:
+        raise InputError.at(
+            ["path", "match_id"],
+            "no recognition model is trained yet: run touchline recognition train",
+            "no_model",
+            status_code=409,
+        )
+    robots = beliefs(session, match.id, at, row)
+    role_row = newest_model(session, "role")
+    recognised = roles(session, match.id, at, role_row) if role_row is not None else {}
+    society = load_society(match.rule_set)
+    in_force = contracts.timeline(session, match.id).at(at)
+    field_players = {a for a, r in in_force.items() if r in society.role_sets.get("FieldPlayers", ())}
+    for agent, b in robots.items():
+        b["role"] = in_force.get(agent)
+        b["recognised_role"] = recognised.get(agent)
+    return {
+        "t": at,
+        "model": {"id": row.id, "name": row.name},
+        "role_model": None if role_row is None else {"id": role_row.id, "name": role_row.name},
+        "robots": robots,
+        "suggestion": suggestion(society, robots, field_players),
+    }

@@ -9,10 +9,14 @@ and how it moves).
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from webapp.recognition.tracks import Track, actions, states
+
+if TYPE_CHECKING:
+    from hmmlearn.hmm import GaussianHMM
 
 
 def _observations(track: Track, goal_x: float, kind: str) -> np.ndarray:
@@ -88,7 +92,7 @@ class HmmPeer:
             seed,
             max_sequences,
         )
-        self.models: dict[str, object] = {}
+        self.models: dict[str, GaussianHMM] = {}
 
     def fit(self, examples: Sequence[tuple[Track, str]]) -> HmmPeer:
         from hmmlearn.hmm import GaussianHMM

@@ -34,7 +34,7 @@ def _y(v: float, ymax: float) -> float:
 
 def _legend(out: list[str], names: Sequence[str]) -> None:
     """The legend under the chart, wrapped onto as many rows as it needs (the chart grows to hold them)."""
-    x, row = PAD_L, 0
+    x, row = float(PAD_L), 0
     for i, name in enumerate(names):
         width = 18 + 5.6 * len(name)
         if x + width > W and x > PAD_L:

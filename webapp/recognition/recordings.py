@@ -69,7 +69,7 @@ def read(
         rows = spl_status.poses(spl_status.read(raw), home_team)
         parked = _parked(rows)
         tracks = tracks_from_poses(p for p in rows if p.agent not in parked)
-        roles = {t.agent: role_of(t.agent) for t in tracks}
+        roles: dict[str, str | None] = {t.agent: role_of(t.agent) for t in tracks}
     else:
         from webapp.ingest import tracking
 

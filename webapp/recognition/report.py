@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 from jinja2 import Environment, FileSystemLoader, select_autoescape
 
 from webapp import PROJECT_ROOT
@@ -61,7 +63,7 @@ def charts(report: dict) -> dict:
         if split.get("seen_curve"):
             curve = split["seen_curve"]
             xs = [row["share"] for row in curve]
-            series = {}
+            series: dict[str, Sequence[float]] = {}
             for name in ("markov_chain", "naive_floor"):
                 for k in classes:
                     series[f"{MODEL_NAMES[name]}: {k}"] = [row[name]["precision"][k] for row in curve]

@@ -9,10 +9,12 @@ from webapp.society.spec import Society, Text
 from webapp.society.verification import dependency_edges, summary, verify
 
 
-def text(t: Text | None) -> dict | None:
-    if t is None:
-        return None
+def text(t: Text) -> dict:
     return {"text": t.text, "semiformal": t.semiformal(), "formal": t.formal(), "at": t.at}
+
+
+def text_or_none(t: Text | None) -> dict | None:
+    return None if t is None else text(t)
 
 
 def _texts(items) -> list[dict]:
@@ -80,7 +82,7 @@ def society_json(s: Society) -> dict[str, Any]:
                     {"id": mark.id, "label": mark.label, "always": mark.always, **text(mark.text)}
                     for mark in sc.landmarks
                 ],
-                "pattern": text(sc.pattern),
+                "pattern": text_or_none(sc.pattern),
                 "order": sorted(map(list, patterns.order_edges(sc.pattern.tree))) if sc.pattern else [],
                 "norms": _texts(sc.norms),
                 "norms_of_roles": list(sc.norms_of_roles),
@@ -90,7 +92,9 @@ def society_json(s: Society) -> dict[str, Any]:
         "structures": s.structures,
         "role_evolution": s.role_evolution,
         "formations": s.formations,
-        "norm_analysis": [{**a, "norm": text(s.norm_analysis_norms.get(str(a.get("id"))))} for a in s.norm_analysis],
+        "norm_analysis": [
+            {**a, "norm": text_or_none(s.norm_analysis_norms.get(str(a.get("id"))))} for a in s.norm_analysis
+        ],
         "norm_library": {
             "predicates": s.predicates,
             "game_situations": [

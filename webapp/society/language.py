@@ -388,7 +388,8 @@ def _parse(text: str, start: str, source: str | None):
             message = f"unexpected {exc.token!s:.30}; expected {_expected(exc.expected)}"
         raise NormSyntaxError(message, text, line, column, source) from None
     except UnexpectedCharacters as exc:
-        char = text[exc.pos_in_stream] if exc.pos_in_stream < len(text) else ""
+        pos = exc.pos_in_stream or 0
+        char = text[pos] if pos < len(text) else ""
         raise NormSyntaxError(f"unexpected character {char!r}", text, exc.line, exc.column, source) from None
     except UnexpectedInput as exc:  # pragma: no cover - other lark input errors
         raise NormSyntaxError(str(exc), text, getattr(exc, "line", 1), getattr(exc, "column", 1), source) from None
@@ -422,7 +423,7 @@ def _prec(node) -> int:
 class _Style:
     """How one printer spells the notation."""
 
-    modality: Callable[[Deontic, str], str]
+    modality: Callable[[Deontic, str, str, str | None], str]
     done: Callable[[str, str], str]
     not_: str
     and_: str

@@ -11,6 +11,7 @@ import itertools
 from collections.abc import Callable, Iterator
 from dataclasses import asdict, dataclass
 
+from webapp import agents as agent_keys
 from webapp.society import language as lang
 from webapp.society.spec import Society, Text
 
@@ -505,7 +506,7 @@ def _formations(society: Society):
                     str(formation.get("source", "")),
                 )
                 continue
-            kind = "human" if str(agent).startswith("h") else "robot"
+            kind = agent_keys.kind(str(agent))
             if role.kind != kind:
                 yield Finding(
                     "formations-valid",
@@ -656,13 +657,13 @@ def verify(society: Society) -> list[Finding]:
     findings: list[Finding] = []
     for _, check in RULES.values():
         findings.extend(check(society))
-    admitted = {}
+    admitted: dict[tuple[str | None, str], str] = {}
     for gap in society.known_gaps:
         for subject in gap.get("subjects", []):
             admitted[(gap.get("rule"), str(subject))] = str(gap.get("source", ""))
     found = set()
     for f in findings:
-        key = (f.rule, f.subject)
+        key: tuple[str | None, str] = (f.rule, f.subject)
         if key in admitted:
             f.severity, f.admitted_by = WARNING, admitted[key]
             found.add(key)

@@ -60,8 +60,8 @@ def check_value(society: Society, type_name: str, value: Any, agents: Mapping[st
     if type_name == "receiver":
         if value in agents or value in society.roles or value in society.role_sets:
             return None
-        allowed = allowed_values(society, "receiver") or []
-        return None if value in allowed else f"'{value}' is no agent, role or group ({', '.join(allowed)})"
+        receivers = allowed_values(society, "receiver") or []
+        return None if value in receivers else f"'{value}' is no agent, role or group ({', '.join(receivers)})"
     if type_name == "formula":
         return _formula_problem(value) or _placeholder_in(society, value, agents)
     allowed = allowed_values(society, type_name)

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, TypeVar
 
 from fastapi import Request
 from pydantic import BaseModel, ValidationError
+
+M = TypeVar("M", bound=BaseModel)
 
 
 async def form_dict(request: Request) -> dict[str, str]:
@@ -29,7 +31,7 @@ def in_words(msg: str) -> str:
     return msg
 
 
-def parse_form(model: type[BaseModel], data: dict[str, Any]) -> tuple[BaseModel | None, dict[str, str]]:
+def parse_form(model: type[M], data: dict[str, Any]) -> tuple[M | None, dict[str, str]]:
     try:
         return model.model_validate(data), {}
     except ValidationError as exc:

@@ -16,10 +16,7 @@ from sqlmodel import Session
 
 from webapp.auth import accounts
 from webapp.auth.accounts import Principal
-from webapp.contracts import store as contracts
-from webapp.errors import InputError
-from webapp.monitor.legal import acts_of_roles
-from webapp.society.spec import load_society
+from webapp.errors import Forbidden, InputError
 from webapp.web.deps import SessionDep
 
 SESSION_COOKIE = "touchline_session"
@@ -32,13 +29,6 @@ class Unauthorized(Exception):
     def __init__(self, reason: str):
         super().__init__(reason)
         self.reason = reason
-
-
-class Forbidden(Exception):
-    def __init__(self, reason: str, loc: list | None = None):
-        super().__init__(reason)
-        self.reason = reason
-        self.loc = loc or []
 
 
 def serializer(request, session: Session) -> URLSafeSerializer:
@@ -163,36 +153,6 @@ UserDep = Annotated[Principal, Depends(require_user)]
 AdminDep = Annotated[Principal, Depends(require_admin)]
 
 
-def check_acts(
-    session: Session, principal: Principal, match, acts: list[tuple[str, str, float]], loc=("body", "events")
-) -> None:
-    """Each (actor, act, t) must be the principal's own agent, whose role at t has the right to the act."""
-    if principal.is_admin:
-        return
-    own = principal.agent_in(match.id)
-    if own is None:
-        raise Forbidden(f"{principal.name} acts as no agent of match {match.id}")
-    society = load_society(match.rule_set)
-    capable = acts_of_roles(match.rule_set)
-    for i, (actor, act, t) in enumerate(acts):
-        if actor != own:
-            raise Forbidden(f"{principal.name} acts as {own}, not as {actor}", [*loc, i, "actor"])
-        role = contracts.contracts_at(session, match.id, t).get(actor)
-        if role is None:
-            raise Forbidden(
-                f"{actor} enacts no role at t={t}: without a social contract it has no rights", [*loc, i, "actor"]
-            )
-        if act not in capable.get(role, []):
-            spec = society.acts.get(act)
-            right = spec.right if spec and spec.right else act
-            holders = [r for r, acts_ in capable.items() if act in acts_]
-            raise Forbidden(
-                f"{actor} enacts {role}, which lacks the right {right}"
-                + (f" (the society gives it to {', '.join(holders)})" if holders else ""),
-                [*loc, i, "act"],
-            )
-
-
 __all__ = [
     "AdminDep",
     "Forbidden",
@@ -200,6 +160,5 @@ __all__ = [
     "PrincipalDep",
     "Unauthorized",
     "UserDep",
-    "check_acts",
     "get_principal",
 ]

@@ -4,7 +4,10 @@ import math
 
 from fastapi import APIRouter, Query, Response
 
+from webapp import agents as agent_keys
 from webapp import store
+from webapp.acts import policy
+from webapp.acts.clock import at_or_now
 from webapp.contracts import rules
 from webapp.contracts import store as contracts
 from webapp.errors import InputError
@@ -19,7 +22,7 @@ from webapp.models import (
 )
 from webapp.society.spec import load_society
 from webapp.web.deps import MatchId, SessionDep
-from webapp.web.security import AdminDep, Forbidden, PrincipalDep
+from webapp.web.security import AdminDep, PrincipalDep
 
 router = APIRouter(prefix="/matches/{match_id}", tags=["contracts"])
 
@@ -60,20 +63,7 @@ def apply_formation(match_id: MatchId, data: FormationApply, session: SessionDep
 def record_switch(match_id: MatchId, data: RoleSwitchCreate, session: SessionDep, principal: PrincipalDep):
     """A player switches role, or two swap, at match time t; recorded as an event."""
     match = store.get_match(session, match_id)
-    if not principal.is_admin:
-        own = principal.agent_in(match_id)
-        allowed = (
-            {data.actor}
-            if data.actor
-            else ({"coach"} if data.decided_by == "coach" else set(data.swap or [data.agent]))
-        )
-        roles = contracts.contracts_at(session, match_id, data.t)
-        if own is None or not (own in allowed or roles.get(own) in allowed):
-            raise Forbidden(
-                f"a role switch decided by {data.decided_by} is recorded by "
-                f"{'the coach' if data.decided_by == 'coach' else 'the switching player'}, not by {principal.name}"
-            )
-        data = data.model_copy(update={"actor": own})
+    data = policy.authorize_role_switch(session, principal, match_id, data)
     return contracts.record_switch(session, _society(match), match, data)
 
 
@@ -89,7 +79,7 @@ def social_model(match_id: MatchId, session: SessionDep, t: float | None = Query
     if t is not None and not math.isfinite(t):
         raise InputError.at(["query", "t"], "must be a finite number")
     match = store.get_match(session, match_id)
-    at = contracts.current_time(session, match_id) if t is None else t
+    at = at_or_now(session, match, t)
     society = _society(match)
     in_force = contracts.contracts_at(session, match_id, at)
     model = rules.social_model(society, contracts.agents_of(session, match_id), in_force, at)
@@ -98,7 +88,7 @@ def social_model(match_id: MatchId, session: SessionDep, t: float | None = Query
         "t": at,
         "contracts": [
             {"agent": a, "role": r, "clauses": clauses.get(a, [])}
-            for a, r in sorted(in_force.items(), key=lambda x: rules._key_order(x[0]))
+            for a, r in sorted(in_force.items(), key=lambda x: agent_keys.order(x[0]))
         ],
         "complete": model.complete,
         "missing_roles": model.missing_roles,

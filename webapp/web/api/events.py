@@ -4,10 +4,11 @@ from fastapi import APIRouter, Header, Query
 from fastapi.responses import JSONResponse
 
 from webapp import store
+from webapp.acts import policy
 from webapp.models import DB_INT_MAX, EventBatch, EventBatchPublic, EventPublic
 from webapp.web.body import ParsedBody, body_doc, json_body
 from webapp.web.deps import MatchId, SessionDep
-from webapp.web.security import PrincipalDep, check_acts
+from webapp.web.security import PrincipalDep
 
 router = APIRouter(prefix="/matches/{match_id}/events", tags=["events"])
 
@@ -32,7 +33,7 @@ def append_events(
     for any agent."""
     if not principal.is_admin:
         match = store.get_match(session, match_id)
-        check_acts(session, principal, match, [(e.actor, e.act, e.t) for e in body.value.events])
+        policy.authorize_acts(session, principal, match, [(e.actor, e.act, e.t) for e in body.value.events])
 
     def produce():
         return 201, {"events": store.append_events(session, match_id, body.value.events)}

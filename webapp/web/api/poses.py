@@ -4,12 +4,13 @@ from fastapi import APIRouter, Query
 from fastapi.responses import JSONResponse
 
 from webapp import store
+from webapp.acts import policy
 from webapp.errors import InputError
 from webapp.models import PoseBatch, PoseBatchAccepted, PosePublic
 from webapp.web.api.events import IdempotencyKey
 from webapp.web.body import ParsedBody, body_doc, json_body
 from webapp.web.deps import MatchId, SessionDep
-from webapp.web.security import Forbidden, PrincipalDep
+from webapp.web.security import PrincipalDep
 
 router = APIRouter(prefix="/matches/{match_id}/poses", tags=["poses"])
 
@@ -23,14 +24,7 @@ def add_poses(
     idempotency_key: IdempotencyKey = None,
 ):
     """Store a batch of poses, all or nothing: a robot's token stores its own, an admin any."""
-    if not principal.is_admin:
-        own = principal.agent_in(match_id)
-        for i, pose in enumerate(body.value.poses):
-            if pose.agent != own:
-                raise Forbidden(
-                    f"{principal.name} reports the poses of {own or 'no agent'}, not of {pose.agent}",
-                    ["body", "poses", i, "agent"],
-                )
+    policy.authorize_poses(principal, match_id, [p.agent for p in body.value.poses])
 
     def produce():
         return 201, {"stored": store.add_poses(session, match_id, body.value.poses)}

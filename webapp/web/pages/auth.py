@@ -132,6 +132,8 @@ async def login(request: Request, session: SessionDep):
             request, "auth/login.html", 401, next=nxt, login_csrf=cookie_token, error="Wrong user name or password."
         )
     user = accounts.user_named(session, name)
+    if user is None:  # removed between the two reads
+        return render(request, "auth/login.html", 401, next=nxt, login_csrf=cookie_token, error="No such user.")
     throttle.clear(f"user:{name[:200]}")
     old = request.cookies.get(SESSION_COOKIE)
     if old:

@@ -6,34 +6,28 @@ from fastapi import APIRouter, Path, Request
 from fastapi.responses import RedirectResponse
 
 from webapp import store
+from webapp.acts import policy
+from webapp.acts.clock import match_now
 from webapp.coach import checks as msg_checks
 from webapp.coach import store as coach
-from webapp.errors import InputError
+from webapp.errors import Forbidden, InputError
 from webapp.gamecontroller.bridge import link_of, relay_for
 from webapp.models import DB_INT_MAX, CoachMessageStatus, TeamSide
 from webapp.monitor.live import monitors
+from webapp.recognition import online
 from webapp.society.spec import load_society
-from webapp.web.api.coach import operator_of, submitter
-from webapp.web.api.recognition import match_beliefs
 from webapp.web.deps import HtmxDep, MatchId, SessionDep, render
 from webapp.web.forms import form_dict
-from webapp.web.pages.monitor import live_time
-from webapp.web.security import Forbidden, PrincipalDep
+from webapp.web.security import PrincipalDep
 
 router = APIRouter()
 public = APIRouter()
 
 
-def may_act_as(session, principal, match, role: str, t: float) -> tuple[bool, str | None]:
-    """Whether the principal may take the acts of a role now (admins may), and who enacts it."""
-    agent = coach.agent_with_role(session, match.id, role, t)
-    return principal.is_admin or (agent is not None and principal.agent_in(match.id) == agent), agent
-
-
 def queue_context(session, match, principal, error: str | None = None, error_id: int | None = None):
     monitor = monitors.get(session, match)
-    now = live_time(session, match, monitor)
-    may_decide, operator = may_act_as(session, principal, match, "GC-op", now)
+    now = match_now(session, match, monitor)
+    may_decide, operator = policy.may_act_as(session, principal, match, "GC-op", now)
     society = load_society(match.rule_set)
     pending = coach.messages(session, match.id, CoachMessageStatus.pending)
     decided = [m for m in coach.messages(session, match.id) if m.status is not CoachMessageStatus.pending][-20:]
@@ -77,7 +71,7 @@ async def decide(
     error, status = None, 200
     try:
         message = coach.get(session, match_id, message_id)
-        operator = operator_of(session, principal, match, message.t)
+        operator = policy.gc_operator(session, principal, match, message.t)
         if form.get("decision") == "forward":
             coach.forward(
                 session,
@@ -88,10 +82,17 @@ async def decide(
                 form.get("reason", ""),
                 by=principal.name,
                 relay=relay_for(request.app.state),
+                principal=principal,
             )
         elif form.get("decision") == "drop":
             coach.drop(
-                session, match, message, operator, form.get("reason", "") or "dropped by the GC-op", by=principal.name
+                session,
+                match,
+                message,
+                operator,
+                form.get("reason", "") or "dropped by the GC-op",
+                by=principal.name,
+                principal=principal,
             )
         else:
             raise InputError.at(["form", "decision"], "choose forward or drop")
@@ -116,12 +117,12 @@ async def decide(
 
 def coach_context(session, match, team: TeamSide, principal, error: str | None = None, text: str = ""):
     monitor = monitors.get(session, match)
-    now = live_time(session, match, monitor)
-    may_send, coach_agent = may_act_as(session, principal, match, "coach", now)
+    now = match_now(session, match, monitor)
+    may_send, coach_agent = policy.may_act_as(session, principal, match, "coach", now)
     society = load_society(match.rule_set)
     mine = list(reversed(coach.messages(session, match.id, team=team)))
     try:
-        recognised = match_beliefs(session, match, now)
+        recognised = online.match_beliefs(session, match, now)
     except InputError as exc:
         recognised = {"robots": {}, "suggestion": None, "missing": exc.problems[0]["msg"]}
     return {
@@ -156,9 +157,11 @@ async def coach_send(request: Request, match_id: MatchId, session: SessionDep, h
     text = form.get("text", "")
     error, status = None, 200
     try:
-        now = live_time(session, match, monitors.get(session, match))
-        by = submitter(session, principal, match, TeamSide.home, now)
-        coach.submit(session, load_society(match.rule_set), match, TeamSide.home, text, now, source="form", by=by)
+        now = match_now(session, match)
+        by = policy.coach_sender(session, principal, match, TeamSide.home, now)
+        coach.submit(
+            session, load_society(match.rule_set), match, TeamSide.home, text, now, principal, source="form", by=by
+        )
     except Forbidden as exc:
         error, status = exc.reason, 403
     except InputError as exc:
@@ -177,7 +180,7 @@ def _aware(moment: datetime) -> datetime:
 
 def display_context(session, match):
     monitor = monitors.get(session, match)
-    now = live_time(session, match, monitor)
+    now = match_now(session, match, monitor)
     state = monitor.state(now)
     society = load_society(match.rule_set)
     shown = []

@@ -1,18 +1,18 @@
 """The match's society view and console: scenes, obligations and violations live; the acts each role may take."""
 
 import math
-from datetime import UTC, datetime
 from typing import Literal
 
 from fastapi import APIRouter, Query, Request
 from fastapi.responses import RedirectResponse
-from pydantic import ValidationError
 
+from webapp import agents as agent_keys
 from webapp import store
+from webapp.acts import console
+from webapp.acts.clock import match_now
 from webapp.contracts import store as contracts
-from webapp.errors import InputError
+from webapp.errors import Forbidden, InputError
 from webapp.gamecontroller.mapping import coverage_rows
-from webapp.models import EventCreate, MatchStatus
 from webapp.monitor import legal
 from webapp.monitor.live import monitors
 from webapp.monitor.rules import compiled_for
@@ -20,22 +20,10 @@ from webapp.society.spec import load_society
 from webapp.society.vocabulary import allowed_values
 from webapp.web.deps import HtmxDep, MatchId, SessionDep, render
 from webapp.web.forms import form_dict
-from webapp.web.security import Forbidden, PrincipalDep, check_acts
+from webapp.web.security import PrincipalDep
 
 router = APIRouter()
 PAGE_LIMIT = 50  # the newest of each list on the page; the counts are whole, the state API gives more
-
-
-def live_time(session, match, monitor) -> float:
-    """Match time now: the newest event's time, plus the wall time since it when the clock runs in a live match."""
-    t = monitor.now
-    if match.status is MatchStatus.live and monitor.clock_runs(t):
-        newest = store.list_events(session, match.id, limit=1, newest_first=True)
-        if newest:
-            recorded = newest[0].recorded_at
-            recorded = recorded if recorded.tzinfo else recorded.replace(tzinfo=UTC)
-            t += max(0.0, (datetime.now(UTC) - recorded).total_seconds())
-    return round(t, 1)
 
 
 @router.get("/matches/{match_id}/monitor/coverage")
@@ -55,7 +43,7 @@ def coverage_page(request: Request, match_id: MatchId, session: SessionDep):
 
 def _context(session, match, t: float | None, agent: str | None = None, status: str | None = None):
     monitor = monitors.get(session, match)
-    now = live_time(session, match, monitor)
+    now = match_now(session, match, monitor)
     at = now if t is None else t
     state = monitor.state(at, limit=PAGE_LIMIT)
     owed: dict[str, list] = {}
@@ -120,9 +108,9 @@ def console_page(
 
 def console_context(session, match, agent: str | None, error: str | None = None, form: dict | None = None):
     monitor = monitors.get(session, match)
-    now = live_time(session, match, monitor)
+    now = match_now(session, match, monitor)
     roles = contracts.contracts_at(session, match.id, now)
-    agents = sorted(roles, key=lambda k: (k[0], int(k[1:])))
+    agents = agent_keys.in_order(roles)
     agent = agent if agent in roles else None
     state = monitor.state(now)
     owed = state.owed_by(agent) if agent else []
@@ -130,7 +118,7 @@ def console_context(session, match, agent: str | None, error: str | None = None,
     options = legal.legal_acts(match.rule_set, roles.get(agent), owed) if agent else None
     society = load_society(match.rule_set)
     kinds = contracts.agents_of(session, match.id)
-    order = sorted(kinds, key=lambda k: (k[0], int(k[1:]) if k[1:].isdigit() else 0))
+    order = agent_keys.in_order(kinds)
     label = {k: f"{k} ({roles[k]})" if k in roles else k for k in order}
     choices: dict[str, list[tuple[str, str]]] = {
         "robot": [(k, label[k]) for k in order if kinds[k] == "robot"],
@@ -158,37 +146,10 @@ def console_context(session, match, agent: str | None, error: str | None = None,
 async def console_act(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep, principal: PrincipalDep):
     form = await form_dict(request)
     match = store.get_match(session, match_id)
-    agent, act = form.get("agent", ""), form.get("act", "")
-    if not principal.is_admin:
-        agent = principal.agent_in(match_id) or ""
-    society = load_society(match.rule_set)
-    spec = society.acts.get(act)
-    args = {}
-    if spec:
-        for arg in spec.args:
-            raw = form.get(f"arg_{arg.name}", "").strip()
-            if raw == "":
-                continue
-            args[arg.name] = (raw == "true") if arg.type == "bool" else raw
+    agent = console.acting_agent(principal, match, form.get("agent", ""))
     error, status = None, 200
     try:
-        if not agent:
-            raise Forbidden(f"{principal.name} acts as no agent of this match: an admin links accounts to agents")
-        try:
-            t = float(form.get("t", ""))
-        except ValueError:
-            raise InputError.at(["form", "t"], "the match time must be a number of seconds, 0 or more") from None
-        if not math.isfinite(t) or t < 0:
-            raise InputError.at(["form", "t"], "the match time must be a number of seconds, 0 or more")
-        try:
-            event = EventCreate(t=t, actor=agent, act=act, args=args, source="console")
-        except ValidationError as exc:
-            raise InputError(
-                [{"loc": ["form", *e["loc"]], "msg": e["msg"], "type": e["type"]} for e in exc.errors()]
-            ) from None
-        check_acts(session, principal, match, [(agent, act, t)], loc=("form",))
-        store.append_events(session, match.id, [event], loc=("form",))
-        session.commit()
+        console.record(session, principal, match, agent, form)
     except InputError as exc:
         error, status = "; ".join(f"{p['loc'][-1]}: {p['msg']}" for p in exc.problems), exc.status_code
     except Forbidden as exc:

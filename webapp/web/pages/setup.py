@@ -5,10 +5,13 @@ from fastapi.responses import RedirectResponse
 from pydantic import ValidationError
 from sqlmodel import col, select
 
+from webapp import agents as keys
 from webapp import store
+from webapp.acts.clock import match_now
 from webapp.auth import accounts
 from webapp.contracts import rules
 from webapp.contracts import store as contracts
+from webapp.contracts.timeline import RoleTimeline
 from webapp.errors import InputError
 from webapp.models import (
     MATCH_TRANSITIONS,
@@ -40,11 +43,12 @@ def setup_context(
     society = load_society(match.rule_set)
     agents = contracts.agents_of(session, match.id)
     initial = contracts.initial_contracts(session, match.id)
-    now = contracts.current_time(session, match.id)
-    model = rules.social_model(society, agents, contracts.contracts_at(session, match.id, now), now)
+    now = match_now(session, match)
+    roles = contracts.timeline(session, match.id)
+    model = rules.social_model(society, agents, dict(roles.at(now)), now)
     im = rules.interaction_model(society, [c.scene for c in contracts.interaction_contracts(session, match.id)])
-    switches = contracts.switch_events(session, match.id)
-    own = sorted((a for a in agents if not rules.is_opponent(a)), key=rules._key_order)
+    switches = roles.switches
+    own = keys.in_order(a for a in agents if not keys.is_opponent(a))
     roles_for = {kind: [r.id for r in society.roles.values() if r.kind == kind] for kind in ("robot", "human")}
     return {
         "match": match,
@@ -56,7 +60,7 @@ def setup_context(
         "model": model,
         "im": im,
         "switches": switches,
-        "timeline": timeline(society, {c.agent: c.role for c in initial}, switches, own, now),
+        "timeline": role_drawing(society, roles, own, now),
         "editable": match.status is MatchStatus.scheduled and is_admin,
         "is_admin": is_admin,
         "error_agent": error_agent,
@@ -95,21 +99,12 @@ def default_agents(society, present) -> list[AgentCreate]:
     return [a for a in wanted if a.key not in present]
 
 
-def timeline(society, initial: dict, switches, agents, now: float) -> dict:
-    """Each player's roles over match time, as segments [t0, t1) for drawing."""
-    end = max([now] + [e.t for e in switches]) or 1.0
-    players = [a for a in agents if initial.get(a) in society.role_evolution.get("switchable", [])]
-    segments = {a: [] for a in players}
-    roles = dict(initial)
-    start = dict.fromkeys(players, 0.0)
-    for e in switches:
-        for agent, role in rules.switch_changes(e.act, e.args).items():
-            if agent in segments:
-                segments[agent].append((start[agent], e.t, roles[agent]))
-                roles[agent], start[agent] = role, e.t
-    for a in players:
-        segments[a].append((start[a], end, roles[a]))
-    return {"end": end, "players": players, "segments": segments}
+def role_drawing(society, roles: RoleTimeline, agents, now: float) -> dict:
+    """Each switchable player's roles over match time, as segments [t0, t1) for drawing."""
+    end = max([now] + [e.t for e in roles.switches]) or 1.0
+    switchable = society.role_evolution.get("switchable", [])
+    players = [a for a in agents if roles.initial.get(a) in switchable]
+    return {"end": end, "players": players, "segments": roles.segments(players, end)}
 
 
 @router.get("/matches/{match_id}/setup")
@@ -205,9 +200,7 @@ async def setup_action(
                 session,
                 society,
                 match,
-                InteractionContractCreate(
-                    scene=form.get("scene", ""), parties=parties, t=contracts.current_time(session, match.id)
-                ),
+                InteractionContractCreate(scene=form.get("scene", ""), parties=parties, t=match_now(session, match)),
             )
     except InputError as exc:
         session.rollback()

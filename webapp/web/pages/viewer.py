@@ -11,6 +11,7 @@ from fastapi.responses import HTMLResponse
 from sqlmodel import Session
 from starlette.requests import Request
 from websockets.asyncio.client import connect
+from websockets.typing import Subprotocol
 
 from webapp.pitch.client_page import STYLE_HASHES, client_html, with_nonce
 from webapp.pitch.service import RELAY_HEADER
@@ -65,7 +66,7 @@ async def viewer_socket(websocket: WebSocket) -> None:
     protocols = [p.strip() for p in websocket.headers.get("sec-websocket-protocol", "").split(",") if p.strip()]
     async with connect(
         _upstream(app),
-        subprotocols=protocols or None,
+        subprotocols=[Subprotocol(p) for p in protocols] or None,
         max_size=None,
         compression=None,
         additional_headers={RELAY_HEADER: app.state.pitch.relay_secret},

@@ -1,0 +1,137 @@
+"""Who may record what: the one answer to "may this principal record this act at t" (thesis 3.2.1, Appendix B).
+
+Rights gate, norms judge: an act is refused (403) only when the actor's role at t lacks the right to it, or the
+principal does not act as that agent; an authorised act that breaks a norm is stored, and the monitor shows the
+violation. A principal is an account signed in (it acts as the agent an admin linked to it), a machine's token
+(it acts as its one agent), or the field network (the UDP listeners act as the agent that enacts the role the
+GameController or a coach speaks for). Admins may record for any agent.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from sqlmodel import Session
+
+from webapp.auth.accounts import Principal
+from webapp.contracts import store as contracts
+from webapp.contracts.timeline import RoleTimeline
+from webapp.errors import Forbidden, InputError, Loc
+from webapp.models import Match, RoleSwitchCreate, TeamSide
+from webapp.monitor.legal import acts_of_roles
+from webapp.society.spec import load_society
+
+Act = tuple[str, str, float]  # (actor, act, t)
+
+
+def field_network(match_id: int, agent: str) -> Principal:
+    """The UDP listeners' principal: it acts as one agent of one match, as a machine's token does."""
+    return Principal(via="field", links={match_id: agent})
+
+
+def check_acts(principal: Principal, match: Match, acts: Sequence[Act], roles: RoleTimeline, loc: Loc) -> None:
+    """Each (actor, act, t) must be the principal's own agent, whose role at t has the right to the act. Pure:
+    the caller reads the role timeline once, however many acts there are."""
+    if principal.is_admin:
+        return
+    own = principal.agent_in(match.id)
+    if own is None:
+        raise Forbidden(f"{principal.name} acts as no agent of match {match.id}")
+    capable = acts_of_roles(match.rule_set)
+    for i, (actor, act, t) in enumerate(acts):
+        if actor != own:
+            raise Forbidden(f"{principal.name} acts as {own}, not as {actor}", [*loc, i, "actor"])
+        role = roles.role_of(actor, t)
+        if role is None:
+            raise Forbidden(
+                f"{actor} enacts no role at t={t}: without a social contract it has no rights", [*loc, i, "actor"]
+            )
+        if act not in capable.get(role, []):
+            spec = load_society(match.rule_set).acts.get(act)
+            right = spec.right if spec and spec.right else act
+            holders = [r for r, acts_ in capable.items() if act in acts_]
+            raise Forbidden(
+                f"{actor} enacts {role}, which lacks the right {right}"
+                + (f" (the society gives it to {', '.join(holders)})" if holders else ""),
+                [*loc, i, "act"],
+            )
+
+
+def authorize_acts(
+    session: Session, principal: Principal, match: Match, acts: Sequence[Act], loc: Loc = ("body", "events")
+) -> None:
+    """check_acts with the match's role timeline read from the store (once, and not at all for an admin)."""
+    if principal.is_admin:
+        return
+    check_acts(principal, match, acts, contracts.timeline(session, match.id), loc)
+
+
+def authorize_poses(principal: Principal, match_id: int, agents: Sequence[str], loc: Loc = ("body", "poses")) -> None:
+    """A robot's token stores its own poses; an admin any."""
+    if principal.is_admin:
+        return
+    own = principal.agent_in(match_id)
+    for i, agent in enumerate(agents):
+        if agent != own:
+            raise Forbidden(
+                f"{principal.name} reports the poses of {own or 'no agent'}, not of {agent}", [*loc, i, "agent"]
+            )
+
+
+def authorize_role_switch(
+    session: Session, principal: Principal, match_id: int, data: RoleSwitchCreate
+) -> RoleSwitchCreate:
+    """A switch is the switching player's own act, or the coach's when the coach decided (thesis 3.2.3); the
+    answer names the principal's agent as the actor."""
+    if principal.is_admin:
+        return data
+    own = principal.agent_in(match_id)
+    if data.actor:
+        allowed = {data.actor}
+    elif data.decided_by == "coach":
+        allowed = {"coach"}
+    else:
+        allowed = set(data.swap or ([data.agent] if data.agent else []))
+    role = contracts.timeline(session, match_id).role_of(own, data.t) if own else None
+    if own is None or not (own in allowed or role in allowed):
+        raise Forbidden(
+            f"a role switch decided by {data.decided_by} is recorded by "
+            f"{'the coach' if data.decided_by == 'coach' else 'the switching player'}, not by {principal.name}"
+        )
+    return data.model_copy(update={"actor": own})
+
+
+def may_act_as(session: Session, principal: Principal, match: Match, role: str, t: float) -> tuple[bool, str | None]:
+    """Whether the principal may take the acts of a role at t (admins may), and who enacts it."""
+    agent = contracts.timeline(session, match.id).holder(role, t)
+    return principal.is_admin or (agent is not None and principal.agent_in(match.id) == agent), agent
+
+
+def coach_sender(session: Session, principal: Principal, match: Match, team: TeamSide, t: float) -> str:
+    """Who sends a coach message: our coach for our team (Table B.1: message-via-GC-op); an admin for either."""
+    if principal.is_admin:
+        return principal.name
+    coach = contracts.timeline(session, match.id).holder("coach", t)
+    if team is not TeamSide.home or principal.agent_in(match.id) != coach:
+        raise Forbidden(
+            f"only our coach ({coach or 'nobody yet'}) sends our team's messages; {principal.name} acts as "
+            f"{principal.agent_in(match.id) or 'no agent'} (Table B.1: message-via-GC-op)"
+        )
+    return principal.name
+
+
+def gc_operator(session: Session, principal: Principal, match: Match, t: float) -> str:
+    """The GC-op at t, who alone forwards or drops coach messages (Table B.8); 409 when nobody enacts it."""
+    operator = contracts.timeline(session, match.id).holder("GC-op", t)
+    if operator is None:
+        raise InputError.at(
+            ["path", "match_id"],
+            "the match has no GameController operator: give an agent the GC-op role",
+            "no_operator",
+            status_code=409,
+        )
+    if not principal.is_admin and principal.agent_in(match.id) != operator:
+        raise Forbidden(
+            f"only the GC-op ({operator}) forwards or drops coach messages (Table B.8: check-coach-message)"
+        )
+    return operator
