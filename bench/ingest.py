@@ -1,7 +1,11 @@
-"""Ingest benchmark: poses (batches of 500) and events (batches of 50) through the running app over HTTP,
-against the raw rate of sqlite3 executemany of the same rows into the same schema, in the same run.
+"""Ingest benchmark: poses and events through the running app over HTTP, against the raw rate of sqlite3
+executemany of the same rows into the same schema, in the same run.
 
-The figure is the ratio app/raw (goal: at least 0.3). Run: `make bench` or `.venv/bin/python bench/ingest.py`.
+Events go in batches of 500 (as an import or the GameController bridge sends them) and of 50 (where one HTTP
+round trip per batch bounds the ratio near 0.2); by an admin's token (any actor) and by the GC operator's own
+token, whose every act the policy checks against the GC-op role's rights at its time. Poses go in batches of
+500. The figure is the ratio app/raw (goal: at least 0.3 at batches of 500). Run: `make bench` or
+`.venv/bin/python bench/ingest.py`.
 """
 
 from __future__ import annotations
@@ -37,7 +41,7 @@ def pose_rows(count: int) -> list[dict]:
     rows = []
     for i in range(count):
         agent = ROBOTS[i % len(ROBOTS)]
-        t = (i // len(ROBOTS)) * 0.5
+        t = (i // len(ROBOTS)) * 0.3  # 100,000 poses of 11 robots fit in a match
         rows.append(
             {
                 "agent": agent,
@@ -48,6 +52,19 @@ def pose_rows(count: int) -> list[dict]:
                 "fallen": i % 301 == 0,
             }
         )
+    return rows
+
+
+def operator_rows(count: int) -> list[dict]:
+    """The GC operator's own acts, as the GameController bridge records them."""
+    kinds = [
+        lambda i: ("h4", "adjust-clock", {"state": "timed-penalty-started", "robot": ROBOTS[i % 6]}),
+        lambda i: ("h4", "inform", {"receiver": "Robots", "content": "'playing'"}),
+    ]
+    rows = []
+    for i in range(count):
+        actor, act, args = kinds[i % len(kinds)](i)
+        rows.append({"t": i * 0.1, "actor": actor, "act": act, "args": args})
     return rows
 
 
@@ -81,6 +98,18 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
+def _token(env: dict, *extra: str) -> str:
+    exe = str(Path(sys.executable).with_name("touchline"))
+    out = subprocess.run(
+        [exe, "tokens", "create", "bench", "--user", "bench", *extra],
+        env=env,
+        check=True,
+        capture_output=True,
+        text=True,
+    )
+    return out.stdout.strip().splitlines()[-1]
+
+
 def _admin_token(env: dict) -> str:
     exe = str(Path(sys.executable).with_name("touchline"))
     subprocess.run(
@@ -89,10 +118,7 @@ def _admin_token(env: dict) -> str:
         check=True,
         capture_output=True,
     )
-    out = subprocess.run(
-        [exe, "tokens", "create", "bench", "--user", "bench"], env=env, check=True, capture_output=True, text=True
-    )
-    return out.stdout.strip().splitlines()[-1]
+    return _token(env)
 
 
 def _post_all(port: int, path: str, bodies: list[bytes], clients: int, token: str) -> float:
@@ -127,30 +153,45 @@ def _post_all(port: int, path: str, bodies: list[bytes], clients: int, token: st
     return elapsed
 
 
-def through_app(db: Path, poses: list[dict], events: list[dict], clients: int) -> dict:
+CONTRACTS = {"b1": "goalkeeper", "b2": "defender", "b3": "attacker", "b4": "attacker", "b5": "attacker"}
+CONTRACTS |= {"b6": "coach", "h1": "h-ref", "h2": "a-ref", "h3": "a-ref", "h4": "GC-op", "h5": "h-tm"}
+EVENT_BATCHES = (500, 50)
+
+
+def through_app(db: Path, poses: list[dict], events: list[dict], operator: list[dict], clients: int) -> dict:
     port = _free_port()
     env = {**os.environ, "TOUCHLINE_DATABASE_URL": f"sqlite:///{db}", "TOUCHLINE_COACH_UDP_PORT": "-1"}
     token = _admin_token(env)
     server = start_server(env, port)
     base = f"http://127.0.0.1:{port}"
-    # Bodies are encoded before the clock starts: the figure is the app's, not the client's.
-    pose_bodies = [json.dumps({"poses": b}).encode() for b in batches(poses, 500)]
-    event_bodies = [json.dumps({"events": b}).encode() for b in batches(events, 50)]
+    out: dict = {}
     try:
         with httpx.Client(base_url=base, timeout=60, headers={"Authorization": f"Bearer {token}"}) as c:
-            mid = c.post("/api/matches", json={"name": "bench", "home_team": "A", "away_team": "B"}).json()["id"]
-            c.post(f"/api/matches/{mid}/agents", json={"agents": [{"key": k} for k in AGENTS]}).raise_for_status()
-        pose_s = _post_all(port, f"/api/matches/{mid}/poses", pose_bodies, clients, token)
-        event_s = _post_all(port, f"/api/matches/{mid}/events", event_bodies, clients, token)
-        floor_s = _health_round_trip(port)
+            mids = []
+            for size in ("poses", *EVENT_BATCHES, *(f"gc-op {n}" for n in EVENT_BATCHES)):
+                made = c.post("/api/matches", json={"name": f"bench {size}", "home_team": "A", "away_team": "B"})
+                mid = made.json()["id"]
+                c.post(f"/api/matches/{mid}/agents", json={"agents": [{"key": k} for k in AGENTS]}).raise_for_status()
+                for agent, role in CONTRACTS.items():
+                    c.post(f"/api/matches/{mid}/contracts", json={"agent": agent, "role": role}).raise_for_status()
+                mids.append(mid)
+        operator_tokens = {mid: _token(env, "--match", str(mid), "--agent", "h4") for mid in mids[3:]}
+        # Bodies are encoded before the clock starts: the figure is the app's, not the client's.
+        pose_bodies = [json.dumps({"poses": b}).encode() for b in batches(poses, 500)]
+        out["poses_per_s"] = len(poses) / _post_all(port, f"/api/matches/{mids[0]}/poses", pose_bodies, clients, token)
+        for mid, size in zip(mids[1:3], EVENT_BATCHES, strict=True):
+            bodies = [json.dumps({"events": b}).encode() for b in batches(events, size)]
+            seconds = _post_all(port, f"/api/matches/{mid}/events", bodies, clients, token)
+            out[f"events_per_s_batches_of_{size}"] = len(events) / seconds
+        for mid, size in zip(mids[3:], EVENT_BATCHES, strict=True):
+            bodies = [json.dumps({"events": b}).encode() for b in batches(operator, size)]
+            seconds = _post_all(port, f"/api/matches/{mid}/events", bodies, clients, operator_tokens[mid])
+            out[f"gc_op_events_per_s_batches_of_{size}"] = len(operator) / seconds
+        out["health_round_trip_ms"] = _health_round_trip(port) * 1000
     finally:
         server.terminate()
         server.wait(timeout=10)
-    return {
-        "poses_per_s": len(poses) / pose_s,
-        "events_per_s": len(events) / event_s,
-        "health_round_trip_ms": floor_s * 1000,
-    }
+    return out
 
 
 def _health_round_trip(port: int, n: int = 300) -> float:
@@ -187,23 +228,25 @@ def raw_sqlite(db: Path, poses: list[dict], events: list[dict]) -> dict:
         )
         conn.commit()
     pose_s = time.perf_counter() - start
-    start = time.perf_counter()
+    out = {"poses_per_s": len(poses) / pose_s}
     seq = 0
-    for batch in batches(events, 50):
-        rows = []
-        for e in batch:
-            seq += 1
-            rows.append((seq, e["t"], now, e["actor"], e["act"], json.dumps(e["args"]), "api"))
-        conn.execute("UPDATE match SET last_seq = ? WHERE id = 1", (seq,))
-        conn.executemany(
-            "INSERT INTO event (match_id, seq, t, recorded_at, actor, act, args, source) "
-            "VALUES (1, ?, ?, ?, ?, ?, ?, ?)",
-            rows,
-        )
-        conn.commit()
-    event_s = time.perf_counter() - start
+    for size in EVENT_BATCHES:
+        start = time.perf_counter()
+        for batch in batches(events, size):
+            rows = []
+            for e in batch:
+                seq += 1
+                rows.append((seq, e["t"], now, e["actor"], e["act"], json.dumps(e["args"]), "api"))
+            conn.execute("UPDATE match SET last_seq = ? WHERE id = 1", (seq,))
+            conn.executemany(
+                "INSERT INTO event (match_id, seq, t, recorded_at, actor, act, args, source) "
+                "VALUES (1, ?, ?, ?, ?, ?, ?, ?)",
+                rows,
+            )
+            conn.commit()
+        out[f"events_per_s_batches_of_{size}"] = len(events) / (time.perf_counter() - start)
     conn.close()
-    return {"poses_per_s": len(poses) / pose_s, "events_per_s": len(events) / event_s}
+    return out
 
 
 def main() -> int:
@@ -212,24 +255,32 @@ def main() -> int:
     parser.add_argument("--events", type=int, default=20_000)
     parser.add_argument("--clients", type=int, nargs="+", default=[1, 4], help="concurrent connections to try")
     args = parser.parse_args()
-    poses, events = pose_rows(args.poses), event_rows(args.events)
+    poses, events, operator = pose_rows(args.poses), event_rows(args.events), operator_rows(args.events)
     result: dict = {"rows": {"poses": args.poses, "events": args.events}, "goal": 0.3, "runs": []}
     with tempfile.TemporaryDirectory() as tmp:
         raw = raw_sqlite(Path(tmp) / "raw.db", poses, events)
         result["raw_sqlite_executemany"] = raw
         print(
-            f"raw sqlite3 executemany: poses {raw['poses_per_s']:,.0f}/s (batches of 500), "
-            f"events {raw['events_per_s']:,.0f}/s (batches of 50)"
+            f"raw sqlite3 executemany: poses {raw['poses_per_s']:,.0f}/s (batches of 500), events "
+            + ", ".join(f"{raw[f'events_per_s_batches_of_{n}']:,.0f}/s (batches of {n})" for n in EVENT_BATCHES)
         )
         for clients in args.clients:
-            app = through_app(Path(tmp) / f"app-{clients}.db", poses, events, clients)
-            ratio = {k: app[k] / raw[k] for k in ("poses_per_s", "events_per_s")}
+            app = through_app(Path(tmp) / f"app-{clients}.db", poses, events, operator, clients)
+            ratio = {"poses_per_s": app["poses_per_s"] / raw["poses_per_s"]}
+            for n in EVENT_BATCHES:
+                raw_n = raw[f"events_per_s_batches_of_{n}"]
+                ratio[f"events_batches_of_{n}"] = app[f"events_per_s_batches_of_{n}"] / raw_n
+                ratio[f"gc_op_events_batches_of_{n}"] = app[f"gc_op_events_per_s_batches_of_{n}"] / raw_n
             result["runs"].append({"clients": clients, "app": app, "ratio": ratio})
-            print(
-                f"app, {clients} client(s): poses {app['poses_per_s']:,.0f}/s ratio {ratio['poses_per_s']:.2f}; "
-                f"events {app['events_per_s']:,.0f}/s ratio {ratio['events_per_s']:.2f}; "
-                f"an empty round trip (GET /api/health) takes {app['health_round_trip_ms']:.2f} ms"
-            )
+            print(f"app, {clients} client(s): poses {app['poses_per_s']:,.0f}/s ratio {ratio['poses_per_s']:.2f}")
+            for n in EVENT_BATCHES:
+                print(
+                    f"  events in batches of {n}: admin {app[f'events_per_s_batches_of_{n}']:,.0f}/s "
+                    f"ratio {ratio[f'events_batches_of_{n}']:.2f}; the GC-op's own token (rights checked) "
+                    f"{app[f'gc_op_events_per_s_batches_of_{n}']:,.0f}/s "
+                    f"ratio {ratio[f'gc_op_events_batches_of_{n}']:.2f}"
+                )
+            print(f"  an empty round trip (GET /api/health) takes {app['health_round_trip_ms']:.2f} ms")
     write_result("ingest", result)
     print(f"goal: ratio >= {result['goal']}; written to bench/results/ingest.json")
     return 0

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from datetime import UTC, datetime
 from enum import StrEnum
 from typing import Annotated, Any
@@ -172,31 +171,31 @@ class StrictInput(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
 
-class EventCreate(StrictInput):
+class EventBase(SQLModel):
+    """An event's own fields, declared once: the input, the table and the answer add to them."""
+
     t: MatchTime
-    actor: str = PydanticField(min_length=1, max_length=3, description="agent key of the one who acted")
-    act: str = PydanticField(
+    actor: str = Field(min_length=1, max_length=3, description="agent key of the one who acted")
+    act: str = Field(
         min_length=1,
         max_length=64,
-        pattern=r"^[A-Za-z][A-Za-z0-9_-]*$",
+        schema_extra={"pattern": r"^[A-Za-z][A-Za-z0-9_-]*$"},
         description="the act's name: a letter, then letters, digits, '-' or '_'",
     )
-    args: dict[str, Any] = PydanticField(default_factory=dict)
-    source: str = PydanticField(default="api", min_length=1, max_length=40)
-    corrects_seq: int | None = PydanticField(
+    args: dict[str, Any] = Field(default_factory=dict, sa_column=Column(JSON, nullable=False))
+    source: str = Field(default="api", min_length=1, max_length=40)
+    corrects_seq: int | None = Field(
         default=None, ge=1, le=DB_INT_MAX, description="seq of the event this one corrects"
     )
 
-    @field_validator("args")
-    @classmethod
-    def _args_size(cls, value: dict[str, Any]) -> dict[str, Any]:
-        size = len(json.dumps(value, allow_nan=False, default=str).encode())
-        if size > MAX_ARGS_BYTES:
-            raise ValueError(f"args take at most {MAX_ARGS_BYTES} bytes of JSON; these take {size}")
-        return value
+
+class EventCreate(EventBase):
+    """An act to record. Its args take at most MAX_ARGS_BYTES of JSON (the store checks, as it encodes them)."""
+
+    model_config = ConfigDict(extra="forbid")  # type: ignore[assignment]  # SQLModel's config is a ConfigDict
 
 
-class Event(SQLModel, table=True):
+class Event(EventBase, table=True):
     __table_args__ = (
         UniqueConstraint("match_id", "seq"),
         ForeignKeyConstraint(["match_id", "actor"], ["agent.match_id", "agent.key"]),
@@ -204,47 +203,37 @@ class Event(SQLModel, table=True):
     id: int = Field(default=None, primary_key=True)  # None only until the row is flushed
     match_id: int = Field(foreign_key="match.id")
     seq: int
-    t: float
     recorded_at: datetime = Field(default_factory=utcnow)
-    actor: str = Field(max_length=3)
-    act: str = Field(max_length=64)
-    args: dict[str, Any] = Field(default_factory=dict, sa_column=Column(JSON, nullable=False))
-    source: str = Field(default="api", max_length=40)
-    corrects_seq: int | None = Field(default=None)
 
 
-class EventPublic(SQLModel):
+class EventPublic(EventBase):
     seq: int
-    t: float
     recorded_at: datetime
-    actor: str
-    act: str
-    args: dict[str, Any]
-    source: str
-    corrects_seq: int | None = None
 
 
 # --- Pose --------------------------------------------------------------------------------------------
 
 
-class PoseCreate(StrictInput):
-    agent: str = PydanticField(min_length=1, max_length=3)
+class PoseBase(SQLModel):
+    """A pose's own fields, declared once: the input, the table and the answer add to them."""
+
+    agent: str = Field(min_length=1, max_length=3)
     t: MatchTime
-    x: FiniteFloat = PydanticField(description="mm, own-team frame")
-    y: FiniteFloat = PydanticField(description="mm, own-team frame")
-    theta: FiniteFloat = PydanticField(description="rad, 0 facing the opponent goal, counter-clockwise")
+    x: FiniteFloat = Field(description="mm, own-team frame")
+    y: FiniteFloat = Field(description="mm, own-team frame")
+    theta: FiniteFloat = Field(description="rad, 0 facing the opponent goal, counter-clockwise")
     fallen: bool = False
-    playing: bool | None = PydanticField(default=None, description="whether the game state was PLAYING")
-    ball_age: FiniteFloat | None = PydanticField(
-        default=None, description="s since the robot last saw the ball; -1: never"
-    )
-    ball_x: FiniteFloat | None = PydanticField(
-        default=None, description="mm, the ball in the robot's frame (+x forward)"
-    )
-    ball_y: FiniteFloat | None = PydanticField(default=None, description="mm, the ball in the robot's frame")
+    playing: bool | None = Field(default=None, description="whether the game state was PLAYING")
+    ball_age: FiniteFloat | None = Field(default=None, description="s since the robot last saw the ball; -1: never")
+    ball_x: FiniteFloat | None = Field(default=None, description="mm, the ball in the robot's frame (+x forward)")
+    ball_y: FiniteFloat | None = Field(default=None, description="mm, the ball in the robot's frame")
 
 
-class Pose(SQLModel, table=True):
+class PoseCreate(PoseBase):
+    model_config = ConfigDict(extra="forbid")  # type: ignore[assignment]  # SQLModel's config is a ConfigDict
+
+
+class Pose(PoseBase, table=True):
     __table_args__ = (
         UniqueConstraint("match_id", "agent", "t"),
         ForeignKeyConstraint(["match_id", "agent"], ["agent.match_id", "agent.key"]),
@@ -252,16 +241,10 @@ class Pose(SQLModel, table=True):
     )
     id: int = Field(default=None, primary_key=True)  # None only until the row is flushed
     match_id: int = Field(foreign_key="match.id")
-    agent: str = Field(max_length=3)
-    t: float
-    x: float
-    y: float
-    theta: float
-    fallen: bool = False
-    playing: bool | None = None
-    ball_age: float | None = None
-    ball_x: float | None = None
-    ball_y: float | None = None
+
+
+class PosePublic(PoseBase):
+    pass
 
 
 class EventBatch(StrictInput):
@@ -278,19 +261,6 @@ class PoseBatch(StrictInput):
 
 class PoseBatchAccepted(SQLModel):
     stored: int
-
-
-class PosePublic(SQLModel):
-    agent: str
-    t: float
-    x: float
-    y: float
-    theta: float
-    fallen: bool
-    playing: bool | None = None
-    ball_age: float | None = None
-    ball_x: float | None = None
-    ball_y: float | None = None
 
 
 # --- Idempotency -------------------------------------------------------------------------------------

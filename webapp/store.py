@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+import json
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 from sqlalchemy import func, insert, update
@@ -14,6 +15,7 @@ from webapp.db import database_key
 from webapp.errors import InputError, NotFound
 from webapp.models import (
     MATCH_TRANSITIONS,
+    MAX_ARGS_BYTES,
     Agent,
     AgentCreate,
     Event,
@@ -174,6 +176,19 @@ def _reserve_seqs(session: Session, match_id: int, count: int) -> tuple[int, str
     return row[0] - count + 1, row[1]
 
 
+def _encoded_args(args: dict, loc) -> tuple[str, dict | None]:
+    """The args as the JSON text stored, or the problem: JSON has no NaN, and args take at most MAX_ARGS_BYTES."""
+    try:
+        text = json.dumps(args, allow_nan=False, default=str)
+    except ValueError:
+        return "", {"loc": list(loc), "type": "not_json", "msg": "args hold no NaN or infinity (JSON has none)"}
+    size = len(text.encode())
+    if size > MAX_ARGS_BYTES:
+        why = f"args take at most {MAX_ARGS_BYTES} bytes of JSON; these take {size}"
+        return "", {"loc": list(loc), "type": "too_large", "msg": why}
+    return text, None
+
+
 def append_events(
     session: Session, match_id: int, events: Sequence[EventCreate], loc=("body", "events"), own_endpoint: bool = False
 ) -> list[dict]:
@@ -185,7 +200,8 @@ def append_events(
         kinds = check_agents(session, match_id, [ev.actor for ev in events], loc, "actor")
         society = load_society(rule_set)
         problems: list[dict] = []
-        filled_args = []
+        filled_args: list[dict] = []
+        encoded: list[str] = []
         for i, ev in enumerate(events):
             if ev.t > society.match_time_limit:
                 problems.append(_beyond_the_match(society, ev.t, (*loc, i, "t")))
@@ -197,11 +213,16 @@ def append_events(
                         "msg": f"event {ev.corrects_seq} does not exist yet: a correction names an earlier event",
                     }
                 )
+            text, problem = _encoded_args(ev.args, (*loc, i, "args"))
+            if problem is not None:
+                problems.append(problem)
+                continue
             found, filled = vocabulary.check_event(society, ev.act, ev.args, kinds, (*loc, i))
             if own_endpoint:
                 found = [p for p in found if p["type"] != "own_endpoint"]
             problems += found
             filled_args.append(filled)
+            encoded.append(text if filled == ev.args else json.dumps(filled, default=str))
         if problems:
             raise InputError(problems)
     except InputError:
@@ -210,10 +231,8 @@ def append_events(
     recorded_at = utcnow()
     rows = [
         {
-            "match_id": match_id,
             "seq": first + i,
             "t": ev.t,
-            "recorded_at": recorded_at,
             "actor": ev.actor,
             "act": ev.act,
             "args": filled_args[i],
@@ -222,14 +241,15 @@ def append_events(
         }
         for i, ev in enumerate(events)
     ]
+    stored = [{**row, "args": encoded[i]} for i, row in enumerate(rows)]
     try:
-        session.connection().execute(insert(Event), rows)
+        _event_insert.run(session.connection(), stored, {"match_id": match_id, "recorded_at": recorded_at})
     except IntegrityError:
         session.rollback()
         _known_agents.clear()
         raise InputError.at(list(loc), "an actor is not an agent of this match", "unknown_agent") from None
     stamp = recorded_at.isoformat()
-    return [{**{k: v for k, v in r.items() if k != "match_id"}, "recorded_at": stamp} for r in rows]
+    return [{**row, "recorded_at": stamp} for row in rows]
 
 
 def list_events(
@@ -247,17 +267,39 @@ def list_events(
     return session.exec(query.order_by(order).limit(limit)).all()
 
 
-POSE_COLUMNS = ("match_id", "agent", "t", "x", "y", "theta", "fallen", "playing", "ball_age", "ball_x", "ball_y")
-_pose_insert: dict[str, tuple[str, tuple[str, ...] | None]] = {}
+class DriverInsert:
+    """A table's INSERT compiled once per dialect and run through the driver's own executemany: in a batch of
+    hundreds of rows, the ORM's per-row parameter work costs more than the database does. The columns are the
+    table's own (its model declares them once); rows give plain values, already encoded where the column needs
+    it (JSON as text)."""
+
+    def __init__(self, table, processed: tuple[str, ...] = ()):
+        self.table = table
+        self.columns = tuple(c.name for c in table.columns if not c.primary_key)
+        self.processed = processed  # columns whose type turns the value into what the driver takes (datetimes)
+        self._compiled: dict[str, tuple[str, tuple[str, ...] | None, dict]] = {}
+
+    def _for(self, dialect) -> tuple[str, tuple[str, ...] | None, dict]:
+        if dialect.name not in self._compiled:
+            compiled = insert(self.table).compile(dialect=dialect, column_keys=list(self.columns))
+            order = tuple(compiled.positiontup or ()) if compiled.positional else None
+            processors = {c: self.table.c[c].type.bind_processor(dialect) for c in self.processed}
+            self._compiled[dialect.name] = (compiled.string, order, {c: f for c, f in processors.items() if f})
+        return self._compiled[dialect.name]
+
+    def run(self, connection, rows: Sequence[Mapping[str, Any]], same: Mapping[str, Any]) -> None:
+        """Insert `rows`; `same` holds the values every row shares (the match, the time of recording)."""
+        sql, order, processors = self._for(connection.dialect)
+        shared = {c: processors[c](v) if c in processors else v for c, v in same.items()}
+        names = order or self.columns
+        params: list = [tuple(shared[c] if c in shared else row[c] for c in names) for row in rows]
+        if order is None:
+            params = [dict(zip(names, p, strict=True)) for p in params]
+        connection.exec_driver_sql(sql, params)
 
 
-def _pose_insert_sql(dialect) -> tuple[str, tuple[str, ...] | None]:
-    # Poses are plain numbers and text: the driver's own executemany, with SQL compiled once per dialect.
-    if dialect.name not in _pose_insert:
-        compiled = insert(Pose).compile(dialect=dialect, column_keys=list(POSE_COLUMNS))
-        order = tuple(compiled.positiontup or ()) if compiled.positional else None
-        _pose_insert[dialect.name] = (compiled.string, order)
-    return _pose_insert[dialect.name]
+_event_insert = DriverInsert(Event.__table__, processed=("recorded_at",))  # type: ignore[attr-defined]
+_pose_insert = DriverInsert(Pose.__table__)  # type: ignore[attr-defined]
 
 
 def _beyond_the_match(society, t: float, loc) -> dict:
@@ -298,15 +340,8 @@ def add_poses(
                 "duplicate",
             )
         seen[pose.agent, pose.t] = i
-    connection = session.connection()
-    sql, order = _pose_insert_sql(connection.dialect)
-    if order is not None:
-        values = {"match_id": match_id}
-        params: list = [tuple(values[c] if c == "match_id" else getattr(p, c) for c in order) for p in poses]
-    else:
-        params = [{"match_id": match_id, **{c: getattr(p, c) for c in POSE_COLUMNS[1:]}} for p in poses]
     try:
-        connection.exec_driver_sql(sql, params)
+        _pose_insert.run(session.connection(), [p.__dict__ for p in poses], {"match_id": match_id})
     except IntegrityError:
         session.rollback()
         raise _pose_conflict(session, match_id, poses, loc) from None

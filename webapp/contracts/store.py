@@ -202,7 +202,7 @@ def record_switch(session: Session, society: Society, match: Match, data: RoleSw
     if data.decided_by == "coach":
         coach = next((a for a, r in now.items() if r == "coach"), None)
         actor = actor or coach
-        if actor != coach:
+        if actor is None or actor != coach:
             session.rollback()
             raise InputError.at(
                 ["body", "actor"],
@@ -211,7 +211,7 @@ def record_switch(session: Session, society: Society, match: Match, data: RoleSw
             )
     else:
         actor = actor or next(iter(changes))
-        if actor not in changes:
+        if actor is None or actor not in changes:
             session.rollback()
             raise InputError.at(
                 ["body", "actor"], "dynamic role switching is the switching player's own act", "not_switching"

@@ -433,6 +433,7 @@ class Bridge:
                     mapping.actor,
                 )
             return  # the view stays: the changes are recorded once somebody enacts the role
+        actor = operator or ""  # there are acts only when there are changes, and then an operator
         events: list[EventCreate] = []
         goals: list[tuple[int, str]] = []
         for change in changes:
@@ -444,7 +445,7 @@ class Bridge:
                 events.append(
                     EventCreate(
                         t=new.t,
-                        actor=operator,
+                        actor=actor,
                         act=act,
                         args=args,
                         source="gamecontroller",
@@ -542,7 +543,7 @@ class Bridge:
             x=message.x,
             y=message.y,
             theta=message.theta,
-            fallen=message.fallen,
+            fallen=bool(message.fallen),  # left unset (255): not known to be fallen
             playing=clock.playing,
             ball_age=message.ball_age,
             ball_x=message.ball_x,

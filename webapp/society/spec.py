@@ -7,14 +7,15 @@ OperA model is the verifier's question (verification.py), so a broken design sti
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from functools import lru_cache
+from dataclasses import dataclass, field, fields, replace
+from functools import cached_property, lru_cache
 from pathlib import Path
 from typing import Any
 
 from webapp.society import SPEC_DIR
 from webapp.society import language as lang
 from webapp.society.derive import derive
+from webapp.society.frozen import freeze
 from webapp.society.source import Located, load_yaml
 
 EXTENDABLE = {
@@ -244,8 +245,11 @@ class Timer:
     source: str
 
 
-@dataclass
+@dataclass(frozen=True, eq=False)
 class Society:
+    """A rule set, read once and shared by every request: frozen, its mappings and lists read-only (frozen.py).
+    Compared and hashed by identity, so caches may key on it."""
+
     rule_set: str
     title: str
     description: str
@@ -291,6 +295,10 @@ class Society:
     texts: list[Text] = field(default_factory=list)
     duplicates: dict[str, list[str]] = field(default_factory=dict)
 
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            object.__setattr__(self, f.name, freeze(getattr(self, f.name)))
+
     # ---- names
     @property
     def role_sets(self) -> dict[str, list[str]]:
@@ -315,7 +323,7 @@ class Society:
     def param_display(self) -> dict[str, str]:
         return {name: p.display for name, p in self.parameters.items()}
 
-    @property
+    @cached_property
     def match_time_limit(self) -> float:
         """The latest match time the rule set allows: both halves, the break, overtime, the shoot-out and a
         timeout for each team. A later time is no time of this match (and would make replays unbounded)."""
@@ -440,16 +448,11 @@ def load_path(path: Path) -> Society:
     else:
         departures = []
     society = _build(data, path.name, problems)
-    society.extends = str(base_name) if base_name else None
-    society.departures = departures
-    return society
+    return replace(society, extends=str(base_name) if base_name else None, departures=departures)
 
 
-def _build(data: dict, file: str, problems: list[str]) -> Society:
-    parameters = _parameters(data.get("parameters", {}), file, problems)
-    r = _Reader(file, parameters)
-    r.problems = problems
-
+def _roles(r: _Reader, data: dict) -> tuple[dict[str, Role], list[str]]:
+    """Tables 3.3-3.5 and Appendix B: each role with its objectives, rights, norms and dependencies."""
     roles: dict[str, Role] = {}
     duplicate_roles: list[str] = []
     for raw in data.get("roles", []) or []:
@@ -493,7 +496,12 @@ def _build(data: dict, file: str, problems: list[str]) -> Society:
             duplicate_roles.append(rid)
         roles[rid] = role
 
-    groups = {
+    return roles, duplicate_roles
+
+
+def _groups(r: _Reader, data: dict) -> dict[str, Group]:
+    """Role groups (the field players) and their norms."""
+    return {
         str(g["id"]): Group(
             str(g["id"]),
             str(g.get("name", "")),
@@ -506,6 +514,9 @@ def _build(data: dict, file: str, problems: list[str]) -> Society:
         if isinstance(g, dict) and "id" in g
     }
 
+
+def _scenes(r: _Reader, data: dict) -> tuple[dict[str, Scene], list[str]]:
+    """Appendix C: each scene with its roles, results, landmarks, pattern and norms."""
     scenes: dict[str, Scene] = {}
     duplicate_scenes: list[str] = []
     for raw in data.get("scenes", []) or []:
@@ -545,7 +556,11 @@ def _build(data: dict, file: str, problems: list[str]) -> Society:
             duplicate_scenes.append(sid)
         scenes[sid] = scene
 
-    library = data.get("norm_library", {}) or {}
+    return scenes, duplicate_scenes
+
+
+def _library(r: _Reader, library: dict) -> tuple[tuple[LibraryNorm, ...], tuple[LibraryNorm, ...]]:
+    """Appendix D: the game situations and the violations of the norm library, with their sanctions."""
     game_situations = tuple(
         LibraryNorm(str(g["id"]), t, name=str(g.get("name", g["id"])), note=str(g.get("note", "")))
         for g in library.get("game_situations", []) or []
@@ -563,6 +578,19 @@ def _build(data: dict, file: str, problems: list[str]) -> Society:
         for v in library.get("violations", []) or []
         if (t := r.text(v.get("norm"), "norm", f"violation {v.get('id')}")) is not None
     )
+    return game_situations, violations
+
+
+def _build(data: dict, file: str, problems: list[str]) -> Society:
+    """The spec file's sections, each read by a small function below into frozen, typed parts."""
+    parameters = _parameters(data.get("parameters", {}), file, problems)
+    r = _Reader(file, parameters)
+    r.problems = problems
+    roles, duplicate_roles = _roles(r, data)
+    groups = _groups(r, data)
+    scenes, duplicate_scenes = _scenes(r, data)
+    library = data.get("norm_library", {}) or {}
+    game_situations, violations = _library(r, library)
     ontology = data.get("ontology", {}) or {}
     sets = data.get("sets", {}) or {}
     set_items = {
@@ -572,7 +600,11 @@ def _build(data: dict, file: str, problems: list[str]) -> Society:
     }
     analysis = (data.get("norm_analysis", {}) or {}).get("list", []) or []
     example = data.get("social_contract_example", {}) or {}
-    society = Society(
+    acts, act_types = _acts(data.get("acts", {}) or {})
+    monitor_norms, timers = _monitor(r, data.get("monitor", {}) or {}, parameters, file, problems)
+    if problems:
+        raise SpecError(problems)
+    return Society(
         rule_set=str(data.get("rule_set", Path(file).stem)),
         title=str(data.get("title", "")),
         description=str(data.get("description", "")),
@@ -612,52 +644,64 @@ def _build(data: dict, file: str, problems: list[str]) -> Society:
         errata=data.get("errata", []) or [],
         known_gaps=data.get("known_gaps", []) or [],
         texts=r.texts,
+        duplicates={"roles": duplicate_roles, "scenes": duplicate_scenes},
+        acts=acts,
+        act_types=act_types,
+        tactics=list((data.get("tactics", {}) or {}).get("list", []) or []),
+        gamecontroller=dict(data.get("gamecontroller", {}) or {}),
+        game=dict(data.get("game", {}) or {}),
+        monitor_norms=monitor_norms,
+        timers=timers,
     )
-    society.duplicates = {"roles": duplicate_roles, "scenes": duplicate_scenes}
-    acts = data.get("acts", {}) or {}
-    for name, raw in (acts.get("list", {}) or {}).items():
+
+
+def _acts(raw: dict) -> tuple[dict[str, ActSpec], dict]:
+    """The event vocabulary: each act's arguments, predicate pattern, right and words; the argument types."""
+    acts = {}
+    for name, spec in (raw.get("list", {}) or {}).items():
         args = tuple(
-            ArgSpec(str(a), str(t).rstrip("?"), str(t).endswith("?")) for a, t in (raw.get("args", {}) or {}).items()
+            ArgSpec(str(a), str(t).rstrip("?"), str(t).endswith("?")) for a, t in (spec.get("args", {}) or {}).items()
         )
-        society.acts[str(name)] = ActSpec(
+        acts[str(name)] = ActSpec(
             str(name),
             args,
-            tuple(map(str, raw.get("pattern", []) or [])),
-            str(raw.get("right", "")),
-            str(raw.get("source", "")),
-            dict(raw.get("conditions", {}) or {}),
-            str(raw.get("words", "")),
+            tuple(map(str, spec.get("pattern", []) or [])),
+            str(spec.get("right", "")),
+            str(spec.get("source", "")),
+            dict(spec.get("conditions", {}) or {}),
+            str(spec.get("words", "")),
         )
-    society.act_types = acts.get("types", {}) or {}
-    society.tactics = list((data.get("tactics", {}) or {}).get("list", []) or [])
-    society.gamecontroller = dict(data.get("gamecontroller", {}) or {})
-    society.game = dict(data.get("game", {}) or {})
-    monitor = data.get("monitor", {}) or {}
-    society.monitor_norms = tuple(
+    return acts, raw.get("types", {}) or {}
+
+
+def _monitor(
+    r: _Reader, raw: dict, parameters: dict[str, Parameter], file: str, problems: list[str]
+) -> tuple[tuple[MonitoredNorm, ...], tuple[Timer, ...]]:
+    """The norms the monitor checks beyond the roles' and scenes', and the timers of robot conditions."""
+    norms = tuple(
         MonitoredNorm(str(m.get("id")), t, str(m.get("source", "")))
-        for m in monitor.get("norms", []) or []
+        for m in raw.get("norms", []) or []
         if (t := r.text(m.get("norm"), "norm", f"monitor norm {m.get('id')}")) is not None
     )
-    for raw in monitor.get("timers", []) or []:
-        ref = str(raw.get("after", "")).lstrip("$")
+    timers: list[Timer] = []
+    for spec in raw.get("timers", []) or []:
+        ref = str(spec.get("after", "")).lstrip("$")
         if ref not in parameters:
-            problems.append(f"{where(raw.get('after')) or file}: timer {raw.get('id')}: unknown parameter ${ref}")
+            problems.append(f"{where(spec.get('after')) or file}: timer {spec.get('id')}: unknown parameter ${ref}")
             continue
-        society.timers += (
+        timers.append(
             Timer(
-                str(raw["id"]),
-                str(raw["start"]),
-                str(raw["stop"]),
+                str(spec["id"]),
+                str(spec["start"]),
+                str(spec["stop"]),
                 parameters[ref].seconds,
                 ref,
-                str(raw.get("violation", "")),
-                str(raw.get("penalty", "")),
-                str(raw.get("source", "")),
-            ),
+                str(spec.get("violation", "")),
+                str(spec.get("penalty", "")),
+                str(spec.get("source", "")),
+            )
         )
-    if problems:
-        raise SpecError(problems)
-    return society
+    return norms, tuple(timers)
 
 
 @lru_cache

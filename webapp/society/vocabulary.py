@@ -25,7 +25,9 @@ def closest(society: Society, act: str, n: int = 4) -> list[str]:
     return near or sorted(names)[:n]
 
 
-def allowed_values(society: Society, type_name: str) -> list[str] | None:
+@lru_cache(maxsize=256)
+def allowed_values(society: Society, type_name: str) -> tuple[str, ...] | None:
+    """The values an argument type allows, or None when any text of the type does (a frozen spec: cached)."""
     spec = society.act_types.get(type_name)
     if not spec:
         return None
@@ -33,7 +35,7 @@ def allowed_values(society: Society, type_name: str) -> list[str] | None:
     if spec.get("set"):
         values += [str(v) for v in society.sets.get(spec["set"], []) if isinstance(v, str)]
     values += [str(v) for v in spec.get("also", [])]
-    return values
+    return tuple(values)
 
 
 def check_value(society: Society, type_name: str, value: Any, agents: Mapping[str, str]) -> str | None:
@@ -60,7 +62,7 @@ def check_value(society: Society, type_name: str, value: Any, agents: Mapping[st
     if type_name == "receiver":
         if value in agents or value in society.roles or value in society.role_sets:
             return None
-        receivers = allowed_values(society, "receiver") or []
+        receivers: tuple[str, ...] = allowed_values(society, "receiver") or ()
         return None if value in receivers else f"'{value}' is no agent, role or group ({', '.join(receivers)})"
     if type_name == "formula":
         return _formula_problem(value) or _placeholder_in(society, value, agents)
@@ -75,7 +77,7 @@ def _placeholder_in(society: Society, value: str, agents: Mapping[str, str]) -> 
     what was recorded would not say who (decide-penalty(Robots, ...))."""
     if not agents:
         return None
-    for node in lang.walk(lang.parse_formula(value)):
+    for node in _walked(value):
         if not isinstance(node, lang.Atom) or node.pred not in society.acts:
             continue
         spec = society.acts[node.pred]
@@ -91,6 +93,11 @@ def _placeholder_in(society: Society, value: str, agents: Mapping[str, str]) -> 
                     f"record the agent's key ({', '.join(keys[:8])}, ...)"
                 )
     return None
+
+
+@lru_cache(maxsize=8192)
+def _walked(value: str) -> tuple:
+    return tuple(lang.walk(lang.parse_formula(value)))
 
 
 @lru_cache(maxsize=8192)
