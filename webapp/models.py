@@ -171,31 +171,30 @@ class StrictInput(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
 
-class EventBase(SQLModel):
-    """An event's own fields, declared once: the input, the table and the answer add to them."""
+class EventFields(BaseModel):
+    """An event's own fields, declared once: the input, the table and the answer add to them. Plain pydantic,
+    so a batch of hundreds parses at pydantic-core's speed."""
 
     t: MatchTime
-    actor: str = Field(min_length=1, max_length=3, description="agent key of the one who acted")
-    act: str = Field(
+    actor: str = PydanticField(min_length=1, max_length=3, description="agent key of the one who acted")
+    act: str = PydanticField(
         min_length=1,
         max_length=64,
-        schema_extra={"pattern": r"^[A-Za-z][A-Za-z0-9_-]*$"},
+        pattern=r"^[A-Za-z][A-Za-z0-9_-]*$",
         description="the act's name: a letter, then letters, digits, '-' or '_'",
     )
-    args: dict[str, Any] = Field(default_factory=dict, sa_column=Column(JSON, nullable=False))
-    source: str = Field(default="api", min_length=1, max_length=40)
-    corrects_seq: int | None = Field(
+    args: dict[str, Any] = PydanticField(default_factory=dict)
+    source: str = PydanticField(default="api", min_length=1, max_length=40)
+    corrects_seq: int | None = PydanticField(
         default=None, ge=1, le=DB_INT_MAX, description="seq of the event this one corrects"
     )
 
 
-class EventCreate(EventBase):
+class EventCreate(EventFields, StrictInput):
     """An act to record. Its args take at most MAX_ARGS_BYTES of JSON (the store checks, as it encodes them)."""
 
-    model_config = ConfigDict(extra="forbid")  # type: ignore[assignment]  # SQLModel's config is a ConfigDict
 
-
-class Event(EventBase, table=True):
+class Event(SQLModel, EventFields, table=True):
     __table_args__ = (
         UniqueConstraint("match_id", "seq"),
         ForeignKeyConstraint(["match_id", "actor"], ["agent.match_id", "agent.key"]),
@@ -204,9 +203,10 @@ class Event(EventBase, table=True):
     match_id: int = Field(foreign_key="match.id")
     seq: int
     recorded_at: datetime = Field(default_factory=utcnow)
+    args: dict[str, Any] = Field(default_factory=dict, sa_column=Column(JSON, nullable=False))
 
 
-class EventPublic(EventBase):
+class EventPublic(EventFields):
     seq: int
     recorded_at: datetime
 
@@ -214,26 +214,30 @@ class EventPublic(EventBase):
 # --- Pose --------------------------------------------------------------------------------------------
 
 
-class PoseBase(SQLModel):
+class PoseFields(BaseModel):
     """A pose's own fields, declared once: the input, the table and the answer add to them."""
 
-    agent: str = Field(min_length=1, max_length=3)
+    agent: str = PydanticField(min_length=1, max_length=3)
     t: MatchTime
-    x: FiniteFloat = Field(description="mm, own-team frame")
-    y: FiniteFloat = Field(description="mm, own-team frame")
-    theta: FiniteFloat = Field(description="rad, 0 facing the opponent goal, counter-clockwise")
+    x: FiniteFloat = PydanticField(description="mm, own-team frame")
+    y: FiniteFloat = PydanticField(description="mm, own-team frame")
+    theta: FiniteFloat = PydanticField(description="rad, 0 facing the opponent goal, counter-clockwise")
     fallen: bool = False
-    playing: bool | None = Field(default=None, description="whether the game state was PLAYING")
-    ball_age: FiniteFloat | None = Field(default=None, description="s since the robot last saw the ball; -1: never")
-    ball_x: FiniteFloat | None = Field(default=None, description="mm, the ball in the robot's frame (+x forward)")
-    ball_y: FiniteFloat | None = Field(default=None, description="mm, the ball in the robot's frame")
+    playing: bool | None = PydanticField(default=None, description="whether the game state was PLAYING")
+    ball_age: FiniteFloat | None = PydanticField(
+        default=None, description="s since the robot last saw the ball; -1: never"
+    )
+    ball_x: FiniteFloat | None = PydanticField(
+        default=None, description="mm, the ball in the robot's frame (+x forward)"
+    )
+    ball_y: FiniteFloat | None = PydanticField(default=None, description="mm, the ball in the robot's frame")
 
 
-class PoseCreate(PoseBase):
-    model_config = ConfigDict(extra="forbid")  # type: ignore[assignment]  # SQLModel's config is a ConfigDict
+class PoseCreate(PoseFields, StrictInput):
+    pass
 
 
-class Pose(PoseBase, table=True):
+class Pose(SQLModel, PoseFields, table=True):
     __table_args__ = (
         UniqueConstraint("match_id", "agent", "t"),
         ForeignKeyConstraint(["match_id", "agent"], ["agent.match_id", "agent.key"]),
@@ -243,7 +247,7 @@ class Pose(PoseBase, table=True):
     match_id: int = Field(foreign_key="match.id")
 
 
-class PosePublic(PoseBase):
+class PosePublic(PoseFields):
     pass
 
 

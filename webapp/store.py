@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Callable, Mapping, Sequence
+from operator import itemgetter
 from typing import Any
 
 from sqlalchemy import func, insert, update
@@ -283,7 +284,7 @@ class DriverInsert:
         if dialect.name not in self._compiled:
             compiled = insert(self.table).compile(dialect=dialect, column_keys=list(self.columns))
             order = tuple(compiled.positiontup or ()) if compiled.positional else None
-            processors = {c: self.table.c[c].type.bind_processor(dialect) for c in self.processed}
+            processors = {c: self.table.c[c].type.dialect_impl(dialect).bind_processor(dialect) for c in self.processed}
             self._compiled[dialect.name] = (compiled.string, order, {c: f for c, f in processors.items() if f})
         return self._compiled[dialect.name]
 
@@ -291,10 +292,11 @@ class DriverInsert:
         """Insert `rows`; `same` holds the values every row shares (the match, the time of recording)."""
         sql, order, processors = self._for(connection.dialect)
         shared = {c: processors[c](v) if c in processors else v for c, v in same.items()}
-        names = order or self.columns
-        params: list = [tuple(shared[c] if c in shared else row[c] for c in names) for row in rows]
-        if order is None:
-            params = [dict(zip(names, p, strict=True)) for p in params]
+        if order is None:  # named parameters (psycopg)
+            params: list = [{**row, **shared} for row in rows]
+        else:  # positional (sqlite3): the values in the statement's order
+            pick = itemgetter(*order)
+            params = [pick({**row, **shared}) for row in rows]
         connection.exec_driver_sql(sql, params)
 
 

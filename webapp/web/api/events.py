@@ -1,7 +1,7 @@
 from typing import Annotated
 
-from fastapi import APIRouter, Header, Query
-from fastapi.responses import JSONResponse
+import orjson
+from fastapi import APIRouter, Header, Query, Response
 
 from webapp import store
 from webapp.acts import policy
@@ -41,7 +41,8 @@ def append_events(
     status, answer = store.idempotent(
         session, match_id, f"events:{principal.identity}", idempotency_key, body.digest, produce
     )
-    return JSONResponse(answer, status_code=status)
+    # orjson: a batch of hundreds of stored events encodes several times faster than with the json module
+    return Response(orjson.dumps(answer), status_code=status, media_type="application/json")
 
 
 @router.get("", response_model=list[EventPublic])
