@@ -59,3 +59,21 @@ def test_the_api_keeps_its_schema(fuzzed_app):
         except Exception as exc:  # noqa: BLE001  collect every operation's failure, then report them all
             failures.append(f"{op.method.upper()} {op.path}: {str(exc)[:400]}")
     assert failures == []
+
+
+def test_every_json_answer_has_a_model_in_the_schema(fuzzed_app):
+    app, _ = fuzzed_app
+    schema = app.openapi()
+    untyped = []
+    for path, operations in schema["paths"].items():
+        for method, op in operations.items():
+            ok = next((v for k, v in op["responses"].items() if k.startswith("2")), {})
+            answer = ok.get("content", {}).get("application/json")
+            if answer is None:
+                continue  # no body (204), or a page
+            found = answer.get("schema", {})
+            if found in ({}, {"type": "object"}, {"additionalProperties": True, "type": "object"}):
+                untyped.append(f"{method.upper()} {path}")
+    assert untyped == []
+    assert "SocialModelPublic" in schema["components"]["schemas"]
+    assert "BeliefsPublic" in schema["components"]["schemas"]

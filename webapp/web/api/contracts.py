@@ -8,6 +8,7 @@ from webapp import agents as agent_keys
 from webapp import store
 from webapp.acts import policy
 from webapp.acts.clock import at_or_now
+from webapp.answers import InteractionModelPublic, SocialModelPublic
 from webapp.contracts import rules
 from webapp.contracts import store as contracts
 from webapp.errors import InputError
@@ -73,7 +74,7 @@ def list_switches(match_id: MatchId, session: SessionDep):
     return contracts.switch_events(session, match_id)
 
 
-@router.get("/social-model")
+@router.get("/social-model", response_model=SocialModelPublic)
 def social_model(match_id: MatchId, session: SessionDep, t: float | None = Query(None, ge=0)):
     """The contracts in force at t (default: now), completeness, missing roles and findings (3.5.2)."""
     if t is not None and not math.isfinite(t):
@@ -105,7 +106,7 @@ def add_interaction_contract(match_id: MatchId, data: InteractionContractCreate,
     return contracts.add_interaction_contract(session, _society(match), match, data)
 
 
-@router.get("/interaction-contracts")
+@router.get("/interaction-contracts", response_model=InteractionModelPublic)
 def list_interaction_contracts(match_id: MatchId, session: SessionDep):
     """The match's interaction contracts and IM completeness (3.5.3)."""
     match = store.get_match(session, match_id)

@@ -6,6 +6,7 @@ from fastapi import APIRouter, Query
 
 from webapp import store
 from webapp.acts.clock import at_or_now
+from webapp.answers import BeliefsPublic
 from webapp.errors import InputError
 from webapp.recognition import online
 from webapp.web.deps import MatchId, SessionDep
@@ -13,7 +14,7 @@ from webapp.web.deps import MatchId, SessionDep
 router = APIRouter(prefix="/matches/{match_id}/beliefs", tags=["recognition"])
 
 
-@router.get("")
+@router.get("", response_model=BeliefsPublic)
 def get_beliefs(match_id: MatchId, session: SessionDep, t: float | None = Query(None, ge=0)):
     """Per robot: the posterior over behaviours from its newest poses, the answer (or undecided), its contracted
     role and its recognised role (posterior over roles from its newest 30 s, when a role model is trained); and a

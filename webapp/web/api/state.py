@@ -6,6 +6,7 @@ from fastapi import APIRouter, Query
 from fastapi.responses import Response
 
 from webapp import store
+from webapp.answers import CoveragePublic
 from webapp.errors import InputError
 from webapp.gamecontroller.mapping import coverage_rows
 from webapp.monitor.live import monitors
@@ -35,7 +36,7 @@ def get_state(
     return Response(match_state(session, match_id, t, limit).model_dump_json(), media_type="application/json")
 
 
-@router.get("/monitor/coverage")
+@router.get("/monitor/coverage", response_model=CoveragePublic)
 def coverage(match_id: MatchId, session: SessionDep):
     """Which norms and landmarks of the rule set the monitor checks, and why the others are not."""
     match = store.get_match(session, match_id)
