@@ -62,7 +62,9 @@ def test_the_report_holds_every_split_model_and_goal(made_report):
         "macro-F1",
         "undecided share",
     }
-    assert all(isinstance(g["met"], bool) for g in r["goals"])
+    for g in r["goals"]:  # each goal's verdict is its value against its target
+        at_most = g["what"] == "undecided share"
+        assert g["met"] is (g["value"] <= g["target"] if at_most else g["value"] >= g["target"]), g
     json.dumps(r)  # JSON as it is
 
 
@@ -103,9 +105,8 @@ def test_anticipate_sees_only_the_time_before(made_report):
 
 def test_the_page_and_the_summary(made_report):
     html = pages.render(made_report)
-    assert (
-        html.count("<svg") == 7 + 6
-    )  # the k-fold split has no seen curve and "Goals (on 5-fold by player)" in html and "undecided" in html
+    assert html.count("<svg") == 7 + 6  # the k-fold split has no seen curve
+    assert "Goals (on 5-fold by player)" in html and "undecided" in html
     text = pages.summary(made_report)
     assert "macro-F1" in text and "goals (on 5-fold by player):" in text
 
@@ -123,8 +124,10 @@ def test_recognise_and_anticipate_on_the_real_first_half(tmp_path):
         assert "evaluating: fold 5/5" in out.stderr  # progress
         assert report["players"] >= 10 and report["windows"] > 500
         folds = report["splits"]["5-fold by player"]["models"]
+        opp_share = folds["markov_chain"]["classes"][OPP]["support"] / folds["markov_chain"]["n"]
         for name in ("markov_chain", "markov_chain_thesis", "naive_floor", "gaussian_hmm", "logistic_regression"):
-            assert 0.5 < folds[name]["classes"][OPP]["precision"] <= 1.0
+            # better than chance: a model that says GoToOppGoal at random is right as often as the class occurs
+            assert folds[name]["classes"][OPP]["precision"] > opp_share, name
         assert folds["markov_chain"]["undecided"] <= 0.10
         assert (tmp_path / f"recognition-{task}.json").exists() and (tmp_path / f"recognition-{task}.html").exists()
     recognise = json.loads((tmp_path / "recognition-recognise.json").read_text())

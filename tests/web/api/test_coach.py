@@ -33,7 +33,9 @@ def test_submit_answers_the_checks_each_with_a_reason(app, client, channel):
     names = {c["name"]: c for c in body["checks"]}
     assert set(names) == {"human-readable", "noNumbers", "size", "interval"}
     assert not names["noNumbers"]["verdict"] and "two" in names["noNumbers"]["reason"]
-    assert all(isinstance(c["verdict"], bool) and c["reason"] for c in body["checks"])
+    verdicts = {name: c["verdict"] for name, c in names.items()}
+    assert verdicts == {"human-readable": True, "noNumbers": False, "size": True, "interval": True}
+    assert all(c["reason"] for c in body["checks"])
     events = client.get(f"/api/matches/{mid}/events").json()
     assert events[-1]["act"] == "send-message" and events[-1]["actor"] == "b6"
 
