@@ -102,29 +102,12 @@ def _value_text(term) -> str:
     return lang.semiformal(term)
 
 
-def constants(society: Society) -> frozenset[str]:
-    """The lowercase names that stand for themselves: the ontology's, the sets' members, the act types'
-    values, the parties outside. Any other lowercase name in a landmark or norm is a variable (3.1.3)."""
-    names = {str(c) for c in society.ontology.get("constants", [])}
-    for members in society.ontology.get("categories", {}).values():
-        names |= {str(m) for m in members}
-    for members in society.ontology.get("other_sets", {}).values():
-        names |= {str(m) for m in members}
-    for items in society.sets.values():
-        if isinstance(items, list):
-            names |= {str(i) for i in items if isinstance(i, str)}
-    for spec in society.act_types.values():
-        names |= {str(v) for v in spec.get("values", []) + spec.get("also", [])}
-    names |= set(society.outside) | set(society.parameters) | {"true", "false"}
-    return frozenset(names)
-
-
 class Matcher:
     """Matches events against patterns, reading roles through the contracts in force."""
 
     def __init__(self, society: Society):
         self.society = society
-        self.constants = constants(society)
+        self.constants = society.constants
         self.roles = set(society.roles)
         self.role_sets = dict(society.role_sets)
         self.groups = set(society.groups)
@@ -165,15 +148,10 @@ class Matcher:
 
     def is_var(self, name: str, variables: frozenset[str]) -> bool:
         if name in variables:
-            return name not in self.roles and name not in self._members
+            return self.society.is_variable(name, variables)
         static = self._static_var.get(name)
         if static is None:
-            static = (
-                name not in self.roles
-                and name not in self._members
-                and (name[:1].isupper() or name not in self.constants)
-            )
-            self._static_var[name] = static
+            static = self._static_var[name] = self.society.is_variable(name)
         return static
 
     def agent(

@@ -226,7 +226,7 @@ def compile_norm(society: Society, rid: str, text: Text, source: str) -> tuple[l
         coverage.append({"id": ident, "text": text.text, "source": source, "monitored": why is None, "why": why or ""})
         if why is not None:
             continue
-        variables = qvars | frozenset(v for v in _variables_in(text.tree) if v[:1].isupper())
+        variables = qvars | frozenset(v for v in _variables_in(text.tree) if society.is_variable(v, qvars))
         aim_vars = tuple(sorted(set().union(*(pattern_names(a) for a in aims.patterns))))
         domains = {
             q[1]: frozenset(society.roles_of(q[2].text) or ())

@@ -26,11 +26,6 @@ GRAMMAR = Path(__file__).with_name("norms.lark")
 class Name:
     text: str
 
-    @property
-    def is_variable(self) -> bool:
-        # Thesis 3.1.3: capitalised names are free variables (or a set standing for any of its members).
-        return self.text[:1].isupper()
-
 
 @dataclass(frozen=True)
 class Str:

@@ -7,11 +7,13 @@ OperA model is the verifier's question (verification.py), so a broken design sti
 
 from __future__ import annotations
 
+from collections.abc import Collection
 from dataclasses import dataclass, field, fields, replace
 from functools import cached_property, lru_cache
 from pathlib import Path
 from typing import Any
 
+from webapp import agents as agent_keys
 from webapp.society import SPEC_DIR
 from webapp.society import language as lang
 from webapp.society.derive import derive
@@ -319,6 +321,33 @@ class Society:
         if name in self.scene_role_letters:
             return self.roles_of(self.scene_role_letters[name])
         return None
+
+    @cached_property
+    def constants(self) -> frozenset[str]:
+        """The names that stand for themselves: the ontology's constants and categories, the sets' members, the
+        act types' values, the parties outside, the parameters."""
+        names = {str(c) for c in self.ontology.get("constants", [])}
+        for members in self.ontology.get("categories", {}).values():
+            names |= {str(m) for m in members}
+        for members in self.ontology.get("other_sets", {}).values():
+            names |= {str(m) for m in members}
+        for items in self.sets.values():
+            if isinstance(items, list):
+                names |= {str(i) for i in items if isinstance(i, str)}
+        for spec in self.act_types.values():
+            names |= {str(v) for v in [*spec.get("values", []), *spec.get("also", [])]}
+        names |= set(self.outside) | set(self.parameters) | {"true", "false"}
+        return frozenset(names)
+
+    def is_variable(self, name: str, bound: Collection[str] = ()) -> bool:
+        """Thesis 3.1.3, the one definition everywhere: a name is a variable when a quantifier binds it; or when
+        it names no role, group or role set and no agent, and is capitalised or no constant of the society (so a
+        norm's lowercase `b` is a variable, as the thesis writes them). A bound name that is a role stays one."""
+        if self.roles_of(name) is not None:
+            return False
+        if name in bound:
+            return True
+        return not agent_keys.is_key(name) and (name[:1].isupper() or name not in self.constants)
 
     def param_display(self) -> dict[str, str]:
         return {name: p.display for name, p in self.parameters.items()}

@@ -534,11 +534,16 @@ def _norm_pred(pred: str) -> str:
     return "in" if pred in ("in", "is-in") else pred
 
 
+def _stands_for_any(society: Society, name: str, wild: set[str]) -> bool:
+    """A variable, a quantified name, or a set of roles standing for any of its members."""
+    return name in wild or society.is_variable(name) or name in society.role_sets or name in society.groups
+
+
 def _unify(society: Society, a, b, wild: set[str]) -> bool:
     a, b = lang.strip_brackets(a), lang.strip_brackets(b)
-    if isinstance(a, lang.Name) and (a.is_variable or a.text in wild):
+    if isinstance(a, lang.Name) and _stands_for_any(society, a.text, wild):
         return True
-    if isinstance(b, lang.Name) and (b.is_variable or b.text in wild):
+    if isinstance(b, lang.Name) and _stands_for_any(society, b.text, wild):
         return True
     if isinstance(a, lang.Name) and isinstance(b, lang.Name):
         return a.text.lower() == b.text.lower()
