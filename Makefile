@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 VENDOR := static/vendor
 
-.PHONY: setup demo serve test bench clean
+.PHONY: setup demo serve check test bench clean
 
 setup: .stamp-python $(VENDOR)/.stamp
 
@@ -28,8 +28,16 @@ demo: setup
 serve: setup
 	$(BIN)/touchline serve
 
-# The whole suite on SQLite, then again on PostgreSQL where a server answers (.ci/postgres starts one).
-test: setup
+# The tools that keep the code in shape (lint, format, types), then the whole suite on SQLite, then again on
+# PostgreSQL where a server answers (.ci/postgres starts one).
+CHECKED := webapp tests bench migrations
+
+check: setup
+	$(BIN)/ruff check $(CHECKED)
+	$(BIN)/ruff format --check $(CHECKED)
+	$(BIN)/mypy
+
+test: check
 	env -u TOUCHLINE_TEST_POSTGRES $(BIN)/pytest
 	@if url=$$($(BIN)/python -m tests.postgres); then \
 	  echo "PostgreSQL answers at $${url##*@}: the whole suite again, on PostgreSQL"; \

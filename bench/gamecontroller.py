@@ -26,7 +26,7 @@ from pathlib import Path
 import httpx
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from ingest import _admin_token, _free_port, _health_round_trip
+from ingest import _admin_token, _health_round_trip, free_port
 from report import write_result
 
 from tests.gamecontroller import wire
@@ -178,7 +178,7 @@ def main() -> int:
     args = parser.parse_args()
     result: dict = {"goal": {"status_per_s": 2000, "latency_p95_s": 1.0}, "rates": []}
     with tempfile.TemporaryDirectory() as tmp:
-        control, status, port = _free_port(), _free_port(), _free_port()
+        control, status, port = free_port(), free_port(), free_port()
         env = {
             **os.environ,
             "TOUCHLINE_DATABASE_URL": f"sqlite:///{tmp}/gc.db",

@@ -92,7 +92,7 @@ def batches(rows: list, size: int):
         yield rows[start : start + size]
 
 
-def _free_port() -> int:
+def free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
@@ -159,7 +159,7 @@ EVENT_BATCHES = (500, 50)
 
 
 def through_app(db: Path, poses: list[dict], events: list[dict], operator: list[dict], clients: int) -> dict:
-    port = _free_port()
+    port = free_port()
     env = {**os.environ, "TOUCHLINE_DATABASE_URL": f"sqlite:///{db}", "TOUCHLINE_COACH_UDP_PORT": "-1"}
     token = _admin_token(env)
     server = start_server(env, port)

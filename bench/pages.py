@@ -28,7 +28,7 @@ import httpx
 from sqlmodel import Session
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from ingest import _free_port
+from ingest import free_port
 from report import write_result
 
 from tests.serving import EXE, start_server
@@ -164,7 +164,7 @@ def main() -> int:
             "beliefs API": f"/api/matches/{match_id}/beliefs",
             "health": "/api/health",
         }
-        port = _free_port()
+        port = free_port()
         env = {
             **os.environ,
             "TOUCHLINE_DATABASE_URL": url,

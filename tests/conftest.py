@@ -142,7 +142,7 @@ def match(client) -> dict:
     return m
 
 
-def _free_port() -> int:
+def free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
@@ -171,7 +171,7 @@ class LiveServer:
 
 @pytest.fixture
 def live_server(app, admin_token):
-    with LiveServer(app, _free_port()) as server:
+    with LiveServer(app, free_port()) as server:
         server.token = admin_token
         server.headers = {"Authorization": f"Bearer {admin_token}"}
         yield server

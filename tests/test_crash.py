@@ -10,7 +10,7 @@ import threading
 
 import httpx
 
-from tests.conftest import _free_port
+from tests.conftest import free_port
 from tests.serving import EXE, start_server
 
 BATCHES = 40
@@ -59,7 +59,7 @@ def test_a_killed_server_loses_no_acknowledged_batch_and_stores_a_retry_once(db_
         .splitlines()[-1]
     )
     headers = {"Authorization": f"Bearer {token}"}
-    port = _free_port()
+    port = free_port()
     server = start_server(env, port)
     base = f"http://127.0.0.1:{port}"
     mid = httpx.post(

@@ -9,7 +9,7 @@ import httpx
 import pytest
 from sqlmodel import Session
 
-from tests.conftest import LiveServer, _free_port, login
+from tests.conftest import LiveServer, free_port, login
 from tests.gamecontroller import wire
 from webapp.app import create_app
 from webapp.coach import udp
@@ -139,7 +139,7 @@ def teams(score=0, b3=(0, 0), seq=0, msg=b"", red_score=0):
 
 @pytest.fixture
 def field(app, admin_token):
-    with LiveServer(app, _free_port()) as server:
+    with LiveServer(app, free_port()) as server:
         server.headers = {"Authorization": f"Bearer {admin_token}"}
         yield Field(server, app)
 
@@ -215,7 +215,7 @@ def test_a_restart_of_touchline_or_of_the_gamecontroller_records_nothing_twice(f
     field.settle(lambda: len(field.gc_events(match_id)) >= 7)
     field.server.__exit__(None, None, None)  # Touchline stops mid-match ...
     app = create_app(settings)
-    with LiveServer(app, _free_port()) as server:  # ... and comes back, on the same store
+    with LiveServer(app, free_port()) as server:  # ... and comes back, on the same store
         server.headers = {"Authorization": f"Bearer {admin_token}"}
         again = Field(server, app)
         again.packet_9(state=3, kick_off_team=BLUE, secs_remaining=579, teams=teams(b3=(2, 44)), number=11)
@@ -402,7 +402,7 @@ def test_the_pitch_draws_the_robots_the_gamecontroller_penalized_at_the_sideline
         poses = session.exec(select(Pose).where(Pose.match_id == match_id)).all()
     penalized = Penalized(field.app.state.engine, match)
     assert [penalized("b3", t) for t in (10, 20, 30, 64.9, 65, 70)] == [False, True, True, True, False, False]
-    server = viser.ViserServer(host="127.0.0.1", port=_free_port(), verbose=False)
+    server = viser.ViserServer(host="127.0.0.1", port=free_port(), verbose=False)
     try:
         scene = PitchScene(server, {n: p.value for n, p in load_society().parameters.items()}, poses, penalized)
         sideline = -load_society().parameters["fieldWidth"].value / 2000 - 0.35

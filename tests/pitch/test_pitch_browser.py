@@ -14,7 +14,7 @@ from webapp.settings import Settings
 pytestmark = pytest.mark.browser
 
 
-def _free_port():
+def free_port():
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
@@ -25,7 +25,7 @@ def test_the_3d_view_renders_the_pitch(_playwright, db_url, tmp_path, admin_toke
 
     app = create_app(Settings(database_url=db_url, viewer_port=0, coach_udp_port=-1))
     token = admin_token_for(app)
-    with LiveServer(app, _free_port()) as server:
+    with LiveServer(app, free_port()) as server:
         h = {"Authorization": f"Bearer {token}"}
         mid = httpx.post(
             f"{server.url}/api/matches", headers=h, json={"name": "m", "home_team": "A", "away_team": "B"}

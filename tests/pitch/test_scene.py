@@ -16,7 +16,7 @@ CSV = SHARED_DATA / "spl-rc2023-bhuman-htwk" / "first-half.csv"
 viser = pytest.importorskip("viser")
 
 
-def _free_port():
+def free_port():
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
@@ -24,7 +24,7 @@ def _free_port():
 
 @pytest.fixture
 def server():
-    s = viser.ViserServer(host="127.0.0.1", port=_free_port(), verbose=False)
+    s = viser.ViserServer(host="127.0.0.1", port=free_port(), verbose=False)
     yield s
     s.stop()
 

@@ -70,8 +70,8 @@ def test_beliefs_are_reused_until_a_pose_they_read_arrives(app, demo, monkeypatc
     with Session(app.state.engine) as session:
         row = online.newest_model(session)
         computed = []
-        original = online._beliefs
-        monkeypatch.setattr(online, "_beliefs", lambda *a: computed.append(a[2]) or original(*a))
+        original = online.beliefs_afresh
+        monkeypatch.setattr(online, "beliefs_afresh", lambda *a: computed.append(a[2]) or original(*a))
         first = online.beliefs(session, demo, 60.0, row)
         again = online.beliefs(session, demo, 60.0, row)
         assert first and again == first and len(computed) == 1  # nothing it reads changed: reused

@@ -14,7 +14,7 @@ from sqlmodel import Session, select
 from websockets.exceptions import ConnectionClosed, InvalidStatus
 from websockets.sync.client import connect
 
-from tests.conftest import ADMIN_PASSWORD, LiveServer, _free_port
+from tests.conftest import ADMIN_PASSWORD, LiveServer, free_port
 from webapp.app import create_app
 from webapp.auth import accounts
 from webapp.models import UserSession, utcnow
@@ -279,7 +279,7 @@ def served(db_url, admin_token_for):
     pytest.importorskip("viser")
     app = create_app(Settings(database_url=db_url, viewer_port=0, coach_udp_port=-1))
     admin_token_for(app)
-    with LiveServer(app, _free_port()) as server:
+    with LiveServer(app, free_port()) as server:
         yield app, server
 
 

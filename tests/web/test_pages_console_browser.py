@@ -4,7 +4,7 @@ style is one), the 3D viewer and the standalone player included."""
 import pytest
 from sqlmodel import Session
 
-from tests.conftest import CHROMIUM, CHROMIUM_ARGS, LiveServer, _free_port, login
+from tests.conftest import CHROMIUM, CHROMIUM_ARGS, LiveServer, free_port, login
 from webapp.app import create_app
 from webapp.settings import Settings
 
@@ -38,7 +38,7 @@ def test_no_page_logs_an_error(_playwright, db_url, admin_token_for):
         "/viewer/",
         f"/matches/{match_id}/pitch.viser?player=true",
     ]
-    with LiveServer(app, _free_port()) as server:
+    with LiveServer(app, free_port()) as server:
         browser = _playwright.chromium.launch(
             executable_path=CHROMIUM,
             headless=True,

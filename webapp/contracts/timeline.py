@@ -10,7 +10,9 @@ import bisect
 from collections.abc import Iterable, Mapping
 from typing import Any, Protocol
 
-SWITCH_ACTS = ("switch-role", "swap-roles")
+from webapp.society.vocabulary import SWITCH_ACTS
+
+__all__ = ["SWITCH_ACTS", "RoleTimeline", "switch_changes"]
 
 
 class SwitchEvent(Protocol):

@@ -12,6 +12,7 @@ from webapp.monitor.rules import compiled_for
 from webapp.monitor.state import Obligation
 from webapp.society import language as lang
 from webapp.society.spec import load_society
+from webapp.society.vocabulary import SWITCH_ACTS
 
 
 @lru_cache
@@ -28,8 +29,7 @@ def acts_of_roles(rule_set: str) -> dict[str, list[str]]:
         if isinstance(p.actor, lang.Name):
             for rid in society.roles_of(p.actor.text) or ():
                 out[rid].add(p.act)
-    internal = {"switch-role", "swap-roles"}
-    return {rid: sorted(acts - internal) for rid, acts in out.items()}
+    return {rid: sorted(acts - set(SWITCH_ACTS)) for rid, acts in out.items()}
 
 
 def _preds(tree) -> list[str]:

@@ -133,11 +133,12 @@ def _model(session: Session, row: RecognitionModel) -> MarkovChainClassifier:
 def beliefs(session: Session, match_id: int, t: float, row: RecognitionModel) -> dict[str, dict]:
     """Per robot: the posterior over behaviours from its newest transitions, the answer, and its confidence."""
     return _reuse(
-        _window_key(session, "beliefs", match_id, t, HISTORY_S, row), lambda: _beliefs(session, match_id, t, row)
+        _window_key(session, "beliefs", match_id, t, HISTORY_S, row), lambda: beliefs_afresh(session, match_id, t, row)
     )
 
 
-def _beliefs(session: Session, match_id: int, t: float, row: RecognitionModel) -> dict[str, dict]:
+def beliefs_afresh(session: Session, match_id: int, t: float, row: RecognitionModel) -> dict[str, dict]:
+    """The beliefs computed anew, without the reuse `beliefs` gives."""
     model = _model(session, row)
     seen_n = round(SEEN_S / STEP)
     out = {}

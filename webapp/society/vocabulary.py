@@ -15,8 +15,10 @@ from typing import Any
 from webapp.society import language as lang
 from webapp.society.spec import ActSpec, Society
 
-# Acts recorded through their own endpoints, which check more than a signature can.
-OWN_ENDPOINT = {"switch-role": "/role-switches", "swap-roles": "/role-switches"}
+# The role switches (thesis 3.2.3): acts of the contracts, recorded through their own endpoint, which checks the
+# role rules a signature cannot.
+SWITCH_ACTS = ("switch-role", "swap-roles")
+OWN_ENDPOINT = dict.fromkeys(SWITCH_ACTS, "/role-switches")
 
 
 def closest(society: Society, act: str, n: int = 4) -> list[str]:

@@ -9,7 +9,7 @@ import pytest
 from websockets.exceptions import InvalidStatus
 from websockets.sync.client import connect
 
-from tests.conftest import ADMIN_PASSWORD, LiveServer, _free_port
+from tests.conftest import ADMIN_PASSWORD, LiveServer, free_port
 from webapp.app import create_app
 from webapp.pitch.client_page import with_nonce
 from webapp.settings import Settings
@@ -21,7 +21,7 @@ viser = pytest.importorskip("viser")
 def served(db_url, admin_token_for):
     app = create_app(Settings(database_url=db_url, viewer_port=0, coach_udp_port=-1))
     admin_token_for(app)
-    with LiveServer(app, _free_port()) as server:
+    with LiveServer(app, free_port()) as server:
         yield app, server
 
 
