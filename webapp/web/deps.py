@@ -10,6 +10,7 @@ from fastapi.templating import Jinja2Templates
 from sqlmodel import Session
 
 from webapp import PROJECT_ROOT
+from webapp.errors import Forbidden, InputError
 from webapp.models import DB_INT_MAX
 from webapp.settings import Settings
 
@@ -37,6 +38,20 @@ MatchId = Annotated[int, Path(ge=1, le=DB_INT_MAX, description="the match's id")
 
 def render(request: Request, name: str, status_code: int = 200, headers: dict | None = None, **context):
     return templates.TemplateResponse(request, name, context, status_code=status_code, headers=headers)
+
+
+def render_part(request: Request, htmx: bool, fragment: str, page: str, status_code: int = 200, **context):
+    """An htmx request gets the fragment it swaps in; a full load gets the page around it."""
+    return render(request, fragment if htmx else page, status_code, **context)
+
+
+def refusal(exc: InputError | Forbidden, with_field: bool = False) -> tuple[str, int]:
+    """A refused act as a page shows it inline: the reasons in words, and the status the answer carries."""
+    if isinstance(exc, Forbidden):
+        return exc.reason, 403
+    if with_field:
+        return "; ".join(f"{p['loc'][-1]}: {p['msg']}" for p in exc.problems), exc.status_code
+    return "; ".join(p["msg"] for p in exc.problems), exc.status_code
 
 
 # The base layout's navigation; each area adds its own entry where its router is defined.

@@ -16,7 +16,7 @@ from webapp.models import DB_INT_MAX, CoachMessageStatus, TeamSide
 from webapp.monitor.live import monitors
 from webapp.recognition import online
 from webapp.society.spec import load_society
-from webapp.web.deps import HtmxDep, MatchId, SessionDep, render
+from webapp.web.deps import HtmxDep, MatchId, SessionDep, refusal, render, render_part
 from webapp.web.forms import form_dict
 from webapp.web.security import PrincipalDep
 
@@ -49,9 +49,11 @@ def queue_context(session, match, principal, error: str | None = None, error_id:
 @router.get("/matches/{match_id}/coach-queue")
 def queue_page(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep):
     match = store.get_match(session, match_id)
-    return render(
+    return render_part(
         request,
-        "coach/queue_panel.html" if htmx else "coach/queue.html",
+        htmx,
+        "coach/queue_panel.html",
+        "coach/queue.html",
         **queue_context(session, match, request.state.principal),
         link=link_of(request.app.state),
     )
@@ -96,10 +98,8 @@ async def decide(
             )
         else:
             raise InputError.at(["form", "decision"], "choose forward or drop")
-    except InputError as exc:
-        error, status = "; ".join(p["msg"] for p in exc.problems), exc.status_code
-    except Forbidden as exc:
-        error, status = exc.reason, 403
+    except (InputError, Forbidden) as exc:
+        error, status = refusal(exc)
     if htmx:
         return render(
             request, "coach/queue_panel.html", status, **queue_context(session, match, principal, error, message_id)
@@ -143,9 +143,11 @@ def coach_context(session, match, team: TeamSide, principal, error: str | None =
 @router.get("/matches/{match_id}/coach")
 def coach_page(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep):
     match = store.get_match(session, match_id)
-    return render(
+    return render_part(
         request,
-        "coach/coach_panel.html" if htmx else "coach/coach.html",
+        htmx,
+        "coach/coach_panel.html",
+        "coach/coach.html",
         **coach_context(session, match, TeamSide.home, request.state.principal),
     )
 
@@ -162,10 +164,8 @@ async def coach_send(request: Request, match_id: MatchId, session: SessionDep, h
         coach.submit(
             session, load_society(match.rule_set), match, TeamSide.home, text, now, principal, source="form", by=by
         )
-    except Forbidden as exc:
-        error, status = exc.reason, 403
-    except InputError as exc:
-        error, status = "; ".join(p["msg"] for p in exc.problems), exc.status_code
+    except (InputError, Forbidden) as exc:
+        error, status = refusal(exc)
     context = coach_context(session, match, TeamSide.home, principal, error, text if error else "")
     if htmx:
         return render(request, "coach/coach_panel.html", status, **context)
@@ -199,6 +199,6 @@ def display_context(session, match):
 def display_page(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep):
     """Public by design: score, clock, robot states and the latest forwarded coach messages, nothing else."""
     match = store.get_match(session, match_id)
-    return render(
-        request, "coach/display_panel.html" if htmx else "coach/display.html", **display_context(session, match)
+    return render_part(
+        request, htmx, "coach/display_panel.html", "coach/display.html", **display_context(session, match)
     )

@@ -18,7 +18,7 @@ from webapp.monitor.live import monitors
 from webapp.monitor.rules import compiled_for
 from webapp.society.spec import load_society
 from webapp.society.vocabulary import allowed_values
-from webapp.web.deps import HtmxDep, MatchId, SessionDep, render
+from webapp.web.deps import HtmxDep, MatchId, SessionDep, refusal, render, render_part
 from webapp.web.forms import form_dict
 from webapp.web.security import PrincipalDep
 
@@ -82,7 +82,7 @@ def monitor_page(
         raise InputError.at(["query", "t"], "must be a finite number")
     match = store.get_match(session, match_id)
     context = _context(session, match, t, agent or None, state or None)
-    return render(request, "monitor/panel.html" if htmx else "monitor/get.html", **context)
+    return render_part(request, htmx, "monitor/panel.html", "monitor/get.html", **context)
 
 
 @router.get("/matches/{match_id}/console")
@@ -103,7 +103,7 @@ def console_page(
     context["choose_agent"] = principal.is_admin
     if part == "owed":
         return render(request, "console/owed.html", **context)
-    return render(request, "console/panel.html" if htmx else "console/get.html", **context)
+    return render_part(request, htmx, "console/panel.html", "console/get.html", **context)
 
 
 def console_context(session, match, agent: str | None, error: str | None = None, form: dict | None = None):
@@ -150,10 +150,8 @@ async def console_act(request: Request, match_id: MatchId, session: SessionDep, 
     error, status = None, 200
     try:
         console.record(session, principal, match, agent, form)
-    except InputError as exc:
-        error, status = "; ".join(f"{p['loc'][-1]}: {p['msg']}" for p in exc.problems), exc.status_code
-    except Forbidden as exc:
-        error, status = exc.reason, 403
+    except (InputError, Forbidden) as exc:
+        error, status = refusal(exc, with_field=True)
     context = console_context(session, match, agent, error, form if error else None)
     context["choose_agent"] = principal.is_admin
     if htmx:

@@ -24,7 +24,7 @@ from webapp.models import (
     User,
 )
 from webapp.society.spec import load_society
-from webapp.web.deps import HtmxDep, MatchId, SessionDep, render
+from webapp.web.deps import HtmxDep, MatchId, SessionDep, render, render_part
 from webapp.web.forms import form_dict
 from webapp.web.security import AdminDep
 
@@ -110,8 +110,8 @@ def role_drawing(society, roles: RoleTimeline, agents, now: float) -> dict:
 @router.get("/matches/{match_id}/setup")
 def setup_page(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep):
     match = store.get_match(session, match_id)
-    name = "setup/panel.html" if htmx else "setup/get.html"
-    return render(request, name, **setup_context(session, match, is_admin=request.state.principal.is_admin))
+    context = setup_context(session, match, is_admin=request.state.principal.is_admin)
+    return render_part(request, htmx, "setup/panel.html", "setup/get.html", **context)
 
 
 @router.post("/matches/{match_id}/setup/contract")
