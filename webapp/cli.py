@@ -272,29 +272,9 @@ def _import_tracking(args) -> int:
 
 
 def _task_windows(task: str, specs: list[str], args, goal_x: float, length: float, width: float, progress) -> list:
-    """The labelled windows of a task from recordings named on the command line, read with progress."""
-    from webapp.recognition import recordings
-    from webapp.recognition.labels import role_windows, windows
+    from webapp.recognition.results import task_windows
 
-    if task == "role":
-
-        def label(rec):
-            return role_windows(rec.tracks, rec.roles.get)
-    else:
-
-        def label(rec):
-            return windows(rec.tracks, goal_x)
-
-    return recordings.windows_of(
-        specs,
-        label,
-        home_team=args.home_team,
-        length=length,
-        width=width,
-        provider=args.provider,
-        progress=progress,
-        frames=args.frames,
-    )
+    return task_windows(task, specs, goal_x, length, width, progress, args.home_team, args.provider, frames=args.frames)
 
 
 def _train_and_test_windows(
@@ -357,6 +337,29 @@ def _recognition_evaluate(args) -> int:
         print(json.dumps(report, indent=2))
     else:
         print(pages.summary(report))
+    return 0
+
+
+def _recognition_table(args) -> int:
+    from webapp.recognition import results
+
+    goal_x, length, width = _field(args.rule_set)
+    if not Path(args.spl).exists():
+        print(f"{args.spl} is missing: the SPL rows need the shared first half", file=sys.stderr)
+        return 2
+    lines = []
+    for row in results.rows(args.spl, None if args.no_skillcorner else results.SKILLCORNER):
+        print(f"evaluating {row.label} on {row.recording}", file=sys.stderr, flush=True)
+        report = results.evaluate_row(row, goal_x, length, width, lambda what: None)
+        lines.append(results.markdown_row(row, report))
+    if args.no_skillcorner and args.write:
+        kept = results.stated(args.write).get("role (4 classes)")
+        lines += [kept] if kept else []
+    made = results.table(lines)
+    if args.write:
+        results.write(args.write, made)
+        print(f"wrote the table into {args.write}", file=sys.stderr)
+    print(made)
     return 0
 
 
@@ -487,6 +490,14 @@ def build_parser() -> argparse.ArgumentParser:
     )
     evaluate.add_argument("--json", action="store_true", help="print the JSON report instead of the summary")
     evaluate.set_defaults(func=_recognition_evaluate)
+    table = rec_sub.add_parser(
+        "table", help="evaluate every task on the shared recordings and make the README's results table"
+    )
+    table.add_argument("--spl", default="../shared/data/spl-rc2023-bhuman-htwk/first-half.csv")
+    table.add_argument("--no-skillcorner", action="store_true", help="keep the README's SkillCorner row as it is")
+    table.add_argument("--write", type=Path, default=None, help="put the table into this README, between its markers")
+    table.add_argument("--rule-set", default="thesis")
+    table.set_defaults(func=_recognition_table)
     train = rec_sub.add_parser("train", help="train the product's Markov chain on recordings and store it")
     train.add_argument("--task", choices=["recognise", "role"], default="recognise")
     train.add_argument("--train", nargs="+", required=True, help=recording_help)

@@ -56,15 +56,12 @@ def test_the_report_holds_every_split_model_and_goal(made_report):
     assert r["splits"]["5-fold by player"]["models"]["markov_chain"]["classes"][OPP]["precision"] > 0.9
     curve = split["seen_curve"]
     assert [row["share"] for row in curve] == list(ev.TASKS["recognise"].curve)
-    assert {g["what"] for g in r["goals"]} == {
-        "GoToOwnGoal precision",
-        "GoToOppGoal precision",
-        "macro-F1",
-        "undecided share",
-    }
-    for g in r["goals"]:  # each goal's verdict is its value against its target
-        at_most = g["what"] == "undecided share"
-        assert g["met"] is (g["value"] <= g["target"] if at_most else g["value"] >= g["target"]), g
+    goals = [g["what"] for g in r["goals"]]
+    assert goals[:3] == ["GoToOwnGoal precision", "GoToOppGoal precision", "macro-F1"]
+    assert goals[3].startswith("macro-F1 ahead of every peer") and goals[4] == "undecided share"
+    for g in r["goals"]:  # each goal's verdict is its value against its target, by its rule
+        held = {">": g["value"] > g["target"], ">=": g["value"] >= g["target"], "<=": g["value"] <= g["target"]}
+        assert g["met"] is held[g["rule"]], g
     json.dumps(r)  # JSON as it is
 
 
@@ -153,7 +150,7 @@ def test_roles_on_the_real_first_half(tmp_path):
     folds = report["splits"]["5-fold by player"]["models"]
     assert set(folds) == {"markov_chain", "goal_distance", "naive_floor", "gaussian_hmm", "logistic_regression"}
     assert folds["goal_distance"]["classes"]["goalkeeper"]["recall"] > 0.9  # finds most goalkeeper windows
-    assert [g["what"] for g in report["goals"]][:2] == ["goalkeeper detected (recall)", "goalkeeper precision"]
+    assert [g["what"] for g in report["goals"]][:2] == ["goalkeeper recall", "goalkeeper precision"]
 
 
 def test_skillcorner_roles_through_kloppy(tmp_path):
@@ -187,7 +184,7 @@ def test_skillcorner_roles_through_kloppy(tmp_path):
     )
     folds = report["splits"]["3-fold by player"]["models"]
     assert "goal_distance" not in folds and folds["markov_chain"]["macro_f1"] > folds["naive_floor"]["macro_f1"]
-    assert report["goals"][0]["what"].startswith("macro-F1 ahead of every other model")
+    assert report["goals"][0]["what"].startswith("macro-F1 ahead of every peer by 0.02")
 
 
 def test_clear_errors_for_missing_or_useless_recordings(tmp_path):
@@ -216,7 +213,9 @@ def test_the_report_page_in_a_browser(browser, made_report, tmp_path):
     assert charts.count() == 13
     box = charts.first.bounding_box()
     assert box and box["width"] > 300 and box["height"] > 100  # drawn, at a readable size
-    assert page.locator("#goals + table tbody tr").count() == 4
+    assert (
+        page.locator("#goals + table tbody tr").count() == 5
+    )  # precision of each, macro-F1, ahead of peers, undecided
     assert page.locator("table.confusion").count() == 2 * 5
     bars = page.locator("svg.chart rect title")
     assert bars.count() > 20

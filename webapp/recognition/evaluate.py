@@ -380,25 +380,22 @@ def goals(task: str, classes: Sequence[str], models: dict) -> list[dict]:
     out = []
 
     def goal(what: str, value: float, target: float, at_least: bool = True, strictly: bool = False) -> None:
-        met = (value > target if strictly else value >= target) if at_least else value <= target
-        out.append({"what": what, "value": value, "target": target, "met": bool(met)})
+        rule = (">" if strictly else ">=") if at_least else "<="
+        met = {">": value > target, ">=": value >= target, "<=": value <= target}[rule]
+        out.append({"what": what, "value": value, "target": target, "rule": rule, "met": met})
 
+    best_peer = max((m["macro_f1"], name) for name, m in models.items() if name != "markov_chain")
     if task in ("recognise", "anticipate"):
-        floor_p = 0.95 if task == "recognise" else 0.80
+        floor_p = 0.95 if task == "recognise" else 0.85
         for c in classes:
             goal(f"{c} precision", chain["classes"][c]["precision"], floor_p)
-        goal("macro-F1", chain["macro_f1"], 0.93 if task == "recognise" else 0.75)
+        goal("macro-F1", chain["macro_f1"], 0.94 if task == "recognise" else 0.82)
+        goal(f"macro-F1 ahead of every peer (best: {best_peer[1]})", chain["macro_f1"], best_peer[0], strictly=True)
     elif set(classes) == {GOALKEEPER, FIELD_PLAYER}:
         gk = chain["classes"][GOALKEEPER]
-        goal("goalkeeper detected (recall)", gk["recall"], 0.99)
-        goal("goalkeeper precision", gk["precision"], 0.99)
+        goal("goalkeeper recall", gk["recall"], 0.95)
+        goal("goalkeeper precision", gk["precision"], 0.95)
     else:
-        best_peer = max((m["macro_f1"], name) for name, m in models.items() if name != "markov_chain")
-        goal(
-            f"macro-F1 ahead of every other model (the best of them: {best_peer[1]})",
-            chain["macro_f1"],
-            best_peer[0],
-            strictly=True,
-        )
+        goal(f"macro-F1 ahead of every peer by 0.02 (best: {best_peer[1]})", chain["macro_f1"], best_peer[0] + 0.02)
     goal("undecided share", chain["undecided"], 0.10, at_least=False)
     return out
