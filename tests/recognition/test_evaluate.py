@@ -213,9 +213,8 @@ def test_the_report_page_in_a_browser(browser, made_report, tmp_path):
     assert charts.count() == 13
     box = charts.first.bounding_box()
     assert box and box["width"] > 300 and box["height"] > 100  # drawn, at a readable size
-    assert (
-        page.locator("#goals + table tbody tr").count() == 5
-    )  # precision of each, macro-F1, ahead of peers, undecided
+    # the goals: each behaviour's precision, macro-F1, ahead of the peers, the undecided share
+    assert page.locator("#goals + table tbody tr").count() == 5
     assert page.locator("table.confusion").count() == 2 * 5
     bars = page.locator("svg.chart rect title")
     assert bars.count() > 20
