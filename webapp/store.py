@@ -131,6 +131,14 @@ def agent_kinds(session: Session, match_id: int, keys: Sequence[str] = ()) -> di
     return known
 
 
+def rule_set_of(session: Session, match_id: int) -> str:
+    """A match's rule set, read alone (loading the whole row costs more than a batch's checks)."""
+    found = session.exec(select(Match.rule_set).where(Match.id == match_id)).first()
+    if found is None:
+        raise NotFound(f"match {match_id}")
+    return found
+
+
 def check_agents(
     session: Session, match_id: int, keys: Sequence[str], loc: Sequence[str | int], field: str
 ) -> dict[str, str]:
@@ -323,10 +331,10 @@ def add_poses(
     data, longer than an SPL match, pass False)."""
     kinds = check_agents(session, match_id, [p.agent for p in poses], loc, "agent")
     if bounded:
-        society = load_society(get_match(session, match_id).rule_set)
-        for i, pose in enumerate(poses):
-            if pose.t > society.match_time_limit:
-                raise InputError([_beyond_the_match(society, pose.t, (*loc, i, "t"))])
+        society = load_society(rule_set_of(session, match_id))
+        if max(p.t for p in poses) > society.match_time_limit:
+            i = next(i for i, p in enumerate(poses) if p.t > society.match_time_limit)
+            raise InputError([_beyond_the_match(society, poses[i].t, (*loc, i, "t"))])
     seen: dict[tuple[str, float], int] = {}
     for i, pose in enumerate(poses):
         if kinds[pose.agent] != "robot":

@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 from datetime import UTC, datetime
 
 from pwdlib import PasswordHash
-from sqlmodel import Session, select
+from sqlmodel import Session, col, select
 
 from webapp.errors import InputError
 from webapp.models import AgentLink, ApiToken, AppSecret, User, UserSession, utcnow
@@ -158,11 +158,18 @@ class Principal:
 
 
 def principal_from_token(session: Session, token: str) -> Principal | None:
-    row = session.exec(select(ApiToken).where(ApiToken.token_hash == digest(token))).first()
-    if row is None or row.revoked_at is not None:
+    # one query for the token and its user: a machine sends a batch every few milliseconds
+    found = session.exec(
+        select(ApiToken, User)
+        .join(User, col(User.id) == col(ApiToken.user_id), isouter=True)
+        .where(ApiToken.token_hash == digest(token))
+    ).first()
+    if found is None or found[0].revoked_at is not None:
         return None
-    user = session.get(User, row.user_id) if row.user_id else None
-    return Principal(user=user, token=row, via="token", links=_links(session, user))
+    row, user = found
+    # a token bound to an agent acts as that agent only: the user's links do not apply
+    links = {} if row.agent is not None else _links(session, user)
+    return Principal(user=user, token=row, via="token", links=links)
 
 
 def principal_from_session(
