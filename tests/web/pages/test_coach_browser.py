@@ -65,3 +65,37 @@ def test_the_coach_sees_recognised_players_and_sends_the_suggestion(live_server,
     page.locator("#suggestion button").click()
     page.wait_for_selector(f"#my-messages >> text={suggested}", timeout=10_000)
     context.close()
+
+
+def test_what_the_operator_and_the_coach_type_survives_the_live_refresh(live_server, browser, app, match):
+    mid = match["id"]
+    httpx.post(
+        headers=live_server.headers,
+        url=f"{live_server.url}/api/matches/{mid}/formation",
+        json={"formation": "offensive"},
+    )
+    with Session(app.state.engine) as s:
+        accounts.add_user(s, "operator", "operator-password")
+        accounts.link_agent(s, "operator", mid, "h4")
+        accounts.add_user(s, "coach", "coach-password")
+        accounts.link_agent(s, "coach", mid, "b6")
+        coach_token = accounts.create_token(s, "coach", match_id=mid, agent="b6")
+    r = httpx.post(
+        f"{live_server.url}/api/matches/{mid}/coach-messages",
+        headers={"Authorization": f"Bearer {coach_token}"},
+        json={"team": "home", "text": "go 4 now", "t": 40},
+    )
+    queue = browser.new_context(viewport={"width": 1280, "height": 900}).new_page()
+    login(queue, live_server.url, "operator", "operator-password")
+    queue.goto(f"{live_server.url}/matches/{mid}/coach-queue")
+    reason = queue.locator(f"#message-{r.json()['id']} input[name=reason]")
+    reason.fill("it names a number")
+    coach = browser.new_context(viewport={"width": 1280, "height": 900}).new_page()
+    login(coach, live_server.url, "coach", "coach-password")
+    coach.goto(f"{live_server.url}/matches/{mid}/coach")
+    coach.fill("#coach input[name=text]", "keep the ball")
+    queue.wait_for_timeout(4500)  # two refreshes of each page, every 2 s
+    assert reason.input_value() == "it names a number"
+    assert coach.locator("#coach input[name=text]").input_value() == "keep the ball"
+    queue.locator(f"#message-{r.json()['id']} button[value=drop]").click()
+    queue.wait_for_selector("#decided >> text=it names a number", timeout=10_000)
