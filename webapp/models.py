@@ -198,6 +198,7 @@ class Event(SQLModel, EventFields, table=True):
     __table_args__ = (
         UniqueConstraint("match_id", "seq"),
         ForeignKeyConstraint(["match_id", "actor"], ["agent.match_id", "agent.key"]),
+        Index("ix_event_match_act", "match_id", "act"),  # the role timeline reads a match's switches per batch
     )
     id: int = Field(default=None, primary_key=True)  # None only until the row is flushed
     match_id: int = Field(foreign_key="match.id")
