@@ -137,9 +137,26 @@ def _decide(session: Session, match: Match, message: CoachMessage, t: float | No
     return at
 
 
-def _authorize(session: Session, principal: Principal | None, match: Match, operator: str, events) -> None:
+def _record_decision(
+    session: Session,
+    principal: Principal | None,
+    match: Match,
+    message: CoachMessage,
+    operator: str,
+    at: float,
+    then: list[tuple[str, dict]],
+) -> None:
+    """The GC-op's decision on our team's message as events: the check (Table B.8), then `then`'s acts; the
+    principal (by default the field network, acting as the GC-op) must have the right to each."""
+    if message.team is not TeamSide.home:
+        return  # the opponent's channel is outside our society: no act of ours
+    check = ("check-coach-message", {"message": ref(message), "verdict": message.passed})
+    events = [
+        EventCreate(t=at, actor=operator, act=act, args=args, source="coach-queue") for act, args in [check, *then]
+    ]
     acting = principal or policy.field_network(match.id, operator)
     policy.authorize_acts(session, acting, match, [(e.actor, e.act, e.t) for e in events], loc=("body",))
+    store.append_events(session, match.id, events, loc=("body",))
 
 
 def forward(
@@ -167,26 +184,15 @@ def forward(
     if override and not message.passed and not reason.strip():
         raise InputError.at(["body", "reason"], "an override needs a reason", "missing")
     name = ref(message)
-    events = [
-        EventCreate(
-            t=at,
-            actor=operator,
-            act="check-coach-message",
-            args={"message": name, "verdict": message.passed},
-            source="coach-queue",
-        ),
-        EventCreate(
-            t=at,
-            actor=operator,
-            act="inform",
-            args={"receiver": "Players", "content": f"'{name}'"},
-            source="coach-queue",
-        ),
-        EventCreate(t=at, actor=operator, act="display", args={"message": name}, source="coach-queue"),
-    ]
-    if message.team is TeamSide.home:
-        _authorize(session, principal, match, operator, events)
-        store.append_events(session, match.id, events, loc=("body",))
+    _record_decision(
+        session,
+        principal,
+        match,
+        message,
+        operator,
+        at,
+        [("inform", {"receiver": "Players", "content": f"'{name}'"}), ("display", {"message": name})],
+    )
     message.status, message.decided_at, message.decided_by = CoachMessageStatus.forwarded, at, by or operator
     message.decided_wall_at = utcnow()
     message.override, message.reason = bool(override and not message.passed), reason.strip()
@@ -209,26 +215,15 @@ def drop(
     principal: Principal | None = None,
 ) -> CoachMessage:
     at = _decide(session, match, message, t, operator)
-    name = ref(message)
-    events = [
-        EventCreate(
-            t=at,
-            actor=operator,
-            act="check-coach-message",
-            args={"message": name, "verdict": message.passed},
-            source="coach-queue",
-        ),
-        EventCreate(
-            t=at,
-            actor=operator,
-            act="drop",
-            args={"message": name, "reason": reason.strip()[:200]},
-            source="coach-queue",
-        ),
-    ]
-    if message.team is TeamSide.home:
-        _authorize(session, principal, match, operator, events)
-        store.append_events(session, match.id, events, loc=("body",))
+    _record_decision(
+        session,
+        principal,
+        match,
+        message,
+        operator,
+        at,
+        [("drop", {"message": ref(message), "reason": reason.strip()[:200]})],
+    )
     message.status, message.decided_at, message.decided_by, message.reason = (
         CoachMessageStatus.dropped,
         at,
