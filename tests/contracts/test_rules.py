@@ -2,26 +2,13 @@
 
 from types import SimpleNamespace
 
-from webapp import agents as agent_keys
 from webapp.contracts import rules
 from webapp.contracts.timeline import RoleTimeline
+from webapp.monitor.synthetic import AGENTS, CONTRACTS
 from webapp.society.spec import load_society
 
 SOCIETY = load_society()
-OFFENSIVE = {
-    "b1": "goalkeeper",
-    "b2": "defender",
-    "b3": "attacker",
-    "b4": "attacker",
-    "b5": "attacker",
-    "b6": "coach",
-    "h1": "h-ref",
-    "h2": "a-ref",
-    "h3": "a-ref",
-    "h4": "GC-op",
-    "h5": "h-tm",
-}
-AGENTS = {k: agent_keys.kind(k) for k in OFFENSIVE}
+OFFENSIVE = CONTRACTS
 
 
 def ev(t, seq, act, args):

@@ -2,23 +2,11 @@
 BEFORE 10 s)), and the semantics of HOUSE.md's "Monitor semantics"."""
 
 from webapp.monitor.fold import EventView, Monitor, fold
+from webapp.monitor.synthetic import AGENTS, CONTRACTS
 from webapp.society.spec import load_society
 
 SOCIETY = load_society()
-OFFENSIVE = {
-    "b1": "goalkeeper",
-    "b2": "defender",
-    "b3": "attacker",
-    "b4": "attacker",
-    "b5": "attacker",
-    "b6": "coach",
-    "h1": "h-ref",
-    "h2": "a-ref",
-    "h3": "a-ref",
-    "h4": "GC-op",
-    "h5": "h-tm",
-}
-AGENTS = {k: ("human" if k.startswith("h") else "robot") for k in OFFENSIVE}
+OFFENSIVE = CONTRACTS
 
 
 class Match:

@@ -6,24 +6,12 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from webapp.monitor.fold import EventView, Monitor
+from webapp.monitor.synthetic import AGENTS, CONTRACTS
 from webapp.society.spec import load_society
 from webapp.society.vocabulary import allowed_values
 
 SOCIETY = load_society()
-CONTRACTS = {
-    "b1": "goalkeeper",
-    "b2": "defender",
-    "b3": "attacker",
-    "b4": "attacker",
-    "b5": "attacker",
-    "b6": "coach",
-    "h1": "h-ref",
-    "h2": "a-ref",
-    "h3": "a-ref",
-    "h4": "GC-op",
-    "h5": "h-tm",
-}
-AGENTS = {k: ("human" if k.startswith("h") else "robot") for k in CONTRACTS}
+
 ROBOTS = ["b2", "b3", "b5"]
 MESSAGES = ["push up", "tip 1", "keep 2"]
 FORMULAS = [

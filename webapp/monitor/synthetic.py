@@ -12,20 +12,10 @@ from collections.abc import Iterator
 
 from webapp import agents as agent_keys
 from webapp.monitor.fold import EventView
+from webapp.society.spec import load_society
 
-CONTRACTS = {
-    "b1": "goalkeeper",
-    "b2": "defender",
-    "b3": "attacker",
-    "b4": "attacker",
-    "b5": "attacker",
-    "b6": "coach",
-    "h1": "h-ref",
-    "h2": "a-ref",
-    "h3": "a-ref",
-    "h4": "GC-op",
-    "h5": "h-tm",
-}
+# The offensive formation of the spec (3.3.4): the synthetic match's initial contracts.
+CONTRACTS = dict(next(f for f in load_society("thesis").formations if f["id"] == "offensive")["contracts"])
 AGENTS = {k: agent_keys.kind(k) for k in CONTRACTS}
 SRP = "standardRemovalPenalty"
 
