@@ -310,6 +310,7 @@ def _recognition_evaluate(args) -> int:
 
     from webapp.recognition import evaluate as ev
     from webapp.recognition import report as pages
+    from webapp.recognition import results
 
     goal_x, length, width = _field(args.rule_set)
     found = _train_and_test_windows(args, goal_x, length, width, sys.stderr)
@@ -325,6 +326,7 @@ def _recognition_evaluate(args) -> int:
         test=test,
         folds=args.folds,
         progress=lambda what: print(f"evaluating: {what}", file=sys.stderr, flush=True),
+        by_time=test is None and results.one_half(args.train),
     )
     report["recordings"] = {"train": args.train, "test": args.test or []}
     if args.report:
@@ -371,10 +373,11 @@ def _recognition_train(args) -> int:
     if windows is None:
         return 2
     found, _ = windows
-    model = online.train(args.task, found, goal_x, length, width)
+    trained = online.train(args.task, found, goal_x, length, width)
     with _session() as session:
-        row = online.store_model(session, args.name or args.task, args.task, model, found, list(args.train))
+        row = online.store_model(session, args.name or args.task, args.task, trained, found, list(args.train))
     print(f"model {row.id} ({row.name}, {row.task}) trained on {len(found)} windows: {row.training['labels']}")
+    print(f"it is the {trained.chosen['why']}")
     return 0
 
 

@@ -271,16 +271,18 @@ def _load_scripted(session: Session) -> tuple[Match, bool]:
 
 def train_demo_model(session: Session) -> None:
     """The demo's recognition models (behaviours and roles), trained on the real first half's robots (labels
-    derived as for any real data), so what the scripted demo shows is out of sample."""
-    from webapp.ingest import spl_status
-    from webapp.recognition import online, team
-    from webapp.recognition.labels import role_windows, tracks_from_poses, windows
+    derived as for any real data, the half read as the evaluation reads it), so what the scripted demo shows is
+    out of sample."""
+    import io
+
+    from webapp.recognition import online, results
 
     society = load_society("spl-2023")
     length, width = society.parameters["fieldLength"].value, society.parameters["fieldWidth"].value
-    tracks = tracks_from_poses(spl_status.poses(spl_status.read(REAL_DATA), REAL_HOME_TEAM))
-    team.attach(tracks)
-    for task, found in (("recognise", windows(tracks, length / 2)), ("role", role_windows(tracks))):
+    for task in ("recognise", "role"):
+        found = results.task_windows(
+            task, [str(REAL_DATA)], length / 2, length, width, progress=io.StringIO(), home_team=REAL_HOME_TEAM
+        )
         if len({w.label for w in found}) == 2:
             online.store_model(
                 session,

@@ -20,15 +20,16 @@ needs_data = pytest.mark.skipif(not CSV.exists(), reason=f"the match data is abs
 EXE = str(Path(sys.executable).with_name("touchline"))
 
 
-def made_windows(n_robots=10, per_robot=6):
-    """Windows of robots walking one way or the other, with noise, and 5 s of walking the same way before."""
+def made_windows(n_robots=10, per_robot=6, every_s=0.0):
+    """Windows of robots walking one way or the other, with noise, and 5 s of walking the same way before; a
+    robot's k-th window starts k * `every_s` later."""
     rng = np.random.default_rng(1)
     out = []
     for r in range(n_robots):
         for k in range(per_robot):
             sign = 1 if (r + k) % 3 else -1
-            t = np.arange(0, 15.01, 0.5)
-            x = -sign * 2500 + sign * 300 * t + rng.normal(0, 40, len(t))
+            t = np.arange(0, 15.01, 0.5) + k * every_s
+            x = -sign * 2500 + sign * 300 * (t - k * every_s) + rng.normal(0, 40, len(t))
             track = resample(
                 f"m:b{r + 2}", t, x, np.full(len(t), 300.0 * (k % 3)), np.full(len(t), 0 if sign > 0 else np.pi)
             )[0]
@@ -47,11 +48,24 @@ def test_the_report_holds_every_split_model_and_goal(made_report):
     assert r["classes"] == [OWN, OPP] and r["headline"] == "5-fold by player" and r["thesis"] == ev.THESIS
     split = r["splits"]["80/20 by player"]
     assert set(split["test_players"]).isdisjoint(split["train_players"])
-    for name in ("markov_chain", "markov_chain_thesis", "naive_floor", "gaussian_hmm", "logistic_regression"):
+    for name in (
+        "touchline",
+        "markov_chain",
+        "markov_chain_thesis",
+        "naive_floor",
+        "gaussian_hmm",
+        "logistic_regression",
+    ):
         m = r["splits"]["5-fold by player"]["models"][name]
         assert m["n"] == r["windows"]  # every window tested exactly once over the folds
         assert sum(map(sum, m["confusion"]["counts"])) == m["n"]
     assert len(r["splits"]["5-fold by player"]["per_fold_macro_f1"]["markov_chain"]) == 5
+    # each fold chose the product's model on its own training windows, and says on what figures
+    chosen = r["splits"]["5-fold by player"]["chosen"]
+    assert len(chosen) == 5 and all(c["chosen"] in ev.CANDIDATES and "log loss" in c["why"] for c in chosen)
+    for c in chosen:  # the features are chosen only for a clear gain; here the chain is all but perfect
+        assert c["log_loss"]["markov_chain"] < 0.1
+        assert (c["chosen"] == "chain_with_features") is (c["gain"] >= ev.CLEAR_GAIN)
     # clean, separable walks: the chain is right on nearly all of them
     assert r["splits"]["5-fold by player"]["models"]["markov_chain"]["classes"][OPP]["precision"] > 0.9
     curve = split["seen_curve"]
@@ -103,9 +117,10 @@ def test_anticipate_sees_only_the_time_before(made_report):
 def test_the_page_and_the_summary(made_report):
     html = pages.render(made_report)
     assert html.count("<svg") == 7 + 6  # the k-fold split has no seen curve
-    assert "Goals (on 5-fold by player)" in html and "undecided" in html
+    assert '<h2 id="goals">Goals</h2>' in html and "undecided" in html
+    assert html.count('class="meta chosen"') == 1 + 5  # which model each split's product is, and why
     text = pages.summary(made_report)
-    assert "macro-F1" in text and "goals (on 5-fold by player):" in text
+    assert "macro-F1" in text and "goals:" in text and "(5-fold by player)" in text
 
 
 @needs_data
@@ -148,9 +163,25 @@ def test_roles_on_the_real_first_half(tmp_path):
         report["classes"] == ["goalkeeper", "field-player"] and report["players"] == 12
     )  # the parked substitutes left out
     folds = report["splits"]["5-fold by player"]["models"]
-    assert set(folds) == {"markov_chain", "goal_distance", "naive_floor", "gaussian_hmm", "logistic_regression"}
+    assert set(folds) == {
+        "touchline",
+        "markov_chain",
+        "goal_distance",
+        "naive_floor",
+        "gaussian_hmm",
+        "logistic_regression",
+    }
     assert folds["goal_distance"]["classes"]["goalkeeper"]["recall"] > 0.9  # finds most goalkeeper windows
     assert [g["what"] for g in report["goals"]][:2] == ["goalkeeper recall", "goalkeeper precision"]
+    # a goalkeeper is the one who stays behind its team: the chain with window features sees it, and each fold's
+    # training windows choose it; its goalkeeper precision is far above the chain's
+    assert all(c["chosen"] == "chain_with_features" for c in report["splits"]["5-fold by player"]["chosen"])
+    gk = {name: folds[name]["classes"]["goalkeeper"]["precision"] for name in ("touchline", "markov_chain")}
+    assert gk["touchline"] > gk["markov_chain"] + 0.2, gk
+    # one half: also split by time, the test windows all after the training ones
+    by_time = report["splits"][ev.TIME_SPLIT]
+    assert by_time["models"]["touchline"]["n"] > 100
+    assert {g["split"] for g in report["goals"]} == {"5-fold by player", ev.TIME_SPLIT}
 
 
 def test_skillcorner_roles_through_kloppy(tmp_path):
@@ -215,7 +246,33 @@ def test_the_report_page_in_a_browser(browser, made_report, tmp_path):
     assert box and box["width"] > 300 and box["height"] > 100  # drawn, at a readable size
     # the goals: each behaviour's precision, macro-F1, ahead of the peers, the undecided share
     assert page.locator("#goals + table tbody tr").count() == 5
-    assert page.locator("table.confusion").count() == 2 * 5
+    assert page.locator("table.confusion").count() == 2 * 6  # per split: the product and five others
     bars = page.locator("svg.chart rect title")
     assert bars.count() > 20
     page.close()
+
+
+def test_the_split_by_time_keeps_training_before_testing():
+    windows = made_windows(every_s=20.0)
+    train, test = ev.time_split(windows, 0.6)
+    assert train and test
+    last_trained = max(w.track.t[-1] for w in train)
+    assert all(w.before.t[0] >= last_trained for w in test)  # nothing a test window reads was trained on
+    spans = [(w.before.t[0], w.track.t[-1]) for w in windows]
+    cut = min(a for a, _ in spans) + 0.6 * (max(b for _, b in spans) - min(a for a, _ in spans))
+    across = [w for w, (a, b) in zip(windows, spans, strict=True) if a < cut < b]
+    assert len(train) + len(test) + len(across) == len(windows)
+
+
+def test_inner_splits_keep_a_player_of_each_class_to_learn_from():
+    windows = made_windows(every_s=20.0)
+    how, splits = ev.inner_splits(windows)
+    assert how == "3 folds by player" and len(splits) == 3
+    for tr, te in splits:
+        assert {w.agent for w in tr}.isdisjoint({w.agent for w in te})
+        assert {w.label for w in tr} == {OWN, OPP}
+    # one player of a class: split by time instead
+    one = next(w.agent for w in windows if w.label == OWN)
+    lone = [w for w in windows if w.label == OPP and w.agent != one] + [w for w in windows if w.agent == one]
+    how, splits = ev.inner_splits(lone)
+    assert how.startswith("a split by time") and len(splits) == 1

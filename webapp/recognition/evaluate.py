@@ -1,7 +1,13 @@
 """Evaluation of the recognition tasks: splits by player (never by window: overlapping windows would leak), the
 product's Markov chain beside the thesis's chain, the peers and the naive floor, all trained on the same split in
 the same run; metrics, the margin distribution, the share of "undecided" answers, precision against how much of
-the window was seen, and the goals of the issue checked against the pooled k-fold result.
+the window was seen, and the goals of the issue checked against the pooled k-fold result. For one half of a match,
+also a split by time: train on its first 60 %, test on the rest.
+
+The product's model ("touchline") is chosen per task and per split on the training windows only (`choose`): the
+Touchline chain, or the chain with window features (webapp.recognition.stacked) where it lowers the log loss on
+inner splits of the training windows by at least 5 %. The Touchline chain and the thesis's chain stay in every
+report beside it.
 
 Tasks:
 - recognise: the first 3 s of a 10-s GoToOppGoal / GoToOwnGoal window (the plan is named before it is done);
@@ -18,9 +24,11 @@ from typing import Any
 
 import numpy as np
 
+from webapp.recognition.features import kind_of
 from webapp.recognition.labels import FIELD_PLAYER, GOALKEEPER, OPP, OWN, Window
 from webapp.recognition.model import UNDECIDED, Grid, MarkovChainClassifier
-from webapp.recognition.tracks import Track, states
+from webapp.recognition.stacked import ChainWithFeatures
+from webapp.recognition.tracks import STEP, Track, states
 
 SEEN_S = 3.0  # recognise: the classifier sees the window's first 3 s
 # The chain's margin is set so that this share of its training windows is undecided: abstaining buys precision
@@ -102,6 +110,23 @@ def robot_folds(windows: Sequence[Window], k: int = 5, seed: int = 0) -> list[tu
     return [([w for w in windows if w.agent not in g], [w for w in windows if w.agent in g]) for g in groups if g]
 
 
+def _extent(w: Window) -> tuple[float, float]:
+    """The match time a window's model reads: from the part before it (anticipate) to its end."""
+    first = w.before.t[0] if w.before is not None else w.track.t[0]
+    return float(first), float(w.track.t[-1])
+
+
+def time_split(windows: Sequence[Window], train_share: float = 0.6) -> tuple[list[Window], list[Window]]:
+    """Train on the windows wholly in the first `train_share` of the time the windows span, test on those wholly
+    after it; a window across the cut is in neither (its samples would be on both sides)."""
+    spans = [_extent(w) for w in windows]
+    start, end = min(a for a, _ in spans), max(b for _, b in spans)
+    cut = start + train_share * (end - start)
+    train = [w for w, (_, b) in zip(windows, spans, strict=True) if b <= cut]
+    test = [w for w, (a, _) in zip(windows, spans, strict=True) if a >= cut]
+    return train, test
+
+
 # --- models -----------------------------------------------------------------------------------------
 
 
@@ -120,6 +145,115 @@ def calibrate_margin(model: MarkovChainClassifier, tracks: Sequence[Track], shar
     margins = [m for m in (model.classify(t)[1] for t in tracks) if np.isfinite(m)]
     model.margin = float(np.quantile(margins, share)) if margins and share > 0 else 0.0
     return model.margin
+
+
+# --- the product's model ------------------------------------------------------------------------------
+
+Model = MarkovChainClassifier | ChainWithFeatures
+CANDIDATES = ("markov_chain", "chain_with_features")
+INNER_FOLDS = 3
+CLEAR_GAIN = 0.05  # the share of the chain's held-out log loss the chain with window features must save
+TIME_SPLIT = "first 60 % / last 40 % of the half"
+DESCRIBED = {
+    "markov_chain": "Touchline chain",
+    "chain_with_features": "chain with window features",
+}
+
+
+def fit_model(
+    name: str,
+    task: str,
+    examples: list[tuple[Track, str]],
+    goal_x: float,
+    length: float,
+    width: float,
+    min_belief: float | None = None,
+) -> Model:
+    """A candidate trained on the examples, its undecided rule set on them (thesis 5.6: abstain on a close call);
+    the chain with window features takes `min_belief` where it was set on held-out windows (`choose`)."""
+    tracks = [t for t, _ in examples]
+    share = UNDECIDED_SHARE[task]
+    model: Model
+    if name == "markov_chain":
+        chain = chain_for(task, goal_x, length, width).fit(examples)
+        calibrate_margin(chain, tracks, share)
+        chain.fit_temperature(examples)
+        model = chain
+    elif name == "chain_with_features":
+        model = ChainWithFeatures(chain_for(task, goal_x, length, width), kind_of(task)).fit(examples)
+    else:
+        raise ValueError(f"model: unknown candidate {name!r} (known: {', '.join(CANDIDATES)})")
+    model.calibrate_belief(tracks, share, round(SEEN_S / STEP) if task != "role" else None)
+    if isinstance(model, ChainWithFeatures) and min_belief is not None:
+        model.min_belief = min_belief
+    return model
+
+
+def answer(model: Model, view: Track) -> tuple[str, float]:
+    """A model's answer to a window and its belief in it (for undecided: in the likeliest answer)."""
+    said, _ = model.classify(view)
+    belief = model.beliefs(view, len(view))
+    return said, belief.get(said, max(belief.values()))
+
+
+def inner_splits(train: Sequence[Window]) -> tuple[str, list[tuple[list[Window], list[Window]]]]:
+    """How the training windows are split to choose a model: k folds by player, k at most INNER_FOLDS and at most
+    the fewest players of a class (each class keeps a player to learn from in every fold); by time when a class
+    has one player only (the first 60 % of their time against the rest)."""
+    players: dict[str, set[str]] = {}
+    for w in train:
+        players.setdefault(w.label, set()).add(w.agent)
+    k = min(INNER_FOLDS, *(len(p) for p in players.values()))
+    if k >= 2:
+        return f"{k} folds by player", robot_folds(train, k, seed=1)
+    first, rest = time_split(train)
+    return "a split by time (a class has one player)", [(first, rest)] if first and rest else []
+
+
+def choose(task: Task, train: Sequence[Window], goal_x: float, length: float, width: float) -> tuple[str, dict]:
+    """Which candidate the product is, chosen on `inner_splits` of the training windows, and the figures it was
+    chosen on. The score is the mean log loss of the true answer under each candidate's beliefs on the held-out
+    windows (a proper score of the whole belief, steadier on few windows than a count of right answers). The chain
+    stays unless the chain with window features lowers it by at least CLEAR_GAIN: a close call keeps the simpler
+    model, the thesis's."""
+    how, splits = inner_splits(train)
+    classes = _classes(train)
+    truth: list[str] = []
+    said: dict[str, list[str]] = {n: [] for n in CANDIDATES}
+    loss: dict[str, list[float]] = {n: [] for n in CANDIDATES}
+    tops: dict[str, list[float]] = {n: [] for n in CANDIDATES}
+    for tr, te in splits:
+        examples = [(task.view(w), w.label) for w in tr]
+        views = [task.view(w) for w in te]
+        truth += [w.label for w in te]
+        for name in CANDIDATES:
+            model = fit_model(name, task.name, examples, goal_x, length, width)
+            said[name] += [model.classify(v)[0] for v in views]
+            beliefs = [model.beliefs(v, len(v)) for v in views]
+            loss[name] += [-float(np.log(max(b.get(w.label, 0.0), 1e-6))) for b, w in zip(beliefs, te, strict=True)]
+            tops[name] += [max(b.values()) for b in beliefs]
+    if not truth:
+        return "markov_chain", {"chosen": "markov_chain", "why": "Touchline chain: too few windows to compare"}
+    scores = {n: round(metrics(truth, said[n], classes)["macro_f1"], 4) for n in CANDIDATES}
+    losses = {n: round(float(np.mean(loss[n])), 4) for n in CANDIDATES}
+    gain = 1 - losses["chain_with_features"] / losses["markov_chain"] if losses["markov_chain"] > 0 else 0.0
+    chosen = "chain_with_features" if gain >= CLEAR_GAIN else "markov_chain"
+    order = sorted(CANDIDATES, key=lambda n: n != chosen)
+    return chosen, {
+        "chosen": chosen,
+        "split": how,
+        # the belief below which the undecided share of the held-out windows fall: the regression's beliefs on
+        # its own training windows are surer than on windows it has not seen
+        "min_belief": max(0.5, float(np.quantile(tops[chosen], UNDECIDED_SHARE[task.name]))),
+        "log_loss": losses,
+        "gain": round(gain, 4),
+        "macro_f1": scores,
+        "why": f"{DESCRIBED[chosen]}: log loss "
+        + " against ".join(f"{losses[n]:.3f} ({DESCRIBED[n]})" for n in order)
+        + f": {100 * gain:+.0f} % with the features, {100 * CLEAR_GAIN:.0f} % needed; macro-F1 "
+        + " against ".join(f"{scores[n]:.3f}" for n in order)
+        + f"; over {how} of the {len(train)} training windows",
+    }
 
 
 def naive(goal_x: float) -> Callable[[Track], str]:
@@ -171,9 +305,10 @@ def _peers(task: str, goal_x: float):
 @dataclass
 class SplitAnswers:
     answers: dict[str, list[str]]  # per model, its answer to each test window
-    margins: list[float]  # the product chain's margin on each test window
-    undecided_below: float  # the margin below which it answers undecided
-    confidence: list[float]  # its belief in each answer it gave (for undecided: in the likeliest answer)
+    margins: list[float]  # the Touchline chain's margin on each test window
+    undecided_below: float  # the margin below which the chain answers undecided
+    confidence: list[float]  # the product's belief in each answer it gave (for undecided: in the likeliest answer)
+    chosen: dict | None = None  # which model the product is on this split, and why (choose)
 
 
 def predict_split(
@@ -186,17 +321,21 @@ def predict_split(
     share: float | None = None,
     peers: bool = True,
 ) -> SplitAnswers:
-    """Every model trained on `train`, and its answers on `test`."""
+    """Every model trained on `train`, and its answers on `test`; without peers, the chain and the floor only."""
     examples = [(task.view(w, share), w.label) for w in train]
     views = [task.view(w, share) for w in test]
     out: dict[str, list[str]] = {}
-    chain = chain_for(task.name, goal_x, length, width).fit(examples)
-    calibrate_margin(chain, [t for t, _ in examples], UNDECIDED_SHARE[task.name])
-    chain.fit_temperature(examples)
+    chain = fit_model("markov_chain", task.name, examples, goal_x, length, width)
     answers = [chain.classify(v) for v in views]
     out["markov_chain"] = [a for a, _ in answers]
-    beliefs = [chain.beliefs(v, window=len(v)) for v in views]
-    confidence = [b.get(a, max(b.values())) for b, (a, _) in zip(beliefs, answers, strict=False)]
+    chosen = None
+    product: Model = chain
+    if peers:
+        name, chosen = choose(task, train, goal_x, length, width)
+        if name != "markov_chain":
+            product = fit_model(name, task.name, examples, goal_x, length, width, chosen.get("min_belief"))
+    said = [answer(product, v) for v in views]
+    out["touchline"] = [a for a, _ in said]
     if task.name != "role":
         thesis = chain_for(task.name, goal_x, length, width, THESIS_CHAIN).fit(examples)
         out["markov_chain_thesis"] = [thesis.classify(v)[0] for v in views]
@@ -209,7 +348,8 @@ def predict_split(
     for name, make in _peers(task.name, goal_x) if peers else []:
         peer = make().fit(examples)
         out[name] = [peer.predict(v) for v in views]
-    return SplitAnswers(out, [m for _, m in answers if np.isfinite(m)], chain.margin, confidence)
+    margins = [m for _, m in answers if np.isfinite(m)]
+    return SplitAnswers(out, margins, chain.margin, [c for _, c in said], chosen)
 
 
 # --- metrics ----------------------------------------------------------------------------------------
@@ -285,8 +425,10 @@ def run(
     folds: int = 5,
     curve: bool = True,
     progress: Callable[[str], None] = lambda _: None,
+    by_time: bool = False,
 ) -> dict:
-    """The whole evaluation of one task as one JSON-able report."""
+    """The whole evaluation of one task as one JSON-able report; `by_time` adds the split by time (the windows
+    are of one half)."""
     task = TASKS[task_name]
     windows = task.usable(windows)
     test = None if test is None else task.usable(test)
@@ -318,6 +460,7 @@ def run(
         margins: list[float] = []
         thresholds: list[float] = []
         confidence: list[float] = []
+        chosen: list[dict | None] = []
         for i, (tr, te) in enumerate(robot_folds(windows, folds)):
             progress(f"fold {i + 1}/{folds}")
             found = predict_split(task, tr, te, goal_x, length, width)
@@ -325,19 +468,29 @@ def run(
             margins += found.margins
             thresholds.append(found.undecided_below)
             confidence += found.confidence
+            chosen.append(found.chosen)
             for name, p in found.answers.items():
                 pooled.setdefault(name, []).extend(p)
                 per_fold.setdefault(name, []).append(metrics([w.label for w in te], p, classes)["macro_f1"])
         report["splits"][headline] = {
             "models": _all_metrics(truth, pooled, classes),
             "margins": margins,
-            "calibration": calibration(truth, pooled["markov_chain"], confidence),
+            "calibration": calibration(truth, pooled["touchline"], confidence),
             "undecided_below": float(np.median(thresholds)),
             "per_fold_macro_f1": per_fold,
             "folds": folds,
+            "chosen": chosen,
         }
+    if by_time:
+        progress(TIME_SPLIT)
+        report["splits"][TIME_SPLIT] = _split(task, *time_split(windows), classes, goal_x, length, width, False)
     report["headline"] = headline
-    report["goals"] = goals(task_name, classes, report["splits"][headline]["models"])
+    report["goals"] = [
+        {**g, "split": name}
+        for name in (headline, TIME_SPLIT)
+        if name in report["splits"]
+        for g in goals(task_name, classes, report["splits"][name]["models"])
+    ]
     return report
 
 
@@ -348,7 +501,8 @@ def _split(task: Task, train, test, classes, goal_x, length, width, curve: bool)
         "models": _all_metrics(truth, found.answers, classes),
         "margins": found.margins,
         "undecided_below": found.undecided_below,
-        "calibration": calibration(truth, found.answers["markov_chain"], found.confidence),
+        "calibration": calibration(truth, found.answers["touchline"], found.confidence),
+        "chosen": found.chosen,
         "train_players": sorted({w.agent for w in train}),
         "test_players": sorted({w.agent for w in test}),
     }
@@ -375,8 +529,10 @@ def _classes(windows: Sequence[Window]) -> list[str]:
 
 
 def goals(task: str, classes: Sequence[str], models: dict) -> list[dict]:
-    """The issue's goals for the task, each with the value reached and whether it is met."""
-    chain = models["markov_chain"]
+    """The issue's goals for the task, each with the value reached and whether it is met. The peers are every
+    model but the product and the Touchline chain (one of the product's candidates: when chosen, its answers are the
+    product's)."""
+    chain = models["touchline"]
     out = []
 
     def goal(what: str, value: float, target: float, at_least: bool = True, strictly: bool = False) -> None:
@@ -384,7 +540,7 @@ def goals(task: str, classes: Sequence[str], models: dict) -> list[dict]:
         met = {">": value > target, ">=": value >= target, "<=": value <= target}[rule]
         out.append({"what": what, "value": value, "target": target, "rule": rule, "met": met})
 
-    best_peer = max((m["macro_f1"], name) for name, m in models.items() if name != "markov_chain")
+    best_peer = max((m["macro_f1"], name) for name, m in models.items() if name not in ("touchline", "markov_chain"))
     if task in ("recognise", "anticipate"):
         floor_p = 0.95 if task == "recognise" else 0.85
         for c in classes:

@@ -13,6 +13,7 @@ import copy
 import threading
 from collections import Counter, OrderedDict
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 from sqlalchemy import func
 from sqlmodel import Session, col, select
@@ -21,35 +22,58 @@ from webapp.contracts import store as contracts
 from webapp.db import database_key
 from webapp.errors import InputError
 from webapp.models import Match, Pose, RecognitionModel
-from webapp.recognition import team
-from webapp.recognition.evaluate import SEEN_S, TASKS, UNDECIDED_SHARE, calibrate_margin, chain_for
+from webapp.recognition import model as chain_model
+from webapp.recognition import stacked, team
+from webapp.recognition.evaluate import DESCRIBED, SEEN_S, TASKS, Model, choose, fit_model
 from webapp.recognition.labels import ROLE_WINDOW_S, Window, tracks_from_poses
-from webapp.recognition.model import UNDECIDED, MarkovChainClassifier, from_dict, to_dict
+from webapp.recognition.model import UNDECIDED
 from webapp.recognition.tracks import STEP, Track
 from webapp.society.spec import load_society
 
 HISTORY_S = 6.0  # how far back a robot's track is read for its behaviour
 
 
-def train(task: str, windows: Sequence[Window], goal_x: float, length: float, width: float) -> MarkovChainClassifier:
-    """The product's chain for the task, its undecided margin set on the training windows."""
+@dataclass(frozen=True)
+class Trained:
+    model: Model
+    chosen: dict  # which candidate it is and the figures it was chosen on (evaluate.choose)
+
+
+def train(task: str, windows: Sequence[Window], goal_x: float, length: float, width: float) -> Trained:
+    """The product's model for the task, chosen on the training windows as the evaluation chooses it, and trained
+    on all of them; its undecided rule is set on them (the chain with window features: on held-out ones)."""
+    name, chosen = choose(TASKS[task], windows, goal_x, length, width)
     examples = [(TASKS[task].view(w), w.label) for w in windows]
-    model = chain_for(task, goal_x, length, width).fit(examples)
-    calibrate_margin(model, [t for t, _ in examples], UNDECIDED_SHARE[task])
-    model.fit_temperature(examples)
-    seen = round(SEEN_S / STEP) if task != "role" else None
-    model.calibrate_belief([t for t, _ in examples], UNDECIDED_SHARE[task], seen)
-    return model
+    return Trained(fit_model(name, task, examples, goal_x, length, width, chosen.get("min_belief")), chosen)
+
+
+def parameters(model: Model) -> dict:
+    if isinstance(model, stacked.ChainWithFeatures):
+        return stacked.to_dict(model)
+    return {"model": "markov_chain", **chain_model.to_dict(model)}
+
+
+def from_parameters(data: dict) -> Model:
+    """A stored model; rows written before the choice of models are chains."""
+    if data.get("model") == "chain_with_features":
+        return stacked.from_dict(data)
+    return chain_model.from_dict(data)
 
 
 def store_model(
-    session: Session, name: str, task: str, model: MarkovChainClassifier, windows: Sequence[Window], sources: list[str]
+    session: Session, name: str, task: str, trained: Trained, windows: Sequence[Window], sources: list[str]
 ) -> RecognitionModel:
+    model = trained.model
+    kind = trained.chosen["chosen"]
     row = RecognitionModel(
         name=name,
         task=task,
-        parameters=to_dict(model),
+        parameters=parameters(model),
         training={
+            "model": kind,
+            "described": DESCRIBED[kind],
+            "why": trained.chosen["why"],
+            "choice": trained.chosen,
             "sources": sources,
             "windows": len(windows),
             "labels": dict(Counter(w.label for w in windows)),
@@ -97,7 +121,7 @@ def _newest(tracks: list, t: float, at_least: int) -> dict:
 
 
 _reused: OrderedDict[tuple, dict] = OrderedDict()
-_models: dict[tuple, MarkovChainClassifier] = {}
+_models: dict[tuple, Model] = {}
 _lock = threading.Lock()
 REUSED_MAX = 256
 
@@ -123,10 +147,10 @@ def _reuse(key: tuple, compute) -> dict[str, dict]:
     return copy.deepcopy(hit)  # callers add to the answer; the kept one stays as computed
 
 
-def _model(session: Session, row: RecognitionModel) -> MarkovChainClassifier:
+def _model(session: Session, row: RecognitionModel) -> Model:
     key = (database_key(session), row.id)  # a stored model is never changed
     if key not in _models:
-        _models[key] = from_dict(row.parameters)
+        _models[key] = from_parameters(row.parameters)
     return _models[key]
 
 

@@ -1,9 +1,10 @@
 """Peers trained on the same split in the same run: a Gaussian HMM per class (hmmlearn) and logistic regression on
 window features (scikit-learn). They are the yardsticks for the Markov chain, not parts of the product.
 
-What they see depends on the task: "motion" (the states and actions of the thesis), "ball" (the same and where the
-robot last saw the ball, relative to itself), "role" (where on the field and among its team-mates the player is,
-and how it moves).
+What they see depends on the task (webapp.recognition.features): "motion" (the states and actions of the thesis),
+"ball" (the same and where the robot last saw the ball, relative to itself), "role" (where on the field and among
+its team-mates the player is, and how it moves). The logistic peer reads the window features without the chain's
+scores or the depth numbers that Touchline's chain with window features adds.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from webapp.recognition.features import team_context, window_features
 from webapp.recognition.tracks import Track, actions, states
 
 if TYPE_CHECKING:
@@ -22,40 +24,8 @@ if TYPE_CHECKING:
 def _observations(track: Track, goal_x: float, kind: str) -> np.ndarray:
     a = actions(states(track, goal_x))
     if kind == "role":
-        return np.column_stack([track.x[1:], track.y[1:], a[:, [0, 2]], np.nan_to_num(_team(track)[1:])])
+        return np.column_stack([track.x[1:], track.y[1:], a[:, [0, 2]], np.nan_to_num(team_context(track)[1:])])
     return a
-
-
-def _team(track: Track) -> np.ndarray:
-    """The player among its team-mates (webapp.recognition.team); zeros where unknown."""
-    return track.team if track.team is not None else np.zeros((len(track), 3))
-
-
-def _features(track: Track, goal_x: float, kind: str) -> np.ndarray:
-    if kind == "role":
-        speed = np.hypot(np.diff(track.x), np.diff(track.y))
-        team = _team(track)
-        known = np.isfinite(team[:, 0])
-        mates = np.nanmean(team[known], axis=0) if known.any() else np.zeros(3)
-        return np.array(
-            [track.x.mean(), track.y.mean(), np.abs(track.y).mean(), track.x.std(), track.y.std(), speed.mean(), *mates]
-        )
-    s = states(track, goal_x)
-    a = actions(s)
-    out = [s[0], s[-1] - s[0], a.mean(axis=0), a.std(axis=0)]
-    if kind == "ball":
-        out.append(_last_ball(track))
-    return np.concatenate(out)
-
-
-def _last_ball(track: Track) -> np.ndarray:
-    """The newest sighting of the ball relative to the robot, and whether there was one."""
-    if track.ball is not None:
-        known = np.flatnonzero(np.isfinite(track.ball[:, 0]))
-        if len(known):
-            i = known[-1]
-            return np.array([track.ball[i, 0] - track.x[i], track.ball[i, 1] - track.y[i], 1.0])
-    return np.zeros(3)
 
 
 class LogisticPeer:
@@ -69,12 +39,13 @@ class LogisticPeer:
 
     def fit(self, examples: Sequence[tuple[Track, str]]) -> LogisticPeer:
         self.model.fit(
-            np.array([_features(t, self.goal_x, self.kind) for t, _ in examples]), [label for _, label in examples]
+            np.array([window_features(t, self.goal_x, self.kind) for t, _ in examples]),
+            [label for _, label in examples],
         )
         return self
 
     def predict(self, track: Track) -> str:
-        return str(self.model.predict(_features(track, self.goal_x, self.kind)[None, :])[0])
+        return str(self.model.predict(window_features(track, self.goal_x, self.kind)[None, :])[0])
 
 
 class HmmPeer:

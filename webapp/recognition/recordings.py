@@ -1,8 +1,9 @@
 """Recordings read straight from files into labelled tracks, for training and evaluation.
 
-A recording is an SPL GameController status-message CSV (`*.csv`) or tracking data in a format kloppy reads
-(the raw-data file, its meta-data file found beside it); `kloppy:skillcorner` names the SkillCorner open-data
-match that kloppy's wheel ships (Bayern Munich vs Borussia Dortmund, 2019, broadcast tracking at 10 Hz).
+A recording is an SPL GameController status-message CSV (`*.csv`, or gzip-compressed `*.csv.gz`) or tracking
+data in a format kloppy reads (the raw-data file, its meta-data file found beside it); `kloppy:skillcorner` names
+the SkillCorner open-data match that kloppy's wheel ships (Bayern Munich vs Borussia Dortmund, 2019, broadcast
+tracking at 10 Hz).
 Agents are named after their recording (`first-half:b3`) so that players of different files stay apart.
 """
 
@@ -44,7 +45,7 @@ def resolve(spec: str, provider: str = "skillcorner") -> tuple[str, Path, Path |
         files = Path(kloppy.__file__).parent / "tests" / "files"
         return kind, files / raw, files / meta
     path = Path(spec)
-    return ("spl-status", path, None) if path.suffix.lower() == ".csv" else (provider, path, None)
+    return ("spl-status", path, None) if path.name.lower().endswith((".csv", ".csv.gz")) else (provider, path, None)
 
 
 def read(
@@ -62,7 +63,7 @@ def read(
     if not raw.exists():
         raise FileNotFoundError(f"no such file: {raw}")
     print(f"reading {spec}", file=progress, flush=True)
-    name = spec.split(":", 1)[1] if spec in KLOPPY_SAMPLES else raw.stem
+    name = spec.split(":", 1)[1] if spec in KLOPPY_SAMPLES else raw.name.split(".")[0]
     if kind == "spl-status":
         from webapp.ingest import spl_status
 

@@ -10,6 +10,7 @@ from webapp import PROJECT_ROOT
 from webapp.recognition import plots
 
 MODEL_NAMES = {
+    "touchline": "Touchline (the model chosen on the training windows)",
     "markov_chain": "Markov chain (Touchline)",
     "markov_chain_thesis": "Markov chain (thesis: 4-d actions, 4 × 2 cells)",
     "naive_floor": "naive floor",
@@ -54,7 +55,7 @@ def charts(report: dict) -> dict:
             bins = split["calibration"]["bins"]
             centres = [(b["low"] + b["high"]) / 2 for b in bins]
             c["calibration"] = plots.lines(
-                f"the chain's confidence against how often it is right ({split_name}; ECE "
+                f"Touchline's confidence against how often it is right ({split_name}; ECE "
                 f"{split['calibration']['ece']:.3f})",
                 centres,
                 {"share of answers right": [b["right"] for b in bins], "perfect calibration": centres},
@@ -91,7 +92,14 @@ def summary(report: dict) -> str:
             lines.append(
                 f"{split_name:18} {name:20} {per}; macro-F1 {m['macro_f1']:.3f}; undecided {m['undecided']:.1%}"
             )
-    lines.append(f"goals (on {report['headline']}):")
+    for split_name, split in report["splits"].items():
+        for chosen in split.get("chosen") if isinstance(split.get("chosen"), list) else [split.get("chosen")]:
+            if chosen:
+                lines.append(f"{split_name:18} chose {chosen['why']}")
+    lines.append("goals:")
     for g in report["goals"]:
-        lines.append(f"  {'met ' if g['met'] else 'MISSED'} {g['what']}: {g['value']:.3f} (target {g['target']:.3f})")
+        lines.append(
+            f"  {'met ' if g['met'] else 'MISSED'} {g['what']} ({g['split']}): {g['value']:.3f} "
+            f"(target {g['target']:.3f})"
+        )
     return "\n".join(lines)

@@ -20,10 +20,11 @@ from webapp.recognition.labels import GOALKEEPER, OPP, OWN, role_windows, window
 BEGIN, END = "<!-- results: made by `touchline recognition table` -->", "<!-- end of results -->"
 SPL_FIRST_HALF = "shared/data/spl-rc2023-bhuman-htwk/first-half.csv"
 SKILLCORNER = "kloppy:skillcorner"
-PEERS = ("markov_chain_thesis", "naive_floor", "gaussian_hmm", "logistic_regression")
+PEERS = ("markov_chain", "markov_chain_thesis", "naive_floor", "gaussian_hmm", "logistic_regression")
 HEADER = (
-    "| task | data | Touchline chain | thesis chain | naive floor | Gaussian HMM | logistic regression | goals |\n"
-    "|---|---|---|---|---|---|---|---|"
+    "| task | data | Touchline | Touchline chain | thesis chain | naive floor | Gaussian HMM | logistic regression "
+    "| Touchline, split by time | goals |\n"
+    "|---|---|---|---|---|---|---|---|---|---|"
 )
 
 
@@ -76,15 +77,22 @@ def task_windows(
 
 def evaluate_row(row: Row, goal_x: float, length: float, width: float, progress: Callable[[str], None]) -> dict:
     found = task_windows(row.task, [row.recording], goal_x, length, width, progress=sys.stderr)
-    return ev.run(row.task, found, goal_x, length, width, folds=5, progress=progress)
+    return ev.run(row.task, found, goal_x, length, width, folds=5, progress=progress, by_time=one_half([row.recording]))
+
+
+def one_half(recordings: Sequence[str]) -> bool:
+    """Whether the recordings are one SPL half (a GameController status log), which is also split by time."""
+    return len(recordings) == 1 and recordings[0].lower().endswith((".csv", ".csv.gz"))
 
 
 def _undecided(m: dict) -> str:
     return f"{100 * m['undecided']:.1f} % undecided"
 
 
-def _cell(report: dict, name: str, main: bool = False) -> str:
-    m = report["splits"][report["headline"]]["models"].get(name)
+def _cell(report: dict, name: str, main: bool = False, split: str | None = None) -> str:
+    if (split or report["headline"]) not in report["splits"]:
+        return ""
+    m = report["splits"][split or report["headline"]]["models"].get(name)
     if m is None:
         return ""
     classes = report["classes"]
@@ -98,17 +106,38 @@ def _cell(report: dict, name: str, main: bool = False) -> str:
     return f"macro-F1 {m['macro_f1']:.3f}, {_undecided(m)}" if main else f"{m['macro_f1']:.3f}"
 
 
+def _chosen(report: dict) -> str:
+    """Which model the product was on the k folds: each is chosen on its fold's training windows."""
+    found = [c["chosen"] for c in report["splits"][report["headline"]].get("chosen", []) if c]
+    if not found:
+        return ""
+    counts = {n: found.count(n) for n in dict.fromkeys(found)}
+    return "; " + ", ".join(f"{ev.DESCRIBED[n]} in {k} of {len(found)} folds" for n, k in counts.items())
+
+
 def _goals(report: dict) -> str:
     missed = [g for g in report["goals"] if not g["met"]]
     if not missed:
         return "all met"
-    return "missed: " + "; ".join(f"{g['what']} {g['value']:.3f} (goal {g['target']:.3f})" for g in missed)
+    by_time = [g for g in missed if g["split"] == ev.TIME_SPLIT]
+    text = "missed: " + "; ".join(
+        f"{g['what']} {g['value']:.3f} (goal {g['target']:.3f})" for g in missed if g["split"] != ev.TIME_SPLIT
+    )
+    if by_time:
+        text += f"; split by time: {len(by_time)} missed of {sum(g['split'] == ev.TIME_SPLIT for g in report['goals'])}"
+    return text
 
 
 def markdown_row(row: Row, report: dict) -> str:
-    who = "robots" if row.recording.lower().endswith((".csv", ".csv.gz")) else "players"
+    who = "robots" if one_half([row.recording]) else "players"
     data = f"{row.data}, {report['windows']:,} windows, {report['players']} {who}"
-    cells = [row.label, data, _cell(report, "markov_chain", main=True), *(_cell(report, p) for p in PEERS)]
+    cells = [
+        row.label,
+        data,
+        _cell(report, "touchline", main=True) + _chosen(report),
+        *(_cell(report, p) for p in PEERS),
+        _cell(report, "touchline", split=ev.TIME_SPLIT),
+    ]
     return "| " + " | ".join([*cells, _goals(report)]) + " |"
 
 

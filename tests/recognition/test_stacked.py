@@ -1,0 +1,78 @@
+"""The chain with window features: trained on made windows, one rule for the answer and its confidence, and
+stored and read back unchanged."""
+
+import json
+
+import numpy as np
+import pytest
+
+from tests.recognition.test_evaluate import made_windows
+from webapp.recognition import evaluate as ev
+from webapp.recognition import online
+from webapp.recognition.labels import OPP, OWN
+from webapp.recognition.model import UNDECIDED
+from webapp.recognition.stacked import ChainWithFeatures
+
+
+@pytest.fixture(scope="module")
+def fitted():
+    windows = made_windows()
+    examples = [(ev.TASKS["recognise"].view(w), w.label) for w in windows]
+    model = ev.fit_model("chain_with_features", "recognise", examples, 4500.0, 9000.0, 6000.0)
+    return model, windows
+
+
+def test_it_learns_the_made_walks(fitted):
+    model, windows = fitted
+    assert isinstance(model, ChainWithFeatures) and model.labels == sorted([OWN, OPP])
+    views = [ev.TASKS["recognise"].view(w) for w in windows]
+    right = np.mean([model.classify(v)[0] == w.label for v, w in zip(views, windows, strict=True)])
+    assert right > 0.9
+    for v in views[:10]:
+        b = model.beliefs(v)
+        assert sum(b.values()) == pytest.approx(1) and all(0 <= p <= 1 for p in b.values())
+
+
+def test_one_rule_gives_the_answer_and_its_confidence(fitted):
+    model, windows = fitted
+    model = online.from_parameters(online.parameters(model))  # a copy: the fixture's stays as trained
+    model.min_belief = 0.999  # most answers fall below it
+    seen = 0
+    for w in windows:
+        said, confidence, post = model.decide(ev.TASKS["recognise"].view(w), window=30)
+        top = max(post, key=lambda k: post[k])
+        assert confidence == post[top]
+        if said == UNDECIDED:
+            seen += 1
+            assert confidence < model.min_belief
+        else:
+            assert said == top and confidence >= model.min_belief
+    assert seen  # the threshold was reached by some and not by others
+
+
+def test_the_newest_transitions_decide_online(fitted):
+    model, windows = fitted
+    whole = windows[0].track
+    assert model.beliefs(whole, window=5) == model.beliefs(whole.slice(len(whole) - 6, len(whole)))
+    assert model.beliefs(whole, window=5) != model.beliefs(whole)
+
+
+def test_stored_and_read_back_unchanged(fitted):
+    model, windows = fitted
+    data = json.loads(json.dumps(online.parameters(model)))
+    assert data["model"] == "chain_with_features"
+    again = online.from_parameters(data)
+    for w in windows[:12]:
+        v = ev.TASKS["recognise"].view(w)
+        assert again.beliefs(v) == pytest.approx(model.beliefs(v), abs=1e-12)
+        assert again.classify(v)[0] == model.classify(v)[0]
+    chain = online.from_parameters(online.parameters(model.chain))  # a chain is stored as one, too
+    assert chain.scores(v) == pytest.approx(model.chain.scores(v))
+
+
+def test_train_chooses_on_the_training_windows_and_says_why():
+    trained = online.train("recognise", made_windows(), 4500.0, 9000.0, 6000.0)
+    assert trained.chosen["chosen"] in ev.CANDIDATES and trained.chosen["split"] == "3 folds by player"
+    assert "log loss" in trained.chosen["why"] and 0.5 <= trained.chosen["min_belief"] <= 1
+    with pytest.raises(ValueError, match="unknown candidate"):
+        ev.fit_model("hmm", "recognise", [], 4500.0, 9000.0, 6000.0)
