@@ -16,6 +16,8 @@ from collections.abc import Iterable, Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass
 
+from pydantic import TypeAdapter
+
 from webapp.contracts.timeline import SWITCH_ACTS, RoleTimeline
 from webapp.monitor import state as out
 from webapp.monitor.game import GameBook
@@ -106,7 +108,8 @@ class Monitor:
         t = self.now if t is None else t
         answer = self._answers.get((t, limit))
         if answer is None:
-            answer = self._state(t, limit)
+            with collector_paused():
+                answer = self._state(t, limit)
             if len(self._answers) >= 64:
                 self._answers.clear()
             self._answers[t, limit] = answer
@@ -128,9 +131,9 @@ class Monitor:
             score=game.score_at(t),
             robots=game.robots_at(t, roles),
             contracts=roles,
-            penalties=[p.model(t) for p in game.penalties.last(t, limit)],
+            penalties=PENALTIES.validate_python([p.fields(t) for p in game.penalties.last(t, limit)]),
             decisions=game.decisions.last(t, limit),
-            requests=[r.model(t) for r in game.requests.last(t, limit)],
+            requests=REQUESTS.validate_python([r.fields(t) for r in game.requests.last(t, limit)]),
             scenes=scenes,
             counts=out.Counts(**ob_counts, **scene_counts),
             obligations=board,
@@ -140,6 +143,10 @@ class Monitor:
 
     def owed_by(self, agent: str, t: float | None = None) -> list[out.Obligation]:
         return self.state(t).owed_by(agent)
+
+
+PENALTIES = TypeAdapter(list[out.Penalty])
+REQUESTS = TypeAdapter(list[out.Request])
 
 
 def _rules(society: Society) -> MonitorRules:
@@ -159,19 +166,30 @@ def replay_order(events: Iterable[EventView]) -> list[EventView]:
 
 
 @contextmanager
-def long_lived() -> Iterator[None]:
-    """A replay builds hundreds of thousands of records that live as long as the match: the cyclic collector
-    would scan them again and again (its passes grow with the heap, so late events would cost more than early
-    ones). It pauses during the replay, and what the replay built is moved out of its sight afterwards; the
-    records hold no reference cycles, so they are freed by reference counting when the monitor goes."""
+def collector_paused() -> Iterator[None]:
+    """The cyclic collector paused while a burst of small objects is built that hold no reference cycles (a
+    replay's records, a question's answer): its passes could free none of them, and are only overhead. Whoever
+    found it running starts it again, so overlapping pauses in two threads leave it running."""
     enabled = gc.isenabled()
     gc.disable()
     try:
         yield
     finally:
-        gc.freeze()
         if enabled:
             gc.enable()
+
+
+@contextmanager
+def long_lived() -> Iterator[None]:
+    """A replay builds hundreds of thousands of records that live as long as the match: the cyclic collector
+    would scan them again and again (its passes grow with the heap, so late events would cost more than early
+    ones). It pauses during the replay, and what the replay built is moved out of its sight afterwards; the
+    records hold no reference cycles, so they are freed by reference counting when the monitor goes."""
+    with collector_paused():
+        try:
+            yield
+        finally:
+            gc.freeze()
 
 
 def fold(

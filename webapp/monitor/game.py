@@ -35,18 +35,19 @@ class PenaltyRecord:
             return False
         return self.ends_at is None or t < self.ends_at
 
-    def model(self, t: float) -> out.Penalty:
+    def fields(self, t: float) -> dict:
+        """Its `state.Penalty` at t, as the model's fields (a question validates many at once)."""
         active = self.active(t)
-        return out.Penalty(
-            robot=self.robot,
-            penalty=self.names.at(t) or "",
-            applied_at=self.applied_at,
-            ends_at=self.ends_at,
-            ended_at=self.ended_at if self.ended_at is not None and self.ended_at <= t else None,
-            warned_at=self.warned_at if self.warned_at is not None and self.warned_at <= t else None,
-            active=active,
-            remaining=round(self.ends_at - t, 3) if active and self.ends_at is not None else None,
-        )
+        return {
+            "robot": self.robot,
+            "penalty": self.names.at(t) or "",
+            "applied_at": self.applied_at,
+            "ends_at": self.ends_at,
+            "ended_at": self.ended_at if self.ended_at is not None and self.ended_at <= t else None,
+            "warned_at": self.warned_at if self.warned_at is not None and self.warned_at <= t else None,
+            "active": active,
+            "remaining": round(self.ends_at - t, 3) if active and self.ends_at is not None else None,
+        }
 
 
 @dataclass(eq=False)
@@ -75,17 +76,18 @@ class RequestRecord:
     decided_at: float | None = None
     applied_at: float | None = None
 
-    def model(self, t: float) -> out.Request:
+    def fields(self, t: float) -> dict:
+        """Its `state.Request` at t, as the model's fields (a question validates many at once)."""
         decided = self.decided_at is not None and self.decided_at <= t
-        return out.Request(
-            seq=self.seq,
-            t=self.t,
-            by=self.by,
-            request=self.text,
-            decision=self.decision if decided else None,
-            decided_at=self.decided_at if decided else None,
-            applied_at=self.applied_at if self.applied_at is not None and self.applied_at <= t else None,
-        )
+        return {
+            "seq": self.seq,
+            "t": self.t,
+            "by": self.by,
+            "request": self.text,
+            "decision": self.decision if decided else None,
+            "decided_at": self.decided_at if decided else None,
+            "applied_at": self.applied_at if self.applied_at is not None and self.applied_at <= t else None,
+        }
 
 
 @dataclass(frozen=True)

@@ -17,6 +17,9 @@ import math
 from collections import defaultdict
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import cast
+
+from pydantic import TypeAdapter
 
 from webapp.monitor import state as out
 from webapp.monitor.matching import WILD, ActPattern, Matcher
@@ -68,13 +71,22 @@ class Instance:
         return "active"
 
     def model(self, t: float, matcher: Matcher, texts: dict) -> out.Obligation:
+        found = self.answer(t, matcher, texts)
+        return found if isinstance(found, out.Obligation) else self.keep(t, OBLIGATIONS.validate_python([found])[0])
+
+    def answer(self, t: float, matcher: Matcher, texts: dict) -> out.Obligation | dict:
+        """Its answer at t: the kept model while nothing changes it, else the model's fields, to be validated with
+        the other fresh answers of a question at once (one call into pydantic for many obligations)."""
         if self.settled is not None and t >= self.settled[0]:
             return self.settled[1]
         if self.texts is None:
-            key = (self.rule.id, self.trigger, tuple(self.bindings.items()))
-            self.texts = texts.get(key)
-            if self.texts is None:
-                self.texts = texts[key] = (
+            # what the rule asks, in words, with its bindings: the same for every instance of the rule with these
+            # bindings under the same contracts (the roles an owed act names are chosen among their agents)
+            key = (self.rule.id, tuple(self.bindings.items()), id(self.roles))
+            shared = texts.get(key)
+            if shared is None or shared[0] is not self.roles:
+                shared = texts[key] = (
+                    self.roles,
                     [
                         lang.semiformal(lang.Done(bound_term(a.actor, self.bindings), _aim_tree(a, self.bindings)))
                         for a in self.rule.aims
@@ -83,48 +95,63 @@ class Instance:
                         owed_act(matcher, a, self.bindings, self.rule.variables, self.roles or {})
                         for a in self.rule.aims
                     ],
-                    self.trigger
-                    if self.trigger is not None
-                    else lang.semiformal(bound_term(_trigger_tree(self.rule), self.bindings)),
+                    lang.semiformal(bound_term(_trigger_tree(self.rule), self.bindings)),
                 )
+            _, aims, owed, described = shared
+            self.texts = (aims, owed, self.trigger if self.trigger is not None else described)
         aims, owed, trigger = self.texts
         status = self.status(t)
         missing = [o for o, d in zip(owed, self.done, strict=False) if d is None or d[1] > t]
-        answer = out.Obligation(
-            sentence=sentence(
+        return {
+            "sentence": sentence(
                 self.holders, self.rule.kind, missing if status == "active" else owed, self.deadline, status
             ),
-            id=self.id,
-            norm=self.rule.id,
-            kind=self.rule.kind,
-            text=self.rule.text,
-            source=self.rule.source,
-            bindings=self.bindings,
-            holders=self.holders,
-            trigger_seq=self.trigger_seq,
-            trigger=trigger,
-            created_at=self.created_at,
-            deadline=self.deadline,
-            deadline_text=self.rule.deadline_text,
-            status=status,
-            aims=aims,
-            missing=missing,
-            closing_seq=self.closing_seq if status == "fulfilled" else None,
-            fulfilled_at=self.fulfilled_at if status == "fulfilled" else None,
-            violated_at=self.violation_time() if status == "violated" else None,
-            violated_by=self.violated_by if status == "violated" else None,
-            late_fulfilment_at=self.late_at if self.late_at is not None and self.late_at <= t else None,
-            remaining=round(self.deadline - t, 3) if status == "active" and self.deadline is not None else None,
-        )
-        if status != "active":
-            # closed: the same answer at every later t, until an act changes it (a late fulfilment)
+            "id": self.id,
+            "norm": self.rule.id,
+            "kind": self.rule.kind,
+            "text": self.rule.text,
+            "source": self.rule.source,
+            "bindings": self.bindings,
+            "holders": self.holders,
+            "trigger_seq": self.trigger_seq,
+            "trigger": trigger,
+            "created_at": self.created_at,
+            "deadline": self.deadline,
+            "deadline_text": self.rule.deadline_text,
+            "status": status,
+            "aims": aims,
+            "missing": missing,
+            "closing_seq": self.closing_seq if status == "fulfilled" else None,
+            "fulfilled_at": self.fulfilled_at if status == "fulfilled" else None,
+            "violated_at": self.violation_time() if status == "violated" else None,
+            "violated_by": self.violated_by if status == "violated" else None,
+            "late_fulfilment_at": self.late_at if self.late_at is not None and self.late_at <= t else None,
+            "remaining": round(self.deadline - t, 3) if status == "active" and self.deadline is not None else None,
+        }
+
+    def keep(self, t: float, answer: out.Obligation) -> out.Obligation:
+        """The validated answer; once closed, the same at every later t until an act changes it (a late
+        fulfilment), so it is kept from the time of the newest record it shows."""
+        if answer.status != "active":
             times = [self.created_at, *(d[1] for d in self.done if d is not None)]
             times += [x for x in (self.fulfilled_at, self.violated_at, self.late_at) if x is not None]
-            if status == "violated" and self.violated_at is None and self.deadline is not None:
+            if answer.status == "violated" and self.violated_at is None and self.deadline is not None:
                 times.append(math.nextafter(self.deadline, math.inf))
             if t >= max(times):
                 self.settled = (max(times), answer)
         return answer
+
+
+OBLIGATIONS = TypeAdapter(list[out.Obligation])
+
+
+def answers(instances: list[Instance], t: float, matcher: Matcher, texts: dict) -> list[out.Obligation]:
+    """The instances' answers at t, the fresh ones validated in one call."""
+    found = [i.answer(t, matcher, texts) for i in instances]
+    fresh = [k for k, a in enumerate(found) if isinstance(a, dict)]
+    for k, model in zip(fresh, OBLIGATIONS.validate_python([found[k] for k in fresh]), strict=True):
+        found[k] = instances[k].keep(t, model)
+    return cast(list[out.Obligation], found)
 
 
 def bound_term(term, bindings: Mapping[str, str]):
@@ -550,13 +577,10 @@ class NormBook:
             "obligations_violated": n_violated,
             "obligations_fulfilled": n_fulfilled,
         }
-        texts = self._texts
-        violations = [i.model(t, self.matcher, texts) for i in violated]
-        board = out.Obligations(
-            active=[i.model(t, self.matcher, texts) for i in active],
-            violated=violations,
-            fulfilled=[i.model(t, self.matcher, texts) for i in fulfilled],
-        )
+        shown = answers(active + violated + fulfilled, t, self.matcher, self._texts)
+        a, v = len(active), len(active) + len(violated)
+        violations = shown[a:v]
+        board = out.Obligations.model_construct(active=shown[:a], violated=violations, fulfilled=shown[v:])
         return board, violations, counts
 
 

@@ -12,6 +12,9 @@ import bisect
 from collections import defaultdict
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import cast
+
+from pydantic import TypeAdapter
 
 from webapp.monitor import state as out
 from webapp.monitor.matching import Matcher, parsed
@@ -48,45 +51,60 @@ class SceneInstance:
         return self.bindings.values[-1]
 
     def model(self, t: float) -> out.Scene:
+        found = self.answer(t)
+        return found if isinstance(found, out.Scene) else self.keep(t, SCENES.validate_python([found])[0])
+
+    def answer(self, t: float) -> out.Scene | dict:
+        """Its answer at t: the kept model once nothing changes it, else the model's fields, to be validated with
+        the other fresh answers of a question at once (one call into pydantic for many scenes)."""
         settled_at = self.completed_at if self.completed_at is not None else self.superseded_at
         if self.settled is not None and settled_at is not None and settled_at <= t:
             return self.settled  # complete or begun again: nothing changes it any more
-        marks = []
+        marks: list[out.Landmark | dict] = []
+        out_of_order = False
         for lm in self.scene.landmarks:
             s = self.landmarks[lm.id]
             reached = s.reached_at is not None and s.reached_at <= t
             if not reached and all(c is None or c > t for c in s.conjuncts):
                 marks.append(_pending(lm))  # nothing of it done by t: the same answer for every instance
                 continue
+            out_of_order = out_of_order or (reached and s.out_of_order)
             marks.append(
-                out.Landmark(
-                    id=lm.id,
-                    label=lm.label,
-                    status=("out of order" if s.out_of_order else "reached") if reached else "pending",
-                    reached_at=s.reached_at if reached else None,
-                    conjuncts=[
-                        out.Conjunct(text=p.text, done_at=c if c is not None and c <= t else None)
+                {
+                    "id": lm.id,
+                    "label": lm.label,
+                    "status": ("out of order" if s.out_of_order else "reached") if reached else "pending",
+                    "reached_at": s.reached_at if reached else None,
+                    "conjuncts": [
+                        {"text": p.text, "done_at": c if c is not None and c <= t else None}
                         for p, c in zip(lm.patterns, s.conjuncts, strict=False)
                     ],
-                    unobservable=list(lm.unobservable),
-                )
+                    "unobservable": list(lm.unobservable),
+                }
             )
         complete = self.completed_at is not None and self.completed_at <= t
         superseded = self.superseded_at is not None and self.superseded_at <= t
-        answer = out.Scene(
-            id=self.id,
-            scene=self.scene.id,
-            bindings=self.bindings.at(t) or {},
-            started_at=self.started_at,
-            status="complete" if complete else "incomplete" if superseded else "in progress",
-            completed_at=self.completed_at if complete else None,
-            out_of_order=any(m.status == "out of order" for m in marks),
-            follows=self.follows,
-            landmarks=marks,
-        )
-        if complete or superseded:
+        return {
+            "id": self.id,
+            "scene": self.scene.id,
+            "bindings": self.bindings.at(t) or {},
+            "started_at": self.started_at,
+            "status": "complete" if complete else "incomplete" if superseded else "in progress",
+            "completed_at": self.completed_at if complete else None,
+            "out_of_order": out_of_order,
+            "follows": self.follows,
+            "landmarks": marks,
+        }
+
+    def keep(self, t: float, answer: out.Scene) -> out.Scene:
+        """The validated answer, kept when nothing can change it any more."""
+        settled_at = self.completed_at if self.completed_at is not None else self.superseded_at
+        if settled_at is not None and settled_at <= t:
             self.settled = answer
         return answer
+
+
+SCENES = TypeAdapter(list[out.Scene])
 
 
 _PENDING: dict[int, tuple[LandmarkRule, out.Landmark]] = {}
@@ -294,4 +312,9 @@ class SceneBook:
             "scenes_incomplete": n_incomplete,
             "scenes_complete": n_complete,
         }
-        return [i.model(t) for i in sorted(picked, key=lambda i: i.id)], counts
+        picked = sorted(picked, key=lambda i: i.id)
+        found = [i.answer(t) for i in picked]
+        fresh = [k for k, a in enumerate(found) if isinstance(a, dict)]
+        for k, model in zip(fresh, SCENES.validate_python([found[k] for k in fresh]), strict=True):
+            found[k] = picked[k].keep(t, model)
+        return cast(list[out.Scene], found), counts
