@@ -4,8 +4,10 @@ executemany of the same rows into the same schema, in the same run.
 Events go in batches of 500 (as an import or the GameController bridge sends them) and of 50 (where one HTTP
 round trip per batch bounds the ratio near 0.2); by an admin's token (any actor) and by the GC operator's own
 token, whose every act the policy checks against the GC-op role's rights at its time. Poses go in batches of
-500. The figure is the ratio app/raw (goal: at least 0.3 at batches of 500). Run: `make bench` or
-`.venv/bin/python bench/ingest.py`.
+500. The figure is the ratio app/raw (goal: at least 0.3 at batches of 500). Each rate, the app's and the raw
+baseline's alike, is the best of `--repeats` runs (3 by default, each into a match of its own): on a shared
+machine one run's rate moves by a factor of two with what else runs, and the best is the steadiest estimate of
+what the code costs. Run: `make bench` or `.venv/bin/python bench/ingest.py`.
 """
 
 from __future__ import annotations
@@ -158,7 +160,9 @@ CONTRACTS |= {"b6": "coach", "h1": "h-ref", "h2": "a-ref", "h3": "a-ref", "h4": 
 EVENT_BATCHES = (500, 50)
 
 
-def through_app(db: Path, poses: list[dict], events: list[dict], operator: list[dict], clients: int) -> dict:
+def through_app(
+    db: Path, poses: list[dict], events: list[dict], operator: list[dict], clients: int, repeats: int = 3
+) -> dict:
     port = free_port()
     env = {**os.environ, "TOUCHLINE_DATABASE_URL": f"sqlite:///{db}", "TOUCHLINE_COACH_UDP_PORT": "-1"}
     token = _admin_token(env)
@@ -167,26 +171,37 @@ def through_app(db: Path, poses: list[dict], events: list[dict], operator: list[
     out: dict = {}
     try:
         with httpx.Client(base_url=base, timeout=60, headers={"Authorization": f"Bearer {token}"}) as c:
-            mids = []
-            for size in ("poses", *EVENT_BATCHES, *(f"gc-op {n}" for n in EVENT_BATCHES)):
-                made = c.post("/api/matches", json={"name": f"bench {size}", "home_team": "A", "away_team": "B"})
+
+            def new_match(name: str) -> int:
+                made = c.post("/api/matches", json={"name": name, "home_team": "A", "away_team": "B"})
                 mid = made.json()["id"]
                 c.post(f"/api/matches/{mid}/agents", json={"agents": [{"key": k} for k in AGENTS]}).raise_for_status()
                 for agent, role in CONTRACTS.items():
                     c.post(f"/api/matches/{mid}/contracts", json={"agent": agent, "role": role}).raise_for_status()
-                mids.append(mid)
-        operator_tokens = {mid: _token(env, "--match", str(mid), "--agent", "h4") for mid in mids[3:]}
-        # Bodies are encoded before the clock starts: the figure is the app's, not the client's.
-        pose_bodies = [json.dumps({"poses": b}).encode() for b in batches(poses, 500)]
-        out["poses_per_s"] = len(poses) / _post_all(port, f"/api/matches/{mids[0]}/poses", pose_bodies, clients, token)
-        for mid, size in zip(mids[1:3], EVENT_BATCHES, strict=True):
-            bodies = [json.dumps({"events": b}).encode() for b in batches(events, size)]
-            seconds = _post_all(port, f"/api/matches/{mid}/events", bodies, clients, token)
-            out[f"events_per_s_batches_of_{size}"] = len(events) / seconds
-        for mid, size in zip(mids[3:], EVENT_BATCHES, strict=True):
-            bodies = [json.dumps({"events": b}).encode() for b in batches(operator, size)]
-            seconds = _post_all(port, f"/api/matches/{mid}/events", bodies, clients, operator_tokens[mid])
-            out[f"gc_op_events_per_s_batches_of_{size}"] = len(operator) / seconds
+                return mid
+
+            # Bodies are encoded before the clock starts: the figure is the app's, not the client's.
+            runs = [("poses_per_s", "poses", [json.dumps({"poses": b}).encode() for b in batches(poses, 500)], False)]
+            for size in EVENT_BATCHES:
+                bodies = [json.dumps({"events": b}).encode() for b in batches(events, size)]
+                runs.append((f"events_per_s_batches_of_{size}", "events", bodies, False))
+            for size in EVENT_BATCHES:
+                bodies = [json.dumps({"events": b}).encode() for b in batches(operator, size)]
+                runs.append((f"gc_op_events_per_s_batches_of_{size}", "events", bodies, True))
+            planned = [
+                (key, kind, bodies, as_operator, new_match(f"bench {key} {r}"))
+                for r in range(repeats)
+                for key, kind, bodies, as_operator in runs
+            ]
+        operator_tokens = {
+            mid: _token(env, "--match", str(mid), "--agent", "h4") for *_, as_operator, mid in planned if as_operator
+        }
+        for key, kind, bodies, as_operator, mid in planned:  # each repeat of every figure, in turn
+            rows = len(poses) if kind == "poses" else len(operator if as_operator else events)
+            seconds = _post_all(
+                port, f"/api/matches/{mid}/{kind}", bodies, clients, operator_tokens[mid] if as_operator else token
+            )
+            out[key] = max(out.get(key, 0.0), rows / seconds)
         out["health_round_trip_ms"] = _health_round_trip(port) * 1000
     finally:
         server.terminate()
@@ -204,47 +219,52 @@ def _health_round_trip(port: int, n: int = 300) -> float:
     return (time.perf_counter() - start) / n
 
 
-def raw_sqlite(db: Path, poses: list[dict], events: list[dict]) -> dict:
+def raw_sqlite(db: Path, poses: list[dict], events: list[dict], repeats: int = 3) -> dict:
     upgrade(f"sqlite:///{db}")
     conn = sqlite3.connect(db)
     for pragma in ("journal_mode=WAL", "foreign_keys=ON", "synchronous=NORMAL"):
         conn.execute(f"PRAGMA {pragma}")
     now = datetime.now(UTC).isoformat()
-    conn.execute(
-        "INSERT INTO match (name, competition, field, home_team, away_team, rule_set, status, created_at, last_seq) "
-        "VALUES ('bench', '', '', 'A', 'B', 'thesis', 'scheduled', ?, 0)",
-        (now,),
-    )
-    conn.executemany(
-        "INSERT INTO agent (match_id, key, kind, name) VALUES (1, ?, ?, '')",
-        [(k, "HUMAN" if k.startswith("h") else "ROBOT") for k in AGENTS],
-    )
-    conn.commit()
-    start = time.perf_counter()
-    for batch in batches(poses, 500):
+    out: dict[str, float] = {}
+
+    def best(key: str, rate: float) -> None:
+        out[key] = max(out.get(key, 0.0), rate)
+
+    for _ in range(repeats):  # each repeat into a match of its own, as the app's
+        mid = conn.execute(
+            "INSERT INTO match (name, competition, field, home_team, away_team, rule_set, status, created_at, "
+            "last_seq) VALUES ('bench', '', '', 'A', 'B', 'thesis', 'scheduled', ?, 0)",
+            (now,),
+        ).lastrowid
         conn.executemany(
-            "INSERT INTO pose (match_id, agent, t, x, y, theta, fallen) VALUES (1, ?, ?, ?, ?, ?, ?)",
-            [(p["agent"], p["t"], p["x"], p["y"], p["theta"], p["fallen"]) for p in batch],
+            "INSERT INTO agent (match_id, key, kind, name) VALUES (?, ?, ?, '')",
+            [(mid, k, "HUMAN" if k.startswith("h") else "ROBOT") for k in AGENTS],
         )
         conn.commit()
-    pose_s = time.perf_counter() - start
-    out = {"poses_per_s": len(poses) / pose_s}
-    seq = 0
-    for size in EVENT_BATCHES:
         start = time.perf_counter()
-        for batch in batches(events, size):
-            rows = []
-            for e in batch:
-                seq += 1
-                rows.append((seq, e["t"], now, e["actor"], e["act"], json.dumps(e["args"]), "api"))
-            conn.execute("UPDATE match SET last_seq = ? WHERE id = 1", (seq,))
+        for batch in batches(poses, 500):
             conn.executemany(
-                "INSERT INTO event (match_id, seq, t, recorded_at, actor, act, args, source) "
-                "VALUES (1, ?, ?, ?, ?, ?, ?, ?)",
-                rows,
+                "INSERT INTO pose (match_id, agent, t, x, y, theta, fallen) VALUES (?, ?, ?, ?, ?, ?, ?)",
+                [(mid, p["agent"], p["t"], p["x"], p["y"], p["theta"], p["fallen"]) for p in batch],
             )
             conn.commit()
-        out[f"events_per_s_batches_of_{size}"] = len(events) / (time.perf_counter() - start)
+        best("poses_per_s", len(poses) / (time.perf_counter() - start))
+        seq = 0
+        for size in EVENT_BATCHES:
+            start = time.perf_counter()
+            for batch in batches(events, size):
+                rows = []
+                for e in batch:
+                    seq += 1
+                    rows.append((mid, seq, e["t"], now, e["actor"], e["act"], json.dumps(e["args"]), "api"))
+                conn.execute("UPDATE match SET last_seq = ? WHERE id = ?", (seq, mid))
+                conn.executemany(
+                    "INSERT INTO event (match_id, seq, t, recorded_at, actor, act, args, source) "
+                    "VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
+                    rows,
+                )
+                conn.commit()
+            best(f"events_per_s_batches_of_{size}", len(events) / (time.perf_counter() - start))
     conn.close()
     return out
 
@@ -254,18 +274,24 @@ def main() -> int:
     parser.add_argument("--poses", type=int, default=100_000)
     parser.add_argument("--events", type=int, default=20_000)
     parser.add_argument("--clients", type=int, nargs="+", default=[1, 4], help="concurrent connections to try")
+    parser.add_argument("--repeats", type=int, default=3, help="runs of each figure; the best is reported")
     args = parser.parse_args()
     poses, events, operator = pose_rows(args.poses), event_rows(args.events), operator_rows(args.events)
-    result: dict = {"rows": {"poses": args.poses, "events": args.events}, "goal": 0.3, "runs": []}
+    result: dict = {
+        "rows": {"poses": args.poses, "events": args.events},
+        "goal": 0.3,
+        "repeats": args.repeats,
+        "runs": [],
+    }
     with tempfile.TemporaryDirectory() as tmp:
-        raw = raw_sqlite(Path(tmp) / "raw.db", poses, events)
+        raw = raw_sqlite(Path(tmp) / "raw.db", poses, events, args.repeats)
         result["raw_sqlite_executemany"] = raw
         print(
             f"raw sqlite3 executemany: poses {raw['poses_per_s']:,.0f}/s (batches of 500), events "
             + ", ".join(f"{raw[f'events_per_s_batches_of_{n}']:,.0f}/s (batches of {n})" for n in EVENT_BATCHES)
         )
         for clients in args.clients:
-            app = through_app(Path(tmp) / f"app-{clients}.db", poses, events, operator, clients)
+            app = through_app(Path(tmp) / f"app-{clients}.db", poses, events, operator, clients, args.repeats)
             ratio = {"poses_per_s": app["poses_per_s"] / raw["poses_per_s"]}
             for n in EVENT_BATCHES:
                 raw_n = raw[f"events_per_s_batches_of_{n}"]
@@ -282,7 +308,10 @@ def main() -> int:
                 )
             print(f"  an empty round trip (GET /api/health) takes {app['health_round_trip_ms']:.2f} ms")
     write_result("ingest", result)
-    print(f"goal: ratio >= {result['goal']}; written to bench/results/ingest.json")
+    print(
+        f"goal: ratio >= {result['goal']}; each rate the best of {args.repeats} runs; "
+        "written to bench/results/ingest.json"
+    )
     return 0
 
 

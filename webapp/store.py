@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-import json
+import math
 from collections.abc import Callable, Mapping, Sequence
 from operator import itemgetter
 from typing import Any
 
-from sqlalchemy import func, insert, update
+import orjson
+from sqlalchemy import func, update
 from sqlalchemy.exc import IntegrityError
 from sqlmodel import Session, col, select
 
@@ -185,17 +186,38 @@ def _reserve_seqs(session: Session, match_id: int, count: int) -> tuple[int, str
     return row[0] - count + 1, row[1]
 
 
+def _finite(value: Any) -> bool:
+    if isinstance(value, float):
+        return math.isfinite(value)
+    if isinstance(value, dict):
+        return all(_finite(v) for v in value.values())
+    if isinstance(value, (list, tuple)):
+        return all(_finite(v) for v in value)
+    return True
+
+
+def _json(args: dict) -> str:
+    # orjson: several times faster than the json module on a batch's hundreds of small dicts
+    return orjson.dumps(args, default=str, option=orjson.OPT_NON_STR_KEYS).decode()
+
+
 def _encoded_args(args: dict, loc) -> tuple[str, dict | None]:
     """The args as the JSON text stored, or the problem: JSON has no NaN, and args take at most MAX_ARGS_BYTES."""
-    try:
-        text = json.dumps(args, allow_nan=False, default=str)
-    except ValueError:
+    if not _finite(args):
         return "", {"loc": list(loc), "type": "not_json", "msg": "args hold no NaN or infinity (JSON has none)"}
+    text = _json(args)
     size = len(text.encode())
     if size > MAX_ARGS_BYTES:
         why = f"args take at most {MAX_ARGS_BYTES} bytes of JSON; these take {size}"
         return "", {"loc": list(loc), "type": "too_large", "msg": why}
     return text, None
+
+
+def _memo_key(act: str, args: dict) -> tuple | None:
+    """An event's act and args as a key, where they are flat (a batch repeats its acts: each is checked once)."""
+    if all(isinstance(v, (str, int, bool)) or v is None for v in args.values()):
+        return (act, *((k, type(v), v) for k, v in args.items()))  # the type too: True == 1, but not in JSON
+    return None
 
 
 def append_events(
@@ -211,6 +233,7 @@ def append_events(
         problems: list[dict] = []
         filled_args: list[dict] = []
         encoded: list[str] = []
+        checked: dict[tuple, tuple[dict, str]] = {}  # the acts of this batch that passed, with their args
         for i, ev in enumerate(events):
             if ev.t > society.match_time_limit:
                 problems.append(_beyond_the_match(society, ev.t, (*loc, i, "t")))
@@ -222,6 +245,12 @@ def append_events(
                         "msg": f"event {ev.corrects_seq} does not exist yet: a correction names an earlier event",
                     }
                 )
+            key = _memo_key(ev.act, ev.args)
+            passed = checked.get(key) if key is not None else None
+            if passed is not None:
+                filled_args.append(passed[0])
+                encoded.append(passed[1])
+                continue
             text, problem = _encoded_args(ev.args, (*loc, i, "args"))
             if problem is not None:
                 problems.append(problem)
@@ -231,26 +260,27 @@ def append_events(
                 found = [p for p in found if p["type"] != "own_endpoint"]
             problems += found
             filled_args.append(filled)
-            encoded.append(text if filled == ev.args else json.dumps(filled, default=str))
+            encoded.append(text if filled == ev.args else _json(filled))
+            if key is not None and not found:
+                checked[key] = (filled, encoded[-1])
         if problems:
             raise InputError(problems)
     except InputError:
         session.rollback()
         raise
     recorded_at = utcnow()
-    rows = [
+    stored: list[dict[str, Any]] = [
         {
             "seq": first + i,
             "t": ev.t,
             "actor": ev.actor,
             "act": ev.act,
-            "args": filled_args[i],
+            "args": encoded[i],
             "source": ev.source,
             "corrects_seq": ev.corrects_seq,
         }
         for i, ev in enumerate(events)
     ]
-    stored = [{**row, "args": encoded[i]} for i, row in enumerate(rows)]
     try:
         _event_insert.run(session.connection(), stored, {"match_id": match_id, "recorded_at": recorded_at})
     except IntegrityError:
@@ -258,7 +288,9 @@ def append_events(
         _known_agents.clear()
         raise InputError.at(list(loc), "an actor is not an agent of this match", "unknown_agent") from None
     stamp = recorded_at.isoformat()
-    return [{**row, "recorded_at": stamp} for row in rows]
+    for row, args in zip(stored, filled_args, strict=True):  # the answer: each stored row with its args as JSON
+        row["args"], row["recorded_at"] = args, stamp
+    return stored
 
 
 def list_events(
@@ -277,35 +309,38 @@ def list_events(
 
 
 class DriverInsert:
-    """A table's INSERT compiled once per dialect and run through the driver's own executemany: in a batch of
-    hundreds of rows, the ORM's per-row parameter work costs more than the database does. The columns are the
-    table's own (its model declares them once); rows give plain values, already encoded where the column needs
-    it (JSON as text)."""
+    """A table's INSERT written once per dialect and set of shared columns, and run through the driver's own
+    executemany: in a batch of hundreds of rows, the ORM's per-row parameter work costs more than the database
+    does. The columns are the table's own (its model declares them once), the shared ones last, so a row's
+    parameters are its own values picked in order and the shared ones appended; rows give plain values, already
+    encoded where the column needs it (JSON as text)."""
 
     def __init__(self, table, processed: tuple[str, ...] = ()):
         self.table = table
         self.columns = tuple(c.name for c in table.columns if not c.primary_key)
         self.processed = processed  # columns whose type turns the value into what the driver takes (datetimes)
-        self._compiled: dict[str, tuple[str, tuple[str, ...] | None, dict]] = {}
+        self._written: dict[tuple[str, tuple[str, ...]], tuple[str, Callable, dict]] = {}
 
-    def _for(self, dialect) -> tuple[str, tuple[str, ...] | None, dict]:
-        if dialect.name not in self._compiled:
-            compiled = insert(self.table).compile(dialect=dialect, column_keys=list(self.columns))
-            order = tuple(compiled.positiontup or ()) if compiled.positional else None
+    def _for(self, dialect, shared: tuple[str, ...]) -> tuple[str, Callable, dict]:
+        key = (dialect.name, shared)
+        if key not in self._written:
+            own = tuple(c for c in self.columns if c not in shared)
+            quote = dialect.identifier_preparer
+            mark = "?" if dialect.paramstyle == "qmark" else "%s"
+            sql = (
+                f"INSERT INTO {quote.format_table(self.table)} ({', '.join(quote.quote(c) for c in own + shared)}) "
+                f"VALUES ({', '.join([mark] * (len(own) + len(shared)))})"
+            )
+            pick = itemgetter(*own) if len(own) > 1 else (lambda row, c=own[0]: (row[c],))
             processors = {c: self.table.c[c].type.dialect_impl(dialect).bind_processor(dialect) for c in self.processed}
-            self._compiled[dialect.name] = (compiled.string, order, {c: f for c, f in processors.items() if f})
-        return self._compiled[dialect.name]
+            self._written[key] = (sql, pick, {c: f for c, f in processors.items() if f})
+        return self._written[key]
 
     def run(self, connection, rows: Sequence[Mapping[str, Any]], same: Mapping[str, Any]) -> None:
         """Insert `rows`; `same` holds the values every row shares (the match, the time of recording)."""
-        sql, order, processors = self._for(connection.dialect)
-        shared = {c: processors[c](v) if c in processors else v for c, v in same.items()}
-        if order is None:  # named parameters (psycopg)
-            params: list = [{**row, **shared} for row in rows]
-        else:  # positional (sqlite3): the values in the statement's order
-            pick = itemgetter(*order)
-            params = [pick({**row, **shared}) for row in rows]
-        connection.exec_driver_sql(sql, params)
+        sql, pick, processors = self._for(connection.dialect, tuple(same))
+        shared = tuple(processors[c](v) if c in processors else v for c, v in same.items())
+        connection.exec_driver_sql(sql, [pick(row) + shared for row in rows])
 
 
 _event_insert = DriverInsert(Event.__table__, processed=("recorded_at",))  # type: ignore[attr-defined]

@@ -10,6 +10,7 @@ GameController or a coach speaks for). Admins may record for any agent.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from functools import lru_cache
 
 from sqlmodel import Session
 
@@ -38,15 +39,20 @@ def check_acts(principal: Principal, match: Match, acts: Sequence[Act], roles: R
     if own is None:
         raise Forbidden(f"{principal.name} acts as no agent of match {match.id}")
     capable = acts_of_roles(match.rule_set)
+    rights = _rights(match.rule_set)
+    allowed: set[tuple[str, int]] = set()  # (act, contracts in force) found right: a batch repeats its acts
     for i, (actor, act, t) in enumerate(acts):
         if actor != own:
             raise Forbidden(f"{principal.name} acts as {own}, not as {actor}", [*loc, i, "actor"])
-        role = roles.role_of(actor, t)
+        in_force = roles.at(t)
+        if (act, id(in_force)) in allowed:
+            continue
+        role = in_force.get(actor)
         if role is None:
             raise Forbidden(
                 f"{actor} enacts no role at t={t}: without a social contract it has no rights", [*loc, i, "actor"]
             )
-        if act not in capable.get(role, []):
+        if act not in rights.get(role, ()):
             spec = load_society(match.rule_set).acts.get(act)
             right = spec.right if spec and spec.right else act
             holders = [r for r, acts_ in capable.items() if act in acts_]
@@ -55,6 +61,13 @@ def check_acts(principal: Principal, match: Match, acts: Sequence[Act], roles: R
                 + (f" (the society gives it to {', '.join(holders)})" if holders else ""),
                 [*loc, i, "act"],
             )
+        allowed.add((act, id(in_force)))  # the timeline keeps each state alive while it is read
+
+
+@lru_cache
+def _rights(rule_set: str) -> dict[str, frozenset[str]]:
+    """acts_of_roles as sets, for the per-act check."""
+    return {role: frozenset(acts) for role, acts in acts_of_roles(rule_set).items()}
 
 
 def authorize_acts(

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import AsyncIterator
 from typing import Annotated
 
 from fastapi import Depends, Path, Request
@@ -17,7 +17,10 @@ from webapp.settings import Settings
 templates = Jinja2Templates(directory=str(PROJECT_ROOT / "templates"))
 
 
-def get_session(request: Request) -> Iterator[Session]:
+async def get_session(request: Request) -> AsyncIterator[Session]:
+    # async: made and closed on the event loop, not in a worker thread each (opening a Session does no I/O; the
+    # connection is taken when the route first uses it, in the route's thread, and closing it is a rollback at
+    # most); a batch from a robot saves two thread hops
     with Session(request.app.state.engine) as session:
         yield session
 
