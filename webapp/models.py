@@ -512,6 +512,8 @@ class CoachMessage(SQLModel, table=True):
     submitted_by: str = Field(default="", max_length=80)
     checks: list[dict] = Field(default_factory=list, sa_column=Column(JSON, nullable=False))
     passed: bool = False
+    # The fate of the opponent's messages only (their channel is outside our society); our team's is read from
+    # the GC-op's events (webapp.coach.fate).
     status: CoachMessageStatus = Field(default=CoachMessageStatus.pending)
     decided_at: float | None = None
     decided_wall_at: datetime | None = None  # when it was decided by the wall clock: its delivery delay runs then
@@ -540,6 +542,12 @@ class CoachMessagePublic(SQLModel):
     override: bool
     relay_status: str | None = None
     relay_note: str = ""
+
+
+class CoachMessageView(CoachMessagePublic):
+    """A message with its fate as webapp.coach.fate reads it (our team's from the events); what the pages show."""
+
+    decided_wall_at: datetime | None = None  # when it was decided by the wall clock: its delivery delay runs then
 
 
 class ForwardRequest(StrictInput):

@@ -1,6 +1,7 @@
 """Coach messages in the store: submitted (always stored, with their checks), then forwarded or dropped by the
-GameController operator. Each step is also an event, so the monitor plays message-tactics and
-communicate-coach-message and judges the GC-op's choices."""
+GameController operator. For our team each step is an event, so the monitor plays message-tactics and
+communicate-coach-message and judges the GC-op's choices, and the events are the record of a message's fate
+(webapp.coach.fate); the opponent's messages, outside our society, keep their fate in their rows."""
 
 from __future__ import annotations
 
@@ -13,9 +14,10 @@ from webapp.acts import policy
 from webapp.acts.clock import at_or_now, match_now
 from webapp.auth.accounts import Principal
 from webapp.coach import checks as msg_checks
+from webapp.coach import fate as fates
 from webapp.contracts import store as contracts
 from webapp.errors import InputError, NotFound
-from webapp.models import CoachMessage, CoachMessageStatus, EventCreate, Match, TeamSide, utcnow
+from webapp.models import CoachMessage, CoachMessageStatus, CoachMessageView, EventCreate, Match, TeamSide, utcnow
 from webapp.society.spec import Society
 
 # Sends a forwarded message on to the robots (the GameController bridge's relay); it records how that went.
@@ -32,13 +34,21 @@ def ref(message: CoachMessage) -> str:
     return f"#{message.id} {quotable(message.text)}"[:150]
 
 
-def messages(session: Session, match_id: int, status: CoachMessageStatus | None = None, team: TeamSide | None = None):
+def messages(
+    session: Session, match_id: int, status: CoachMessageStatus | None = None, team: TeamSide | None = None
+) -> list[CoachMessageView]:
+    """The match's messages in the order sent, each with its fate; `status` keeps those with that fate."""
     query = select(CoachMessage).where(CoachMessage.match_id == match_id)
-    if status is not None:
-        query = query.where(CoachMessage.status == status)
     if team is not None:
         query = query.where(CoachMessage.team == team)
-    return session.exec(query.order_by(col(CoachMessage.t), col(CoachMessage.id))).all()
+    rows = session.exec(query.order_by(col(CoachMessage.t), col(CoachMessage.id))).all()
+    found = fates.fates(session, match_id, rows)
+    shown = [fates.view(m, found[m.id]) for m in rows]
+    return [m for m in shown if status is None or m.status is status]
+
+
+def view(session: Session, message: CoachMessage) -> CoachMessageView:
+    return fates.view(message, fates.fates(session, message.match_id, [message])[message.id])
 
 
 def get(session: Session, match_id: int, message_id: int) -> CoachMessage:
@@ -122,10 +132,11 @@ def submit(
 
 
 def _decide(session: Session, match: Match, message: CoachMessage, t: float | None, by_agent: str) -> float:
-    if message.status is not CoachMessageStatus.pending:
+    now = fates.fates(session, match.id, [message])[message.id]
+    if now.status is not CoachMessageStatus.pending:
         raise InputError.at(
             ["path", "message_id"],
-            f"message {message.id} was {message.status.value} already at {message.decided_at:g} s",
+            f"message {message.id} was {now.status.value} already at {now.decided_at or 0:g} s",
             "decided",
             status_code=409,
         )
@@ -147,9 +158,8 @@ def _record_decision(
     then: list[tuple[str, dict]],
 ) -> None:
     """The GC-op's decision on our team's message as events: the check (Table B.8), then `then`'s acts; the
-    principal (by default the field network, acting as the GC-op) must have the right to each."""
-    if message.team is not TeamSide.home:
-        return  # the opponent's channel is outside our society: no act of ours
+    principal (by default the field network, acting as the GC-op) must have the right to each. These events are
+    the message's fate."""
     check = ("check-coach-message", {"message": ref(message), "verdict": message.passed})
     events = [
         EventCreate(t=at, actor=operator, act=act, args=args, source="coach-queue") for act, args in [check, *then]
@@ -170,7 +180,7 @@ def forward(
     by: str = "",
     relay: Relay | None = None,
     principal: Principal | None = None,
-) -> CoachMessage:
+) -> CoachMessageView:
     """Forward to the players: recorded as events, then handed to `relay` (a real GameController), if any."""
     at = _decide(session, match, message, t, operator)
     if not message.passed and not override:
@@ -184,24 +194,28 @@ def forward(
     if override and not message.passed and not reason.strip():
         raise InputError.at(["body", "reason"], "an override needs a reason", "missing")
     name = ref(message)
-    _record_decision(
-        session,
-        principal,
-        match,
-        message,
-        operator,
-        at,
-        [("inform", {"receiver": "Players", "content": f"'{name}'"}), ("display", {"message": name})],
-    )
-    message.status, message.decided_at, message.decided_by = CoachMessageStatus.forwarded, at, by or operator
-    message.decided_wall_at = utcnow()
-    message.override, message.reason = bool(override and not message.passed), reason.strip()
-    session.add(message)
+    overridden = bool(override and not message.passed)
+    if message.team is TeamSide.home:
+        shown = {"message": name, **({"reason": reason.strip()} if reason.strip() else {})}
+        _record_decision(
+            session,
+            principal,
+            match,
+            message,
+            operator,
+            at,
+            [("inform", {"receiver": "Players", "content": f"'{name}'"}), ("display", shown)],
+        )
+    else:  # the opponent's channel is outside our society: no act of ours records it
+        message.status, message.decided_at, message.decided_by = CoachMessageStatus.forwarded, at, by or operator
+        message.decided_wall_at = utcnow()
+        message.override, message.reason = overridden, reason.strip()
+        session.add(message)
     session.commit()
     if relay is not None:
         relay(session, match, message)
     session.refresh(message)
-    return message
+    return view(session, message)
 
 
 def drop(
@@ -213,28 +227,30 @@ def drop(
     t: float | None = None,
     by: str = "",
     principal: Principal | None = None,
-) -> CoachMessage:
+) -> CoachMessageView:
     at = _decide(session, match, message, t, operator)
-    _record_decision(
-        session,
-        principal,
-        match,
-        message,
-        operator,
-        at,
-        [("drop", {"message": ref(message), "reason": reason.strip()[:200]})],
-    )
-    message.status, message.decided_at, message.decided_by, message.reason = (
-        CoachMessageStatus.dropped,
-        at,
-        by or operator,
-        reason.strip(),
-    )
-    message.decided_wall_at = utcnow()
-    session.add(message)
+    if message.team is TeamSide.home:
+        _record_decision(
+            session,
+            principal,
+            match,
+            message,
+            operator,
+            at,
+            [("drop", {"message": ref(message), "reason": reason.strip()})],
+        )
+    else:  # the opponent's channel is outside our society: no act of ours records it
+        message.status, message.decided_at, message.decided_by, message.reason = (
+            CoachMessageStatus.dropped,
+            at,
+            by or operator,
+            reason.strip(),
+        )
+        message.decided_wall_at = utcnow()
+        session.add(message)
     session.commit()
     session.refresh(message)
-    return message
+    return view(session, message)
 
 
 def next_allowed(session: Session, society: Society, match_id: int, team: TeamSide, now: float) -> float:

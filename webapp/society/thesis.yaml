@@ -937,7 +937,7 @@ acts:
     check-coach-message: {args: {message: text, verdict: bool}, pattern: [message, requirements], conditions: {Msg-Requirements: verdict}, right: check-coach-message, words: "check the coach message {message}", source: "Tables B.8, C.5"}
     send-message: {args: {receiver: receiver, message: text}, pattern: [receiver, message], right: message-via-GC-op, words: "send {receiver} the message {message}", source: "Table C.4"}
     drop: {args: {message: text, reason: "text?"}, pattern: [message], right: check-coach-message, words: "drop the coach message {message}", source: "Table C.5"}
-    display: {args: {message: text}, pattern: [message], right: check-coach-message, words: "show the coach message {message}", source: "Table C.5"}
+    display: {args: {message: text, reason: "text?"}, pattern: [message], right: check-coach-message, words: "show the coach message {message}", source: "Table C.5; reason: why a message that failed a check is shown anyway (an override)"}
     communicate: {args: {receiver: receiver, channel: channel}, pattern: [receiver, channel], words: "communicate with {receiver} ({channel})", source: "Appendix D: communicate(sender, receiver, (direct), ({wireless, acoustic, visual}))"}
     decide-tactic: {args: {tactic: text, library: "text?"}, pattern: [library, tactic], right: decide-tactic, words: "decide the tactic {tactic}", source: "Table B.1"}
     place: {args: {object: text, pos: text}, pattern: [object, pos], right: handle-robots, words: "place {object} at {pos}", source: "Appendix D: place(A-Ref, <object, robot>, <pos, area>)"}
