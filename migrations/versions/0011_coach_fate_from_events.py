@@ -29,12 +29,16 @@ def upgrade() -> None:
 def downgrade() -> None:
     """The rows' copies written back from the events, as the fate reads them (the first decision counts)."""
     bind = op.get_bind()
-    events = bind.execute(
-        sa.text(
-            "SELECT match_id, seq, t, actor, act, args, recorded_at, corrects_seq FROM event "
-            "WHERE act IN ('display', 'drop') OR corrects_seq IS NOT NULL ORDER BY match_id, t, seq"
+    events = (
+        bind.execute(
+            sa.text(
+                "SELECT match_id, seq, t, actor, act, args, recorded_at, corrects_seq FROM event "
+                "WHERE act IN ('display', 'drop') OR corrects_seq IS NOT NULL ORDER BY match_id, t, seq"
+            )
         )
-    ).mappings().all()
+        .mappings()
+        .all()
+    )
     corrected = {(e["match_id"], e["corrects_seq"]) for e in events if e["corrects_seq"] is not None}
     done: set[tuple[int, int]] = set()
     for e in events:
