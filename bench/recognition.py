@@ -1,7 +1,8 @@
-"""Recognition benchmark: the Markov chain against hmmlearn's Gaussian HMM (one per behaviour) on the same
-windows of the real match's first half, in the same run.
+"""Recognition benchmark: the product's two models, the Markov chain and the chain with window features (which
+the product chooses where it clearly wins, as for roles), against hmmlearn's Gaussian HMM (one per behaviour)
+on the same windows of the real match's first half, in the same run.
 
-Reported, each as a ratio chain / HMM (lower is better for times, higher for throughput): training time on
+Reported, each as a ratio model / HMM (lower is better for times, higher for throughput): training time on
 the half, the online update cost per new sample (a robot's posterior over its newest transitions as each pose
 arrives), and classification throughput (windows per second). Run: `make bench` or
 `.venv/bin/python bench/recognition.py`. Needs the match data in ../shared/data and the dev extra (hmmlearn).
@@ -18,8 +19,10 @@ from report import write_result  # bench/ is on the path when a benchmark runs a
 
 from webapp.ingest import spl_status
 from webapp.recognition.evaluate import SEEN_S, TASKS, chain_for
+from webapp.recognition.features import kind_of
 from webapp.recognition.labels import tracks_from_poses, windows
 from webapp.recognition.peers import HmmPeer
+from webapp.recognition.stacked import ChainWithFeatures
 from webapp.society.spec import load_society
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -51,11 +54,14 @@ def main() -> int:
     def chain():
         return chain_for("recognise", goal_x, length, width).fit(examples)  # the product's chain
 
+    def with_features():
+        return ChainWithFeatures(chain_for("recognise", goal_x, length, width), kind_of("recognise")).fit(examples)
+
     def hmm():
         return HmmPeer(goal_x).fit(examples)
 
-    train = {"chain": timed(chain), "hmm": timed(hmm)}
-    ours, peer = chain(), hmm()
+    train = {"chain": timed(chain), "chain_with_features": timed(with_features), "hmm": timed(hmm)}
+    ours, stacked, peer = chain(), with_features(), hmm()
     seen_n = int(SEEN_S / 0.3)
     # online: as each sample of the longest track arrives, the posterior over the newest transitions
     longest = max(tracks, key=len)
@@ -63,11 +69,16 @@ def main() -> int:
     online = {
         "chain": timed(lambda: [ours.beliefs(longest.slice(i - seen_n - 1, i), window=seen_n) for i in steps], 3)
         / len(steps),
+        "chain_with_features": timed(
+            lambda: [stacked.beliefs(longest.slice(i - seen_n - 1, i), window=seen_n) for i in steps], 3
+        )
+        / len(steps),
         "hmm": timed(lambda: [peer.predict(longest.slice(i - seen_n - 1, i)) for i in steps], 3) / len(steps),
     }
     tracks_seen = [track for track, _ in examples]
     classify = {
         "chain": len(tracks_seen) / timed(lambda: [ours.classify(t) for t in tracks_seen]),
+        "chain_with_features": len(tracks_seen) / timed(lambda: [stacked.classify(t) for t in tracks_seen]),
         "hmm": len(tracks_seen) / timed(lambda: [peer.predict(t) for t in tracks_seen]),
     }
     result = {
@@ -81,6 +92,11 @@ def main() -> int:
             "online_update_cost": online["chain"] / online["hmm"],
             "classify_throughput": classify["chain"] / classify["hmm"],
         },
+        "ratio_chain_with_features": {
+            "train_time": train["chain_with_features"] / train["hmm"],
+            "online_update_cost": online["chain_with_features"] / online["hmm"],
+            "classify_throughput": classify["chain_with_features"] / classify["hmm"],
+        },
     }
     print(
         f"training on the half: chain {train['chain'] * 1000:.1f} ms, HMM {train['hmm'] * 1000:.1f} ms, "
@@ -93,6 +109,13 @@ def main() -> int:
     print(
         f"classification: chain {classify['chain']:,.0f} windows/s, HMM {classify['hmm']:,.0f} windows/s, "
         f"ratio {result['ratio']['classify_throughput']:.2f}"
+    )
+    f = result["ratio_chain_with_features"]
+    print(
+        f"chain with window features: training {train['chain_with_features'] * 1000:.1f} ms (ratio "
+        f"{f['train_time']:.2f}), online update {online['chain_with_features'] * 1e6:.0f} us (ratio "
+        f"{f['online_update_cost']:.2f}), classification {classify['chain_with_features']:,.0f} windows/s (ratio "
+        f"{f['classify_throughput']:.2f})"
     )
     write_result("recognition", result)
     print("written to bench/results/recognition.json")
