@@ -169,6 +169,30 @@ def _record_decision(
     store.append_events(session, match.id, events, loc=("body",))
 
 
+def _settle(
+    session: Session,
+    principal: Principal | None,
+    match: Match,
+    message: CoachMessage,
+    operator: str,
+    at: float,
+    status: CoachMessageStatus,
+    acts: list[tuple[str, dict]],
+    by: str,
+    reason: str,
+    override: bool = False,
+) -> None:
+    """The GC-op's decision where it is recorded once: our team's message's as the GC-op's events (its record),
+    the opponent's in its row (their channel is outside our society: no act of ours records it)."""
+    if message.team is TeamSide.home:
+        _record_decision(session, principal, match, message, operator, at, acts)
+        return
+    message.status, message.decided_at, message.decided_by = status, at, by or operator
+    message.decided_wall_at = utcnow()
+    message.override, message.reason = override, reason.strip()
+    session.add(message)
+
+
 def forward(
     session: Session,
     match: Match,
@@ -195,22 +219,10 @@ def forward(
         raise InputError.at(["body", "reason"], "an override needs a reason", "missing")
     name = ref(message)
     overridden = bool(override and not message.passed)
-    if message.team is TeamSide.home:
-        shown = {"message": name, **({"reason": reason.strip()} if reason.strip() else {})}
-        _record_decision(
-            session,
-            principal,
-            match,
-            message,
-            operator,
-            at,
-            [("inform", {"receiver": "Players", "content": f"'{name}'"}), ("display", shown)],
-        )
-    else:  # the opponent's channel is outside our society: no act of ours records it
-        message.status, message.decided_at, message.decided_by = CoachMessageStatus.forwarded, at, by or operator
-        message.decided_wall_at = utcnow()
-        message.override, message.reason = overridden, reason.strip()
-        session.add(message)
+    shown = {"message": name, **({"reason": reason.strip()} if reason.strip() else {})}
+    acts = [("inform", {"receiver": "Players", "content": f"'{name}'"}), ("display", shown)]
+    forwarded = CoachMessageStatus.forwarded
+    _settle(session, principal, match, message, operator, at, forwarded, acts, by, reason, overridden)
     session.commit()
     if relay is not None:
         relay(session, match, message)
@@ -229,25 +241,8 @@ def drop(
     principal: Principal | None = None,
 ) -> CoachMessageView:
     at = _decide(session, match, message, t, operator)
-    if message.team is TeamSide.home:
-        _record_decision(
-            session,
-            principal,
-            match,
-            message,
-            operator,
-            at,
-            [("drop", {"message": ref(message), "reason": reason.strip()})],
-        )
-    else:  # the opponent's channel is outside our society: no act of ours records it
-        message.status, message.decided_at, message.decided_by, message.reason = (
-            CoachMessageStatus.dropped,
-            at,
-            by or operator,
-            reason.strip(),
-        )
-        message.decided_wall_at = utcnow()
-        session.add(message)
+    acts = [("drop", {"message": ref(message), "reason": reason.strip()})]
+    _settle(session, principal, match, message, operator, at, CoachMessageStatus.dropped, acts, by, reason)
     session.commit()
     session.refresh(message)
     return view(session, message)
