@@ -148,27 +148,6 @@ def _decide(session: Session, match: Match, message: CoachMessage, t: float | No
     return at
 
 
-def _record_decision(
-    session: Session,
-    principal: Principal | None,
-    match: Match,
-    message: CoachMessage,
-    operator: str,
-    at: float,
-    then: list[tuple[str, dict]],
-) -> None:
-    """The GC-op's decision on our team's message as events: the check (Table B.8), then `then`'s acts; the
-    principal (by default the field network, acting as the GC-op) must have the right to each. These events are
-    the message's fate."""
-    check = ("check-coach-message", {"message": ref(message), "verdict": message.passed})
-    events = [
-        EventCreate(t=at, actor=operator, act=act, args=args, source="coach-queue") for act, args in [check, *then]
-    ]
-    acting = principal or policy.field_network(match.id, operator)
-    policy.authorize_acts(session, acting, match, [(e.actor, e.act, e.t) for e in events], loc=("body",))
-    store.append_events(session, match.id, events, loc=("body",))
-
-
 def _settle(
     session: Session,
     principal: Principal | None,
@@ -182,10 +161,18 @@ def _settle(
     reason: str,
     override: bool = False,
 ) -> None:
-    """The GC-op's decision where it is recorded once: our team's message's as the GC-op's events (its record),
-    the opponent's in its row (their channel is outside our society: no act of ours records it)."""
+    """The GC-op's decision where it is recorded once. Our team's message's as the GC-op's events, its record: the
+    check (Table B.8), then `acts`; the principal (by default the field network, acting as the GC-op) must have
+    the right to each. The opponent's in its row (their channel is outside our society: no act of ours records
+    it)."""
     if message.team is TeamSide.home:
-        _record_decision(session, principal, match, message, operator, at, acts)
+        check = ("check-coach-message", {"message": ref(message), "verdict": message.passed})
+        events = [
+            EventCreate(t=at, actor=operator, act=act, args=args, source="coach-queue") for act, args in [check, *acts]
+        ]
+        acting = principal or policy.field_network(match.id, operator)
+        policy.authorize_acts(session, acting, match, [(e.actor, e.act, e.t) for e in events], loc=("body",))
+        store.append_events(session, match.id, events, loc=("body",))
         return
     message.status, message.decided_at, message.decided_by = status, at, by or operator
     message.decided_wall_at = utcnow()

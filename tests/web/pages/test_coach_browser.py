@@ -11,8 +11,8 @@ from webapp.auth import accounts
 pytestmark = pytest.mark.browser
 
 
-def test_message_to_queue_to_display(live_server, browser, app, match):
-    mid = match["id"]
+def _offensive_with_operator(live_server, app, mid: int) -> None:
+    """The offensive formation (b6 coaches, h4 is the GC-op), and the operator's account linked to h4."""
     httpx.post(
         headers=live_server.headers,
         url=f"{live_server.url}/api/matches/{mid}/formation",
@@ -21,6 +21,12 @@ def test_message_to_queue_to_display(live_server, browser, app, match):
     with Session(app.state.engine) as s:
         accounts.add_user(s, "operator", "operator-password")
         accounts.link_agent(s, "operator", mid, "h4")
+
+
+def test_message_to_queue_to_display(live_server, browser, app, match):
+    mid = match["id"]
+    _offensive_with_operator(live_server, app, mid)
+    with Session(app.state.engine) as s:
         coach_token = accounts.create_token(s, "coach", match_id=mid, agent="b6")
     context = browser.new_context(viewport={"width": 1280, "height": 900})
     queue = context.new_page()
@@ -69,14 +75,8 @@ def test_the_coach_sees_recognised_players_and_sends_the_suggestion(live_server,
 
 def test_what_the_operator_and_the_coach_type_survives_the_live_refresh(live_server, browser, app, match):
     mid = match["id"]
-    httpx.post(
-        headers=live_server.headers,
-        url=f"{live_server.url}/api/matches/{mid}/formation",
-        json={"formation": "offensive"},
-    )
+    _offensive_with_operator(live_server, app, mid)
     with Session(app.state.engine) as s:
-        accounts.add_user(s, "operator", "operator-password")
-        accounts.link_agent(s, "operator", mid, "h4")
         accounts.add_user(s, "coach", "coach-password")
         accounts.link_agent(s, "coach", mid, "b6")
         coach_token = accounts.create_token(s, "coach", match_id=mid, agent="b6")
