@@ -11,6 +11,7 @@ from typing import Any
 from pydantic import BaseModel, Field
 
 from webapp.models import InteractionContractPublic
+from webapp.society import sections as sec
 
 
 class ContractInForce(BaseModel):
@@ -65,8 +66,8 @@ class RobotBelief(BaseModel):
     recognised_role: RecognisedRole | None = None
 
 
-class Suggestion(BaseModel):
-    model_config = {"extra": "allow"}  # the tactic as the library writes it
+class Suggestion(sec.Tactic):
+    """The library's tactic for what the decided field players do."""
 
     counts: dict[str, int] = Field(description="how many decided field players do each behaviour")
 
@@ -111,6 +112,14 @@ class ParameterPublic(BaseModel):
     source: str
 
 
+class OntologyPublic(sec.Ontology):
+    is_part_of_closure: list[tuple[str, str]] = Field(description="isPartOf with what follows by transitivity")
+
+
+class NormAnalysisPublic(sec.NormAnalysis):
+    norm: dict[str, Any] | None = Field(description="the analysed norm: its text, semi-formal and formal print")  # type: ignore[assignment]
+
+
 class SocietyPublic(BaseModel):
     """The OperA model of a rule set. Roles, groups, scenes and the norm library carry their norm texts in the
     spec's notation, semi-formally and formally."""
@@ -121,23 +130,23 @@ class SocietyPublic(BaseModel):
     extends: str | None
     source: str
     parameters: dict[str, ParameterPublic]
-    identifiers: dict[str, Any]
-    coordination: dict[str, Any]
-    facilitation_roles: dict[str, Any]
-    stakeholders: dict[str, Any]
-    ontology: dict[str, Any]
-    sets: dict[str, Any]
+    identifiers: sec.Identifiers
+    coordination: sec.Coordination
+    facilitation_roles: sec.FacilitationRoles
+    stakeholders: sec.Stakeholders
+    ontology: OntologyPublic
+    sets: sec.Sets
     roles: list[dict[str, Any]]
     groups: list[dict[str, Any]]
     dependencies: list[dict[str, Any]]
     scenes: list[dict[str, Any]]
-    structures: dict[str, Any]
-    role_evolution: dict[str, Any]
-    formations: list[dict[str, Any]]
-    norm_analysis: list[dict[str, Any]]
+    structures: sec.Structures
+    role_evolution: sec.RoleEvolution
+    formations: list[sec.Formation]
+    norm_analysis: list[NormAnalysisPublic]
     norm_library: dict[str, Any]
-    protocols: list[dict[str, Any]]
-    errata: list[dict[str, Any]]
+    protocols: list[sec.Protocol]
+    errata: list[sec.Erratum]
 
 
 class RuleSetPublic(BaseModel):

@@ -1,6 +1,5 @@
 """Control data into acts, read from the spec's table: each change once, whatever repeats, restarts or reorders."""
 
-import copy
 import json
 
 from hypothesis import given, settings
@@ -44,9 +43,10 @@ def test_every_rule_set_has_a_checked_mapping():
 
 def test_a_broken_mapping_is_refused_with_its_reasons():
     society = load_society("thesis")
-    broken = copy.deepcopy(society.gamecontroller)
-    broken["changes"][0]["acts"][0]["act"] = "shout"
-    broken["penalties"][9][2]["violation"] = "Kicking"
+    raw = society.gamecontroller.model_dump()
+    raw["changes"][0]["acts"][0]["act"] = "shout"
+    raw["penalties"][9][2]["violation"] = "Kicking"
+    broken = type(society.gamecontroller).model_validate(raw)
     import dataclasses
 
     try:

@@ -88,12 +88,12 @@ def test_a_penalty_lasts_what_the_rule_set_says_and_grows_with_the_team_in_2023(
 
 def test_every_rule_set_loads_its_game_and_the_2023_one_lists_its_departures():
     for rule_set in RULE_SETS:
-        assert load_society(rule_set).game["penalties"]["timed"]
+        assert load_society(rule_set).game.penalties["timed"]
     society = load_society("spl-2023")
     assert "coach" not in society.roles and "send-message" not in society.acts
-    gone = {(d["what"], d["id"]): d for d in society.departures}
-    assert "2018" in gone["role", "coach"]["why"]
-    assert any(a == "formations[offensive].contracts.b6" for a in gone["role", "coach"]["also"])
+    gone = {(d.what, d.id): d for d in society.departures}
+    assert "2018" in gone["role", "coach"].why
+    assert any(a == "formations[offensive].contracts.b6" for a in gone["role", "coach"].also)
     assert ("count-rule", "Pushing") in gone and ("section", "game") in gone
     assert (
         society.parameters["penaltyAreaLength"].value == 1650

@@ -20,7 +20,7 @@ def test_every_tactic_passes_the_message_checks_by_construction():
         society = load_society(rule_set)
         assert society.tactics
         for tactic in society.tactics:
-            found = checks.check_message(society, tactic["message"], 100.0, None)
+            found = checks.check_message(society, tactic.message, 100.0, None)
             assert checks.passed(found), (tactic, [c for c in found if not c.verdict])
 
 
@@ -41,7 +41,7 @@ def test_beliefs_follow_the_poses(client, demo):
         assert sum(r["beliefs"].values()) == pytest.approx(1, abs=0.01)
     later = client.get(f"/api/matches/{demo}/beliefs?t=150").json()["robots"]
     assert later != robots  # the robots moved on
-    assert early["suggestion"]["message"] in {t["message"] for t in load_society().tactics}
+    assert early["suggestion"]["message"] in {t.message for t in load_society().tactics}
 
 
 def test_no_model_is_a_clear_409(client, match):

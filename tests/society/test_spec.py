@@ -18,12 +18,14 @@ def test_rule_sets():
 
 
 def test_identifiers(thesis):
-    sets = thesis.identifiers["sets"]
-    assert sets["Agents"] == [f"a{i}" for i in range(1, 12)]
-    assert sets["Robots"] == [f"b{i}" for i in range(1, 7)] and sets["Humans"] == [f"h{i}" for i in range(1, 6)]
-    assert sets["Players"] == [f"p{i}" for i in range(1, 6)] and sets["FieldPlayers"] == ["p2", "p3", "p4", "p5"]
-    assert sets["Roles_R"] == ["goalkeeper", "defender", "attacker", "coach"]
-    assert sets["Roles_H"] == ["h-ref", "a-ref", "GC-op", "h-tm"]
+    sets = thesis.identifiers.sets
+    assert sets["Agents"] == tuple(f"a{i}" for i in range(1, 12))
+    assert sets["Robots"] == tuple(f"b{i}" for i in range(1, 7)) and sets["Humans"] == tuple(
+        f"h{i}" for i in range(1, 6)
+    )
+    assert sets["Players"] == tuple(f"p{i}" for i in range(1, 6)) and sets["FieldPlayers"] == ("p2", "p3", "p4", "p5")
+    assert sets["Roles_R"] == ("goalkeeper", "defender", "attacker", "coach")
+    assert sets["Roles_H"] == ("h-ref", "a-ref", "GC-op", "h-tm")
 
 
 def test_eight_roles_with_kind_type_and_cardinality(thesis):
@@ -107,10 +109,10 @@ def test_landmark_patterns_are_partial_orders(thesis):
 
 
 def test_structures_and_role_evolution(thesis):
-    connections = {tuple(c) for st in thesis.structures["list"] for c in st.get("connections", [])}
+    connections = {tuple(c) for st in thesis.structures.list for c in st.connections}
     assert {("penalty-decision", "apply-penalty"), ("message-tactics", "communicate-coach-message")} <= connections
-    assert thesis.role_evolution["switchable"] == ["goalkeeper", "defender", "attacker"]
-    assert set(thesis.role_evolution["fixed"]) == {"coach", "h-ref", "a-ref", "GC-op", "h-tm"}
+    assert thesis.role_evolution.switchable == ("goalkeeper", "defender", "attacker")
+    assert set(thesis.role_evolution.fixed) == {"coach", "h-ref", "a-ref", "GC-op", "h-tm"}
 
 
 def test_timing_parameters_each_with_a_source(thesis):
@@ -163,7 +165,7 @@ def test_spl_2023_takes_the_coach_out_with_everything_formal_that_names_it(thesi
     today = load_society("spl-2023")
     assert set(thesis.roles) - set(today.roles) == {"coach"}
     assert "message-tactics" not in today.scenes and "kick-off" in today.scenes
-    assert today.formations and all("coach" not in f["contracts"].values() for f in today.formations)
+    assert today.formations and all("coach" not in f.contracts.values() for f in today.formations)
     assert not [n for n in today.roles["GC-op"].norms if "coach" in n.text]
     assert {m.id for m in thesis.monitor_norms} - {m.id for m in today.monitor_norms} == {
         "check-each-message",
@@ -172,7 +174,7 @@ def test_spl_2023_takes_the_coach_out_with_everything_formal_that_names_it(thesi
 
 
 def test_norm_library(thesis):
-    assert thesis.violation_ids == [str(v) for v in thesis.sets["Violations"]]
+    assert thesis.violation_ids == list(thesis.sets.of("Violations"))
     assert {v.key: v.sanction for v in thesis.violations} == {
         "Locomotion": "HrefDecision",
         "BallHolding": "standardRemovalPenalty",
@@ -187,7 +189,8 @@ def test_norm_library(thesis):
         "Inactive.2": "definiteRemoval",
     }
     assert [g.id for g in thesis.game_situations] == ["GoalSaved", "GoalScored", "GoalScoredNotCounted", "GameStuck"]
-    assert thesis.violation("Pushing").count_rule["free"] == "$pushingFreeCount"
+    pushing = thesis.violation("Pushing")
+    assert pushing is not None and pushing.count_rule is not None and pushing.count_rule.free == "$pushingFreeCount"
     assert len(thesis.predicates) == 17
 
 
@@ -195,13 +198,13 @@ def test_ontology_and_sets(thesis):
     closure = is_part_of_closure(thesis)
     assert ("ownPenaltyArea", "field") in closure and ("oppGoalArea", "field") in closure  # transitive
     assert ("ownPenaltyArea", "oppHalf") not in closure
-    assert thesis.sets["RobotState"] == ["ready", "set", "playing", "penalized", "finished"]
+    assert thesis.sets.of("RobotState") == ("ready", "set", "playing", "penalized", "finished")
     assert thesis.penalties == ["standardRemovalPenalty", "pickup-removal-noreturn", "disqualification"]
     assert [t.text for t in thesis.set_items["Msg-Requirements"]][:2] == ["human-readable", "noNumbers"]
 
 
 def test_norm_analysis_examples(thesis):
-    assert [a["id"] for a in thesis.norm_analysis] == ["coach-message", "apply-request", "goalkeeper-privilege"]
+    assert [a.id for a in thesis.norm_analysis] == ["coach-message", "apply-request", "goalkeeper-privilege"]
     assert thesis.norm_analysis_norms["goalkeeper-privilege"].formal() == "P_goalkeeper(in(goalkeeper, ownPenaltyArea))"
 
 

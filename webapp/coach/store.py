@@ -82,9 +82,7 @@ def submit(
     """Store a message with its checks, whatever its fate; our team's is also the coach's send-message act,
     which the principal (by default the field network, acting as the coach) must have the right to record."""
     if "coach" not in society.roles or "send-message" not in society.acts:
-        gone = next(
-            (d["why"] for d in society.departures if d["what"] == "role" and d["id"] == "coach"), "it has no coach role"
-        )
+        gone = next((d.why for d in society.departures if d.what == "role" and d.id == "coach"), "it has no coach role")
         raise InputError.at(
             ["path", "match_id"],
             f"the match is played under {society.rule_set}, which has no coach and no coach messages: {gone}",

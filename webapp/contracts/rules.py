@@ -205,8 +205,8 @@ def check_switch(
 ) -> list[Refusal]:
     """Whether players may take the new roles in `changes` (agent -> role) at once (3.2.3, 3.3.4)."""
     evolution = society.role_evolution
-    switchable = set(evolution.get("switchable", []))
-    deciders = evolution.get("deciders", [])
+    switchable = set(evolution.switchable)
+    deciders = evolution.deciders
     if decided_by not in deciders:
         return [
             Refusal(
@@ -268,8 +268,8 @@ def _within(cardinality, n: int) -> bool:
 
 def default_protocol(society: Society, scene: str) -> str:
     for protocol in society.protocols:
-        if scene in protocol.get("scenes", []):
-            return str(protocol["id"])
+        if scene in protocol.scenes:
+            return protocol.id
     return "standard"
 
 

@@ -132,13 +132,13 @@ def remove_contract(session: Session, match: Match, agent: str) -> None:
 def apply_formation(session: Session, society: Society, match: Match, formation_id: str) -> list[SocialContract]:
     """Replace the contracts of the formation's agents in one step: all of it, or nothing."""
     _require_set_up(match)
-    formation = next((f for f in society.formations if f.get("id") == formation_id), None)
+    formation = next((f for f in society.formations if f.id == formation_id), None)
     if formation is None:
-        known = ", ".join(str(f.get("id")) for f in society.formations)
+        known = ", ".join(f.id for f in society.formations)
         raise InputError.at(
             ["body", "formation"], f"unknown formation '{formation_id}'; known: {known}", "unknown_formation"
         )
-    assignment = {str(a): str(r) for a, r in formation["contracts"].items()}
+    assignment = dict(formation.contracts)
     agents = agents_of(session, match.id)
     missing = [a for a in assignment if a not in agents]
     if missing:

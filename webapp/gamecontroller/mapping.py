@@ -127,13 +127,13 @@ def compile_mapping(society: Society) -> Mapping:
     """Read and check the spec's table: known acts, known arguments, known placeholders, every change named."""
     raw = society.gamecontroller
     problems: list[str] = []
-    if not raw:
+    if not raw.changes:
         raise MappingError([f"rule set {society.rule_set} has no gamecontroller section"])
-    actor = str(raw.get("actor", ""))
+    actor = raw.actor
     if actor not in society.roles:
         problems.append(f"gamecontroller.actor '{actor}' is not a role")
     changes: dict[str, ChangeRule] = {}
-    for entry in raw.get("changes", []) or []:
+    for entry in raw.changes:
         cid = str(entry.get("id", ""))
         acts = []
         for a in entry.get("acts", []) or []:
@@ -165,9 +165,9 @@ def compile_mapping(society: Society) -> Mapping:
         if cid not in changes:
             problems.append(f"gamecontroller: no change '{cid}'")
     penalties: dict[int, dict[int, PenaltyCode]] = {}
-    for version, codes in (raw.get("penalties", {}) or {}).items():
-        table = penalties.setdefault(int(version), {})
-        for code, what in (codes or {}).items():
+    for version, codes in raw.penalties.items():
+        table = penalties.setdefault(version, {})
+        for code, what in codes.items():
             violation = what.get("violation")
             penalty = what.get("penalty")
             if violation is not None and check_value(society, "violation", str(violation), {}):
@@ -176,8 +176,8 @@ def compile_mapping(society: Society) -> Mapping:
                 )
             if penalty is not None and check_value(society, "penalty", str(penalty), {}):
                 problems.append(f"gamecontroller.penalties.{version}.{code}: '{penalty}' is not a penalty")
-            table[int(code)] = PenaltyCode(
-                int(code),
+            table[code] = PenaltyCode(
+                code,
                 str(what.get("name", code)),
                 None if violation is None else str(violation),
                 None if penalty is None else str(penalty),
@@ -189,8 +189,8 @@ def compile_mapping(society: Society) -> Mapping:
     return Mapping(
         society.rule_set,
         actor,
-        str(raw.get("source", "")),
-        str(raw.get("match_time", "")),
+        raw.source,
+        raw.match_time,
         changes,
         penalties,
         params["halfDuration"].seconds,

@@ -67,7 +67,7 @@ class GameRules:
 
 def compile_game(society: Society) -> GameRules:
     """The `game:` section as rules; every unknown act, argument or parameter is named."""
-    raw = society.game or {}
+    raw = society.game
     problems: list[str] = []
 
     def seconds(value, where: str, required: bool = True) -> float | None:
@@ -102,7 +102,7 @@ def compile_game(society: Society) -> GameRules:
                 problems.append(f"game.{where}.args: '{k}' is not an argument of {name}")
         return ActSelector(name, tuple(sorted(args.items())))
 
-    states = raw.get("states", {}) or {}
+    states = raw.states
     values = tuple(map(str, states.get("values", []) or []))
     initial = str(states.get("initial", values[0] if values else "initial"))
     running = frozenset(map(str, states.get("running", []) or []))
@@ -110,9 +110,7 @@ def compile_game(society: Society) -> GameRules:
         if values and name not in values:
             problems.append(f"game.states: '{name}' is not one of the states {list(values)}")
     next_half = states.get("next_half") or {}
-    half = raw.get("half", {}) or {}
-    goal = raw.get("goal", {}) or {}
-    penalties = raw.get("penalties", {}) or {}
+    half, goal, penalties = raw.half, raw.goal, raw.penalties
     timed = []
     for name, entry in (penalties.get("timed", {}) or {}).items():
         if str(name) not in society.penalties:
@@ -131,9 +129,7 @@ def compile_game(society: Society) -> GameRules:
                 ),
             )
         )
-    requests = raw.get("requests", {}) or {}
-    stuck = raw.get("stuck", {}) or {}
-    plays = raw.get("set_plays", {}) or {}
+    requests, stuck, plays = raw.requests, raw.stuck, raw.set_plays
     set_plays = tuple(
         (str(n), d)
         for n, v in (plays.get("durations", {}) or {}).items()
@@ -157,7 +153,7 @@ def compile_game(society: Society) -> GameRules:
         half_duration=seconds(half.get("duration", "$halfDuration"), "half.duration") or 0.0,
         goal_act=act(goal.get("act"), "goal.act"),
         goal_situation=str(goal.get("situation", "GoalScored")),
-        decision_act=act((raw.get("decisions", {}) or {}).get("act"), "decisions.act"),
+        decision_act=act(raw.decisions.get("act"), "decisions.act"),
         penalty_start=tuple(
             s
             for i, e in enumerate(penalties.get("start", []) or [])

@@ -87,39 +87,36 @@ def compile_counts(society: Society) -> tuple[list[CountRule], list[dict]]:
         if not raw:
             continue
         ident = f"{v.key}.count"
-        if "every" not in raw:
+        if raw.every is None:
             coverage.append(
                 {
                     "id": ident,
-                    "text": str(raw.get("text", "")),
+                    "text": raw.text,
                     "source": "Appendix D",
                     "monitored": False,
                     "why": "the count does not say what it changes",
                 }
             )
             continue
-        free = raw.get("free")
-        free = society.parameters[str(free).lstrip("$")].value if isinstance(free, str) else free
-        if free is None:
-            raise ValueError(f"count rule {ident} gives no free count")
+        free = society.parameters[raw.free.lstrip("$")].value if isinstance(raw.free, str) else raw.free
         rules.append(
             CountRule(
                 ident,
                 v.id,
-                str(raw.get("act", "decide-penalty")),
+                raw.act or "decide-penalty",
                 int(free),
-                int(raw["every"]),
-                int(raw["up_to"]) if raw.get("up_to") is not None else None,
-                str(raw.get("per", "")) == "half",
-                str(raw["escalated"]),
-                str(raw.get("text", "")),
+                raw.every,
+                raw.up_to,
+                raw.per == "half",
+                raw.escalated,
+                raw.text,
                 f"Appendix D, {v.id}",
             )
         )
         coverage.append(
             {
                 "id": ident,
-                "text": str(raw.get("text", "")),
+                "text": raw.text,
                 "source": f"Appendix D, {v.id}",
                 "monitored": True,
                 "why": "",
@@ -288,9 +285,9 @@ def _scene_variables(bindings: str) -> set[str]:
 
 def compile_scenes(society: Society) -> tuple[list[SceneRule], list[dict]]:
     connections: dict[str, list[str]] = {}
-    for structure in society.structures.get("list", []):
-        for source, target in structure.get("connections", []):
-            connections.setdefault(str(target), []).append(str(source))
+    for structure in society.structures.list:
+        for source, target in structure.connections:
+            connections.setdefault(target, []).append(source)
     out, coverage = [], []
     for scene in society.scenes.values():
         if scene.pattern is None:

@@ -15,7 +15,7 @@ from webapp.monitor.fold import EventView
 from webapp.society.spec import load_society
 
 # The offensive formation of the spec (3.3.4): the synthetic match's initial contracts.
-CONTRACTS = dict(next(f for f in load_society("thesis").formations if f["id"] == "offensive")["contracts"])
+CONTRACTS = dict(next(f for f in load_society("thesis").formations if f.id == "offensive").contracts)
 AGENTS = {k: agent_keys.kind(k) for k in CONTRACTS}
 SRP = "standardRemovalPenalty"
 

@@ -211,10 +211,10 @@ def suggestion(society, robot_beliefs: dict[str, dict], field_players: set[str])
     if not society.tactics:
         return None
     situation = counts.most_common(1)[0][0] if counts else UNDECIDED
-    tactic = next((t for t in society.tactics if t.get("when") == situation), None) or next(
-        (t for t in society.tactics if t.get("when") == UNDECIDED), None
+    tactic = next((t for t in society.tactics if t.when == situation), None) or next(
+        (t for t in society.tactics if t.when == UNDECIDED), None
     )
-    return None if tactic is None else {**tactic, "counts": dict(counts)}
+    return None if tactic is None else {**tactic.model_dump(), "counts": dict(counts)}
 
 
 def match_beliefs(session: Session, match: Match, at: float) -> dict:

@@ -5,6 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 from webapp.society import patterns
+from webapp.society.sections import Section
 from webapp.society.spec import Society, Text
 from webapp.society.verification import dependency_edges, summary, verify
 
@@ -15,6 +16,11 @@ def text(t: Text) -> dict:
 
 def text_or_none(t: Text | None) -> dict | None:
     return None if t is None else text(t)
+
+
+def _plain(section: Section) -> dict[str, Any]:
+    """A section as the spec file writes it (`from`, not `from_`)."""
+    return section.model_dump(mode="json", by_alias=True)
 
 
 def _texts(items) -> list[dict]:
@@ -29,12 +35,12 @@ def society_json(s: Society) -> dict[str, Any]:
         "extends": s.extends,
         "source": s.source,
         "parameters": {n: {"value": p.value, "unit": p.unit, "source": p.source} for n, p in s.parameters.items()},
-        "identifiers": s.identifiers,
-        "coordination": s.coordination,
-        "facilitation_roles": s.facilitation_roles,
-        "stakeholders": s.stakeholders,
-        "ontology": {**s.ontology, "is_part_of_closure": sorted(map(list, is_part_of_closure(s)))},
-        "sets": s.sets,
+        "identifiers": _plain(s.identifiers),
+        "coordination": _plain(s.coordination),
+        "facilitation_roles": _plain(s.facilitation_roles),
+        "stakeholders": _plain(s.stakeholders),
+        "ontology": {**_plain(s.ontology), "is_part_of_closure": sorted(map(list, is_part_of_closure(s)))},
+        "sets": _plain(s.sets),
         "roles": [
             {
                 "id": r.id,
@@ -73,7 +79,7 @@ def society_json(s: Society) -> dict[str, Any]:
                 "table": sc.table,
                 "description": sc.description,
                 "special": sc.special,
-                "overview": sc.overview,
+                "overview": _plain(sc.overview) if sc.overview else None,
                 "has_script": sc.has_script,
                 "roles": [{"role": r.role, "count": r.count} for r in sc.roles],
                 "bindings": sc.bindings,
@@ -89,14 +95,14 @@ def society_json(s: Society) -> dict[str, Any]:
             }
             for sc in s.scenes.values()
         ],
-        "structures": s.structures,
-        "role_evolution": s.role_evolution,
-        "formations": s.formations,
+        "structures": _plain(s.structures),
+        "role_evolution": _plain(s.role_evolution),
+        "formations": [_plain(f) for f in s.formations],
         "norm_analysis": [
-            {**a, "norm": text_or_none(s.norm_analysis_norms.get(str(a.get("id"))))} for a in s.norm_analysis
+            {**_plain(a), "norm": text_or_none(s.norm_analysis_norms.get(a.id))} for a in s.norm_analysis
         ],
         "norm_library": {
-            "predicates": s.predicates,
+            "predicates": [_plain(p) for p in s.predicates],
             "game_situations": [
                 {"id": g.id, "name": g.name, "note": g.note, "norm": text(g.norm)} for g in s.game_situations
             ],
@@ -105,8 +111,8 @@ def society_json(s: Society) -> dict[str, Any]:
                 for v in s.violations
             ],
         },
-        "protocols": s.protocols,
-        "errata": s.errata,
+        "protocols": [_plain(p) for p in s.protocols],
+        "errata": [_plain(e) for e in s.errata],
     }
 
 
@@ -116,7 +122,7 @@ def verification_json(s: Society) -> dict[str, Any]:
 
 
 def is_part_of_closure(s: Society) -> set[tuple[str, str]]:
-    pairs = {(str(a), str(b)) for a, b in s.ontology.get("is_part_of", [])}
+    pairs = set(s.ontology.is_part_of)
     while True:
         more = {(a, d) for a, b in pairs for c, d in pairs if b == c} - pairs
         if not more:

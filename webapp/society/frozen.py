@@ -10,6 +10,8 @@ import copy
 import dataclasses
 from typing import Any, NoReturn
 
+from pydantic import BaseModel
+
 
 def _refuse(*_args: Any, **_kwargs: Any) -> NoReturn:
     raise TypeError("the society spec is shared by every request and cannot be changed; change a deep copy")
@@ -46,7 +48,7 @@ class FrozenList(list):
 
 
 def freeze(value: Any) -> Any:
-    """The value with every dict and list inside it made read-only, frozen dataclasses included."""
+    """The value with every dict and list inside it made read-only, frozen dataclasses and models included."""
     if isinstance(value, FrozenDict | FrozenList):
         return value
     if isinstance(value, dict):
@@ -56,10 +58,16 @@ def freeze(value: Any) -> Any:
     if isinstance(value, tuple) and not hasattr(value, "_fields"):
         items = tuple(freeze(v) for v in value)
         return value if all(a is b for a, b in zip(items, value, strict=True)) else items
-    if dataclasses.is_dataclass(value) and not isinstance(value, type):
-        for f in dataclasses.fields(value):
-            current = getattr(value, f.name)
-            frozen = freeze(current)
-            if frozen is not current:
-                object.__setattr__(value, f.name, frozen)
+    if isinstance(value, BaseModel):
+        names: Any = type(value).model_fields
+    elif dataclasses.is_dataclass(value) and not isinstance(value, type):
+        names = [f.name for f in dataclasses.fields(value)]
+    else:
+        return value
+    for name in names:
+        current = getattr(value, name)
+        frozen = freeze(current)
+        if frozen is not current:
+            # a frozen model or dataclass refuses setattr; its own containers are made read-only once, here
+            object.__setattr__(value, name, frozen)
     return value

@@ -16,6 +16,7 @@ from typing import Any
 from webapp import agents as agent_keys
 from webapp.society import SPEC_DIR
 from webapp.society import language as lang
+from webapp.society import sections as sec
 from webapp.society.derive import derive
 from webapp.society.frozen import freeze
 from webapp.society.source import Located, load_yaml
@@ -149,7 +150,7 @@ class Result:
     id: str
     text: Text
     when: str = ""
-    corresponds_to: dict | None = None
+    corresponds_to: sec.CorrespondsTo | None = None
 
 
 @dataclass(frozen=True)
@@ -166,7 +167,7 @@ class Scene:
     alias: str
     table: str
     description: str
-    overview: dict | None
+    overview: sec.SceneOverview | None
     roles: tuple[SceneRole, ...]
     bindings: str
     results: tuple[Result, ...]
@@ -176,8 +177,8 @@ class Scene:
     norms: tuple[Text, ...]
     norms_of_roles: tuple[str, ...]
     special: bool
-    example: dict | None
-    realises: dict | None
+    example: sec.SceneExample | None
+    realises: sec.Realises | None
     at: str = ""
 
     @property
@@ -193,7 +194,7 @@ class LibraryNorm:
     form: int | None = None
     name: str = ""
     note: str = ""
-    count_rule: dict | None = None
+    count_rule: sec.CountRule | None = None
 
     @property
     def key(self) -> str:
@@ -259,41 +260,41 @@ class Society:
     file: str
     extends: str | None
     parameters: dict[str, Parameter]
-    identifiers: dict
-    coordination: dict
-    facilitation_roles: dict
-    stakeholders: dict
-    ontology: dict
+    identifiers: sec.Identifiers
+    coordination: sec.Coordination
+    facilitation_roles: sec.FacilitationRoles
+    stakeholders: sec.Stakeholders
+    ontology: sec.Ontology
     axioms: tuple[Text, ...]
-    sets: dict
+    sets: sec.Sets
     set_items: dict[str, tuple[Text, ...]]
     roles: dict[str, Role]
     groups: dict[str, Group]
-    dependency_graph: dict
+    dependency_graph: sec.DependencyGraph
     scenes: dict[str, Scene]
     scene_role_letters: dict[str, str]
-    structures: dict
-    role_evolution: dict
-    formations: list[dict]
-    social_contract_example: dict
+    structures: sec.Structures
+    role_evolution: sec.RoleEvolution
+    formations: tuple[sec.Formation, ...]
+    social_contract_example: sec.SocialContractExample
     social_contract_example_clauses: tuple[Text, ...]
-    interaction_contract_example: dict
-    protocols: list[dict]
-    norm_analysis: list[dict]
+    interaction_contract_example: sec.InteractionContractExample
+    protocols: tuple[sec.Protocol, ...]
+    norm_analysis: tuple[sec.NormAnalysis, ...]
     norm_analysis_norms: dict[str, Text]
-    predicates: list[dict]
+    predicates: tuple[sec.Predicate, ...]
     game_situations: tuple[LibraryNorm, ...]
     violations: tuple[LibraryNorm, ...]
-    errata: list[dict]
-    known_gaps: list[dict]
-    tactics: list[dict] = field(default_factory=list)
+    errata: tuple[sec.Erratum, ...]
+    known_gaps: tuple[sec.KnownGap, ...]
+    tactics: tuple[sec.Tactic, ...] = ()
     acts: dict[str, ActSpec] = field(default_factory=dict)
-    act_types: dict = field(default_factory=dict)
+    act_types: dict[str, sec.ActType] = field(default_factory=dict)
     monitor_norms: tuple[MonitoredNorm, ...] = ()
     timers: tuple[Timer, ...] = ()
-    gamecontroller: dict = field(default_factory=dict)  # how control data becomes acts (webapp.gamecontroller.mapping)
-    game: dict = field(default_factory=dict)  # how acts change the game's state (webapp.monitor.rules.compile_game)
-    departures: list[dict] = field(default_factory=list)  # what a derived rule set took out of its base, and why
+    gamecontroller: sec.GameController = field(default_factory=sec.GameController)  # see gamecontroller.mapping
+    game: sec.Game = field(default_factory=sec.Game)  # compiled in webapp.monitor.game_rules
+    departures: tuple[sec.Departure, ...] = ()  # what a derived rule set took out of its base, and why
     texts: list[Text] = field(default_factory=list)
     duplicates: dict[str, list[str]] = field(default_factory=dict)
 
@@ -303,12 +304,12 @@ class Society:
 
     # ---- names
     @property
-    def role_sets(self) -> dict[str, list[str]]:
-        return self.identifiers.get("role_sets", {}) or {}
+    def role_sets(self) -> dict[str, tuple[str, ...]]:
+        return self.identifiers.role_sets
 
     @property
     def outside(self) -> dict[str, str]:
-        return self.identifiers.get("outside", {}) or {}
+        return self.identifiers.outside
 
     def roles_of(self, name: str) -> set[str] | None:
         """The roles a name stands for: a role, a group, a role set, or a Table 3.7 letter; None if none."""
@@ -326,16 +327,13 @@ class Society:
     def constants(self) -> frozenset[str]:
         """The names that stand for themselves: the ontology's constants and categories, the sets' members, the
         act types' values, the parties outside, the parameters."""
-        names = {str(c) for c in self.ontology.get("constants", [])}
-        for members in self.ontology.get("categories", {}).values():
-            names |= {str(m) for m in members}
-        for members in self.ontology.get("other_sets", {}).values():
-            names |= {str(m) for m in members}
-        for items in self.sets.values():
-            if isinstance(items, list):
-                names |= {str(i) for i in items if isinstance(i, str)}
+        names = set(self.ontology.constants)
+        for members in [*self.ontology.categories.values(), *self.ontology.other_sets.values()]:
+            names |= set(members)
+        for items in self.sets.members.values():
+            names |= set(items)
         for spec in self.act_types.values():
-            names |= {str(v) for v in [*spec.get("values", []), *spec.get("also", [])]}
+            names |= {*spec.values, *spec.also}
         names |= set(self.outside) | set(self.parameters) | {"true", "false"}
         return frozenset(names)
 
@@ -374,7 +372,7 @@ class Society:
 
     @property
     def penalties(self) -> list[str]:
-        return [str(p) for p in self.sets.get("Penalty", [])]
+        return list(self.sets.of("Penalty"))
 
 
 # ------------------------------------------------------------------------------------------------- loading
@@ -386,6 +384,7 @@ class _Reader:
         self.parameters = parameters
         self.problems: list[str] = []
         self.texts: list[Text] = []
+        self.sections = sec.SpecSections(file, self.problems)
 
     def text(self, value: Any, kind: str, what: str) -> Text | None:
         if not isinstance(value, str) or not value.strip():
@@ -477,7 +476,11 @@ def load_path(path: Path) -> Society:
     else:
         departures = []
     society = _build(data, path.name, problems)
-    return replace(society, extends=str(base_name) if base_name else None, departures=departures)
+    return replace(
+        society,
+        extends=str(base_name) if base_name else None,
+        departures=sec.SpecSections(path.name, problems).many(sec.Departure, departures, "departures"),
+    )
 
 
 def _roles(r: _Reader, data: dict) -> tuple[dict[str, Role], list[str]]:
@@ -552,7 +555,12 @@ def _scenes(r: _Reader, data: dict) -> tuple[dict[str, Scene], list[str]]:
         sid = str(r.need(raw, "id", "a scene"))
         what = f"scene {sid}"
         results = tuple(
-            Result(str(x.get("id", "")), t, str(x.get("when", "")), x.get("corresponds_to"))
+            Result(
+                str(x.get("id", "")),
+                t,
+                str(x.get("when", "")),
+                r.sections.optional(sec.CorrespondsTo, x.get("corresponds_to"), f"{what} result corresponds_to"),
+            )
             for x in raw.get("results", []) or []
             if (t := r.text(x.get("text"), "formula", f"{what} result {x.get('id')}")) is not None
         )
@@ -567,7 +575,7 @@ def _scenes(r: _Reader, data: dict) -> tuple[dict[str, Scene], list[str]]:
             alias=str(raw.get("alias", "")),
             table=str(raw.get("table", "")),
             description=str(raw.get("description", "")),
-            overview=raw.get("overview"),
+            overview=r.sections.optional(sec.SceneOverview, raw.get("overview"), f"{what} overview"),
             roles=tuple(SceneRole(str(x.get("role", "")), str(x.get("count", ""))) for x in raw.get("roles", []) or []),
             bindings=str(raw.get("bindings", "")),
             results=results,
@@ -577,8 +585,8 @@ def _scenes(r: _Reader, data: dict) -> tuple[dict[str, Scene], list[str]]:
             norms=r.texts_of(raw.get("norms"), "norm", f"{what} norms"),
             norms_of_roles=tuple(map(str, raw.get("norms_of_roles", []) or [])),
             special=bool(raw.get("special", False)),
-            example=raw.get("example"),
-            realises=raw.get("realises"),
+            example=r.sections.optional(sec.SceneExample, raw.get("example"), f"{what} example"),
+            realises=r.sections.optional(sec.Realises, raw.get("realises"), f"{what} realises"),
             at=where(raw.get("id")),
         )
         if sid in scenes:
@@ -602,7 +610,7 @@ def _library(r: _Reader, library: dict) -> tuple[tuple[LibraryNorm, ...], tuple[
             sanction=str(v.get("sanction", "")),
             form=v.get("form"),
             note=str(v.get("note", "")),
-            count_rule=v.get("count_rule"),
+            count_rule=r.sections.optional(sec.CountRule, v.get("count_rule"), f"violation {v.get('id')} count_rule"),
         )
         for v in library.get("violations", []) or []
         if (t := r.text(v.get("norm"), "norm", f"violation {v.get('id')}")) is not None
@@ -611,29 +619,26 @@ def _library(r: _Reader, library: dict) -> tuple[tuple[LibraryNorm, ...], tuple[
 
 
 def _build(data: dict, file: str, problems: list[str]) -> Society:
-    """The spec file's sections, each read by a small function below into frozen, typed parts."""
+    """The spec file's sections, each read by a small function (here or in sections.py) into frozen, typed parts."""
     parameters = _parameters(data.get("parameters", {}), file, problems)
     r = _Reader(file, parameters)
     r.problems = problems
+    read = r.sections = sec.SpecSections(file, problems)
     roles, duplicate_roles = _roles(r, data)
     groups = _groups(r, data)
     scenes, duplicate_scenes = _scenes(r, data)
     library = data.get("norm_library", {}) or {}
     game_situations, violations = _library(r, library)
-    ontology = data.get("ontology", {}) or {}
-    sets = data.get("sets", {}) or {}
-    set_items = {
-        str(name): r.texts_of(items, "formula", f"set {name}")
-        for name, items in sets.items()
-        if isinstance(items, list)
-    }
-    analysis = (data.get("norm_analysis", {}) or {}).get("list", []) or []
-    example = data.get("social_contract_example", {}) or {}
-    acts, act_types = _acts(data.get("acts", {}) or {})
+    raw_ontology = data.get("ontology", {}) or {}
+    raw_sets = data.get("sets", {}) or {}
+    sets = read.sets(raw_sets)
+    set_items = {name: r.texts_of(raw_sets[name], "formula", f"set {name}") for name in sets.members}
+    _, analysis = read.listed(sec.NormAnalysis, data.get("norm_analysis"), "norm_analysis")
+    example = read.one(sec.SocialContractExample, data.get("social_contract_example"), "social_contract_example")
+    acts, act_types = _acts(read, data.get("acts", {}) or {})
     monitor_norms, timers = _monitor(r, data.get("monitor", {}) or {}, parameters, file, problems)
-    if problems:
-        raise SpecError(problems)
-    return Society(
+    _, tactics = read.listed(sec.Tactic, data.get("tactics"), "tactics")
+    society = Society(
         rule_set=str(data.get("rule_set", Path(file).stem)),
         title=str(data.get("title", "")),
         description=str(data.get("description", "")),
@@ -641,50 +646,53 @@ def _build(data: dict, file: str, problems: list[str]) -> Society:
         file=file,
         extends=None,
         parameters=parameters,
-        identifiers=data.get("identifiers", {}) or {},
-        coordination=data.get("coordination", {}) or {},
-        facilitation_roles=data.get("facilitation_roles", {}) or {},
-        stakeholders=data.get("stakeholders", {}) or {},
-        ontology=ontology,
-        axioms=r.texts_of(ontology.get("axioms"), "formula", "ontology axioms"),
+        identifiers=read.one(sec.Identifiers, data.get("identifiers"), "identifiers"),
+        coordination=read.one(sec.Coordination, data.get("coordination"), "coordination"),
+        facilitation_roles=read.one(sec.FacilitationRoles, data.get("facilitation_roles"), "facilitation_roles"),
+        stakeholders=read.one(sec.Stakeholders, data.get("stakeholders"), "stakeholders"),
+        ontology=read.one(sec.Ontology, raw_ontology, "ontology"),
+        axioms=r.texts_of(raw_ontology.get("axioms"), "formula", "ontology axioms"),
         sets=sets,
         set_items=set_items,
         roles=roles,
         groups=groups,
-        dependency_graph=data.get("dependency_graph", {}) or {},
+        dependency_graph=read.one(sec.DependencyGraph, data.get("dependency_graph"), "dependency_graph"),
         scenes=scenes,
         scene_role_letters={str(k): str(v) for k, v in (data.get("scene_role_letters", {}) or {}).items()},
-        structures=data.get("structures", {}) or {},
-        role_evolution=data.get("role_evolution", {}) or {},
-        formations=data.get("formations", []) or [],
+        structures=read.one(sec.Structures, data.get("structures"), "structures"),
+        role_evolution=read.one(sec.RoleEvolution, data.get("role_evolution"), "role_evolution"),
+        formations=read.many(sec.Formation, data.get("formations"), "formations"),
         social_contract_example=example,
-        social_contract_example_clauses=r.texts_of(example.get("clauses"), "norm", "social contract example clauses"),
-        interaction_contract_example=data.get("interaction_contract_example", {}) or {},
-        protocols=data.get("protocols", []) or [],
+        social_contract_example_clauses=r.texts_of(list(example.clauses), "norm", "social contract example clauses"),
+        interaction_contract_example=read.one(
+            sec.InteractionContractExample, data.get("interaction_contract_example"), "interaction_contract_example"
+        ),
+        protocols=read.many(sec.Protocol, data.get("protocols"), "protocols"),
         norm_analysis=analysis,
         norm_analysis_norms={
-            str(a.get("id")): t
-            for a in analysis
-            if (t := r.text(a.get("norm"), "norm", f"norm analysis {a.get('id')}")) is not None
+            a.id: t for a in analysis if (t := r.text(a.norm, "norm", f"norm analysis {a.id}")) is not None
         },
-        predicates=library.get("predicates", []) or [],
+        predicates=read.many(sec.Predicate, library.get("predicates"), "norm_library.predicates"),
         game_situations=game_situations,
         violations=violations,
-        errata=data.get("errata", []) or [],
-        known_gaps=data.get("known_gaps", []) or [],
+        errata=read.many(sec.Erratum, data.get("errata"), "errata"),
+        known_gaps=read.many(sec.KnownGap, data.get("known_gaps"), "known_gaps"),
         texts=r.texts,
         duplicates={"roles": duplicate_roles, "scenes": duplicate_scenes},
         acts=acts,
         act_types=act_types,
-        tactics=list((data.get("tactics", {}) or {}).get("list", []) or []),
-        gamecontroller=dict(data.get("gamecontroller", {}) or {}),
-        game=dict(data.get("game", {}) or {}),
+        tactics=tactics,
+        gamecontroller=read.one(sec.GameController, data.get("gamecontroller"), "gamecontroller"),
+        game=read.one(sec.Game, data.get("game"), "game"),
         monitor_norms=monitor_norms,
         timers=timers,
     )
+    if problems:
+        raise SpecError(problems)
+    return society
 
 
-def _acts(raw: dict) -> tuple[dict[str, ActSpec], dict]:
+def _acts(read: sec.SpecSections, raw: dict) -> tuple[dict[str, ActSpec], dict[str, sec.ActType]]:
     """The event vocabulary: each act's arguments, predicate pattern, right and words; the argument types."""
     acts = {}
     for name, spec in (raw.get("list", {}) or {}).items():
@@ -700,7 +708,8 @@ def _acts(raw: dict) -> tuple[dict[str, ActSpec], dict]:
             dict(spec.get("conditions", {}) or {}),
             str(spec.get("words", "")),
         )
-    return acts, raw.get("types", {}) or {}
+    types = raw.get("types", {}) or {}
+    return acts, {str(name): read.one(sec.ActType, spec, f"acts.types.{name}") for name, spec in types.items()}
 
 
 def _monitor(

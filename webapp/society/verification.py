@@ -95,7 +95,7 @@ def achieved(tree) -> list[str]:
 
 
 def scene_roles(society: Society, scene) -> set[str]:
-    names = [r.role for r in scene.roles] + list((scene.overview or {}).get("roles", []))
+    names = [r.role for r in scene.roles] + list(scene.overview.roles if scene.overview else ())
     out: set[str] = set()
     for name in names:
         out |= society.roles_of(str(name)) or set()
@@ -117,7 +117,7 @@ def role_items(role) -> list[tuple[str, str]]:
 @rule("om1-scene-roles-exist", "OM property 1: the roles of every scene exist")
 def _om1(society: Society):
     for scene in society.scenes.values():
-        names = [r.role for r in scene.roles] + [str(n) for n in (scene.overview or {}).get("roles", [])]
+        names = [r.role for r in scene.roles] + list(scene.overview.roles if scene.overview else ())
         for name in dict.fromkeys(names):
             if society.roles_of(name) is not None:
                 continue
@@ -149,13 +149,13 @@ def _om2(society: Society):
 
 def _check_correspondence(society: Society, scene, result, roles):
     link = result.corresponds_to
-    role = society.roles.get(str(link.get("role")))
+    role = society.roles.get(link.role)
     items = [t.text for sub in role.sub_objectives for t in sub.items] if role else []
-    if role is None or role.id not in roles or str(link.get("item")) not in items:
+    if role is None or role.id not in roles or link.item not in items:
         yield Finding(
             "om2-result-is-objective",
             f"{scene.id}.{result.id}",
-            f"result {result.id} of {scene.id} names {link.get('role')}: {link.get('item')}, which is not a "
+            f"result {result.id} of {scene.id} names {link.role}: {link.item}, which is not a "
             "sub-objective of a role in the scene",
             scene.table,
         )
@@ -168,8 +168,8 @@ def _realised_by(society: Society, role, objective) -> list[str]:
     for scene in society.scenes.values():
         if role.id not in scene_roles(society, scene) or not scene.has_script:
             continue
-        realises = scene.realises or {}
-        if realises.get("role") == role.id and realises.get("objective") == objective.id:
+        realises = scene.realises
+        if realises is not None and realises.role == role.id and realises.objective == objective.id:
             scenes.append(scene.id)
             continue
         names = [scene.id] + ([scene.alias] if scene.alias else [])
@@ -297,7 +297,7 @@ def _scene_script(society: Society):
                 "scene-has-script",
                 scene.id,
                 f"scene {scene.id} is in the overview (Table 3.7) but has no script",
-                (scene.overview or {}).get("source", "Table 3.7"),
+                scene.overview.source if scene.overview and scene.overview.source else "Table 3.7",
             )
 
 
@@ -398,14 +398,14 @@ def rsct_type(society: Society, source: str, target: str) -> str | None:
     """The type RSCT gives "source depends on target" (3.2.3), read as the definition is written: network
     among the players either way; hierarchy when the head referee depends on another role; market when a
     human team member depends on the head referee. None for every other pair."""
-    for relation in society.coordination.get("relations", []):
-        kind = relation.get("type")
-        if kind == "network" and {source, target} <= set(relation.get("among", [])):
+    for relation in society.coordination.relations:
+        kind = relation.type
+        if kind == "network" and {source, target} <= set(relation.among):
             return kind
-        to = relation.get("to")
+        to = relation.to
         if (
             kind in ("hierarchy", "market")
-            and source == relation.get("from")
+            and source == relation.from_
             and (to == target or (to == "*" and target != source))
         ):
             return kind
@@ -414,7 +414,7 @@ def rsct_type(society: Society, source: str, target: str) -> str | None:
 
 def dependency_edges(society: Society) -> list[dict]:
     """Table 3.3's dependencies among roles, typed by RSCT; Figure 3.2 leaves some objectives out."""
-    omitted = society.dependency_graph.get("omitted_objectives", {})
+    omitted = society.dependency_graph.omitted_objectives
     edges = []
     for role in society.roles.values():
         for dep in role.dependencies:
@@ -469,26 +469,26 @@ def _dependency_typed(society: Society):
 
 @rule("rsct-prose-agrees", "The prose account of RSCT agrees with its definition")
 def _rsct_prose(society: Society):
-    relations = {r.get("type"): r for r in society.coordination.get("relations", [])}
-    for statement in society.coordination.get("prose", []):
-        kind, between = statement.get("type"), set(statement.get("between", []))
+    relations = {r.type: r for r in society.coordination.relations}
+    for statement in society.coordination.prose:
+        kind, between = statement.type, set(statement.between)
         relation = relations.get(kind)
         if relation is None:
             yield Finding(
                 "rsct-prose-agrees",
                 str(kind),
                 f"the prose names a {kind} relation the definition lacks",
-                statement.get("source", "3.2.3"),
+                statement.source or "3.2.3",
             )
             continue
-        defined = set(relation.get("among", [])) or {relation.get("from"), relation.get("to")}
+        defined = set(relation.among) or {relation.from_, relation.to}
         if "*" not in defined and not between <= defined:
             yield Finding(
                 "rsct-prose-agrees",
                 str(kind),
                 f"the prose puts the {kind} relation between {' and '.join(sorted(between))}; the definition "
                 f"between {' and '.join(sorted(d for d in defined if d))}",
-                statement.get("source", "3.2.3"),
+                statement.source or "3.2.3",
             )
 
 
@@ -496,23 +496,23 @@ def _rsct_prose(society: Society):
 def _formations(society: Society):
     for formation in society.formations:
         counts: dict[str, int] = {}
-        for agent, rid in (formation.get("contracts") or {}).items():
-            role = society.roles.get(str(rid))
+        for agent, rid in formation.contracts.items():
+            role = society.roles.get(rid)
             if role is None:
                 yield Finding(
                     "formations-valid",
-                    f"{formation.get('id')}:{agent}",
-                    f"formation {formation.get('id')} gives {agent} unknown role {rid}",
-                    str(formation.get("source", "")),
+                    f"{formation.id}:{agent}",
+                    f"formation {formation.id} gives {agent} unknown role {rid}",
+                    formation.source,
                 )
                 continue
-            kind = agent_keys.kind(str(agent))
+            kind = agent_keys.kind(agent)
             if role.kind != kind:
                 yield Finding(
                     "formations-valid",
-                    f"{formation.get('id')}:{agent}",
-                    f"formation {formation.get('id')} gives {kind} {agent} the {role.kind} role {rid}",
-                    str(formation.get("source", "")),
+                    f"{formation.id}:{agent}",
+                    f"formation {formation.id} gives {kind} {agent} the {role.kind} role {rid}",
+                    formation.source,
                 )
             counts[role.id] = counts.get(role.id, 0) + 1
         for role in society.roles.values():
@@ -521,9 +521,9 @@ def _formations(society: Society):
             if n < c.min or (c.max is not None and n > c.max):
                 yield Finding(
                     "formations-valid",
-                    f"{formation.get('id')}:{role.id}",
-                    f"formation {formation.get('id')} has {n} {role.id} (allowed: {c.text})",
-                    str(formation.get("source", "")),
+                    f"{formation.id}:{role.id}",
+                    f"formation {formation.id} has {n} {role.id} (allowed: {c.text})",
+                    formation.source,
                 )
 
 
@@ -664,8 +664,8 @@ def verify(society: Society) -> list[Finding]:
         findings.extend(check(society))
     admitted: dict[tuple[str | None, str], str] = {}
     for gap in society.known_gaps:
-        for subject in gap.get("subjects", []):
-            admitted[(gap.get("rule"), str(subject))] = str(gap.get("source", ""))
+        for subject in gap.subjects:
+            admitted[(gap.rule, subject)] = gap.source
     found = set()
     for f in findings:
         key: tuple[str | None, str] = (f.rule, f.subject)

@@ -33,11 +33,7 @@ def allowed_values(society: Society, type_name: str) -> tuple[str, ...] | None:
     spec = society.act_types.get(type_name)
     if not spec:
         return None
-    values = [str(v) for v in spec.get("values", [])]
-    if spec.get("set"):
-        values += [str(v) for v in society.sets.get(spec["set"], []) if isinstance(v, str)]
-    values += [str(v) for v in spec.get("also", [])]
-    return tuple(values)
+    return (*spec.values, *(society.sets.of(spec.set) if spec.set else ()), *spec.also)
 
 
 def check_value(society: Society, type_name: str, value: Any, agents: Mapping[str, str]) -> str | None:

@@ -89,7 +89,7 @@ def default_agents(society, present) -> list[AgentCreate]:
     players = (
         int(society.parameters["playersPerTeam"].value)
         if "playersPerTeam" in society.parameters
-        else len(society.identifiers.get("sets", {}).get("Robots", [])) or 6
+        else len(society.identifiers.sets.get("Robots", ())) or 6
     )
     wanted = (
         [AgentCreate(key=f"b{n}", team=TeamSide.home) for n in range(1, players + 1)]
@@ -102,7 +102,7 @@ def default_agents(society, present) -> list[AgentCreate]:
 def role_drawing(society, roles: RoleTimeline, agents, now: float) -> dict:
     """Each switchable player's roles over match time, as segments [t0, t1) for drawing."""
     end = max([now] + [e.t for e in roles.switches]) or 1.0
-    switchable = society.role_evolution.get("switchable", [])
+    switchable = society.role_evolution.switchable
     players = [a for a in agents if roles.initial.get(a) in switchable]
     return {"end": end, "players": players, "segments": roles.segments(players, end)}
 

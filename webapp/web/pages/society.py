@@ -108,7 +108,7 @@ def dependencies(request: Request, rule_set: str = RuleSet):
         society,
         svg=svg,
         edges=edges,
-        omitted=society.dependency_graph.get("omitted_objectives", {}),
+        omitted=society.dependency_graph.omitted_objectives,
     )
 
 
@@ -140,7 +140,7 @@ def norm_analysis(request: Request, rule_set: str = RuleSet):
 @router.get("/ontology")
 def ontology(request: Request, rule_set: str = RuleSet):
     society = _society(rule_set)
-    direct = [[str(a), str(b)] for a, b in society.ontology.get("is_part_of", [])]
+    direct = [[a, b] for a, b in society.ontology.is_part_of]
     return _page(request, "society/ontology.html", society, closure=sorted(is_part_of_closure(society)), direct=direct)
 
 
