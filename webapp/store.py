@@ -8,8 +8,9 @@ from operator import itemgetter
 from typing import Any
 
 import orjson
-from sqlalchemy import func, update
+from sqlalchemy import event, func, update
 from sqlalchemy.exc import IntegrityError
+from sqlalchemy.orm import Session as OrmSession
 from sqlmodel import Session, col, select
 
 from webapp.agents import in_order
@@ -132,11 +133,27 @@ def agent_kinds(session: Session, match_id: int, keys: Sequence[str] = ()) -> di
     return known
 
 
+# A match's rule set is fixed when the match is created (no route changes it) and matches are never removed, so
+# once read it is kept: a robot's pose batch then costs no query for it. A rollback forgets them all: a match
+# created in the rolled-back transaction is gone, and its id may be given to the next one.
+_rule_sets: dict[tuple[str, int], str] = {}
+
+
+@event.listens_for(OrmSession, "after_rollback")
+def _forget_rule_sets(_session) -> None:
+    _rule_sets.clear()
+
+
 def rule_set_of(session: Session, match_id: int) -> str:
     """A match's rule set, read alone (loading the whole row costs more than a batch's checks)."""
+    cache_key = (database_key(session), match_id)
+    known = _rule_sets.get(cache_key)
+    if known is not None:
+        return known
     found = session.exec(select(Match.rule_set).where(Match.id == match_id)).first()
     if found is None:
         raise NotFound(f"match {match_id}")
+    _rule_sets[cache_key] = found
     return found
 
 
@@ -360,49 +377,55 @@ def _beyond_the_match(society, t: float, loc) -> dict:
 
 
 def add_poses(
-    session: Session, match_id: int, poses: Sequence[PoseCreate], loc=("body", "poses"), bounded: bool = True
+    session: Session,
+    match_id: int,
+    poses: Sequence[PoseCreate] | Sequence[Mapping[str, Any]],
+    loc=("body", "poses"),
+    bounded: bool = True,
 ) -> int:
-    """Store a batch of robot poses. `bounded`: within the rule set's match time (imports of other sports' tracking
-    data, longer than an SPL match, pass False)."""
-    kinds = check_agents(session, match_id, [p.agent for p in poses], loc, "agent")
+    """Store a batch of robot poses: models, or dicts with every field (as the API's body parser gives them).
+    `bounded`: within the rule set's match time (imports of other sports' tracking data, longer than an SPL match,
+    pass False)."""
+    rows: list[Mapping[str, Any]] = [p.__dict__ if isinstance(p, PoseCreate) else p for p in poses]
+    agents = [r["agent"] for r in rows]
+    ts = [r["t"] for r in rows]
+    kinds = check_agents(session, match_id, agents, loc, "agent")
     if bounded:
         society = load_society(rule_set_of(session, match_id))
-        if max(p.t for p in poses) > society.match_time_limit:
-            i = next(i for i, p in enumerate(poses) if p.t > society.match_time_limit)
-            raise InputError([_beyond_the_match(society, poses[i].t, (*loc, i, "t"))])
+        if max(ts) > society.match_time_limit:
+            i = next(i for i, t in enumerate(ts) if t > society.match_time_limit)
+            raise InputError([_beyond_the_match(society, ts[i], (*loc, i, "t"))])
     seen: dict[tuple[str, float], int] = {}
-    for i, pose in enumerate(poses):
-        if kinds[pose.agent] != "robot":
+    for i, key in enumerate(zip(agents, ts, strict=True)):
+        agent, t = key
+        if kinds[agent] != "robot":
             raise InputError.at(
-                [*loc, i, "agent"],
-                f"{pose.agent} is a {kinds[pose.agent]}: poses are the robots' positions",
-                "not_a_robot",
+                [*loc, i, "agent"], f"{agent} is a {kinds[agent]}: poses are the robots' positions", "not_a_robot"
             )
-        if (pose.agent, pose.t) in seen:
+        if key in seen:
             raise InputError.at(
                 [*loc, i, "t"],
-                f"agent {pose.agent} has two poses at t={pose.t} in this batch (also item {seen[pose.agent, pose.t]})",
+                f"agent {agent} has two poses at t={t} in this batch (also item {seen[key]})",
                 "duplicate",
             )
-        seen[pose.agent, pose.t] = i
+        seen[key] = i
     try:
-        _pose_insert.run(session.connection(), [p.__dict__ for p in poses], {"match_id": match_id})
+        _pose_insert.run(session.connection(), rows, {"match_id": match_id})
     except IntegrityError:
         session.rollback()
-        raise _pose_conflict(session, match_id, poses, loc) from None
-    return len(poses)
+        raise _pose_conflict(session, match_id, agents, ts, loc) from None
+    return len(rows)
 
 
-def _pose_conflict(session: Session, match_id: int, poses: Sequence[PoseCreate], loc) -> InputError:
-    ts = [p.t for p in poses]
+def _pose_conflict(session: Session, match_id: int, agents: list[str], ts: list[float], loc) -> InputError:
     stored = set(
         session.exec(
             select(Pose.agent, Pose.t).where(Pose.match_id == match_id, Pose.t >= min(ts), Pose.t <= max(ts))
         ).all()
     )
-    for i, pose in enumerate(poses):
-        if (pose.agent, pose.t) in stored:
-            return InputError.at([*loc, i, "t"], f"agent {pose.agent} already has a pose at t={pose.t}", "duplicate")
+    for i, key in enumerate(zip(agents, ts, strict=True)):
+        if key in stored:
+            return InputError.at([*loc, i, "t"], f"agent {key[0]} already has a pose at t={key[1]}", "duplicate")
     return InputError.at(list(loc), "the poses conflict with stored rows", "conflict", status_code=409)
 
 

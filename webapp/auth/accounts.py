@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from datetime import UTC, datetime
 
 from pwdlib import PasswordHash
+from sqlalchemy import and_, bindparam
 from sqlmodel import Session, col, select
 
 from webapp.errors import InputError
@@ -157,18 +158,22 @@ class Principal:
         return self.links.get(match_id)
 
 
+# One query for the token, its user and the user's links, written once (a machine sends a batch every few
+# milliseconds). A token bound to an agent acts as that agent only, so the user's links are not joined for it.
+_TOKEN_QUERY = (
+    select(ApiToken, User, AgentLink.match_id, AgentLink.agent)
+    .join(User, col(User.id) == col(ApiToken.user_id), isouter=True)
+    .join(AgentLink, and_(col(AgentLink.user_id) == col(User.id), col(ApiToken.agent).is_(None)), isouter=True)
+    .where(col(ApiToken.token_hash) == bindparam("token_hash"))
+)
+
+
 def principal_from_token(session: Session, token: str) -> Principal | None:
-    # one query for the token and its user: a machine sends a batch every few milliseconds
-    found = session.exec(
-        select(ApiToken, User)
-        .join(User, col(User.id) == col(ApiToken.user_id), isouter=True)
-        .where(ApiToken.token_hash == digest(token))
-    ).first()
-    if found is None or found[0].revoked_at is not None:
+    found = session.exec(_TOKEN_QUERY, params={"token_hash": digest(token)}).all()
+    if not found or found[0][0].revoked_at is not None:
         return None
-    row, user = found
-    # a token bound to an agent acts as that agent only: the user's links do not apply
-    links = {} if row.agent is not None else _links(session, user)
+    row, user = found[0][0], found[0][1]
+    links = {match_id: agent for _, _, match_id, agent in found if match_id is not None}
     return Principal(user=user, token=row, via="token", links=links)
 
 

@@ -23,6 +23,7 @@ router = APIRouter(prefix="/api")
 router.include_router(health.router)
 # Everything but the health check needs a logged-in user or a bearer token.
 protected = APIRouter(dependencies=[Depends(require_user)], responses=ERROR_RESPONSES)
-for module in (matches, agents, contracts, events, poses, coach, recognition, society, state, links, gamecontroller):
+# the ingest routes first: a machine posts a batch every few milliseconds, and routes are matched in order
+for module in (events, poses, matches, agents, contracts, coach, recognition, society, state, links, gamecontroller):
     protected.include_router(module.router)
 router.include_router(protected)

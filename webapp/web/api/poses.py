@@ -8,7 +8,7 @@ from webapp.acts import policy
 from webapp.errors import InputError
 from webapp.models import PoseBatch, PoseBatchAccepted, PosePublic
 from webapp.web.api.events import IdempotencyKey
-from webapp.web.body import ParsedBody, body_doc, json_body
+from webapp.web.body import ParsedBody, body_doc, json_rows
 from webapp.web.deps import MatchId, SessionDep
 from webapp.web.security import PrincipalDep
 
@@ -20,14 +20,15 @@ def add_poses(
     match_id: MatchId,
     session: SessionDep,
     principal: PrincipalDep,
-    body: ParsedBody[PoseBatch] = json_body(PoseBatch),
+    body: ParsedBody[dict] = json_rows(PoseBatch),
     idempotency_key: IdempotencyKey = None,
 ):
     """Store a batch of poses, all or nothing: a robot's token stores its own, an admin any."""
-    policy.authorize_poses(principal, match_id, [p.agent for p in body.value.poses])
+    poses = body.value["poses"]
+    policy.authorize_poses(principal, match_id, [p["agent"] for p in poses])
 
     def produce():
-        return 201, {"stored": store.add_poses(session, match_id, body.value.poses)}
+        return 201, {"stored": store.add_poses(session, match_id, poses)}
 
     status, answer = store.idempotent(
         session, match_id, f"poses:{principal.identity}", idempotency_key, body.digest, produce
