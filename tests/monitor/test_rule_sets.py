@@ -88,7 +88,7 @@ def test_a_penalty_lasts_what_the_rule_set_says_and_grows_with_the_team_in_2023(
 
 def test_every_rule_set_loads_its_game_and_the_2023_one_lists_its_departures():
     for rule_set in RULE_SETS:
-        assert load_society(rule_set).game.penalties["timed"]
+        assert load_society(rule_set).game.penalties.timed
     society = load_society("spl-2023")
     assert "coach" not in society.roles and "send-message" not in society.acts
     gone = {(d.what, d.id): d for d in society.departures}
@@ -121,3 +121,25 @@ def test_a_coach_message_under_a_rule_set_without_a_coach_is_refused_with_a_reas
         ).status_code
         == 201
     )
+
+
+def test_a_broken_game_section_is_refused_with_every_reason():
+    import dataclasses
+
+    from webapp.monitor.game_rules import compile_game
+    from webapp.society.spec import SpecError
+
+    society = load_society("thesis")
+    raw = society.game.model_dump(by_alias=True)
+    raw["goal"]["act"] = "celebrate"
+    raw["penalties"]["warn"]["args"] = {"colour": "red"}
+    raw["penalties"]["timed"]["yellowCard"] = {"duration": "$cardDuration"}
+    broken = type(society.game).model_validate(raw)
+    with pytest.raises(SpecError) as info:
+        compile_game(dataclasses.replace(society, game=broken))
+    problems = "\n".join(info.value.problems)
+    assert "game.goal.act: 'celebrate' is not an act of the vocabulary" in problems
+    assert "game.penalties.warn.args: 'colour' is not an argument of adjust-clock" in problems
+    assert "game.penalties.timed: 'yellowCard' is not a penalty of the rule set" in problems
+    assert "game.penalties.timed.yellowCard.duration: unknown parameter '$cardDuration'" in problems
+    assert compile_game(society).timed  # the section as it is compiles

@@ -29,11 +29,11 @@ def test_no_caller_changes_the_cached_spec(rule_set):
         lambda: society.roles.pop("goalkeeper"),
         lambda: society.acts.update({}),
         lambda: society.formations[0].contracts.__setitem__("b1", "coach"),
-        lambda: society.gamecontroller.changes[0].setdefault("x", 1),
+        lambda: society.gamecontroller.changes[0].values.setdefault(9, "x"),
         lambda: society.gamecontroller.penalties.clear(),
         lambda: next(iter(society.acts.values())).conditions.clear(),
         lambda: society.identifiers.role_sets.pop("Robots"),
-        lambda: society.game.states.clear(),
+        lambda: society.game.penalties.timed.clear(),
         lambda: society.sets.members.__setitem__("Penalty", ()),
     ]
     for change in changes:

@@ -134,32 +134,24 @@ def compile_mapping(society: Society) -> Mapping:
         problems.append(f"gamecontroller.actor '{actor}' is not a role")
     changes: dict[str, ChangeRule] = {}
     for entry in raw.changes:
-        cid = str(entry.get("id", ""))
+        cid = entry.id
         acts = []
-        for a in entry.get("acts", []) or []:
-            name = str(a.get("act", ""))
-            spec = society.acts.get(name)
+        for a in entry.acts:
+            spec = society.acts.get(a.act)
             if spec is None:
-                problems.append(f"gamecontroller.{cid}: unknown act '{name}'")
+                problems.append(f"gamecontroller.{cid}: unknown act '{a.act}'")
                 continue
-            args = tuple((str(k), str(v)) for k, v in (a.get("args", {}) or {}).items())
+            args = tuple(a.args.items())
             known = {x.name for x in spec.args}
             for k, v in args:
                 if k not in known:
-                    problems.append(f"gamecontroller.{cid}: {name} takes no argument '{k}'")
+                    problems.append(f"gamecontroller.{cid}: {a.act} takes no argument '{k}'")
                 unknown = {f for _, f, _, _ in string.Formatter().parse(v) if f} - PLACEHOLDERS
                 if unknown:
                     problems.append(f"gamecontroller.{cid}: unknown placeholder {', '.join(sorted(unknown))}")
-            acts.append(ActTemplate(name, args))
-        values = {int(k): (None if v is None else str(v)) for k, v in (entry.get("values", {}) or {}).items()}
+            acts.append(ActTemplate(a.act, args))
         changes[cid] = ChangeRule(
-            cid,
-            str(entry.get("packet", "")),
-            str(entry.get("source", "")),
-            values,
-            tuple(acts),
-            str(entry["corrects"]) if entry.get("corrects") else None,
-            int(entry["below"]) if entry.get("below") is not None else None,
+            cid, entry.packet, entry.source, dict(entry.values), tuple(acts), entry.corrects, entry.below
         )
     for cid in REQUIRED:
         if cid not in changes:
@@ -168,21 +160,14 @@ def compile_mapping(society: Society) -> Mapping:
     for version, codes in raw.penalties.items():
         table = penalties.setdefault(version, {})
         for code, what in codes.items():
-            violation = what.get("violation")
-            penalty = what.get("penalty")
-            if violation is not None and check_value(society, "violation", str(violation), {}):
+            if what.violation is not None and check_value(society, "violation", what.violation, {}):
                 problems.append(
-                    f"gamecontroller.penalties.{version}.{code}: '{violation}' is not a violation of the norm library"
+                    f"gamecontroller.penalties.{version}.{code}: '{what.violation}' is not a violation of the norm "
+                    "library"
                 )
-            if penalty is not None and check_value(society, "penalty", str(penalty), {}):
-                problems.append(f"gamecontroller.penalties.{version}.{code}: '{penalty}' is not a penalty")
-            table[code] = PenaltyCode(
-                code,
-                str(what.get("name", code)),
-                None if violation is None else str(violation),
-                None if penalty is None else str(penalty),
-                bool(what.get("substitute", False)),
-            )
+            if what.penalty is not None and check_value(society, "penalty", what.penalty, {}):
+                problems.append(f"gamecontroller.penalties.{version}.{code}: '{what.penalty}' is not a penalty")
+            table[code] = PenaltyCode(code, what.name or str(code), what.violation, what.penalty, what.substitute)
     if problems:
         raise MappingError(problems)
     params = society.parameters

@@ -9,6 +9,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 
+from webapp.society import sections as sec
 from webapp.society.spec import Society, SpecError
 
 
@@ -66,109 +67,97 @@ class GameRules:
 
 
 def compile_game(society: Society) -> GameRules:
-    """The `game:` section as rules; every unknown act, argument or parameter is named."""
+    """The `game:` section (typed in webapp.society.sections) as rules; every unknown act, argument or parameter
+    is named."""
     raw = society.game
     problems: list[str] = []
 
-    def seconds(value, where: str, required: bool = True) -> float | None:
-        if value is None and not required:
-            return None
-        if isinstance(value, (int, float)):
-            return float(value)
-        name = str(value).lstrip("$")
+    def seconds(value: str | float | None, where: str) -> float | None:
+        if value is None or isinstance(value, (int, float)):
+            return None if value is None else float(value)
+        name = value.lstrip("$")
         if name not in society.parameters:
             problems.append(f"game.{where}: unknown parameter {value!r}")
             return None
         return society.parameters[name].seconds
 
-    def act(name, where: str) -> str | None:
+    def act(name: str | None, where: str) -> str | None:
         if name is None:
             return None
-        if str(name) not in society.acts:
+        if name not in society.acts:
             problems.append(f"game.{where}: '{name}' is not an act of the vocabulary")
             return None
-        return str(name)
+        return name
 
-    def selector(entry, where: str) -> ActSelector | None:
-        if not entry:
+    def selector(entry: sec.ActWithArgs | None, where: str) -> ActSelector | None:
+        if entry is None:
             return None
-        name = act(entry.get("act"), f"{where}.act")
+        name = act(entry.act, f"{where}.act")
         if name is None:
             return None
-        args = entry.get("args", {}) or {}
         known = {a.name for a in society.acts[name].args}
-        for k in args:
+        for k in entry.args:
             if k not in known:
                 problems.append(f"game.{where}.args: '{k}' is not an argument of {name}")
-        return ActSelector(name, tuple(sorted(args.items())))
+        return ActSelector(name, tuple(sorted(entry.args.items())))
+
+    def selectors(entries: tuple[sec.ActWithArgs, ...], where: str) -> tuple[ActSelector, ...]:
+        return tuple(s for i, e in enumerate(entries) if (s := selector(e, f"{where}[{i}]")) is not None)
 
     states = raw.states
-    values = tuple(map(str, states.get("values", []) or []))
-    initial = str(states.get("initial", values[0] if values else "initial"))
-    running = frozenset(map(str, states.get("running", []) or []))
+    values = states.values
+    initial = states.initial or (values[0] if values else "initial")
+    running = frozenset(states.running)
     for name in running | {initial}:
         if values and name not in values:
             problems.append(f"game.states: '{name}' is not one of the states {list(values)}")
-    next_half = states.get("next_half") or {}
-    half, goal, penalties = raw.half, raw.goal, raw.penalties
     timed = []
-    for name, entry in (penalties.get("timed", {}) or {}).items():
-        if str(name) not in society.penalties:
+    for name, entry in raw.penalties.timed.items():
+        if name not in society.penalties:
             problems.append(
                 f"game.penalties.timed: '{name}' is not a penalty of the rule set ({', '.join(society.penalties)})"
             )
-        duration = seconds(entry.get("duration"), f"penalties.timed.{name}.duration")
         timed.append(
             (
-                str(name),
+                name,
                 TimedPenalty(
-                    duration or 0.0,
-                    seconds(entry.get("warning"), f"penalties.timed.{name}.warning", False),
-                    seconds(entry.get("increment", 0), f"penalties.timed.{name}.increment") or 0.0,
-                    str(entry.get("source", "")),
+                    seconds(entry.duration, f"penalties.timed.{name}.duration") or 0.0,
+                    seconds(entry.warning, f"penalties.timed.{name}.warning"),
+                    seconds(entry.increment, f"penalties.timed.{name}.increment") or 0.0,
+                    entry.source,
                 ),
             )
         )
-    requests, stuck, plays = raw.requests, raw.stuck, raw.set_plays
+    plays = raw.set_plays
     set_plays = tuple(
-        (str(n), d)
-        for n, v in (plays.get("durations", {}) or {}).items()
+        (n, d)
+        for n, v in (plays.durations.items() if plays else ())
         if (d := seconds(v, f"set_plays.durations.{n}")) is not None
     )
     rules = GameRules(
-        state_act=act(states.get("act", "inform"), "states.act") or "inform",
-        state_receivers=frozenset(map(str, states.get("receivers", []) or [])),
+        state_act=act(states.act, "states.act") or "inform",
+        state_receivers=frozenset(states.receivers),
         states=values,
         initial=initial,
         running=running,
-        next_half_from=str(next_half["from"]) if next_half.get("from") else None,
-        next_half_to=str(next_half["to"]) if next_half.get("to") else None,
-        half_next=tuple(
-            s
-            for i, e in enumerate(
-                [half.get("next")] if isinstance(half.get("next"), dict) else half.get("next", []) or []
-            )
-            if (s := selector(e, f"half.next[{i}]")) is not None
-        ),
-        half_duration=seconds(half.get("duration", "$halfDuration"), "half.duration") or 0.0,
-        goal_act=act(goal.get("act"), "goal.act"),
-        goal_situation=str(goal.get("situation", "GoalScored")),
-        decision_act=act(raw.decisions.get("act"), "decisions.act"),
-        penalty_start=tuple(
-            s
-            for i, e in enumerate(penalties.get("start", []) or [])
-            if (s := selector(e, f"penalties.start[{i}]")) is not None
-        ),
-        penalty_warn=selector(penalties.get("warn"), "penalties.warn"),
-        penalty_end=selector(penalties.get("end"), "penalties.end"),
+        next_half_from=states.next_half.from_ if states.next_half else None,
+        next_half_to=states.next_half.to if states.next_half else None,
+        half_next=selectors(raw.half.next, "half.next"),
+        half_duration=seconds(raw.half.duration, "half.duration") or 0.0,
+        goal_act=act(raw.goal.act, "goal.act"),
+        goal_situation=raw.goal.situation,
+        decision_act=act(raw.decisions.act, "decisions.act"),
+        penalty_start=selectors(raw.penalties.start, "penalties.start"),
+        penalty_warn=selector(raw.penalties.warn, "penalties.warn"),
+        penalty_end=selector(raw.penalties.end, "penalties.end"),
         timed=tuple(timed),
-        request_ask=act(requests.get("ask"), "requests.ask"),
-        request_decide=act(requests.get("decide"), "requests.decide"),
-        request_apply=act(requests.get("apply"), "requests.apply"),
-        stuck_after=seconds(stuck.get("after"), "stuck.after", False),
-        stuck_by=str(stuck.get("by", "robot")),
-        set_play_act=act(plays.get("act"), "set_plays.act") if plays else None,
-        set_play_predicate=str(plays.get("predicate", "setPlay")),
+        request_ask=act(raw.requests.ask, "requests.ask"),
+        request_decide=act(raw.requests.decide, "requests.decide"),
+        request_apply=act(raw.requests.apply, "requests.apply"),
+        stuck_after=seconds(raw.stuck.after, "stuck.after"),
+        stuck_by=raw.stuck.by,
+        set_play_act=act(plays.act, "set_plays.act") if plays else None,
+        set_play_predicate=plays.predicate if plays else "setPlay",
         set_plays=set_plays,
     )
     if problems:

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from typing import Any, TypeVar, cast
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 Names = tuple[str, ...]
 
@@ -316,29 +316,146 @@ class CountRule(Section):
     note: str = ""
 
 
+# ------------------------------------------------------------------------------------- the game's tables
+
+Seconds = str | float  # a $parameter, or seconds
+
+
+class ChangeAct(Section):
+    """An act a packet change records, its arguments templates over the packet ({robot}, {remaining}, ...)."""
+
+    act: str
+    args: dict[str, str] = {}
+
+
+class Change(Section):
+    """One change of the GameController's packet, and the acts it is recorded as."""
+
+    id: str
+    packet: str = ""
+    values: dict[int, str | None] = {}
+    acts: tuple[ChangeAct, ...] = ()
+    source: str = ""
+    corrects: str | None = None
+    below: int | None = None
+
+
+class PenaltyCodeEntry(Section):
+    """What a penalty code of a packet version stands for: the violation and the penalty of the rule set."""
+
+    name: str = ""
+    violation: str | None = None
+    penalty: str | None = None
+    substitute: bool = False
+
+
 class GameController(Section):
-    """How control data becomes acts: the packet changes and the penalty codes (compiled in
+    """How control data becomes acts: the packet changes and the penalty codes per packet version (compiled in
     webapp.gamecontroller.mapping against the vocabulary)."""
 
     source: str = ""
     actor: str = ""
     match_time: str = ""
-    changes: tuple[dict[str, Any], ...] = ()
-    penalties: dict[int, dict[int, dict[str, Any]]] = {}
+    changes: tuple[Change, ...] = ()
+    penalties: dict[int, dict[int, PenaltyCodeEntry]] = {}
+
+
+class ActWithArgs(Section):
+    """An act, and the arguments an event of it must carry to count."""
+
+    act: str
+    args: dict[str, str] = {}
+    source: str = ""
+
+
+class HalfSwitch(Section):
+    from_: str = Field(alias="from")
+    to: str
+
+
+class GameStates(Section):
+    """The game states the GC-op announces, which of them run the clock, and the switch to the next half."""
+
+    act: str = "inform"
+    receivers: Names = ()
+    values: Names = ()
+    initial: str | None = None
+    running: Names = ()
+    next_half: HalfSwitch | None = None
+    source: str = ""
+
+
+class Half(Section):
+    next: tuple[ActWithArgs, ...] = ()
+    duration: Seconds = "$halfDuration"
+    source: str = ""
+
+    @field_validator("next", mode="before")
+    @classmethod
+    def _one_or_many(cls, value: Any) -> Any:
+        return [value] if isinstance(value, dict) else value
+
+
+class Goal(Section):
+    act: str | None = None
+    situation: str = "GoalScored"
+    source: str = ""
+
+
+class Decisions(Section):
+    act: str | None = None
+    source: str = ""
+
+
+class TimedPenaltyEntry(Section):
+    duration: Seconds
+    warning: Seconds | None = None
+    increment: Seconds = 0.0
+    source: str = ""
+
+
+class GamePenalties(Section):
+    """Which acts start, warn of and end a penalty, and the penalties that run for a time."""
+
+    start: tuple[ActWithArgs, ...] = ()
+    warn: ActWithArgs | None = None
+    end: ActWithArgs | None = None
+    timed: dict[str, TimedPenaltyEntry] = {}
+    source: str = ""
+
+
+class Requests(Section):
+    ask: str | None = None
+    decide: str | None = None
+    apply: str | None = None
+    source: str = ""
+
+
+class Stuck(Section):
+    after: Seconds | None = None
+    by: str = "robot"
+    source: str = ""
+
+
+class SetPlays(Section):
+    act: str | None = None
+    predicate: str = "setPlay"
+    durations: dict[str, Seconds] = {}
+    source: str = ""
 
 
 class Game(Section):
     """How acts change the game's state (compiled in webapp.monitor.game_rules against the vocabulary)."""
 
     source: str = ""
-    states: dict[str, Any] = {}
-    half: dict[str, Any] = {}
-    goal: dict[str, Any] = {}
-    decisions: dict[str, Any] = {}
-    penalties: dict[str, Any] = {}
-    requests: dict[str, Any] = {}
-    stuck: dict[str, Any] = {}
-    set_plays: dict[str, Any] = {}
+    states: GameStates = GameStates()
+    half: Half = Half()
+    goal: Goal = Goal()
+    decisions: Decisions = Decisions()
+    penalties: GamePenalties = GamePenalties()
+    requests: Requests = Requests()
+    stuck: Stuck = Stuck()
+    set_plays: SetPlays | None = None
 
 
 M = TypeVar("M", bound=Section)
