@@ -50,7 +50,7 @@ def record(session: Session, principal: Principal, match: Match, agent: str, for
     if not agent:
         raise Forbidden(f"{principal.name} acts as no agent of this match: an admin links accounts to agents")
     event = event_from_form(match, agent, form)
-    policy.authorize_acts(session, principal, match, [(event.actor, event.act, event.t)], loc=("form",))
+    policy.authorize_acts(session, principal, match.id, [(event.actor, event.act, event.t)], loc=("form",))
     stored = store.append_events(session, match.id, [event], loc=("form",))
     session.commit()
     return stored[0]

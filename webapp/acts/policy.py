@@ -14,6 +14,7 @@ from functools import lru_cache
 
 from sqlmodel import Session
 
+from webapp import store
 from webapp.auth.accounts import Principal
 from webapp.contracts import store as contracts
 from webapp.contracts.timeline import RoleTimeline
@@ -30,16 +31,18 @@ def field_network(match_id: int, agent: str) -> Principal:
     return Principal(via="field", links={match_id: agent})
 
 
-def check_acts(principal: Principal, match: Match, acts: Sequence[Act], roles: RoleTimeline, loc: Loc) -> None:
+def check_acts(
+    principal: Principal, match_id: int, rule_set: str, acts: Sequence[Act], roles: RoleTimeline, loc: Loc
+) -> None:
     """Each (actor, act, t) must be the principal's own agent, whose role at t has the right to the act. Pure:
     the caller reads the role timeline once, however many acts there are."""
     if principal.is_admin:
         return
-    own = principal.agent_in(match.id)
+    own = principal.agent_in(match_id)
     if own is None:
-        raise Forbidden(f"{principal.name} acts as no agent of match {match.id}")
-    capable = acts_of_roles(match.rule_set)
-    rights = _rights(match.rule_set)
+        raise Forbidden(f"{principal.name} acts as no agent of match {match_id}")
+    capable = acts_of_roles(rule_set)
+    rights = _rights(rule_set)
     allowed: set[tuple[str, int]] = set()  # (act, contracts in force) found right: a batch repeats its acts
     for i, (actor, act, t) in enumerate(acts):
         if actor != own:
@@ -53,7 +56,7 @@ def check_acts(principal: Principal, match: Match, acts: Sequence[Act], roles: R
                 f"{actor} enacts no role at t={t}: without a social contract it has no rights", [*loc, i, "actor"]
             )
         if act not in rights.get(role, ()):
-            spec = load_society(match.rule_set).acts.get(act)
+            spec = load_society(rule_set).acts.get(act)
             right = spec.right if spec and spec.right else act
             holders = [r for r, acts_ in capable.items() if act in acts_]
             raise Forbidden(
@@ -71,12 +74,15 @@ def _rights(rule_set: str) -> dict[str, frozenset[str]]:
 
 
 def authorize_acts(
-    session: Session, principal: Principal, match: Match, acts: Sequence[Act], loc: Loc = ("body", "events")
+    session: Session, principal: Principal, match_id: int, acts: Sequence[Act], loc: Loc = ("body", "events")
 ) -> None:
-    """check_acts with the match's role timeline read from the store (once, and not at all for an admin)."""
+    """check_acts with the match's rule set and role timeline read from the store (once, and not at all for an
+    admin); an unknown match is a 404."""
     if principal.is_admin:
         return
-    check_acts(principal, match, acts, contracts.timeline(session, match.id), loc)
+    check_acts(
+        principal, match_id, store.rule_set_of(session, match_id), acts, contracts.timeline(session, match_id), loc
+    )
 
 
 def authorize_poses(principal: Principal, match_id: int, agents: Sequence[str], loc: Loc = ("body", "poses")) -> None:

@@ -109,7 +109,7 @@ def submit(
     if team is TeamSide.home and coach and operator:
         # The society is our team's: our coach's message is an act the monitor follows (Table C.4).
         acting = principal or policy.field_network(match.id, coach)
-        policy.authorize_acts(session, acting, match, [(coach, "send-message", at)], loc=("body",))
+        policy.authorize_acts(session, acting, match.id, [(coach, "send-message", at)], loc=("body",))
         store.append_events(
             session,
             match.id,
@@ -169,7 +169,7 @@ def _settle(
             EventCreate(t=at, actor=operator, act=act, args=args, source="coach-queue") for act, args in [check, *acts]
         ]
         acting = principal or policy.field_network(match.id, operator)
-        policy.authorize_acts(session, acting, match, [(e.actor, e.act, e.t) for e in events], loc=("body",))
+        policy.authorize_acts(session, acting, match.id, [(e.actor, e.act, e.t) for e in events], loc=("body",))
         store.append_events(session, match.id, events, loc=("body",))
         return
     message.status, message.decided_at, message.decided_by = status, at, by or operator

@@ -4,11 +4,12 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+from sqlalchemy import bindparam
 from sqlmodel import Session, col, select
 
 from webapp import store
 from webapp.contracts import rules
-from webapp.contracts.timeline import SWITCH_ACTS, RoleTimeline
+from webapp.contracts.timeline import SWITCH_ACTS, RoleTimeline, Switch
 from webapp.errors import InputError, NotFound
 from webapp.models import (
     Agent,
@@ -48,8 +49,22 @@ def initial_contracts(session: Session, match_id: int) -> Sequence[SocialContrac
     ).all()
 
 
+# The role timeline is read for every batch a machine sends: its two queries are written once, and read only the
+# columns the timeline keeps.
+_INITIAL = (
+    select(SocialContract.agent, SocialContract.role)
+    .where(col(SocialContract.match_id) == bindparam("match_id"))
+    .order_by(col(SocialContract.id))
+)
+_SWITCHES = (
+    select(Event.t, Event.seq, Event.act, Event.args)
+    .where(col(Event.match_id) == bindparam("match_id"), col(Event.act).in_(SWITCH_ACTS))
+    .order_by(col(Event.t), col(Event.seq))
+)
+
+
 def initial_map(session: Session, match_id: int) -> dict[str, str]:
-    return {c.agent: c.role for c in initial_contracts(session, match_id)}
+    return dict(session.exec(_INITIAL, params={"match_id": match_id}).all())
 
 
 def switch_events(session: Session, match_id: int) -> Sequence[Event]:
@@ -62,7 +77,8 @@ def switch_events(session: Session, match_id: int) -> Sequence[Event]:
 
 def timeline(session: Session, match_id: int) -> RoleTimeline:
     """The match's role timeline, read once (two queries); ask it for the roles at any t."""
-    return RoleTimeline(initial_map(session, match_id), switch_events(session, match_id))
+    switches = [Switch(*row) for row in session.exec(_SWITCHES, params={"match_id": match_id}).all()]
+    return RoleTimeline(initial_map(session, match_id), switches)
 
 
 def contracts_at(session: Session, match_id: int, t: float) -> dict[str, str]:

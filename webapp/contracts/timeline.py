@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import bisect
 from collections.abc import Iterable, Mapping
-from typing import Any, Protocol
+from typing import Any, NamedTuple, Protocol
 
 from webapp.society.vocabulary import SWITCH_ACTS
 
@@ -16,6 +16,21 @@ __all__ = ["SWITCH_ACTS", "RoleTimeline", "switch_changes"]
 
 
 class SwitchEvent(Protocol):
+    """What the timeline reads of a switch (read-only, so a stored event, a replayed one and a Switch all are)."""
+
+    @property
+    def t(self) -> float: ...
+    @property
+    def seq(self) -> int: ...
+    @property
+    def act(self) -> str: ...
+    @property
+    def args(self) -> Any: ...
+
+
+class Switch(NamedTuple):
+    """A switch as the store reads it for the timeline: only what the timeline keeps."""
+
     t: float
     seq: int
     act: str

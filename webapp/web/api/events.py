@@ -31,9 +31,7 @@ def append_events(
     """Append a batch of events, all or nothing; answers the stored events with their seq. Each actor must be
     the caller's own agent, whose role has the right to the act (403 names the missing right); admins may record
     for any agent."""
-    if not principal.is_admin:
-        match = store.get_match(session, match_id)
-        policy.authorize_acts(session, principal, match, [(e.actor, e.act, e.t) for e in body.value.events])
+    policy.authorize_acts(session, principal, match_id, [(e.actor, e.act, e.t) for e in body.value.events])
 
     def produce():
         return 201, {"events": store.append_events(session, match_id, body.value.events)}
