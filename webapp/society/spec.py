@@ -379,12 +379,12 @@ class Society:
 
 
 class _Reader:
-    def __init__(self, file: str, parameters: dict[str, Parameter]):
+    def __init__(self, file: str, parameters: dict[str, Parameter], problems: list[str]):
         self.file = file
         self.parameters = parameters
-        self.problems: list[str] = []
+        self.problems = problems  # the load's one list: the texts' mistakes and the sections' alike
         self.texts: list[Text] = []
-        self.sections = sec.SpecSections(file, self.problems)
+        self.sections = sec.SpecSections(file, problems)
 
     def text(self, value: Any, kind: str, what: str) -> Text | None:
         if not isinstance(value, str) or not value.strip():
@@ -621,9 +621,8 @@ def _library(r: _Reader, library: dict) -> tuple[tuple[LibraryNorm, ...], tuple[
 def _build(data: dict, file: str, problems: list[str]) -> Society:
     """The spec file's sections, each read by a small function (here or in sections.py) into frozen, typed parts."""
     parameters = _parameters(data.get("parameters", {}), file, problems)
-    r = _Reader(file, parameters)
-    r.problems = problems
-    read = r.sections = sec.SpecSections(file, problems)
+    r = _Reader(file, parameters, problems)
+    read = r.sections
     roles, duplicate_roles = _roles(r, data)
     groups = _groups(r, data)
     scenes, duplicate_scenes = _scenes(r, data)
