@@ -29,7 +29,7 @@ from webapp.monitor.timeline import Log
 from webapp.society.spec import Society, load_society
 
 
-@dataclass
+@dataclass(slots=True)
 class EventView:
     """What the monitor reads of an event."""
 

@@ -9,6 +9,7 @@ import heapq
 from collections import defaultdict
 from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import lru_cache
 
 from webapp import agents as agent_keys
 from webapp.monitor import state as out
@@ -19,7 +20,7 @@ from webapp.society import language as lang
 from webapp.society.spec import Society, Timer
 
 
-@dataclass(eq=False)
+@dataclass(eq=False, slots=True)
 class PenaltyRecord:
     robot: str
     names: Log[str]  # the penalty's name, which a later apply-penalty may give to a clock started first
@@ -50,7 +51,7 @@ class PenaltyRecord:
         }
 
 
-@dataclass(eq=False)
+@dataclass(eq=False, slots=True)
 class TimerRecord:
     timer: Timer
     robot: str
@@ -66,7 +67,7 @@ class TimerRecord:
         return self.started_at <= t and (self.stopped_at is None or self.stopped_at > t)
 
 
-@dataclass(eq=False)
+@dataclass(eq=False, slots=True)
 class RequestRecord:
     seq: int
     t: float
@@ -90,7 +91,7 @@ class RequestRecord:
         }
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class ClockEntry:
     t: float
     half: int
@@ -120,21 +121,25 @@ class GameBook:
         for timer in society.timers:
             self._starts[timer.start].append(timer)
             self._stops[timer.stop].append(timer)
-        selectors = [*rules.half_next, *rules.penalty_start, rules.penalty_warn, rules.penalty_end]
-        self._acts = (
-            {
-                rules.state_act,
-                rules.goal_act,
-                rules.decision_act,
-                rules.request_ask,
-                rules.request_decide,
-                rules.request_apply,
-                rules.set_play_act,
-            }
-            | {s.act for s in selectors if s is not None}
-            | set(self._starts)
-            | set(self._stops)
-        )
+        # act -> what it may change, in this order; an act of none of them is only timed as a player's act
+        handlers: dict[str, list] = defaultdict(list)
+        steps = [
+            ((rules.state_act,), self._on_state),
+            ((rules.goal_act,), self._on_goal),
+            ((rules.set_play_act,) if rules.set_plays else (), self._on_set_play),
+            (tuple(s.act for s in rules.half_next), self._on_half),
+            ((rules.decision_act,), self._on_decision),
+            (
+                tuple(s.act for s in [*rules.penalty_start, rules.penalty_warn, rules.penalty_end] if s is not None),
+                self._penalty,
+            ),
+            ((rules.request_ask, rules.request_decide, rules.request_apply), self._request),
+            ((*self._starts, *self._stops), self._timer_events),
+        ]
+        for acts, handler in steps:
+            for act in dict.fromkeys(a for a in acts if a is not None):
+                handlers[act].append(handler)
+        self._handlers = {act: tuple(hs) for act, hs in handlers.items()}
         self._running: dict[tuple[str, str], TimerRecord] = {}
         self._due: list[tuple[float, int, TimerRecord]] = []  # a heap of running timers by when they fire
         self._timers = Spans[TimerRecord]()
@@ -159,51 +164,56 @@ class GameBook:
         )
 
     def apply(self, event) -> None:
-        rules, act, args = self.rules, event.act, event.args
-        if self.agents.get(event.actor) == rules.stuck_by:
+        if self.agents.get(event.actor) == self.rules.stuck_by:
             self.player_acts.add(event.t, event.t)
-        if act not in self._acts:
-            return
-        if act == rules.state_act and args.get("receiver") in rules.state_receivers:
-            content = _content(args)
-            if isinstance(content, (lang.Str, lang.Name)) and content.text in rules.states:
+        for handler in self._handlers.get(event.act, ()):
+            handler(event)
+
+    def _on_state(self, event) -> None:
+        if event.args.get("receiver") in self.rules.state_receivers:
+            content = _content(event.args)
+            if isinstance(content, (lang.Str, lang.Name)) and content.text in self.rules.states:
                 self._state(event.t, content.text)
-        if act == rules.goal_act:
-            content = _content(args)
-            if (
-                isinstance(content, lang.Atom)
-                and content.pred == "gameSituation"
-                and len(content.args) > 1
-                and getattr(content.args[0], "text", "") == rules.goal_situation
-            ):
-                team = getattr(content.args[1], "text", "")
-                log = self.goals.setdefault(team, Log[int]())
-                log.add(event.t, len(log) + 1)
-        if act == rules.set_play_act and rules.set_plays:
-            content = _content(args)
-            if isinstance(content, lang.Atom) and content.pred == rules.set_play_predicate and content.args:
-                name = getattr(content.args[0], "text", "")
-                team = getattr(content.args[1], "text", None) if len(content.args) > 1 else None
-                duration = rules.set_play_duration(name)
-                if duration is not None:
-                    self.set_plays.add(event.t, (name, team, event.t + duration))
-        if any(s.matches(act, args) for s in rules.half_next):
+
+    def _on_goal(self, event) -> None:
+        content = _content(event.args)
+        if (
+            isinstance(content, lang.Atom)
+            and content.pred == "gameSituation"
+            and len(content.args) > 1
+            and getattr(content.args[0], "text", "") == self.rules.goal_situation
+        ):
+            team = getattr(content.args[1], "text", "")
+            log = self.goals.setdefault(team, Log[int]())
+            log.add(event.t, len(log) + 1)
+
+    def _on_set_play(self, event) -> None:
+        rules = self.rules
+        content = _content(event.args)
+        if isinstance(content, lang.Atom) and content.pred == rules.set_play_predicate and content.args:
+            name = getattr(content.args[0], "text", "")
+            team = getattr(content.args[1], "text", None) if len(content.args) > 1 else None
+            duration = rules.set_play_duration(name)
+            if duration is not None:
+                self.set_plays.add(event.t, (name, team, event.t + duration))
+
+    def _on_half(self, event) -> None:
+        if any(s.matches(event.act, event.args) for s in self.rules.half_next):
             self._half(event.t)
-        if act == rules.decision_act:
-            self.decisions.add(
-                event.t,
-                out.Decision(
-                    seq=event.seq,
-                    t=event.t,
-                    robot=args.get("robot"),
-                    violation=args.get("violation"),
-                    penalty=args.get("penalty"),
-                    by=event.actor,
-                ),
-            )
-        self._penalty(event)
-        self._request(event)
-        self._timer_events(event)
+
+    def _on_decision(self, event) -> None:
+        args = event.args
+        self.decisions.add(
+            event.t,
+            out.Decision(
+                seq=event.seq,
+                t=event.t,
+                robot=args.get("robot"),
+                violation=args.get("violation"),
+                penalty=args.get("penalty"),
+                by=event.actor,
+            ),
+        )
 
     def _state(self, t: float, phase: str) -> None:
         now = self.clock.values[-1]
@@ -281,11 +291,11 @@ class GameBook:
         if act == rules.request_ask:
             content = _content(args)
             if content is not None:
-                rec = RequestRecord(event.seq, event.t, event.actor, lang.semiformal(content))
+                rec = RequestRecord(event.seq, event.t, event.actor, _text(args["content"]))
                 self.requests.add(event.t, rec)
                 self._open_requests[rec.by, rec.text].append(rec)
         elif act in (rules.request_decide, rules.request_apply) and isinstance(args.get("request"), str):
-            text = lang.semiformal(parsed(args["request"]))
+            text = _text(args["request"])
             records = self._open_requests.get((str(args.get("applicant")), text), [])
             for rec in reversed(records):
                 if act == rules.request_decide and rec.decision is None:
@@ -398,6 +408,12 @@ class GameBook:
                     )
                 )
         return alerts
+
+
+@lru_cache(maxsize=4096)
+def _text(value: str) -> str:
+    """A formula written as the monitor writes it, whatever its spacing."""
+    return lang.semiformal(parsed(value))
 
 
 def _content(args: Mapping):

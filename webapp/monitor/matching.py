@@ -7,6 +7,7 @@ whatever b and P are bound to. Matching an event against a pattern extends a set
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -86,8 +87,13 @@ def _atom_pattern(society: Society, agent, atom) -> ActPattern | None:
     return ActPattern(agent, atom.pred, tuple(args), (), text)
 
 
+QUOTED = re.compile(r"'[^'\n]*'")  # the grammar's single-quoted STRING
+
+
 @lru_cache(maxsize=4096)
 def parsed(value: str):
+    if QUOTED.fullmatch(value):
+        return lang.Str(value[1:-1])  # a quoted text (a coach message, a state): what the parser would make of it
     try:
         return lang.parse_formula(value)
     except lang.NormSyntaxError:
@@ -115,7 +121,9 @@ class Matcher:
         self._static_var: dict[str, bool] = {}
         self._types = {name: spec.pattern_types for name, spec in society.acts.items()}
         self._memo: dict[tuple, tuple] = {}
-        self._shapes: dict[tuple, int] = {}  # an event's actor, act and arguments, as a small number
+        # an event's actor, act and arguments -> (a small number, that of its abstract shape, the tokens both ways)
+        self._shapes: dict[tuple, tuple[int, int, dict[str, str], dict[str, str]]] = {}
+        self._abstracts: dict[tuple, int] = {}  # the shape with opaque values as tokens, as a small number
         self._plans: dict[tuple, tuple] = {}
         self._words: frozenset[str] | None = None  # set by `learn`; until then every value stands for itself
         self._forward: dict[str, str] = {}
@@ -260,30 +268,37 @@ class Matcher:
         # Values no pattern names (a coach message's text) stand for themselves only: the answer for one is the
         # answer for any other in the same places, so they are remembered as tokens and put back after.
         forward, back = self._forward, self._back
-        items = []
-        for k, v in bindings.items():
-            token = forward.get(v)
-            if token is None and self._opaque(v):
-                if back is self._back:
-                    forward, back = dict(forward), dict(back)
-                token = forward[v] = f"\x01{len(back)}"
-                back[token] = v
-            items.append((k, token if token is not None else v))
-        key = (id(pattern), self._abstract_key, id(roles), tuple(items), domains is None)
+        if bindings:
+            words = self._words
+            items = []
+            for k, v in bindings.items():
+                token = forward.get(v)
+                if token is None and words is not None and v not in words and "\x00" not in v:
+                    if back is self._back:
+                        forward, back = dict(forward), dict(back)
+                    token = forward[v] = f"\x01{len(back)}"
+                    back[token] = v
+                items.append((k, token if token is not None else v))
+            key = (id(pattern), self._abstract_key, id(roles), tuple(items), domains is None)
+        else:
+            key = (id(pattern), self._abstract_key, id(roles), (), domains is None)
         known = self._memo.get(key)
         if known is not None and known[0] is pattern and known[1] is roles:
             found = known[2]
-            return {k: back.get(v, v) for k, v in found.items()} if found is not None else None
+            if found is None or not back:
+                return found  # answers are read, never changed, so a remembered one is handed out as it is
+            return {k: back.get(v, v) for k, v in found.items()}
         found = self._match(pattern, event, roles, bindings, variables, domains)
         if len(self._memo) >= 200_000:
             self._memo.clear()
             self._plans.clear()
             self._shapes.clear()
+            self._abstracts.clear()
             self._event = None
         self._memo[key] = (
             pattern,
             roles,
-            {k: forward.get(v, v) for k, v in found.items()} if found is not None else None,
+            {k: forward.get(v, v) for k, v in found.items()} if found is not None and forward else found,
         )
         return found
 
@@ -292,13 +307,15 @@ class Matcher:
         no domains) only ever accepts more than matching with them."""
         return self.match(pattern, event, roles, {}, variables, None) is not None
 
-    def planned(self, event, roles: Mapping[str, str], part: str, compute):
+    def planned(self, event, roles: Mapping[str, str], part: str, compute, opaque_free: bool = False):
         """What `compute` finds for this event, remembered for every event of the same shape under the same
-        contracts: what an event could match does not depend on when it happens."""
+        contracts: what an event could match does not depend on when it happens. An answer that names none of
+        the event's opaque values (`opaque_free`: which patterns it could match, which agents it is about) holds
+        for every event that differs only in them (every coach message's text), and is remembered for them all."""
         shape = self._event_key if event is self._event else self.shape(event)
         if shape is None:
             return compute()
-        key = (part, shape, id(roles))
+        key = (part, self._abstract_key if opaque_free else shape, id(roles))
         known = self._plans.get(key)
         if known is not None and known[0] is roles:
             return known[1]
@@ -308,17 +325,25 @@ class Matcher:
         self._plans[key] = (roles, value)
         return value
 
+    def tokens(self, event) -> tuple[dict[str, str], dict[str, str]]:
+        """The event's opaque values and the tokens they stand for, both ways: an answer with tokens for them is
+        the answer for every event of the same abstract shape."""
+        self.shape(event)
+        return self._forward, self._back
+
     def shape(self, event) -> int | None:
         """The event's actor, act and arguments as a small number (None for an argument that is a list)."""
         if event is not self._event:
             self._event = event
             shape = (event.actor, event.act, tuple(event.args.items()))
             try:
-                self._event_key = self._shapes.setdefault(shape, len(self._shapes))
+                known = self._shapes.get(shape)
             except TypeError:
                 self._event_key = None
-            else:
-                self._abstract(event)
+                return None
+            if known is None:
+                known = self._shapes[shape] = (len(self._shapes), *self._abstract(event))
+            self._event_key, self._abstract_key, self._forward, self._back = known
         return self._event_key
 
     def learn(self, patterns, agents) -> None:
@@ -331,11 +356,14 @@ class Matcher:
                 elif isinstance(node, str):
                     words.add(node)
         self._words = frozenset(words)
+        self._shapes.clear()  # what is opaque has changed
+        self._event = None
 
     def _opaque(self, value) -> bool:
         return self._words is not None and isinstance(value, str) and value not in self._words and "\x00" not in value
 
-    def _abstract(self, event) -> None:
+    def _abstract(self, event) -> tuple[int, dict[str, str], dict[str, str]]:
+        """The event with its opaque values as tokens: its number, and the tokens both ways."""
         forward: dict[str, str] = {}
         compound = [v for v in event.args.values() if isinstance(v, str) and "(" in v]
         items = []
@@ -345,11 +373,8 @@ class Matcher:
                 token = forward.setdefault(plain, f"\x00{len(forward)}")
                 v = token if plain is v else f"'{token}'"
             items.append((k, v))
-        self._forward = forward
-        self._back = {t: v for v, t in forward.items()}
-        self._abstract_key = self._shapes.setdefault(
-            ("abstract", event.actor, event.act, tuple(items)), len(self._shapes)
-        )
+        key = self._abstracts.setdefault((event.actor, event.act, tuple(items)), len(self._abstracts))
+        return key, forward, {t: v for v, t in forward.items()}
 
     def _match(
         self,

@@ -28,7 +28,7 @@ from webapp.monitor.timeline import Log, Spans
 from webapp.society import language as lang
 
 
-@dataclass(eq=False)
+@dataclass(eq=False, slots=True)
 class Instance:
     """One instance of a norm, with the times of everything that happened to it."""
 
@@ -238,8 +238,11 @@ class NormBook:
                     self._prohibitions[act].append(rule)
         # the aims `_fits` knows; a robot timer's obligation has an aim of its own, matched without a plan
         self._planned_aims = frozenset(id(a) for rs in self._rules_by_aim.values() for r in rs for a in r.aims)
-        # act -> the instances an event of that act may advance (an aim undone, or a deadline event to watch)
-        self._waiting: dict[str, dict[str, Instance]] = defaultdict(dict)
+        # the instances an event may advance: by the aim they still wait for (an aim `_fits` knows, by identity;
+        # other aims by their act), and by the deadline event they watch; how many wait for each act
+        self._by_aim: dict[int, dict[str, Instance]] = defaultdict(dict)
+        self._unplanned: dict[str, dict[str, Instance]] = defaultdict(dict)
+        self._awaiting: dict[str, int] = defaultdict(int)
         self._watching: dict[str, dict[str, Instance]] = defaultdict(dict)
         self._current: dict[tuple, Instance] = {}  # (norm, bindings) -> its newest instance
         self._deadlines: list[tuple[float, int, Instance]] = []  # a heap of time bounds still to pass
@@ -267,7 +270,7 @@ class NormBook:
 
     def apply(self, event, roles: Mapping[str, str]) -> None:
         self._roles = roles
-        if self._waiting.get(event.act):
+        if self._awaiting.get(event.act):
             self._fulfil(event, roles)
         if self._watching.get(event.act):
             self._deadline_events(event, roles)
@@ -292,39 +295,76 @@ class NormBook:
                 k for k, (p, r) in patterns.items() if self.matcher.could_match(p, event, roles, r.variables)
             )
 
-        return self.matcher.planned(event, roles, "norms", compute)
+        return self.matcher.planned(event, roles, "norms", compute, opaque_free=True)
 
     def _fulfil(self, event, roles: Mapping[str, str]) -> None:
-        waiting = self._waiting[event.act]
         fits = self._fits(event, roles)
-        for key, inst in list(waiting.items()):
+        found: dict[str, Instance] = {}
+        sources = 0
+        for key in fits:
+            waiting = self._by_aim.get(key)
+            if waiting:
+                found.update(waiting)
+                sources += 1
+        unplanned = self._unplanned.get(event.act)
+        if unplanned:
+            found.update(unplanned)
+            sources += 1
+        if not found:
+            return
+        # in the order they began, as every record of the book is kept
+        for inst in found.values() if sources == 1 else sorted(found.values(), key=lambda i: i.order):
             if inst.trigger_seq == event.seq:
                 continue  # an aim done before (or by) the trigger does not count
             if inst.holders and event.actor not in inst.holders:
                 continue
             progressed = False
-            for i, aim in enumerate(inst.rule.aims):
+            rule = inst.rule
+            for i, aim in enumerate(rule.aims):
                 if (
                     inst.done[i] is None
                     and aim.act == event.act
                     and (id(aim) in fits or id(aim) not in self._planned_aims)
-                    and self.matcher.match(aim, event, roles, inst.bindings, inst.rule.variables, inst.rule.domains)
-                    is not None
+                    and self.matcher.match(aim, event, roles, inst.bindings, rule.variables, rule.domains) is not None
                 ):
                     inst.done[i] = (event.seq, event.t)
-                    inst.changed()
                     progressed = True
             if not progressed:
                 continue
-            if all(d is not None for d in inst.done):
+            inst.changed()
+            if None not in inst.done:
                 if inst.deadline is not None and event.t > inst.deadline:
                     inst.late_at = event.t
                 else:
                     inst.fulfilled_at, inst.closing_seq = event.t, event.seq
                     self._fulfilled.add(event.t, inst)
                 self._retire(inst, event.t)
-            elif not any(d is None and a.act == event.act for a, d in zip(inst.rule.aims, inst.done, strict=False)):
-                del waiting[key]
+            else:
+                self._unwait(inst, event.act)
+
+    def _wait(self, inst: Instance) -> None:
+        for i, aim in enumerate(inst.rule.aims):
+            if inst.done[i] is None:
+                waiting = self._by_aim[id(aim)] if id(aim) in self._planned_aims else self._unplanned[aim.act]
+                if inst.id not in waiting:
+                    waiting[inst.id] = inst
+                    self._awaiting[aim.act] += 1
+
+    def _unwait(self, inst: Instance, act: str | None = None) -> None:
+        """It waits no more for its aims of `act` that are done (for none of its aims, without `act`)."""
+        for i, aim in enumerate(inst.rule.aims):
+            if act is not None and (aim.act != act or inst.done[i] is None):
+                continue
+            planned = id(aim) in self._planned_aims
+            waiting = self._by_aim.get(id(aim)) if planned else self._unplanned.get(aim.act)
+            if (
+                not planned
+                and act is not None
+                and any(d is None and a.act == act for a, d in zip(inst.rule.aims, inst.done, strict=True))
+            ):
+                continue  # still waits for another aim of that act
+            if waiting is not None and waiting.pop(inst.id, None) is not None:
+                self._awaiting[aim.act] -= 1
 
     def _deadline_events(self, event, roles: Mapping[str, str]) -> None:
         fits = self._fits(event, roles)
@@ -343,24 +383,27 @@ class NormBook:
                 self._retire(inst, event.t)
 
     def _trigger(self, event, roles: Mapping[str, str]) -> None:
+        forward, back = self.matcher.tokens(event)
+
         def compute():
+            # with tokens for the event's opaque values (a coach message's text), for every event of its shape
             found = []
             for rule in self._triggers[event.act]:
                 if rule.trigger is None:  # indexed by its trigger's act, so it has one
                     continue
                 bindings = self.matcher.match(rule.trigger, event, roles, {}, rule.variables, rule.domains)
                 if bindings is not None:
-                    found.append(
-                        (
-                            rule,
-                            bindings,
-                            (rule.id, tuple(sorted(bindings.items()))),
-                            self.matcher.holders(rule.holder, roles, bindings, rule.variables),
-                        )
-                    )
+                    holders = self.matcher.holders(rule.holder, roles, bindings, rule.variables)
+                    bindings = {k: forward.get(v, v) for k, v in bindings.items()}
+                    key = (rule.id, tuple(sorted(bindings.items())))
+                    found.append((rule, bindings, key, [forward.get(h, h) for h in holders]))
             return found
 
-        for rule, bindings, key, holders in self.matcher.planned(event, roles, "triggers", compute):
+        for rule, bindings, key, holders in self.matcher.planned(event, roles, "triggers", compute, opaque_free=True):
+            if back:
+                bindings = {k: back.get(v, v) for k, v in bindings.items()}
+                key = (rule.id, tuple(sorted(bindings.items())))
+                holders = [back.get(h, h) for h in holders]
             current = self._current.get(key)
             if current is not None and current.status(event.t) == "active":
                 continue  # one instance per trigger and bindings while it is active
@@ -532,8 +575,7 @@ class NormBook:
 
     def _register(self, inst: Instance, key: tuple) -> None:
         self._current[key] = inst
-        for act in {a.act for a in inst.rule.aims}:
-            self._waiting[act][inst.id] = inst
+        self._wait(inst)
         if inst.rule.deadline_event is not None:
             self._watching[inst.rule.deadline_event.act][inst.id] = inst
         if inst.deadline is not None:
@@ -544,8 +586,7 @@ class NormBook:
 
     def _retire(self, inst: Instance, t: float) -> None:
         """No act can fulfil the instance any more (or it is fulfilled): it leaves every index."""
-        for act in {a.act for a in inst.rule.aims}:
-            self._waiting[act].pop(inst.id, None)
+        self._unwait(inst)
         if inst.rule.deadline_event is not None:
             self._watching[inst.rule.deadline_event.act].pop(inst.id, None)
         self._active.close(inst.id, t)

@@ -17,7 +17,7 @@ from typing import cast
 from pydantic import TypeAdapter
 
 from webapp.monitor import state as out
-from webapp.monitor.matching import Matcher, parsed
+from webapp.monitor.matching import ActPattern, Matcher, parsed
 from webapp.monitor.rules import LandmarkRule, MonitorRules, SceneRule
 from webapp.monitor.timeline import Log, Spans
 from webapp.society import language as lang
@@ -26,19 +26,33 @@ from webapp.society import patterns as pat
 SHARED_ACTS = {"inform", "request", "walk", "place"}
 
 
-@dataclass
+@dataclass(slots=True)
 class LandmarkState:
-    reached_at: float | None = None
-    out_of_order: bool = False
-    conjuncts: list[float | None] = field(default_factory=list)
+    reached_at: float | None
+    out_of_order: bool
+    conjuncts: list[float | None]
 
 
-@dataclass(eq=False)
+@dataclass(eq=False, slots=True)
+class Entry:
+    """A conjunct of a landmark an act may be an instance of, with what the fold needs to know of it."""
+
+    scene: SceneRule
+    li: int  # the landmark's place in the scene
+    ci: int  # the conjunct's place in the landmark
+    landmark: LandmarkRule
+    pattern: ActPattern
+    after: frozenset[str]  # the landmarks it must come before: once one is reached, this is another occurrence
+    requirement: object  # the part of the scene's pattern that must hold when the landmark is reached
+    begins: bool  # whether it may begin an instance
+
+
+@dataclass(eq=False, slots=True)
 class SceneInstance:
     id: int
     scene: SceneRule
     started_at: float
-    landmarks: dict[str, LandmarkState]
+    marks: list[LandmarkState | None]  # by the landmark's place; None: nothing of it done yet
     bindings: Log[dict[str, str]]  # the bindings grow as landmarks bind more: kept with their times
     keys: frozenset[str] = frozenset()  # the agents it is bound to now: which events may concern it
     reached_now: set[str] = field(default_factory=set)  # the landmarks reached so far (events come in time order)
@@ -62,10 +76,9 @@ class SceneInstance:
             return self.settled  # complete or begun again: nothing changes it any more
         marks: list[out.Landmark | dict] = []
         out_of_order = False
-        for lm in self.scene.landmarks:
-            s = self.landmarks[lm.id]
-            reached = s.reached_at is not None and s.reached_at <= t
-            if not reached and all(c is None or c > t for c in s.conjuncts):
+        for lm, s in zip(self.scene.landmarks, self.marks, strict=True):
+            reached = s is not None and s.reached_at is not None and s.reached_at <= t
+            if s is None or (not reached and all(c is None or c > t for c in s.conjuncts)):
                 marks.append(_pending(lm))  # nothing of it done by t: the same answer for every instance
                 continue
             out_of_order = out_of_order or (reached and s.out_of_order)
@@ -132,117 +145,116 @@ class SceneBook:
         self.matcher = matcher
         self.agents = agents
         self.instances: list[SceneInstance] = []
-        self._index: dict[str, dict[str, list[tuple[SceneRule, int, int]]]] = defaultdict(dict)
-        self._requirements: dict[tuple[str, str], object] = {}
-        self._after: dict[tuple[str, str], frozenset[str]] = {}  # the landmarks a landmark must come before
+        self._index: dict[str, dict[str, list[Entry]]] = defaultdict(dict)
+        self._assumed: dict[str, list[tuple[int, str, int]]] = {}  # scene -> landmarks taken as reached at its start
         for scene in rules.scenes:
+            self._assumed[scene.id] = [
+                (li, lm.id, len(lm.patterns))
+                for li, lm in enumerate(scene.landmarks)
+                if lm.always or lm.id in scene.assumed
+            ]
             for li, lm in enumerate(scene.landmarks):
-                self._requirements[scene.id, lm.id] = pat.requirement(scene.pattern, lm.id)
-                self._after[scene.id, lm.id] = frozenset(r for r, earlier in scene.before.items() if lm.id in earlier)
+                requirement = pat.requirement(scene.pattern, lm.id)
+                after = frozenset(r for r, earlier in scene.before.items() if lm.id in earlier)
+                first = lm.id in scene.entries
                 for ci, p in enumerate(lm.patterns):
-                    self._index[p.act].setdefault(scene.id, []).append((scene, li, ci))
+                    # an instance begins with the first act its first landmark names; shared illocutions carry
+                    # many scenes, so only a first landmark begins one with them
+                    begins = ci == 0 if first else p.act not in SHARED_ACTS
+                    entry = Entry(scene, li, ci, lm, p, after, requirement, begins)
+                    self._index[p.act].setdefault(scene.id, []).append(entry)
         self._open: dict[str, list[SceneInstance]] = defaultdict(list)
         self._latest: dict[str, SceneInstance] = {}
         self._started: list[float] = []
         self._completed: Log[SceneInstance] = Log()
         self._superseded: Log[SceneInstance] = Log()
-        self._in_progress = Spans[SceneInstance]()
+        self._in_progress: Spans[SceneInstance] = Spans()
         self._completes: dict[tuple, bool] = {}  # (pattern part, landmarks reached) -> complete: few of each
 
     def apply(self, event, roles: Mapping[str, str]) -> None:
-        candidates = self._candidates(event, roles)
-        if not candidates:
+        by_scene = self._index.get(event.act)
+        if not by_scene:
             return
+        candidates = self._candidates(by_scene, event, roles)
         about = None
         for scene, entries in candidates:
             open_now = self._open.get(scene.id)
-            if open_now and about is None:
-                about = self._event_agents(event)
-            if not open_now or not any(self._progress(inst, entries, event, roles, about) for inst in open_now):
-                self._begin(scene, entries, event, roles)
+            if open_now:
+                if about is None:
+                    about = self.matcher.planned(
+                        event, roles, "about", lambda: self._event_agents(event), opaque_free=True
+                    )
+                if any(self._progress(inst, entries, event, roles, about) for inst in open_now):
+                    continue
+            self._begin(scene, entries, event, roles)
 
-    def _candidates(self, event, roles: Mapping[str, str]) -> list[tuple[SceneRule, list[tuple[SceneRule, int, int]]]]:
+    def _candidates(self, by_scene, event, roles: Mapping[str, str]) -> list[tuple[SceneRule, list[Entry]]]:
         """The scenes and landmark conjuncts this event could be an instance of, whatever the bindings: the
         same for every event of the same shape, so worked out once per shape."""
-        by_scene = self._index.get(event.act)
-        if not by_scene:
-            return []
 
         def compute():
             found = []
             for entries in by_scene.values():
-                scene = entries[0][0]
-                fits = [
-                    e
-                    for e in entries
-                    if self.matcher.could_match(scene.landmarks[e[1]].patterns[e[2]], event, roles, scene.variables)
-                ]
+                scene = entries[0].scene
+                fits = [e for e in entries if self.matcher.could_match(e.pattern, event, roles, scene.variables)]
                 if fits:
                     found.append((scene, fits))
             return found
 
-        return self.matcher.planned(event, roles, "scenes", compute)
+        return self.matcher.planned(event, roles, "scenes", compute, opaque_free=True)
 
-    def _progress(self, inst: SceneInstance, entries, event, roles, about) -> bool:
-        if inst.keys and about and not (inst.keys & about):
+    def _progress(self, inst: SceneInstance, entries: list[Entry], event, roles, about) -> bool:
+        keys = inst.keys
+        if keys and about and keys.isdisjoint(about):
             return False  # about other agents than this instance is bound to: not its event
-        scene = inst.scene
-        for _, li, ci in entries:
-            lm = scene.landmarks[li]
-            state = inst.landmarks[lm.id]
-            if state.reached_at is not None or state.conjuncts[ci] is not None:
+        scene, marks, reached_now = inst.scene, inst.marks, inst.reached_now
+        for e in entries:
+            state = marks[e.li]
+            if state is not None and (state.reached_at is not None or state.conjuncts[e.ci] is not None):
                 continue  # done already: a repeat is another occurrence
-            if inst.reached_now and not self._after[scene.id, lm.id].isdisjoint(inst.reached_now):
+            if reached_now and not e.after.isdisjoint(reached_now):
                 continue  # a step cannot come after one it precedes: this is another occurrence
-            bindings = self.matcher.match(lm.patterns[ci], event, roles, inst.current(), scene.variables, scene.domains)
+            current = inst.bindings.values[-1]
+            bindings = self.matcher.match(e.pattern, event, roles, current, scene.variables, scene.domains)
             if bindings is None:
                 continue
-            if bindings != inst.current():
+            if bindings != current:
                 inst.bindings.add(event.t, bindings)
                 inst.keys = self._keys(bindings)
-            self._mark(inst, li, ci, event)
+            self._mark(inst, e, event)
             return True
         return False
 
-    def _begin(self, scene: SceneRule, entries, event, roles) -> None:
-        for _, li, ci in entries:
-            lm = scene.landmarks[li]
-            if lm.id in scene.entries and ci > 0:
-                continue  # an instance begins with the first act its first landmark names
-            if lm.id not in scene.entries and lm.patterns[ci].act in SHARED_ACTS:
-                continue  # shared illocutions carry many scenes: only a first landmark begins one with them
-            bindings = self.matcher.match(lm.patterns[ci], event, roles, {}, scene.variables, scene.domains)
+    def _begin(self, scene: SceneRule, entries: list[Entry], event, roles) -> None:
+        for e in entries:
+            if not e.begins:
+                continue
+            bindings = self.matcher.match(e.pattern, event, roles, {}, scene.variables, scene.domains)
             if bindings is None:
                 continue
-            bound = Log[dict[str, str]]()
+            bound: Log[dict[str, str]] = Log()
             bound.add(event.t, bindings)
-            inst = SceneInstance(
-                len(self.instances) + 1,
-                scene,
-                event.t,
-                {m.id: LandmarkState(conjuncts=[None] * len(m.patterns)) for m in scene.landmarks},
-                bound,
-                self._keys(bindings),
-            )
+            marks: list[LandmarkState | None] = [None] * len(scene.landmarks)
+            inst = SceneInstance(len(self.instances) + 1, scene, event.t, marks, bound, self._keys(bindings))
             inst.follows = self._followed(scene, inst.keys)
-            for m in scene.landmarks:
-                if m.always or m.id in scene.assumed:
-                    inst.landmarks[m.id].reached_at = event.t
-                    inst.reached_now.add(m.id)
+            for li, lm_id, n in self._assumed[scene.id]:
+                marks[li] = LandmarkState(event.t, False, [None] * n)
+                inst.reached_now.add(lm_id)
             still_open = []
-            for old in self._open.get(scene.id, []):
+            for old in self._open.get(scene.id, ()):
                 if old.keys == inst.keys:
                     old.superseded_at = event.t  # the same scene began again for the same parties
                     self._superseded.add(event.t, old)
                     self._in_progress.close(old.id, event.t)
                 else:
                     still_open.append(old)
-            self._open[scene.id] = [*still_open, inst]
+            still_open.append(inst)
+            self._open[scene.id] = still_open
             self.instances.append(inst)
             self._started.append(event.t)
             self._in_progress.open(inst.id, event.t, inst)
             self._latest[scene.id] = inst
-            self._mark(inst, li, ci, event)
+            self._mark(inst, e, event)
             return
 
     def _complete(self, pattern, reached: frozenset[str]) -> bool:
@@ -252,8 +264,8 @@ class SceneBook:
             known = self._completes[key] = pat.complete(pattern, set(reached))
         return known
 
-    def _event_agents(self, event) -> set[str]:
-        """The agents an event is about (in its arguments, not its actor)."""
+    def _event_agents(self, event) -> frozenset[str]:
+        """The agents an event is about (in its arguments, not its actor): never an opaque value."""
         found = set()
         for value in event.args.values():
             if isinstance(value, str):
@@ -263,7 +275,7 @@ class SceneBook:
                     found |= {
                         n.text for n in lang.walk(parsed(value)) if isinstance(n, lang.Name) and n.text in self.agents
                     }
-        return found
+        return frozenset(found)
 
     def _keys(self, bindings: Mapping[str, str]) -> frozenset[str]:
         return frozenset(v for v in bindings.values() if v in self.agents)
@@ -276,17 +288,17 @@ class SceneBook:
                 return inst.id
         return None
 
-    def _mark(self, inst: SceneInstance, li: int, ci: int, event) -> None:
-        lm = inst.scene.landmarks[li]
-        state = inst.landmarks[lm.id]
-        state.conjuncts[ci] = event.t
-        if all(c is not None for c in state.conjuncts):
+    def _mark(self, inst: SceneInstance, e: Entry, event) -> None:
+        state = inst.marks[e.li]
+        if state is None:
+            state = inst.marks[e.li] = LandmarkState(None, False, [None] * len(e.landmark.patterns))
+        state.conjuncts[e.ci] = event.t
+        if None not in state.conjuncts:
             reached = frozenset(inst.reached_now)
-            requirement = self._requirements[inst.scene.id, lm.id]
             state.reached_at = event.t
-            state.out_of_order = requirement is not None and not self._complete(requirement, reached)
-            inst.reached_now.add(lm.id)
-            if inst.completed_at is None and self._complete(inst.scene.pattern, reached | {lm.id}):
+            state.out_of_order = e.requirement is not None and not self._complete(e.requirement, reached)
+            inst.reached_now.add(e.landmark.id)
+            if inst.completed_at is None and self._complete(inst.scene.pattern, reached | {e.landmark.id}):
                 inst.completed_at = event.t
                 self._completed.add(event.t, inst)
                 self._in_progress.close(inst.id, event.t)

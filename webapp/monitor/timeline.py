@@ -56,11 +56,14 @@ class Log(Generic[T]):
 class Spans(Generic[T]):
     """Records alive over a span [start, end]; the ones whose span holds t, found through fixed time buckets.
 
-    A record whose end is not known yet stays among the open ones until `close`. Candidates are returned for
-    the caller to test exactly: a bucket may also hold records that ended just before t."""
+    A short span is kept once, in the bucket of its start, and a question looks back over the buckets a short
+    span can reach from; a long one goes into coarse buckets, a few entries whatever its length. A record whose
+    end is not known yet stays among the open ones until `close`. Candidates are returned for the caller to
+    test exactly: a bucket may also hold records that ended just before t."""
 
     WIDTH = 16.0
-    WIDE = 1024.0  # long spans go into coarse buckets, so a span costs a few entries whatever its length
+    SHORT = 4 * WIDTH  # the longest span kept in its start's bucket only
+    WIDE = 1024.0
 
     def __init__(self):
         self._buckets: dict[int, list[tuple[float, float, T]]] = defaultdict(list)
@@ -68,9 +71,11 @@ class Spans(Generic[T]):
         self._open: dict[object, tuple[float, T]] = {}
 
     def add(self, start: float, end: float, record: T) -> None:
-        width, buckets = (self.WIDTH, self._buckets) if end - start <= 4 * self.WIDTH else (self.WIDE, self._wide)
-        for b in range(int(start // width), int(end // width) + 1):
-            buckets[b].append((start, end, record))
+        if end - start <= self.SHORT:
+            self._buckets[int(start // self.WIDTH)].append((start, end, record))
+            return
+        for b in range(int(start // self.WIDE), int(end // self.WIDE) + 1):
+            self._wide[b].append((start, end, record))
 
     def open(self, key: object, start: float, record: T) -> None:
         self._open[key] = (start, record)
@@ -81,7 +86,13 @@ class Spans(Generic[T]):
             self.add(found[0], end, found[1])
 
     def at(self, t: float) -> list[T]:
-        out = [r for start, end, r in self._buckets.get(int(t // self.WIDTH), ()) if start <= t <= end]
+        buckets = self._buckets
+        out = [
+            r
+            for b in range(int((t - self.SHORT) // self.WIDTH), int(t // self.WIDTH) + 1)
+            for start, end, r in buckets.get(b, ())
+            if start <= t <= end
+        ]
         out += [r for start, end, r in self._wide.get(int(t // self.WIDE), ()) if start <= t <= end]
         out += [r for start, r in self._open.values() if start <= t]
         return out
