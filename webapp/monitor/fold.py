@@ -76,22 +76,30 @@ class Monitor:
         self._answers: dict[tuple[float, int], out.MatchState] = {}
 
     def apply(self, event: EventView) -> None:
-        self._answers.clear()
-        if event.t < self.now:
+        if self._answers:
+            self._answers.clear()
+        t = event.t
+        if t < self.now:
             self.out_of_order_input = True  # the records stay valid in arrival order; a replay sorts by time
-        self.norms.advance(event.t)
-        for rec in self.game.due(event.t):
-            self.norms.fire_timer(rec.timer, rec.robot, rec.started_at, rec.start_seq, self.roles)
+        else:
+            self.now = t
+        norms, game = self.norms, self.game
+        if norms.next_deadline < t:
+            norms.advance(t)
+        if game.next_due <= t:
+            for rec in game.due(t):
+                norms.fire_timer(rec.timer, rec.robot, rec.started_at, rec.start_seq, self.roles)
         if event.act in SWITCH_ACTS:
             self.roles = self.timeline.add(event)
-        self.norms.apply(event, self.roles)
-        if event.act in self.norms.counted_acts:
+        norms.apply(event, self.roles)
+        if event.act in norms.counted_acts:
             robot = str(event.args.get("robot", ""))
-            self.norms.count(event, self.teams.get(robot, "home"), self.game.clock.values[-1].half)
+            norms.count(event, self.teams.get(robot, "home"), game.clock.values[-1].half)
         self.scenes.apply(event, self.roles)
-        self.game.apply(event)
-        self.now = max(self.now, event.t)
-        self.seq_log.add(event.t, max(event.seq, self.seq_log.values[-1]))
+        game.apply(event)
+        newest = self.seq_log.values
+        if event.seq > newest[-1]:
+            self.seq_log.add(t, event.seq)
 
     # ------------------------------------------------------------------------------------------ questions
 

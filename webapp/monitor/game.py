@@ -6,6 +6,7 @@ a held ball). Which acts do what comes from the rule set (`game:` and `monitor.t
 from __future__ import annotations
 
 import heapq
+import math
 from collections import defaultdict
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -142,6 +143,7 @@ class GameBook:
         self._handlers = {act: tuple(hs) for act, hs in handlers.items()}
         self._running: dict[tuple[str, str], TimerRecord] = {}
         self._due: list[tuple[float, int, TimerRecord]] = []  # a heap of running timers by when they fire
+        self.next_due = math.inf  # when the first of them fires: no timer fires before it
         self._timers = Spans[TimerRecord]()
         self._timer_count = 0
 
@@ -154,6 +156,7 @@ class GameBook:
             _, _, rec = heapq.heappop(self._due)
             if rec.stopped_at is None:
                 fired.append(rec)
+        self.next_due = self._due[0][0] if self._due else math.inf
         return fired
 
     def pending(self, t: float) -> list[TimerRecord]:
@@ -319,6 +322,7 @@ class GameBook:
             self._running[timer.id, event.actor] = rec
             self._timer_count += 1
             heapq.heappush(self._due, (rec.fire_at, self._timer_count, rec))
+            self.next_due = self._due[0][0]
             self._timers.open(id(rec), event.t, rec)
 
     # ------------------------------------------------------------------------------------------ questions

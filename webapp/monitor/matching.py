@@ -364,14 +364,21 @@ class Matcher:
 
     def _abstract(self, event) -> tuple[int, dict[str, str], dict[str, str]]:
         """The event with its opaque values as tokens: its number, and the tokens both ways."""
+        words = self._words
+        args = event.args
         forward: dict[str, str] = {}
-        compound = [v for v in event.args.values() if isinstance(v, str) and "(" in v]
         items = []
-        for k, v in event.args.items():
-            plain = v[1:-1] if isinstance(v, str) and len(v) > 1 and v[0] == "'" == v[-1] and "'" not in v[1:-1] else v
-            if self._opaque(plain) and "(" not in plain and not any(plain in c for c in compound):
-                token = forward.setdefault(plain, f"\x00{len(forward)}")
-                v = token if plain is v else f"'{token}'"
+        compound = None
+        for k, v in args.items():
+            if isinstance(v, str) and words is not None and "(" not in v:
+                quoted = len(v) > 1 and v[0] == "'" == v[-1] and "'" not in v[1:-1]
+                plain = v[1:-1] if quoted else v
+                if (quoted or v not in words) and self._opaque(plain):
+                    if compound is None:
+                        compound = [c for c in args.values() if isinstance(c, str) and "(" in c]
+                    if not any(plain in c for c in compound):
+                        token = forward.setdefault(plain, f"\x00{len(forward)}")
+                        v = token if plain is v else f"'{token}'"
             items.append((k, v))
         key = self._abstracts.setdefault((event.actor, event.act, tuple(items)), len(self._abstracts))
         return key, forward, {t: v for v, t in forward.items()}

@@ -246,6 +246,7 @@ class NormBook:
         self._watching: dict[str, dict[str, Instance]] = defaultdict(dict)
         self._current: dict[tuple, Instance] = {}  # (norm, bindings) -> its newest instance
         self._deadlines: list[tuple[float, int, Instance]] = []  # a heap of time bounds still to pass
+        self.next_deadline = math.inf  # the first of them: an event before it passes none
         self._created: list[float] = []
         self._fulfilled: Log[Instance] = Log()
         self._violated_timed: Log[Instance] = Log()  # by their time deadline: violated just after it
@@ -267,6 +268,7 @@ class NormBook:
             deadline, _, inst = heapq.heappop(self._deadlines)
             if inst.fulfilled_at is None and inst.violated_at is None:
                 self._violated_timed.add(deadline, inst)
+        self.next_deadline = self._deadlines[0][0] if self._deadlines else math.inf
 
     def apply(self, event, roles: Mapping[str, str]) -> None:
         self._roles = roles
@@ -580,6 +582,7 @@ class NormBook:
             self._watching[inst.rule.deadline_event.act][inst.id] = inst
         if inst.deadline is not None:
             heapq.heappush(self._deadlines, (inst.deadline, inst.order, inst))
+            self.next_deadline = self._deadlines[0][0]
             self._active.add(inst.created_at, inst.deadline, inst)
         else:
             self._active.open(inst.id, inst.created_at, inst)

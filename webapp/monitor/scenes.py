@@ -42,9 +42,12 @@ class Entry:
     ci: int  # the conjunct's place in the landmark
     landmark: LandmarkRule
     pattern: ActPattern
-    after: frozenset[str]  # the landmarks it must come before: once one is reached, this is another occurrence
+    bit: int  # its landmark in a set of landmarks (a bit mask by place)
+    after: int  # the landmarks it must come before: once one is reached, this is another occurrence
     requirement: object  # the part of the scene's pattern that must hold when the landmark is reached
     begins: bool  # whether it may begin an instance
+    # landmarks reached before its own -> (reached out of order, the scene complete with it): few of each
+    outcomes: dict[int, tuple[bool, bool]] = field(default_factory=dict)
 
 
 @dataclass(eq=False, slots=True)
@@ -55,7 +58,7 @@ class SceneInstance:
     marks: list[LandmarkState | None]  # by the landmark's place; None: nothing of it done yet
     bindings: Log[dict[str, str]]  # the bindings grow as landmarks bind more: kept with their times
     keys: frozenset[str] = frozenset()  # the agents it is bound to now: which events may concern it
-    reached_now: set[str] = field(default_factory=set)  # the landmarks reached so far (events come in time order)
+    reached: int = 0  # the landmarks reached so far, a bit mask by place (events come in time order)
     settled: out.Scene | None = None
     follows: int | None = None
     completed_at: float | None = None
@@ -146,22 +149,22 @@ class SceneBook:
         self.agents = agents
         self.instances: list[SceneInstance] = []
         self._index: dict[str, dict[str, list[Entry]]] = defaultdict(dict)
-        self._assumed: dict[str, list[tuple[int, str, int]]] = {}  # scene -> landmarks taken as reached at its start
+        self._agent_keys = frozenset(agents)
+        self._assumed: dict[str, list[tuple[int, int]]] = {}  # scene -> landmarks taken as reached at its start
         for scene in rules.scenes:
             self._assumed[scene.id] = [
-                (li, lm.id, len(lm.patterns))
-                for li, lm in enumerate(scene.landmarks)
-                if lm.always or lm.id in scene.assumed
+                (li, len(lm.patterns)) for li, lm in enumerate(scene.landmarks) if lm.always or lm.id in scene.assumed
             ]
+            place = {lm.id: li for li, lm in enumerate(scene.landmarks)}
             for li, lm in enumerate(scene.landmarks):
                 requirement = pat.requirement(scene.pattern, lm.id)
-                after = frozenset(r for r, earlier in scene.before.items() if lm.id in earlier)
+                after = sum(1 << place[r] for r, earlier in scene.before.items() if lm.id in earlier and r in place)
                 first = lm.id in scene.entries
                 for ci, p in enumerate(lm.patterns):
                     # an instance begins with the first act its first landmark names; shared illocutions carry
                     # many scenes, so only a first landmark begins one with them
                     begins = ci == 0 if first else p.act not in SHARED_ACTS
-                    entry = Entry(scene, li, ci, lm, p, after, requirement, begins)
+                    entry = Entry(scene, li, ci, lm, p, 1 << li, after, requirement, begins)
                     self._index[p.act].setdefault(scene.id, []).append(entry)
         self._open: dict[str, list[SceneInstance]] = defaultdict(list)
         self._latest: dict[str, SceneInstance] = {}
@@ -169,7 +172,6 @@ class SceneBook:
         self._completed: Log[SceneInstance] = Log()
         self._superseded: Log[SceneInstance] = Log()
         self._in_progress: Spans[SceneInstance] = Spans()
-        self._completes: dict[tuple, bool] = {}  # (pattern part, landmarks reached) -> complete: few of each
 
     def apply(self, event, roles: Mapping[str, str]) -> None:
         by_scene = self._index.get(event.act)
@@ -184,9 +186,13 @@ class SceneBook:
                     about = self.matcher.planned(
                         event, roles, "about", lambda: self._event_agents(event), opaque_free=True
                     )
-                if any(self._progress(inst, entries, event, roles, about) for inst in open_now):
-                    continue
-            self._begin(scene, entries, event, roles)
+                for inst in open_now:
+                    if self._progress(inst, entries, event, roles, about):
+                        break  # the instance may leave the open ones: nothing more is read of them
+                else:
+                    self._begin(scene, entries, event, roles)
+            else:
+                self._begin(scene, entries, event, roles)
 
     def _candidates(self, by_scene, event, roles: Mapping[str, str]) -> list[tuple[SceneRule, list[Entry]]]:
         """The scenes and landmark conjuncts this event could be an instance of, whatever the bindings: the
@@ -207,13 +213,15 @@ class SceneBook:
         keys = inst.keys
         if keys and about and keys.isdisjoint(about):
             return False  # about other agents than this instance is bound to: not its event
-        scene, marks, reached_now = inst.scene, inst.marks, inst.reached_now
+        scene, marks, reached = inst.scene, inst.marks, inst.reached
         for e in entries:
-            state = marks[e.li]
-            if state is not None and (state.reached_at is not None or state.conjuncts[e.ci] is not None):
-                continue  # done already: a repeat is another occurrence
-            if reached_now and not e.after.isdisjoint(reached_now):
+            if reached & e.bit:
+                continue  # reached already: a repeat is another occurrence
+            if reached & e.after:
                 continue  # a step cannot come after one it precedes: this is another occurrence
+            state = marks[e.li]
+            if state is not None and state.conjuncts[e.ci] is not None:
+                continue  # done already
             current = inst.bindings.values[-1]
             bindings = self.matcher.match(e.pattern, event, roles, current, scene.variables, scene.domains)
             if bindings is None:
@@ -237,9 +245,9 @@ class SceneBook:
             marks: list[LandmarkState | None] = [None] * len(scene.landmarks)
             inst = SceneInstance(len(self.instances) + 1, scene, event.t, marks, bound, self._keys(bindings))
             inst.follows = self._followed(scene, inst.keys)
-            for li, lm_id, n in self._assumed[scene.id]:
+            for li, n in self._assumed[scene.id]:
                 marks[li] = LandmarkState(event.t, False, [None] * n)
-                inst.reached_now.add(lm_id)
+                inst.reached |= 1 << li
             still_open = []
             for old in self._open.get(scene.id, ()):
                 if old.keys == inst.keys:
@@ -257,12 +265,12 @@ class SceneBook:
             self._mark(inst, e, event)
             return
 
-    def _complete(self, pattern, reached: frozenset[str]) -> bool:
-        key = (id(pattern), reached)
-        known = self._completes.get(key)
-        if known is None:
-            known = self._completes[key] = pat.complete(pattern, set(reached))
-        return known
+    def _outcome(self, e: Entry, before: int) -> tuple[bool, bool]:
+        """Reaching e's landmark after the landmarks `before`: whether out of order, whether the scene is complete."""
+        scene = e.scene
+        ids = {lm.id for li, lm in enumerate(scene.landmarks) if before >> li & 1}
+        out_of_order = e.requirement is not None and not pat.complete(e.requirement, set(ids))
+        return out_of_order, pat.complete(scene.pattern, ids | {e.landmark.id})
 
     def _event_agents(self, event) -> frozenset[str]:
         """The agents an event is about (in its arguments, not its actor): never an opaque value."""
@@ -278,7 +286,7 @@ class SceneBook:
         return frozenset(found)
 
     def _keys(self, bindings: Mapping[str, str]) -> frozenset[str]:
-        return frozenset(v for v in bindings.values() if v in self.agents)
+        return self._agent_keys.intersection(bindings.values())
 
     def _followed(self, scene: SceneRule, mine: frozenset[str]) -> int | None:
         """The instance of a connected source scene this one follows (Figure 3.5): the latest with shared bindings."""
@@ -289,20 +297,24 @@ class SceneBook:
         return None
 
     def _mark(self, inst: SceneInstance, e: Entry, event) -> None:
+        t = event.t
         state = inst.marks[e.li]
         if state is None:
             state = inst.marks[e.li] = LandmarkState(None, False, [None] * len(e.landmark.patterns))
-        state.conjuncts[e.ci] = event.t
-        if None not in state.conjuncts:
-            reached = frozenset(inst.reached_now)
-            state.reached_at = event.t
-            state.out_of_order = e.requirement is not None and not self._complete(e.requirement, reached)
-            inst.reached_now.add(e.landmark.id)
-            if inst.completed_at is None and self._complete(inst.scene.pattern, reached | {e.landmark.id}):
-                inst.completed_at = event.t
-                self._completed.add(event.t, inst)
-                self._in_progress.close(inst.id, event.t)
-                self._open[inst.scene.id].remove(inst)
+        state.conjuncts[e.ci] = t
+        if None in state.conjuncts:
+            return
+        before = inst.reached
+        outcome = e.outcomes.get(before)
+        if outcome is None:
+            outcome = e.outcomes[before] = self._outcome(e, before)
+        state.reached_at, state.out_of_order = t, outcome[0]
+        inst.reached = before | e.bit
+        if outcome[1] and inst.completed_at is None:
+            inst.completed_at = t
+            self._completed.add(t, inst)
+            self._in_progress.close(inst.id, t)
+            self._open[inst.scene.id].remove(inst)
 
     # ------------------------------------------------------------------------------------------ questions
 
