@@ -124,7 +124,10 @@ class Matcher:
         # an event's actor, act and arguments -> (a small number, that of its abstract shape, the tokens both ways)
         self._shapes: dict[tuple, tuple[int, int, dict[str, str], dict[str, str]]] = {}
         self._abstracts: dict[tuple, int] = {}  # the shape with opaque values as tokens, as a small number
-        self._plans: dict[tuple, tuple] = {}
+        self._plans: dict[tuple, tuple] = {}  # (abstract shape, contracts) -> (the contracts, part -> its answer)
+        self._plan_event: object = None
+        self._plan_roles: object = None
+        self._plan: dict[str, object] = {}
         self._words: frozenset[str] | None = None  # set by `learn`; until then every value stands for itself
         self._forward: dict[str, str] = {}
         self._back: dict[str, str] = {}
@@ -294,7 +297,7 @@ class Matcher:
             self._plans.clear()
             self._shapes.clear()
             self._abstracts.clear()
-            self._event = None
+            self._event = self._plan_event = None
         self._memo[key] = (
             pattern,
             roles,
@@ -307,22 +310,27 @@ class Matcher:
         no domains) only ever accepts more than matching with them."""
         return self.match(pattern, event, roles, {}, variables, None) is not None
 
-    def planned(self, event, roles: Mapping[str, str], part: str, compute, opaque_free: bool = False):
-        """What `compute` finds for this event, remembered for every event of the same shape under the same
-        contracts: what an event could match does not depend on when it happens. An answer that names none of
-        the event's opaque values (`opaque_free`: which patterns it could match, which agents it is about) holds
-        for every event that differs only in them (every coach message's text), and is remembered for them all."""
-        shape = self._event_key if event is self._event else self.shape(event)
-        if shape is None:
+    def planned(self, event, roles: Mapping[str, str], part: str, compute):
+        """What `compute` finds for this event, remembered for every event of the same abstract shape under the
+        same contracts: what an event could match does not depend on when it happens, and an answer written with
+        the event's tokens for its opaque values (`tokens`) holds for every event that differs only in them
+        (every coach message's text). The parts of one event's plan are kept together, found once per event."""
+        if event is not self._event:
+            self.shape(event)
+        if self._event_key is None:
             return compute()
-        key = (part, self._abstract_key if opaque_free else shape, id(roles))
-        known = self._plans.get(key)
-        if known is not None and known[0] is roles:
-            return known[1]
-        value = compute()
-        if len(self._plans) >= 100_000:
-            self._plans.clear()
-        self._plans[key] = (roles, value)
+        if event is not self._plan_event or roles is not self._plan_roles:
+            key = (self._abstract_key, id(roles))
+            known = self._plans.get(key)
+            if known is None or known[0] is not roles:
+                if len(self._plans) >= 100_000:
+                    self._plans.clear()
+                known = self._plans[key] = (roles, {})
+            self._plan_event, self._plan_roles, self._plan = event, roles, known[1]
+        plan = self._plan
+        if part in plan:
+            return plan[part]
+        value = plan[part] = compute()
         return value
 
     def tokens(self, event) -> tuple[dict[str, str], dict[str, str]]:
@@ -357,7 +365,8 @@ class Matcher:
                     words.add(node)
         self._words = frozenset(words)
         self._shapes.clear()  # what is opaque has changed
-        self._event = None
+        self._plans.clear()
+        self._event = self._plan_event = None
 
     def _opaque(self, value) -> bool:
         return self._words is not None and isinstance(value, str) and value not in self._words and "\x00" not in value

@@ -14,6 +14,7 @@ from __future__ import annotations
 import bisect
 import heapq
 import math
+import string
 from collections import defaultdict
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -85,18 +86,7 @@ class Instance:
             key = (self.rule.id, tuple(self.bindings.items()), id(self.roles))
             shared = texts.get(key)
             if shared is None or shared[0] is not self.roles:
-                shared = texts[key] = (
-                    self.roles,
-                    [
-                        lang.semiformal(lang.Done(bound_term(a.actor, self.bindings), _aim_tree(a, self.bindings)))
-                        for a in self.rule.aims
-                    ],
-                    [
-                        owed_act(matcher, a, self.bindings, self.rule.variables, self.roles or {})
-                        for a in self.rule.aims
-                    ],
-                    lang.semiformal(bound_term(_trigger_tree(self.rule), self.bindings)),
-                )
+                shared = texts[key] = (self.roles, *filled_texts(matcher, self.rule, self.bindings, self.roles, texts))
             _, aims, owed, described = shared
             self.texts = (aims, owed, self.trigger if self.trigger is not None else described)
         aims, owed, trigger = self.texts
@@ -152,6 +142,76 @@ def answers(instances: list[Instance], t: float, matcher: Matcher, texts: dict) 
     for k, model in zip(fresh, OBLIGATIONS.validate_python([found[k] for k in fresh]), strict=True):
         found[k] = instances[k].keep(t, model)
     return cast(list[out.Obligation], found)
+
+
+def rule_texts(
+    matcher: Matcher, rule: Rule, bindings: Mapping[str, str], roles: Mapping[str, str] | None
+) -> tuple[list[str], list[out.OwedAct], str]:
+    """What a rule asks with these bindings, in words: its aims, the acts they owe, and its trigger."""
+    return (
+        [lang.semiformal(lang.Done(bound_term(a.actor, bindings), _aim_tree(a, bindings))) for a in rule.aims],
+        [owed_act(matcher, a, bindings, rule.variables, roles or {}) for a in rule.aims],
+        lang.semiformal(bound_term(_trigger_tree(rule), bindings)),
+    )
+
+
+def filled_texts(
+    matcher: Matcher, rule: Rule, bindings: Mapping[str, str], roles: Mapping[str, str] | None, texts: dict
+) -> tuple[list[str], list[out.OwedAct], str]:
+    """`rule_texts`, written once per rule, bound names and contracts with a slot for each value, then filled in.
+
+    Most bindings are met once (every coach message has its own text), and writing the texts takes far longer
+    than filling slots. A bound name is printed as its text and the words of an act only respace them, so a value
+    in its slot reads as it would have been written, for a value with no runs of spaces and no edges of space.
+    Any other value, or words that format their arguments, are written out directly."""
+    if not (all(_slot_safe(v) for v in bindings.values()) and _plain_words(matcher, rule, texts)):
+        return rule_texts(matcher, rule, bindings, roles)
+    slots = {k: f"\x02{k}\x03" for k in bindings}
+    key = ("slots", rule.id, tuple(slots), id(roles))
+    known = texts.get(key)
+    if known is None or known[0] is not roles:
+        known = texts[key] = (roles, *rule_texts(matcher, rule, slots, roles))
+    _, aims, owed, described = known
+    pairs = [(slots[k], v) for k, v in bindings.items()]
+
+    def fill(text: str) -> str:
+        for slot, value in pairs:
+            text = text.replace(slot, value)
+        return text
+
+    return (
+        [fill(a) for a in aims],
+        [
+            out.OwedAct(
+                act=o.act,
+                actor=fill(o.actor),
+                args={k: fill(v) for k, v in o.args.items()},
+                among=o.among,
+                text=fill(o.text),
+                words=fill(o.words),
+            )
+            for o in owed
+        ],
+        fill(described),
+    )
+
+
+def _slot_safe(value: str) -> bool:
+    return bool(value) and "\x02" not in value and "\x03" not in value and " ".join(value.split()) == value
+
+
+def _plain_words(matcher: Matcher, rule: Rule, texts: dict) -> bool:
+    """Whether the words of every act the rule asks name their arguments plainly ({robot}, not {robot!r})."""
+    for aim in rule.aims:
+        key = ("plain words", aim.act)
+        known = texts.get(key)
+        if known is None:
+            spec = matcher.society.acts.get(aim.act)
+            fields = list(string.Formatter().parse(spec.words)) if spec is not None and spec.words else []
+            known = texts[key] = all(not fmt and conv is None for _, _, fmt, conv in fields)
+        if not known:
+            return False
+    return True
 
 
 def bound_term(term, bindings: Mapping[str, str]):
@@ -297,7 +357,7 @@ class NormBook:
                 k for k, (p, r) in patterns.items() if self.matcher.could_match(p, event, roles, r.variables)
             )
 
-        return self.matcher.planned(event, roles, "norms", compute, opaque_free=True)
+        return self.matcher.planned(event, roles, "norms", compute)
 
     def _fulfil(self, event, roles: Mapping[str, str]) -> None:
         fits = self._fits(event, roles)
@@ -401,7 +461,7 @@ class NormBook:
                     found.append((rule, bindings, key, [forward.get(h, h) for h in holders]))
             return found
 
-        for rule, bindings, key, holders in self.matcher.planned(event, roles, "triggers", compute, opaque_free=True):
+        for rule, bindings, key, holders in self.matcher.planned(event, roles, "triggers", compute):
             if back:
                 bindings = {k: back.get(v, v) for k, v in bindings.items()}
                 key = (rule.id, tuple(sorted(bindings.items())))

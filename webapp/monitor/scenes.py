@@ -183,9 +183,7 @@ class SceneBook:
             open_now = self._open.get(scene.id)
             if open_now:
                 if about is None:
-                    about = self.matcher.planned(
-                        event, roles, "about", lambda: self._event_agents(event), opaque_free=True
-                    )
+                    about = self.matcher.planned(event, roles, "about", lambda: self._event_agents(event))
                 for inst in open_now:
                     if self._progress(inst, entries, event, roles, about):
                         break  # the instance may leave the open ones: nothing more is read of them
@@ -207,7 +205,7 @@ class SceneBook:
                     found.append((scene, fits))
             return found
 
-        return self.matcher.planned(event, roles, "scenes", compute, opaque_free=True)
+        return self.matcher.planned(event, roles, "scenes", compute)
 
     def _progress(self, inst: SceneInstance, entries: list[Entry], event, roles, about) -> bool:
         keys = inst.keys
