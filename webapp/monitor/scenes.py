@@ -185,7 +185,10 @@ class SceneBook:
                 if about is None:
                     about = self.matcher.planned(event, roles, "about", lambda: self._event_agents(event))
                 for inst in open_now:
-                    if self._progress(inst, entries, event, roles, about):
+                    keys = inst.keys
+                    if keys and about and keys.isdisjoint(about):
+                        continue  # about other agents than this instance is bound to: not its event
+                    if self._progress(inst, entries, event, roles):
                         break  # the instance may leave the open ones: nothing more is read of them
                 else:
                     self._begin(scene, entries, event, roles)
@@ -207,10 +210,7 @@ class SceneBook:
 
         return self.matcher.planned(event, roles, "scenes", compute)
 
-    def _progress(self, inst: SceneInstance, entries: list[Entry], event, roles, about) -> bool:
-        keys = inst.keys
-        if keys and about and keys.isdisjoint(about):
-            return False  # about other agents than this instance is bound to: not its event
+    def _progress(self, inst: SceneInstance, entries: list[Entry], event, roles) -> bool:
         scene, marks, reached = inst.scene, inst.marks, inst.reached
         for e in entries:
             if reached & e.bit:
