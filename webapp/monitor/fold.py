@@ -21,7 +21,7 @@ from pydantic import TypeAdapter
 from webapp.contracts.timeline import SWITCH_ACTS, RoleTimeline
 from webapp.monitor import state as out
 from webapp.monitor.game import GameBook
-from webapp.monitor.matching import Matcher
+from webapp.monitor.matching import EventPlan, Matcher
 from webapp.monitor.norms import NormBook
 from webapp.monitor.rules import MonitorRules, compile_society, compiled_for
 from webapp.monitor.scenes import SceneBook
@@ -91,15 +91,25 @@ class Monitor:
                 norms.fire_timer(rec.timer, rec.robot, rec.started_at, rec.start_seq, self.roles)
         if event.act in SWITCH_ACTS:
             self.roles = self.timeline.add(event)
-        norms.apply(event, self.roles)
+        roles = self.roles
+        plan = self.matcher.plan(event, roles, self._plan)
+        norms.apply(event, roles, plan)
         if event.act in norms.counted_acts:
             robot = str(event.args.get("robot", ""))
             norms.count(event, self.teams.get(robot, "home"), game.clock.values[-1].half)
-        self.scenes.apply(event, self.roles)
+        self.scenes.apply(event, roles, plan)
         game.apply(event)
         newest = self.seq_log.values
         if event.seq > newest[-1]:
             self.seq_log.add(t, event.seq)
+
+    def _plan(self, event: EventView, roles: Mapping[str, str]) -> EventPlan:
+        return EventPlan(
+            self.norms.fits(event, roles),
+            self.norms.triggers(event, roles),
+            self.scenes.candidates(event, roles),
+            self.scenes.about(event),
+        )
 
     # ------------------------------------------------------------------------------------------ questions
 

@@ -8,13 +8,16 @@ whatever b and P are bound to. Matching an event against a pattern extends a set
 from __future__ import annotations
 
 import re
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from functools import lru_cache
+from typing import TypeVar
 
 from webapp import agents as agent_keys
 from webapp.society import language as lang
 from webapp.society.spec import Society
+
+E = TypeVar("E")  # an event, as a part of the monitor reads it
 
 WILD = (lang.Bracket, lang.Bound, lang.Duration, lang.Param, lang.Number)
 
@@ -108,6 +111,17 @@ def _value_text(term) -> str:
     return lang.semiformal(term)
 
 
+@dataclass(frozen=True, slots=True)
+class EventPlan:
+    """What an event of one abstract shape could be, under one set of contracts, for each part of the monitor:
+    worked out once per shape, since none of it depends on when the event happens or on what came before."""
+
+    fits: frozenset[int]  # the norms' aims and deadline events it could be an instance of, by identity
+    triggers: tuple  # the norms it triggers: (rule, bindings, key, holders), with tokens for opaque values
+    scenes: tuple  # the scenes and landmark conjuncts it could be an instance of: (scene, entries)
+    about: frozenset[str]  # the agents it is about, in its arguments (never an opaque value)
+
+
 class Matcher:
     """Matches events against patterns, reading roles through the contracts in force."""
 
@@ -124,10 +138,7 @@ class Matcher:
         # an event's actor, act and arguments -> (a small number, that of its abstract shape, the tokens both ways)
         self._shapes: dict[tuple, tuple[int, int, dict[str, str], dict[str, str]]] = {}
         self._abstracts: dict[tuple, int] = {}  # the shape with opaque values as tokens, as a small number
-        self._plans: dict[tuple, tuple] = {}  # (abstract shape, contracts) -> (the contracts, part -> its answer)
-        self._plan_event: object = None
-        self._plan_roles: object = None
-        self._plan: dict[str, object] = {}
+        self._plans: dict[tuple, tuple[Mapping[str, str], EventPlan]] = {}  # (abstract shape, contracts) -> plan
         self._words: frozenset[str] | None = None  # set by `learn`; until then every value stands for itself
         self._forward: dict[str, str] = {}
         self._back: dict[str, str] = {}
@@ -297,7 +308,7 @@ class Matcher:
             self._plans.clear()
             self._shapes.clear()
             self._abstracts.clear()
-            self._event = self._plan_event = None
+            self._event = None
         self._memo[key] = (
             pattern,
             roles,
@@ -310,28 +321,24 @@ class Matcher:
         no domains) only ever accepts more than matching with them."""
         return self.match(pattern, event, roles, {}, variables, None) is not None
 
-    def planned(self, event, roles: Mapping[str, str], part: str, compute):
-        """What `compute` finds for this event, remembered for every event of the same abstract shape under the
-        same contracts: what an event could match does not depend on when it happens, and an answer written with
-        the event's tokens for its opaque values (`tokens`) holds for every event that differs only in them
-        (every coach message's text). The parts of one event's plan are kept together, found once per event."""
+    def plan(self, event: E, roles: Mapping[str, str], make: Callable[[E, Mapping[str, str]], EventPlan]) -> EventPlan:
+        """The event's plan (`make` works it out), remembered for every event of the same abstract shape under
+        the same contracts: what an event could match does not depend on when it happens, and a plan written
+        with the event's tokens for its opaque values (`tokens`) holds for every event that differs only in them
+        (every coach message's text)."""
         if event is not self._event:
             self.shape(event)
         if self._event_key is None:
-            return compute()
-        if event is not self._plan_event or roles is not self._plan_roles:
-            key = (self._abstract_key, id(roles))
-            known = self._plans.get(key)
-            if known is None or known[0] is not roles:
-                if len(self._plans) >= 100_000:
-                    self._plans.clear()
-                known = self._plans[key] = (roles, {})
-            self._plan_event, self._plan_roles, self._plan = event, roles, known[1]
-        plan = self._plan
-        if part in plan:
-            return plan[part]
-        value = plan[part] = compute()
-        return value
+            return make(event, roles)
+        key = (self._abstract_key, id(roles))
+        known = self._plans.get(key)
+        if known is not None and known[0] is roles:
+            return known[1]
+        if len(self._plans) >= 100_000:
+            self._plans.clear()
+        plan = make(event, roles)
+        self._plans[key] = (roles, plan)
+        return plan
 
     def tokens(self, event) -> tuple[dict[str, str], dict[str, str]]:
         """The event's opaque values and the tokens they stand for, both ways: an answer with tokens for them is
@@ -366,7 +373,7 @@ class Matcher:
         self._words = frozenset(words)
         self._shapes.clear()  # what is opaque has changed
         self._plans.clear()
-        self._event = self._plan_event = None
+        self._event = None
 
     def _opaque(self, value) -> bool:
         return self._words is not None and isinstance(value, str) and value not in self._words and "\x00" not in value

@@ -23,7 +23,7 @@ from typing import cast
 from pydantic import TypeAdapter
 
 from webapp.monitor import state as out
-from webapp.monitor.matching import WILD, ActPattern, Matcher
+from webapp.monitor.matching import WILD, ActPattern, EventPlan, Matcher
 from webapp.monitor.rules import MonitorRules, Rule
 from webapp.monitor.timeline import Log, Spans
 from webapp.society import language as lang
@@ -296,9 +296,9 @@ class NormBook:
             elif rule.kind == "prohibition":
                 for act in {a.act for a in rule.aims}:
                     self._prohibitions[act].append(rule)
-        # the aims `_fits` knows; a robot timer's obligation has an aim of its own, matched without a plan
+        # the aims an event's plan knows (`fits`); a robot timer's obligation has an aim of its own, matched unplanned
         self._planned_aims = frozenset(id(a) for rs in self._rules_by_aim.values() for r in rs for a in r.aims)
-        # the instances an event may advance: by the aim they still wait for (an aim `_fits` knows, by identity;
+        # the instances an event may advance: by the aim they still wait for (an aim `fits` knows, by identity;
         # other aims by their act), and by the deadline event they watch; how many wait for each act
         self._by_aim: dict[int, dict[str, Instance]] = defaultdict(dict)
         self._unplanned: dict[str, dict[str, Instance]] = defaultdict(dict)
@@ -330,37 +330,45 @@ class NormBook:
                 self._violated_timed.add(deadline, inst)
         self.next_deadline = self._deadlines[0][0] if self._deadlines else math.inf
 
-    def apply(self, event, roles: Mapping[str, str]) -> None:
+    def apply(self, event, roles: Mapping[str, str], plan: EventPlan) -> None:
         self._roles = roles
         if self._awaiting.get(event.act):
-            self._fulfil(event, roles)
+            self._fulfil(event, roles, plan.fits)
         if self._watching.get(event.act):
-            self._deadline_events(event, roles)
-        if event.act in self._triggers:
-            self._trigger(event, roles)
+            self._deadline_events(event, roles, plan.fits)
+        if plan.triggers:
+            self._trigger(event, plan.triggers)
         if event.act in self._prohibitions:
             self._prohibit(event, roles)
 
-    def _fits(self, event, roles: Mapping[str, str]) -> frozenset[int]:
-        """The aims and deadline events of this act that the event could be an instance of, by identity."""
+    def fits(self, event, roles: Mapping[str, str]) -> frozenset[int]:
+        """The aims and deadline events of this act that the event could be an instance of, by identity (a part
+        of its plan)."""
+        patterns = {id(a): (a, r) for r in self._rules_by_aim.get(event.act, ()) for a in r.aims if a.act == event.act}
+        patterns |= {
+            id(r.deadline_event): (r.deadline_event, r)
+            for r in self._rules_by_deadline.get(event.act, ())
+            if r.deadline_event is not None
+        }
+        return frozenset(k for k, (p, r) in patterns.items() if self.matcher.could_match(p, event, roles, r.variables))
 
-        def compute():
-            patterns = {
-                id(a): (a, r) for r in self._rules_by_aim.get(event.act, ()) for a in r.aims if a.act == event.act
-            }
-            patterns |= {
-                id(r.deadline_event): (r.deadline_event, r)
-                for r in self._rules_by_deadline.get(event.act, ())
-                if r.deadline_event is not None
-            }
-            return frozenset(
-                k for k, (p, r) in patterns.items() if self.matcher.could_match(p, event, roles, r.variables)
-            )
+    def triggers(self, event, roles: Mapping[str, str]) -> tuple:
+        """The norms the event triggers, with their bindings, keys and holders (a part of its plan), written with
+        tokens for the event's opaque values (a coach message's text): the same for every event of its shape."""
+        forward, _ = self.matcher.tokens(event)
+        found = []
+        for rule in self._triggers.get(event.act, ()):
+            if rule.trigger is None:  # indexed by its trigger's act, so it has one
+                continue
+            bindings = self.matcher.match(rule.trigger, event, roles, {}, rule.variables, rule.domains)
+            if bindings is not None:
+                holders = self.matcher.holders(rule.holder, roles, bindings, rule.variables)
+                bindings = {k: forward.get(v, v) for k, v in bindings.items()}
+                key = (rule.id, tuple(sorted(bindings.items())))
+                found.append((rule, bindings, key, tuple(forward.get(h, h) for h in holders)))
+        return tuple(found)
 
-        return self.matcher.planned(event, roles, "norms", compute)
-
-    def _fulfil(self, event, roles: Mapping[str, str]) -> None:
-        fits = self._fits(event, roles)
+    def _fulfil(self, event, roles: Mapping[str, str], fits: frozenset[int]) -> None:
         found: dict[str, Instance] = {}
         sources = 0
         for key in fits:
@@ -428,8 +436,7 @@ class NormBook:
             if waiting is not None and waiting.pop(inst.id, None) is not None:
                 self._awaiting[aim.act] -= 1
 
-    def _deadline_events(self, event, roles: Mapping[str, str]) -> None:
-        fits = self._fits(event, roles)
+    def _deadline_events(self, event, roles: Mapping[str, str], fits: frozenset[int]) -> None:
         for inst in list(self._watching[event.act].values()):
             if inst.trigger_seq == event.seq or id(inst.rule.deadline_event) not in fits:
                 continue
@@ -444,24 +451,9 @@ class NormBook:
                 self._violated_by_event.add(event.t, inst)
                 self._retire(inst, event.t)
 
-    def _trigger(self, event, roles: Mapping[str, str]) -> None:
-        forward, back = self.matcher.tokens(event)
-
-        def compute():
-            # with tokens for the event's opaque values (a coach message's text), for every event of its shape
-            found = []
-            for rule in self._triggers[event.act]:
-                if rule.trigger is None:  # indexed by its trigger's act, so it has one
-                    continue
-                bindings = self.matcher.match(rule.trigger, event, roles, {}, rule.variables, rule.domains)
-                if bindings is not None:
-                    holders = self.matcher.holders(rule.holder, roles, bindings, rule.variables)
-                    bindings = {k: forward.get(v, v) for k, v in bindings.items()}
-                    key = (rule.id, tuple(sorted(bindings.items())))
-                    found.append((rule, bindings, key, [forward.get(h, h) for h in holders]))
-            return found
-
-        for rule, bindings, key, holders in self.matcher.planned(event, roles, "triggers", compute):
+    def _trigger(self, event, triggers: tuple) -> None:
+        _, back = self.matcher.tokens(event)
+        for rule, bindings, key, holders in triggers:
             if back:
                 bindings = {k: back.get(v, v) for k, v in bindings.items()}
                 key = (rule.id, tuple(sorted(bindings.items())))

@@ -17,7 +17,7 @@ from typing import cast
 from pydantic import TypeAdapter
 
 from webapp.monitor import state as out
-from webapp.monitor.matching import ActPattern, Matcher, parsed
+from webapp.monitor.matching import ActPattern, EventPlan, Matcher, parsed
 from webapp.monitor.rules import LandmarkRule, MonitorRules, SceneRule
 from webapp.monitor.timeline import Log, Spans
 from webapp.society import language as lang
@@ -173,17 +173,11 @@ class SceneBook:
         self._superseded: Log[SceneInstance] = Log()
         self._in_progress: Spans[SceneInstance] = Spans()
 
-    def apply(self, event, roles: Mapping[str, str]) -> None:
-        by_scene = self._index.get(event.act)
-        if not by_scene:
-            return
-        candidates = self._candidates(by_scene, event, roles)
-        about = None
-        for scene, entries in candidates:
+    def apply(self, event, roles: Mapping[str, str], plan: EventPlan) -> None:
+        about = plan.about
+        for scene, entries in plan.scenes:
             open_now = self._open.get(scene.id)
             if open_now:
-                if about is None:
-                    about = self.matcher.planned(event, roles, "about", lambda: self._event_agents(event))
                 for inst in open_now:
                     keys = inst.keys
                     if keys and about and keys.isdisjoint(about):
@@ -195,20 +189,16 @@ class SceneBook:
             else:
                 self._begin(scene, entries, event, roles)
 
-    def _candidates(self, by_scene, event, roles: Mapping[str, str]) -> list[tuple[SceneRule, list[Entry]]]:
-        """The scenes and landmark conjuncts this event could be an instance of, whatever the bindings: the
-        same for every event of the same shape, so worked out once per shape."""
-
-        def compute():
-            found = []
-            for entries in by_scene.values():
-                scene = entries[0].scene
-                fits = [e for e in entries if self.matcher.could_match(e.pattern, event, roles, scene.variables)]
-                if fits:
-                    found.append((scene, fits))
-            return found
-
-        return self.matcher.planned(event, roles, "scenes", compute)
+    def candidates(self, event, roles: Mapping[str, str]) -> tuple[tuple[SceneRule, list[Entry]], ...]:
+        """The scenes and landmark conjuncts this event could be an instance of, whatever the bindings (a part of
+        its plan)."""
+        found = []
+        for entries in self._index.get(event.act, {}).values():
+            scene = entries[0].scene
+            fits = [e for e in entries if self.matcher.could_match(e.pattern, event, roles, scene.variables)]
+            if fits:
+                found.append((scene, fits))
+        return tuple(found)
 
     def _progress(self, inst: SceneInstance, entries: list[Entry], event, roles) -> bool:
         scene, marks, reached = inst.scene, inst.marks, inst.reached
@@ -270,8 +260,9 @@ class SceneBook:
         out_of_order = e.requirement is not None and not pat.complete(e.requirement, set(ids))
         return out_of_order, pat.complete(scene.pattern, ids | {e.landmark.id})
 
-    def _event_agents(self, event) -> frozenset[str]:
-        """The agents an event is about (in its arguments, not its actor): never an opaque value."""
+    def about(self, event) -> frozenset[str]:
+        """The agents an event is about, in its arguments, not its actor (a part of its plan): never an opaque
+        value."""
         found = set()
         for value in event.args.values():
             if isinstance(value, str):
