@@ -12,7 +12,7 @@ import bisect
 from collections import defaultdict
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import cast
+from typing import NamedTuple, cast
 
 from pydantic import TypeAdapter
 
@@ -48,6 +48,14 @@ class Entry:
     begins: bool  # whether it may begin an instance
     # landmarks reached before its own -> (reached out of order, the scene complete with it): few of each
     outcomes: dict[int, tuple[bool, bool]] = field(default_factory=dict)
+
+
+class Start(NamedTuple):
+    """How an event begins an instance of a scene: the conjunct, the bindings and the agents they name."""
+
+    entry: Entry
+    bindings: dict[str, str]
+    keys: frozenset[str]
 
 
 @dataclass(eq=False, slots=True)
@@ -175,7 +183,7 @@ class SceneBook:
 
     def apply(self, event, roles: Mapping[str, str], plan: EventPlan) -> None:
         about = plan.about
-        for scene, entries in plan.scenes:
+        for scene, entries, start in plan.scenes:
             open_now = self._open.get(scene.id)
             if open_now:
                 for inst in open_now:
@@ -185,19 +193,31 @@ class SceneBook:
                     if self._progress(inst, entries, event, roles):
                         break  # the instance may leave the open ones: nothing more is read of them
                 else:
-                    self._begin(scene, entries, event, roles)
-            else:
-                self._begin(scene, entries, event, roles)
+                    if start is not None:
+                        self._begin(scene, start, event)
+            elif start is not None:
+                self._begin(scene, start, event)
 
-    def candidates(self, event, roles: Mapping[str, str]) -> tuple[tuple[SceneRule, list[Entry]], ...]:
-        """The scenes and landmark conjuncts this event could be an instance of, whatever the bindings (a part of
-        its plan)."""
+    def candidates(self, event, roles: Mapping[str, str]) -> tuple[tuple[SceneRule, list[Entry], Start | None], ...]:
+        """The scenes and landmark conjuncts this event could be an instance of, whatever the bindings, and how it
+        would begin one (a part of its plan): the first conjunct that may begin an instance and that it is an
+        instance of, with the bindings, written with tokens for the event's opaque values."""
+        forward, _ = self.matcher.tokens(event)
         found = []
         for entries in self._index.get(event.act, {}).values():
             scene = entries[0].scene
             fits = [e for e in entries if self.matcher.could_match(e.pattern, event, roles, scene.variables)]
-            if fits:
-                found.append((scene, fits))
+            if not fits:
+                continue
+            start = None
+            for e in fits:
+                if not e.begins:
+                    continue
+                bindings = self.matcher.match(e.pattern, event, roles, {}, scene.variables, scene.domains)
+                if bindings is not None:
+                    start = Start(e, {k: forward.get(v, v) for k, v in bindings.items()}, self._keys(bindings))
+                    break
+            found.append((scene, fits, start))
         return tuple(found)
 
     def _progress(self, inst: SceneInstance, entries: list[Entry], event, roles) -> bool:
@@ -221,37 +241,34 @@ class SceneBook:
             return True
         return False
 
-    def _begin(self, scene: SceneRule, entries: list[Entry], event, roles) -> None:
-        for e in entries:
-            if not e.begins:
-                continue
-            bindings = self.matcher.match(e.pattern, event, roles, {}, scene.variables, scene.domains)
-            if bindings is None:
-                continue
-            bound: Log[dict[str, str]] = Log()
-            bound.add(event.t, bindings)
-            marks: list[LandmarkState | None] = [None] * len(scene.landmarks)
-            inst = SceneInstance(len(self.instances) + 1, scene, event.t, marks, bound, self._keys(bindings))
-            inst.follows = self._followed(scene, inst.keys)
-            for li, n in self._assumed[scene.id]:
-                marks[li] = LandmarkState(event.t, False, [None] * n)
-                inst.reached |= 1 << li
-            still_open = []
-            for old in self._open.get(scene.id, ()):
-                if old.keys == inst.keys:
-                    old.superseded_at = event.t  # the same scene began again for the same parties
-                    self._superseded.add(event.t, old)
-                    self._in_progress.close(old.id, event.t)
-                else:
-                    still_open.append(old)
-            still_open.append(inst)
-            self._open[scene.id] = still_open
-            self.instances.append(inst)
-            self._started.append(event.t)
-            self._in_progress.open(inst.id, event.t, inst)
-            self._latest[scene.id] = inst
-            self._mark(inst, e, event)
-            return
+    def _begin(self, scene: SceneRule, start: Start, event) -> None:
+        _, back = self.matcher.tokens(event)
+        e, bindings, keys = start
+        if back:
+            bindings = {k: back.get(v, v) for k, v in bindings.items()}
+        bound: Log[dict[str, str]] = Log()
+        bound.add(event.t, bindings)
+        marks: list[LandmarkState | None] = [None] * len(scene.landmarks)
+        inst = SceneInstance(len(self.instances) + 1, scene, event.t, marks, bound, keys)
+        inst.follows = self._followed(scene, inst.keys)
+        for li, n in self._assumed[scene.id]:
+            marks[li] = LandmarkState(event.t, False, [None] * n)
+            inst.reached |= 1 << li
+        still_open = []
+        for old in self._open.get(scene.id, ()):
+            if old.keys == inst.keys:
+                old.superseded_at = event.t  # the same scene began again for the same parties
+                self._superseded.add(event.t, old)
+                self._in_progress.close(old.id, event.t)
+            else:
+                still_open.append(old)
+        still_open.append(inst)
+        self._open[scene.id] = still_open
+        self.instances.append(inst)
+        self._started.append(event.t)
+        self._in_progress.open(inst.id, event.t, inst)
+        self._latest[scene.id] = inst
+        self._mark(inst, e, event)
 
     def _outcome(self, e: Entry, before: int) -> tuple[bool, bool]:
         """Reaching e's landmark after the landmarks `before`: whether out of order, whether the scene is complete."""
