@@ -4,7 +4,7 @@ as when written out with the values, for every monitored norm of every rule set 
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from webapp.monitor.fold import Monitor
+from webapp.monitor.fold import EventView, Monitor
 from webapp.monitor.norms import filled_texts, rule_texts
 from webapp.monitor.rules import compiled_for
 from webapp.monitor.synthetic import AGENTS, CONTRACTS
@@ -37,3 +37,17 @@ def test_filled_words_read_as_written_out(case):
     expected = rule_texts(matcher, rule, bindings, CONTRACTS)
     assert filled_texts(matcher, rule, bindings, CONTRACTS, texts) == expected
     assert filled_texts(matcher, rule, bindings, CONTRACTS, texts) == expected  # and from the kept slots
+
+
+def test_each_robot_timer_obligation_names_its_own_robot():
+    """A robot timer's rule is made for one robot (the robot in its aim) and shares its id with the others: the
+    words written for one robot are never read for another."""
+    monitor = Monitor(load_society("thesis"), CONTRACTS, AGENTS)
+    for seq, (t, robot) in enumerate([(0.0, "b2"), (0.5, "b1"), (0.7, "b3")], 1):
+        monitor.apply(EventView(seq, t, robot, "fall", {}))
+    monitor.apply(EventView(4, 30.0, "h1", "walk", {"to": "center"}))
+    timers = [o for o in monitor.state(30.0).obligations.active if o.norm.startswith("timer:")]
+    assert sorted(o.bindings["robot"] for o in timers if o.norm == "timer:fallen") == ["b1", "b2", "b3"]
+    for o in timers:
+        assert f"decide-penalty({o.bindings['robot']}," in o.aims[0]
+        assert [m.args["robot"] for m in o.missing] == [o.bindings["robot"]]

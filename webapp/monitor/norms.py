@@ -83,11 +83,17 @@ class Instance:
         if self.texts is None:
             # what the rule asks, in words, with its bindings: the same for every instance of the rule with these
             # bindings under the same contracts (the roles an owed act names are chosen among their agents)
-            key = (self.rule.id, tuple(self.bindings.items()), id(self.roles))
+            # the rule by identity: a robot timer's and a count's rules are made for one instance, the robot in
+            # their aims, and share their ids with the others of their kind
+            key = (id(self.rule), tuple(self.bindings.items()), id(self.roles))
             shared = texts.get(key)
-            if shared is None or shared[0] is not self.roles:
-                shared = texts[key] = (self.roles, *filled_texts(matcher, self.rule, self.bindings, self.roles, texts))
-            _, aims, owed, described = shared
+            if shared is None or shared[0] is not self.rule or shared[1] is not self.roles:
+                shared = texts[key] = (
+                    self.rule,
+                    self.roles,
+                    *filled_texts(matcher, self.rule, self.bindings, self.roles, texts),
+                )
+            _, _, aims, owed, described = shared
             self.texts = (aims, owed, self.trigger if self.trigger is not None else described)
         aims, owed, trigger = self.texts
         status = self.status(t)
@@ -167,11 +173,11 @@ def filled_texts(
     if not (all(_slot_safe(v) for v in bindings.values()) and _plain_words(matcher, rule, texts)):
         return rule_texts(matcher, rule, bindings, roles)
     slots = {k: f"\x02{k}\x03" for k in bindings}
-    key = ("slots", rule.id, tuple(slots), id(roles))
+    key = ("slots", id(rule), tuple(slots), id(roles))
     known = texts.get(key)
-    if known is None or known[0] is not roles:
-        known = texts[key] = (roles, *rule_texts(matcher, rule, slots, roles))
-    _, aims, owed, described = known
+    if known is None or known[0] is not rule or known[1] is not roles:
+        known = texts[key] = (rule, roles, *rule_texts(matcher, rule, slots, roles))
+    _, _, aims, owed, described = known
     pairs = [(slots[k], v) for k, v in bindings.items()]
 
     def fill(text: str) -> str:
