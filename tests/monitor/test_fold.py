@@ -5,7 +5,7 @@ from collections import Counter
 
 import pytest
 
-from webapp.monitor.fold import Monitor, fold
+from webapp.monitor.fold import EventView, Monitor, fold
 from webapp.monitor.synthetic import AGENTS, CONTRACTS, events
 from webapp.society.spec import load_society
 
@@ -74,3 +74,23 @@ def test_every_scene_type_and_violations_appear(long_match):
         "standard-removal-penalty",
     } <= played
     assert {v.norm for v in state.violations} >= {"N1", "coach.norms[2]"}
+
+
+@pytest.mark.parametrize("rule_set", ["thesis", "spl-2014", "spl-2023"])
+def test_a_game_state_is_never_read_as_a_text_no_rule_names(rule_set):
+    """An event's plan is shared by every event that differs only in values no rule names (a message's text): the
+    game's states are named by the game's rules, so announcing one after a text of the same shape still counts."""
+    society = load_society(rule_set)
+    m = Monitor(society, CONTRACTS, AGENTS)
+    rules = m.rules.game
+    receiver = sorted(rules.state_receivers)[0]
+    gc_op = next(a for a, r in CONTRACTS.items() if r == "GC-op")
+    announced = [*reversed(rules.states)]  # the initial state last, after others
+    seen = []
+    for seq, phase in enumerate(announced, 1):
+        m.apply(EventView(2 * seq, 10.0 * seq, gc_op, rules.state_act, {"receiver": receiver, "content": "'no rule'"}))
+        m.apply(
+            EventView(2 * seq + 1, 10.0 * seq, gc_op, rules.state_act, {"receiver": receiver, "content": f"'{phase}'"})
+        )
+        seen.append(m.state(10.0 * seq).clock.phase)
+    assert seen == announced

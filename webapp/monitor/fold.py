@@ -21,6 +21,7 @@ from pydantic import TypeAdapter
 from webapp.contracts.timeline import SWITCH_ACTS, RoleTimeline
 from webapp.monitor import state as out
 from webapp.monitor.game import GameBook
+from webapp.monitor.game_rules import game_words
 from webapp.monitor.matching import EventPlan, Matcher
 from webapp.monitor.norms import NormBook
 from webapp.monitor.rules import MonitorRules, compile_society, compiled_for
@@ -59,6 +60,7 @@ class Monitor:
             [p for r in self.rules.rules for p in (r.trigger, r.deadline_event, *r.aims) if p is not None]
             + [p for s in self.rules.scenes for lm in s.landmarks for p in lm.patterns],
             agents,
+            game_words(self.rules.game),
         )
         self.agents = dict(agents)
         self.timeline = RoleTimeline(contracts)
@@ -98,13 +100,14 @@ class Monitor:
             robot = str(event.args.get("robot", ""))
             norms.count(event, self.teams.get(robot, "home"), game.clock.values[-1].half)
         self.scenes.apply(event, roles, plan)
-        game.apply(event)
+        game.apply(event, plan.game)
         newest = self.seq_log.values
         if event.seq > newest[-1]:
             self.seq_log.add(t, event.seq)
 
     def _plan(self, event: EventView, roles: Mapping[str, str]) -> EventPlan:
         return EventPlan(
+            self.game.plan(event),
             self.norms.fits(event, roles),
             self.norms.triggers(event, roles),
             self.scenes.candidates(event, roles),

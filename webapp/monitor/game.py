@@ -8,9 +8,10 @@ from __future__ import annotations
 import heapq
 import math
 from collections import defaultdict
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Any
 
 from webapp import agents as agent_keys
 from webapp.monitor import state as out
@@ -122,25 +123,6 @@ class GameBook:
         for timer in society.timers:
             self._starts[timer.start].append(timer)
             self._stops[timer.stop].append(timer)
-        # act -> what it may change, in this order; an act of none of them is only timed as a player's act
-        handlers: dict[str, list] = defaultdict(list)
-        steps = [
-            ((rules.state_act,), self._on_state),
-            ((rules.goal_act,), self._on_goal),
-            ((rules.set_play_act,) if rules.set_plays else (), self._on_set_play),
-            (tuple(s.act for s in rules.half_next), self._on_half),
-            ((rules.decision_act,), self._on_decision),
-            (
-                tuple(s.act for s in [*rules.penalty_start, rules.penalty_warn, rules.penalty_end] if s is not None),
-                self._penalty,
-            ),
-            ((rules.request_ask, rules.request_decide, rules.request_apply), self._request),
-            ((*self._starts, *self._stops), self._timer_events),
-        ]
-        for acts, handler in steps:
-            for act in dict.fromkeys(a for a in acts if a is not None):
-                handlers[act].append(handler)
-        self._handlers = {act: tuple(hs) for act, hs in handlers.items()}
         self._running: dict[tuple[str, str], TimerRecord] = {}
         self._due: list[tuple[float, int, TimerRecord]] = []  # a heap of running timers by when they fire
         self.next_due = math.inf  # when the first of them fires: no timer fires before it
@@ -166,45 +148,80 @@ class GameBook:
             key=lambda r: (r.fire_at, r.start_seq),
         )
 
-    def apply(self, event) -> None:
-        if self.agents.get(event.actor) == self.rules.stuck_by:
-            self.player_acts.add(event.t, event.t)
-        for handler in self._handlers.get(event.act, ()):
-            handler(event)
+    def plan(self, event) -> tuple[tuple[Callable[[Any, Any], None], Any], ...]:
+        """What the event changes in the game (a part of its plan): the steps to take, in order, each with what it
+        needs. It reads only the act, the actor's kind and argument values the rules name (`game_words`), which
+        matching never takes for opaque, so it holds for every event of the event's abstract shape."""
+        rules, act, args = self.rules, event.act, event.args
+        steps: list[tuple[Callable[[Any, Any], None], Any]] = []
+        if self.agents.get(event.actor) == rules.stuck_by:
+            steps.append((self._player_act, None))
+        if act == rules.state_act and args.get("receiver") in rules.state_receivers:
+            content = _content(args)
+            if isinstance(content, (lang.Str, lang.Name)) and content.text in rules.states:
+                steps.append((self._on_state, content.text))
+        if act == rules.goal_act:
+            content = _content(args)
+            if (
+                isinstance(content, lang.Atom)
+                and content.pred == "gameSituation"
+                and len(content.args) > 1
+                and getattr(content.args[0], "text", "") == rules.goal_situation
+            ):
+                steps.append((self._on_goal, getattr(content.args[1], "text", "")))
+        if act == rules.set_play_act and rules.set_plays:
+            content = _content(args)
+            if isinstance(content, lang.Atom) and content.pred == rules.set_play_predicate and content.args:
+                name = getattr(content.args[0], "text", "")
+                team = getattr(content.args[1], "text", None) if len(content.args) > 1 else None
+                duration = rules.set_play_duration(name)
+                if duration is not None:
+                    steps.append((self._on_set_play, (name, team, duration)))
+        if any(s.matches(act, args) for s in rules.half_next):
+            steps.append((self._on_half, None))
+        if act == rules.decision_act:
+            steps.append((self._on_decision, None))
+        if isinstance(args.get("robot"), str):
+            if any(s.matches(act, args) for s in rules.penalty_start):
+                steps.append((self._penalty_start, None))
+            elif rules.penalty_warn is not None and rules.penalty_warn.matches(act, args):
+                steps.append((self._penalty_warn, None))
+            elif rules.penalty_end is not None and rules.penalty_end.matches(act, args):
+                steps.append((self._penalty_end, None))
+        if act == rules.request_ask:
+            if _content(args) is not None:
+                steps.append((self._ask, None))
+        elif act in (rules.request_decide, rules.request_apply) and isinstance(args.get("request"), str):
+            steps.append((self._answer, None))
+        if act in self._starts or act in self._stops:
+            steps.append((self._timer_events, None))
+        return tuple(steps)
 
-    def _on_state(self, event) -> None:
-        if event.args.get("receiver") in self.rules.state_receivers:
-            content = _content(event.args)
-            if isinstance(content, (lang.Str, lang.Name)) and content.text in self.rules.states:
-                self._state(event.t, content.text)
+    def apply(self, event, steps: tuple[tuple[Callable[[Any, Any], None], Any], ...]) -> None:
+        """Take the steps of the event's plan."""
+        for step, needs in steps:
+            step(event, needs)
 
-    def _on_goal(self, event) -> None:
-        content = _content(event.args)
-        if (
-            isinstance(content, lang.Atom)
-            and content.pred == "gameSituation"
-            and len(content.args) > 1
-            and getattr(content.args[0], "text", "") == self.rules.goal_situation
-        ):
-            team = getattr(content.args[1], "text", "")
-            log = self.goals.setdefault(team, Log[int]())
-            log.add(event.t, len(log) + 1)
+    def _player_act(self, event, _) -> None:
+        self.player_acts.add(event.t, event.t)
 
-    def _on_set_play(self, event) -> None:
-        rules = self.rules
-        content = _content(event.args)
-        if isinstance(content, lang.Atom) and content.pred == rules.set_play_predicate and content.args:
-            name = getattr(content.args[0], "text", "")
-            team = getattr(content.args[1], "text", None) if len(content.args) > 1 else None
-            duration = rules.set_play_duration(name)
-            if duration is not None:
-                self.set_plays.add(event.t, (name, team, event.t + duration))
+    def _on_state(self, event, phase: str) -> None:
+        self._state(event.t, phase)
 
-    def _on_half(self, event) -> None:
-        if any(s.matches(event.act, event.args) for s in self.rules.half_next):
-            self._half(event.t)
+    def _on_goal(self, event, team: str) -> None:
+        log = self.goals.get(team)
+        if log is None:
+            log = self.goals[team] = Log()
+        log.add(event.t, len(log) + 1)
 
-    def _on_decision(self, event) -> None:
+    def _on_set_play(self, event, play: tuple[str, str | None, float]) -> None:
+        name, team, duration = play
+        self.set_plays.add(event.t, (name, team, event.t + duration))
+
+    def _on_half(self, event, _) -> None:
+        self._half(event.t)
+
+    def _on_decision(self, event, _) -> None:
         args = event.args
         self.decisions.add(
             event.t,
@@ -234,50 +251,49 @@ class GameBook:
     def _played(self, entry: ClockEntry, t: float) -> float:
         return entry.played + (max(0.0, t - entry.t) if entry.phase in self.rules.running else 0.0)
 
-    def _penalty(self, event) -> None:
+    def _penalty_start(self, event, _) -> None:
         rules, act, args = self.rules, event.act, event.args
-        robot = args.get("robot")
-        if not isinstance(robot, str):
+        robot = args["robot"]
+        current = self._active(robot, event.t)
+        name = args.get("penalty")
+        if current is not None and act != current.started_by:
+            if isinstance(name, str) and name != current.names.values[-1]:
+                current.names.add(event.t, name)  # the other half of one penalty: it names what the clock started
             return
-        if any(s.matches(act, args) for s in rules.penalty_start):
-            current = self._active(robot, event.t)
-            name = args.get("penalty")
-            if current is not None and act != current.started_by:
-                if isinstance(name, str) and name != current.names.values[-1]:
-                    current.names.add(event.t, name)  # the other half of one penalty: it names what the clock started
-                return
-            timed = rules.timed_penalty(name) if name else (rules.timed[0][1] if rules.timed else None)
-            remaining = args.get("remaining")
-            if isinstance(remaining, (int, float)):
-                ends = event.t + float(remaining)  # the GameController's own count
-            elif timed is not None:
-                # incremental penalties grow by the increment for each earlier one of the robot's team (GC 3)
-                team = self.teams.get(robot, robot)
-                ends = event.t + timed.duration + timed.increment * self._incremental[team]
-                if timed.increment:
-                    self._incremental[team] += 1
-            else:
-                ends = None
-            names = Log[str]()
-            names.add(event.t, str(name or (rules.timed[0][0] if rules.timed and timed else "")))
-            rec = PenaltyRecord(
-                robot,
-                names,
-                event.t,
-                ends,
-                event.t + timed.warning if timed and timed.warning is not None else None,
-                act,
-            )
-            self.penalties.add(event.t, rec)
-            self._by_robot[robot].add(event.t, rec)
-        elif rules.penalty_warn is not None and rules.penalty_warn.matches(act, args):
-            current = self._active(robot, event.t)
-            if current is not None and current.warned_at is None:
-                current.warned_at = event.t
-        elif rules.penalty_end is not None and rules.penalty_end.matches(act, args):
-            current = self._active(robot, event.t)
-            if current is not None:
-                current.ended_at = event.t
+        timed = rules.timed_penalty(name) if name else (rules.timed[0][1] if rules.timed else None)
+        remaining = args.get("remaining")
+        if isinstance(remaining, (int, float)):
+            ends = event.t + float(remaining)  # the GameController's own count
+        elif timed is not None:
+            # incremental penalties grow by the increment for each earlier one of the robot's team (GC 3)
+            team = self.teams.get(robot, robot)
+            ends = event.t + timed.duration + timed.increment * self._incremental[team]
+            if timed.increment:
+                self._incremental[team] += 1
+        else:
+            ends = None
+        names: Log[str] = Log()
+        names.add(event.t, str(name or (rules.timed[0][0] if rules.timed and timed else "")))
+        rec = PenaltyRecord(
+            robot,
+            names,
+            event.t,
+            ends,
+            event.t + timed.warning if timed and timed.warning is not None else None,
+            act,
+        )
+        self.penalties.add(event.t, rec)
+        self._by_robot[robot].add(event.t, rec)
+
+    def _penalty_warn(self, event, _) -> None:
+        current = self._active(event.args["robot"], event.t)
+        if current is not None and current.warned_at is None:
+            current.warned_at = event.t
+
+    def _penalty_end(self, event, _) -> None:
+        current = self._active(event.args["robot"], event.t)
+        if current is not None:
+            current.ended_at = event.t
 
     def _active(self, robot: str, t: float) -> PenaltyRecord | None:
         """The robot's penalty in force at t: the newest one applied by t that has not ended."""
@@ -289,27 +305,25 @@ class GameBook:
                 return rec
         return None
 
-    def _request(self, event) -> None:
-        rules, act, args = self.rules, event.act, event.args
-        if act == rules.request_ask:
-            content = _content(args)
-            if content is not None:
-                rec = RequestRecord(event.seq, event.t, event.actor, _text(args["content"]))
-                self.requests.add(event.t, rec)
-                self._open_requests[rec.by, rec.text].append(rec)
-        elif act in (rules.request_decide, rules.request_apply) and isinstance(args.get("request"), str):
-            text = _text(args["request"])
-            records = self._open_requests.get((str(args.get("applicant")), text), [])
-            for rec in reversed(records):
-                if act == rules.request_decide and rec.decision is None:
-                    rec.decision, rec.decided_at = args.get("decision"), event.t
-                    break
-                if act == rules.request_apply and rec.applied_at is None:
-                    rec.applied_at = event.t
-                    records.remove(rec)  # applied: nothing more happens to it
-                    break
+    def _ask(self, event, _) -> None:
+        rec = RequestRecord(event.seq, event.t, event.actor, _text(event.args["content"]))
+        self.requests.add(event.t, rec)
+        self._open_requests[rec.by, rec.text].append(rec)
 
-    def _timer_events(self, event) -> None:
+    def _answer(self, event, _) -> None:
+        """A decision on a request, or the request carried out: the newest open one of the applicant it names."""
+        rules, act, args = self.rules, event.act, event.args
+        records = self._open_requests.get((str(args.get("applicant")), _text(args["request"])), [])
+        for rec in reversed(records):
+            if act == rules.request_decide and rec.decision is None:
+                rec.decision, rec.decided_at = args.get("decision"), event.t
+                break
+            if act == rules.request_apply and rec.applied_at is None:
+                rec.applied_at = event.t
+                records.remove(rec)  # applied: nothing more happens to it
+                break
+
+    def _timer_events(self, event, _) -> None:
         for timer in self._stops.get(event.act, ()):
             rec = self._running.pop((timer.id, event.actor), None)
             if rec is not None:

@@ -66,6 +66,17 @@ class GameRules:
         return next((p for name, p in self.timed if name == penalty), None)
 
 
+def game_words(rules: GameRules) -> set[str]:
+    """The argument values the game's rules read (states, receivers, selectors' values, penalties, set plays):
+    matching must never take them for opaque, since the game's part of an event's plan depends on them."""
+    found = set(rules.states) | set(rules.state_receivers) | {rules.initial, rules.goal_situation}
+    found |= {rules.set_play_predicate, "gameSituation"} | {n for n, _ in rules.set_plays} | {n for n, _ in rules.timed}
+    for s in (*rules.half_next, *rules.penalty_start, rules.penalty_warn, rules.penalty_end):
+        if s is not None:
+            found |= {v for _, v in s.args if isinstance(v, str)}
+    return found
+
+
 def compile_game(society: Society) -> GameRules:
     """The `game:` section (typed in webapp.society.sections) as rules; every unknown act, argument or parameter
     is named."""

@@ -8,7 +8,7 @@ whatever b and P are bound to. Matching an event against a pattern extends a set
 from __future__ import annotations
 
 import re
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import TypeVar
@@ -116,6 +116,7 @@ class EventPlan:
     """What an event of one abstract shape could be, under one set of contracts, for each part of the monitor:
     worked out once per shape, since none of it depends on when the event happens or on what came before."""
 
+    game: tuple  # the game's steps: what it changes in the clock, the penalties, the requests and the timers
     fits: frozenset[int]  # the norms' aims and deadline events it could be an instance of, by identity
     triggers: tuple  # the norms it triggers: (rule, bindings, key, holders), with tokens for opaque values
     scenes: tuple  # the scenes and landmark conjuncts it could be an instance of: (scene, entries)
@@ -361,9 +362,11 @@ class Matcher:
             self._event_key, self._abstract_key, self._forward, self._back = known
         return self._event_key
 
-    def learn(self, patterns, agents) -> None:
-        """The names the patterns and the match use: any other value is opaque to matching."""
+    def learn(self, patterns, agents, named: Iterable[str] = ()) -> None:
+        """The names the patterns and the match use, and those other parts of a plan read (`named`): any other
+        value is opaque to matching."""
         words = set(self.constants) | self.roles | set(self._members) | set(self.society.outside) | set(agents)
+        words |= set(named)
         for p in patterns:
             for node in [p.actor, *p.args, *(v for _, v in p.conditions)]:
                 if node is not None and not isinstance(node, (str, bool)):
