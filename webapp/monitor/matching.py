@@ -136,14 +136,13 @@ class Matcher:
         self._static_var: dict[str, bool] = {}
         self._types = {name: spec.pattern_types for name, spec in society.acts.items()}
         self._memo: dict[tuple, tuple] = {}
-        # an event's actor, act and arguments -> (a small number, that of its abstract shape, the tokens both ways)
-        self._shapes: dict[tuple, tuple[int, int, dict[str, str], dict[str, str]]] = {}
+        # an event's actor, act and arguments -> (the number of its abstract shape, the tokens both ways)
+        self._shapes: dict[tuple, tuple[int, dict[str, str], dict[str, str]]] = {}
         self._abstracts: dict[tuple, int] = {}  # the shape with opaque values as tokens, as a small number
         self._plans: dict[tuple, tuple[Mapping[str, str], EventPlan]] = {}  # (abstract shape, contracts) -> plan
         self._words: frozenset[str] | None = None  # set by `learn`; until then every value stands for itself
         self._forward: dict[str, str] = {}
         self._back: dict[str, str] = {}
-        self._abstract_key: int = -1
         self._event: object = None
         self._event_key: int | None = None
 
@@ -294,9 +293,9 @@ class Matcher:
                     token = forward[v] = f"\x01{len(back)}"
                     back[token] = v
                 items.append((k, token if token is not None else v))
-            key = (id(pattern), self._abstract_key, id(roles), tuple(items), domains is None)
+            key = (id(pattern), self._event_key, id(roles), tuple(items), domains is None)
         else:
-            key = (id(pattern), self._abstract_key, id(roles), (), domains is None)
+            key = (id(pattern), self._event_key, id(roles), (), domains is None)
         known = self._memo.get(key)
         if known is not None and known[0] is pattern and known[1] is roles:
             found = known[2]
@@ -331,7 +330,7 @@ class Matcher:
             self.shape(event)
         if self._event_key is None:
             return make(event, roles)
-        key = (self._abstract_key, id(roles))
+        key = (self._event_key, id(roles))
         known = self._plans.get(key)
         if known is not None and known[0] is roles:
             return known[1]
@@ -348,7 +347,8 @@ class Matcher:
         return self._forward, self._back
 
     def shape(self, event) -> int | None:
-        """The event's actor, act and arguments as a small number (None for an argument that is a list)."""
+        """The number of the event's abstract shape (actor, act and arguments, opaque values as tokens), or None
+        for an event with an argument that is a list, which no plan or remembered match covers."""
         if event is not self._event:
             self._event = event
             shape = (event.actor, event.act, tuple(event.args.items()))
@@ -358,8 +358,10 @@ class Matcher:
                 self._event_key = None
                 return None
             if known is None:
-                known = self._shapes[shape] = (len(self._shapes), *self._abstract(event))
-            self._event_key, self._abstract_key, self._forward, self._back = known
+                known = self._abstract(event)
+                if not known[1]:
+                    self._shapes[shape] = known  # one with opaque values (a message's text) is hardly met again
+            self._event_key, self._forward, self._back = known
         return self._event_key
 
     def learn(self, patterns, agents, named: Iterable[str] = ()) -> None:

@@ -26,13 +26,6 @@ from webapp.society import patterns as pat
 SHARED_ACTS = {"inform", "request", "walk", "place"}
 
 
-@dataclass(slots=True)
-class LandmarkState:
-    reached_at: float | None
-    out_of_order: bool
-    conjuncts: list[float | None]
-
-
 @dataclass(eq=False, slots=True)
 class Entry:
     """A conjunct of a landmark an act may be an instance of, with what the fold needs to know of it."""
@@ -63,10 +56,12 @@ class SceneInstance:
     id: int
     scene: SceneRule
     started_at: float
-    marks: list[LandmarkState | None]  # by the landmark's place; None: nothing of it done yet
+    conjuncts: list[list[float | None] | None]  # when each conjunct was done, by landmark place; None: none yet
+    reached_at: list[float | None]  # when each landmark was reached, by place
     bindings: Log[dict[str, str]]  # the bindings grow as landmarks bind more: kept with their times
     keys: frozenset[str] = frozenset()  # the agents it is bound to now: which events may concern it
     reached: int = 0  # the landmarks reached so far, a bit mask by place (events come in time order)
+    late: int = 0  # the landmarks reached out of the scene's order, a bit mask by place
     settled: out.Scene | None = None
     follows: int | None = None
     completed_at: float | None = None
@@ -87,21 +82,23 @@ class SceneInstance:
             return self.settled  # complete or begun again: nothing changes it any more
         marks: list[out.Landmark | dict] = []
         out_of_order = False
-        for lm, s in zip(self.scene.landmarks, self.marks, strict=True):
-            reached = s is not None and s.reached_at is not None and s.reached_at <= t
-            if s is None or (not reached and all(c is None or c > t for c in s.conjuncts)):
+        for li, lm in enumerate(self.scene.landmarks):
+            at, done = self.reached_at[li], self.conjuncts[li]
+            reached = at is not None and at <= t
+            if not reached and (done is None or all(c is None or c > t for c in done)):
                 marks.append(_pending(lm))  # nothing of it done by t: the same answer for every instance
                 continue
-            out_of_order = out_of_order or (reached and s.out_of_order)
+            late = bool(self.late >> li & 1)
+            out_of_order = out_of_order or (reached and late)
             marks.append(
                 {
                     "id": lm.id,
                     "label": lm.label,
-                    "status": ("out of order" if s.out_of_order else "reached") if reached else "pending",
-                    "reached_at": s.reached_at if reached else None,
+                    "status": ("out of order" if late else "reached") if reached else "pending",
+                    "reached_at": at if reached else None,
                     "conjuncts": [
                         {"text": p.text, "done_at": c if c is not None and c <= t else None}
-                        for p, c in zip(lm.patterns, s.conjuncts, strict=False)
+                        for p, c in zip(lm.patterns, done or [None] * len(lm.patterns), strict=True)
                     ],
                     "unobservable": list(lm.unobservable),
                 }
@@ -158,10 +155,10 @@ class SceneBook:
         self.instances: list[SceneInstance] = []
         self._index: dict[str, dict[str, list[Entry]]] = defaultdict(dict)
         self._agent_keys = frozenset(agents)
-        self._assumed: dict[str, list[tuple[int, int]]] = {}  # scene -> landmarks taken as reached at its start
+        self._assumed: dict[str, list[int]] = {}  # scene -> the places of landmarks taken as reached at its start
         for scene in rules.scenes:
             self._assumed[scene.id] = [
-                (li, len(lm.patterns)) for li, lm in enumerate(scene.landmarks) if lm.always or lm.id in scene.assumed
+                li for li, lm in enumerate(scene.landmarks) if lm.always or lm.id in scene.assumed
             ]
             place = {lm.id: li for li, lm in enumerate(scene.landmarks)}
             for li, lm in enumerate(scene.landmarks):
@@ -221,14 +218,14 @@ class SceneBook:
         return tuple(found)
 
     def _progress(self, inst: SceneInstance, entries: list[Entry], event, roles) -> bool:
-        scene, marks, reached = inst.scene, inst.marks, inst.reached
+        scene, conjuncts, reached = inst.scene, inst.conjuncts, inst.reached
         for e in entries:
             if reached & e.bit:
                 continue  # reached already: a repeat is another occurrence
             if reached & e.after:
                 continue  # a step cannot come after one it precedes: this is another occurrence
-            state = marks[e.li]
-            if state is not None and state.conjuncts[e.ci] is not None:
+            done = conjuncts[e.li]
+            if done is not None and done[e.ci] is not None:
                 continue  # done already
             current = inst.bindings.values[-1]
             bindings = self.matcher.match(e.pattern, event, roles, current, scene.variables, scene.domains)
@@ -248,11 +245,11 @@ class SceneBook:
             bindings = {k: back.get(v, v) for k, v in bindings.items()}
         bound: Log[dict[str, str]] = Log()
         bound.add(event.t, bindings)
-        marks: list[LandmarkState | None] = [None] * len(scene.landmarks)
-        inst = SceneInstance(len(self.instances) + 1, scene, event.t, marks, bound, keys)
+        n = len(scene.landmarks)
+        inst = SceneInstance(len(self.instances) + 1, scene, event.t, [None] * n, [None] * n, bound, keys)
         inst.follows = self._followed(scene, inst.keys)
-        for li, n in self._assumed[scene.id]:
-            marks[li] = LandmarkState(event.t, False, [None] * n)
+        for li in self._assumed[scene.id]:
+            inst.reached_at[li] = event.t
             inst.reached |= 1 << li
         still_open = []
         for old in self._open.get(scene.id, ()):
@@ -304,17 +301,19 @@ class SceneBook:
 
     def _mark(self, inst: SceneInstance, e: Entry, event) -> None:
         t = event.t
-        state = inst.marks[e.li]
-        if state is None:
-            state = inst.marks[e.li] = LandmarkState(None, False, [None] * len(e.landmark.patterns))
-        state.conjuncts[e.ci] = t
-        if None in state.conjuncts:
+        done = inst.conjuncts[e.li]
+        if done is None:
+            done = inst.conjuncts[e.li] = [None] * len(e.landmark.patterns)
+        done[e.ci] = t
+        if None in done:
             return
         before = inst.reached
         outcome = e.outcomes.get(before)
         if outcome is None:
             outcome = e.outcomes[before] = self._outcome(e, before)
-        state.reached_at, state.out_of_order = t, outcome[0]
+        inst.reached_at[e.li] = t
+        if outcome[0]:
+            inst.late |= e.bit
         inst.reached = before | e.bit
         if outcome[1] and inst.completed_at is None:
             inst.completed_at = t

@@ -66,13 +66,13 @@ class Spans(Generic[T]):
     WIDE = 1024.0
 
     def __init__(self):
-        self._buckets: dict[int, list[tuple[float, float, T]]] = defaultdict(list)
+        self._buckets: dict[float, list[tuple[float, float, T]]] = defaultdict(list)
         self._wide: dict[int, list[tuple[float, float, T]]] = defaultdict(list)
         self._open: dict[object, tuple[float, T]] = {}
 
     def add(self, start: float, end: float, record: T) -> None:
         if end - start <= self.SHORT:
-            self._buckets[int(start // self.WIDTH)].append((start, end, record))
+            self._buckets[start // self.WIDTH].append((start, end, record))  # a float key finds its int as well
             return
         for b in range(int(start // self.WIDE), int(end // self.WIDE) + 1):
             self._wide[b].append((start, end, record))
