@@ -282,9 +282,13 @@ class Matcher:
         # Values no pattern names (a coach message's text) stand for themselves only: the answer for one is the
         # answer for any other in the same places, so they are remembered as tokens and put back after.
         forward, back = self._forward, self._back
-        if bindings:
-            words = self._words
-            items = []
+        words = self._words
+        if not bindings:
+            items: tuple = ()
+        elif not forward and words is not None and words.issuperset(bindings.values()):
+            items = tuple(bindings.items())  # bindings of words only, and no opaque value in the event: as they are
+        else:
+            listed = []
             for k, v in bindings.items():
                 token = forward.get(v)
                 if token is None and words is not None and v not in words and "\x00" not in v:
@@ -292,10 +296,9 @@ class Matcher:
                         forward, back = dict(forward), dict(back)
                     token = forward[v] = f"\x01{len(back)}"
                     back[token] = v
-                items.append((k, token if token is not None else v))
-            key = (id(pattern), self._event_key, id(roles), tuple(items), domains is None)
-        else:
-            key = (id(pattern), self._event_key, id(roles), (), domains is None)
+                listed.append((k, token if token is not None else v))
+            items = tuple(listed)
+        key = (id(pattern), self._event_key, id(roles), items, domains is None)
         known = self._memo.get(key)
         if known is not None and known[0] is pattern and known[1] is roles:
             found = known[2]

@@ -17,7 +17,7 @@ import math
 import string
 from collections import defaultdict
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import cast
 
 from pydantic import TypeAdapter
@@ -36,21 +36,21 @@ class Instance:
     id: str
     order: int
     rule: Rule
-    bindings: dict[str, str]
+    bindings: Mapping[str, str]  # never changed: an event's plan may hand the same bindings to many instances
     holders: list[str]
     trigger_seq: int | None
     trigger: str | None  # None: the rule's trigger with the bindings, written when first asked
     created_at: float
     deadline: float | None
+    roles: Mapping[str, str] | None  # the contracts in force when it began: who may take a role it names
+    done: list[tuple[int, float] | None]  # when each aim was done, by its place
     texts: tuple | None = None  # (aims, owed acts), written when first asked: most instances are never shown
-    done: list[tuple[int, float] | None] = field(default_factory=list)
     fulfilled_at: float | None = None
     closing_seq: int | None = None
     violated_at: float | None = None  # by an event: the event deadline happened, or the forbidden act
     violated_by: int | None = None
     late_at: float | None = None
     settled: tuple[float, out.Obligation] | None = None  # its answer from a time on, until it changes again
-    roles: Mapping[str, str] | None = None  # the contracts in force when it began: who may take a role it names
 
     def changed(self) -> None:
         self.settled = None
@@ -606,7 +606,7 @@ class NormBook:
         self,
         ident: str,
         rule: Rule,
-        bindings: dict,
+        bindings: Mapping[str, str],
         holders: list[str],
         trigger_seq: int | None,
         trigger: str | None,
@@ -618,15 +618,14 @@ class NormBook:
             ident,
             len(self.instances) if register else -1,
             rule,
-            dict(bindings),
+            bindings,
             holders,
             trigger_seq,
             trigger,
             created_at,
             deadline,
-            None,
+            self._roles,
             [None] * len(rule.aims),
-            roles=self._roles,
         )
         if register:
             self.instances.append(inst)
