@@ -388,22 +388,23 @@ class NormBook:
             sources += 1
         if not found:
             return
+        seq, act, actor, match, planned = event.seq, event.act, event.actor, self.matcher.match, self._planned_aims
         # in the order they began, as every record of the book is kept
         for inst in found.values() if sources == 1 else sorted(found.values(), key=lambda i: i.order):
-            if inst.trigger_seq == event.seq:
+            if inst.trigger_seq == seq:
                 continue  # an aim done before (or by) the trigger does not count
-            if inst.holders and event.actor not in inst.holders:
+            if inst.holders and actor not in inst.holders:
                 continue
             progressed = False
-            rule = inst.rule
+            rule, done = inst.rule, inst.done
             for i, aim in enumerate(rule.aims):
                 if (
-                    inst.done[i] is None
-                    and aim.act == event.act
-                    and (id(aim) in fits or id(aim) not in self._planned_aims)
-                    and self.matcher.match(aim, event, roles, inst.bindings, rule.variables, rule.domains) is not None
+                    done[i] is None
+                    and aim.act == act
+                    and (id(aim) in fits or id(aim) not in planned)
+                    and match(aim, event, roles, inst.bindings, rule.variables, rule.domains) is not None
                 ):
-                    inst.done[i] = (event.seq, event.t)
+                    done[i] = (seq, event.t)
                     progressed = True
             if not progressed:
                 continue

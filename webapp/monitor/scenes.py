@@ -58,7 +58,7 @@ class SceneInstance:
     started_at: float
     conjuncts: list[list[float | None] | None]  # when each conjunct was done, by landmark place; None: none yet
     reached_at: list[float | None]  # when each landmark was reached, by place
-    bindings: Log[dict[str, str]]  # the bindings grow as landmarks bind more: kept with their times
+    current: dict[str, str]  # its bindings now: they grow as landmarks bind more
     keys: frozenset[str] = frozenset()  # the agents it is bound to now: which events may concern it
     reached: int = 0  # the landmarks reached so far, a bit mask by place (events come in time order)
     late: int = 0  # the landmarks reached out of the scene's order, a bit mask by place
@@ -66,9 +66,10 @@ class SceneInstance:
     follows: int | None = None
     completed_at: float | None = None
     superseded_at: float | None = None
+    grown: Log[dict[str, str]] | None = None  # the bindings with their times, once a landmark has bound more
 
-    def current(self) -> dict[str, str]:
-        return self.bindings.values[-1]
+    def bindings_at(self, t: float) -> dict[str, str]:
+        return self.current if self.grown is None else (self.grown.at(t) or {})
 
     def model(self, t: float) -> out.Scene:
         found = self.answer(t)
@@ -108,7 +109,7 @@ class SceneInstance:
         return {
             "id": self.id,
             "scene": self.scene.id,
-            "bindings": self.bindings.at(t) or {},
+            "bindings": self.bindings_at(t),
             "started_at": self.started_at,
             "status": "complete" if complete else "incomplete" if superseded else "in progress",
             "completed_at": self.completed_at if complete else None,
@@ -179,9 +180,9 @@ class SceneBook:
         self._in_progress: Spans[SceneInstance] = Spans()
 
     def apply(self, event, roles: Mapping[str, str], plan: EventPlan) -> None:
-        about = plan.about
+        about, open_by_scene = plan.about, self._open
         for scene, entries, start in plan.scenes:
-            open_now = self._open.get(scene.id)
+            open_now = open_by_scene.get(scene.id)
             if open_now:
                 for inst in open_now:
                     keys = inst.keys
@@ -218,7 +219,7 @@ class SceneBook:
         return tuple(found)
 
     def _progress(self, inst: SceneInstance, entries: list[Entry], event, roles) -> bool:
-        scene, conjuncts, reached = inst.scene, inst.conjuncts, inst.reached
+        scene, conjuncts, reached, match = inst.scene, inst.conjuncts, inst.reached, self.matcher.match
         for e in entries:
             if reached & e.bit:
                 continue  # reached already: a repeat is another occurrence
@@ -227,12 +228,16 @@ class SceneBook:
             done = conjuncts[e.li]
             if done is not None and done[e.ci] is not None:
                 continue  # done already
-            current = inst.bindings.values[-1]
-            bindings = self.matcher.match(e.pattern, event, roles, current, scene.variables, scene.domains)
+            current = inst.current
+            bindings = match(e.pattern, event, roles, current, scene.variables, scene.domains)
             if bindings is None:
                 continue
             if bindings != current:
-                inst.bindings.add(event.t, bindings)
+                if inst.grown is None:
+                    inst.grown = Log()
+                    inst.grown.add(inst.started_at, current)
+                inst.grown.add(event.t, bindings)
+                inst.current = bindings
                 inst.keys = self._keys(bindings)
             self._mark(inst, e, event)
             return True
@@ -243,10 +248,8 @@ class SceneBook:
         e, bindings, keys = start
         if back:
             bindings = {k: back.get(v, v) for k, v in bindings.items()}
-        bound: Log[dict[str, str]] = Log()
-        bound.add(event.t, bindings)
         n = len(scene.landmarks)
-        inst = SceneInstance(len(self.instances) + 1, scene, event.t, [None] * n, [None] * n, bound, keys)
+        inst = SceneInstance(len(self.instances) + 1, scene, event.t, [None] * n, [None] * n, bindings, keys)
         inst.follows = self._followed(scene, inst.keys)
         for li in self._assumed[scene.id]:
             inst.reached_at[li] = event.t
