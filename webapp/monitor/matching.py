@@ -119,7 +119,7 @@ class EventPlan:
     game: tuple  # the game's steps: what it changes in the clock, the penalties, the requests and the timers
     fits: frozenset[int]  # the norms' aims and deadline events it could be an instance of, by identity
     triggers: tuple  # the norms it triggers: (rule, bindings, key, holders), with tokens for opaque values
-    scenes: tuple  # the scenes and landmark conjuncts it could be an instance of: (scene, entries)
+    scenes: tuple  # the scenes and conjuncts it could be an instance of, and how it begins one: (scene, entries, start)
     about: frozenset[str]  # the agents it is about, in its arguments (never an opaque value)
 
 
