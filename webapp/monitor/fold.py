@@ -100,10 +100,11 @@ class Monitor:
             robot = str(event.args.get("robot", ""))
             norms.count(event, self.teams.get(robot, "home"), game.clock.values[-1].half)
         self.scenes.apply(event, roles, plan)
-        game.apply(event, plan.game)
-        newest = self.seq_log.values
-        if event.seq > newest[-1]:
-            self.seq_log.add(t, event.seq)
+        for step, needs in plan.game:  # the game's steps (GameBook.apply, without a call per event)
+            step(event, needs)
+        seq_log = self.seq_log
+        if event.seq > seq_log.values[-1]:
+            seq_log.add(t, event.seq)
 
     def _plan(self, event: EventView, roles: Mapping[str, str]) -> EventPlan:
         return EventPlan(

@@ -136,10 +136,12 @@ class Matcher:
         self._static_var: dict[str, bool] = {}
         self._types = {name: spec.pattern_types for name, spec in society.acts.items()}
         self._memo: dict[tuple, tuple] = {}
-        # an event's actor, act and arguments -> (the number of its abstract shape, the tokens both ways)
-        self._shapes: dict[tuple, tuple[int, dict[str, str], dict[str, str]]] = {}
+        # an event's actor, act and arguments -> the number of its abstract shape, the tokens both ways, and its
+        # plan under the contracts it met last
+        self._shapes: dict[tuple, list] = {}
+        self._known: list | None = None  # the entry of the event matched last
         self._abstracts: dict[tuple, int] = {}  # the shape with opaque values as tokens, as a small number
-        self._plans: dict[tuple, tuple[Mapping[str, str], EventPlan]] = {}  # (abstract shape, contracts) -> plan
+        self._plans: dict[int, tuple[Mapping[str, str], EventPlan]] = {}  # abstract shape -> (contracts, plan)
         self._words: frozenset[str] | None = None  # set by `learn`; until then every value stands for itself
         self._forward: dict[str, str] = {}
         self._back: dict[str, str] = {}
@@ -328,25 +330,32 @@ class Matcher:
         """The event's plan (`make` works it out), remembered for every event of the same abstract shape under
         the same contracts: what an event could match does not depend on when it happens, and a plan written
         with the event's tokens for its opaque values (`tokens`) holds for every event that differs only in them
-        (every coach message's text)."""
+        (every coach message's text). Contracts change rarely in a match, so each concrete shape also keeps the
+        plan it was handed last, with the contracts it holds under, and is answered without a second lookup."""
         if event is not self._event:
             self.shape(event)
-        if self._event_key is None:
+        known = self._known
+        if known is None:
             return make(event, roles)
-        key = (self._event_key, id(roles))
-        known = self._plans.get(key)
-        if known is not None and known[0] is roles:
-            return known[1]
-        if len(self._plans) >= 100_000:
-            self._plans.clear()
-        plan = make(event, roles)
-        self._plans[key] = (roles, plan)
+        if known[3] is roles:
+            return known[4]
+        key = known[0]
+        kept = self._plans.get(key)
+        if kept is not None and kept[0] is roles:
+            plan = kept[1]
+        else:
+            if len(self._plans) >= 100_000:
+                self._plans.clear()
+            plan = make(event, roles)
+            self._plans[key] = (roles, plan)
+        known[3], known[4] = roles, plan
         return plan
 
     def tokens(self, event) -> tuple[dict[str, str], dict[str, str]]:
         """The event's opaque values and the tokens they stand for, both ways: an answer with tokens for them is
         the answer for every event of the same abstract shape."""
-        self.shape(event)
+        if event is not self._event:
+            self.shape(event)
         return self._forward, self._back
 
     def shape(self, event) -> int | None:
@@ -358,13 +367,16 @@ class Matcher:
             try:
                 known = self._shapes.get(shape)
             except TypeError:
-                self._event_key = None
+                self._known = self._event_key = None
                 return None
             if known is None:
-                known = self._abstract(event)
-                if not known[1]:
+                key, forward, back = self._abstract(event)
+                # [number, tokens forward, tokens back, contracts, plan under them]
+                known = [key, forward, back, None, None]
+                if not forward:
                     self._shapes[shape] = known  # one with opaque values (a message's text) is hardly met again
-            self._event_key, self._forward, self._back = known
+            self._known = known
+            self._event_key, self._forward, self._back = known[0], known[1], known[2]
         return self._event_key
 
     def learn(self, patterns, agents, named: Iterable[str] = ()) -> None:

@@ -16,7 +16,7 @@ import heapq
 import math
 import string
 from collections import defaultdict
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import cast
 
@@ -37,7 +37,7 @@ class Instance:
     order: int
     rule: Rule
     bindings: Mapping[str, str]  # never changed: an event's plan may hand the same bindings to many instances
-    holders: list[str]
+    holders: Sequence[str]  # never changed, like the bindings
     trigger_seq: int | None
     trigger: str | None  # None: the rule's trigger with the bindings, written when first asked
     created_at: float
@@ -272,7 +272,7 @@ def clock_text(seconds: float) -> str:
     return f"{int(m)}:{s:04.1f}"
 
 
-def sentence(holders: list[str], kind: str, owed: list[out.OwedAct], deadline: float | None, status: str) -> str:
+def sentence(holders: Sequence[str], kind: str, owed: list[out.OwedAct], deadline: float | None, status: str) -> str:
     who = " or ".join(holders) or "nobody"
     what = " and ".join(o.words for o in owed) or "nothing more"
     if kind == "prohibition":
@@ -464,14 +464,12 @@ class NormBook:
             if back:
                 bindings = {k: back.get(v, v) for k, v in bindings.items()}
                 key = (rule.id, tuple(sorted(bindings.items())))
-                holders = [back.get(h, h) for h in holders]
+                holders = tuple(back.get(h, h) for h in holders)
             current = self._current.get(key)
             if current is not None and current.status(event.t) == "active":
                 continue  # one instance per trigger and bindings while it is active
             deadline = event.t + rule.deadline_seconds if rule.deadline_seconds is not None else None
-            inst = self._new(
-                f"{rule.id}@{event.seq}", rule, bindings, list(holders), event.seq, None, event.t, deadline
-            )
+            inst = self._new(f"{rule.id}@{event.seq}", rule, bindings, holders, event.seq, None, event.t, deadline)
             self._register(inst, key)
 
     def _prohibit(self, event, roles: Mapping[str, str]) -> None:
@@ -608,7 +606,7 @@ class NormBook:
         ident: str,
         rule: Rule,
         bindings: Mapping[str, str],
-        holders: list[str],
+        holders: Sequence[str],
         trigger_seq: int | None,
         trigger: str | None,
         created_at: float,
