@@ -1,5 +1,6 @@
 """The chain with window features: trained on made windows, one rule for the answer and its confidence, and
-stored and read back unchanged."""
+stored and read back unchanged; the temperatures of the product's beliefs, fitted on held-out windows, are the ones
+that make them say how often they are right."""
 
 import json
 
@@ -10,8 +11,8 @@ from tests.recognition.test_evaluate import made_windows
 from webapp.recognition import evaluate as ev
 from webapp.recognition import online
 from webapp.recognition.labels import OPP, OWN
-from webapp.recognition.model import UNDECIDED
-from webapp.recognition.stacked import ChainWithFeatures
+from webapp.recognition.model import UNDECIDED, WEIGHTS, best_weight
+from webapp.recognition.stacked import TEMPERATURES, ChainWithFeatures, best_temperature, tempered
 
 
 @pytest.fixture(scope="module")
@@ -76,3 +77,53 @@ def test_train_chooses_on_the_training_windows_and_says_why():
     assert "log loss" in trained.chosen["why"] and 0.5 <= trained.chosen["min_belief"] <= 1
     with pytest.raises(ValueError, match="unknown candidate"):
         ev.fit_model("hmm", "recognise", [], 4500.0, 9000.0, 6000.0)
+    # the stored model's beliefs are read at the temperature fitted on the held-out windows it was chosen on
+    fitted_at = trained.chosen["temperature"]
+    model = trained.model
+    assert (model.belief_temperature if isinstance(model, ChainWithFeatures) else model.temperature) == fitted_at
+    assert online.parameters(model)["temperature"] == fitted_at
+
+
+def test_a_temperature_divides_the_scores_and_is_stored(fitted):
+    model, windows = fitted
+    warm = online.from_parameters(online.parameters(model))
+    warm.belief_temperature = 2.5
+    again = online.from_parameters(json.loads(json.dumps(online.parameters(warm))))
+    for w in windows[:12]:
+        v = ev.TASKS["recognise"].view(w)
+        cold = np.array([[model.beliefs(v)[k] for k in model.labels]])
+        want = tempered(cold, 2.5)[0]
+        assert [again.beliefs(v)[k] for k in model.labels] == pytest.approx(want, abs=1e-9)
+        assert max(again.beliefs(v).values()) <= max(model.beliefs(v).values()) + 1e-12  # warmer: less sure
+
+
+def _sampled(rng: np.random.Generator, scores: np.ndarray, temperature: float) -> np.ndarray:
+    """Labels drawn from softmax(scores / temperature), one per row."""
+    p = tempered(np.exp(scores - scores.max(axis=1, keepdims=True)), temperature)
+    return np.array([rng.choice(p.shape[1], p=row) for row in p])
+
+
+@pytest.mark.parametrize("truth_at", [0.5, 2.0, 5.0])
+def test_the_fitted_temperature_is_the_one_the_answers_came_from(truth_at):
+    """Beliefs softmax(s) whose true answers were drawn at softmax(s / T): the held-out fit finds T (within the
+    grid's step), whether the beliefs were too sure (T > 1) or too shy (T < 1)."""
+    rng = np.random.default_rng(7)
+    scores = rng.normal(0.0, 3.0, size=(6000, 3))
+    truth = _sampled(rng, scores, truth_at)
+    beliefs = tempered(np.exp(scores - scores.max(axis=1, keepdims=True)), 1.0)  # softmax(s)
+    found = best_temperature(beliefs, truth)
+    step = TEMPERATURES[1] / TEMPERATURES[0]
+    assert truth_at / step**2 <= found <= truth_at * step**2
+
+
+@pytest.mark.parametrize("truth_at", [0.01, 0.1, 0.5])
+def test_the_chains_fitted_weight_is_the_one_the_answers_came_from(truth_at):
+    """The chain's beliefs weigh its log-likelihood and add the log prior: answers drawn at a known weight give that
+    weight back (within the grid's step)."""
+    rng = np.random.default_rng(11)
+    ll = rng.normal(0.0, 20.0, size=(6000, 2))
+    prior = np.broadcast_to(np.log([0.3, 0.7]), ll.shape)
+    truth = _sampled(rng, truth_at * ll + prior, 1.0)
+    found = best_weight(ll, prior, truth)
+    step = WEIGHTS[1] / WEIGHTS[0]
+    assert truth_at / step**2 <= found <= truth_at * step**2

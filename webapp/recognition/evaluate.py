@@ -26,8 +26,8 @@ import numpy as np
 
 from webapp.recognition.features import kind_of
 from webapp.recognition.labels import FIELD_PLAYER, GOALKEEPER, OPP, OWN, Window
-from webapp.recognition.model import UNDECIDED, Grid, MarkovChainClassifier
-from webapp.recognition.stacked import ChainWithFeatures
+from webapp.recognition.model import UNDECIDED, Grid, MarkovChainClassifier, best_weight
+from webapp.recognition.stacked import ChainWithFeatures, best_temperature, tempered
 from webapp.recognition.tracks import STEP, Track, states
 
 SEEN_S = 3.0  # recognise: the classifier sees the window's first 3 s
@@ -168,9 +168,12 @@ def fit_model(
     length: float,
     width: float,
     min_belief: float | None = None,
+    temperature: float | None = None,
 ) -> Model:
     """A candidate trained on the examples, its undecided rule set on them (thesis 5.6: abstain on a close call);
-    the chain with window features takes `min_belief` where it was set on held-out windows (`choose`)."""
+    the chain with window features takes `min_belief` where it was set on held-out windows (`choose`), and either
+    candidate takes the `temperature` of its beliefs where it was fitted on held-out windows (else the chain's is
+    fitted on its training windows)."""
     tracks = [t for t, _ in examples]
     share = UNDECIDED_SHARE[task]
     model: Model
@@ -178,9 +181,13 @@ def fit_model(
         chain = chain_for(task, goal_x, length, width).fit(examples)
         calibrate_margin(chain, tracks, share)
         chain.fit_temperature(examples)
+        if temperature is not None:
+            chain.temperature = temperature
         model = chain
     elif name == "chain_with_features":
         model = ChainWithFeatures(chain_for(task, goal_x, length, width), kind_of(task)).fit(examples)
+        if temperature is not None:
+            model.belief_temperature = temperature
     else:
         raise ValueError(f"model: unknown candidate {name!r} (known: {', '.join(CANDIDATES)})")
     model.calibrate_belief(tracks, share, round(SEEN_S / STEP) if task != "role" else None)
@@ -221,7 +228,11 @@ def choose(task: Task, train: Sequence[Window], goal_x: float, length: float, wi
     truth: list[str] = []
     said: dict[str, list[str]] = {n: [] for n in CANDIDATES}
     loss: dict[str, list[float]] = {n: [] for n in CANDIDATES}
-    tops: dict[str, list[float]] = {n: [] for n in CANDIDATES}
+    # what each candidate's temperature is fitted on: the chain's log-likelihoods and priors of the held-out
+    # windows, the regression's beliefs in them (behaviours in sorted order, the same in every fold)
+    chain_rows: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
+    held_beliefs: list[list[float]] = []
+    held_truth: list[int] = []
     for tr, te in splits:
         examples = [(task.view(w), w.label) for w in tr]
         views = [task.view(w) for w in te]
@@ -231,7 +242,14 @@ def choose(task: Task, train: Sequence[Window], goal_x: float, length: float, wi
             said[name] += [model.classify(v)[0] for v in views]
             beliefs = [model.beliefs(v, len(v)) for v in views]
             loss[name] += [-float(np.log(max(b.get(w.label, 0.0), 1e-6))) for b, w in zip(beliefs, te, strict=True)]
-            tops[name] += [max(b.values()) for b in beliefs]
+            if isinstance(model, MarkovChainClassifier):
+                rows = model.temperature_rows([(v, w.label) for v, w in zip(views, te, strict=True)])
+                if rows is not None:
+                    chain_rows.append(rows)
+            else:
+                labels = sorted(b for b in beliefs[0]) if beliefs else []
+                held_beliefs += [[b[k] for k in labels] for b in beliefs]
+                held_truth += [labels.index(w.label) for w in te]
     if not truth:
         return "markov_chain", {"chosen": "markov_chain", "why": "Touchline chain: too few windows to compare"}
     scores = {n: round(metrics(truth, said[n], classes)["macro_f1"], 4) for n in CANDIDATES}
@@ -239,12 +257,22 @@ def choose(task: Task, train: Sequence[Window], goal_x: float, length: float, wi
     gain = 1 - losses["chain_with_features"] / losses["markov_chain"] if losses["markov_chain"] > 0 else 0.0
     chosen = "chain_with_features" if gain >= CLEAR_GAIN else "markov_chain"
     order = sorted(CANDIDATES, key=lambda n: n != chosen)
+    # the chosen model's beliefs made as sure as it is right on windows it has not seen: the temperature with the
+    # lowest held-out log loss, and (for the regression) the undecided rule read off the beliefs under it
+    if chosen == "markov_chain":
+        temperature = best_weight(*(np.concatenate(part) for part in zip(*chain_rows, strict=True)))
+        tops = [0.5]
+    else:
+        held = np.array(held_beliefs)
+        temperature = best_temperature(held, np.array(held_truth))
+        tops = list(tempered(held, temperature).max(axis=1))
     return chosen, {
         "chosen": chosen,
         "split": how,
+        "temperature": temperature,
         # the belief below which the undecided share of the held-out windows fall: the regression's beliefs on
         # its own training windows are surer than on windows it has not seen
-        "min_belief": max(0.5, float(np.quantile(tops[chosen], UNDECIDED_SHARE[task.name]))),
+        "min_belief": max(0.5, float(np.quantile(tops, UNDECIDED_SHARE[task.name]))),
         "log_loss": losses,
         "gain": round(gain, 4),
         "macro_f1": scores,
@@ -252,7 +280,8 @@ def choose(task: Task, train: Sequence[Window], goal_x: float, length: float, wi
         + " against ".join(f"{losses[n]:.3f} ({DESCRIBED[n]})" for n in order)
         + f": {100 * gain:+.0f} % with the features, {100 * CLEAR_GAIN:.0f} % needed; macro-F1 "
         + " against ".join(f"{scores[n]:.3f}" for n in order)
-        + f"; over {how} of the {len(train)} training windows",
+        + f"; over {how} of the {len(train)} training windows, where its beliefs were fitted a temperature of "
+        + f"{temperature:.3g}",
     }
 
 
@@ -332,8 +361,9 @@ def predict_split(
     product: Model = chain
     if peers:
         name, chosen = choose(task, train, goal_x, length, width)
-        if name != "markov_chain":
-            product = fit_model(name, task.name, examples, goal_x, length, width, chosen.get("min_belief"))
+        product = fit_model(
+            name, task.name, examples, goal_x, length, width, chosen.get("min_belief"), chosen.get("temperature")
+        )
     said = [answer(product, v) for v in views]
     out["touchline"] = [a for a, _ in said]
     if task.name != "role":

@@ -173,21 +173,23 @@ class MarkovChainClassifier:
     def fit_temperature(self, examples: list[tuple[Track, str]]) -> float:
         """The weight of the log-likelihood that makes the beliefs best calibrated on these labelled tracks (the
         lowest mean negative log posterior of the true label), from a fixed grid."""
-        labels = list(self.behaviours)
+        rows = self.temperature_rows(examples)
+        if rows is None:
+            return self.temperature
+        self.temperature = best_weight(*rows)
+        return self.temperature
+
+    def temperature_rows(self, examples: list[tuple[Track, str]]) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+        """What the weight is fitted on, per labelled track: the summed log-likelihood of each behaviour (in
+        `sorted(behaviours)` order), the log priors the beliefs add, and the true behaviour's place; None for none."""
+        labels = sorted(self.behaviours)
         rows = [(self.transition_loglik(t), label) for t, label in examples if len(t) >= 2 and label in self.behaviours]
         if not rows:
-            return self.temperature
+            return None
         ll = np.array([[float(r[k].sum()) for k in labels] for r, _ in rows])  # (n, behaviours)
-        truth = np.array([labels.index(label) for _, label in rows])
         prior = np.array([self.log_prior[k] if self.use_priors else 0.0 for k in labels])
-        losses = []
-        for weight in WEIGHTS:
-            scores = weight * ll + prior
-            top = scores.max(axis=1, keepdims=True)
-            log_z = (top + np.log(np.exp(scores - top).sum(axis=1, keepdims=True)))[:, 0]
-            losses.append(float(np.mean(log_z - scores[np.arange(len(truth)), truth])))
-        self.temperature = float(WEIGHTS[int(np.argmin(losses))])
-        return self.temperature
+        truth = np.array([labels.index(label) for _, label in rows])
+        return ll, np.broadcast_to(prior, ll.shape), truth
 
     def classify(self, track: Track) -> tuple[str, float]:
         """The behaviour by Bayes' rule, or "undecided" when the margin is below the threshold; and the margin."""
@@ -225,6 +227,19 @@ def _log_density(values: np.ndarray, mean: np.ndarray, var: np.ndarray) -> np.nd
     """Per row, the diagonal Gaussian log density over the row's known columns (unknown ones add nothing)."""
     terms = -0.5 * (np.log(2 * np.pi * var) + (values - mean) ** 2 / var)
     return np.where(np.isfinite(terms), terms, 0.0).sum(axis=1)
+
+
+def best_weight(ll: np.ndarray, prior: np.ndarray, truth: np.ndarray) -> float:
+    """The weight of WEIGHTS under which the beliefs (weight * log-likelihood + log prior, per row) give the true
+    behaviours the lowest mean negative log posterior."""
+    losses = []
+    rows = np.arange(len(truth))
+    for weight in WEIGHTS:
+        scores = weight * ll + prior
+        top = scores.max(axis=1, keepdims=True)
+        log_z = (top + np.log(np.exp(scores - top).sum(axis=1, keepdims=True)))[:, 0]
+        losses.append(float(np.mean(log_z - scores[rows, truth])))
+    return float(WEIGHTS[int(np.argmin(losses))])
 
 
 def to_dict(model: MarkovChainClassifier) -> dict:

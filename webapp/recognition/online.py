@@ -44,7 +44,8 @@ def train(task: str, windows: Sequence[Window], goal_x: float, length: float, wi
     on all of them; its undecided rule is set on them (the chain with window features: on held-out ones)."""
     name, chosen = choose(TASKS[task], windows, goal_x, length, width)
     examples = [(TASKS[task].view(w), w.label) for w in windows]
-    return Trained(fit_model(name, task, examples, goal_x, length, width, chosen.get("min_belief")), chosen)
+    model = fit_model(name, task, examples, goal_x, length, width, chosen.get("min_belief"), chosen.get("temperature"))
+    return Trained(model, chosen)
 
 
 def parameters(model: Model) -> dict:
@@ -82,7 +83,11 @@ def store_model(
             "grid": [model.grid.nx, model.grid.ny],
             "margin": model.margin,
             "context": list(model.context),
-            "temperature": model.temperature,
+            # what its beliefs are read at: the chain's weight of its log-likelihood, or the temperature dividing
+            # the regression's scores
+            "temperature": (
+                model.belief_temperature if isinstance(model, stacked.ChainWithFeatures) else model.temperature
+            ),
             "min_belief": model.min_belief,
         },
     )

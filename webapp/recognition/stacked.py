@@ -21,6 +21,7 @@ from webapp.recognition.model import to_dict as chain_to_dict
 from webapp.recognition.tracks import Track
 
 C = 0.1  # the inverse strength of the L2 penalty: the windows overlap, so they are fewer than they look
+TEMPERATURES = np.geomspace(0.25, 16.0, 49)  # what `best_temperature` chooses from
 
 
 @dataclass
@@ -34,6 +35,9 @@ class ChainWithFeatures:
     scale: np.ndarray = field(default_factory=lambda: np.ones(0))
     weights: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))  # (labels, inputs)
     intercept: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    # divides the regression's scores: set on held-out windows (`best_temperature`), as the scores of windows it
+    # was fitted on are surer than those of new players
+    belief_temperature: float = 1.0
 
     # what the stored model's page and the online answer read, as of the chain
     @property
@@ -75,7 +79,7 @@ class ChainWithFeatures:
 
     def _posterior(self, track: Track) -> np.ndarray:
         z = self.weights @ ((self.inputs(track) - self.centre) / self.scale) + self.intercept
-        z = np.exp(z - z.max())
+        z = np.exp((z - z.max()) / self.belief_temperature)
         return z / z.sum()
 
     def beliefs(self, track: Track, window: int | None = None) -> dict[str, float]:
@@ -102,6 +106,21 @@ class ChainWithFeatures:
         tops = [max(self.beliefs(t, window).values()) for t in tracks if len(t) >= 2]
         self.min_belief = max(0.5, float(np.quantile(tops, share))) if tops and share > 0 else 0.5
         return self.min_belief
+
+
+def best_temperature(beliefs: np.ndarray, truth: np.ndarray) -> float:
+    """The temperature of TEMPERATURES that, dividing the log beliefs (n windows x behaviours) of a model with
+    temperature 1, gives the true behaviours the lowest mean negative log posterior."""
+    rows = np.arange(len(truth))
+    losses = [float(np.mean(-np.log(tempered(beliefs, t)[rows, truth] + 1e-300))) for t in TEMPERATURES]
+    return float(TEMPERATURES[int(np.argmin(losses))])
+
+
+def tempered(beliefs: np.ndarray, temperature: float) -> np.ndarray:
+    """Beliefs (n windows x behaviours) of a model with temperature 1, as they are under `temperature`."""
+    z = np.log(np.clip(beliefs, 1e-12, 1.0)) / temperature
+    z = np.exp(z - z.max(axis=1, keepdims=True))
+    return z / z.sum(axis=1, keepdims=True)
 
 
 def _fit_softmax(x: np.ndarray, y: np.ndarray, k: int, c: float) -> tuple[np.ndarray, np.ndarray]:
@@ -135,6 +154,7 @@ def to_dict(model: ChainWithFeatures) -> dict:
         "scale": model.scale.tolist(),
         "weights": model.weights.tolist(),
         "intercept": model.intercept.tolist(),
+        "belief_temperature": model.belief_temperature,
     }
 
 
@@ -149,4 +169,5 @@ def from_dict(data: dict) -> ChainWithFeatures:
         np.array(data["scale"]),
         np.array(data["weights"]),
         np.array(data["intercept"]),
+        data.get("belief_temperature", 1.0),
     )
