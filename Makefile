@@ -8,9 +8,15 @@ VENDOR := static/vendor
 
 setup: .stamp-python $(VENDOR)/.stamp
 
-.stamp-python: pyproject.toml
+# The monitor's hot modules are compiled with mypyc (setup.py): built once more without isolation, in the venv that
+# has mypy and the libraries their types name; built again whenever one of them changes.
+MONITOR := $(wildcard webapp/monitor/*.py)
+
+.stamp-python: pyproject.toml setup.py $(MONITOR)
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install --quiet -e '.[dev]'
+	$(BIN)/pip install --quiet 'setuptools>=70.1'
+	$(BIN)/pip install --quiet --no-build-isolation --no-deps -e .
 	touch $@
 
 # htmx and Swagger UI come from the npm registry, pinned by package-lock.json, copied into a git-ignored folder.
@@ -56,4 +62,4 @@ bench: setup
 	$(BIN)/python bench/gamecontroller.py
 
 clean:
-	rm -rf $(VENV) node_modules $(VENDOR) .stamp-python
+	rm -rf $(VENV) node_modules $(VENDOR) .stamp-python build webapp/monitor/*.so

@@ -7,6 +7,9 @@ question; and a cross-check of one property against reelay (a past-time metric t
 a-ref's obligation N1 for robot b3, "(not apply) since[10:] decide", the same verdicts at every sample, and the
 speed ratio.
 Goals: at least 100k events/s; early and late cost within 1.3x; a state-at-t question's median within 10 ms.
+It says whether the monitor's hot modules run compiled (the set-up step compiles them with mypyc, setup.py); with
+`--pure` it runs them as plain Python instead, in a child process, and reports the compiled fold's speed against
+theirs.
 
 Run: `make bench` or `.venv/bin/python bench/monitor.py [--events N]`.
 """
@@ -15,12 +18,20 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import json
 import statistics
+import subprocess
 import sys
 import time
 
 from report import write_result  # bench/ is on the path when a benchmark runs as a script
 
+if __name__ == "__main__" and "--pure" in sys.argv:
+    from pure_python import read_monitor_from_source
+
+    read_monitor_from_source()
+
+from webapp.monitor import fold as fold_module  # after the choice of compiled or plain
 from webapp.monitor.fold import EventView, Monitor, fold, long_lived
 from webapp.monitor.synthetic import AGENTS, CONTRACTS, events
 from webapp.society.spec import load_society
@@ -74,7 +85,9 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--events", type=int, default=100_000)
     parser.add_argument("--appends", type=int, default=1000)
+    parser.add_argument("--pure", action="store_true", help="only the fold, its hot modules as plain Python (JSON)")
     args = parser.parse_args()
+    compiled = not str(fold_module.__file__).endswith(".py")
     society = load_society()
     stream = events(args.events + args.appends)
     base, extra = stream[: args.events], stream[args.events :]
@@ -110,6 +123,14 @@ def main() -> int:
     monitor, fold_s, _ = min(runs, key=lambda r: r[1])
     fastest = [min(r[2][k] for r in runs) for k in range(len(starts))]
     early_s, late_s = early_late(fastest)
+    if args.pure:
+        print(json.dumps({"compiled": compiled, "fold_events_per_s": args.events / fold_s}))
+        return 0
+    # the same fold with the hot modules as plain Python, in a child process (a module is either compiled or not)
+    child = subprocess.run(
+        [sys.executable, __file__, "--pure", "--events", str(args.events)], capture_output=True, text=True, check=True
+    )
+    pure = json.loads(child.stdout.strip().splitlines()[-1])
 
     start = time.perf_counter()
     for e in extra:
@@ -140,7 +161,10 @@ def main() -> int:
 
     result = {
         "events": args.events,
+        "compiled": compiled,
         "fold_events_per_s": args.events / fold_s,
+        "plain_python_fold_events_per_s": pure["fold_events_per_s"] if not pure["compiled"] else None,
+        "compiled_vs_plain_python": (args.events / fold_s) / pure["fold_events_per_s"] if compiled else None,
         "fold_events_per_s_runs": [args.events / r[1] for r in runs],
         "fold_events_per_s_fastest_chunks": args.events / sum(fastest),
         "event_us": {
@@ -175,6 +199,13 @@ def main() -> int:
         f"the server replays, best of 3 runs ({', '.join(f'{r:,.0f}' for r in result['fold_events_per_s_runs'])}); "
         f"{result['fold_events_per_s_fastest_chunks']:,.0f} events/s with each 1,000 events at their fastest"
     )
+    if compiled:
+        print(
+            f"  compiled with mypyc; the same fold as plain Python (a child process): "
+            f"{result['plain_python_fold_events_per_s']:,.0f} events/s, so {result['compiled_vs_plain_python']:.2f}x"
+        )
+    else:
+        print("  as plain Python: the hot modules were not compiled (run `make setup`)")
     plain = result["plain_fold"]
     print(
         f"  plain, the collector running: {plain['events_per_s']:,.0f} events/s; {plain['first_10k_us']:.1f} us early, "

@@ -43,6 +43,26 @@ def test_counts_and_lists_agree_with_reading_every_record(long_match):
         assert active_ids == sorted(o.id for o in m.norms.instances if o.created_at <= t and o.status(t) == "active")
 
 
+@pytest.mark.parametrize("limit", [1, 3, 40])
+def test_the_scenes_are_at_most_limit_in_progress_first_then_the_newest_that_ended(long_match, limit):
+    evs, m = long_match
+    for t in [evs[i].t + 0.05 for i in (10, 700, 2500, 5999)]:
+        shown = m.state(t, limit=limit).scenes
+        every = m.state(t, limit=100000).scenes
+        assert len(shown) <= limit and [s.id for s in shown] == sorted(s.id for s in shown)
+        going = [s for s in every if s.status == "in progress"]
+        ended = sorted(
+            (s for s in every if s.status != "in progress"),
+            key=lambda s: (
+                s.completed_at if s.completed_at is not None else m.scenes.instances[s.id - 1].superseded_at,
+                s.id,
+            ),
+        )
+        want_going = going[-limit:]
+        want_ended = ended[len(ended) - (limit - len(want_going)) :] if limit > len(want_going) else []
+        assert [s.id for s in shown] == sorted(s.id for s in want_going + want_ended)
+
+
 def test_incremental_and_replay_agree(long_match):
     evs, m = long_match
     replay = fold(SOCIETY, CONTRACTS, AGENTS, evs)

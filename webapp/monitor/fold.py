@@ -126,7 +126,8 @@ class Monitor:
 
     def state(self, t: float | None = None, limit: int = 200) -> out.MatchState:
         """The state at match time t (default: the newest event's). The work grows with what is live around t
-        and with `limit`, not with the length of the match; `limit` bounds each list after the choice by t."""
+        and with `limit`, not with the length of the match; `limit` bounds each list after the choice by t (the
+        active obligations are all listed)."""
         t = self.now if t is None else t
         answer = self._answers.get((t, limit))
         if answer is None:

@@ -11,7 +11,7 @@ import re
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from functools import lru_cache
-from typing import TypeVar
+from typing import Any, TypeVar
 
 from webapp import agents as agent_keys
 from webapp.society import language as lang
@@ -24,7 +24,7 @@ WILD = (lang.Bracket, lang.Bound, lang.Duration, lang.Param, lang.Number)
 
 @dataclass(frozen=True)
 class ActPattern:
-    actor: object  # a term: a role, a role set, a variable or an agent key
+    actor: Any  # a term: a role, a role set, a variable or an agent key
     act: str
     args: tuple  # pattern terms in the order of the act's `pattern`; None where the formula gives none
     conditions: tuple = ()  # (argument, value) from [X] = value next to the DONE

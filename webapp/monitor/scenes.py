@@ -12,7 +12,7 @@ import bisect
 from collections import defaultdict
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import NamedTuple, cast
+from typing import Any, NamedTuple, cast
 
 from pydantic import TypeAdapter
 
@@ -37,7 +37,7 @@ class Entry:
     pattern: ActPattern
     bit: int  # its landmark in a set of landmarks (a bit mask by place)
     after: int  # the landmarks it must come before: once one is reached, this is another occurrence
-    requirement: object  # the part of the scene's pattern that must hold when the landmark is reached
+    requirement: Any  # the part of the scene's pattern that must hold when the landmark is reached
     begins: bool  # whether it may begin an instance
     # landmarks reached before its own -> (reached out of order, the scene complete with it): few of each
     outcomes: dict[int, tuple[bool, bool]] = field(default_factory=dict)
@@ -327,7 +327,8 @@ class SceneBook:
     # ------------------------------------------------------------------------------------------ questions
 
     def at(self, t: float, limit: int) -> tuple[list[out.Scene], dict[str, int]]:
-        """The scenes at t: every one in progress, the newest `limit` complete and incomplete; whole counts."""
+        """The scenes at t, at most `limit` of them: those in progress (the newest `limit`), then the newest that had
+        ended by t, complete or incomplete, as many as the list has room for; and the whole counts."""
         in_progress = [
             i
             for i in self._in_progress.at(t)
@@ -336,7 +337,11 @@ class SceneBook:
             and (i.superseded_at is None or i.superseded_at > t)
         ]
         picked = sorted(in_progress, key=lambda i: i.id)[-limit:]
-        picked += self._superseded.last(t, limit) + self._completed.last(t, limit)
+        room = limit - len(picked)
+        if room > 0:
+            # by the time each ended, then by its number: complete and incomplete ones in one order
+            ended = self._superseded.last_stamped(t, room) + self._completed.last_stamped(t, room)
+            picked += [i for _, i in sorted(ended, key=lambda e: (e[0], e[1].id))[-room:]]
         n_complete, n_incomplete = self._completed.count(t), self._superseded.count(t)
         n_started = bisect.bisect_right(self._started, t)
         counts = {

@@ -49,8 +49,19 @@ class Log(Generic[T]):
         hi = self.count(t)
         return self.values[max(0, hi - limit) : hi]
 
+    def last_stamped(self, t: float, limit: int) -> list[tuple[float, T]]:
+        """`last`, each entry with its time."""
+        hi = self.count(t)
+        lo = max(0, hi - limit)
+        return list(zip(self.times[lo:hi], self.values[lo:hi], strict=True))
+
     def __len__(self) -> int:
         return len(self.values)
+
+
+WIDTH = 16.0  # of the buckets of `Spans`, in seconds
+SHORT = 4 * WIDTH  # the longest span `Spans` keeps in its start's bucket only
+WIDE = 1024.0  # of the coarse buckets of the longer spans
 
 
 class Spans(Generic[T]):
@@ -61,20 +72,16 @@ class Spans(Generic[T]):
     end is not known yet stays among the open ones until `close`. Candidates are returned for the caller to
     test exactly: a bucket may also hold records that ended just before t."""
 
-    WIDTH = 16.0
-    SHORT = 4 * WIDTH  # the longest span kept in its start's bucket only
-    WIDE = 1024.0
-
     def __init__(self):
         self._buckets: dict[float, list[tuple[float, float, T]]] = defaultdict(list)
         self._wide: dict[int, list[tuple[float, float, T]]] = defaultdict(list)
         self._open: dict[object, tuple[float, T]] = {}
 
     def add(self, start: float, end: float, record: T) -> None:
-        if end - start <= self.SHORT:
-            self._buckets[start // self.WIDTH].append((start, end, record))  # a float key finds its int as well
+        if end - start <= SHORT:
+            self._buckets[start // WIDTH].append((start, end, record))  # a float key finds its int as well
             return
-        for b in range(int(start // self.WIDE), int(end // self.WIDE) + 1):
+        for b in range(int(start // WIDE), int(end // WIDE) + 1):
             self._wide[b].append((start, end, record))
 
     def open(self, key: object, start: float, record: T) -> None:
@@ -89,10 +96,10 @@ class Spans(Generic[T]):
         buckets = self._buckets
         out = [
             r
-            for b in range(int((t - self.SHORT) // self.WIDTH), int(t // self.WIDTH) + 1)
+            for b in range(int((t - SHORT) // WIDTH), int(t // WIDTH) + 1)
             for start, end, r in buckets.get(b, ())
             if start <= t <= end
         ]
-        out += [r for start, end, r in self._wide.get(int(t // self.WIDE), ()) if start <= t <= end]
+        out += [r for start, end, r in self._wide.get(int(t // WIDE), ()) if start <= t <= end]
         out += [r for start, r in self._open.values() if start <= t]
         return out

@@ -29,7 +29,14 @@ def get_state(
     match_id: MatchId,
     session: SessionDep,
     t: float | None = Query(None, ge=0, description="match time; default the latest event's"),
-    limit: int = Query(200, ge=1, le=5000),
+    limit: int = Query(
+        200,
+        ge=1,
+        le=5000,
+        description="at most this many of each list, the newest at t: scenes (in progress first, then ended ones), "
+        "violated and fulfilled obligations, violations, penalties, decisions, requests; active obligations are all "
+        "listed",
+    ),
 ):
     """Scenes with their landmark progress, obligations, violations, robots, clock and penalties at match time t."""
     # The typed answer, encoded once by pydantic (the generic encoder would validate and walk it again)
