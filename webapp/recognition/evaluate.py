@@ -280,8 +280,8 @@ def choose(task: Task, train: Sequence[Window], goal_x: float, length: float, wi
         + " against ".join(f"{losses[n]:.3f} ({DESCRIBED[n]})" for n in order)
         + f": {100 * gain:+.0f} % with the features, {100 * CLEAR_GAIN:.0f} % needed; macro-F1 "
         + " against ".join(f"{scores[n]:.3f}" for n in order)
-        + f"; over {how} of the {len(train)} training windows, where its beliefs were fitted a temperature of "
-        + f"{temperature:.3g}",
+        + f"; over {how} of the {len(train)} training windows; the temperature of its beliefs, fitted on those "
+        + f"held-out windows: {temperature:.3g}",
     }
 
 
