@@ -1,4 +1,4 @@
-"""The monitor's fold, compiled with mypyc: the same typed modules, about twice as fast (bench/monitor.py).
+"""The monitor's fold, compiled with mypyc: the same typed modules, about 1.7 times as fast (bench/monitor.py).
 
 The set-up step (`make setup`) builds the package a second time inside the project's environment, which has mypy
 (with mypyc) and every library the modules' types name; an isolated build, without mypyc, leaves them as plain
