@@ -74,7 +74,11 @@ def test_stored_and_read_back_unchanged(fitted):
 def test_train_chooses_on_the_training_windows_and_says_why():
     trained = online.train("recognise", made_windows(), 4500.0, 9000.0, 6000.0)
     assert trained.chosen["chosen"] in ev.CANDIDATES and trained.chosen["split"] == "3 folds by player"
-    assert "log loss" in trained.chosen["why"] and 0.5 <= trained.chosen["min_belief"] <= 1
+    assert "log loss" in trained.chosen["why"] and "fitted on those held-out windows" in trained.chosen["why"]
+    if trained.chosen["chosen"] == "chain_with_features":  # its undecided rule was read off the held-out windows
+        assert 0.5 <= trained.chosen["min_belief"] <= 1 and trained.model.min_belief == trained.chosen["min_belief"]
+    else:  # the chain decides by its margin, set on its training windows
+        assert "min_belief" not in trained.chosen
     with pytest.raises(ValueError, match="unknown candidate"):
         ev.fit_model("hmm", "recognise", [], 4500.0, 9000.0, 6000.0)
     # the stored model's beliefs are read at the temperature fitted on the held-out windows it was chosen on

@@ -259,20 +259,25 @@ def choose(task: Task, train: Sequence[Window], goal_x: float, length: float, wi
     order = sorted(CANDIDATES, key=lambda n: n != chosen)
     # the chosen model's beliefs made as sure as it is right on windows it has not seen: the temperature with the
     # lowest held-out log loss, and (for the regression) the undecided rule read off the beliefs under it
-    if chosen == "markov_chain":
-        temperature = best_weight(*(np.concatenate(part) for part in zip(*chain_rows, strict=True)))
-        tops = [0.5]
-    else:
+    fitted: dict[str, float] = {}
+    if chosen == "markov_chain" and chain_rows:
+        fitted["temperature"] = best_weight(*(np.concatenate(part) for part in zip(*chain_rows, strict=True)))
+    elif chosen == "chain_with_features" and held_beliefs:
         held = np.array(held_beliefs)
-        temperature = best_temperature(held, np.array(held_truth))
-        tops = list(tempered(held, temperature).max(axis=1))
+        fitted["temperature"] = best_temperature(held, np.array(held_truth))
+        # the belief below which the undecided share of the held-out windows fall: the regression's beliefs on
+        # its own training windows are surer than on windows it has not seen
+        tops = tempered(held, fitted["temperature"]).max(axis=1)
+        fitted["min_belief"] = max(0.5, float(np.quantile(tops, UNDECIDED_SHARE[task.name])))
+    where = (
+        f"; the temperature of its beliefs, fitted on those held-out windows: {fitted['temperature']:.3g}"
+        if "temperature" in fitted
+        else ""
+    )
     return chosen, {
         "chosen": chosen,
         "split": how,
-        "temperature": temperature,
-        # the belief below which the undecided share of the held-out windows fall: the regression's beliefs on
-        # its own training windows are surer than on windows it has not seen
-        "min_belief": max(0.5, float(np.quantile(tops, UNDECIDED_SHARE[task.name]))),
+        **fitted,
         "log_loss": losses,
         "gain": round(gain, 4),
         "macro_f1": scores,
@@ -280,8 +285,8 @@ def choose(task: Task, train: Sequence[Window], goal_x: float, length: float, wi
         + " against ".join(f"{losses[n]:.3f} ({DESCRIBED[n]})" for n in order)
         + f": {100 * gain:+.0f} % with the features, {100 * CLEAR_GAIN:.0f} % needed; macro-F1 "
         + " against ".join(f"{scores[n]:.3f}" for n in order)
-        + f"; over {how} of the {len(train)} training windows; the temperature of its beliefs, fitted on those "
-        + f"held-out windows: {temperature:.3g}",
+        + f"; over {how} of the {len(train)} training windows"
+        + where,
     }
 
 
