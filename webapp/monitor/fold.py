@@ -100,8 +100,7 @@ class Monitor:
             robot = str(event.args.get("robot", ""))
             norms.count(event, self.teams.get(robot, "home"), game.clock.values[-1].half)
         self.scenes.apply(event, roles, plan)
-        for step, needs in plan.game:  # the game's steps (GameBook.apply, without a call per event)
-            step(event, needs)
+        game.apply(event, plan.game)
         seq_log = self.seq_log
         if event.seq > seq_log.values[-1]:
             seq_log.add(t, event.seq)
