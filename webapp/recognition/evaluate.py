@@ -247,7 +247,7 @@ def choose(task: Task, train: Sequence[Window], goal_x: float, length: float, wi
                 if rows is not None:
                     chain_rows.append(rows)
             else:
-                labels = sorted(b for b in beliefs[0]) if beliefs else []
+                labels = model.labels
                 held_beliefs += [[b[k] for k in labels] for b in beliefs]
                 held_truth += [labels.index(w.label) for w in te]
     if not truth:

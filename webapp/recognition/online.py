@@ -83,11 +83,7 @@ def store_model(
             "grid": [model.grid.nx, model.grid.ny],
             "margin": model.margin,
             "context": list(model.context),
-            # what its beliefs are read at: the chain's weight of its log-likelihood, or the temperature dividing
-            # the regression's scores
-            "temperature": (
-                model.belief_temperature if isinstance(model, stacked.ChainWithFeatures) else model.temperature
-            ),
+            "temperature": model.temperature,
             "min_belief": model.min_belief,
         },
     )

@@ -54,7 +54,8 @@ class ChainWithFeatures:
 
     @property
     def temperature(self) -> float:
-        return self.chain.temperature
+        """What its beliefs are read at, as a chain's are at its weight: the temperature dividing the scores."""
+        return self.belief_temperature
 
     def inputs(self, track: Track) -> np.ndarray:
         ll = self.chain.transition_loglik(track)
