@@ -173,11 +173,15 @@ def test_roles_on_the_real_first_half(tmp_path):
     }
     assert folds["goal_distance"]["classes"]["goalkeeper"]["recall"] > 0.9  # finds most goalkeeper windows
     assert [g["what"] for g in report["goals"]][:2] == ["goalkeeper recall", "goalkeeper precision"]
-    # a goalkeeper is the one who stays behind its team: the chain with window features sees it, and each fold's
-    # training windows choose it; its goalkeeper precision is far above the chain's
-    assert all(c["chosen"] == "chain_with_features" for c in report["splits"]["5-fold by player"]["chosen"])
-    gk = {name: folds[name]["classes"]["goalkeeper"]["precision"] for name in ("touchline", "markov_chain")}
-    assert gk["touchline"] > gk["markov_chain"] + 0.2, gk
+    # a goalkeeper is the one of its team who comes back nearest its goal: every fold keeps the keeper rule (by
+    # time where it holds one keeper, by a clear margin in log loss where it holds both), which carries over from
+    # one team's keeper to the other's where the regression does not
+    chosen = report["splits"]["5-fold by player"]["chosen"]
+    assert all(c["chosen"] == "keeper_rule" for c in chosen)
+    across = [c for c in chosen if c["split"] != ev.BY_TIME]
+    assert across and all(c["log_loss"]["chain_with_features"] > 2 * c["log_loss"]["keeper_rule"] for c in across)
+    gk = {name: folds[name]["classes"]["goalkeeper"] for name in ("touchline", "markov_chain")}
+    assert gk["touchline"]["precision"] >= 0.95 and gk["touchline"]["recall"] >= 0.95, gk
     # one half: also split by time, the test windows all after the training ones
     by_time = report["splits"][ev.TIME_SPLIT]
     assert by_time["models"]["touchline"]["n"] > 100

@@ -60,10 +60,10 @@ def test_the_models_page_lists_the_trained_models(client, demo):
     assert "demo recognise (trained on the real first half, RoboCup 2023)" in page and "GoToOppGoal" in page
     assert "demo role (trained on the real first half, RoboCup 2023)" in page and "goalkeeper" in page
     assert "decides from" in page  # each model's one decision rule, in words
-    # which model each one is, and why it was chosen: the role model reads the window's depth
+    # which model each one is, and why it was chosen: of each team, the one who came nearest its goal
     rows = page.split("<tr><td>")[1:]
     (role_row,) = [r for r in rows if "demo role" in r]
-    assert '<td class="model-kind">chain with window features</td>' in role_row and "log loss" in role_row
+    assert '<td class="model-kind">keeper rule</td>' in role_row and "log loss" in role_row
     (behaviour_row,) = [r for r in rows if "demo recognise" in r]
     assert 'class="model-kind"' in behaviour_row and "training windows" in behaviour_row
 

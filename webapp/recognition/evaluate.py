@@ -4,10 +4,11 @@ the same run; metrics, the margin distribution, the share of "undecided" answers
 the window was seen, and the goals of the issue checked against the pooled k-fold result. For one half of a match,
 also a split by time: train on its first 60 %, test on the rest.
 
-The product's model ("touchline") is chosen per task and per split on the training windows only (`choose`): the
-Touchline chain, or the chain with window features (webapp.recognition.stacked) where it lowers the log loss on
-inner splits of the training windows by at least 5 %. The Touchline chain and the thesis's chain stay in every
-report beside it.
+The product's model ("touchline") is chosen per task and per split on the training windows only (`choose`), from
+the candidates simplest first: the keeper rule (webapp.recognition.keeper; the goalkeeper question only), the
+Touchline chain, the chain with window features (webapp.recognition.stacked); a candidate replaces a simpler one
+where it lowers the log loss on inner splits of the training windows by players by at least 5 %. The Touchline
+chain and the thesis's chain stay in every report beside it.
 
 Tasks:
 - recognise: the first 3 s of a 10-s GoToOppGoal / GoToOwnGoal window (the plan is named before it is done);
@@ -25,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from webapp.recognition.features import kind_of
+from webapp.recognition.keeper import KeeperRule
 from webapp.recognition.labels import FIELD_PLAYER, GOALKEEPER, OPP, OWN, Window
 from webapp.recognition.model import UNDECIDED, Grid, MarkovChainClassifier, best_weight
 from webapp.recognition.stacked import ChainWithFeatures, best_temperature, tempered
@@ -149,12 +151,14 @@ def calibrate_margin(model: MarkovChainClassifier, tracks: Sequence[Track], shar
 
 # --- the product's model ------------------------------------------------------------------------------
 
-Model = MarkovChainClassifier | ChainWithFeatures
-CANDIDATES = ("markov_chain", "chain_with_features")
+Model = KeeperRule | MarkovChainClassifier | ChainWithFeatures
+CANDIDATES = ("keeper_rule", "markov_chain", "chain_with_features")  # simplest first
 INNER_FOLDS = 3
 CLEAR_GAIN = 0.05  # the share of the chain's held-out log loss the chain with window features must save
 TIME_SPLIT = "first 60 % / last 40 % of the half"
+BY_TIME = "a split by time (a class has one player)"  # how the choice splits when it cannot split by player
 DESCRIBED = {
+    "keeper_rule": "keeper rule",
     "markov_chain": "Touchline chain",
     "chain_with_features": "chain with window features",
 }
@@ -177,7 +181,9 @@ def fit_model(
     tracks = [t for t, _ in examples]
     share = UNDECIDED_SHARE[task]
     model: Model
-    if name == "markov_chain":
+    if name == "keeper_rule":
+        model = KeeperRule(goal_x, Grid(1, 1, length, width)).fit(examples)
+    elif name == "markov_chain":
         chain = chain_for(task, goal_x, length, width).fit(examples)
         calibrate_margin(chain, tracks, share)
         chain.fit_temperature(examples)
@@ -203,10 +209,16 @@ def answer(model: Model, view: Track) -> tuple[str, float]:
     return said, belief.get(said, max(belief.values()))
 
 
+def candidates(classes: Sequence[str]) -> list[str]:
+    """The candidates for these classes, simplest first (the keeper rule answers the goalkeeper question only)."""
+    return [n for n in CANDIDATES if n != "keeper_rule" or KeeperRule.applies(set(classes))]
+
+
 def inner_splits(train: Sequence[Window]) -> tuple[str, list[tuple[list[Window], list[Window]]]]:
     """How the training windows are split to choose a model: k folds by player, k at most INNER_FOLDS and at most
     the fewest players of a class (each class keeps a player to learn from in every fold); by time when a class
-    has one player only (the first 60 % of their time against the rest)."""
+    has one player only (the first 60 % of their time against the rest), a split of the same players that cannot
+    show how a model carries over to new ones."""
     players: dict[str, set[str]] = {}
     for w in train:
         players.setdefault(w.label, set()).add(w.agent)
@@ -214,20 +226,23 @@ def inner_splits(train: Sequence[Window]) -> tuple[str, list[tuple[list[Window],
     if k >= 2:
         return f"{k} folds by player", robot_folds(train, k, seed=1)
     first, rest = time_split(train)
-    return "a split by time (a class has one player)", [(first, rest)] if first and rest else []
+    return BY_TIME, [(first, rest)] if first and rest else []
 
 
 def choose(task: Task, train: Sequence[Window], goal_x: float, length: float, width: float) -> tuple[str, dict]:
     """Which candidate the product is, chosen on `inner_splits` of the training windows, and the figures it was
     chosen on. The score is the mean log loss of the true answer under each candidate's beliefs on the held-out
-    windows (a proper score of the whole belief, steadier on few windows than a count of right answers). The chain
-    stays unless the chain with window features lowers it by at least CLEAR_GAIN: a close call keeps the simpler
-    model, the thesis's."""
+    windows (a proper score of the whole belief, steadier on few windows than a count of right answers). Going
+    through the candidates simplest first, one replaces the one chosen so far where it lowers that score by at
+    least CLEAR_GAIN: a close call keeps the simpler model. Held-out windows of the same players (the split by time)
+    cannot show how a model carries over to new players, which is what the product meets: there the simplest
+    candidate is kept, as it learns the least of the few players it was trained on."""
     how, splits = inner_splits(train)
     classes = _classes(train)
+    names = candidates(classes)
     truth: list[str] = []
-    said: dict[str, list[str]] = {n: [] for n in CANDIDATES}
-    loss: dict[str, list[float]] = {n: [] for n in CANDIDATES}
+    said: dict[str, list[str]] = {n: [] for n in names}
+    loss: dict[str, list[float]] = {n: [] for n in names}
     # what each candidate's temperature is fitted on: the chain's log-likelihoods and priors of the held-out
     # windows, the regression's beliefs in them (behaviours in sorted order, the same in every fold)
     chain_rows: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
@@ -237,7 +252,7 @@ def choose(task: Task, train: Sequence[Window], goal_x: float, length: float, wi
         examples = [(task.view(w), w.label) for w in tr]
         views = [task.view(w) for w in te]
         truth += [w.label for w in te]
-        for name in CANDIDATES:
+        for name in names:
             model = fit_model(name, task.name, examples, goal_x, length, width)
             said[name] += [model.classify(v)[0] for v in views]
             beliefs = [model.beliefs(v, len(v)) for v in views]
@@ -246,19 +261,23 @@ def choose(task: Task, train: Sequence[Window], goal_x: float, length: float, wi
                 rows = model.temperature_rows([(v, w.label) for v, w in zip(views, te, strict=True)])
                 if rows is not None:
                     chain_rows.append(rows)
-            else:
+            elif isinstance(model, ChainWithFeatures):
                 labels = model.labels
                 held_beliefs += [[b[k] for k in labels] for b in beliefs]
                 held_truth += [labels.index(w.label) for w in te]
     if not truth:
-        return "markov_chain", {"chosen": "markov_chain", "why": "Touchline chain: too few windows to compare"}
-    scores = {n: round(metrics(truth, said[n], classes)["macro_f1"], 4) for n in CANDIDATES}
-    losses = {n: round(float(np.mean(loss[n])), 4) for n in CANDIDATES}
-    gain = 1 - losses["chain_with_features"] / losses["markov_chain"] if losses["markov_chain"] > 0 else 0.0
-    chosen = "chain_with_features" if gain >= CLEAR_GAIN else "markov_chain"
-    order = sorted(CANDIDATES, key=lambda n: n != chosen)
+        return names[0], {"chosen": names[0], "why": f"{DESCRIBED[names[0]]}: too few windows to compare"}
+    scores = {n: round(metrics(truth, said[n], classes)["macro_f1"], 4) for n in names}
+    losses = {n: round(float(np.mean(loss[n])), 4) for n in names}
+    chosen = names[0]
+    for n in names[1:] if how != BY_TIME else []:
+        if losses[chosen] > 0 and 1 - losses[n] / losses[chosen] >= CLEAR_GAIN:
+            chosen = n
+    gain = 1 - losses[chosen] / losses[names[0]] if losses[names[0]] > 0 else 0.0
+    order = sorted(names, key=lambda n: n != chosen)
     # the chosen model's beliefs made as sure as it is right on windows it has not seen: the temperature with the
-    # lowest held-out log loss, and (for the regression) the undecided rule read off the beliefs under it
+    # lowest held-out log loss, and (for the regression) the undecided rule read off the beliefs under it; the
+    # keeper rule's beliefs are already shares of right answers
     fitted: dict[str, float] = {}
     if chosen == "markov_chain" and chain_rows:
         fitted["temperature"] = best_weight(*(np.concatenate(part) for part in zip(*chain_rows, strict=True)))
@@ -274,6 +293,11 @@ def choose(task: Task, train: Sequence[Window], goal_x: float, length: float, wi
         if "temperature" in fitted
         else ""
     )
+    rule = (
+        f"{100 * gain:+.0f} % against the {DESCRIBED[names[0]]}, each step {100 * CLEAR_GAIN:.0f} % needed"
+        if how != BY_TIME
+        else "the simplest kept, as held-out windows of the same players cannot show how a model carries over"
+    )
     return chosen, {
         "chosen": chosen,
         "split": how,
@@ -283,7 +307,7 @@ def choose(task: Task, train: Sequence[Window], goal_x: float, length: float, wi
         "macro_f1": scores,
         "why": f"{DESCRIBED[chosen]}: log loss "
         + " against ".join(f"{losses[n]:.3f} ({DESCRIBED[n]})" for n in order)
-        + f": {100 * gain:+.0f} % with the features, {100 * CLEAR_GAIN:.0f} % needed; macro-F1 "
+        + f": {rule}; macro-F1 "
         + " against ".join(f"{scores[n]:.3f}" for n in order)
         + f"; over {how} of the {len(train)} training windows"
         + where,

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from webapp.recognition import team
 from webapp.recognition.tracks import Track, actions, states
 
 KINDS = ("motion", "ball", "role")
@@ -21,8 +22,8 @@ def kind_of(task: str) -> str:
 
 
 def team_context(track: Track) -> np.ndarray:
-    """The player among its team-mates (webapp.recognition.team); zeros where unknown."""
-    return track.team if track.team is not None else np.zeros((len(track), 3))
+    """The player among its team-mates (webapp.recognition.team); nan where unknown."""
+    return track.team if track.team is not None else np.full((len(track), team.COLUMNS), np.nan)
 
 
 def last_ball(track: Track) -> np.ndarray:
@@ -38,9 +39,9 @@ def last_ball(track: Track) -> np.ndarray:
 def window_features(track: Track, goal_x: float, kind: str) -> np.ndarray:
     if kind == "role":
         speed = np.hypot(np.diff(track.x), np.diff(track.y))
-        team = team_context(track)
-        known = np.isfinite(team[:, 0])
-        mates = np.nanmean(team[known], axis=0) if known.any() else np.zeros(3)
+        where = team_context(track)[:, :3]
+        known = np.isfinite(where[:, 0])
+        mates = where[known].mean(axis=0) if known.any() else np.zeros(3)
         return np.array(
             [track.x.mean(), track.y.mean(), np.abs(track.y).mean(), track.x.std(), track.y.std(), speed.mean(), *mates]
         )
@@ -56,10 +57,21 @@ def depth(track: Track, goal_x: float) -> np.ndarray:
     """How deep the player stays: its mean share of deeper team-mates, the share of the window it was the deepest,
     and its distance to its own goal (mean, least, most and 90th percentile)."""
     share = team_context(track)[:, 0]
-    share = share[np.isfinite(share)] if track.team is not None else share[:0]
+    share = share[np.isfinite(share)]
     if not len(share):
         share = np.array([0.5])  # nobody to compare with: neither deepest nor most advanced
     own = states(track, goal_x)[:, 0]
     return np.array(
         [share.mean(), float((share == 0).mean()), own.mean(), own.min(), own.max(), float(np.percentile(own, 90))]
     )
+
+
+def came_nearest(track: Track, goal_x: float) -> bool | None:
+    """Whether, of its team, the player came nearest its own goal in the window (its least distance against the
+    least of the team-mates tracked beside it); None when no team-mate was tracked."""
+    context = team_context(track)
+    known = np.isfinite(context[:, 3])
+    if not known.any():
+        return None
+    own = states(track, goal_x)[known, 0]
+    return bool(own.min() <= context[known, 3].min())

@@ -36,7 +36,7 @@ def context_features(track: Track, state: np.ndarray, kinds: tuple[str, ...]) ->
         cols += [ball[:-1, 0] - track.x[:-1], ball[:-1, 1] - track.y[:-1]]
     if "team" in kinds:
         team = track.team if track.team is not None else np.full((len(track), 3), np.nan)
-        cols += [team[:-1, k] for k in range(3)]
+        cols += [team[:-1, k] for k in range(3)]  # where it is among them; not how near the nearest comes
     return np.column_stack(cols) if cols else np.empty((len(track) - 1, 0))
 
 

@@ -22,8 +22,8 @@ from webapp.contracts import store as contracts
 from webapp.db import database_key
 from webapp.errors import InputError
 from webapp.models import Match, Pose, RecognitionModel
+from webapp.recognition import keeper, stacked, team
 from webapp.recognition import model as chain_model
-from webapp.recognition import stacked, team
 from webapp.recognition.evaluate import DESCRIBED, SEEN_S, TASKS, Model, choose, fit_model
 from webapp.recognition.labels import ROLE_WINDOW_S, Window, tracks_from_poses
 from webapp.recognition.model import UNDECIDED
@@ -51,6 +51,8 @@ def train(task: str, windows: Sequence[Window], goal_x: float, length: float, wi
 def parameters(model: Model) -> dict:
     if isinstance(model, stacked.ChainWithFeatures):
         return stacked.to_dict(model)
+    if isinstance(model, keeper.KeeperRule):
+        return keeper.to_dict(model)
     return {"model": "markov_chain", **chain_model.to_dict(model)}
 
 
@@ -58,6 +60,8 @@ def from_parameters(data: dict) -> Model:
     """A stored model; rows written before the choice of models are chains."""
     if data.get("model") == "chain_with_features":
         return stacked.from_dict(data)
+    if data.get("model") == "keeper_rule":
+        return keeper.from_dict(data)
     return chain_model.from_dict(data)
 
 
@@ -190,7 +194,7 @@ def roles(session: Session, match_id: int, t: float, row: RecognitionModel) -> d
 def _roles(session: Session, match_id: int, t: float, row: RecognitionModel) -> dict[str, dict]:
     model = _model(session, row)
     tracks = _recent_tracks(session, match_id, t, ROLE_WINDOW_S)
-    team.attach(tracks)
+    team.attach(tracks, model.grid.length / 2)
     out = {}
     for agent, track in _newest(tracks, t, round(10.0 / STEP)).items():  # 10 s at least
         label, confidence, post = model.decide(track, window=len(track))

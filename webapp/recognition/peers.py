@@ -24,7 +24,7 @@ if TYPE_CHECKING:
 def _observations(track: Track, goal_x: float, kind: str) -> np.ndarray:
     a = actions(states(track, goal_x))
     if kind == "role":
-        return np.column_stack([track.x[1:], track.y[1:], a[:, [0, 2]], np.nan_to_num(team_context(track)[1:])])
+        return np.column_stack([track.x[1:], track.y[1:], a[:, [0, 2]], np.nan_to_num(team_context(track)[1:, :3])])
     return a
 
 

@@ -89,7 +89,7 @@ def read(
             roles[p.key] = POSITION_ROLES.get(p.position)
     for t in tracks:
         t.agent = f"{name}:{t.agent}"
-    team.attach(tracks)
+    team.attach(tracks, length / 2)
     return Recording(name, tracks, {f"{name}:{k}": v for k, v in roles.items()}, kind)
 
 

@@ -116,15 +116,21 @@ def _chosen(report: dict) -> str:
 
 
 def _goals(report: dict) -> str:
-    missed = [g for g in report["goals"] if not g["met"]]
-    if not missed:
+    """The goals missed by player, by name and figure; those of the split by time as a count, or by name and figure
+    where every goal by player is met."""
+
+    def said(goals: list[dict]) -> str:
+        return "; ".join(f"{g['what']} {g['value']:.3f} (goal {g['target']:.3f})" for g in goals)
+
+    timed = [g for g in report["goals"] if g["split"] == ev.TIME_SPLIT]
+    missed = [g for g in report["goals"] if not g["met"] and g["split"] != ev.TIME_SPLIT]
+    missed_in_time = [g for g in timed if not g["met"]]
+    if not missed and not missed_in_time:
         return "all met"
-    by_time = [g for g in missed if g["split"] == ev.TIME_SPLIT]
-    text = "missed: " + "; ".join(
-        f"{g['what']} {g['value']:.3f} (goal {g['target']:.3f})" for g in missed if g["split"] != ev.TIME_SPLIT
-    )
-    if by_time:
-        text += f"; split by time: {len(by_time)} missed of {sum(g['split'] == ev.TIME_SPLIT for g in report['goals'])}"
+    text = f"missed: {said(missed)}" if missed else "all met by player"
+    if missed_in_time:
+        text += f"; split by time: {len(missed_in_time)} missed of {len(timed)}"
+        text += "" if missed else f" ({said(missed_in_time)})"
     return text
 
 

@@ -2,10 +2,12 @@
 the formation more than a place on the field (a goalkeeper is the one nearest its own goal, defenders are behind
 the midfield, wherever the play is).
 
-Per sample, three numbers: the share of the team-mates tracked at that moment that are deeper (nearer the own goal)
+Per sample, four numbers: the share of the team-mates tracked at that moment that are deeper (nearer the own goal)
 than the player (0: the deepest, 1: the most advanced), the player's offset in x from the team's centre (the mean
-of everyone tracked at that moment, the player included) and its distance in y from that centre (sides do not
-decide a role: a left back and a right back are both defenders). nan when no team-mate is tracked.
+of everyone tracked at that moment, the player included), its distance in y from that centre (sides do not
+decide a role: a left back and a right back are both defenders), and the distance to the own goal of the team-mate
+nearest to it (a keeper who runs out to clear the ball is still the one who comes back nearest the goal). nan when
+no team-mate is tracked.
 """
 
 from __future__ import annotations
@@ -44,8 +46,11 @@ class _Positions:
         return x, y
 
 
-def attach(tracks: Sequence[Track], team: Callable[[str], str] = team_of) -> None:
-    """Fill each track's `team` context from the other tracks of its team."""
+COLUMNS = 4
+
+
+def attach(tracks: Sequence[Track], goal_x: float, team: Callable[[str], str] = team_of) -> None:
+    """Fill each track's `team` context from the other tracks of its team (the own goal at (-goal_x, 0))."""
     by_player: dict[str, list[Track]] = {}
     for tr in tracks:
         if len(tr):
@@ -54,7 +59,7 @@ def attach(tracks: Sequence[Track], team: Callable[[str], str] = team_of) -> Non
     for tr in tracks:
         mates = [a for a in where if a != tr.agent and team(a) == team(tr.agent)]
         if not mates or not len(tr):
-            tr.team = np.full((len(tr), 3), np.nan)
+            tr.team = np.full((len(tr), COLUMNS), np.nan)
             continue
         xs, ys = zip(*(where[a].at(tr.t) for a in mates), strict=False)
         mx, my = np.array(xs), np.array(ys)  # (mates, n)
@@ -64,10 +69,12 @@ def attach(tracks: Sequence[Track], team: Callable[[str], str] = team_of) -> Non
         cx = (np.where(seen, mx, 0).sum(axis=0) + tr.x) / (n + 1)
         cy = (np.where(seen, my, 0).sum(axis=0) + tr.y) / (n + 1)
         alone = n == 0
+        nearest = np.where(seen, np.hypot(mx + goal_x, my), np.inf).min(axis=0)
         tr.team = np.column_stack(
             [
                 np.where(alone, np.nan, deeper / np.maximum(n, 1)),
                 np.where(alone, np.nan, tr.x - cx),
                 np.where(alone, np.nan, np.abs(tr.y - cy)),
+                np.where(alone, np.nan, nearest),
             ]
         )

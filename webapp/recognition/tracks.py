@@ -38,7 +38,7 @@ class Track:
     y: np.ndarray
     theta: np.ndarray
     ball: np.ndarray | None = None  # (n, 2) field positions of the ball as the robot saw it, nan when unseen
-    team: np.ndarray | None = None  # (n, 3) the player among its team-mates (webapp.recognition.team), nan when alone
+    team: np.ndarray | None = None  # (n, 4) the player among its team-mates (webapp.recognition.team), nan when alone
 
     def __len__(self) -> int:
         return len(self.t)
