@@ -293,11 +293,15 @@ def choose(task: Task, train: Sequence[Window], goal_x: float, length: float, wi
         if "temperature" in fitted
         else ""
     )
-    rule = (
-        f"{100 * gain:+.0f} % against the {DESCRIBED[names[0]]}, each step {100 * CLEAR_GAIN:.0f} % needed"
-        if how != BY_TIME
-        else "the simplest kept, as held-out windows of the same players cannot show how a model carries over"
-    )
+    if how == BY_TIME:
+        rule = "the simplest kept, as held-out windows of the same players cannot show how a model carries over"
+    elif chosen == names[0]:
+        rule = f"no other saves the {100 * CLEAR_GAIN:.0f} % of its log loss needed to replace it"
+    else:
+        rule = (
+            f"it saves {100 * gain:.0f} % of the {DESCRIBED[names[0]]}'s log loss"
+            f" ({100 * CLEAR_GAIN:.0f} % needed at each step)"
+        )
     return chosen, {
         "chosen": chosen,
         "split": how,
