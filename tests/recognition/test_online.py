@@ -4,7 +4,7 @@ import pytest
 from sqlmodel import Session
 
 from webapp.coach import checks
-from webapp.demo import load_demo
+from webapp.demo import load_demo, load_real_match
 from webapp.society.spec import load_society
 
 
@@ -42,6 +42,19 @@ def test_beliefs_follow_the_poses(client, demo):
     later = client.get(f"/api/matches/{demo}/beliefs?t=150").json()["robots"]
     assert later != robots  # the robots moved on
     assert early["suggestion"]["message"] in {t.message for t in load_society().tactics}
+
+
+def test_the_real_keepers_are_found_and_parked_substitutes_have_no_role(client, demo, app):
+    """On the real first half the role model names each team's keeper; B-Human's two substitutes, parked fallen
+    beside the field all half, are in no role and count as no one's team-mate."""
+    with Session(app.state.engine) as s:
+        real, _ = load_real_match(s)
+    robots = client.get(f"/api/matches/{real.id}/beliefs?t=300").json()["robots"]
+    recognised = {a: b["recognised_role"]["role"] for a, b in robots.items() if b["recognised_role"]}
+    assert recognised["b1"] == recognised["o1"] == "goalkeeper"
+    assert {a for a, r in recognised.items() if r == "goalkeeper"} == {"b1", "o1"}
+    assert not {"b8", "b9"} & set(recognised)
+    assert {"b2", "b3", "o2", "o3"} <= set(recognised)
 
 
 def test_no_model_is_a_clear_409(client, match):

@@ -71,6 +71,15 @@ def tracks_from_poses(poses: Iterable, playing_only: bool = True) -> list[Track]
     return out
 
 
+def parked(poses: Iterable) -> set[str]:
+    """Robots fallen in every pose given (rows with agent and fallen): substitutes parked beside the field, or
+    robots down the whole time; in no role, and no team-mate to compare with."""
+    fallen: dict[str, bool] = {}
+    for p in poses:
+        fallen[p.agent] = fallen.get(p.agent, True) and bool(getattr(p, "fallen", False))
+    return {a for a, f in fallen.items() if f}
+
+
 def _ball(rows: list, x: np.ndarray, y: np.ndarray, theta: np.ndarray) -> np.ndarray:
     age = np.array([_num(getattr(r, "ball_age", None)) for r in rows])
     bx, by = (np.array([_num(getattr(r, k, None)) for r in rows]) for k in ("ball_x", "ball_y"))

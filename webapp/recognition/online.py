@@ -25,7 +25,7 @@ from webapp.models import Match, Pose, RecognitionModel
 from webapp.recognition import keeper, stacked, team
 from webapp.recognition import model as chain_model
 from webapp.recognition.evaluate import DESCRIBED, SEEN_S, TASKS, Model, choose, fit_model
-from webapp.recognition.labels import ROLE_WINDOW_S, Window, tracks_from_poses
+from webapp.recognition.labels import ROLE_WINDOW_S, Window, parked, tracks_from_poses
 from webapp.recognition.model import UNDECIDED
 from webapp.recognition.tracks import STEP, Track
 from webapp.society.spec import load_society
@@ -103,13 +103,16 @@ def newest_model(session: Session, task: str = "recognise") -> RecognitionModel 
     ).first()
 
 
-def _recent_tracks(session: Session, match_id: int, t: float, seconds: float) -> list:
+def _recent_tracks(session: Session, match_id: int, t: float, seconds: float, in_play: bool = False) -> list:
+    """The tracks of the poses in the last `seconds` up to t; `in_play` leaves out robots fallen in every one of
+    them (parked substitutes), as the evaluation leaves them out of the teams it learns from."""
     poses = session.exec(
         select(Pose)
         .where(Pose.match_id == match_id, Pose.t <= t, Pose.t >= t - seconds)
         .order_by(col(Pose.agent), col(Pose.t))
     ).all()
-    return tracks_from_poses(poses, playing_only=False)
+    out = parked(poses) if in_play else set()
+    return tracks_from_poses((p for p in poses if p.agent not in out), playing_only=False)
 
 
 def _newest(tracks: list, t: float, at_least: int) -> dict:
@@ -185,7 +188,8 @@ def beliefs_afresh(session: Session, match_id: int, t: float, row: RecognitionMo
 
 
 def roles(session: Session, match_id: int, t: float, row: RecognitionModel) -> dict[str, dict]:
-    """Per robot: the posterior over roles from its newest 30 s among its team-mates, the answer, its confidence."""
+    """Per robot in play: the posterior over roles from its newest 30 s among its team-mates, the answer, its
+    confidence (a robot fallen all that time, such as a parked substitute, has none)."""
     return _reuse(
         _window_key(session, "roles", match_id, t, ROLE_WINDOW_S, row), lambda: _roles(session, match_id, t, row)
     )
@@ -193,7 +197,7 @@ def roles(session: Session, match_id: int, t: float, row: RecognitionModel) -> d
 
 def _roles(session: Session, match_id: int, t: float, row: RecognitionModel) -> dict[str, dict]:
     model = _model(session, row)
-    tracks = _recent_tracks(session, match_id, t, ROLE_WINDOW_S)
+    tracks = _recent_tracks(session, match_id, t, ROLE_WINDOW_S, in_play=True)
     team.attach(tracks, model.grid.length / 2)
     out = {}
     for agent, track in _newest(tracks, t, round(10.0 / STEP)).items():  # 10 s at least

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from webapp.recognition import team
-from webapp.recognition.labels import POSITION_ROLES, role_of, tracks_from_poses
+from webapp.recognition.labels import POSITION_ROLES, parked, role_of, tracks_from_poses
 from webapp.recognition.tracks import Track, resample
 
 # Broadcast tracking loses players whenever they leave the camera's view; spells off camera up to this long are
@@ -68,8 +68,8 @@ def read(
         from webapp.ingest import spl_status
 
         rows = spl_status.poses(spl_status.read(raw), home_team)
-        parked = _parked(rows)
-        tracks = tracks_from_poses(p for p in rows if p.agent not in parked)
+        substitutes = parked(rows)
+        tracks = tracks_from_poses(p for p in rows if p.agent not in substitutes)
         roles: dict[str, str | None] = {t.agent: role_of(t.agent) for t in tracks}
     else:
         from webapp.ingest import tracking
@@ -91,14 +91,6 @@ def read(
         t.agent = f"{name}:{t.agent}"
     team.attach(tracks, length / 2)
     return Recording(name, tracks, {f"{name}:{k}": v for k, v in roles.items()}, kind)
-
-
-def _parked(poses) -> set[str]:
-    """Robots fallen in every message they sent: substitutes parked beside the field, in no role."""
-    fallen: dict[str, bool] = {}
-    for p in poses:
-        fallen[p.agent] = fallen.get(p.agent, True) and bool(p.fallen)
-    return {a for a, f in fallen.items() if f}
 
 
 def windows_of(specs: list[str], label: Callable[[Recording], list], **kwargs) -> list:

@@ -66,7 +66,7 @@ def test_the_coach_sees_recognised_players_and_sends_the_suggestion(live_server,
     rows.first.wait_for(timeout=10_000)
     assert rows.count() >= 4
     for cell in page.locator("#recognised td.recognised-role").all_inner_texts():
-        assert re.fullmatch(r"(goalkeeper|field-player|undecided) \d+ %|too little seen", cell.strip()), cell
+        assert re.fullmatch(r"(goalkeeper|field-player|undecided) \d+ %|too little play seen", cell.strip()), cell
     suggested = page.locator("#suggestion input[name=text]").get_attribute("value")
     page.locator("#suggestion button").click()
     page.wait_for_selector(f"#my-messages >> text={suggested}", timeout=10_000)
