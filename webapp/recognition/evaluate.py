@@ -154,7 +154,7 @@ def calibrate_margin(model: MarkovChainClassifier, tracks: Sequence[Track], shar
 Model = KeeperRule | MarkovChainClassifier | ChainWithFeatures
 CANDIDATES = ("keeper_rule", "markov_chain", "chain_with_features")  # simplest first
 INNER_FOLDS = 3
-CLEAR_GAIN = 0.05  # the share of the chain's held-out log loss the chain with window features must save
+CLEAR_GAIN = 0.05  # the share of the held-out log loss of the model chosen so far a more complex one must save
 TIME_SPLIT = "first 60 % / last 40 % of the half"
 BY_TIME = "a split by time (a class has one player)"  # how the choice splits when it cannot split by player
 DESCRIBED = {
