@@ -1,6 +1,7 @@
-"""Recognition benchmark: the product's two models, the Markov chain and the chain with window features (which
-the product chooses where it clearly wins, as for roles), against hmmlearn's Gaussian HMM (one per behaviour)
-on the same windows of the real match's first half, in the same run.
+"""Recognition benchmark: the product's models against hmmlearn's Gaussian HMM (one per class) on the same windows
+of the real match's first half, in the same run: for behaviours the Markov chain and the chain with window
+features (which the product chooses where it clearly wins), for roles the keeper rule (which the product chooses
+for goalkeeper or field player) against the HMM on role windows.
 
 Reported, each as a ratio model / HMM (lower is better for times, higher for throughput): training time on
 the half, the online update cost per new sample (a robot's posterior over its newest transitions as each pose
@@ -18,9 +19,12 @@ from pathlib import Path
 from report import write_result  # bench/ is on the path when a benchmark runs as a script
 
 from webapp.ingest import spl_status
+from webapp.recognition import recordings
 from webapp.recognition.evaluate import SEEN_S, TASKS, chain_for
 from webapp.recognition.features import kind_of
-from webapp.recognition.labels import tracks_from_poses, windows
+from webapp.recognition.keeper import KeeperRule
+from webapp.recognition.labels import role_windows, tracks_from_poses, windows
+from webapp.recognition.model import Grid
 from webapp.recognition.peers import HmmPeer
 from webapp.recognition.stacked import ChainWithFeatures
 from webapp.society.spec import load_society
@@ -117,9 +121,58 @@ def main() -> int:
         f"{f['online_update_cost']:.2f}), classification {classify['chain_with_features']:,.0f} windows/s (ratio "
         f"{f['classify_throughput']:.2f})"
     )
+    result["roles"] = roles(goal_x, length, width)
     write_result("recognition", result)
     print("written to bench/results/recognition.json")
     return 0
+
+
+def roles(goal_x: float, length: float, width: float) -> dict:
+    """The keeper rule against the HMM on the half's 30-s role windows (each robot among its team-mates)."""
+    rec = recordings.read(str(CSV), length=length, width=width, progress=sys.stdout)
+    found = role_windows(rec.tracks, rec.roles.get)
+    examples = [(w.track, w.label) for w in found]
+
+    def rule():
+        return KeeperRule(goal_x, Grid(1, 1, length, width)).fit(examples)
+
+    def hmm():
+        return HmmPeer(goal_x, "role").fit(examples)
+
+    train = {"keeper_rule": timed(rule), "hmm": timed(hmm, 3)}
+    ours, peer = rule(), hmm()
+    size = len(found[0].track)  # a role window's samples
+    longest = max(rec.tracks, key=len)
+    steps = range(size, len(longest))
+    online = {
+        "keeper_rule": timed(lambda: [ours.beliefs(longest.slice(i - size, i)) for i in steps], 3) / len(steps),
+        "hmm": timed(lambda: [peer.predict(longest.slice(i - size, i)) for i in steps], 3) / len(steps),
+    }
+    tracks_seen = [track for track, _ in examples]
+    classify = {
+        "keeper_rule": len(tracks_seen) / timed(lambda: [ours.classify(t) for t in tracks_seen]),
+        "hmm": len(tracks_seen) / timed(lambda: [peer.predict(t) for t in tracks_seen], 3),
+    }
+    ratio = {
+        "train_time": train["keeper_rule"] / train["hmm"],
+        "online_update_cost": online["keeper_rule"] / online["hmm"],
+        "classify_throughput": classify["keeper_rule"] / classify["hmm"],
+    }
+    print(
+        f"roles, {len(found)} windows: keeper rule training {train['keeper_rule'] * 1000:.1f} ms against the HMM's "
+        f"{train['hmm'] * 1000:.1f} ms (ratio {ratio['train_time']:.3f}), online update "
+        f"{online['keeper_rule'] * 1e6:.0f} us against {online['hmm'] * 1e6:.0f} us (ratio "
+        f"{ratio['online_update_cost']:.2f}), classification {classify['keeper_rule']:,.0f} windows/s against "
+        f"{classify['hmm']:,.0f} (ratio {ratio['classify_throughput']:.2f})"
+    )
+    return {
+        "windows": len(found),
+        "online_samples": len(steps),
+        "train_s": train,
+        "online_update_ms": {k: v * 1000 for k, v in online.items()},
+        "classify_per_s": classify,
+        "ratio": ratio,
+    }
 
 
 if __name__ == "__main__":
