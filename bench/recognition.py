@@ -44,6 +44,15 @@ def timed(fn, repeats: int = REPEATS) -> float:
     return statistics.median(times)
 
 
+def against_hmm(name: str, train: dict, online: dict, classify: dict) -> dict:
+    """A model's figures as ratios to the HMM's of the same run."""
+    return {
+        "train_time": train[name] / train["hmm"],
+        "online_update_cost": online[name] / online["hmm"],
+        "classify_throughput": classify[name] / classify["hmm"],
+    }
+
+
 def main() -> int:
     if not CSV.exists():
         print(f"skipped: the match data is absent ({CSV})")
@@ -91,16 +100,8 @@ def main() -> int:
         "train_s": train,
         "online_update_ms": {k: v * 1000 for k, v in online.items()},
         "classify_per_s": classify,
-        "ratio": {
-            "train_time": train["chain"] / train["hmm"],
-            "online_update_cost": online["chain"] / online["hmm"],
-            "classify_throughput": classify["chain"] / classify["hmm"],
-        },
-        "ratio_chain_with_features": {
-            "train_time": train["chain_with_features"] / train["hmm"],
-            "online_update_cost": online["chain_with_features"] / online["hmm"],
-            "classify_throughput": classify["chain_with_features"] / classify["hmm"],
-        },
+        "ratio": against_hmm("chain", train, online, classify),
+        "ratio_chain_with_features": against_hmm("chain_with_features", train, online, classify),
     }
     print(
         f"training on the half: chain {train['chain'] * 1000:.1f} ms, HMM {train['hmm'] * 1000:.1f} ms, "
@@ -153,11 +154,7 @@ def roles(goal_x: float, length: float, width: float) -> dict:
         "keeper_rule": len(tracks_seen) / timed(lambda: [ours.classify(t) for t in tracks_seen]),
         "hmm": len(tracks_seen) / timed(lambda: [peer.predict(t) for t in tracks_seen], 3),
     }
-    ratio = {
-        "train_time": train["keeper_rule"] / train["hmm"],
-        "online_update_cost": online["keeper_rule"] / online["hmm"],
-        "classify_throughput": classify["keeper_rule"] / classify["hmm"],
-    }
+    ratio = against_hmm("keeper_rule", train, online, classify)
     print(
         f"roles, {len(found)} windows: keeper rule training {train['keeper_rule'] * 1000:.1f} ms against the HMM's "
         f"{train['hmm'] * 1000:.1f} ms (ratio {ratio['train_time']:.3f}), online update "
