@@ -1,7 +1,7 @@
 """Recognition benchmark: the product's models against hmmlearn's Gaussian HMM (one per class) on the same windows
-of the real match's first half, in the same run: for behaviours the Markov chain and the chain with window
-features (which the product chooses where it clearly wins), for roles the keeper rule (which the product chooses
-for goalkeeper or field player) against the HMM on role windows.
+of the real match's first half, in the same run: for behaviours the Markov chain, the window regression and the
+chain with window features (the product chooses among them per task), for roles the keeper rule (which the product
+chooses for goalkeeper or field player) against the HMM on role windows.
 
 Reported, each as a ratio model / HMM (lower is better for times, higher for throughput): training time on
 the half, the online update cost per new sample (a robot's posterior over its newest transitions as each pose
@@ -26,7 +26,7 @@ from webapp.recognition.keeper import KeeperRule
 from webapp.recognition.labels import role_windows, tracks_from_poses, windows
 from webapp.recognition.model import Grid
 from webapp.recognition.peers import HmmPeer
-from webapp.recognition.stacked import ChainWithFeatures
+from webapp.recognition.stacked import ChainWithFeatures, WindowRegression
 from webapp.society.spec import load_society
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -64,64 +64,59 @@ def main() -> int:
     examples = [(TASKS["recognise"].view(w), w.label) for w in found]
     print(f"{len(found)} windows from {len(tracks)} tracks")
 
-    def chain():
-        return chain_for("recognise", goal_x, length, width).fit(examples)  # the product's chain
+    def regression():
+        return WindowRegression(goal_x, Grid(1, 1, length, width), kind_of("recognise")).fit(examples)
 
     def with_features():
-        return ChainWithFeatures(chain_for("recognise", goal_x, length, width), kind_of("recognise")).fit(examples)
+        chain = chain_for("recognise", goal_x, length, width)
+        return ChainWithFeatures.around(chain, kind_of("recognise")).fit(examples)
 
-    def hmm():
-        return HmmPeer(goal_x).fit(examples)
-
-    train = {"chain": timed(chain), "chain_with_features": timed(with_features), "hmm": timed(hmm)}
-    ours, stacked, peer = chain(), with_features(), hmm()
+    makers = {
+        "chain": lambda: chain_for("recognise", goal_x, length, width).fit(examples),  # the product's chain
+        "window_regression": regression,
+        "chain_with_features": with_features,
+        "hmm": lambda: HmmPeer(goal_x).fit(examples),
+    }
+    train = {name: timed(make) for name, make in makers.items()}
+    fitted = {name: make() for name, make in makers.items()}
     seen_n = int(SEEN_S / 0.3)
-    # online: as each sample of the longest track arrives, the posterior over the newest transitions
+    # online: as each sample of the longest track arrives, the posterior over the newest transitions (the HMM's
+    # answer over the same samples)
     longest = max(tracks, key=len)
     steps = range(seen_n + 1, len(longest))
-    online = {
-        "chain": timed(lambda: [ours.beliefs(longest.slice(i - seen_n - 1, i), window=seen_n) for i in steps], 3)
-        / len(steps),
-        "chain_with_features": timed(
-            lambda: [stacked.beliefs(longest.slice(i - seen_n - 1, i), window=seen_n) for i in steps], 3
-        )
-        / len(steps),
-        "hmm": timed(lambda: [peer.predict(longest.slice(i - seen_n - 1, i)) for i in steps], 3) / len(steps),
-    }
+    views = [longest.slice(i - seen_n - 1, i) for i in steps]
     tracks_seen = [track for track, _ in examples]
-    classify = {
-        "chain": len(tracks_seen) / timed(lambda: [ours.classify(t) for t in tracks_seen]),
-        "chain_with_features": len(tracks_seen) / timed(lambda: [stacked.classify(t) for t in tracks_seen]),
-        "hmm": len(tracks_seen) / timed(lambda: [peer.predict(t) for t in tracks_seen]),
-    }
+
+    def answers(name: str, seen) -> None:
+        model = fitted[name]
+        if name == "hmm":
+            for t in seen:
+                model.predict(t)
+        else:
+            for t in seen:
+                model.beliefs(t, seen_n)
+
+    online = {name: timed(lambda n=name: answers(n, views), 3) / len(steps) for name in makers}
+    classify = {name: len(tracks_seen) / timed(lambda n=name: answers(n, tracks_seen)) for name in makers}
     result = {
         "windows": len(found),
         "online_samples": len(steps),
         "train_s": train,
         "online_update_ms": {k: v * 1000 for k, v in online.items()},
         "classify_per_s": classify,
-        "ratio": against_hmm("chain", train, online, classify),
-        "ratio_chain_with_features": against_hmm("chain_with_features", train, online, classify),
+        **{f"ratio_{name}": against_hmm(name, train, online, classify) for name in makers if name != "hmm"},
     }
-    print(
-        f"training on the half: chain {train['chain'] * 1000:.1f} ms, HMM {train['hmm'] * 1000:.1f} ms, "
-        f"ratio {result['ratio']['train_time']:.2f}"
-    )
-    print(
-        f"online update per sample ({len(steps)} samples): chain {online['chain'] * 1e6:.0f} us, "
-        f"HMM {online['hmm'] * 1e6:.0f} us, ratio {result['ratio']['online_update_cost']:.2f}"
-    )
-    print(
-        f"classification: chain {classify['chain']:,.0f} windows/s, HMM {classify['hmm']:,.0f} windows/s, "
-        f"ratio {result['ratio']['classify_throughput']:.2f}"
-    )
-    f = result["ratio_chain_with_features"]
-    print(
-        f"chain with window features: training {train['chain_with_features'] * 1000:.1f} ms (ratio "
-        f"{f['train_time']:.2f}), online update {online['chain_with_features'] * 1e6:.0f} us (ratio "
-        f"{f['online_update_cost']:.2f}), classification {classify['chain_with_features']:,.0f} windows/s (ratio "
-        f"{f['classify_throughput']:.2f})"
-    )
+    result["ratio"] = result.pop("ratio_chain")
+    for name in makers:
+        if name == "hmm":
+            continue
+        f = against_hmm(name, train, online, classify)
+        print(
+            f"{name}: training {train[name] * 1000:.1f} ms against the HMM's {train['hmm'] * 1000:.1f} ms (ratio "
+            f"{f['train_time']:.3f}), online update per sample ({len(steps)} samples) {online[name] * 1e6:.0f} us "
+            f"against {online['hmm'] * 1e6:.0f} us (ratio {f['online_update_cost']:.2f}), classification "
+            f"{classify[name]:,.0f} windows/s against {classify['hmm']:,.0f} (ratio {f['classify_throughput']:.2f})"
+        )
     result["roles"] = roles(goal_x, length, width)
     write_result("recognition", result)
     print("written to bench/results/recognition.json")

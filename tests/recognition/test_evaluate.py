@@ -63,9 +63,10 @@ def test_the_report_holds_every_split_model_and_goal(made_report):
     # each fold chose the product's model on its own training windows, and says on what figures
     chosen = r["splits"]["5-fold by player"]["chosen"]
     assert len(chosen) == 5 and all(c["chosen"] in ev.CANDIDATES and "log loss" in c["why"] for c in chosen)
-    for c in chosen:  # the features are chosen only for a clear gain; here the chain is all but perfect
+    simplest = ev.candidates([OWN, OPP])[0]
+    for c in chosen:  # a later candidate is chosen only for a clear gain; here the chain is all but perfect
         assert c["log_loss"]["markov_chain"] < 0.1
-        assert (c["chosen"] == "chain_with_features") is (c["gain"] >= ev.CLEAR_GAIN)
+        assert (c["chosen"] != simplest) is (c["gain"] >= ev.CLEAR_GAIN)
     # clean, separable walks: the chain is right on nearly all of them
     assert r["splits"]["5-fold by player"]["models"]["markov_chain"]["classes"][OPP]["precision"] > 0.9
     curve = split["seen_curve"]
@@ -73,6 +74,8 @@ def test_the_report_holds_every_split_model_and_goal(made_report):
     goals = [g["what"] for g in r["goals"]]
     assert goals[:3] == ["GoToOwnGoal precision", "GoToOppGoal precision", "macro-F1"]
     assert goals[3].startswith("macro-F1 ahead of every peer") and goals[4] == "undecided share"
+    assert goals[5].startswith("calibration error (ECE)")
+    assert r["goals"][5]["value"] == r["splits"]["5-fold by player"]["calibration"]["ece"]
     for g in r["goals"]:  # each goal's verdict is its value against its target, by its rule
         held = {">": g["value"] > g["target"], ">=": g["value"] >= g["target"], "<=": g["value"] <= g["target"]}
         assert g["met"] is held[g["rule"]], g
@@ -174,12 +177,12 @@ def test_roles_on_the_real_first_half(tmp_path):
     assert folds["goal_distance"]["classes"]["goalkeeper"]["recall"] > 0.9  # finds most goalkeeper windows
     assert [g["what"] for g in report["goals"]][:2] == ["goalkeeper recall", "goalkeeper precision"]
     # a goalkeeper is the one of its team who comes back nearest its goal: every fold keeps the keeper rule (by
-    # time where it holds one keeper, by a clear margin in log loss where it holds both), which carries over from
-    # one team's keeper to the other's where the regression does not
+    # time where it holds one keeper, by the lowest log loss where it holds both), which carries over from one
+    # team's keeper to the other's where the regressions do not
     chosen = report["splits"]["5-fold by player"]["chosen"]
     assert all(c["chosen"] == "keeper_rule" for c in chosen)
     across = [c for c in chosen if c["split"] != ev.BY_TIME]
-    assert across and all(c["log_loss"]["chain_with_features"] > 2 * c["log_loss"]["keeper_rule"] for c in across)
+    assert across and all(min(c["log_loss"], key=c["log_loss"].get) == "keeper_rule" for c in across)
     gk = {name: folds[name]["classes"]["goalkeeper"] for name in ("touchline", "markov_chain")}
     assert gk["touchline"]["precision"] >= 0.95 and gk["touchline"]["recall"] >= 0.95, gk
     # one half: also split by time, the test windows all after the training ones
@@ -248,8 +251,8 @@ def test_the_report_page_in_a_browser(browser, made_report, tmp_path):
     assert charts.count() == 13
     box = charts.first.bounding_box()
     assert box and box["width"] > 300 and box["height"] > 100  # drawn, at a readable size
-    # the goals: each behaviour's precision, macro-F1, ahead of the peers, the undecided share
-    assert page.locator("#goals + table tbody tr").count() == 5
+    # the goals: each behaviour's precision, macro-F1, ahead of the peers, the undecided share, the calibration
+    assert page.locator("#goals + table tbody tr").count() == 6
     assert page.locator("table.confusion").count() == 2 * 6  # per split: the product and five others
     bars = page.locator("svg.chart rect title")
     assert bars.count() > 20
@@ -280,3 +283,16 @@ def test_inner_splits_keep_a_player_of_each_class_to_learn_from():
     lone = [w for w in windows if w.label == OPP and w.agent != one] + [w for w in windows if w.agent == one]
     how, splits = ev.inner_splits(lone)
     assert how.startswith("a split by time") and len(splits) == 1
+
+
+def test_a_split_by_time_keeps_the_thesis_model():
+    """Held out by time, the windows are of the players trained on, which cannot show how a model carries over to
+    new ones: the thesis's chain is kept, its undecided rule read off those held-out windows."""
+    windows = made_windows(every_s=20.0)
+    one = next(w.agent for w in windows if w.label == OWN)
+    lone = [w for w in windows if w.label == OPP and w.agent != one] + [w for w in windows if w.agent == one]
+    name, chosen = ev.choose(ev.TASKS["recognise"], lone, 4500.0, 9000.0, 6000.0)
+    assert chosen["split"] == ev.BY_TIME
+    assert ev.candidates([OWN, OPP])[0] == "window_regression" != name == "markov_chain" == chosen["chosen"]
+    assert "thesis's model kept" in chosen["why"] and 0.5 <= chosen["min_belief"] <= 1
+    assert set(chosen["log_loss"]) == set(ev.candidates([OWN, OPP]))

@@ -106,13 +106,13 @@ def test_one_goalkeeper_to_learn_from_keeps_the_simplest():
     windows = [w for w in made_team_windows() if w.agent != "m:o1"]  # the other team's keeper held out
     name, chosen = ev.choose(ev.TASKS["role"], windows, GOAL_X, LENGTH, WIDTH)
     assert chosen["split"] == ev.BY_TIME and name == "keeper_rule" == chosen["chosen"]
-    assert set(chosen["log_loss"]) == set(ev.CANDIDATES) and "the simplest kept" in chosen["why"]
+    assert set(chosen["log_loss"]) == set(ev.CANDIDATES) and "kept, as held-out windows of the same" in chosen["why"]
     # both keepers: inner folds by player, and a candidate replaces the rule only for a clear gain over it
     name, chosen = ev.choose(ev.TASKS["role"], made_team_windows(), GOAL_X, LENGTH, WIDTH)
     assert chosen["split"].endswith("folds by player")
     losses = chosen["log_loss"]
     if name == "keeper_rule":
-        others = ("markov_chain", "chain_with_features")
+        others = [n for n in ev.candidates([GOALKEEPER, FIELD_PLAYER]) if n != "keeper_rule"]
         assert all(1 - losses[n] / losses["keeper_rule"] < ev.CLEAR_GAIN for n in others)
     else:
         assert 1 - losses[name] / losses["keeper_rule"] >= ev.CLEAR_GAIN

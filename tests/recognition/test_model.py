@@ -8,7 +8,7 @@ import pytest
 from webapp.recognition import tracks as T
 from webapp.recognition.evaluate import metrics, robot_folds, robot_split
 from webapp.recognition.labels import OPP, OWN, Window, window_label
-from webapp.recognition.model import UNDECIDED, Grid, MarkovChainClassifier
+from webapp.recognition.model import UNDECIDED, Grid, MarkovChainClassifier, belief_needed, decided
 
 
 def walk(start_x, end_x, seconds=10.0, y=0.0, noise=0.0, seed=0, agent="b2"):
@@ -164,3 +164,17 @@ def test_stratified_splits_hold_out_each_kind_of_player():
     }
     for tr, _te in robot_folds(ws, k=5):
         assert "goalkeeper" in {w.label for w in tr}  # no fold takes both goalkeepers away from training
+
+
+def test_the_undecided_rule_never_asks_more_than_the_closest_calls_and_never_less_than_an_even_split():
+    tops = [0.3, 0.35, 0.4, 0.6, 0.9, 0.95, 0.97, 0.99]
+    # four roles: the threshold is the share's quantile of the top beliefs, not an even split of two
+    four = belief_needed(tops, 0.2, 4)
+    assert four == pytest.approx(float(np.quantile(tops, 0.2))) and 0.25 < four < 0.5
+    assert sum(t < four for t in tops) == 2  # the 20 % closest calls (of 8) fall below it
+    assert belief_needed(tops, 0.2, 2) == 0.5 and belief_needed(tops, 0.0, 4) == 0.25
+    assert belief_needed([], 0.1, 2) == 0.5
+    said, confidence, _ = decided({"a": 0.45, "b": 0.34, "c": 0.11, "d": 0.1}, four)
+    assert said == "a" and confidence == 0.45
+    said, confidence, _ = decided({"a": 0.3, "b": 0.3, "c": 0.3, "d": 0.1}, four)
+    assert said == UNDECIDED and confidence == 0.3 < four

@@ -12,7 +12,7 @@ from webapp.recognition import evaluate as ev
 from webapp.recognition import online
 from webapp.recognition.labels import OPP, OWN
 from webapp.recognition.model import UNDECIDED, WEIGHTS, best_weight
-from webapp.recognition.stacked import TEMPERATURES, ChainWithFeatures, best_temperature, tempered
+from webapp.recognition.stacked import TEMPERATURES, ChainWithFeatures, WindowRegression, best_temperature, tempered
 
 
 @pytest.fixture(scope="module")
@@ -75,16 +75,14 @@ def test_train_chooses_on_the_training_windows_and_says_why():
     trained = online.train("recognise", made_windows(), 4500.0, 9000.0, 6000.0)
     assert trained.chosen["chosen"] in ev.CANDIDATES and trained.chosen["split"] == "3 folds by player"
     assert "log loss" in trained.chosen["why"] and "fitted on those held-out windows" in trained.chosen["why"]
-    if trained.chosen["chosen"] == "chain_with_features":  # its undecided rule was read off the held-out windows
-        assert 0.5 <= trained.chosen["min_belief"] <= 1 and trained.model.min_belief == trained.chosen["min_belief"]
-    else:  # the chain decides by its margin, set on its training windows
-        assert "min_belief" not in trained.chosen
+    # its undecided rule was read off the held-out windows, as the temperature was
+    assert 0.5 <= trained.chosen["min_belief"] <= 1 and trained.model.min_belief == trained.chosen["min_belief"]
     with pytest.raises(ValueError, match="unknown candidate"):
         ev.fit_model("hmm", "recognise", [], 4500.0, 9000.0, 6000.0)
     # the stored model's beliefs are read at the temperature fitted on the held-out windows it was chosen on
     fitted_at = trained.chosen["temperature"]
     model = trained.model
-    assert (model.belief_temperature if isinstance(model, ChainWithFeatures) else model.temperature) == fitted_at
+    assert (model.belief_temperature if isinstance(model, WindowRegression) else model.temperature) == fitted_at
     assert online.parameters(model)["temperature"] == fitted_at
 
 
@@ -122,12 +120,38 @@ def test_the_fitted_temperature_is_the_one_the_answers_came_from(truth_at):
 
 @pytest.mark.parametrize("truth_at", [0.01, 0.1, 0.5])
 def test_the_chains_fitted_weight_is_the_one_the_answers_came_from(truth_at):
-    """The chain's beliefs weigh its log-likelihood and add the log prior: answers drawn at a known weight give that
-    weight back (within the grid's step)."""
+    """The chain's beliefs weigh its log posterior (log-likelihood and log prior): answers drawn at a known weight
+    give that weight back (within the grid's step)."""
     rng = np.random.default_rng(11)
     ll = rng.normal(0.0, 20.0, size=(6000, 2))
     prior = np.broadcast_to(np.log([0.3, 0.7]), ll.shape)
-    truth = _sampled(rng, truth_at * ll + prior, 1.0)
+    truth = _sampled(rng, truth_at * (ll + prior), 1.0)
     found = best_weight(ll, prior, truth)
     step = WEIGHTS[1] / WEIGHTS[0]
     assert truth_at / step**2 <= found <= truth_at * step**2
+
+
+def test_the_window_regression_learns_and_is_stored_and_read_back():
+    windows = made_windows()
+    examples = [(ev.TASKS["recognise"].view(w), w.label) for w in windows]
+    model = ev.fit_model("window_regression", "recognise", examples, 4500.0, 9000.0, 6000.0, {"c": 1.0})
+    assert type(model) is WindowRegression and model.c == 1.0 and model.kind == "heading"
+    views = [ev.TASKS["recognise"].view(w) for w in windows]
+    assert np.mean([model.decide(v, len(v))[0] == w.label for v, w in zip(views, windows, strict=True)]) > 0.9
+    data = json.loads(json.dumps(online.parameters(model)))
+    assert data["model"] == "window_regression" and "chain" not in data
+    again = online.from_parameters(data)
+    assert type(again) is WindowRegression and again.grid == model.grid and again.context == ()
+    for v in views[:12]:
+        assert again.beliefs(v) == pytest.approx(model.beliefs(v), abs=1e-12)
+
+
+def test_a_chain_with_features_stored_before_the_field_was_stored_reads_back(fitted):
+    """Rows written before the regression alone was a candidate hold no field of their own: it is their chain's."""
+    model, windows = fitted
+    data = json.loads(json.dumps(online.parameters(model)))
+    del data["goal_x"], data["grid"]
+    again = online.from_parameters(data)
+    assert isinstance(again, ChainWithFeatures) and again.grid == model.grid and again.goal_x == model.goal_x
+    v = ev.TASKS["recognise"].view(windows[0])
+    assert again.beliefs(v) == pytest.approx(model.beliefs(v), abs=1e-12)

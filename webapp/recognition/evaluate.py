@@ -6,8 +6,9 @@ also a split by time: train on its first 60 %, test on the rest.
 
 The product's model ("touchline") is chosen per task and per split on the training windows only (`choose`), from
 the candidates simplest first: the keeper rule (webapp.recognition.keeper; the goalkeeper question only), the
-Touchline chain, the chain with window features (webapp.recognition.stacked); a candidate replaces a simpler one
-where it lowers the log loss on inner splits of the training windows by players by at least 5 %. The Touchline
+window regression, the Touchline chain, the chain with window features (webapp.recognition.stacked); a candidate
+replaces a simpler one where it lowers the log loss on inner splits of the training windows by players by at least
+5 %. The Touchline
 chain and the thesis's chain stay in every report beside it.
 
 Tasks:
@@ -25,17 +26,25 @@ from typing import Any
 
 import numpy as np
 
-from webapp.recognition.features import kind_of
+from webapp.recognition.features import kind_of, peer_kind_of
 from webapp.recognition.keeper import KeeperRule
 from webapp.recognition.labels import FIELD_PLAYER, GOALKEEPER, OPP, OWN, Window
-from webapp.recognition.model import UNDECIDED, Grid, MarkovChainClassifier, best_weight
-from webapp.recognition.stacked import ChainWithFeatures, best_temperature, tempered
+from webapp.recognition.model import UNDECIDED, Grid, MarkovChainClassifier, belief_needed, best_weight
+from webapp.recognition.stacked import (
+    PENALTIES,
+    C,
+    ChainWithFeatures,
+    WindowRegression,
+    best_temperature,
+    tempered,
+)
 from webapp.recognition.tracks import STEP, Track, states
 
 SEEN_S = 3.0  # recognise: the classifier sees the window's first 3 s
-# The chain's margin is set so that this share of its training windows is undecided: abstaining buys precision
-# with recall, and the trade pays for naming a plan early (recognise) more than for roles or guesses ahead.
-UNDECIDED_SHARE = {"recognise": 0.05, "anticipate": 0.02, "role": 0.02}
+# Each model's undecided rule is set so that this share of its training windows is undecided: it abstains on the
+# closest calls only, as a close call named anyway is a coin toss the coach should not act on (thesis 5.6), while
+# every abstention is a window whose plan goes unnamed.
+UNDECIDED_SHARE = 0.02
 THESIS = {"GoToOppGoal": 0.916, "GoToOwnGoal": 0.444}  # the thesis's published precision (5.5)
 
 # The product's chain per task (chosen on the first half by k-fold by robot; see the README) and the thesis's.
@@ -151,14 +160,18 @@ def calibrate_margin(model: MarkovChainClassifier, tracks: Sequence[Track], shar
 
 # --- the product's model ------------------------------------------------------------------------------
 
-Model = KeeperRule | MarkovChainClassifier | ChainWithFeatures
-CANDIDATES = ("keeper_rule", "markov_chain", "chain_with_features")  # simplest first
+Model = KeeperRule | MarkovChainClassifier | WindowRegression
+CANDIDATES = ("keeper_rule", "window_regression", "markov_chain", "chain_with_features")  # fewest weights first
 INNER_FOLDS = 3
 CLEAR_GAIN = 0.05  # the share of the held-out log loss of the model chosen so far a more complex one must save
 TIME_SPLIT = "first 60 % / last 40 % of the half"
 BY_TIME = "a split by time (a class has one player)"  # how the choice splits when it cannot split by player
+APPLIES = {"keeper_rule": KeeperRule.applies}  # the candidates that answer some questions only
+REGRESSIONS = ("window_regression", "chain_with_features")
+SETTINGS = {n: [{"c": c} for c in PENALTIES] for n in REGRESSIONS}  # what `choose` tries of a candidate
 DESCRIBED = {
     "keeper_rule": "keeper rule",
+    "window_regression": "window regression",
     "markov_chain": "Touchline chain",
     "chain_with_features": "chain with window features",
 }
@@ -171,15 +184,15 @@ def fit_model(
     goal_x: float,
     length: float,
     width: float,
-    min_belief: float | None = None,
-    temperature: float | None = None,
+    settings: dict | None = None,
 ) -> Model:
-    """A candidate trained on the examples, its undecided rule set on them (thesis 5.6: abstain on a close call);
-    the chain with window features takes `min_belief` where it was set on held-out windows (`choose`), and either
-    candidate takes the `temperature` of its beliefs where it was fitted on held-out windows (else the chain's is
-    fitted on its training windows)."""
+    """A candidate trained on the examples, its undecided rule set on them (thesis 5.6: abstain on a close call).
+    `settings` are what `choose` set on held-out windows: the regression's penalty `c`, the `temperature` of either
+    candidate's beliefs (else the chain's is fitted on its training windows) and the `min_belief` of its undecided
+    rule (else set on its training windows)."""
+    settings = settings or {}
     tracks = [t for t, _ in examples]
-    share = UNDECIDED_SHARE[task]
+    share = UNDECIDED_SHARE
     model: Model
     if name == "keeper_rule":
         model = KeeperRule(goal_x, Grid(1, 1, length, width)).fit(examples)
@@ -187,31 +200,40 @@ def fit_model(
         chain = chain_for(task, goal_x, length, width).fit(examples)
         calibrate_margin(chain, tracks, share)
         chain.fit_temperature(examples)
-        if temperature is not None:
-            chain.temperature = temperature
+        chain.temperature = settings.get("temperature", chain.temperature)
         model = chain
-    elif name == "chain_with_features":
-        model = ChainWithFeatures(chain_for(task, goal_x, length, width), kind_of(task)).fit(examples)
-        if temperature is not None:
-            model.belief_temperature = temperature
+    elif name in REGRESSIONS:
+        chain = chain_for(task, goal_x, length, width)
+        if name == "chain_with_features":
+            model = ChainWithFeatures.around(chain, kind_of(task), settings.get("c", C))
+        else:
+            model = WindowRegression(goal_x, chain.grid, kind_of(task), settings.get("c", C))
+        model.fit(examples)
+        model.belief_temperature = settings.get("temperature", model.belief_temperature)
     else:
         raise ValueError(f"model: unknown candidate {name!r} (known: {', '.join(CANDIDATES)})")
     model.calibrate_belief(tracks, share, round(SEEN_S / STEP) if task != "role" else None)
-    if isinstance(model, ChainWithFeatures) and min_belief is not None:
-        model.min_belief = min_belief
+    model.min_belief = settings.get("min_belief", model.min_belief)
     return model
 
 
-def answer(model: Model, view: Track) -> tuple[str, float]:
-    """A model's answer to a window and its belief in it (for undecided: in the likeliest answer)."""
-    said, _ = model.classify(view)
-    belief = model.beliefs(view, len(view))
-    return said, belief.get(said, max(belief.values()))
+def answer(model: Model, view: Track) -> tuple[str, str, float]:
+    """A model's answer to a window by the rule the product answers by (`decide`, on the whole view), the likeliest
+    behaviour (the answer, unless undecided) and the belief in it: the confidence the coach's page shows."""
+    said, confidence, post = model.decide(view, len(view))
+    return said, max(post, key=lambda k: post[k]), confidence
 
 
 def candidates(classes: Sequence[str]) -> list[str]:
     """The candidates for these classes, simplest first (the keeper rule answers the goalkeeper question only)."""
-    return [n for n in CANDIDATES if n != "keeper_rule" or KeeperRule.applies(set(classes))]
+    return [n for n in CANDIDATES if APPLIES.get(n, lambda _: True)(set(classes))]
+
+
+def kept_by_time(names: Sequence[str]) -> str:
+    """The candidate kept where the inner split is by time, which cannot choose between models as it holds out no
+    new player: the model the thesis proposes, the chain, or the keeper rule where it answers (the society's one
+    goalkeeper per team), not a regression whose weights only a choice on other players could justify."""
+    return next((n for n in names if n not in REGRESSIONS), names[0])
 
 
 def inner_splits(train: Sequence[Window]) -> tuple[str, list[tuple[list[Window], list[Window]]]]:
@@ -234,42 +256,47 @@ def choose(task: Task, train: Sequence[Window], goal_x: float, length: float, wi
     chosen on. The score is the mean log loss of the true answer under each candidate's beliefs on the held-out
     windows (a proper score of the whole belief, steadier on few windows than a count of right answers). Going
     through the candidates simplest first, one replaces the one chosen so far where it lowers that score by at
-    least CLEAR_GAIN: a close call keeps the simpler model. Held-out windows of the same players (the split by time)
-    cannot show how a model carries over to new players, which is what the product meets: there the simplest
-    candidate is kept, as it learns the least of the few players it was trained on."""
+    least CLEAR_GAIN: a close call keeps the simpler model. The regression's penalty is chosen on the same windows
+    (of PENALTIES, the lowest score), and it runs in the comparison at that penalty. Held-out windows of the same
+    players (the split by time) cannot show how a model carries over to new players, which is what the product
+    meets: there the thesis's model is kept (`kept_by_time`). The chosen model's temperature and undecided rule
+    are then set on the held-out windows."""
     how, splits = inner_splits(train)
     classes = _classes(train)
     names = candidates(classes)
+    tried = [(n, settings) for n in names for settings in SETTINGS.get(n, [{}])]
     truth: list[str] = []
-    said: dict[str, list[str]] = {n: [] for n in names}
-    loss: dict[str, list[float]] = {n: [] for n in names}
+    said: list[list[str]] = [[] for _ in tried]
+    loss: list[list[float]] = [[] for _ in tried]
     # what each candidate's temperature is fitted on: the chain's log-likelihoods and priors of the held-out
     # windows, the regression's beliefs in them (behaviours in sorted order, the same in every fold)
     chain_rows: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
-    held_beliefs: list[list[float]] = []
-    held_truth: list[int] = []
+    held: list[list[list[float]]] = [[] for _ in tried]
+    held_truth: list[list[int]] = [[] for _ in tried]
     for tr, te in splits:
         examples = [(task.view(w), w.label) for w in tr]
         views = [task.view(w) for w in te]
         truth += [w.label for w in te]
-        for name in names:
-            model = fit_model(name, task.name, examples, goal_x, length, width)
-            said[name] += [model.classify(v)[0] for v in views]
-            beliefs = [model.beliefs(v, len(v)) for v in views]
-            loss[name] += [-float(np.log(max(b.get(w.label, 0.0), 1e-6))) for b, w in zip(beliefs, te, strict=True)]
+        for i, (name, settings) in enumerate(tried):
+            model = fit_model(name, task.name, examples, goal_x, length, width, settings)
+            decisions = [model.decide(v, len(v)) for v in views]
+            said[i] += [d[0] for d in decisions]
+            beliefs = [d[2] for d in decisions]
+            loss[i] += [-float(np.log(max(b.get(w.label, 0.0), 1e-6))) for b, w in zip(beliefs, te, strict=True)]
             if isinstance(model, MarkovChainClassifier):
                 rows = model.temperature_rows([(v, w.label) for v, w in zip(views, te, strict=True)])
                 if rows is not None:
                     chain_rows.append(rows)
-            elif isinstance(model, ChainWithFeatures):
-                labels = model.labels
-                held_beliefs += [[b[k] for k in labels] for b in beliefs]
-                held_truth += [labels.index(w.label) for w in te]
+            elif isinstance(model, WindowRegression):
+                held[i] += [[b[k] for k in model.labels] for b in beliefs]
+                held_truth[i] += [model.labels.index(w.label) for w in te]
     if not truth:
         return names[0], {"chosen": names[0], "why": f"{DESCRIBED[names[0]]}: too few windows to compare"}
-    scores = {n: round(metrics(truth, said[n], classes)["macro_f1"], 4) for n in names}
-    losses = {n: round(float(np.mean(loss[n])), 4) for n in names}
-    chosen = names[0]
+    mean_loss = [float(np.mean(x)) for x in loss]
+    best = {n: min((i for i, (m, _) in enumerate(tried) if m == n), key=lambda i: mean_loss[i]) for n in names}
+    scores = {n: round(metrics(truth, said[best[n]], classes)["macro_f1"], 4) for n in names}
+    losses = {n: round(mean_loss[best[n]], 4) for n in names}
+    chosen = kept_by_time(names) if how == BY_TIME else names[0]
     for n in names[1:] if how != BY_TIME else []:
         if losses[chosen] > 0 and 1 - losses[n] / losses[chosen] >= CLEAR_GAIN:
             chosen = n
@@ -278,23 +305,30 @@ def choose(task: Task, train: Sequence[Window], goal_x: float, length: float, wi
     # the chosen model's beliefs made as sure as it is right on windows it has not seen: the temperature with the
     # lowest held-out log loss, and (for the regression) the undecided rule read off the beliefs under it; the
     # keeper rule's beliefs are already shares of right answers
-    fitted: dict[str, float] = {}
+    fitted: dict[str, float] = dict(tried[best[chosen]][1])
+    # and the belief below which the undecided share of the held-out windows fall under that temperature: beliefs
+    # on a model's own training windows are surer than on windows it has not seen
+    tops: np.ndarray | None = None
     if chosen == "markov_chain" and chain_rows:
-        fitted["temperature"] = best_weight(*(np.concatenate(part) for part in zip(*chain_rows, strict=True)))
-    elif chosen == "chain_with_features" and held_beliefs:
-        held = np.array(held_beliefs)
-        fitted["temperature"] = best_temperature(held, np.array(held_truth))
-        # the belief below which the undecided share of the held-out windows fall: the regression's beliefs on
-        # its own training windows are surer than on windows it has not seen
-        tops = tempered(held, fitted["temperature"]).max(axis=1)
-        fitted["min_belief"] = max(0.5, float(np.quantile(tops, UNDECIDED_SHARE[task.name])))
+        ll, prior, truth_at = (np.concatenate(part) for part in zip(*chain_rows, strict=True))
+        fitted["temperature"] = best_weight(ll, prior, truth_at)
+        weighted = fitted["temperature"] * (ll + prior)
+        tops = 1 / np.exp(weighted - weighted.max(axis=1, keepdims=True)).sum(axis=1)
+    elif chosen in REGRESSIONS and held[best[chosen]]:
+        held_beliefs = np.array(held[best[chosen]])
+        fitted["temperature"] = best_temperature(held_beliefs, np.array(held_truth[best[chosen]]))
+        tops = tempered(held_beliefs, fitted["temperature"]).max(axis=1)
+    if tops is not None:
+        fitted["min_belief"] = belief_needed(list(tops), UNDECIDED_SHARE, len(classes))
     where = (
         f"; the temperature of its beliefs, fitted on those held-out windows: {fitted['temperature']:.3g}"
         if "temperature" in fitted
         else ""
     )
+    if "c" in fitted:
+        where += f"; its penalty, chosen on them: C = {fitted['c']:g}"
     if how == BY_TIME:
-        rule = "the simplest kept, as held-out windows of the same players cannot show how a model carries over"
+        rule = "the thesis's model kept, as held-out windows of the same players cannot show how a model carries over"
     elif chosen == names[0]:
         rule = f"no other saves the {100 * CLEAR_GAIN:.0f} % of its log loss needed to replace it"
     else:
@@ -357,7 +391,7 @@ def _peers(task: str, goal_x: float):
         from webapp.recognition.peers import HmmPeer, LogisticPeer
     except ImportError:
         return []
-    kind = "role" if task == "role" else ("ball" if task == "anticipate" else "motion")
+    kind = peer_kind_of(task)
     return [
         ("gaussian_hmm", lambda: HmmPeer(goal_x, kind)),
         ("logistic_regression", lambda: LogisticPeer(goal_x, kind)),
@@ -369,7 +403,8 @@ class SplitAnswers:
     answers: dict[str, list[str]]  # per model, its answer to each test window
     margins: list[float]  # the Touchline chain's margin on each test window
     undecided_below: float  # the margin below which the chain answers undecided
-    confidence: list[float]  # the product's belief in each answer it gave (for undecided: in the likeliest answer)
+    likeliest: list[str]  # the product's likeliest behaviour for each test window (its answer, unless undecided)
+    confidence: list[float]  # the product's belief in it
     chosen: dict | None = None  # which model the product is on this split, and why (choose)
 
 
@@ -394,11 +429,9 @@ def predict_split(
     product: Model = chain
     if peers:
         name, chosen = choose(task, train, goal_x, length, width)
-        product = fit_model(
-            name, task.name, examples, goal_x, length, width, chosen.get("min_belief"), chosen.get("temperature")
-        )
+        product = fit_model(name, task.name, examples, goal_x, length, width, chosen)
     said = [answer(product, v) for v in views]
-    out["touchline"] = [a for a, _ in said]
+    out["touchline"] = [a for a, _, _ in said]
     if task.name != "role":
         thesis = chain_for(task.name, goal_x, length, width, THESIS_CHAIN).fit(examples)
         out["markov_chain_thesis"] = [thesis.classify(v)[0] for v in views]
@@ -412,16 +445,18 @@ def predict_split(
         peer = make().fit(examples)
         out[name] = [peer.predict(v) for v in views]
     margins = [m for _, m in answers if np.isfinite(m)]
-    return SplitAnswers(out, margins, chain.margin, [c for _, c in said], chosen)
+    return SplitAnswers(out, margins, chain.margin, [k for _, k, _ in said], [c for _, _, c in said], chosen)
 
 
 # --- metrics ----------------------------------------------------------------------------------------
 
 
-def calibration(truth: Sequence[str], answers: Sequence[str], confidence: Sequence[float], bins: int = 10) -> dict:
-    """How well the chain's confidence says how often it is right: per confidence bin, the share of right answers
-    (undecided answers count as wrong), and the expected calibration error (the bins' gaps weighted by size)."""
-    right = np.array([t == a for t, a in zip(truth, answers, strict=False)], dtype=float)
+def calibration(truth: Sequence[str], likeliest: Sequence[str], confidence: Sequence[float], bins: int = 10) -> dict:
+    """How well the product's confidence says how often it is right: per confidence bin, the share of windows whose
+    likeliest behaviour was the true one, and the expected calibration error (the bins' gaps weighted by size). The
+    confidence is the belief in the likeliest behaviour, shown beside an undecided answer too, so it is judged by
+    the likeliest behaviour, decided or not."""
+    right = np.array([t == a for t, a in zip(truth, likeliest, strict=True)], dtype=float)
     conf = np.asarray(confidence, dtype=float)
     rows, ece = [], 0.0
     for i in range(bins):
@@ -504,7 +539,7 @@ def run(
         "players": len({w.agent for w in every}),
         "labels": dict(Counter(w.label for w in every)),
         "chain": {k: list(v) if isinstance(v, tuple) else v for k, v in CHAINS[task_name].items()},
-        "undecided_share_in_training": UNDECIDED_SHARE[task_name],
+        "undecided_share_in_training": UNDECIDED_SHARE,
         "splits": {},
     }
     if task_name == "recognise":
@@ -522,6 +557,7 @@ def run(
         per_fold: dict[str, list[float]] = {}
         margins: list[float] = []
         thresholds: list[float] = []
+        likeliest: list[str] = []
         confidence: list[float] = []
         chosen: list[dict | None] = []
         for i, (tr, te) in enumerate(robot_folds(windows, folds)):
@@ -530,6 +566,7 @@ def run(
             truth += [w.label for w in te]
             margins += found.margins
             thresholds.append(found.undecided_below)
+            likeliest += found.likeliest
             confidence += found.confidence
             chosen.append(found.chosen)
             for name, p in found.answers.items():
@@ -538,7 +575,7 @@ def run(
         report["splits"][headline] = {
             "models": _all_metrics(truth, pooled, classes),
             "margins": margins,
-            "calibration": calibration(truth, pooled["touchline"], confidence),
+            "calibration": calibration(truth, likeliest, confidence),
             "undecided_below": float(np.median(thresholds)),
             "per_fold_macro_f1": per_fold,
             "folds": folds,
@@ -550,9 +587,9 @@ def run(
     report["headline"] = headline
     report["goals"] = [
         {**g, "split": name}
-        for name in (headline, TIME_SPLIT)
-        if name in report["splits"]
-        for g in goals(task_name, classes, report["splits"][name]["models"])
+        for name, split in report["splits"].items()
+        if name in (headline, TIME_SPLIT)
+        for g in goals(task_name, classes, split["models"], split["calibration"]["ece"])
     ]
     return report
 
@@ -564,7 +601,7 @@ def _split(task: Task, train, test, classes, goal_x, length, width, curve: bool)
         "models": _all_metrics(truth, found.answers, classes),
         "margins": found.margins,
         "undecided_below": found.undecided_below,
-        "calibration": calibration(truth, found.answers["touchline"], found.confidence),
+        "calibration": calibration(truth, found.likeliest, found.confidence),
         "chosen": found.chosen,
         "train_players": sorted({w.agent for w in train}),
         "test_players": sorted({w.agent for w in test}),
@@ -591,10 +628,10 @@ def _classes(windows: Sequence[Window]) -> list[str]:
     return [c for c in order if c in found] + sorted(found - set(order))
 
 
-def goals(task: str, classes: Sequence[str], models: dict) -> list[dict]:
-    """The issue's goals for the task, each with the value reached and whether it is met. The peers are every
-    model but the product and the Touchline chain (one of the product's candidates: when chosen, its answers are the
-    product's)."""
+def goals(task: str, classes: Sequence[str], models: dict, ece: float) -> list[dict]:
+    """The issue's goals for the task, each with the value reached and whether it is met; `ece` is the expected
+    calibration error of the product's confidence. The peers are every model but the product and the Touchline
+    chain (one of the product's candidates: when chosen, its answers are the product's)."""
     chain = models["touchline"]
     out = []
 
@@ -617,4 +654,5 @@ def goals(task: str, classes: Sequence[str], models: dict) -> list[dict]:
     else:
         goal(f"macro-F1 ahead of every peer by 0.02 (best: {best_peer[1]})", chain["macro_f1"], best_peer[0] + 0.02)
     goal("undecided share", chain["undecided"], 0.10, at_least=False)
+    goal("calibration error (ECE) of the confidence", ece, 0.05, at_least=False)
     return out

@@ -2,8 +2,13 @@
 
 "motion": where the robot started relative to both goals, how that changed, and the mean and spread of its moves;
 "ball": the same and where the robot last saw the ball, relative to itself; "role": where on the field and among
-its team-mates the player is, and how it moves. `depth` adds, for roles, how often the player was its team's
-deepest and how near its own goal it stayed: a goalkeeper is the one who stays behind everyone.
+its team-mates the player is, and how it moves; "heading": where the robot is heading at the end of the view
+(`heading`). `depth` adds, for roles, how often the player was its team's deepest and how near its own goal it
+stayed: a goalkeeper is the one who stays behind everyone.
+
+The product's regression (webapp.recognition.stacked) reads "heading" for behaviours and "role" for roles
+(`kind_of`); the peers read the thesis's states and actions, with the ball where the task is to anticipate
+(`peer_kind_of`).
 """
 
 from __future__ import annotations
@@ -13,11 +18,16 @@ import numpy as np
 from webapp.recognition import team
 from webapp.recognition.tracks import Track, actions, states
 
-KINDS = ("motion", "ball", "role")
+KINDS = ("motion", "ball", "role", "heading")
 
 
 def kind_of(task: str) -> str:
-    """The features a task's window models read."""
+    """The features the product's regression reads for a task."""
+    return "role" if task == "role" else "heading"
+
+
+def peer_kind_of(task: str) -> str:
+    """The features the peers read for a task."""
     return "role" if task == "role" else ("ball" if task == "anticipate" else "motion")
 
 
@@ -37,6 +47,8 @@ def last_ball(track: Track) -> np.ndarray:
 
 
 def window_features(track: Track, goal_x: float, kind: str) -> np.ndarray:
+    if kind == "heading":
+        return heading(track, goal_x)
     if kind == "role":
         speed = np.hypot(np.diff(track.x), np.diff(track.y))
         where = team_context(track)[:, :3]
@@ -51,6 +63,39 @@ def window_features(track: Track, goal_x: float, kind: str) -> np.ndarray:
     if kind == "ball":
         out.append(last_ball(track))
     return np.concatenate(out)
+
+
+RECENT = 3  # states: the newest moves `heading` reads besides the whole view's (0.9 s)
+
+
+def heading(track: Track, goal_x: float) -> np.ndarray:
+    """Where the robot is heading at the end of what is seen: how its distances to both goals changed over the view
+    and over its newest moves, which way it faces, where it stands, and where it last saw the ball (relative to
+    itself and on the field; zeros, and a flag of 0, when it saw none). Robots walk facing where they go, and go
+    for the ball: the two tell a turn coming before the moves show it."""
+    s = states(track, goal_x)
+    whole, recent = s[-1] - s[0], s[-1] - s[max(0, len(s) - 1 - RECENT)]
+    facing = track.theta[-1]
+    ball = last_ball(track)
+    ball_x = ball[0] + track.x[-1] if ball[2] else 0.0
+    return np.array(
+        [
+            whole[2] - whole[0],
+            whole[0],
+            whole[2],
+            recent[0],
+            recent[2],
+            np.cos(facing),
+            np.sin(facing),
+            track.x[-1],
+            track.y[-1],
+            track.x[-1] - track.x[0],
+            track.y[-1] - track.y[0],
+            *ball[:2],
+            ball_x,
+            ball[2],
+        ]
+    )
 
 
 def depth(track: Track, goal_x: float) -> np.ndarray:

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 
 from webapp.recognition.features import came_nearest
 from webapp.recognition.labels import FIELD_PLAYER, GOALKEEPER
-from webapp.recognition.model import UNDECIDED, Grid
+from webapp.recognition.model import Grid, decided
 from webapp.recognition.tracks import Track
 
 ROLES = (FIELD_PLAYER, GOALKEEPER)  # sorted, as the other models order their labels
@@ -65,9 +65,7 @@ class KeeperRule:
         return dict(self.table[self.reading(track)])
 
     def decide(self, track: Track, window: int | None = None) -> tuple[str, float, dict[str, float]]:
-        post = self.beliefs(track, window)
-        top = max(post, key=lambda k: post[k])
-        return (top if post[top] >= self.min_belief else UNDECIDED), post[top], post
+        return decided(self.beliefs(track, window), self.min_belief)
 
     def classify(self, track: Track) -> tuple[str, float]:
         said, _, post = self.decide(track)

@@ -83,8 +83,9 @@ class MarkovChainClassifier:
     # no behaviour's variance below this share of the variance over all behaviours: a behaviour learnt from one
     # player (a goalkeeper who hardly moves) must not rule out another who plays it differently
     var_floor: float = 0.0
-    # the beliefs weigh the summed log-likelihood by this: transitions are not independent (smoothing, overlapping
-    # moves), so the raw posterior is far too sure of itself; fit_temperature sets it on the training windows
+    # the beliefs weigh the log posterior (summed log-likelihood and log prior) by this: transitions are not
+    # independent (smoothing, overlapping moves), so the raw posterior is far too sure of itself; weighing the
+    # prior too keeps the likeliest behaviour the one Bayes' rule names. fit_temperature sets it on training windows
     temperature: float = 1.0
     # the online answer's one rule: the likeliest behaviour when its calibrated belief reaches this, else
     # "undecided"; the confidence shown is that same belief (calibrate_belief sets it on the training windows)
@@ -201,26 +202,38 @@ class MarkovChainClassifier:
         """The answer, its confidence and the beliefs, by one rule: the calibrated posterior of the newest `window`
         transitions names the likeliest behaviour, which is the answer when its belief reaches `min_belief`;
         an undecided answer's confidence is that of the likeliest, so always below `min_belief`."""
-        post = self.beliefs(track, window)
-        top = max(post, key=lambda k: post[k])
-        return (top if post[top] >= self.min_belief else UNDECIDED), post[top], post
+        return decided(self.beliefs(track, window), self.min_belief)
 
     def calibrate_belief(self, tracks: list[Track], share: float, window: int | None = None) -> float:
         """The belief below which `share` of the training windows would be undecided (at least an even split)."""
         tops = [max(self.beliefs(t, window or len(t)).values()) for t in tracks if len(t) >= 2]
-        self.min_belief = max(0.5, float(np.quantile(tops, share))) if tops and share > 0 else 0.5
+        self.min_belief = belief_needed(tops, share, len(self.behaviours))
         return self.min_belief
 
     def beliefs(self, track: Track, window: int = 10) -> dict[str, float]:
         """The posterior over behaviours from the newest `window` transitions (online, 5.6)."""
         ll = self.transition_loglik(track)
         total = {
-            k: self.temperature * float(v[-window:].sum()) + (self.log_prior[k] if self.use_priors else 0.0)
+            k: self.temperature * (float(v[-window:].sum()) + (self.log_prior[k] if self.use_priors else 0.0))
             for k, v in ll.items()
         }
         top = max(total.values())
         z = sum(np.exp(v - top) for v in total.values())
         return {k: float(np.exp(v - top) / z) for k, v in total.items()}
+
+
+def decided(post: dict[str, float], min_belief: float) -> tuple[str, float, dict[str, float]]:
+    """The one rule of every model: the likeliest behaviour is the answer when its belief reaches `min_belief`,
+    else "undecided"; the confidence is the likeliest's belief either way (so an undecided one's is below it)."""
+    top = max(post, key=lambda k: post[k])
+    return (top if post[top] >= min_belief else UNDECIDED), post[top], post
+
+
+def belief_needed(tops: list[float], share: float, labels: int) -> float:
+    """The belief below which `share` of these top beliefs fall, and never below an even split of the `labels`
+    answers (one in four of four roles: a likeliest role at 0.45 is no close call)."""
+    even = 1 / max(labels, 1)
+    return max(even, float(np.quantile(tops, share))) if tops and share > 0 else even
 
 
 def _log_density(values: np.ndarray, mean: np.ndarray, var: np.ndarray) -> np.ndarray:
@@ -230,12 +243,12 @@ def _log_density(values: np.ndarray, mean: np.ndarray, var: np.ndarray) -> np.nd
 
 
 def best_weight(ll: np.ndarray, prior: np.ndarray, truth: np.ndarray) -> float:
-    """The weight of WEIGHTS under which the beliefs (weight * log-likelihood + log prior, per row) give the true
+    """The weight of WEIGHTS under which the beliefs (weight * (log-likelihood + log prior), per row) give the true
     behaviours the lowest mean negative log posterior."""
     losses = []
     rows = np.arange(len(truth))
     for weight in WEIGHTS:
-        scores = weight * ll + prior
+        scores = weight * (ll + prior)
         top = scores.max(axis=1, keepdims=True)
         log_z = (top + np.log(np.exp(scores - top).sum(axis=1, keepdims=True)))[:, 0]
         losses.append(float(np.mean(log_z - scores[rows, truth])))

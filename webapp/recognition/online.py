@@ -41,15 +41,15 @@ class Trained:
 
 def train(task: str, windows: Sequence[Window], goal_x: float, length: float, width: float) -> Trained:
     """The product's model for the task, chosen on the training windows as the evaluation chooses it, and trained
-    on all of them; its undecided rule is set on them (the chain with window features: on held-out ones)."""
+    on all of them; its temperature and undecided rule are those `choose` set on held-out windows."""
     name, chosen = choose(TASKS[task], windows, goal_x, length, width)
     examples = [(TASKS[task].view(w), w.label) for w in windows]
-    model = fit_model(name, task, examples, goal_x, length, width, chosen.get("min_belief"), chosen.get("temperature"))
+    model = fit_model(name, task, examples, goal_x, length, width, chosen)
     return Trained(model, chosen)
 
 
 def parameters(model: Model) -> dict:
-    if isinstance(model, stacked.ChainWithFeatures):
+    if isinstance(model, stacked.WindowRegression):
         return stacked.to_dict(model)
     if isinstance(model, keeper.KeeperRule):
         return keeper.to_dict(model)
@@ -58,7 +58,7 @@ def parameters(model: Model) -> dict:
 
 def from_parameters(data: dict) -> Model:
     """A stored model; rows written before the choice of models are chains."""
-    if data.get("model") == "chain_with_features":
+    if data.get("model") in ("chain_with_features", "window_regression"):
         return stacked.from_dict(data)
     if data.get("model") == "keeper_rule":
         return keeper.from_dict(data)

@@ -59,7 +59,7 @@ def charts(report: dict) -> dict:
                 f"{split['calibration']['ece']:.3f})",
                 centres,
                 {"share of answers right": [b["right"] for b in bins], "perfect calibration": centres},
-                x_label="confidence bin (the belief in the answer given)",
+                x_label="confidence bin (the belief in the likeliest behaviour, shown beside the answer)",
             )
         if split.get("seen_curve"):
             curve = split["seen_curve"]

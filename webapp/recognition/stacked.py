@@ -1,10 +1,12 @@
-"""The chain with window features: the Markov chain's per-behaviour log-likelihoods and a window's summary numbers
-(webapp.recognition.features) read together by an L2-regularised multinomial logistic regression.
+"""Two regressions on windows, by L2-regularised multinomial logistic regression: the window regression reads a
+window's summary numbers (webapp.recognition.features) alone; the chain with window features reads the Markov
+chain's per-behaviour log-likelihoods beside them.
 
 The chain scores how each move fits a behaviour in the cell it was made; it cannot see what a whole window shows
-at once (a goalkeeper is the one who stays behind all its team-mates for 30 s). The regression weighs both, and
-its posterior is the belief: one rule gives the answer and its confidence (the likeliest behaviour when its belief
-reaches `min_belief`, else "undecided"), as for the chain.
+at once (a goalkeeper is the one who stays behind all its team-mates for 30 s; a robot faces where it walks and
+walks to the ball). The regression weighs what it reads, and its posterior is the belief: one rule gives the answer
+and its confidence (the likeliest behaviour when its belief reaches `min_belief`, else "undecided"), as for the
+chain.
 """
 
 from __future__ import annotations
@@ -15,18 +17,22 @@ import numpy as np
 from scipy.optimize import minimize
 
 from webapp.recognition.features import depth, window_features
-from webapp.recognition.model import UNDECIDED, Grid, MarkovChainClassifier
+from webapp.recognition.model import Grid, MarkovChainClassifier, belief_needed, decided
 from webapp.recognition.model import from_dict as chain_from_dict
 from webapp.recognition.model import to_dict as chain_to_dict
 from webapp.recognition.tracks import Track
 
 C = 0.1  # the inverse strength of the L2 penalty: the windows overlap, so they are fewer than they look
+PENALTIES = (0.1, 1.0)  # the strengths evaluate.choose tries on held-out windows, C among them
 TEMPERATURES = np.geomspace(0.25, 16.0, 49)  # what `best_temperature` chooses from
 
 
 @dataclass
-class ChainWithFeatures:
-    chain: MarkovChainClassifier
+class WindowRegression:
+    """The regression on a window's summary numbers alone."""
+
+    goal_x: float
+    grid: Grid  # the field, as the chains have it: the stored model's page and the role answers read it
     kind: str  # of features.KINDS
     c: float = C
     min_belief: float = 0.5
@@ -39,18 +45,14 @@ class ChainWithFeatures:
     # was fitted on are surer than those of new players
     belief_temperature: float = 1.0
 
-    # what the stored model's page and the online answer read, as of the chain
-    @property
-    def grid(self) -> Grid:
-        return self.chain.grid
-
+    # what the stored model's page and the online answer read, as of the chains
     @property
     def context(self) -> tuple[str, ...]:
-        return self.chain.context
+        return ("team",) if self.kind == "role" else ()
 
     @property
     def margin(self) -> float:
-        return self.chain.margin
+        return 0.0
 
     @property
     def temperature(self) -> float:
@@ -58,19 +60,14 @@ class ChainWithFeatures:
         return self.belief_temperature
 
     def inputs(self, track: Track) -> np.ndarray:
-        ll = self.chain.transition_loglik(track)
-        prior = self.chain.log_prior
-        part = [ll[k].mean() for k in self.labels] + [ll[k].sum() + prior[k] for k in self.labels]
-        extra = [window_features(track, self.chain.goal_x, self.kind)]
+        extra = [window_features(track, self.goal_x, self.kind)]
         if self.kind == "role":
-            extra.append(depth(track, self.chain.goal_x))
-        return np.nan_to_num(np.concatenate([np.array(part), *extra]))
+            extra.append(depth(track, self.goal_x))
+        return np.nan_to_num(np.concatenate(extra))
 
-    def fit(self, examples: list[tuple[Track, str]]) -> ChainWithFeatures:
-        """The chain, then the regression on the same windows (the chain's scores seen in-sample)."""
+    def fit(self, examples: list[tuple[Track, str]]) -> WindowRegression:
         examples = [(t, label) for t, label in examples if len(t) >= 2]
-        self.chain.fit(examples)
-        self.labels = sorted(self.chain.behaviours)
+        self.labels = sorted({label for _, label in examples})
         x = np.array([self.inputs(t) for t, _ in examples])
         y = np.array([self.labels.index(label) for _, label in examples])
         self.centre = x.mean(axis=0)
@@ -91,22 +88,56 @@ class ChainWithFeatures:
 
     def classify(self, track: Track) -> tuple[str, float]:
         """The answer by the one rule, and the gap between the two likeliest beliefs."""
-        post = self.beliefs(track)
+        said, _, post = self.decide(track, len(track))
         ranked = sorted(post.values(), reverse=True)
-        top = max(post, key=lambda k: post[k])
-        gap = ranked[0] - ranked[1] if len(ranked) > 1 else float("inf")
-        return (top if post[top] >= self.min_belief else UNDECIDED), gap
+        return said, (ranked[0] - ranked[1] if len(ranked) > 1 else float("inf"))
 
     def decide(self, track: Track, window: int = 10) -> tuple[str, float, dict[str, float]]:
-        post = self.beliefs(track, window)
-        top = max(post, key=lambda k: post[k])
-        return (top if post[top] >= self.min_belief else UNDECIDED), post[top], post
+        return decided(self.beliefs(track, window), self.min_belief)
 
     def calibrate_belief(self, tracks: list[Track], share: float, window: int | None = None) -> float:
         """The belief below which `share` of the training windows would be undecided (at least an even split)."""
         tops = [max(self.beliefs(t, window).values()) for t in tracks if len(t) >= 2]
-        self.min_belief = max(0.5, float(np.quantile(tops, share))) if tops and share > 0 else 0.5
+        self.min_belief = belief_needed(tops, share, len(self.labels))
         return self.min_belief
+
+
+@dataclass
+class ChainWithFeatures(WindowRegression):
+    """The regression on the chain's scores of the window beside its summary numbers."""
+
+    chain: MarkovChainClassifier | None = None  # always given (`around`); a default only as the fields above have
+
+    @classmethod
+    def around(cls, chain: MarkovChainClassifier, kind: str, c: float = C) -> ChainWithFeatures:
+        return cls(chain.goal_x, chain.grid, kind, c, chain=chain)
+
+    @property
+    def context(self) -> tuple[str, ...]:
+        return self._chain.context
+
+    @property
+    def margin(self) -> float:
+        return self._chain.margin
+
+    @property
+    def _chain(self) -> MarkovChainClassifier:
+        if self.chain is None:
+            raise ValueError("a chain with window features needs its chain")
+        return self.chain
+
+    def inputs(self, track: Track) -> np.ndarray:
+        chain = self._chain
+        ll = chain.transition_loglik(track)
+        prior = chain.log_prior
+        part = [ll[k].mean() for k in self.labels] + [ll[k].sum() + prior[k] for k in self.labels]
+        return np.concatenate([np.nan_to_num(np.array(part)), super().inputs(track)])
+
+    def fit(self, examples: list[tuple[Track, str]]) -> ChainWithFeatures:
+        """The chain, then the regression on the same windows (the chain's scores seen in-sample)."""
+        self._chain.fit([(t, label) for t, label in examples if len(t) >= 2])
+        super().fit(examples)
+        return self
 
 
 def best_temperature(beliefs: np.ndarray, truth: np.ndarray) -> float:
@@ -143,10 +174,11 @@ def _fit_softmax(x: np.ndarray, y: np.ndarray, k: int, c: float) -> tuple[np.nda
     return found.x[: k * d].reshape(k, d), found.x[k * d :]
 
 
-def to_dict(model: ChainWithFeatures) -> dict:
-    return {
-        "model": "chain_with_features",
-        "chain": chain_to_dict(model.chain),
+def to_dict(model: WindowRegression) -> dict:
+    out = {
+        "model": "chain_with_features" if isinstance(model, ChainWithFeatures) else "window_regression",
+        "goal_x": model.goal_x,
+        "grid": [model.grid.nx, model.grid.ny, model.grid.length, model.grid.width],
         "kind": model.kind,
         "c": model.c,
         "min_belief": model.min_belief,
@@ -157,11 +189,22 @@ def to_dict(model: ChainWithFeatures) -> dict:
         "intercept": model.intercept.tolist(),
         "belief_temperature": model.belief_temperature,
     }
+    if isinstance(model, ChainWithFeatures):
+        out["chain"] = chain_to_dict(model._chain)
+    return out
 
 
-def from_dict(data: dict) -> ChainWithFeatures:
-    return ChainWithFeatures(
-        chain_from_dict(data["chain"]),
+def from_dict(data: dict) -> WindowRegression:
+    """A stored regression; rows written before the regression alone was a candidate are chains with features,
+    whose field is their chain's."""
+    chain = chain_from_dict(data["chain"]) if "chain" in data else None
+    grid = Grid(*data["grid"]) if "grid" in data else (chain.grid if chain else None)
+    goal_x = data.get("goal_x", chain.goal_x if chain else None)
+    if grid is None or goal_x is None:
+        raise ValueError("a stored window regression needs its field")
+    fields = (
+        goal_x,
+        grid,
         data["kind"],
         data["c"],
         data["min_belief"],
@@ -172,3 +215,4 @@ def from_dict(data: dict) -> ChainWithFeatures:
         np.array(data["intercept"]),
         data.get("belief_temperature", 1.0),
     )
+    return ChainWithFeatures(*fields, chain=chain) if chain is not None else WindowRegression(*fields)
