@@ -1,6 +1,8 @@
 """Recognition in the product: stored models, beliefs at a match time, the coach's suggestion."""
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 from sqlmodel import Session
 
 from webapp.coach import checks
@@ -118,8 +120,21 @@ def test_one_rule_gives_the_answer_and_its_confidence(client, demo):
         if b["behaviour"] == "undecided":
             assert b["confidence"] < b["needs"] <= 1.0
         else:
-            assert b["confidence"] >= b["needs"] and b["beliefs"][b["behaviour"]] == b["confidence"]
+            assert b["confidence"] >= b["needs"]
+            assert b["beliefs"][b["behaviour"]] == pytest.approx(b["confidence"], abs=1e-3)
     decided = [b["behaviour"] for b in robots.values() if b["behaviour"] != "undecided"]
     if beliefs.get("suggestion"):
         assert sum(beliefs["suggestion"]["counts"].values()) <= len(decided)
         assert "undecided" not in beliefs["suggestion"]["counts"]
+
+
+@given(st.floats(0.0, 1.0), st.floats(0.01, 1.0))  # the product's threshold is at least an even split
+def test_the_figures_shown_keep_the_rule_apart(confidence, min_belief):
+    """Rounded to three places, an undecided answer's confidence stays below what the model decides from and a
+    decided one's at or above it, each within a thousandth and a half of the belief."""
+    from webapp.recognition import online
+
+    label = "undecided" if confidence < min_belief else "GoToOppGoal"
+    shown = online.shown(label, confidence, min_belief)
+    assert (shown["confidence"] < shown["needs"]) is (label == "undecided")
+    assert abs(shown["confidence"] - confidence) <= 1.5e-3 + 1e-9 and abs(shown["needs"] - min_belief) <= 5e-4 + 1e-9

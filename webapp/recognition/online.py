@@ -10,6 +10,7 @@ coach: the newest "recognise" model (what each robot is doing: the newest 3 s) a
 from __future__ import annotations
 
 import copy
+import math
 import threading
 from collections import Counter, OrderedDict
 from collections.abc import Sequence
@@ -178,10 +179,9 @@ def beliefs_afresh(session: Session, match_id: int, t: float, row: RecognitionMo
         label, confidence, post = model.decide(track, window=seen_n)
         out[agent] = {
             "behaviour": label,
-            "confidence": round(confidence, 3),
+            **shown(label, confidence, model.min_belief),
             "likeliest": max(post, key=lambda k: post[k]),
             "beliefs": {k: round(v, 3) for k, v in post.items()},
-            "needs": round(model.min_belief, 3),
             "at": float(track.t[-1]),
         }
     return out
@@ -204,11 +204,22 @@ def _roles(session: Session, match_id: int, t: float, row: RecognitionModel) -> 
         label, confidence, post = model.decide(track, window=len(track))
         out[agent] = {
             "role": label,
-            "confidence": round(confidence, 3),
+            **shown(label, confidence, model.min_belief),
             "beliefs": {k: round(v, 3) for k, v in post.items()},
-            "needs": round(model.min_belief, 3),
         }
     return out
+
+
+def shown(label: str, confidence: float, min_belief: float) -> dict[str, float]:
+    """The confidence and the belief the model decides from, to three places, rounded apart so that an undecided
+    answer's confidence never reads as what it needs (0.5479 against 0.5481 is not 0.548 against 0.548), and a
+    decided one's never below it."""
+    needs = round(min_belief, 3)
+    if label == UNDECIDED:
+        said = min(math.floor(confidence * 1000) / 1000, round(needs - 0.001, 3))
+    else:
+        said = max(round(confidence, 3), needs)
+    return {"confidence": said, "needs": needs}
 
 
 def suggestion(society, robot_beliefs: dict[str, dict], field_players: set[str]) -> dict | None:
