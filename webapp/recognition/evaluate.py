@@ -8,8 +8,7 @@ The product's model ("touchline") is chosen per task and per split on the traini
 the candidates simplest first: the keeper rule (webapp.recognition.keeper; the goalkeeper question only), the
 window regression, the Touchline chain, the chain with window features (webapp.recognition.stacked); a candidate
 replaces a simpler one where it lowers the log loss on inner splits of the training windows by players by at least
-5 %. The Touchline
-chain and the thesis's chain stay in every report beside it.
+5 %. The Touchline chain and the thesis's chain stay in every report beside it.
 
 Tasks:
 - recognise: the first 3 s of a 10-s GoToOppGoal / GoToOwnGoal window (the plan is named before it is done);
@@ -25,6 +24,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from scipy.special import log_softmax
 
 from webapp.recognition.features import kind_of, peer_kind_of
 from webapp.recognition.keeper import KeeperRule
@@ -199,8 +199,10 @@ def fit_model(
     elif name == "markov_chain":
         chain = chain_for(task, goal_x, length, width).fit(examples)
         calibrate_margin(chain, tracks, share)
-        chain.fit_temperature(examples)
-        chain.temperature = settings.get("temperature", chain.temperature)
+        if "temperature" in settings:
+            chain.temperature = settings["temperature"]
+        else:
+            chain.fit_temperature(examples)
         model = chain
     elif name in REGRESSIONS:
         chain = chain_for(task, goal_x, length, width)
@@ -212,8 +214,10 @@ def fit_model(
         model.belief_temperature = settings.get("temperature", model.belief_temperature)
     else:
         raise ValueError(f"model: unknown candidate {name!r} (known: {', '.join(CANDIDATES)})")
-    model.calibrate_belief(tracks, share, round(SEEN_S / STEP) if task != "role" else None)
-    model.min_belief = settings.get("min_belief", model.min_belief)
+    if "min_belief" in settings:
+        model.min_belief = settings["min_belief"]
+    else:
+        model.calibrate_belief(tracks, share, round(SEEN_S / STEP) if task != "role" else None)
     return model
 
 
@@ -302,18 +306,15 @@ def choose(task: Task, train: Sequence[Window], goal_x: float, length: float, wi
             chosen = n
     gain = 1 - losses[chosen] / losses[names[0]] if losses[names[0]] > 0 else 0.0
     order = sorted(names, key=lambda n: n != chosen)
-    # the chosen model's beliefs made as sure as it is right on windows it has not seen: the temperature with the
-    # lowest held-out log loss, and (for the regression) the undecided rule read off the beliefs under it; the
-    # keeper rule's beliefs are already shares of right answers
+    # the chosen model's beliefs made as sure as it is right on windows it has not seen (beliefs on a model's own
+    # training windows are surer): the temperature with the lowest held-out log loss, and the undecided rule read
+    # off the held-out beliefs under it; the keeper rule's beliefs are already shares of right answers
     fitted: dict[str, float] = dict(tried[best[chosen]][1])
-    # and the belief below which the undecided share of the held-out windows fall under that temperature: beliefs
-    # on a model's own training windows are surer than on windows it has not seen
     tops: np.ndarray | None = None
     if chosen == "markov_chain" and chain_rows:
         ll, prior, truth_at = (np.concatenate(part) for part in zip(*chain_rows, strict=True))
         fitted["temperature"] = best_weight(ll, prior, truth_at)
-        weighted = fitted["temperature"] * (ll + prior)
-        tops = 1 / np.exp(weighted - weighted.max(axis=1, keepdims=True)).sum(axis=1)
+        tops = np.exp(log_softmax(fitted["temperature"] * (ll + prior), axis=1)).max(axis=1)
     elif chosen in REGRESSIONS and held[best[chosen]]:
         held_beliefs = np.array(held[best[chosen]])
         fitted["temperature"] = best_temperature(held_beliefs, np.array(held_truth[best[chosen]]))

@@ -16,6 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.special import log_softmax
 
 from webapp.recognition.tracks import Track, actions, states
 
@@ -245,13 +246,8 @@ def _log_density(values: np.ndarray, mean: np.ndarray, var: np.ndarray) -> np.nd
 def best_weight(ll: np.ndarray, prior: np.ndarray, truth: np.ndarray) -> float:
     """The weight of WEIGHTS under which the beliefs (weight * (log-likelihood + log prior), per row) give the true
     behaviours the lowest mean negative log posterior."""
-    losses = []
     rows = np.arange(len(truth))
-    for weight in WEIGHTS:
-        scores = weight * (ll + prior)
-        top = scores.max(axis=1, keepdims=True)
-        log_z = (top + np.log(np.exp(scores - top).sum(axis=1, keepdims=True)))[:, 0]
-        losses.append(float(np.mean(log_z - scores[rows, truth])))
+    losses = [-float(np.mean(log_softmax(weight * (ll + prior), axis=1)[rows, truth])) for weight in WEIGHTS]
     return float(WEIGHTS[int(np.argmin(losses))])
 
 

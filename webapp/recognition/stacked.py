@@ -106,7 +106,7 @@ class WindowRegression:
 class ChainWithFeatures(WindowRegression):
     """The regression on the chain's scores of the window beside its summary numbers."""
 
-    chain: MarkovChainClassifier | None = None  # always given (`around`); a default only as the fields above have
+    chain: MarkovChainClassifier = field(kw_only=True)  # keyword-only, as the fields above have defaults
 
     @classmethod
     def around(cls, chain: MarkovChainClassifier, kind: str, c: float = C) -> ChainWithFeatures:
@@ -114,28 +114,21 @@ class ChainWithFeatures(WindowRegression):
 
     @property
     def context(self) -> tuple[str, ...]:
-        return self._chain.context
+        return self.chain.context
 
     @property
     def margin(self) -> float:
-        return self._chain.margin
-
-    @property
-    def _chain(self) -> MarkovChainClassifier:
-        if self.chain is None:
-            raise ValueError("a chain with window features needs its chain")
-        return self.chain
+        return self.chain.margin
 
     def inputs(self, track: Track) -> np.ndarray:
-        chain = self._chain
-        ll = chain.transition_loglik(track)
-        prior = chain.log_prior
+        ll = self.chain.transition_loglik(track)
+        prior = self.chain.log_prior
         part = [ll[k].mean() for k in self.labels] + [ll[k].sum() + prior[k] for k in self.labels]
         return np.concatenate([np.nan_to_num(np.array(part)), super().inputs(track)])
 
     def fit(self, examples: list[tuple[Track, str]]) -> ChainWithFeatures:
         """The chain, then the regression on the same windows (the chain's scores seen in-sample)."""
-        self._chain.fit([(t, label) for t, label in examples if len(t) >= 2])
+        self.chain.fit([(t, label) for t, label in examples if len(t) >= 2])
         super().fit(examples)
         return self
 
@@ -190,7 +183,7 @@ def to_dict(model: WindowRegression) -> dict:
         "belief_temperature": model.belief_temperature,
     }
     if isinstance(model, ChainWithFeatures):
-        out["chain"] = chain_to_dict(model._chain)
+        out["chain"] = chain_to_dict(model.chain)
     return out
 
 
