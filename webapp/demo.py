@@ -121,8 +121,10 @@ def poses(seed: int = 2014) -> list[PoseCreate]:
                 x = -4200 + 150 * np.sin(speed * ts + phase)
                 y = 600 * np.sin(0.5 * speed * ts + phase)
             else:
-                base_x = {2: -2500, 3: -800, 4: 600, 5: 1500}[n]
-                x = base_x + 1800 * np.sin(speed * ts + phase)
+                # the defender never comes within 1.1 m of its goal line, where only a keeper stands (the keeper
+                # keeps within 0.75 m of its goal): the one nearest its goal is the goalkeeper all match
+                base_x, reach = {2: (-2000, 1400), 3: (-800, 1800), 4: (600, 1800), 5: (1500, 1800)}[n]
+                x = base_x + reach * np.sin(speed * ts + phase)
                 y = 2200 * np.sin(0.7 * speed * ts + 2 * phase)
             x = x + rng.normal(0, 15, ts.size)
             y = y + rng.normal(0, 15, ts.size)

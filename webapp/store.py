@@ -442,6 +442,14 @@ def list_poses(
     return session.exec(query.order_by(col(Pose.t), col(Pose.agent)).limit(limit)).all()
 
 
+def newest_pose_time(session: Session, match_id: int, at: float | None = None) -> float | None:
+    """The match time of the match's newest pose (at or before `at`, when given); None when there is none."""
+    query = select(func.max(Pose.t)).where(Pose.match_id == match_id)
+    if at is not None:
+        query = query.where(Pose.t <= at)
+    return session.exec(query).one()
+
+
 def count_rows(session: Session, table, match_id: int) -> int:
     return session.exec(select(func.count()).select_from(table).where(table.match_id == match_id)).one()
 

@@ -57,6 +57,20 @@ def test_the_real_keepers_are_found_and_parked_substitutes_have_no_role(client, 
     assert {a for a, r in recognised.items() if r == "goalkeeper"} == {"b1", "o1"}
     assert not {"b8", "b9"} & set(recognised)
     assert {"b2", "b3", "o2", "o3"} <= set(recognised)
+    assert not {"b8", "b9"} & set(robots)  # nor a behaviour: a robot down all the time it is read goes nowhere
+
+
+def test_the_scripted_demo_keepers_are_recognised_all_match(client, demo):
+    """The scripted demo's robots play their contracts: whenever the role model answers during play, each team's
+    one goalkeeper is its jersey 1, the keeper the society contracts (a newcomer sees the roles agree)."""
+    answered = 0
+    for t in range(50, 180, 8):
+        robots = client.get(f"/api/matches/{demo}/beliefs?t={t}").json()["robots"]
+        keepers = {a for a, b in robots.items() if (b["recognised_role"] or {}).get("role") == "goalkeeper"}
+        assert keepers == {"b1", "o1"}, (t, keepers)
+        assert robots["b1"]["role"] == "goalkeeper"
+        answered += 1
+    assert answered == 17
 
 
 def test_no_model_is_a_clear_409(client, match):
@@ -68,6 +82,39 @@ def test_the_coach_page_shows_behaviours_and_sends_the_suggestion(client, demo):
     page = client.get(f"/matches/{demo}/coach").text
     assert 'id="recognised"' in page and 'id="suggestion"' in page
     assert "Recognised role" in page and 'class="recognised-role"' in page
+
+
+@pytest.mark.parametrize("htmx", [False, True])
+def test_the_coach_page_reviews_the_players_at_a_time(client, demo, htmx_headers, htmx):
+    """?t= shows the players as recognised then (the beliefs the API gives for that time); the suggestion of then is
+    told, not offered to send, as a message goes at now."""
+    headers = htmx_headers if htmx else {}
+    r = client.get(f"/matches/{demo}/coach?t=100", headers=headers)
+    assert r.status_code == 200 and ("<html" in r.text) is (not htmx)
+    assert "recognises them at 1:40.00" in r.text and 'id="suggestion-then"' in r.text
+    assert 'id="suggestion"' not in r.text and "back to now (3:00.00)" in r.text
+    then = client.get(f"/api/matches/{demo}/beliefs?t=100").json()
+    assert then["suggestion"]["message"] in r.text
+    for agent, b in then["robots"].items():
+        if agent.startswith("b"):
+            assert f"<code>{agent}</code>" in r.text and b["behaviour"] in r.text
+    assert f'hx-get="/matches/{demo}/coach?t=100.0"' in r.text  # the live refresh keeps the time reviewed
+    now = client.get(f"/matches/{demo}/coach", headers=headers).text
+    assert "recognises them at" not in now and 'id="suggestion"' in now
+
+
+def test_a_time_without_poses_points_to_the_newest_before_it(client, demo):
+    page = client.get(f"/matches/{demo}/coach?t=400").text  # after the demo half
+    assert 'id="no-poses"' in page and "No robot has poses in the seconds before 6:40.00" in page
+    newest = client.get(f"/api/matches/{demo}/poses?t1=400&limit=100000").json()
+    last = max(p["t"] for p in newest)
+    assert f"/matches/{demo}/coach?t={last}" in page
+
+
+@pytest.mark.parametrize("t", ["-1", "nan", "inf", "soon"])
+def test_a_bad_review_time_is_a_422_naming_t(client, demo, t):
+    r = client.get(f"/matches/{demo}/coach?t={t}")
+    assert r.status_code == 422 and "<strong>t</strong>:" in r.text
 
 
 def test_the_models_page_lists_the_trained_models(client, demo):

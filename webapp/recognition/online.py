@@ -175,7 +175,7 @@ def beliefs_afresh(session: Session, match_id: int, t: float, row: RecognitionMo
     model = _model(session, row)
     seen_n = round(SEEN_S / STEP)
     out = {}
-    for agent, track in _newest(_recent_tracks(session, match_id, t, HISTORY_S), t, 4).items():
+    for agent, track in _newest(_recent_tracks(session, match_id, t, HISTORY_S, in_play=True), t, 4).items():
         label, confidence, post = model.decide(track, window=seen_n)
         out[agent] = {
             "behaviour": label,

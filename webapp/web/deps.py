@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import AsyncIterator
 from typing import Annotated
 
-from fastapi import Depends, Path, Request
+from fastapi import Depends, Path, Query, Request
 from fastapi.templating import Jinja2Templates
 from sqlmodel import Session
 
@@ -37,6 +38,16 @@ SessionDep = Annotated[Session, Depends(get_session)]
 SettingsDep = Annotated[Settings, Depends(get_settings)]
 HtmxDep = Annotated[bool, Depends(is_htmx)]
 MatchId = Annotated[int, Path(ge=1, le=DB_INT_MAX, description="the match's id")]
+
+
+def match_time(t: float | None = Query(None, ge=0, description="match time in seconds (default: the match's now)")):
+    """The match time a request asks about, or None for the match's now (webapp.acts.clock.at_or_now)."""
+    if t is not None and not math.isfinite(t):
+        raise InputError.at(["query", "t"], "must be a finite number")
+    return t
+
+
+AtDep = Annotated[float | None, Depends(match_time)]
 
 
 def render(request: Request, name: str, status_code: int = 200, headers: dict | None = None, **context):

@@ -50,9 +50,8 @@ def test_message_to_queue_to_display(live_server, browser, app, match):
     context.close()
 
 
-def test_the_coach_sees_recognised_players_and_sends_the_suggestion(live_server, browser, app):
-    import re
-
+def _demo_coach_page(live_server, browser, app):
+    """The scripted demo's coach page, open for the admin: the context (to close), the page and the match id."""
     from webapp.demo import load_demo
 
     with Session(app.state.engine) as s:
@@ -62,6 +61,13 @@ def test_the_coach_sees_recognised_players_and_sends_the_suggestion(live_server,
     page = context.new_page()
     login(page, live_server.url)
     page.goto(f"{live_server.url}/matches/{mid}/coach")
+    return context, page, mid
+
+
+def test_the_coach_sees_recognised_players_and_sends_the_suggestion(live_server, browser, app):
+    import re
+
+    context, page, _ = _demo_coach_page(live_server, browser, app)
     rows = page.locator("#recognised tbody tr")
     rows.first.wait_for(timeout=10_000)
     assert rows.count() >= 4
@@ -70,6 +76,27 @@ def test_the_coach_sees_recognised_players_and_sends_the_suggestion(live_server,
     suggested = page.locator("#suggestion input[name=text]").get_attribute("value")
     page.locator("#suggestion button").click()
     page.wait_for_selector(f"#my-messages >> text={suggested}", timeout=10_000)
+    context.close()
+
+
+def test_the_coach_reviews_the_players_at_a_time_and_comes_back_to_now(live_server, browser, app):
+    context, page, mid = _demo_coach_page(live_server, browser, app)
+    page.locator("#suggestion").wait_for(timeout=10_000)
+    page.wait_for_function("() => window.htmx !== undefined")
+    page.fill("#review input[name=t]", "100")
+    page.locator("#review button").click()
+    page.wait_for_selector("h2 >> text=recognises them at 1:40.00", timeout=10_000)
+    assert page.url.endswith(f"/matches/{mid}/coach?t=100")  # the time reviewed is in the address, to share
+    assert page.locator("#suggestion").count() == 0 and page.locator("#suggestion-then").is_visible()
+    then = page.locator("#recognised tbody").inner_text()
+    page.wait_for_timeout(2_500)  # a live refresh, which keeps the time reviewed
+    assert page.locator("h2 >> text=recognises them at 1:40.00").count() == 1
+    assert page.locator("#recognised tbody").inner_text() == then
+    page.fill("input[type=text][name=text]", "hold the line")  # what the coach types is never replaced by the review
+    page.locator("#review a").click()
+    page.locator("#suggestion").wait_for(timeout=10_000)
+    assert page.locator("h2 >> text=recognises them at").count() == 0
+    assert page.input_value("input[type=text][name=text]") == "hold the line"
     context.close()
 
 

@@ -1,8 +1,6 @@
 """Social contracts, formations, role switches, the social model, interaction contracts (thesis 3.3-3.5)."""
 
-import math
-
-from fastapi import APIRouter, Query, Response
+from fastapi import APIRouter, Response
 
 from webapp import agents as agent_keys
 from webapp import store
@@ -11,7 +9,6 @@ from webapp.acts.clock import at_or_now
 from webapp.answers import InteractionModelPublic, SocialModelPublic
 from webapp.contracts import rules
 from webapp.contracts import store as contracts
-from webapp.errors import InputError
 from webapp.models import (
     EventPublic,
     FormationApply,
@@ -22,7 +19,7 @@ from webapp.models import (
     SocialContractPublic,
 )
 from webapp.society.spec import load_society
-from webapp.web.deps import MatchId, SessionDep
+from webapp.web.deps import AtDep, MatchId, SessionDep
 from webapp.web.security import AdminDep, PrincipalDep
 
 router = APIRouter(prefix="/matches/{match_id}", tags=["contracts"])
@@ -75,10 +72,8 @@ def list_switches(match_id: MatchId, session: SessionDep):
 
 
 @router.get("/social-model", response_model=SocialModelPublic)
-def social_model(match_id: MatchId, session: SessionDep, t: float | None = Query(None, ge=0)):
+def social_model(match_id: MatchId, session: SessionDep, t: AtDep):
     """The contracts in force at t (default: now), completeness, missing roles and findings (3.5.2)."""
-    if t is not None and not math.isfinite(t):
-        raise InputError.at(["query", "t"], "must be a finite number")
     match = store.get_match(session, match_id)
     at = at_or_now(session, match, t)
     society = _society(match)

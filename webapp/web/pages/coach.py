@@ -16,7 +16,7 @@ from webapp.models import DB_INT_MAX, CoachMessageStatus, TeamSide
 from webapp.monitor.live import monitors
 from webapp.recognition import online
 from webapp.society.spec import load_society
-from webapp.web.deps import HtmxDep, MatchId, SessionDep, refusal, render, render_part
+from webapp.web.deps import AtDep, HtmxDep, MatchId, SessionDep, refusal, render, render_part
 from webapp.web.forms import form_dict
 from webapp.web.security import PrincipalDep
 
@@ -115,20 +115,28 @@ async def decide(
     return RedirectResponse(f"/matches/{match_id}/coach-queue", status_code=303)
 
 
-def coach_context(session, match, team: TeamSide, principal, error: str | None = None, text: str = ""):
+def coach_context(
+    session, match, team: TeamSide, principal, error: str | None = None, text: str = "", t: float | None = None
+):
+    """The coach's page at now, its players as recognised at `t` when a reviewer asks for a time (messages go at
+    now whatever the time reviewed, so no suggestion is offered to send from another time)."""
     monitor = monitors.get(session, match)
     now = match_now(session, match, monitor)
+    at = now if t is None else t
     may_send, coach_agent = policy.may_act_as(session, principal, match, "coach", now)
     society = load_society(match.rule_set)
     mine = list(reversed(coach.messages(session, match.id, team=team)))
     try:
-        recognised = online.match_beliefs(session, match, now)
+        recognised = online.match_beliefs(session, match, at)
     except InputError as exc:
         recognised = {"robots": {}, "suggestion": None, "missing": exc.problems[0]["msg"]}
     return {
         "match": match,
         "messages": mine,
         "now": now,
+        "at": at,
+        "review": t is not None,
+        "last_pose": None if recognised["robots"] else store.newest_pose_time(session, match.id, at),
         "team": team,
         "error": error,
         "text": text,
@@ -141,14 +149,14 @@ def coach_context(session, match, team: TeamSide, principal, error: str | None =
 
 
 @router.get("/matches/{match_id}/coach")
-def coach_page(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep):
+def coach_page(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep, t: AtDep):
     match = store.get_match(session, match_id)
     return render_part(
         request,
         htmx,
         "coach/coach_panel.html",
         "coach/coach.html",
-        **coach_context(session, match, TeamSide.home, request.state.principal),
+        **coach_context(session, match, TeamSide.home, request.state.principal, t=t),
     )
 
 

@@ -1,6 +1,5 @@
 """The match's society view and console: scenes, obligations and violations live; the acts each role may take."""
 
-import math
 from typing import Literal
 
 from fastapi import APIRouter, Query, Request
@@ -18,7 +17,7 @@ from webapp.monitor.live import monitors
 from webapp.monitor.rules import compiled_for
 from webapp.society.spec import load_society
 from webapp.society.vocabulary import allowed_values
-from webapp.web.deps import HtmxDep, MatchId, SessionDep, refusal, render, render_part
+from webapp.web.deps import AtDep, HtmxDep, MatchId, SessionDep, refusal, render, render_part
 from webapp.web.forms import form_dict
 from webapp.web.security import PrincipalDep
 
@@ -74,12 +73,10 @@ def monitor_page(
     match_id: MatchId,
     session: SessionDep,
     htmx: HtmxDep,
-    t: float | None = Query(None, ge=0),
+    t: AtDep,
     agent: str | None = Query(None, max_length=3),
     state: Literal["", "active", "violated", "fulfilled"] | None = None,
 ):
-    if t is not None and not math.isfinite(t):
-        raise InputError.at(["query", "t"], "must be a finite number")
     match = store.get_match(session, match_id)
     context = _context(session, match, t, agent or None, state or None)
     return render_part(request, htmx, "monitor/panel.html", "monitor/get.html", **context)
