@@ -39,6 +39,17 @@ def test_time_scrubber_shows_the_past(client, played):
     assert "coach.norms[2]" not in past and 'data-scene="penalty-decision"' in past and "replay" in past
 
 
+def test_a_finished_match_opens_at_its_end_not_live(client, played):
+    """Followed without a time, a finished match stands at the end of its record, which is no longer live."""
+    poses = [{"agent": "b2", "t": 90.0, "x": 0.0, "y": 0.0, "theta": 0.0}]
+    assert client.post(f"/api/matches/{played}/poses", json={"poses": poses}).status_code == 201
+    assert "live</span>" in client.get(f"/matches/{played}/monitor").text
+    for status in ("live", "finished"):
+        assert client.patch(f"/api/matches/{played}", json={"status": status}).status_code == 200
+    page = client.get(f"/matches/{played}/monitor").text
+    assert "90.0 s" in page and "the end</span>" in page and "live</span>" not in page
+
+
 @pytest.mark.parametrize("htmx", [False, True])
 def test_console_lists_the_acts_of_the_role_and_what_it_owes(client, played, htmx_headers, htmx):
     r = client.get(f"/matches/{played}/console?agent=h2", headers=htmx_headers if htmx else {})
