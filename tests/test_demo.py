@@ -88,3 +88,8 @@ def test_the_real_first_half_ships_with_its_licence_and_is_the_second_demo_match
         c["agent"]: c["role"] for c in client.get(f"/api/matches/{real['id']}/social-model?t=0").json()["contracts"]
     }
     assert contracts["b1"] == "goalkeeper" and "coach" not in contracts.values()
+    # the game's states, as the messages tell them, are the GC-op's acts: the monitor follows the real game
+    events = client.get(f"/api/matches/{real['id']}/events").json()
+    assert len(events) == 11 and {(e["actor"], e["source"]) for e in events} == {("h4", "status messages")}
+    stop, play = (client.get(f"/api/matches/{real['id']}/state?t={t}").json()["clock"] for t in (100, 400))
+    assert stop["phase"] == "ready" and play["phase"] == "playing" and abs(play["remaining"] - 200) < 1

@@ -190,8 +190,11 @@ def _tokens_revoke(args) -> int:
 
 def _import_spl_status(args) -> int:
     from webapp import store
+    from webapp.contracts.store import assign_role
+    from webapp.gamecontroller.mapping import mapping_for
     from webapp.ingest import spl_status
-    from webapp.models import MatchCreate, MatchStatus
+    from webapp.models import AgentCreate, MatchCreate, MatchStatus
+    from webapp.society.spec import load_society
 
     with _session() as session:
         for path in args.paths:
@@ -208,16 +211,27 @@ def _import_spl_status(args) -> int:
                         competition=args.competition,
                         home_team=args.home_name,
                         away_team=args.away_name,
-                        status=MatchStatus.finished,
                         rule_set=args.rule_set,
                     ),
                 )
+                # The GameController's state changes are acts of the GC-op, as the bridge records them.
+                operator = AgentCreate(key="h1", name="GameController operator (as the status messages tell)")
+                store.add_agents(session, match, [operator], loc=("csv",))
+                assign_role(session, load_society(match.rule_set), match, "h1", mapping_for(match.rule_set).actor)
 
             def progress(done: int, total: int, name: str = path.name) -> None:
                 print(f"  {name}: {done}/{total} poses ({100 * done // total} %)", flush=True)
 
-            n = spl_status.import_file(session, path, match, args.home_team, progress)
-            print(f"imported {n} poses from {path} into match {match.id} ({match.name})")
+            done = spl_status.import_file(session, path, match, args.home_team, progress)
+            if args.match is None:
+                for status in (MatchStatus.live, MatchStatus.finished):  # played, and over: what the file records
+                    store.change_status(session, match, status)
+            print(
+                f"imported {done.poses} poses and {done.states} game-state changes from {path} "
+                f"into match {match.id} ({match.name})"
+            )
+            for change in done.left:
+                print(f"  at {change.t:.1f} s not recorded: {change.why}", file=sys.stderr)
     return 0
 
 

@@ -450,6 +450,11 @@ def newest_pose_time(session: Session, match_id: int, at: float | None = None) -
     return session.exec(query).one()
 
 
+def event_sources(session: Session, match_id: int) -> set[str]:
+    """What the match's events were recorded from (api, gamecontroller, status messages, ...)."""
+    return set(session.exec(select(Event.source).where(Event.match_id == match_id).distinct()).all())
+
+
 def count_rows(session: Session, table, match_id: int) -> int:
     return session.exec(select(func.count()).select_from(table).where(table.match_id == match_id)).one()
 

@@ -1,16 +1,21 @@
 """Importing the real RoboCup 2023 status messages (shared/data); skipped where the data is absent."""
 
+import itertools
+import math
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from sqlmodel import Session
 
 from tests.conftest import SHARED_DATA
 from webapp.ingest import spl_status
 
 CSV = SHARED_DATA / "spl-rc2023-bhuman-htwk" / "first-half.csv"
+RC23 = {"name": "RC23", "home_team": "B-Human", "away_team": "HTWK Robots", "rule_set": "spl-2023"}
 pytestmark = pytest.mark.skipif(not CSV.exists(), reason=f"the match data is absent: {CSV} (shared/data)")
 
 
@@ -28,14 +33,15 @@ def test_rows_times_and_agents():
 
 
 def test_import_into_a_match_over_the_api(client, app, tmp_path):
-    mid = client.post("/api/matches", json={"name": "RC23", "home_team": "B-Human", "away_team": "HTWK Robots"}).json()[
-        "id"
-    ]
+    mid = client.post("/api/matches", json=RC23).json()["id"]
     with Session(app.state.engine) as s:
         from webapp.store import get_match
 
-        n = spl_status.import_file(s, CSV, get_match(s, mid), home_team=5)
-    assert n == 8956
+        done = spl_status.import_file(s, CSV, get_match(s, mid), home_team=5)
+    assert done.poses == 8956
+    # Nobody enacts the GC-op, whose acts the game's states are: none is recorded, and each is named as left out.
+    assert done.states == 0 and len(done.left) == 11 and all("nobody enacts GC-op" in c.why for c in done.left)
+    assert client.get(f"/api/matches/{mid}/events").json() == []
     keeper = client.get(f"/api/matches/{mid}/poses?agent=b1&limit=100000").json()
     assert len(keeper) > 400 and all(p["ball_age"] is not None for p in keeper)
     assert sum(p["playing"] for p in keeper) > 300
@@ -48,7 +54,7 @@ def test_the_command_shows_progress(db_url):
     out = subprocess.run(
         [exe, "import", "spl-status-csv", str(CSV)], capture_output=True, text=True, env=env, check=True
     ).stdout
-    assert "(100 %)" in out and "imported 8956 poses" in out
+    assert "(100 %)" in out and "imported 8956 poses and 11 game-state changes" in out
 
 
 def test_an_import_of_2023_data_is_judged_by_the_2023_rules(db_url):
@@ -62,4 +68,118 @@ def test_an_import_of_2023_data_is_judged_by_the_2023_rules(db_url):
     subprocess.run([exe, "import", "spl-status-csv", str(CSV)], capture_output=True, text=True, env=env, check=True)
     with Session(create_engine(db_url)) as session:
         (match,) = session.exec(select(Match)).all()
-    assert match.rule_set == "spl-2023"
+    assert match.rule_set == "spl-2023" and match.status.value == "finished"
+
+
+def _flag_turns(rows):
+    """When the messages' flag turns, read straight from the rows: (t, playing) for each turn, and the start of a
+    record that starts in play."""
+    timed = list(spl_status.timed(rows))
+    start = [(timed[0][0], True)] if timed and timed[0][1].playing else []
+    return start + [(t, r.playing) for (_, a), (t, r) in itertools.pairwise(timed) if r.playing != a.playing]
+
+
+def test_the_game_states_the_messages_tell():
+    """Each turn of the flag is one change: to playing, or to ready (the clock ran on through all four stops);
+    set comes at the latest it can have, 45 s into ready or at the kick-off, whichever is sooner."""
+    rows = spl_status.read(CSV)
+    changes = spl_status.game_states(rows, ready_max=45.0)
+    P, R, S = spl_status.PLAYING, spl_status.READY, spl_status.SET
+    assert [c.state for c in changes] == [P] + [R, S, P] * 3 + [R]
+    turns = _flag_turns(rows)
+    assert [(c.t, c.state == P) for c in changes if c.state != S] == turns
+    for ready, set_, playing in zip(changes[1::3], changes[2::3], changes[3::3], strict=False):
+        assert set_.t == min(ready.t + 45.0, playing.t)
+    # the last stop, at 578.4 s, lasts 15.6 s to the end of the record: ready, and no set yet
+    assert changes[-1].t > 578 and max(t for t, _ in spl_status.timed(rows)) - changes[-1].t < 45
+
+
+def test_the_monitor_follows_the_imported_game(client, app):
+    """Imported into a match whose GC-op is h4, the states are h4's acts: at every second of the half the monitor's
+    phase is playing exactly where the messages say so, its clock shows the messages' secsRemaining, and no norm
+    about the kick-off is broken."""
+    mid = client.post("/api/matches", json=RC23).json()["id"]
+    assert client.post(f"/api/matches/{mid}/agents", json={"agents": [{"key": "h4"}]}).status_code == 201
+    assert client.post(f"/api/matches/{mid}/contracts", json={"agent": "h4", "role": "GC-op"}).status_code == 201
+    with Session(app.state.engine) as s:
+        from webapp.store import get_match
+
+        done = spl_status.import_file(s, CSV, get_match(s, mid), home_team=5)
+    assert done.states == 11 and done.left == []
+    events = client.get(f"/api/matches/{mid}/events").json()
+    assert len(events) == 11 and {(e["actor"], e["act"], e["source"]) for e in events} == {
+        ("h4", "inform", "status messages")
+    }
+    rows = spl_status.read(CSV)
+    flags = {}
+    for t, r in spl_status.timed(rows):
+        flags.setdefault(int(t), []).append((r.playing, r.secs_remaining))
+    for second in range(2, 594, 7):  # every 7th second, a whole second away from the turns' fractions
+        if second not in flags or len({p for p, _ in flags[second]}) > 1:
+            continue
+        state = client.get(f"/api/matches/{mid}/state?t={second + 0.5}").json()
+        playing, secs = flags[second][0]
+        assert (state["clock"]["phase"] == "playing") == playing, second
+        assert abs(state["clock"]["remaining"] - (secs - 0.5)) <= 1.0, (second, state["clock"], secs)
+        assert state["violations"] == [], second
+    assert client.get(f"/api/matches/{mid}/state?t=594").json()["clock"]["phase"] == "ready"
+
+
+def test_a_second_import_of_the_file_is_refused_whole(client, app):
+    """The states go in one transaction with the first poses: the file again stores no state twice."""
+    mid = client.post("/api/matches", json=RC23).json()["id"]
+    client.post(f"/api/matches/{mid}/agents", json={"agents": [{"key": "h4"}]})
+    client.post(f"/api/matches/{mid}/contracts", json={"agent": "h4", "role": "GC-op"})
+    from webapp.errors import InputError
+    from webapp.store import get_match
+
+    with Session(app.state.engine) as s:
+        spl_status.import_file(s, CSV, get_match(s, mid), home_team=5)
+    with Session(app.state.engine) as s, pytest.raises(InputError, match="already has a pose"):
+        spl_status.import_file(s, CSV, get_match(s, mid), home_team=5)
+    assert len(client.get(f"/api/matches/{mid}/events").json()) == 11
+
+
+def _rows(segments):
+    """Status rows from (playing, seconds, clock runs in the stop, messages a second): the clock stands at 600 until
+    the first kick-off, falls a second a second while playing, and in a stop only where it runs."""
+    rows, secs, started = [], 600, False
+    for playing, seconds, runs, per_second in segments:
+        started = started or playing
+        for _ in range(seconds):
+            rows += [spl_status.StatusRow(playing, 2, 5, False, 0, 0, 0, -1, 0, 0, secs)] * per_second
+            if secs > 0 and started and (playing or runs):
+                secs -= 1
+    return rows
+
+
+segment = st.tuples(st.booleans(), st.integers(1, 70), st.booleans(), st.integers(1, 3))
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(segment, min_size=1, max_size=12))
+def test_every_turn_of_the_flag_is_one_state_change(segments):
+    rows = _rows(segments)
+    changes = spl_status.game_states(rows, ready_max=45.0)
+    P, R, S, F = spl_status.PLAYING, spl_status.READY, spl_status.SET, spl_status.FINISHED
+    timed = list(spl_status.timed(rows))
+    assert [(c.t, c.state == P) for c in changes if c.state != S] == _flag_turns(rows)
+    assert [c.t for c in changes] == sorted(c.t for c in changes)
+    for i, change in enumerate(changes):
+        if change.state in (P, S):
+            continue
+        stop = [r for t, r in timed if t >= change.t]
+        stop = stop[: next((k for k, r in enumerate(stop) if r.playing), len(stop))]
+        clock_ran = stop[-1].secs_remaining < stop[0].secs_remaining
+        assert change.state == (R if clock_ran else F if stop[0].secs_remaining == 0 else None)
+        following = changes[i + 1] if i + 1 < len(changes) else None
+        resumes = next((c.t for c in changes[i + 1 :] if c.state == P), None)
+        if change.state != R:
+            assert following is None or following.state == P
+            continue
+        reaches = [t for t, _ in timed if t >= change.t][len(stop) - 1] >= change.t + 45.0
+        if resumes is None and not reaches:
+            assert following is None  # the record ends in ready: no set is known
+        else:
+            assert following is not None and following.state == S
+            assert change.t <= following.t == min(change.t + 45.0, resumes if resumes is not None else math.inf)

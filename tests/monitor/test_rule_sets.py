@@ -86,6 +86,27 @@ def test_a_penalty_lasts_what_the_rule_set_says_and_grows_with_the_team_in_2023(
     )
 
 
+def _clock(rule_set: str, states: list[tuple[float, str]], t: float):
+    events = [
+        EventView(seq, at, "h4", "inform", {"receiver": "Robots", "content": f"'{name}'"})
+        for seq, (at, name) in enumerate(states, 1)
+    ]
+    return fold(load_society(rule_set), CONTRACTS, AGENTS, events, teams=TEAMS).state(t).clock
+
+
+def test_the_2023_clock_runs_in_ready_and_set_once_the_half_has_been_played():
+    """Before the half's kick-off ready and set leave the clock standing; after a goal they run it, as the
+    GameController's did in 2023. The thesis's clock runs while the robots play only."""
+    game = [(0, "ready"), (30, "set"), (40, "playing"), (100, "ready"), (140, "set"), (145, "playing")]
+    stands = _clock("spl-2023", game, 35)
+    assert stands.played == 0 and not stands.running and stands.phase == "set"
+    after_goal = _clock("spl-2023", game, 120)
+    assert after_goal.running and after_goal.played == 80 and after_goal.remaining == 520
+    assert _clock("spl-2023", game, 150).played == 110  # the 45 s of ready and set counted, as the GC counts them
+    thesis = _clock("thesis", game, 150)
+    assert thesis.played == 65 and not _clock("thesis", game, 120).running
+
+
 def test_every_rule_set_loads_its_game_and_the_2023_one_lists_its_departures():
     for rule_set in RULE_SETS:
         assert load_society(rule_set).game.penalties.timed

@@ -2,10 +2,10 @@
 
 The newest event's match time; while a live match's clock runs, plus the wall time since that event was
 recorded (the GameController's clock runs between its packets). A finished match's now is the end of its record:
-its newest event or its newest pose, whichever is later (a half imported from the robots' status messages is
-poses only). While a match is played its poses do not move now: a robot's pose stamped ahead would push the
-clock that every act is stamped with. The monitor itself never reads a clock: this is the edge where wall time
-meets match time.
+its newest event or its newest pose, whichever is later (a half imported from the robots' status messages ends in
+poses: its last game state is seconds before its last message). While a match is played its poses do not move
+now: a robot's pose stamped ahead would push the clock that every act is stamped with. The monitor itself never
+reads a clock: this is the edge where wall time meets match time.
 """
 
 from __future__ import annotations

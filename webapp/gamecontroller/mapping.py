@@ -94,6 +94,10 @@ class Mapping:
         known = self.penalties.get(version, {}).get(code)
         return known or PenaltyCode(code, f"penalty {code}", None, "HrefDecision", False)
 
+    def acts_of(self, rule_id: str, values: dict[str, Any]) -> tuple[tuple[str, dict], ...]:
+        """The acts that record one change of the table's rule, with the change's values filled in."""
+        return tuple((a.act, args) for a in self.changes[rule_id].acts if (args := a.render(values)) is not None)
+
     def rows(self) -> list[dict]:
         """The table as the coverage page shows it."""
         return [
@@ -283,8 +287,7 @@ def translate(
     rules = mapping.changes
 
     def emit(rule_id: str, values: dict[str, Any], **extra) -> None:
-        rule = rules[rule_id]
-        rendered = tuple((a.act, args) for a in rule.acts if (args := a.render(values)) is not None)
+        rendered = mapping.acts_of(rule_id, values)
         if rendered:
             changes.append(Change(rule_id, rendered, **extra))
 

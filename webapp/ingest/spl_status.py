@@ -4,6 +4,10 @@ Each row is one status message a robot sent; `secsremaining` is the only time st
 second are spread evenly inside it. Positions stay in each robot's own-team frame (origin at the centre, +x
 towards the goal the team attacks), which is Touchline's frame too. The home team's robots are b<jersey>, the
 other team's o<jersey>.
+
+The messages also carry the GameController's game state as one flag, `playing`; `game_states` reads from it the
+state changes that the flag and the clock together tell, and `import_file` records them as the GameController
+bridge records a packet's, as acts of the GC-op.
 """
 
 from __future__ import annotations
@@ -11,7 +15,7 @@ from __future__ import annotations
 import csv
 import gzip
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from itertools import groupby
 from pathlib import Path
 
@@ -65,6 +69,51 @@ def timed(rows: list[StatusRow], half_seconds: int = 600) -> Iterator[tuple[floa
             yield round(base + i / len(batch), 4), row
 
 
+SOURCE = "status messages"  # the events' source: what they were read from
+READY, SET, PLAYING, FINISHED = 1, 2, 3, 4  # the GameController's state codes (RoboCupGameControlData.h)
+
+
+@dataclass(frozen=True)
+class StateChange:
+    t: float
+    state: int | None  # the GameController's code; None where the messages do not tell it
+    why: str
+
+
+def game_states(rows: list[StatusRow], ready_max: float, half_seconds: int = 600) -> list[StateChange]:
+    """The GameController's state changes that the messages tell, from the turns of the `playing` flag.
+
+    The flag turning true is the switch to PLAYING. Turning false, it is one of two: READY when the clock still
+    runs during the stop (a goal or a global game stuck: the GameController leaves PLAYING only for READY while the
+    half goes on, and its clock runs in READY and SET once the half has started), FINISHED when the clock has run
+    out. A stop whose clock stands with time left (a timeout, a stopped half) tells no state: its change has none.
+    The flag reads false in READY and SET alike, so SET is recorded at the latest it can have begun: PLAYING follows
+    SET only, and the GameController ends READY by itself after `ready_max` seconds (a record that ends sooner
+    tells no SET). Before the first PLAYING the flag tells nothing (the clock stands, so every message is stamped
+    in the first second): a match starts in its rules' initial state."""
+    runs = [(playing, list(run)) for playing, run in groupby(timed(rows, half_seconds), key=lambda tr: tr[1].playing)]
+    changes: list[StateChange] = []
+    for index, (playing, run) in enumerate(runs):
+        start, first = run[0]
+        if playing:
+            changes.append(StateChange(start, PLAYING, "the messages' game state turns to playing"))
+            continue
+        if index == 0:
+            continue
+        resumes = runs[index + 1][1][0][0] if index + 1 < len(runs) else None
+        if min(r.secs_remaining for _, r in run) < first.secs_remaining:
+            changes.append(StateChange(start, READY, "play stops and the clock runs on: a goal or a game stuck"))
+            set_by = start + ready_max
+            if resumes is not None or run[-1][0] >= set_by:
+                why = "set at the latest: ready ends by itself after its limit, and playing follows set only"
+                changes.append(StateChange(set_by if resumes is None else min(set_by, resumes), SET, why))
+        elif first.secs_remaining == 0:
+            changes.append(StateChange(start, FINISHED, "play stops as the clock runs out"))
+        else:
+            changes.append(StateChange(start, None, "play stops and the clock stands with time left"))
+    return changes
+
+
 def agent_key(row: StatusRow, home_team: int) -> str:
     return f"{'b' if row.team == home_team else 'o'}{row.player}"
 
@@ -87,23 +136,67 @@ def poses(rows: list[StatusRow], home_team: int, half_seconds: int = 600) -> lis
     ]
 
 
-def import_file(
-    session, path: Path, match, home_team: int, progress: Callable[[int, int], None] | None = None, batch: int = 5000
-) -> int:
-    """Add the file's robots as agents (when missing) and its poses; answer the number of poses stored."""
+def add_robots(session, match, rows: list[StatusRow], home_team: int) -> None:
+    """The messages' robots as agents of the match, those it lacks."""
     from webapp import store
     from webapp.models import AgentCreate
 
-    rows = read(path)
-    found = poses(rows, home_team)
     have = store.agent_keys(session, match.id)
     jerseys = {agent_key(r, home_team): r.player for r in rows}
     missing = sorted(k for k in jerseys if k not in have)
     if missing:
         store.add_agents(session, match, [AgentCreate(key=k, jersey=jerseys[k]) for k in missing], loc=("csv",))
+
+
+def state_events(session, match, changes: list[StateChange], source: str = SOURCE) -> tuple[list, list[StateChange]]:
+    """The changes as the acts the GameController bridge records for them (the spec's `gamecontroller` table, by
+    the agent that enacts its actor then), and the changes left out: those that tell no state, and those when
+    nobody enacts the actor."""
+    from webapp.contracts.store import timeline
+    from webapp.gamecontroller.mapping import mapping_for
+    from webapp.models import EventCreate
+
+    mapping = mapping_for(match.rule_set)
+    roles = timeline(session, match.id)
+    events, left = [], []
+    for change in changes:
+        operator = roles.holder(mapping.actor, change.t)
+        if change.state is None or operator is None:
+            left.append(change if operator else replace(change, why=f"{change.why}; nobody enacts {mapping.actor}"))
+            continue
+        value = mapping.changes["state"].values.get(change.state)
+        for act, args in mapping.acts_of("state", {"value": value}):
+            events.append(EventCreate(t=change.t, actor=operator, act=act, args=args, source=source))
+    return events, left
+
+
+@dataclass(frozen=True)
+class Imported:
+    poses: int
+    states: int  # the game-state changes recorded
+    left: list[StateChange]  # those not recorded (see `state_events`)
+
+
+def import_file(
+    session, path: Path, match, home_team: int, progress: Callable[[int, int], None] | None = None, batch: int = 5000
+) -> Imported:
+    """Add the file's robots as agents (when missing), its game-state changes and its poses. The changes go in one
+    transaction with the first poses, so a file imported twice is refused whole (its poses are stored) and
+    stores no change twice."""
+    from webapp import store
+
+    rows = read(path)
+    found = poses(rows, home_team)
+    add_robots(session, match, rows, home_team)
+    from webapp.society.spec import load_society
+
+    changes = game_states(rows, load_society(match.rule_set).parameters["kickoffReadyMax"].seconds)
+    events, left = state_events(session, match, changes)
+    if events:
+        store.append_events(session, match.id, events, loc=("csv", "playing"))
     for start in range(0, len(found), batch):
         store.add_poses(session, match.id, found[start : start + batch], loc=("csv",))
         session.commit()
         if progress:
             progress(min(start + batch, len(found)), len(found))
-    return len(found)
+    return Imported(len(found), len(changes) - len(left), left)

@@ -249,7 +249,7 @@ class GameBook:
         self.clock.add(t, ClockEntry(t, now.half + 1, now.phase, 0.0))
 
     def _played(self, entry: ClockEntry, t: float) -> float:
-        return entry.played + (max(0.0, t - entry.t) if entry.phase in self.rules.running else 0.0)
+        return entry.played + (max(0.0, t - entry.t) if self.rules.clock_runs(entry.phase, entry.played) else 0.0)
 
     def _penalty_start(self, event, _) -> None:
         rules, act, args = self.rules, event.act, event.args
@@ -347,7 +347,7 @@ class GameBook:
         clock = out.Clock(
             half=entry.half,
             phase=entry.phase,
-            running=entry.phase in self.rules.running,
+            running=self.rules.clock_runs(entry.phase, entry.played),
             played=round(played, 3),
             remaining=round(max(0.0, self.rules.half_duration - played), 3),
         )

@@ -39,6 +39,7 @@ class GameRules:
     states: tuple[str, ...]
     initial: str
     running: frozenset[str]
+    running_once_played: frozenset[str]  # they run the clock once the half has been played (after a goal)
     next_half_from: str | None
     next_half_to: str | None
     half_next: tuple[ActSelector, ...]
@@ -58,6 +59,10 @@ class GameRules:
     set_play_act: str | None = None
     set_play_predicate: str = "setPlay"
     set_plays: tuple[tuple[str, float], ...] = ()  # name -> how long it lasts
+
+    def clock_runs(self, phase: str, played: float) -> bool:
+        """Whether the half's clock runs in a state entered with `played` seconds of the half behind it."""
+        return phase in self.running or (played > 0 and phase in self.running_once_played)
 
     def set_play_duration(self, name: str) -> float | None:
         return next((d for n, d in self.set_plays if n == name), None)
@@ -119,7 +124,8 @@ def compile_game(society: Society) -> GameRules:
     values = states.values
     initial = states.initial or (values[0] if values else "initial")
     running = frozenset(states.running)
-    for name in running | {initial}:
+    running_once_played = frozenset(states.running_once_played)
+    for name in running | running_once_played | {initial}:
         if values and name not in values:
             problems.append(f"game.states: '{name}' is not one of the states {list(values)}")
     timed = []
@@ -151,6 +157,7 @@ def compile_game(society: Society) -> GameRules:
         states=values,
         initial=initial,
         running=running,
+        running_once_played=running_once_played,
         next_half_from=states.next_half.from_ if states.next_half else None,
         next_half_to=states.next_half.to if states.next_half else None,
         half_next=selectors(raw.half.next, "half.next"),

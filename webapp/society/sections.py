@@ -374,13 +374,15 @@ class HalfSwitch(Section):
 
 
 class GameStates(Section):
-    """The game states the GC-op announces, which of them run the clock, and the switch to the next half."""
+    """The game states the GC-op announces, which of them run the clock (always, or once the half has been played:
+    ready and set after a goal), and the switch to the next half."""
 
     act: str = "inform"
     receivers: Names = ()
     values: Names = ()
     initial: str | None = None
     running: Names = ()
+    running_once_played: Names = ()
     next_half: HalfSwitch | None = None
     source: str = ""
 

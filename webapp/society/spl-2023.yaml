@@ -98,8 +98,13 @@ replaced:
         values: [initial, ready, set, playing, finished]
         initial: initial
         running: [playing]
+        running_once_played: [ready, set]
         next_half: {from: finished, to: ready}
-        source: "GameController 3, 2023: initial, ready (45 s), set, playing, finished (standby comes in 2024)"
+        source: >-
+          GameController 3, 2023: initial, ready (45 s), set, playing, finished (standby comes in 2024); the half's clock
+          runs in playing, and in ready and set once the half has been played (after a goal), as secsRemaining shows in
+          the real first half of RoboCup 2023 (B-Human vs HTWK Robots): it stands at 600 before the kick-off and falls
+          through each of the four stops
       half:
         next: {act: adjust-clock, args: {state: half-game}}
         duration: $halfDuration

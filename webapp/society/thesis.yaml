@@ -1065,7 +1065,7 @@ gamecontroller:
     Match time is the GameController's clock: t = the periods before this one + (the period's length -
     secsRemaining). Periods: the first and second half ($halfDuration each), the two halves of overtime
     ($overtimeHalfDuration each), then the penalty shoot-out. The clock stands while the GameController's
-    does (initial, ready and set, timeouts); t never goes back.
+    does (before a half's kick-off, in timeouts, once finished); t never goes back.
   changes:
     - id: state
       packet: "state (both versions)"

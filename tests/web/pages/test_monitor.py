@@ -50,6 +50,36 @@ def test_a_finished_match_opens_at_its_end_not_live(client, played):
     assert "90.0 s" in page and "the end</span>" in page and "live</span>" not in page
 
 
+def _score(page: str) -> str:
+    found = re.search(r'<div id="score">(.*?)</div>', page, re.S)
+    assert found, "no scoreboard"
+    return html.unescape(re.sub(r"<[^>]+>", " ", found.group(1))).split(None, 1)[1].strip()
+
+
+def _event(t, actor, act, args, source="api"):
+    return {"t": t, "actor": actor, "act": act, "args": args, "source": source}
+
+
+@pytest.mark.parametrize("htmx", [False, True])
+def test_the_scoreboard_names_the_teams_and_their_goals(client, played, htmx_headers, htmx):
+    goal = _event(70, "h1", "inform", {"receiver": "society", "content": "gameSituation(GoalScored, away)"})
+    assert client.post(f"/api/matches/{played}/events", json={"events": [goal]}).status_code == 201
+    headers = htmx_headers if htmx else {}
+    assert _score(client.get(f"/matches/{played}/monitor", headers=headers).text) == "B-Human 0 – 1 HTWK Robots"
+    assert _score(client.get(f"/matches/{played}/monitor?t=65", headers=headers).text) == "B-Human 0 – 0 HTWK Robots"
+
+
+def test_a_record_of_status_messages_does_not_claim_a_score(client, played):
+    """The robots' status messages tell the game's states but no goal: their record shows no score, until a goal
+    is recorded."""
+    kick_off = _event(1, "h4", "inform", {"receiver": "Robots", "content": "'playing'"}, "status messages")
+    assert client.post(f"/api/matches/{played}/events", json={"events": [kick_off]}).status_code == 201
+    assert _score(client.get(f"/matches/{played}/monitor").text) == "not in the record"
+    goal = _event(70, "h1", "inform", {"receiver": "society", "content": "gameSituation(GoalScored, home)"})
+    client.post(f"/api/matches/{played}/events", json={"events": [goal]})
+    assert _score(client.get(f"/matches/{played}/monitor").text) == "B-Human 1 – 0 HTWK Robots"
+
+
 @pytest.mark.parametrize("htmx", [False, True])
 def test_console_lists_the_acts_of_the_role_and_what_it_owes(client, played, htmx_headers, htmx):
     r = client.get(f"/matches/{played}/console?agent=h2", headers=htmx_headers if htmx else {})

@@ -1,34 +1,30 @@
 """The norm monitor's answers: the state of a match at a time, and what the monitor covers."""
 
-import math
-
 from fastapi import APIRouter, Query
 from fastapi.responses import Response
 
 from webapp import store
+from webapp.acts.clock import at_or_now
 from webapp.answers import CoveragePublic
-from webapp.errors import InputError
 from webapp.gamecontroller.mapping import coverage_rows
 from webapp.monitor.live import monitors
 from webapp.monitor.rules import compiled_for
 from webapp.monitor.state import MatchState
-from webapp.web.deps import MatchId, SessionDep
+from webapp.web.deps import AtDep, MatchId, SessionDep
 
 router = APIRouter(prefix="/matches/{match_id}", tags=["monitor"])
 
 
 def match_state(session, match_id: int, t: float | None, limit: int = 200) -> MatchState:
-    if t is not None and not math.isfinite(t):
-        raise InputError.at(["query", "t"], "must be a finite number")
     match = store.get_match(session, match_id)
-    return monitors.get(session, match).state(t, limit=limit)
+    return monitors.get(session, match).state(at_or_now(session, match, t), limit=limit)
 
 
 @router.get("/state", response_model=MatchState)
 def get_state(
     match_id: MatchId,
     session: SessionDep,
-    t: float | None = Query(None, ge=0, description="match time; default the latest event's"),
+    t: AtDep,
     limit: int = Query(
         200,
         ge=1,

@@ -12,6 +12,7 @@ from webapp.acts.clock import match_now
 from webapp.contracts import store as contracts
 from webapp.errors import Forbidden, InputError
 from webapp.gamecontroller.mapping import coverage_rows
+from webapp.ingest import spl_status
 from webapp.monitor import legal
 from webapp.monitor.live import monitors
 from webapp.monitor.rules import compiled_for
@@ -64,6 +65,7 @@ def _context(session, match, t: float | None, agent: str | None = None, status: 
         "shown": board,
         "filters": {"agent": agent, "state": status},
         "society": load_society(match.rule_set),
+        "score_untold": spl_status.SOURCE in store.event_sources(session, match.id),
     }
 
 
