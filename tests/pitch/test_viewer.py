@@ -71,6 +71,22 @@ def test_one_robots_beliefs_and_switching_recognition_off(viewer):
     assert v.scene.handles["/labels/b3"].text == "3" and not v.scene.handles["/behaviours"].visible
 
 
+def test_the_viewer_shows_the_game_at_the_time_shown(viewer, client):
+    """The half, the game's state and the clock, as the monitor keeps them (and the state API answers them), on
+    the scripted match and on the real one, whose states the status messages tell."""
+    v, match_id = viewer
+    for t in (20.0, 60.0, 175.0):
+        v.t.value = t
+        clock = client.get(f"/api/matches/{match_id}/state?t={t}").json()["clock"]
+        assert v.game_text.content.startswith(f"**Half {clock['half']}** · {clock['phase']} · ")
+    (real,) = [m for m in client.get("/api/matches").json() if m["name"].startswith("Demo (real data)")]
+    v.match.value = f"{real['id']}: {real['name']}"
+    v.t.value = 100.0
+    assert v.game_text.content == "**Half 1** · ready · 8:20 left"  # the messages' secsRemaining at 100 s: 500
+    v.t.value = 400.0
+    assert v.game_text.content == "**Half 1** · playing · 3:20 left"
+
+
 def test_without_a_model_the_viewer_says_so():
     assert "No recognition model" in belief_markdown("b3", {}, have_model=False)
     assert "no recent track" in belief_markdown("b3", {}, have_model=True)

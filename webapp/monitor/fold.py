@@ -120,6 +120,10 @@ class Monitor:
         """Whether the half's clock runs at t (the state the GC-op announced last is one that runs it)."""
         return self.game.clock_at(t).running
 
+    def clock_at(self, t: float) -> out.Clock:
+        """The half, the game's state and its clock at t (the scoreboard's part of `state`, without the rest)."""
+        return self.game.clock_at(t)
+
     def roles_at(self, t: float) -> dict[str, str]:
         return dict(self.timeline.at(t))
 

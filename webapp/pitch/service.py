@@ -66,7 +66,9 @@ class Viewer:
         self.speed = gui.add_dropdown("Speed", options=list(SPEEDS), initial_value="1x")
         self.recognise = gui.add_checkbox("Recognised behaviours", initial_value=True)
         self.robot = gui.add_dropdown("Robot's beliefs", options=["none"], initial_value="none")
+        self.game_text = gui.add_markdown("")
         self.belief_text = gui.add_markdown("")
+        self.monitor: Any = None
         self.beliefs_t: float | None = None
         self.match_id = 0
         self.history: list[tuple[float, dict[str, float]]] = []
@@ -96,6 +98,7 @@ class Viewer:
         self.client.scene.reset()
         self.match_id = match_id
         self.scene = PitchScene(self.client, params, poses, Penalized(self.service.engine, match))
+        self.monitor = self._monitor(match)
         self.end = max((p.t for p in poses), default=0.0)
         self.t.max = max(self.end, 1.0)
         agents = sorted({p.agent for p in poses})
@@ -108,8 +111,18 @@ class Viewer:
 
     def _frame(self, t: float) -> None:
         self._behaviours(t)
+        if self.monitor is not None:
+            text = game_markdown(self.monitor.clock_at(t))
+            if text != self.game_text.content:  # a message only when the second shown changes
+                self.game_text.content = text
         if self.scene is not None:
             self.scene.show(t)
+
+    def _monitor(self, match):
+        from webapp.monitor.live import monitors
+
+        with Session(self.service.engine) as session:
+            return monitors.get(session, match)
 
     def _behaviours(self, t: float, force: bool = False) -> None:
         """The coach's view: each robot's recognised behaviour, refreshed once per match second (and on a jump)."""
@@ -176,8 +189,9 @@ class Viewer:
             match = session.get(Match, self.match_id)
         if match is None or self.scene is None:
             return
-        if match.last_seq != self.penalties_seq:  # new events may start or end penalties
+        if match.last_seq != self.penalties_seq:  # new events may start or end penalties, and change the game
             self.scene.penalized_at, self.penalties_seq = Penalized(self.service.engine, match), match.last_seq
+            self.monitor = self._monitor(match)
         if newer:
             self.scene.extend(newer)
             self.end = max(p.t for p in newer)
@@ -201,6 +215,15 @@ class Viewer:
 def behaviour_labels(robot_beliefs: dict[str, dict]) -> dict[str, tuple[str, float]]:
     """What the scene shows of each robot's recognition: its behaviour and how sure the recogniser is."""
     return {a: (b["behaviour"], b["confidence"]) for a, b in robot_beliefs.items()}
+
+
+def game_markdown(clock) -> str:
+    """The game at the time shown, as the monitor keeps it: the half, the game's state, the clock (and a set play)."""
+    left = int(clock.remaining)  # whole seconds, cut as the GameController's secsRemaining
+    text = f"**Half {clock.half}** · {clock.phase} · {left // 60}:{left % 60:02d} left"
+    if clock.set_play:
+        text += f" · {clock.set_play} ({clock.set_play_team}, {clock.set_play_remaining:.0f} s)"
+    return text
 
 
 def belief_markdown(robot: str, robot_beliefs: dict[str, dict], have_model: bool) -> str:
