@@ -107,6 +107,24 @@ def test_the_2023_clock_runs_in_ready_and_set_once_the_half_has_been_played():
     assert thesis.played == 65 and not _clock("thesis", game, 120).running
 
 
+@pytest.mark.parametrize("rule_set", RULE_SETS)
+def test_a_stuck_game_is_told_from_the_robots_acts_and_only_where_they_are_recorded(rule_set):
+    """GameStuck: no robot act for longer than $gameStuck while playing. A record without robots' acts (what the
+    GameController and the robots' status messages give) tells nothing of it, so it raises no alert."""
+    kick_off = EventView(1, 0.0, "h4", "inform", {"receiver": "Robots", "content": "'playing'"})
+    act = EventView(2, 10.0, "b2", "communicate", {"receiver": "b3", "channel": "direct"})
+    after = load_society(rule_set).parameters["gameStuck"].seconds
+
+    def stuck(events, t):
+        state = fold(load_society(rule_set), CONTRACTS, AGENTS, events, teams=TEAMS).state(t)
+        return [a for a in state.alerts if a.kind == "game-stuck"]
+
+    assert stuck([kick_off], 10 + after + 30) == []
+    assert stuck([kick_off, act], 10 + after - 0.5) == []
+    (alert,) = stuck([kick_off, act], 10 + after + 0.5)
+    assert alert.since == 10.0
+
+
 def test_every_rule_set_loads_its_game_and_the_2023_one_lists_its_departures():
     for rule_set in RULE_SETS:
         assert load_society(rule_set).game.penalties.timed

@@ -413,9 +413,12 @@ class GameBook:
                     )
                 )
         entry = self.clock.holding(t)
-        if entry.phase in self.rules.running and self.rules.stuck_after is not None:
+        last_act = self.player_acts.at(t)
+        # A record that carries no robot's act yet (the GameController's and the status messages' carry none)
+        # cannot tell a stuck game from robots that act unrecorded: the rule judges from the first robot act on.
+        if entry.phase in self.rules.running and self.rules.stuck_after is not None and last_act is not None:
             i = self.phases.index_at(t)
-            since = max(self.phases.times[i], self.player_acts.at(t) or float("-inf"))
+            since = max(self.phases.times[i], last_act)
             if t - since > self.rules.stuck_after:
                 alerts.append(
                     out.Alert(
