@@ -136,6 +136,14 @@ def poses(rows: list[StatusRow], home_team: int, half_seconds: int = 600) -> lis
     ]
 
 
+def score_untold(session, match_id: int, score: dict[str, int]) -> bool:
+    """Whether the match's score is not in its record: no goal is recorded, and its game was read from status
+    messages, which carry none (so 0 - 0 would be a claim the record cannot make)."""
+    from webapp import store
+
+    return not score and SOURCE in store.event_sources(session, match_id)
+
+
 def add_robots(session, match, rows: list[StatusRow], home_team: int) -> None:
     """The messages' robots as agents of the match, those it lacks."""
     from webapp import store

@@ -56,6 +56,10 @@ def _score(page: str) -> str:
     return html.unescape(re.sub(r"<[^>]+>", " ", found.group(1))).split(None, 1)[1].strip()
 
 
+def _display_goals(page: str) -> list[str]:
+    return re.findall(r'<span class="goals">([^<]*)</span>', page)
+
+
 def _event(t, actor, act, args, source="api"):
     return {"t": t, "actor": actor, "act": act, "args": args, "source": source}
 
@@ -75,9 +79,11 @@ def test_a_record_of_status_messages_does_not_claim_a_score(client, played):
     kick_off = _event(1, "h4", "inform", {"receiver": "Robots", "content": "'playing'"}, "status messages")
     assert client.post(f"/api/matches/{played}/events", json={"events": [kick_off]}).status_code == 201
     assert _score(client.get(f"/matches/{played}/monitor").text) == "not in the record"
+    assert _display_goals(client.get(f"/matches/{played}/display").text) == ["–", "–"]
     goal = _event(70, "h1", "inform", {"receiver": "society", "content": "gameSituation(GoalScored, home)"})
     client.post(f"/api/matches/{played}/events", json={"events": [goal]})
     assert _score(client.get(f"/matches/{played}/monitor").text) == "B-Human 1 – 0 HTWK Robots"
+    assert _display_goals(client.get(f"/matches/{played}/display").text) == ["1", "0"]
 
 
 @pytest.mark.parametrize("htmx", [False, True])

@@ -12,6 +12,7 @@ from webapp.coach import checks as msg_checks
 from webapp.coach import store as coach
 from webapp.errors import Forbidden, InputError
 from webapp.gamecontroller.bridge import link_of, relay_for
+from webapp.ingest import spl_status
 from webapp.models import DB_INT_MAX, CoachMessageStatus, TeamSide
 from webapp.monitor.live import monitors
 from webapp.recognition import online
@@ -200,7 +201,8 @@ def display_context(session, match):
             shown.append(m)
         if len(shown) == 3:
             break
-    return {"match": match, "state": state, "messages": shown, "now": now}
+    untold = spl_status.score_untold(session, match.id, state.score)
+    return {"match": match, "state": state, "messages": shown, "now": now, "score_untold": untold}
 
 
 @public.get("/matches/{match_id}/display")

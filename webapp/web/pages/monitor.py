@@ -65,7 +65,7 @@ def _context(session, match, t: float | None, agent: str | None = None, status: 
         "shown": board,
         "filters": {"agent": agent, "state": status},
         "society": load_society(match.rule_set),
-        "score_untold": spl_status.SOURCE in store.event_sources(session, match.id),
+        "score_untold": spl_status.score_untold(session, match.id, state.score),
     }
 
 
