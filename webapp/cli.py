@@ -191,6 +191,7 @@ def _tokens_revoke(args) -> int:
 def _import_spl_status(args) -> int:
     from webapp import store
     from webapp.contracts.store import assign_role
+    from webapp.errors import InputError, NotFound
     from webapp.gamecontroller.mapping import mapping_for
     from webapp.ingest import spl_status
     from webapp.models import AgentCreate, MatchCreate, MatchStatus
@@ -201,8 +202,17 @@ def _import_spl_status(args) -> int:
             if not path.exists():
                 print(f"no such file: {path}", file=sys.stderr)
                 return 2
+            try:
+                rows = spl_status.read(path)
+            except (KeyError, ValueError, OSError) as exc:  # before anything is made: a bad file changes nothing
+                print(f"{path}: not a status-message CSV ({type(exc).__name__}: {exc})", file=sys.stderr)
+                return 2
             if args.match is not None:
-                match = store.get_match(session, args.match)
+                try:
+                    match = store.get_match(session, args.match)
+                except NotFound:
+                    print(f"no match {args.match}", file=sys.stderr)
+                    return 2
             else:
                 match = store.create_match(
                     session,
@@ -222,7 +232,12 @@ def _import_spl_status(args) -> int:
             def progress(done: int, total: int, name: str = path.name) -> None:
                 print(f"  {name}: {done}/{total} poses ({100 * done // total} %)", flush=True)
 
-            done = spl_status.import_file(session, path, match, args.home_team, progress)
+            try:
+                done = spl_status.import_rows(session, rows, match, args.home_team, progress)
+            except InputError as exc:  # the states and the first poses are one transaction: nothing of it is kept
+                problems = "; ".join(f"{'.'.join(map(str, p['loc']))}: {p['msg']}" for p in exc.problems)
+                print(f"{path}: refused: {problems}", file=sys.stderr)
+                return 2
             if args.match is None:
                 for status in (MatchStatus.live, MatchStatus.finished):  # played, and over: what the file records
                     store.change_status(session, match, status)

@@ -183,3 +183,40 @@ def test_every_turn_of_the_flag_is_one_state_change(segments):
         else:
             assert following is not None and following.state == S
             assert change.t <= following.t == min(change.t + 45.0, resumes if resumes is not None else math.inf)
+
+
+def _command(db_url, *args):
+    exe = str(Path(sys.executable).with_name("touchline"))
+    env = {"TOUCHLINE_DATABASE_URL": db_url, "PATH": "/usr/bin:/bin"}
+    return subprocess.run([exe, "import", "spl-status-csv", *args], capture_output=True, text=True, env=env)
+
+
+def test_the_command_refuses_a_bad_file_or_a_second_import_and_changes_nothing(db_url, tmp_path):
+    from sqlmodel import create_engine, func, select
+
+    from webapp.models import Event, Match, Pose
+
+    header, *lines = CSV.read_text().splitlines()[:4]
+    files = {
+        "columns.csv": "a,b\n1,2\n",
+        "empty.csv": header + "\n",
+        "number.csv": "\n".join([header, *lines[:2], lines[2].replace(lines[2].split(",")[4], "abc", 1)]) + "\n",
+        "clock.csv": "\n".join([header, lines[0].rsplit(",", 2)[0] + ",700,True"]) + "\n",
+    }
+    reasons = {
+        "columns.csv": "it has no column playing, player, team",
+        "empty.csv": "it has no status message",
+        "number.csv": "line 4: could not convert string to float: 'abc'",
+        "clock.csv": "line 2: secsremaining 700 is not a time of a half (0 to 600)",
+    }
+    for name, text in files.items():
+        (tmp_path / name).write_text(text)
+        done = _command(db_url, str(tmp_path / name))
+        assert done.returncode == 2 and reasons[name] in done.stderr and "Traceback" not in done.stderr, done.stderr
+    assert _command(db_url, "--match", "9", str(CSV)).stderr.strip() == "no match 9"
+    assert _command(db_url, str(CSV)).returncode == 0
+    again = _command(db_url, "--match", "1", str(CSV))
+    assert again.returncode == 2 and "refused: csv.0.t: agent b7 already has a pose at t=0.0" in again.stderr
+    with Session(create_engine(db_url)) as session:
+        counts = [session.exec(select(func.count()).select_from(table)).one() for table in (Match, Event, Pose)]
+    assert counts == [1, 11, 8956]  # one match, its 11 states and its poses, each once

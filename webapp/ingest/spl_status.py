@@ -39,28 +39,49 @@ class StatusRow:
     secs_remaining: int
 
 
+HALF_SECONDS = 600  # the half the messages' clock counts down (secsRemaining)
+COLUMNS = ("playing", "player", "team", "fallen", "x", "y", "theta", "ballage", "ballx", "bally", "secsremaining")
+
+
 def read(path: Path) -> list[StatusRow]:
-    """The rows of a status-message CSV (gzip-compressed when its name ends in .gz)."""
+    """The rows of a status-message CSV (gzip-compressed when its name ends in .gz); a file without the columns
+    or without a row is refused (ValueError) with what it lacks."""
     with gzip.open(path, "rt", newline="") if path.suffix == ".gz" else path.open(newline="") as f:
-        return [
-            StatusRow(
-                r["playing"] in TRUE,
-                int(r["player"]),
-                int(r["team"]),
-                r["fallen"] in TRUE,
-                float(r["x"]),
-                float(r["y"]),
-                float(r["theta"]),
-                float(r["ballage"]),
-                float(r["ballx"]),
-                float(r["bally"]),
-                int(r["secsremaining"]),
-            )
-            for r in csv.DictReader(f)
-        ]
+        reader = csv.DictReader(f)
+        missing = [c for c in COLUMNS if c not in (reader.fieldnames or ())]
+        if missing:
+            raise ValueError(f"it has no column {', '.join(missing)}")
+        rows = []
+        for line, r in enumerate(reader, 2):  # line 1 is the header
+            try:
+                rows.append(_row(r))
+            except (TypeError, ValueError) as exc:  # a short row reads None, a bad number raises
+                raise ValueError(f"line {line}: {exc}") from None
+    if not rows:
+        raise ValueError("it has no status message")
+    return rows
 
 
-def timed(rows: list[StatusRow], half_seconds: int = 600) -> Iterator[tuple[float, StatusRow]]:
+def _row(r: dict) -> StatusRow:
+    secs = int(r["secsremaining"])
+    if not 0 <= secs <= HALF_SECONDS:
+        raise ValueError(f"secsremaining {secs} is not a time of a half (0 to {HALF_SECONDS})")
+    return StatusRow(
+        r["playing"] in TRUE,
+        int(r["player"]),
+        int(r["team"]),
+        r["fallen"] in TRUE,
+        float(r["x"]),
+        float(r["y"]),
+        float(r["theta"]),
+        float(r["ballage"]),
+        float(r["ballx"]),
+        float(r["bally"]),
+        secs,
+    )
+
+
+def timed(rows: list[StatusRow], half_seconds: int = HALF_SECONDS) -> Iterator[tuple[float, StatusRow]]:
     """Match time for each row: the second it was sent in, plus its place among that second's messages."""
     for secs, group in groupby(rows, key=lambda r: r.secs_remaining):
         batch = list(group)
@@ -80,7 +101,7 @@ class StateChange:
     why: str
 
 
-def game_states(rows: list[StatusRow], ready_max: float, half_seconds: int = 600) -> list[StateChange]:
+def game_states(rows: list[StatusRow], ready_max: float, half_seconds: int = HALF_SECONDS) -> list[StateChange]:
     """The GameController's state changes that the messages tell, from the turns of the `playing` flag.
 
     The flag turning true is the switch to PLAYING. Turning false, it is one of two: READY when the clock still
@@ -118,7 +139,7 @@ def agent_key(row: StatusRow, home_team: int) -> str:
     return f"{'b' if row.team == home_team else 'o'}{row.player}"
 
 
-def poses(rows: list[StatusRow], home_team: int, half_seconds: int = 600) -> list[PoseCreate]:
+def poses(rows: list[StatusRow], home_team: int, half_seconds: int = HALF_SECONDS) -> list[PoseCreate]:
     return [
         PoseCreate(
             agent=agent_key(r, home_team),
@@ -188,16 +209,26 @@ class Imported:
 def import_file(
     session, path: Path, match, home_team: int, progress: Callable[[int, int], None] | None = None, batch: int = 5000
 ) -> Imported:
-    """Add the file's robots as agents (when missing), its game-state changes and its poses. The changes go in one
-    transaction with the first poses, so a file imported twice is refused whole (its poses are stored) and
+    """Read the file, then `import_rows`."""
+    return import_rows(session, read(path), match, home_team, progress, batch)
+
+
+def import_rows(
+    session,
+    rows: list[StatusRow],
+    match,
+    home_team: int,
+    progress: Callable[[int, int], None] | None = None,
+    batch: int = 5000,
+) -> Imported:
+    """Add the rows' robots as agents (when missing), their game-state changes and their poses. The changes go in
+    one transaction with the first poses, so a file imported twice is refused whole (its poses are stored) and
     stores no change twice."""
     from webapp import store
-
-    rows = read(path)
-    found = poses(rows, home_team)
-    add_robots(session, match, rows, home_team)
     from webapp.society.spec import load_society
 
+    found = poses(rows, home_team)
+    add_robots(session, match, rows, home_team)
     changes = game_states(rows, load_society(match.rule_set).parameters["kickoffReadyMax"].seconds)
     events, left = state_events(session, match, changes)
     if events:
