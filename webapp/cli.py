@@ -318,6 +318,9 @@ def _train_and_test_windows(
     except FileNotFoundError as exc:
         print(str(exc), file=sys.stderr)
         return None
+    except ValueError as exc:  # a recording that is not what its name says: a status-message CSV without rows, ...
+        print(f"a recording cannot be read: {exc}", file=sys.stderr)
+        return None
     if len({w.label for w in train}) < 2:
         print(
             f"--train: the recordings give {len(train)} labelled windows of fewer than two classes; nothing to learn",

@@ -237,7 +237,8 @@ def test_clear_errors_for_missing_or_useless_recordings(tmp_path):
         capture_output=True,
         text=True,
     )
-    assert r.returncode == 2 and "fewer than two classes" in r.stderr
+    assert r.returncode == 2 and "a recording cannot be read: it has no status message" in r.stderr
+    assert "Traceback" not in r.stderr
 
 
 @pytest.mark.browser

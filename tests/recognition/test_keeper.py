@@ -47,7 +47,7 @@ def test_of_each_team_the_one_who_came_nearest(paths, opponent):
     assert came_nearest(other, GOAL_X) is None  # nobody of its team to compare with
 
 
-def made_team_windows(keepers: int = 2, seconds: float = 90.0):
+def made_team_windows(keepers: int = 2, seconds: float = 180.0):
     """Two teams of four: each keeper stays near its own goal but runs out now and then, the field players roam
     the field (one of them drops deep for a while)."""
     rng = np.random.default_rng(3)

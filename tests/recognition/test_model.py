@@ -73,11 +73,12 @@ def test_role_labels_from_the_jersey():
 
     assert role_of("b1") == GOALKEEPER and role_of("first-half:o1") == GOALKEEPER
     assert role_of("b11") == FIELD_PLAYER and role_of("o3") == FIELD_PLAYER
-    t = np.arange(0, 40, T.STEP)
+    t = np.arange(0, 70, T.STEP)
     track = T.Track("b1", t, np.full_like(t, -4000.0), np.zeros_like(t), np.zeros_like(t))
-    found = role_windows([track])
-    assert found and all(w.label == GOALKEEPER and len(w.track) == 101 for w in found)
+    found = role_windows([track])  # a robot's: a minute each
+    assert found and all(w.label == GOALKEEPER and len(w.track) == 201 for w in found)
     assert [w.start for w in found[:2]] == pytest.approx([0.0, 3.0])
+    assert {len(w.track) for w in role_windows([track], seconds=30.0)} == {101}  # broadcast tracking's: 30 s
 
 
 def test_position_codes_name_roles_and_unknown_players_are_left_out():
@@ -90,7 +91,7 @@ def test_position_codes_name_roles_and_unknown_players_are_left_out():
         "attacker",
     ]
     assert "UNK" not in POSITION_ROLES
-    t = np.arange(0, 40, T.STEP)
+    t = np.arange(0, 70, T.STEP)
     tracks = [T.Track(a, t, np.zeros_like(t), np.zeros_like(t), np.zeros_like(t)) for a in ("b4", "b30")]
     found = role_windows(tracks, {"b4": "defender", "b30": None}.get)
     assert found and {w.agent for w in found} == {"b4"}
@@ -178,3 +179,10 @@ def test_the_undecided_rule_never_asks_more_than_the_closest_calls_and_never_les
     assert said == "a" and confidence == 0.45
     said, confidence, _ = decided({"a": 0.3, "b": 0.3, "c": 0.3, "d": 0.1}, four)
     assert said == UNDECIDED and confidence == 0.3 < four
+
+
+def test_role_windows_are_a_minute_of_a_robots_track_and_30_s_of_broadcast_tracking():
+    from webapp.recognition.recordings import Recording
+
+    assert Recording("first-half", [], {}, "spl-status").role_window_s == 60.0
+    assert Recording("skillcorner", [], {}, "skillcorner").role_window_s == 30.0

@@ -13,7 +13,7 @@ replaces a simpler one where it lowers the log loss on inner splits of the train
 Tasks:
 - recognise: the first 3 s of a 10-s GoToOppGoal / GoToOwnGoal window (the plan is named before it is done);
 - anticipate: the 5 s before such a window, the ball as the robot saw it included (where will it go next?);
-- role: a 30-s window of a player's track; the player's role.
+- role: a window of a player's track (a minute of a robot's, 30 s of broadcast tracking); the player's role.
 """
 
 from __future__ import annotations

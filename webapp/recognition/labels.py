@@ -94,7 +94,11 @@ def _num(v) -> float:
 
 
 GOALKEEPER, FIELD_PLAYER = "goalkeeper", "field-player"
-ROLE_WINDOW_S, ROLE_EVERY_S = 30.0, 3.0
+# A role is what a player does over a minute, not a moment: a goalkeeper runs out for a spell and comes back (in
+# the shared half HTWK's keeper twice reached the half-way line while a team-mate stood in the goal). Robots track
+# themselves without a break, so their role windows are a minute long; broadcast tracking loses players whenever
+# they leave the camera, and a minute on camera is rare for a goalkeeper, so its windows stay 30 s.
+ROLE_WINDOW_S, BROADCAST_ROLE_WINDOW_S, ROLE_EVERY_S = 60.0, 30.0, 3.0
 
 
 def role_of(agent: str) -> str:
@@ -112,10 +116,12 @@ POSITION_ROLES = {
 }  # the lineup position codes of tracking data; UNK (substitutes without one) is left out
 
 
-def role_windows(tracks: Iterable[Track], role: Callable[[str], str | None] = role_of) -> list[Window]:
-    """30-s windows of each player's play, one starting every 3 s, labelled with the player's role (players whose
-    role is None are left out)."""
-    size, every = round(ROLE_WINDOW_S / STEP) + 1, round(ROLE_EVERY_S / STEP)
+def role_windows(
+    tracks: Iterable[Track], role: Callable[[str], str | None] = role_of, seconds: float = ROLE_WINDOW_S
+) -> list[Window]:
+    """Windows of `seconds` of each player's play, one starting every 3 s, labelled with the player's role
+    (players whose role is None are left out)."""
+    size, every = round(seconds / STEP) + 1, round(ROLE_EVERY_S / STEP)
     out = []
     for track in tracks:
         label = role(track.agent)

@@ -4,7 +4,7 @@ Beliefs are computed from each robot's newest poses, and reused while nothing th
 match time, the same model, and the same poses in their window (their count and newest row, one indexed
 query; poses are never changed, only added, so a pose that arrives late changes the key). Two models serve the
 coach: the newest "recognise" model (what each robot is doing: the newest 3 s) and the newest "role" model
-(goalkeeper or field player: the newest 30 s, each robot among its team-mates).
+(goalkeeper or field player: the newest minute, each robot among its team-mates).
 """
 
 from __future__ import annotations
@@ -188,7 +188,7 @@ def beliefs_afresh(session: Session, match_id: int, t: float, row: RecognitionMo
 
 
 def roles(session: Session, match_id: int, t: float, row: RecognitionModel) -> dict[str, dict]:
-    """Per robot in play: the posterior over roles from its newest 30 s among its team-mates, the answer, its
+    """Per robot in play: the posterior over roles from its newest minute among its team-mates, the answer, its
     confidence (a robot fallen all that time, such as a parked substitute, has none)."""
     return _reuse(
         _window_key(session, "roles", match_id, t, ROLE_WINDOW_S, row), lambda: _roles(session, match_id, t, row)

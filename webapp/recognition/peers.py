@@ -51,8 +51,8 @@ class LogisticPeer:
 class HmmPeer:
     """One Gaussian HMM per class; the class whose model scores the window higher wins.
 
-    Baum-Welch is slow on many long sequences, and windows overlap (a 30-s role window every 3 s holds each sample
-    ten times over), so each class's HMM learns from at most `max_sequences` windows spread evenly over its
+    Baum-Welch is slow on many long sequences, and windows overlap (a 60-s role window every 3 s holds each sample
+    twenty times over), so each class's HMM learns from at most `max_sequences` windows spread evenly over its
     training windows: the same samples, without the repeats."""
 
     def __init__(self, goal_x: float, kind: str = "motion", states_n: int = 2, seed: int = 0, max_sequences: int = 400):

@@ -15,7 +15,14 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from webapp.recognition import team
-from webapp.recognition.labels import POSITION_ROLES, parked, role_of, tracks_from_poses
+from webapp.recognition.labels import (
+    BROADCAST_ROLE_WINDOW_S,
+    POSITION_ROLES,
+    ROLE_WINDOW_S,
+    parked,
+    role_of,
+    tracks_from_poses,
+)
 from webapp.recognition.tracks import Track, resample
 
 # Broadcast tracking loses players whenever they leave the camera's view; spells off camera up to this long are
@@ -34,6 +41,11 @@ class Recording:
     tracks: list[Track]
     roles: dict[str, str | None]  # agent -> role label, None for players without one (substitutes without a position)
     kind: str  # "spl-status" or the tracking provider
+
+    @property
+    def role_window_s(self) -> float:
+        """How long its role windows are: a minute of robots' own tracks, 30 s of broadcast tracking."""
+        return ROLE_WINDOW_S if self.kind == "spl-status" else BROADCAST_ROLE_WINDOW_S
 
 
 def resolve(spec: str, provider: str = "skillcorner") -> tuple[str, Path, Path | None]:

@@ -21,7 +21,7 @@ MODEL_NAMES = {
 WHAT_IS_SEEN = {
     "recognise": "share of the 10-s window seen (from its start)",
     "anticipate": "share of the 5 s before the window seen (the newest part)",
-    "role": "share of the 30-s window seen (from its start)",
+    "role": "share of the role window seen (from its start)",
 }
 
 

@@ -61,7 +61,9 @@ def task_windows(
     """The labelled windows of a task from recordings: behaviours for recognise and anticipate, roles for role."""
 
     def label(rec: recordings.Recording) -> list:
-        return role_windows(rec.tracks, rec.roles.get) if task == "role" else windows(rec.tracks, goal_x)
+        if task == "role":
+            return role_windows(rec.tracks, rec.roles.get, rec.role_window_s)
+        return windows(rec.tracks, goal_x)
 
     return recordings.windows_of(
         list(specs),
