@@ -204,7 +204,7 @@ def _import_spl_status(args) -> int:
                 return 2
             try:
                 rows = spl_status.read(path)
-            except (KeyError, ValueError, OSError) as exc:  # before anything is made: a bad file changes nothing
+            except (ValueError, OSError) as exc:  # before anything is made: a bad file changes nothing
                 print(f"{path}: not a status-message CSV ({type(exc).__name__}: {exc})", file=sys.stderr)
                 return 2
             if args.match is not None:

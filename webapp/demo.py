@@ -199,7 +199,8 @@ def load_real_match(session: Session) -> tuple[Match, bool]:
         ),
     )
     store.add_agents(session, match, [AgentCreate(key=k, name=n) for k, n in HUMANS], loc=("demo", "agents"))
-    spl_status.add_robots(session, match, spl_status.read(REAL_DATA), REAL_HOME_TEAM)
+    rows = spl_status.read(REAL_DATA)
+    spl_status.add_robots(session, match, rows, REAL_HOME_TEAM)
     society = load_society(match.rule_set)
     for agent, role in (
         ("b1", "goalkeeper"),
@@ -214,7 +215,7 @@ def load_real_match(session: Session) -> tuple[Match, bool]:
             contracts.assign_role(session, society, match, agent, role)
     for key in ("b2", "b3", "b4", "b5", "b6", "b7"):  # the field players; b8 and b9 are substitutes, parked all half
         contracts.assign_role(session, society, match, key, "attacker" if int(key[1:]) % 2 else "defender")
-    spl_status.import_file(session, REAL_DATA, match, REAL_HOME_TEAM)  # h4, the GC-op, records the game's states
+    spl_status.import_rows(session, rows, match, REAL_HOME_TEAM)  # h4, the GC-op, records the game's states
     match.status = MatchStatus.finished
     session.add(match)
     session.commit()
