@@ -53,6 +53,7 @@ class RecognisedRole(BaseModel):
     confidence: float
     beliefs: dict[str, float]
     needs: float
+    until: float = Field(description="the end of the minute of play the role is read from")
 
 
 class RobotBelief(BaseModel):
@@ -77,6 +78,9 @@ class BeliefsPublic(BaseModel):
     model: ModelRef
     role_model: ModelRef | None
     robots: dict[str, RobotBelief]
+    roles_until: float | None = Field(
+        None, description="in a stoppage, when play stopped: the roles are those of the minute of play before it"
+    )
     suggestion: Suggestion | None
 
 

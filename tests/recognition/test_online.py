@@ -1,7 +1,7 @@
 """Recognition in the product: stored models, beliefs at a match time, the coach's suggestion."""
 
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 from sqlmodel import Session
 
@@ -58,6 +58,35 @@ def test_the_real_keepers_are_found_and_parked_substitutes_have_no_role(client, 
     assert not {"b8", "b9"} & set(recognised)
     assert {"b2", "b3", "o2", "o3"} <= set(recognised)
     assert not {"b8", "b9"} & set(robots)  # nor a behaviour: a robot down all the time it is read goes nowhere
+
+
+def test_in_a_stoppage_roles_are_those_of_the_minute_before_play_stopped(client, demo, app):
+    """The real half ends in ready (from 578.4 s), the robots walking to their kick-off places, and the coach's page
+    opens it at its end (594.0 s), after a 6-s gap in the messages. Roles are read from the minute of play up to
+    578.4 s, the same at every moment of the stoppage, and each team's keeper is its jersey 1."""
+    with Session(app.state.engine) as s:
+        real, _ = load_real_match(s)
+
+    def recognised(t: float | None) -> dict:
+        query = "" if t is None else f"?t={t}"
+        robots = client.get(f"/api/matches/{real.id}/beliefs{query}").json()["robots"]
+        return {a: b["recognised_role"] for a, b in robots.items() if b["recognised_role"]}
+
+    end = recognised(None)
+    assert client.get(f"/api/matches/{real.id}/beliefs").json()["roles_until"] == pytest.approx(578.4, abs=0.5)
+    page = client.get(f"/matches/{real.id}/coach").text
+    assert 'id="roles-until"' in page and "Play stopped at 9:38" in page
+    assert {a for a, r in end.items() if r["role"] == "goalkeeper"} == {"b1", "o1"}
+    assert {"b2", "b3", "b4", "b5", "b6", "b7", "o2", "o3", "o6", "o7"} <= set(end)
+    stopped = client.get(f"/api/matches/{real.id}/poses?t0=578&t1=579&limit=1000").json()
+    last_play = max(p["t"] for p in stopped if p["playing"])
+    for t in (last_play, 582.0):  # at the last pose in play, and in ready
+        then = recognised(t)
+        assert {"b1", "o1"} <= set(then) and then == {a: r for a, r in end.items() if a in then}, t
+    during_play = client.get(f"/api/matches/{real.id}/beliefs?t=500").json()
+    assert (
+        during_play["roles_until"] is None and "roles-until" not in client.get(f"/matches/{real.id}/coach?t=500").text
+    )
 
 
 def test_the_scripted_demo_keepers_are_recognised_all_match(client, demo):
@@ -185,3 +214,25 @@ def test_the_figures_shown_keep_the_rule_apart(confidence, min_belief):
     shown = online.shown(label, confidence, min_belief)
     assert (shown["confidence"] < shown["needs"]) is (label == "undecided")
     assert abs(shown["confidence"] - confidence) <= 1.5e-3 + 1e-9 and abs(shown["needs"] - min_belief) <= 5e-4 + 1e-9
+
+
+@settings(deadline=None)  # the first example reads the spec once
+@given(
+    st.dictionaries(
+        st.sampled_from([f"b{i}" for i in range(1, 8)]), st.sampled_from(["GoToOwnGoal", "GoToOppGoal", "undecided"])
+    )
+)
+def test_the_suggestion_names_a_movement_only_where_most_decided_field_players_make_it(said):
+    """The tactic answers the behaviour that more decided field players show than any other; a tie, or no decided
+    field player, is "no clear movement". The goalkeeper (b1) is not a field player and never counts."""
+    from webapp.recognition.online import suggestion
+
+    society = load_society("thesis")
+    field_players = {f"b{i}" for i in range(2, 8)}
+    tactic = suggestion(society, {a: {"behaviour": b} for a, b in said.items()}, field_players)
+    counted = [b for a, b in said.items() if a in field_players and b != "undecided"]
+    own, opp = counted.count("GoToOwnGoal"), counted.count("GoToOppGoal")
+    assert tactic is not None and tactic["counts"] == {
+        k: v for k, v in (("GoToOwnGoal", own), ("GoToOppGoal", opp)) if v
+    }
+    assert tactic["when"] == ("GoToOwnGoal" if own > opp else "GoToOppGoal" if opp > own else "undecided")

@@ -4,7 +4,7 @@ Beliefs are computed from each robot's newest poses, and reused while nothing th
 match time, the same model, and the same poses in their window (their count and newest row, one indexed
 query; poses are never changed, only added, so a pose that arrives late changes the key). Two models serve the
 coach: the newest "recognise" model (what each robot is doing: the newest 3 s) and the newest "role" model
-(goalkeeper or field player: the newest minute, each robot among its team-mates).
+(goalkeeper or field player: the newest minute of play, each robot among its team-mates).
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from collections import Counter, OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from sqlalchemy import func
+from sqlalchemy import func, or_
 from sqlmodel import Session, col, select
 
 from webapp.contracts import store as contracts
@@ -32,6 +32,7 @@ from webapp.recognition.tracks import STEP, Track
 from webapp.society.spec import load_society
 
 HISTORY_S = 6.0  # how far back a robot's track is read for its behaviour
+SEEN_AT_S = 1.5  # a robot is seen at t when it has a pose this close before it (the messages come at 1-2 Hz)
 
 
 @dataclass(frozen=True)
@@ -104,25 +105,46 @@ def newest_model(session: Session, task: str = "recognise") -> RecognitionModel 
     ).first()
 
 
-def _recent_tracks(session: Session, match_id: int, t: float, seconds: float, in_play: bool = False) -> list:
-    """The tracks of the poses in the last `seconds` up to t; `in_play` leaves out robots fallen in every one of
-    them (parked substitutes), as the evaluation leaves them out of the teams it learns from."""
-    poses = session.exec(
-        select(Pose)
-        .where(Pose.match_id == match_id, Pose.t <= t, Pose.t >= t - seconds)
-        .order_by(col(Pose.agent), col(Pose.t))
-    ).all()
-    out = parked(poses) if in_play else set()
+def _recent_tracks(session: Session, match_id: int, t: float, seconds: float, play_only: bool = False) -> list:
+    """The tracks of the poses in the last `seconds` up to t, without the robots fallen in every one of them
+    (parked substitutes), as the evaluation leaves them out of the teams it learns from; `play_only` leaves out
+    the poses the record marks as out of play (`in_play_pose`)."""
+    query = select(Pose).where(Pose.match_id == match_id, Pose.t <= t, Pose.t >= t - seconds)
+    if play_only:
+        query = query.where(in_play_pose())
+    poses = session.exec(query.order_by(col(Pose.agent), col(Pose.t))).all()
+    out = parked(poses)
     return tracks_from_poses((p for p in poses if p.agent not in out), playing_only=False)
 
 
-def _newest(tracks: list, t: float, at_least: int) -> dict:
-    """Each robot's newest track, when it reaches up to t (give or take a message) and is long enough."""
+def in_play_pose():
+    """A pose in play: one the record does not mark as sent outside the game state playing (a pose without the
+    mark, as robots and scripts post them, counts as play)."""
+    return or_(col(Pose.playing).is_(None), col(Pose.playing).is_(True))
+
+
+def end_of_play(session: Session, match_id: int, t: float) -> float | None:
+    """The match time of the newest pose in play up to t: t itself while the robots play, the moment play stopped
+    during a stoppage (ready, set, a half's end), None before any play."""
+    # newest first down the (match_id, t) index: it stops at the first pose in play, however long the match
+    return session.exec(
+        select(Pose.t)
+        .where(Pose.match_id == match_id, Pose.t <= t, in_play_pose())
+        .order_by(col(Pose.t).desc())
+        .limit(1)
+    ).first()
+
+
+def _newest(tracks: list, t: float, at_least: int, reaching_t: bool = True) -> dict:
+    """Each robot's newest track that is long enough, of the robots seen up to t (give or take a message);
+    `reaching_t` asks that this track itself reaches t, else it may end before a gap in the robot's messages."""
+    seen = {track.agent for track in tracks if track.t[-1] >= t - SEEN_AT_S}
     out: dict[str, Track] = {}
     for track in tracks:
         if (
-            len(track) >= at_least
-            and track.t[-1] >= t - 1.5
+            track.agent in seen
+            and len(track) >= at_least
+            and (track.t[-1] >= t - SEEN_AT_S or not reaching_t)
             and (track.agent not in out or track.t[-1] > out[track.agent].t[-1])
         ):
             out[track.agent] = track
@@ -135,9 +157,9 @@ _lock = threading.Lock()
 REUSED_MAX = 256
 
 
-def _window_key(session: Session, kind: str, match_id: int, t: float, seconds: float, row: RecognitionModel) -> tuple:
+def _window_key(session: Session, kind: str, match_id: int, t: float, since: float, row: RecognitionModel) -> tuple:
     count, newest = session.exec(
-        select(func.count(), func.max(Pose.id)).where(Pose.match_id == match_id, Pose.t <= t, Pose.t >= t - seconds)
+        select(func.count(), func.max(Pose.id)).where(Pose.match_id == match_id, Pose.t <= t, Pose.t >= since)
     ).one()
     return (kind, database_key(session), match_id, t, row.id, count, newest)
 
@@ -166,7 +188,8 @@ def _model(session: Session, row: RecognitionModel) -> Model:
 def beliefs(session: Session, match_id: int, t: float, row: RecognitionModel) -> dict[str, dict]:
     """Per robot: the posterior over behaviours from its newest transitions, the answer, and its confidence."""
     return _reuse(
-        _window_key(session, "beliefs", match_id, t, HISTORY_S, row), lambda: beliefs_afresh(session, match_id, t, row)
+        _window_key(session, "beliefs", match_id, t, t - HISTORY_S, row),
+        lambda: beliefs_afresh(session, match_id, t, row),
     )
 
 
@@ -175,7 +198,7 @@ def beliefs_afresh(session: Session, match_id: int, t: float, row: RecognitionMo
     model = _model(session, row)
     seen_n = round(SEEN_S / STEP)
     out = {}
-    for agent, track in _newest(_recent_tracks(session, match_id, t, HISTORY_S, in_play=True), t, 4).items():
+    for agent, track in _newest(_recent_tracks(session, match_id, t, HISTORY_S), t, 4).items():
         label, confidence, post = model.decide(track, window=seen_n)
         out[agent] = {
             "behaviour": label,
@@ -188,24 +211,33 @@ def beliefs_afresh(session: Session, match_id: int, t: float, row: RecognitionMo
 
 
 def roles(session: Session, match_id: int, t: float, row: RecognitionModel) -> dict[str, dict]:
-    """Per robot in play: the posterior over roles from its newest minute among its team-mates, the answer, its
-    confidence (a robot fallen all that time, such as a parked substitute, has none)."""
+    """Per robot in play: the posterior over roles from its newest minute of play among its team-mates, the
+    answer, its confidence (a robot fallen all that time, such as a parked substitute, has none). In a stoppage
+    the robots walk to their kick-off places, which is not how they play their roles: the minute read is the one
+    up to the moment play stopped."""
+    end = end_of_play(session, match_id, t)
+    if end is None:
+        return {}
     return _reuse(
-        _window_key(session, "roles", match_id, t, ROLE_WINDOW_S, row), lambda: _roles(session, match_id, t, row)
+        _window_key(session, "roles", match_id, t, end - ROLE_WINDOW_S, row),
+        lambda: _roles(session, match_id, end, row),
     )
 
 
-def _roles(session: Session, match_id: int, t: float, row: RecognitionModel) -> dict[str, dict]:
+def _roles(session: Session, match_id: int, end: float, row: RecognitionModel) -> dict[str, dict]:
     model = _model(session, row)
-    tracks = _recent_tracks(session, match_id, t, ROLE_WINDOW_S, in_play=True)
+    tracks = _recent_tracks(session, match_id, end, ROLE_WINDOW_S, play_only=True)
     team.attach(tracks, model.grid.length / 2)
     out = {}
-    for agent, track in _newest(tracks, t, round(10.0 / STEP)).items():  # 10 s at least
+    # a few seconds without messages split a track but do not hide a minute's role: each robot seen when the
+    # minute ends is read from its newest stretch of 10 s or more in it
+    for agent, track in _newest(tracks, end, round(10.0 / STEP), reaching_t=False).items():
         label, confidence, post = model.decide(track, window=len(track))
         out[agent] = {
             "role": label,
             **shown(label, confidence, model.min_belief),
             "beliefs": {k: round(v, 3) for k, v in post.items()},
+            "until": end,  # the end of the minute of play read
         }
     return out
 
@@ -230,7 +262,10 @@ def suggestion(society, robot_beliefs: dict[str, dict], field_players: set[str])
     )
     if not society.tactics:
         return None
-    situation = counts.most_common(1)[0][0] if counts else UNDECIDED
+    ranked = counts.most_common(2)
+    # "most field players head for ..." needs more of them doing it than anything else: a tie is no clear movement
+    clear = ranked and (len(ranked) == 1 or ranked[0][1] > ranked[1][1])
+    situation = ranked[0][0] if clear else UNDECIDED
     tactic = next((t for t in society.tactics if t.when == situation), None) or next(
         (t for t in society.tactics if t.when == UNDECIDED), None
     )
@@ -251,6 +286,7 @@ def match_beliefs(session: Session, match: Match, at: float) -> dict:
     robots = beliefs(session, match.id, at, row)
     role_row = newest_model(session, "role")
     recognised = roles(session, match.id, at, role_row) if role_row is not None else {}
+    play_ended = min((r["until"] for r in recognised.values()), default=None)
     society = load_society(match.rule_set)
     in_force = contracts.timeline(session, match.id).at(at)
     field_players = {a for a, r in in_force.items() if r in society.role_sets.get("FieldPlayers", ())}
@@ -262,5 +298,7 @@ def match_beliefs(session: Session, match: Match, at: float) -> dict:
         "model": {"id": row.id, "name": row.name},
         "role_model": None if role_row is None else {"id": role_row.id, "name": role_row.name},
         "robots": robots,
+        # in a stoppage the roles are those of the minute before play stopped: when that was, else None
+        "roles_until": play_ended if play_ended is not None and play_ended < at - SEEN_AT_S else None,
         "suggestion": suggestion(society, robots, field_players),
     }
