@@ -82,6 +82,43 @@ def test_the_report_holds_every_split_model_and_goal(made_report):
     json.dumps(r)  # JSON as it is
 
 
+def test_the_answers_are_told_by_how_far_the_robot_moved_in_the_view(made_report):
+    still = resample("m:b2", np.arange(0, 3.01, 0.5), np.full(7, -1000.0), np.zeros(7), np.zeros(7))[0]
+    walking = resample(
+        "m:b3", np.arange(0, 3.01, 0.5), -1000.0 + 300 * np.arange(0, 3.01, 0.5), np.zeros(7), np.zeros(7)
+    )[0]
+    assert ev.moved(still, 4500.0) == pytest.approx(0.0, abs=1e-6)
+    assert ev.moved(walking, 4500.0) == pytest.approx(900.0, abs=1.0)  # straight at the opponent goal: 900 mm nearer
+    bands = ev.by_movement(
+        [OWN, OPP, OPP, OWN],
+        [20.0, 100.0, 400.0, 5000.0],
+        {"touchline": [OWN, OWN, OPP, "undecided"], "naive_floor": [OPP, OPP, OPP, OWN]},
+        [OWN, OWN, OPP, OPP],
+        [0.6, 0.7, 0.9, 0.5],
+        [OWN, OPP],
+    )
+    assert [(b["low"], b["high"], b["windows"]) for b in bands] == [
+        (0.0, 150.0, 2),
+        (300.0, 600.0, 1),
+        (600.0, None, 1),
+    ]
+    assert bands[0]["models"]["touchline"][OWN] == {"said": 2, "right": 1}
+    assert bands[0]["models"]["naive_floor"][OPP] == {"said": 2, "right": 1}
+    assert bands[2]["models"]["touchline"]["undecided"] == 1 and bands[2]["right"] == 0.0
+    assert bands[0]["confidence"] == pytest.approx(0.65) and bands[0]["share"] == 0.5
+    # on the report: the bands hold every test window once, and their answers are the split's confusion matrix
+    for name in ("80/20 by player", "5-fold by player"):
+        split = made_report["splits"][name]
+        assert sum(b["windows"] for b in split["by_movement"]) == split["models"]["touchline"]["n"]
+        for model in ("touchline", "naive_floor"):
+            m = split["models"][model]
+            for i, c in enumerate(m["confusion"]["rows"]):
+                right = sum(b["models"][model][c]["right"] for b in split["by_movement"])
+                said = sum(b["models"][model][c]["said"] for b in split["by_movement"])
+                assert right == m["confusion"]["counts"][i][i]
+                assert said == sum(row[m["confusion"]["columns"].index(c)] for row in m["confusion"]["counts"])
+
+
 def test_the_confidence_is_calibrated_and_measured(made_report):
     cal = made_report["splits"]["5-fold by player"]["calibration"]
     assert sum(b["n"] for b in cal["bins"]) == made_report["windows"] and 0 <= cal["ece"] <= 1
@@ -122,8 +159,12 @@ def test_the_page_and_the_summary(made_report):
     assert html.count("<svg") == 7 + 6  # the k-fold split has no seen curve
     assert '<h2 id="goals">Goals</h2>' in html and "undecided" in html
     assert html.count('class="meta chosen"') == 1 + 5  # which model each split's product is, and why
+    assert html.count('<table class="by-movement">') == 2  # each split's answers by how far the robot moved
     text = pages.summary(made_report)
     assert "macro-F1" in text and "goals:" in text and "(5-fold by player)" in text
+    for band in made_report["splits"]["5-fold by player"]["by_movement"]:
+        assert f"5-fold by player   {pages.band_name(band)}: {band['windows']} windows" in text
+    assert pages.band_name({"low": 600.0, "high": None}) == "moved 600 mm or more in the view"
 
 
 @needs_data
@@ -151,6 +192,11 @@ def test_recognise_and_anticipate_on_the_real_first_half(tmp_path):
     assert (
         folds["markov_chain"]["classes"][OWN]["precision"] > folds["markov_chain_thesis"]["classes"][OWN]["precision"]
     )
+    # the product's GoToOwnGoal answers are wrong most often where the robot hardly moved in the 3 s it was seen
+    bands = recognise["splits"]["5-fold by player"]["by_movement"]
+    own = [b["models"]["touchline"][OWN] for b in bands]
+    share_wrong = [1 - o["right"] / o["said"] for o in own]
+    assert bands[0]["high"] == ev.MOVED_MM[0] and share_wrong[0] == max(share_wrong) > 0
 
 
 @needs_data
@@ -255,6 +301,10 @@ def test_the_report_page_in_a_browser(browser, made_report, tmp_path):
     # the goals: each behaviour's precision, macro-F1, ahead of the peers, the undecided share, the calibration
     assert page.locator("#goals + table tbody tr").count() == 6
     assert page.locator("table.confusion").count() == 2 * 6  # per split: the product and five others
+    assert page.locator("table.by-movement").count() == 2
+    assert page.locator("table.by-movement tbody tr").count() == sum(
+        len(s["by_movement"]) for s in made_report["splits"].values()
+    )
     bars = page.locator("svg.chart rect title")
     assert bars.count() > 20
     page.close()

@@ -18,6 +18,8 @@ Tasks:
 
 from __future__ import annotations
 
+import itertools
+import math
 from collections import Counter
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -407,6 +409,7 @@ class SplitAnswers:
     likeliest: list[str]  # the product's likeliest behaviour for each test window (its answer, unless undecided)
     confidence: list[float]  # the product's belief in it
     chosen: dict | None = None  # which model the product is on this split, and why (choose)
+    moved: list[float] | None = None  # behaviours: how far each test window's view took its robot (`moved`)
 
 
 def predict_split(
@@ -446,7 +449,8 @@ def predict_split(
         peer = make().fit(examples)
         out[name] = [peer.predict(v) for v in views]
     margins = [m for _, m in answers if np.isfinite(m)]
-    return SplitAnswers(out, margins, chain.margin, [k for _, k, _ in said], [c for _, _, c in said], chosen)
+    moves = [moved(v, goal_x) for v in views] if task.name != "role" else None
+    return SplitAnswers(out, margins, chain.margin, [k for _, k, _ in said], [c for _, _, c in said], chosen, moves)
 
 
 # --- metrics ----------------------------------------------------------------------------------------
@@ -480,6 +484,57 @@ def calibration(truth: Sequence[str], likeliest: Sequence[str], confidence: Sequ
         "mean_confidence": float(conf.mean()) if len(conf) else 0.0,
         "right": float(right.mean()) if len(right) else 0.0,
     }
+
+
+MOVED_MM = (150.0, 300.0, 600.0)  # the edges of the bands `by_movement` reports
+
+
+def moved(view: Track, goal_x: float) -> float:
+    """How far what is seen took the robot towards or away from a goal: the larger change of its distances to the
+    two goals over the view, in mm (the measure the label reads over the whole window)."""
+    s = states(view, goal_x)
+    return float(np.abs(s[-1, [0, 2]] - s[0, [0, 2]]).max())
+
+
+def by_movement(
+    truth: Sequence[str],
+    moves: Sequence[float],
+    answers: dict[str, list[str]],
+    likeliest: Sequence[str],
+    confidence: Sequence[float],
+    classes: Sequence[str],
+) -> list[dict]:
+    """The product and the floor on the test windows in bands of how far the robot moved in what was seen
+    (`moved`): where it hardly moved, what it does after the view decides the window's label, and the view cannot
+    tell it. Per band and model, how many windows it gave each answer and how many of those were right; and the
+    product's mean confidence against how often its likeliest answer was right."""
+    out = []
+    for low, high in itertools.pairwise((0.0, *MOVED_MM, math.inf)):
+        at = [i for i, m in enumerate(moves) if low <= m < high]
+        if not at:
+            continue
+        models = {}
+        for name in ("touchline", "naive_floor"):
+            said = [answers[name][i] for i in at]
+            models[name] = {
+                c: {
+                    "said": sum(a == c for a in said),
+                    "right": sum(a == c == truth[i] for a, i in zip(said, at, strict=True)),
+                }
+                for c in classes
+            } | {"undecided": sum(a == UNDECIDED for a in said)}
+        out.append(
+            {
+                "low": low,
+                "high": None if math.isinf(high) else high,
+                "windows": len(at),
+                "share": len(at) / len(truth),
+                "models": models,
+                "confidence": float(np.mean([confidence[i] for i in at])),
+                "right": float(np.mean([likeliest[i] == truth[i] for i in at])),
+            }
+        )
+    return out
 
 
 def metrics(truth: Sequence[str], predicted: Sequence[str], classes: Sequence[str] = (OWN, OPP)) -> dict:
@@ -561,6 +616,7 @@ def run(
         likeliest: list[str] = []
         confidence: list[float] = []
         chosen: list[dict | None] = []
+        moves: list[float] = []
         for i, (tr, te) in enumerate(robot_folds(windows, folds)):
             progress(f"fold {i + 1}/{folds}")
             found = predict_split(task, tr, te, goal_x, length, width)
@@ -570,6 +626,7 @@ def run(
             likeliest += found.likeliest
             confidence += found.confidence
             chosen.append(found.chosen)
+            moves += found.moved or []
             for name, p in found.answers.items():
                 pooled.setdefault(name, []).extend(p)
                 per_fold.setdefault(name, []).append(metrics([w.label for w in te], p, classes)["macro_f1"])
@@ -582,6 +639,10 @@ def run(
             "folds": folds,
             "chosen": chosen,
         }
+        if task_name != "role":
+            report["splits"][headline]["by_movement"] = by_movement(
+                truth, moves, pooled, likeliest, confidence, classes
+            )
     if by_time:
         progress(TIME_SPLIT)
         report["splits"][TIME_SPLIT] = _split(task, *time_split(windows), classes, goal_x, length, width, False)
@@ -607,6 +668,8 @@ def _split(task: Task, train, test, classes, goal_x, length, width, curve: bool)
         "train_players": sorted({w.agent for w in train}),
         "test_players": sorted({w.agent for w in test}),
     }
+    if found.moved is not None:
+        out["by_movement"] = by_movement(truth, found.moved, found.answers, found.likeliest, found.confidence, classes)
     if curve:
         out["seen_curve"] = []
         for share in task.curve:

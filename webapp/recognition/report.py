@@ -75,6 +75,22 @@ def charts(report: dict) -> dict:
     return out
 
 
+def band_name(band: dict) -> str:
+    """A band of `evaluate.by_movement` as the report names it."""
+    high = f"to {band['high']:.0f} mm" if band["high"] is not None else "or more"
+    return f"moved {band['low']:.0f} mm {high} in the view"
+
+
+def band_summary(band: dict, classes: Sequence[str]) -> str:
+    """What the models answered in one band of `evaluate.by_movement`, in a line."""
+    parts = [f"{band['windows']} windows ({band['share']:.1%})"]
+    for name, m in band["models"].items():
+        said = ", ".join(f"{c} {m[c]['right']} right of {m[c]['said']}" for c in classes)
+        parts.append(f"{name} {said}, {m['undecided']} undecided")
+    parts.append(f"touchline's confidence {band['confidence']:.3f} against {band['right']:.3f} right")
+    return "; ".join(parts)
+
+
 def render(report: dict) -> str:
     env = Environment(loader=FileSystemLoader(str(PROJECT_ROOT / "templates")), autoescape=select_autoescape())
     return env.get_template("recognition/evaluation.html").render(
@@ -96,6 +112,9 @@ def summary(report: dict) -> str:
         for chosen in split.get("chosen") if isinstance(split.get("chosen"), list) else [split.get("chosen")]:
             if chosen:
                 lines.append(f"{split_name:18} chose {chosen['why']}")
+    for split_name, split in report["splits"].items():
+        for band in split.get("by_movement", []):
+            lines.append(f"{split_name:18} {band_name(band)}: " + band_summary(band, report["classes"]))
     lines.append("goals:")
     for g in report["goals"]:
         lines.append(
