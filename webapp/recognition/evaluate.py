@@ -449,7 +449,7 @@ def predict_split(
         peer = make().fit(examples)
         out[name] = [peer.predict(v) for v in views]
     margins = [m for _, m in answers if np.isfinite(m)]
-    moves = [moved(v, goal_x) for v in views] if task.name != "role" else None
+    moves = [moved(v, goal_x) for v in views] if peers and task.name != "role" else None
     return SplitAnswers(out, margins, chain.margin, [k for _, k, _ in said], [c for _, _, c in said], chosen, moves)
 
 

@@ -75,10 +75,10 @@ def charts(report: dict) -> dict:
     return out
 
 
-def band_name(band: dict) -> str:
-    """A band of `evaluate.by_movement` as the report names it."""
+def band_name(band: dict, short: bool = False) -> str:
+    """A band of `evaluate.by_movement` as the report names it (`short`: its range alone, as the page's table)."""
     high = f"to {band['high']:.0f} mm" if band["high"] is not None else "or more"
-    return f"moved {band['low']:.0f} mm {high} in the view"
+    return f"{band['low']:.0f} mm {high}" if short else f"moved {band['low']:.0f} mm {high} in the view"
 
 
 def band_summary(band: dict, classes: Sequence[str]) -> str:
@@ -94,7 +94,7 @@ def band_summary(band: dict, classes: Sequence[str]) -> str:
 def render(report: dict) -> str:
     env = Environment(loader=FileSystemLoader(str(PROJECT_ROOT / "templates")), autoescape=select_autoescape())
     return env.get_template("recognition/evaluation.html").render(
-        report=report, charts=charts(report), names=MODEL_NAMES
+        report=report, charts=charts(report), names=MODEL_NAMES, band_name=band_name
     )
 
 
