@@ -4,7 +4,15 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from webapp.recognition.features import heading, kind_of, peer_kind_of, window_features
+from webapp.recognition.features import (
+    SINCE_PLAY_BEGAN_S,
+    heading,
+    kind_of,
+    kinds_of,
+    peer_kind_of,
+    since_play_began,
+    window_features,
+)
 from webapp.recognition.tracks import Track
 
 GOAL_X = 4500.0
@@ -44,3 +52,26 @@ def test_the_product_reads_heading_and_the_peers_the_thesis_states():
     assert (peer_kind_of("recognise"), peer_kind_of("anticipate"), peer_kind_of("role")) == ("motion", "ball", "role")
     assert np.array_equal(window_features(track, GOAL_X, "heading"), heading(track, GOAL_X))
     assert len(window_features(track, GOAL_X, "motion")) != len(heading(track, GOAL_X))
+
+
+def test_the_product_may_read_how_lately_play_began_to_recognise_only():
+    assert kinds_of("recognise") == ("heading", "heading_play")
+    assert kinds_of("anticipate") == ("heading",) and kinds_of("role") == ("role",)
+    track = walk(0.0, 300.0, 0.0)
+    assert np.array_equal(window_features(track, GOAL_X, "heading_play")[:-1], heading(track, GOAL_X))
+
+
+@settings(max_examples=60, deadline=None)
+@given(began=st.floats(-60, 3), stopped=st.none() | st.floats(3.1, 60))
+def test_how_lately_play_began_is_one_then_falls_off_and_zero_where_unknown(began, stopped):
+    track = walk(0.0, 300.0, 0.0)  # its view ends at 3 s
+    assert since_play_began(track) == 0.0  # the poses do not tell
+    track.play = np.array([[began, np.inf if stopped is None else stopped]])
+    value = since_play_began(track)
+    assert np.isclose(value, np.exp(-(3.0 - began) / SINCE_PLAY_BEGAN_S))
+    assert window_features(track, GOAL_X, "heading_play")[-1] == value
+    track.play = np.array([[began, 2.5]])  # play stopped before the view's end: a stoppage
+    assert since_play_began(track) == 0.0
+    newer = walk(0.0, 300.0, 0.0)
+    newer.play = np.array([[min(began + 1.0, 3.0), np.inf]])
+    assert since_play_began(newer) > value  # play that began later began more lately

@@ -1,7 +1,7 @@
 """Recognition in the product: stored models, beliefs at a match time, the coach's suggestion."""
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from sqlmodel import Session
 
@@ -236,3 +236,32 @@ def test_the_suggestion_names_a_movement_only_where_most_decided_field_players_m
         k: v for k, v in (("GoToOwnGoal", own), ("GoToOppGoal", opp)) if v
     }
     assert tactic["when"] == ("GoToOwnGoal" if own > opp else "GoToOppGoal" if opp > own else "undecided")
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(
+    rows=st.lists(
+        st.tuples(st.sampled_from(["b1", "b2", "o1"]), st.integers(0, 30), st.sampled_from([True, False, None])),
+        max_size=30,
+        unique_by=lambda r: (r[0], r[1]),
+    ),
+    t=st.integers(-1, 31),
+)
+def test_when_play_began_is_read_from_the_store_as_from_the_poses(app, match, rows, t):
+    """The store's answer (two queries down the index) is the one `stretches_of_play` gives the same poses; each
+    example empties the match's poses first, so the shared fixture holds nothing of the one before."""
+    from sqlmodel import delete
+
+    from webapp import store
+    from webapp.models import Pose, PoseCreate
+    from webapp.recognition import online
+    from webapp.recognition.tracks import play_began, stretches_of_play
+
+    poses = [PoseCreate(agent=a, t=k / 2, x=0.0, y=0.0, theta=0.0, playing=p) for a, k, p in rows]
+    with Session(app.state.engine) as session:
+        session.exec(delete(Pose).where(Pose.match_id == match["id"]))  # type: ignore[call-overload]
+        if poses:
+            store.add_poses(session, match["id"], poses)
+        session.commit()
+        stored = online.play_began_at(session, match["id"], t / 2)
+    assert stored == play_began(stretches_of_play([p.t for p in poses], [p.playing for p in poses]), t / 2)

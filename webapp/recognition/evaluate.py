@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 from scipy.special import log_softmax
 
-from webapp.recognition.features import kind_of, peer_kind_of
+from webapp.recognition.features import kind_of, kinds_of, peer_kind_of
 from webapp.recognition.keeper import KeeperRule
 from webapp.recognition.labels import FIELD_PLAYER, GOALKEEPER, OPP, OWN, Window
 from webapp.recognition.model import UNDECIDED, Grid, MarkovChainClassifier, belief_needed, best_weight
@@ -170,7 +170,19 @@ TIME_SPLIT = "first 60 % / last 40 % of the half"
 BY_TIME = "a split by time (a class has one player)"  # how the choice splits when it cannot split by player
 APPLIES = {"keeper_rule": KeeperRule.applies}  # the candidates that answer some questions only
 REGRESSIONS = ("window_regression", "chain_with_features")
-SETTINGS = {n: [{"c": c} for c in PENALTIES] for n in REGRESSIONS}  # what `choose` tries of a candidate
+
+
+def settings_of(name: str, task: str) -> list[dict]:
+    """What `choose` tries of a candidate: a regression at each penalty, on each set of features it may read."""
+    if name not in REGRESSIONS:
+        return [{}]
+    return [{"c": c, "kind": kind} for kind in kinds_of(task) for c in PENALTIES]
+
+
+FEATURES_READ = {
+    "heading": "where the robot is heading",
+    "heading_play": "where the robot is heading and how lately play began",
+}
 DESCRIBED = {
     "keeper_rule": "keeper rule",
     "window_regression": "window regression",
@@ -209,9 +221,9 @@ def fit_model(
     elif name in REGRESSIONS:
         chain = chain_for(task, goal_x, length, width)
         if name == "chain_with_features":
-            model = ChainWithFeatures.around(chain, kind_of(task), settings.get("c", C))
+            model = ChainWithFeatures.around(chain, settings.get("kind", kind_of(task)), settings.get("c", C))
         else:
-            model = WindowRegression(goal_x, chain.grid, kind_of(task), settings.get("c", C))
+            model = WindowRegression(goal_x, chain.grid, settings.get("kind", kind_of(task)), settings.get("c", C))
         model.fit(examples)
         model.belief_temperature = settings.get("temperature", model.belief_temperature)
     else:
@@ -270,7 +282,7 @@ def choose(task: Task, train: Sequence[Window], goal_x: float, length: float, wi
     how, splits = inner_splits(train)
     classes = _classes(train)
     names = candidates(classes)
-    tried = [(n, settings) for n in names for settings in SETTINGS.get(n, [{}])]
+    tried = [(n, settings) for n in names for settings in settings_of(n, task.name)]
     truth: list[str] = []
     said: list[list[str]] = [[] for _ in tried]
     loss: list[list[float]] = [[] for _ in tried]
@@ -311,7 +323,7 @@ def choose(task: Task, train: Sequence[Window], goal_x: float, length: float, wi
     # the chosen model's beliefs made as sure as it is right on windows it has not seen (beliefs on a model's own
     # training windows are surer): the temperature with the lowest held-out log loss, and the undecided rule read
     # off the held-out beliefs under it; the keeper rule's beliefs are already shares of right answers
-    fitted: dict[str, float] = dict(tried[best[chosen]][1])
+    fitted: dict[str, Any] = dict(tried[best[chosen]][1])
     tops: np.ndarray | None = None
     if chosen == "markov_chain" and chain_rows:
         ll, prior, truth_at = (np.concatenate(part) for part in zip(*chain_rows, strict=True))
@@ -330,6 +342,8 @@ def choose(task: Task, train: Sequence[Window], goal_x: float, length: float, wi
     )
     if "c" in fitted:
         where += f"; its penalty, chosen on them: C = {fitted['c']:g}"
+    if len(kinds_of(task.name)) > 1 and "kind" in fitted:
+        where += f"; what it reads, chosen on them: {FEATURES_READ[fitted['kind']]}"
     if how == BY_TIME:
         rule = "the thesis's model kept, as held-out windows of the same players cannot show how a model carries over"
     elif chosen == names[0]:

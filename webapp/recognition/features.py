@@ -3,12 +3,13 @@
 "motion": where the robot started relative to both goals, how that changed, and the mean and spread of its moves;
 "ball": the same and where the robot last saw the ball, relative to itself; "role": where on the field and among
 its team-mates the player is, and how it moves; "heading": where the robot is heading at the end of the view
-(`heading`). `depth` adds, for roles, how often the player was its team's deepest and how near its own goal it
-stayed: a goalkeeper is the one who stays behind everyone.
+(`heading`); "heading_play": that and how lately play began (`since_play_began`). `depth` adds, for roles, how
+often the player was its team's deepest and how near its own goal it stayed: a goalkeeper is the one who stays
+behind everyone.
 
-The product's regression (webapp.recognition.stacked) reads "heading" for behaviours and "role" for roles
-(`kind_of`); the peers read the thesis's states and actions, with the ball where the task is to anticipate
-(`peer_kind_of`).
+The product's regression (webapp.recognition.stacked) reads "heading" or "heading_play" for behaviours, as
+evaluate.choose finds on the training windows, and "role" for roles (`kinds_of`); the peers read the thesis's
+states and actions, with the ball where the task is to anticipate (`peer_kind_of`).
 """
 
 from __future__ import annotations
@@ -16,14 +17,24 @@ from __future__ import annotations
 import numpy as np
 
 from webapp.recognition import team
-from webapp.recognition.tracks import Track, actions, states
+from webapp.recognition.tracks import Track, actions, play_began, states
 
-KINDS = ("motion", "ball", "role", "heading")
+KINDS = ("motion", "ball", "role", "heading", "heading_play")
+BEHAVIOUR_KINDS = ("heading", "heading_play")  # what the product's regression may read for behaviours (`kinds_of`)
+SINCE_PLAY_BEGAN_S = 15.0  # the scale of `since_play_began`: the span of a kick-off (its 10 s and the first runs)
 
 
 def kind_of(task: str) -> str:
-    """The features the product's regression reads for a task."""
+    """The features the product's regression reads for a task unless told (of `kinds_of`)."""
     return "role" if task == "role" else "heading"
+
+
+def kinds_of(task: str) -> tuple[str, ...]:
+    """The features the product's regression may read for a task, which evaluate.choose chooses between. To
+    anticipate, the regression reads where the robot is heading only: with how lately play began its confidence
+    overstated how often it is right (expected calibration error 0.055 over 5 folds by player on the shared half,
+    against 0.037 without), for a macro-F1 of 0.715 against 0.713."""
+    return {"role": ("role",), "recognise": BEHAVIOUR_KINDS}.get(task, ("heading",))
 
 
 def peer_kind_of(task: str) -> str:
@@ -49,6 +60,8 @@ def last_ball(track: Track) -> np.ndarray:
 def window_features(track: Track, goal_x: float, kind: str) -> np.ndarray:
     if kind == "heading":
         return heading(track, goal_x)
+    if kind == "heading_play":
+        return np.append(heading(track, goal_x), since_play_began(track))
     if kind == "role":
         speed = np.hypot(np.diff(track.x), np.diff(track.y))
         where = team_context(track)[:, :3]
@@ -96,6 +109,14 @@ def heading(track: Track, goal_x: float) -> np.ndarray:
             ball[2],
         ]
     )
+
+
+def since_play_began(track: Track) -> float:
+    """How lately play began (a kick-off, play resumed) at the end of what is seen: 1 then, falling off over
+    SINCE_PLAY_BEGAN_S, 0 where the poses do not tell. After its kick-off a team goes forward; a robot standing
+    still then is waiting for the ball to come into play, not about to fall back."""
+    began = play_began(track.play, float(track.t[-1]))
+    return 0.0 if began is None else float(np.exp(-(track.t[-1] - began) / SINCE_PLAY_BEGAN_S))
 
 
 def depth(track: Track, goal_x: float) -> np.ndarray:

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from webapp.frames import ball_on_field
-from webapp.recognition.tracks import STEP, Track, resample, states
+from webapp.recognition.tracks import STEP, Track, resample, states, stretches_of_play
 
 OPP, OWN = "GoToOppGoal", "GoToOwnGoal"
 WINDOW_S, EVERY_S, SHRINK_MM = 10.0, 0.9, 1000.0
@@ -57,17 +57,24 @@ def windows(tracks: Iterable[Track], goal_x: float) -> list[Window]:
 
 def tracks_from_poses(poses: Iterable, playing_only: bool = True) -> list[Track]:
     """Tracks per agent from pose rows (attributes agent, t, x, y, theta, playing, and optionally fallen, ball_age,
-    ball_x, ball_y): the ball on the field where the robot saw it lately and stood, else unknown (nan)."""
+    ball_x, ball_y): the ball on the field where the robot saw it lately and stood, else unknown (nan); each track
+    knows the stretches of play all the poses tell (`stretches_of_play`)."""
     by_agent: dict[str, list] = {}
+    times, marks = [], []
     for p in poses:
+        times.append(p.t)
+        marks.append(getattr(p, "playing", None))
         if playing_only and not getattr(p, "playing", True):
             continue
         by_agent.setdefault(p.agent, []).append(p)
+    play = stretches_of_play(times, marks)
     out = []
     for agent, rows in sorted(by_agent.items()):
         t = np.array([r.t for r in rows])
         x, y, theta = (np.array([getattr(r, k) for r in rows], dtype=float) for k in ("x", "y", "theta"))
         out += resample(agent, t, x, y, theta, _ball(rows, x, y, theta))
+    for track in out:
+        track.play = play
     return out
 
 

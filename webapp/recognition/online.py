@@ -16,6 +16,7 @@ from collections import Counter, OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+import numpy as np
 from sqlalchemy import func, or_
 from sqlmodel import Session, col, select
 
@@ -123,6 +124,24 @@ def in_play_pose():
     return or_(col(Pose.playing).is_(None), col(Pose.playing).is_(True))
 
 
+def play_began_at(session: Session, match_id: int, t: float) -> float | None:
+    """When the stretch of play going on at t began, as `tracks.stretches_of_play` reads it from all the match's
+    poses: the first pose in play after the newest pose out of play up to t; None in a stoppage, or when no pose
+    up to t is out of play (the poses do not tell when play began)."""
+    # newest first down the (match_id, t) index: it stops at the newest pose out of play
+    stopped = session.exec(
+        select(Pose.t)
+        .where(Pose.match_id == match_id, Pose.t <= t, col(Pose.playing).is_(False))
+        .order_by(col(Pose.t).desc())
+        .limit(1)
+    ).first()
+    if stopped is None:
+        return None
+    return session.exec(
+        select(func.min(Pose.t)).where(Pose.match_id == match_id, Pose.t > stopped, Pose.t <= t, in_play_pose())
+    ).one()
+
+
 def end_of_play(session: Session, match_id: int, t: float) -> float | None:
     """The match time of the newest pose in play up to t: t itself while the robots play, the moment play stopped
     during a stoppage (ready, set, a half's end), None before any play."""
@@ -187,18 +206,24 @@ def _model(session: Session, row: RecognitionModel) -> Model:
 
 def beliefs(session: Session, match_id: int, t: float, row: RecognitionModel) -> dict[str, dict]:
     """Per robot: the posterior over behaviours from its newest transitions, the answer, and its confidence."""
+    # a pose out of play added before the window can change when play began, and so the answers
+    began = play_began_at(session, match_id, t)
     return _reuse(
-        _window_key(session, "beliefs", match_id, t, t - HISTORY_S, row),
+        (*_window_key(session, "beliefs", match_id, t, t - HISTORY_S, row), began),
         lambda: beliefs_afresh(session, match_id, t, row),
     )
 
 
 def beliefs_afresh(session: Session, match_id: int, t: float, row: RecognitionModel) -> dict[str, dict]:
-    """The beliefs computed anew, without the reuse `beliefs` gives."""
+    """The beliefs computed anew, without the reuse `beliefs` gives; the tracks know when the play going on at t
+    began (`play_began_at`), which models reading how lately play began need."""
     model = _model(session, row)
     seen_n = round(SEEN_S / STEP)
+    began = play_began_at(session, match_id, t)
+    play = None if began is None else np.array([[began, np.inf]])
     out = {}
     for agent, track in _newest(_recent_tracks(session, match_id, t, HISTORY_S), t, 4).items():
+        track.play = play
         label, confidence, post = model.decide(track, window=seen_n)
         out[agent] = {
             "behaviour": label,

@@ -39,6 +39,7 @@ class Track:
     theta: np.ndarray
     ball: np.ndarray | None = None  # (n, 2) field positions of the ball as the robot saw it, nan when unseen
     team: np.ndarray | None = None  # (n, 4) the player among its team-mates (webapp.recognition.team), nan when alone
+    play: np.ndarray | None = None  # (m, 2) the match's stretches of play (`stretches_of_play`), None when unknown
 
     def __len__(self) -> int:
         return len(self.t)
@@ -52,6 +53,7 @@ class Track:
             self.theta[start:stop],
             None if self.ball is None else self.ball[start:stop],
             None if self.team is None else self.team[start:stop],
+            self.play,
         )
 
 
@@ -85,6 +87,30 @@ def resample(
             xs, ys, th = (savgol(v) for v in (xs, ys, th))
         out.append(Track(agent, grid, xs, ys, wrap(th), bs))
     return out
+
+
+def stretches_of_play(t, playing) -> np.ndarray:
+    """(m, 2) the stretches of play that poses tell, by match time: each begins at the first pose in play after a
+    pose out of play (a kick-off, play resumed after a stoppage) and ends at the next pose out of play (inf while
+    play goes on). A pose without the mark (None) counts as in play, as `online.in_play_pose` has it; play that is
+    on from the first pose has no known beginning and is left out."""
+    t = np.asarray(t, dtype=float)
+    out_of_play = np.array([p is False for p in playing], dtype=bool)
+    t_out, t_in = np.sort(t[out_of_play]), np.sort(t[~out_of_play])
+    after = np.searchsorted(t_in, t_out, side="right")
+    begins = np.unique(t_in[after[after < len(t_in)]])
+    ends_at = np.searchsorted(t_out, begins, side="left")
+    ends = np.where(ends_at < len(t_out), t_out[np.minimum(ends_at, max(len(t_out) - 1, 0))], np.inf)
+    kept = begins < ends  # a pose in play and one out of play at the same time make no stretch
+    return np.column_stack([begins[kept], ends[kept]])
+
+
+def play_began(play: np.ndarray | None, t: float) -> float | None:
+    """When the stretch of play going on at t began; None in a stoppage, or when the poses do not tell."""
+    if play is None or not len(play):
+        return None
+    k = int(np.searchsorted(play[:, 0], t, side="right")) - 1
+    return float(play[k, 0]) if k >= 0 and t < play[k, 1] else None
 
 
 def savgol(values: np.ndarray, window: int = WINDOW, order: int = ORDER) -> np.ndarray:
