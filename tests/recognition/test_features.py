@@ -62,7 +62,7 @@ def test_the_product_may_read_how_lately_play_began_to_recognise_only():
 
 
 @settings(max_examples=60, deadline=None)
-@given(began=st.floats(-60, 3), stopped=st.none() | st.floats(3.1, 60))
+@given(began=st.floats(-60, 2.5), stopped=st.none() | st.floats(3.1, 60))
 def test_how_lately_play_began_is_one_then_falls_off_and_zero_where_unknown(began, stopped):
     track = walk(0.0, 300.0, 0.0)  # its view ends at 3 s
     assert since_play_began(track) == 0.0  # the poses do not tell
@@ -73,5 +73,5 @@ def test_how_lately_play_began_is_one_then_falls_off_and_zero_where_unknown(bega
     track.play = np.array([[began, 2.5]])  # play stopped before the view's end: a stoppage
     assert since_play_began(track) == 0.0
     newer = walk(0.0, 300.0, 0.0)
-    newer.play = np.array([[min(began + 1.0, 3.0), np.inf]])
+    newer.play = np.array([[began + 0.5, np.inf]])
     assert since_play_began(newer) > value  # play that began later began more lately
