@@ -210,16 +210,22 @@ def beliefs(session: Session, match_id: int, t: float, row: RecognitionModel) ->
     began = play_began_at(session, match_id, t)
     return _reuse(
         (*_window_key(session, "beliefs", match_id, t, t - HISTORY_S, row), began),
-        lambda: beliefs_afresh(session, match_id, t, row),
+        lambda: beliefs_afresh(session, match_id, t, row, began),
     )
 
 
-def beliefs_afresh(session: Session, match_id: int, t: float, row: RecognitionModel) -> dict[str, dict]:
+_UNASKED = object()  # `beliefs_afresh` asks the store when play began unless told
+
+
+def beliefs_afresh(
+    session: Session, match_id: int, t: float, row: RecognitionModel, began: float | object | None = _UNASKED
+) -> dict[str, dict]:
     """The beliefs computed anew, without the reuse `beliefs` gives; the tracks know when the play going on at t
-    began (`play_began_at`), which models reading how lately play began need."""
+    began (`play_began_at`, unless the caller has asked already), which models reading how lately play began need."""
     model = _model(session, row)
     seen_n = round(SEEN_S / STEP)
-    began = play_began_at(session, match_id, t)
+    if began is _UNASKED:
+        began = play_began_at(session, match_id, t)
     play = None if began is None else np.array([[began, np.inf]])
     out = {}
     for agent, track in _newest(_recent_tracks(session, match_id, t, HISTORY_S), t, 4).items():
