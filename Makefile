@@ -35,7 +35,7 @@ serve: setup
 	$(BIN)/touchline serve
 
 # The tools that keep the code in shape (lint, format, types), then the whole suite on SQLite, then again on
-# PostgreSQL where a server answers (.ci/postgres starts one).
+# PostgreSQL where a server answers (.ci/postgres starts one): there, the tests that open a store (tests/conftest.py).
 CHECKED := webapp tests bench migrations
 
 check: setup
@@ -46,7 +46,7 @@ check: setup
 test: check
 	env -u TOUCHLINE_TEST_POSTGRES $(BIN)/pytest
 	@if url=$$($(BIN)/python -m tests.postgres); then \
-	  echo "PostgreSQL answers at $${url##*@}: the whole suite again, on PostgreSQL"; \
+	  echo "PostgreSQL answers at $${url##*@}: every test that opens a store again, on PostgreSQL"; \
 	  TOUCHLINE_TEST_POSTGRES=$$url $(BIN)/pytest; \
 	elif [ "$$CI" = "true" ]; then \
 	  echo "PostgreSQL does not answer, and under CI the suite must run on it too (.ci/postgres starts it)"; exit 1; \

@@ -14,7 +14,9 @@ from __future__ import annotations
 import statistics
 import sys
 import time
+from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import Any, TypeVar
 
 from report import write_result  # bench/ is on the path when a benchmark runs as a script
 
@@ -27,21 +29,35 @@ from webapp.recognition.labels import role_windows, tracks_from_poses, windows
 from webapp.recognition.model import Grid
 from webapp.recognition.peers import HmmPeer
 from webapp.recognition.stacked import ChainWithFeatures, WindowRegression
+from webapp.recognition.tracks import Track
 from webapp.society.spec import load_society
+
+T = TypeVar("T")
 
 ROOT = Path(__file__).resolve().parents[1]
 CSV = ROOT.parent / "shared" / "data" / "spl-rc2023-bhuman-htwk" / "first-half.csv"
 REPEATS = 5
 
 
-def timed(fn, repeats: int = REPEATS) -> float:
-    """The median wall time of fn over a few runs."""
+def timed(fn: Callable[[T], object], given: Callable[[], T], repeats: int = REPEATS) -> float:
+    """The median wall time of fn over a few runs, each on what `given` makes anew outside the clock: tracks that
+    have worked nothing out yet (a track keeps what is derived from it), as the product meets each new pose."""
     times = []
     for _ in range(repeats):
+        x = given()
         began = time.perf_counter()
-        fn()
+        fn(x)
         times.append(time.perf_counter() - began)
     return statistics.median(times)
+
+
+def unseen(tracks: Sequence[Track]) -> list[Track]:
+    """The same tracks, new: nothing derived from them yet."""
+    return [t.slice(0, len(t)) for t in tracks]
+
+
+def unseen_examples(examples: Sequence[tuple[Track, str]]) -> list[tuple[Track, str]]:
+    return list(zip(unseen([t for t, _ in examples]), [label for _, label in examples], strict=True))
 
 
 def against_hmm(name: str, train: dict, online: dict, classify: dict) -> dict:
@@ -64,21 +80,21 @@ def main() -> int:
     examples = [(TASKS["recognise"].view(w), w.label) for w in found]
     print(f"{len(found)} windows from {len(tracks)} tracks")
 
-    def regression():
+    def regression(examples):
         return WindowRegression(goal_x, Grid(1, 1, length, width), kind_of("recognise")).fit(examples)
 
-    def with_features():
+    def with_features(examples):
         chain = chain_for("recognise", goal_x, length, width)
         return ChainWithFeatures.around(chain, kind_of("recognise")).fit(examples)
 
-    makers = {
-        "chain": lambda: chain_for("recognise", goal_x, length, width).fit(examples),  # the product's chain
+    makers: dict[str, Callable[[list[tuple[Track, str]]], Any]] = {
+        "chain": lambda ex: chain_for("recognise", goal_x, length, width).fit(ex),  # the product's chain
         "window_regression": regression,
         "chain_with_features": with_features,
-        "hmm": lambda: HmmPeer(goal_x).fit(examples),
+        "hmm": lambda ex: HmmPeer(goal_x).fit(ex),
     }
-    train = {name: timed(make) for name, make in makers.items()}
-    fitted = {name: make() for name, make in makers.items()}
+    train = {name: timed(make, lambda: unseen_examples(examples)) for name, make in makers.items()}
+    fitted = {name: make(unseen_examples(examples)) for name, make in makers.items()}
     seen_n = int(SEEN_S / 0.3)
     # online: as each sample of the longest track arrives, the posterior over the newest transitions (the HMM's
     # answer over the same samples)
@@ -96,8 +112,10 @@ def main() -> int:
             for t in seen:
                 model.beliefs(t, seen_n)
 
-    online = {name: timed(lambda n=name: answers(n, views), 3) / len(steps) for name in makers}
-    classify = {name: len(tracks_seen) / timed(lambda n=name: answers(n, tracks_seen)) for name in makers}
+    online = {name: timed(lambda v, n=name: answers(n, v), lambda: unseen(views), 3) / len(steps) for name in makers}
+    classify = {
+        name: len(tracks_seen) / timed(lambda v, n=name: answers(n, v), lambda: unseen(tracks_seen)) for name in makers
+    }
     result = {
         "windows": len(found),
         "online_samples": len(steps),
@@ -129,25 +147,29 @@ def roles(goal_x: float, length: float, width: float) -> dict:
     found = role_windows(rec.tracks, rec.roles.get)
     examples = [(w.track, w.label) for w in found]
 
-    def rule():
+    def rule(examples):
         return KeeperRule(goal_x, Grid(1, 1, length, width)).fit(examples)
 
-    def hmm():
+    def hmm(examples):
         return HmmPeer(goal_x, "role").fit(examples)
 
-    train = {"keeper_rule": timed(rule), "hmm": timed(hmm, 3)}
-    ours, peer = rule(), hmm()
+    train = {
+        "keeper_rule": timed(rule, lambda: unseen_examples(examples)),
+        "hmm": timed(hmm, lambda: unseen_examples(examples), 3),
+    }
+    ours, peer = rule(unseen_examples(examples)), hmm(unseen_examples(examples))
     size = len(found[0].track)  # a role window's samples
     longest = max(rec.tracks, key=len)
     steps = range(size, len(longest))
+    views = [longest.slice(i - size, i) for i in steps]
     online = {
-        "keeper_rule": timed(lambda: [ours.beliefs(longest.slice(i - size, i)) for i in steps], 3) / len(steps),
-        "hmm": timed(lambda: [peer.predict(longest.slice(i - size, i)) for i in steps], 3) / len(steps),
+        "keeper_rule": timed(lambda v: [ours.beliefs(t) for t in v], lambda: unseen(views), 3) / len(steps),
+        "hmm": timed(lambda v: [peer.predict(t) for t in v], lambda: unseen(views), 3) / len(steps),
     }
     tracks_seen = [track for track, _ in examples]
     classify = {
-        "keeper_rule": len(tracks_seen) / timed(lambda: [ours.classify(t) for t in tracks_seen]),
-        "hmm": len(tracks_seen) / timed(lambda: [peer.predict(t) for t in tracks_seen], 3),
+        "keeper_rule": len(tracks_seen) / timed(lambda v: [ours.classify(t) for t in v], lambda: unseen(tracks_seen)),
+        "hmm": len(tracks_seen) / timed(lambda v: [peer.predict(t) for t in v], lambda: unseen(tracks_seen), 3),
     }
     ratio = against_hmm("keeper_rule", train, online, classify)
     print(

@@ -61,6 +61,17 @@ def fresh_database(folder: Path):
         server.dispose()
 
 
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """On PostgreSQL, the tests that open a match store (through `db_url`, or marked `store`) run again; a test
+    that opens none runs the same on either server and ran on SQLite already."""
+    if not POSTGRES:
+        return
+    opens = [i for i in items if "db_url" in getattr(i, "fixturenames", ()) or i.get_closest_marker("store")]
+    if len(opens) < len(items):
+        config.hook.pytest_deselected(items=[i for i in items if i not in opens])
+        items[:] = opens
+
+
 @pytest.fixture
 def db_url(tmp_path: Path):
     with fresh_database(tmp_path) as url:

@@ -5,7 +5,10 @@ Deterministic (a fixed seed, no clock reads in the content), so every new user s
 
 from __future__ import annotations
 
+import functools
 import math
+from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 from sqlmodel import Session, select
@@ -24,6 +27,10 @@ from webapp.models import (
     TeamSide,
 )
 from webapp.society.spec import load_society
+
+if TYPE_CHECKING:
+    from webapp.recognition.labels import Window
+    from webapp.recognition.online import Trained
 
 DEMO_NAME = "Demo: Touchline Robots vs Edinferno"
 DURATION = 180.0  # seconds of the demo half
@@ -277,22 +284,35 @@ def train_demo_model(session: Session) -> None:
     """The demo's recognition models (behaviours and roles), trained on the real first half's robots (labels
     derived as for any real data, the half read as the evaluation reads it), so what the scripted demo shows is
     out of sample."""
+    from webapp.recognition import online
+
+    stat = REAL_DATA.stat()
+    for task, trained, found in _demo_models(REAL_DATA, stat.st_size, stat.st_mtime_ns):
+        online.store_model(
+            session,
+            f"demo {task} (trained on the real first half, RoboCup 2023)",
+            task,
+            trained,
+            found,
+            ["spl-rc2023-bhuman-htwk first half"],
+        )
+
+
+@functools.cache
+def _demo_models(data: Path, size: int, mtime_ns: int) -> tuple[tuple[str, Trained, list[Window]], ...]:
+    """The demo's models as trained on the half, once per process for each version of its file: training is
+    deterministic, and every store the process fills (a test's, a second demo load) gets the same models."""
     import io
 
     from webapp.recognition import online, results
 
     society = load_society("spl-2023")
     length, width = society.parameters["fieldLength"].value, society.parameters["fieldWidth"].value
+    out = []
     for task in ("recognise", "role"):
         found = results.task_windows(
-            task, [str(REAL_DATA)], length / 2, length, width, progress=io.StringIO(), home_team=REAL_HOME_TEAM
+            task, [str(data)], length / 2, length, width, progress=io.StringIO(), home_team=REAL_HOME_TEAM
         )
         if len({w.label for w in found}) == 2:
-            online.store_model(
-                session,
-                f"demo {task} (trained on the real first half, RoboCup 2023)",
-                task,
-                online.train(task, found, length / 2, length, width),
-                found,
-                ["spl-rc2023-bhuman-htwk first half"],
-            )
+            out.append((task, online.train(task, found, length / 2, length, width), found))
+    return tuple(out)

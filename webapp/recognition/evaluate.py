@@ -65,15 +65,17 @@ class Task:
     curve: tuple[float, ...]  # shares for the precision-against-seen curve
 
     def view(self, w: Window, share: float | None = None) -> Track:
+        """What the classifier sees of a window: the same track each time it is asked, so that what is worked out
+        from it is worked out once over all the splits and models of an evaluation."""
         share = self.default_share if share is None else share
         if self.name == "anticipate":
             if w.before is None:
                 raise ValueError(f"window {w.agent}@{w.start} has nothing before it to anticipate from")
             n = len(w.before)
             k = max(3, round(share * (n - 1)) + 1)
-            return w.before.slice(n - k, n)  # the newest part of the 5 s before
+            return w.before.derived(("view", n - k, n), lambda tr: tr.slice(n - k, n))  # the newest part of the 5 s
         k = max(3, round(share * (len(w.track) - 1)) + 1)
-        return w.track.slice(0, k)
+        return w.track.derived(("view", 0, k), lambda tr: tr.slice(0, k))
 
     def usable(self, windows: Sequence[Window]) -> list[Window]:
         return [w for w in windows if w.before is not None] if self.name == "anticipate" else list(windows)

@@ -58,10 +58,14 @@ def last_ball(track: Track) -> np.ndarray:
 
 
 def window_features(track: Track, goal_x: float, kind: str) -> np.ndarray:
+    return track.derived(("features", goal_x, kind), lambda tr: _window_features(tr, goal_x, kind))
+
+
+def _window_features(track: Track, goal_x: float, kind: str) -> np.ndarray:
     if kind == "heading":
         return heading(track, goal_x)
     if kind == "heading_play":
-        return np.append(heading(track, goal_x), since_play_began(track))
+        return np.append(window_features(track, goal_x, "heading"), since_play_began(track))
     if kind == "role":
         speed = np.hypot(np.diff(track.x), np.diff(track.y))
         where = team_context(track)[:, :3]

@@ -95,6 +95,13 @@ class MarkovChainClassifier:
     log_prior: dict[str, float] = field(default_factory=dict)
 
     def _prepare(self, track: Track) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The actions, the cell each is made in and its context terms: what the chain reads of a track, the same
+        for every chain of this field and these terms."""
+        g = self.grid
+        key = ("chain", self.goal_x, g.nx, g.ny, g.length, g.width, self.angles, tuple(self.context))
+        return track.derived(key, self._prepare_afresh)
+
+    def _prepare_afresh(self, track: Track) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         s = states(track, self.goal_x)
         a = actions(s)
         return (

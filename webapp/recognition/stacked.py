@@ -60,6 +60,9 @@ class WindowRegression:
         return self.belief_temperature
 
     def inputs(self, track: Track) -> np.ndarray:
+        return track.derived(("window inputs", self.goal_x, self.kind), self._window_inputs)
+
+    def _window_inputs(self, track: Track) -> np.ndarray:
         extra = [window_features(track, self.goal_x, self.kind)]
         if self.kind == "role":
             extra.append(depth(track, self.goal_x))

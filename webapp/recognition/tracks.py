@@ -10,10 +10,14 @@ coordinates the other way round from its own orientation convention (5.3.2); Tou
 from __future__ import annotations
 
 import itertools
-from dataclasses import dataclass
+from collections.abc import Callable, Hashable
+from dataclasses import dataclass, field
+from typing import Any, TypeVar
 
 import numpy as np
 from scipy.signal import savgol_filter
+
+T = TypeVar("T")
 
 STEP = 0.3  # s between states (5.2)
 MAX_GAP = (
@@ -40,6 +44,25 @@ class Track:
     ball: np.ndarray | None = None  # (n, 2) field positions of the ball as the robot saw it, nan when unseen
     team: np.ndarray | None = None  # (n, 4) the player among its team-mates (webapp.recognition.team), nan when alone
     play: np.ndarray | None = None  # (m, 2) the match's stretches of play (`stretches_of_play`), None when unknown
+    # what has been worked out from the fields (`derived`): an evaluation reads each window under many models and
+    # settings, and works each out once; setting a field forgets them all
+    _derived: dict[Hashable, Any] = field(default_factory=dict, init=False, repr=False, compare=False)
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        object.__setattr__(self, name, value)
+        if name != "_derived" and "_derived" in self.__dict__:
+            self._derived.clear()
+
+    def derived(self, key: Hashable, make: Callable[[Track], T]) -> T:
+        """`make(self)`, worked out once per `key` (which names everything besides the fields it reads). Arrays come
+        back read-only, as every later reader shares them."""
+        if key not in self._derived:
+            found = make(self)
+            for part in found if isinstance(found, tuple) else (found,):
+                if isinstance(part, np.ndarray):
+                    part.flags.writeable = False
+            self._derived[key] = found
+        return self._derived[key]
 
     def __len__(self) -> int:
         return len(self.t)
@@ -124,6 +147,10 @@ def savgol(values: np.ndarray, window: int = WINDOW, order: int = ORDER) -> np.n
 
 def states(track: Track, goal_x: float) -> np.ndarray:
     """(n, 4): distance to the own goal, relative angle to it, distance to the opponent goal, angle to it."""
+    return track.derived(("states", goal_x), lambda tr: _states(tr, goal_x))
+
+
+def _states(track: Track, goal_x: float) -> np.ndarray:
     own = np.array([-goal_x, 0.0])
     opp = np.array([goal_x, 0.0])
     cols = []

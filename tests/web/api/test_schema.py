@@ -9,6 +9,8 @@ from tests.conftest import fresh_database  # noqa: E402
 from webapp.app import create_app  # noqa: E402
 from webapp.settings import Settings  # noqa: E402
 
+pytestmark = pytest.mark.store  # its store is the module's, not a test's `db_url`
+
 
 @pytest.fixture(scope="module")
 def fuzzed_app(tmp_path_factory):
