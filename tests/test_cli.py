@@ -1,4 +1,5 @@
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -17,11 +18,16 @@ def test_db_upgrade_and_demo_from_the_command_line(db_url, monkeypatch, capsys):
     try:
         assert main(["db", "upgrade"]) == 0
         assert main(["demo"]) == 0
-        assert "created" in capsys.readouterr().out
+        first = capsys.readouterr().out
         assert main(["demo"]) == 0
-        assert "already present" in capsys.readouterr().out
+        again = capsys.readouterr().out
     finally:
         get_settings.cache_clear()
+    from webapp.demo import DEMO_NAME, REAL_NAME
+
+    for name in (DEMO_NAME, REAL_NAME):  # both demo matches are told of, made once, found the second time
+        assert re.search(rf"demo match \d+ created: {re.escape(name)}$", first, re.M), first
+        assert re.search(rf"demo match \d+ already present: {re.escape(name)}$", again, re.M), again
     from sqlmodel import Session, select
 
     from webapp.db import make_engine

@@ -37,7 +37,7 @@ def _db_upgrade(args) -> int:
 
 def _demo(args) -> int:
     from webapp.db import make_engine, upgrade
-    from webapp.demo import load_demo
+    from webapp.demo import load_demo_matches
 
     settings = get_settings()
     upgrade(settings.database_url)
@@ -48,9 +48,10 @@ def _demo(args) -> int:
 
     password = os.environ.get("TOUCHLINE_DEMO_PASSWORD", DEFAULT_DEMO_PASSWORD)
     with Session(engine) as session:
-        match, created = load_demo(session)
-        made = load_demo_users(session, match, password)
-        print(f"demo match {match.id} {'created' if created else 'already present'}: {match.name}")
+        matches = load_demo_matches(session)
+        made = load_demo_users(session, matches[0][0], password)
+        for match, created in matches:
+            print(f"demo match {match.id} {'created' if created else 'already present'}: {match.name}")
         if made:
             print(
                 f"demo accounts {', '.join(made)} with the password {password!r} (set TOUCHLINE_DEMO_PASSWORD "

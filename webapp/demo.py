@@ -230,13 +230,18 @@ def load_real_match(session: Session) -> tuple[Match, bool]:
     return match, True
 
 
+def load_demo_matches(session: Session) -> list[tuple[Match, bool]]:
+    """Create the demo matches unless they exist (the scripted one first, the real one beside it); answer each
+    with whether it was created."""
+    found = [_load_scripted(session), load_real_match(session)]
+    for match, _ in found:
+        session.refresh(match)
+    return found
+
+
 def load_demo(session: Session) -> tuple[Match, bool]:
-    """Create the demo matches unless they exist (the scripted one first, the real one beside it); answer the
-    scripted match and whether it was created."""
-    match, created = _load_scripted(session)
-    load_real_match(session)
-    session.refresh(match)
-    return match, created
+    """The demo matches, created unless they exist; answers the scripted one and whether it was created."""
+    return load_demo_matches(session)[0]
 
 
 def _load_scripted(session: Session) -> tuple[Match, bool]:
