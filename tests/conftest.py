@@ -4,17 +4,15 @@ from __future__ import annotations
 
 import os
 import shutil
-import socket
-import threading
 import time
 import uuid
 from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
-import uvicorn
 from fastapi.testclient import TestClient
 
+from tests.helpers import ADMIN_PASSWORD, SOCIETY_AGENTS, LiveServer, make_match
 from webapp.app import create_app
 from webapp.settings import Settings
 
@@ -27,7 +25,6 @@ CHROMIUM_ARGS = [
     "--disable-gpu",
     "--no-first-run",
 ]
-SHARED_DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
 
 
 POSTGRES = os.environ.get("TOUCHLINE_TEST_POSTGRES")  # set: every test runs on a database of its own there
@@ -88,9 +85,6 @@ def app(settings: Settings):
     return create_app(settings)
 
 
-ADMIN_PASSWORD = "admin-password-1"
-
-
 def _make_admin(app) -> str:
     from sqlmodel import Session
 
@@ -144,45 +138,23 @@ def htmx_headers() -> dict[str, str]:
 
 @pytest.fixture
 def match(client) -> dict:
-    r = client.post("/api/matches", json={"name": "Final", "home_team": "B-Human", "away_team": "HTWK Robots"})
-    assert r.status_code == 201, r.text
-    m = r.json()
-    keys = [f"b{n}" for n in range(1, 7)] + [f"h{n}" for n in range(1, 6)] + ["o1"]
-    r = client.post(f"/api/matches/{m['id']}/agents", json={"agents": [{"key": k} for k in keys]})
-    assert r.status_code == 201, r.text
-    return m
+    """A match of the thesis's agents (b1-b6, h1-h5) and one opponent, made through the API."""
+    return make_match(client, [*SOCIETY_AGENTS, "o1"], name="Final", home_team="B-Human", away_team="HTWK Robots")
 
 
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-class LiveServer:
-    def __init__(self, app, port: int):
-        self.url = f"http://127.0.0.1:{port}"
-        config = uvicorn.Config(app, host="127.0.0.1", port=port, log_level="warning", lifespan="on")
-        self.server = uvicorn.Server(config)
-        self.thread = threading.Thread(target=self.server.run, daemon=True)
-
-    def __enter__(self):
-        self.thread.start()
-        deadline = time.monotonic() + 20
-        while not self.server.started:
-            if time.monotonic() > deadline or not self.thread.is_alive():
-                raise RuntimeError("the live server did not start")
-            time.sleep(0.05)
-        return self
-
-    def __exit__(self, *exc):
-        self.server.should_exit = True
-        self.thread.join(timeout=10)
+@pytest.fixture
+def served(db_url, admin_token_for):
+    """The app with its 3D viewer (viser on a port of its own) served live, and an admin to log in as."""
+    pytest.importorskip("viser")
+    app = create_app(Settings(database_url=db_url, viewer_port=0, coach_udp_port=-1))
+    admin_token_for(app)
+    with LiveServer(app) as server:
+        yield app, server
 
 
 @pytest.fixture
 def live_server(app, admin_token):
-    with LiveServer(app, free_port()) as server:
+    with LiveServer(app) as server:
         server.token = admin_token
         server.headers = {"Authorization": f"Bearer {admin_token}"}
         yield server

@@ -10,7 +10,7 @@ import threading
 
 import httpx
 
-from tests.conftest import free_port
+from tests.helpers import free_port
 from tests.serving import EXE, start_server
 
 BATCHES = 40

@@ -1,3 +1,8 @@
+import hashlib
+import os
+import subprocess
+import sys
+
 from sqlmodel import Session, select
 
 from webapp import PROJECT_ROOT
@@ -21,7 +26,7 @@ def test_the_demo_is_deterministic_and_loaded_once(db_url, client):
     assert {"decide-penalty", "apply-penalty", "decide-request", "send-message"} <= {e["act"] for e in events}
     stored = client.get(f"/api/matches/{match.id}/poses?agent=b1&limit=100000").json()
     assert len(stored) == 360 and stored[0]["t"] == 0.0
-    assert poses() == poses()  # same seed, same trajectories
+    assert [(p.t, p.x, p.y) for p in poses() if p.agent == "b1"] == [(s["t"], s["x"], s["y"]) for s in stored]
     model = client.get(f"/api/matches/{match.id}/social-model?t=0").json()
     assert model["complete"] and model["fully_instantiated"]
     switches = client.get(f"/api/matches/{match.id}/role-switches").json()
@@ -93,3 +98,13 @@ def test_the_real_first_half_ships_with_its_licence_and_is_the_second_demo_match
     assert len(events) == 11 and {(e["actor"], e["source"]) for e in events} == {("h4", "status messages")}
     stop, play = (client.get(f"/api/matches/{real['id']}/state?t={t}").json()["clock"] for t in (100, 400))
     assert stop["phase"] == "ready" and play["phase"] == "playing" and abs(play["remaining"] - 200) < 1
+
+
+def test_the_demo_trajectories_are_the_same_in_every_process():
+    """Seeded, not drawn from the process: another interpreter, with another hash seed, makes the same poses."""
+    script = "import hashlib; from webapp.demo import poses; print(hashlib.sha256(repr(poses()).encode()).hexdigest())"
+    other = subprocess.run(
+        [sys.executable, "-c", script], env={**os.environ, "PYTHONHASHSEED": "12345"}, capture_output=True, text=True
+    )
+    assert other.returncode == 0, other.stderr
+    assert other.stdout.strip() == hashlib.sha256(repr(poses()).encode()).hexdigest()

@@ -21,7 +21,8 @@ def test_a_finished_record_of_poses_ends_at_its_newest_pose(client, match):
     assert _now(client, mid) == 0.0  # played: a robot's pose does not move the clock every act is stamped with
     assert client.patch(f"/api/matches/{mid}", json={"status": "finished"}).status_code == 200
     assert _now(client, mid) == 42.5
-    assert client.get(f"/api/matches/{mid}/beliefs").status_code in (200, 409)  # what reads now answers
+    beliefs = client.get(f"/api/matches/{mid}/beliefs")  # what reads now answers: no model is trained here
+    assert beliefs.status_code == 409 and "recognition train" in beliefs.json()["detail"][0]["msg"]
 
 
 def test_a_finished_match_ends_at_its_newest_event_when_that_is_later(client, match):

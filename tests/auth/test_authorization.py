@@ -7,6 +7,7 @@ from fastapi.routing import APIRoute
 from fastapi.testclient import TestClient
 from sqlmodel import Session
 
+from tests.helpers import SOCIETY_AGENTS, make_match
 from webapp.auth import accounts
 from webapp.web.security import UNSAFE
 
@@ -15,11 +16,10 @@ PASSWORD = "a-password-9"
 
 @pytest.fixture
 def society_match(client, app):
-    """A match with the offensive formation and a person (or machine) for each kind of role."""
-    mid = client.post("/api/matches", json={"name": "m", "home_team": "A", "away_team": "B"}).json()["id"]
-    keys = [f"b{n}" for n in range(1, 7)] + [f"h{n}" for n in range(1, 6)]
-    client.post(f"/api/matches/{mid}/agents", json={"agents": [{"key": k} for k in keys]})
-    client.post(f"/api/matches/{mid}/formation", json={"formation": "offensive"})
+    """A match with the offensive formation, b5 left without a role (so a contract can be given), and a person (or
+    machine) for each kind of role."""
+    mid = make_match(client, SOCIETY_AGENTS, formation="offensive")["id"]
+    assert client.delete(f"/api/matches/{mid}/contracts/b5").status_code == 204
     tokens = {}
     with Session(app.state.engine) as s:
         for name, agent in (("referee", "h1"), ("assistant", "h2"), ("operator", "h4"), ("teammember", "h5")):
@@ -42,75 +42,94 @@ def _event(t, actor, act, **args):
     return {"events": [{"t": t, "actor": actor, "act": act, "args": args}]}
 
 
-# For every state-changing route: a request, who may make it, and one principal of a wrong role.
+# For every state-changing route: a request, who may make it, one principal of a wrong role, and the status the
+# rightful principal's request answers (a success: a 404 or a 422 there would mean the case tests nothing).
 CASES = {
     ("POST", "/api/matches"): (
         lambda mid: {"json": {"name": "x", "home_team": "A", "away_team": "B"}},
         "admin",
         "referee",
+        201,
     ),
     ("POST", "/api/matches/{match_id}/agents"): (
         lambda mid: {"json": {"agents": [{"key": "o1"}]}},
         "admin",
         "operator",
+        201,
     ),
     ("POST", "/api/matches/{match_id}/contracts"): (
-        lambda mid: {"json": {"agent": "b6", "role": "coach"}},
+        lambda mid: {"json": {"agent": "b5", "role": "defender"}},
         "admin",
         "referee",
+        201,
     ),
     ("DELETE", "/api/matches/{match_id}/contracts/{agent}"): (
-        lambda mid: {"path": {"agent": "b5"}},
+        lambda mid: {"path": {"agent": "b4"}},
         "admin",
         "referee",
+        204,
     ),
     ("POST", "/api/matches/{match_id}/formation"): (
         lambda mid: {"json": {"formation": "defensive"}},
         "admin",
         "teammember",
+        200,
     ),
     ("POST", "/api/matches/{match_id}/role-switches"): (
         lambda mid: {"json": {"t": 5, "swap": ["b2", "b3"], "decided_by": "coach"}},
         "coach",
         "referee",
+        201,
     ),
     ("POST", "/api/matches/{match_id}/interaction-contracts"): (
         lambda mid: {"json": {"scene": "apply-penalty", "parties": [{"agent": "h1", "role": "h-ref"}]}},
         "admin",
         "assistant",
+        201,
     ),
     ("POST", "/api/matches/{match_id}/links"): (
         lambda mid: {"json": {"user": "referee", "agent": "h1"}},
         "admin",
         "referee",
+        201,
     ),
     ("POST", "/api/matches/{match_id}/events"): (
         lambda mid: {"json": _event(10, "h1", "decide-penalty", robot="b3", violation="Pushing")},
         "referee",
         "assistant",
+        201,
     ),
     ("POST", "/api/matches/{match_id}/poses"): (
         lambda mid: {"json": {"poses": [{"agent": "b3", "t": 1, "x": 0, "y": 0, "theta": 0}]}},
         "robot",
         "coach",
+        201,
     ),
-    ("POST", "/matches"): (lambda mid: {"data": {"name": "x", "home_team": "A", "away_team": "B"}}, "admin", "referee"),
+    ("POST", "/matches"): (
+        lambda mid: {"data": {"name": "x", "home_team": "A", "away_team": "B"}},
+        "admin",
+        "referee",
+        303,
+    ),
     ("POST", "/matches/{match_id}/setup/contract"): (
         lambda mid: {"data": {"agent": "b5", "role": "defender"}},
         "admin",
         "referee",
+        303,
     ),
     ("POST", "/matches/{match_id}/setup/formation"): (
         lambda mid: {"data": {"formation": "defensive"}},
         "admin",
         "operator",
+        303,
     ),
     ("POST", "/matches/{match_id}/setup/{action}"): (
         lambda mid: {"path": {"action": "status"}, "data": {"status": "live"}},
         "admin",
         "referee",
+        303,
     ),
-    ("PATCH", "/api/matches/{match_id}"): (lambda mid: {"json": {"status": "live"}}, "admin", "operator"),
+    ("PATCH", "/api/matches/{match_id}"): (lambda mid: {"json": {"status": "live"}}, "admin", "operator", 200),
     ("POST", "/matches/{match_id}/console"): (
         lambda mid: {
             "data": {
@@ -123,28 +142,33 @@ CASES = {
         },
         "assistant",
         "coach",
+        303,
     ),
     ("POST", "/api/matches/{match_id}/coach-messages"): (
         lambda mid: {"json": {"team": "home", "text": "go left", "t": 20}},
         "coach",
         "referee",
+        201,
     ),
     ("POST", "/api/matches/{match_id}/coach-messages/{message_id}/forward"): (
         lambda mid: {"json": {"t": 3}},
         "operator",
         "coach",
+        200,
     ),
     ("POST", "/api/matches/{match_id}/coach-messages/{message_id}/drop"): (
         lambda mid: {"json": {"reason": "no", "t": 3}},
         "operator",
         "referee",
+        200,
     ),
     ("POST", "/matches/{match_id}/coach-queue/{message_id}"): (
         lambda mid: {"data": {"decision": "drop", "reason": "no"}},
         "operator",
         "coach",
+        303,
     ),
-    ("POST", "/matches/{match_id}/coach"): (lambda mid: {"data": {"text": "go right"}}, "coach", "referee"),
+    ("POST", "/matches/{match_id}/coach"): (lambda mid: {"data": {"text": "go right"}}, "coach", "referee", 303),
     ("POST", "/logout"): None,  # needs only a session (and its CSRF token): tested below
     ("POST", "/login"): None,  # public by design: tested below
 }
@@ -170,7 +194,7 @@ def test_authorization_matrix(app, client, admin_token, society_match, route):
     mid, tokens, message = society_match
     tokens = {**tokens, "admin": admin_token}
     method, template = route
-    make, allowed, wrong = CASES[route]
+    make, allowed, wrong, status = CASES[route]
     spec = make(mid)
     path = template.replace("{match_id}", str(mid)).replace("{message_id}", str(message))
     for k, v in spec.get("path", {}).items():
@@ -187,8 +211,7 @@ def test_authorization_matrix(app, client, admin_token, society_match, route):
         assert r.status_code == 403, f"{wrong} {method} {path}: {r.status_code} {r.text[:200]}"
     with _as(app, tokens[allowed]) as c:
         r = c.request(method, path, follow_redirects=False, **kwargs)
-        assert r.status_code not in (401, 403), f"{allowed} {method} {path}: {r.status_code} {r.text[:300]}"
-        assert r.status_code < 500
+        assert r.status_code == status, f"{allowed} {method} {path}: {r.status_code} {r.text[:300]}"
 
 
 def test_the_missing_right_is_named(app, society_match):

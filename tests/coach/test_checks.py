@@ -63,4 +63,7 @@ def test_delivery_delay_is_deterministic_and_within_the_rule_set():
     assert checks.delivery_delay(THESIS, 7) == 0
     delays = [checks.delivery_delay(SPL, i) for i in range(1, 50)]
     assert all(3 <= d <= 6 for d in delays) and len(set(delays)) > 10
-    assert delays == [checks.delivery_delay(SPL, i) for i in range(1, 50)]
+    # deterministic per message: the fraction of id * 2654435761 / 2**32, Knuth's multiplicative hash, is the
+    # fractional part of id times the golden ratio's 0.6180339887: 0.618, 0.236, 0.854 for ids 1-3, so 3 s plus
+    # 3 s times each
+    assert delays[:3] == [4.85, 3.71, 5.56]

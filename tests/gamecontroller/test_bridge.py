@@ -9,8 +9,9 @@ import httpx
 import pytest
 from sqlmodel import Session
 
-from tests.conftest import LiveServer, free_port, login
+from tests.conftest import login
 from tests.gamecontroller import wire
+from tests.helpers import LiveServer, free_port
 from webapp.app import create_app
 from webapp.coach import udp
 from webapp.models import Match, MatchStatus

@@ -1,14 +1,15 @@
 """The GameController on the pages: the coverage page's mapping table and the link fragment."""
 
-from webapp.gamecontroller.mapping import mapping_for
-
 
 def test_the_coverage_page_shows_how_packets_become_acts(client, match):
     r = client.get(f"/matches/{match['id']}/monitor/coverage")
     assert r.status_code == 200
     html = r.text
-    for change in mapping_for("thesis").changes.values():
-        assert f"<code>{change.id}</code>" in html
+    # every change of a packet the thesis's `gamecontroller` table maps (webapp/society/thesis.yaml), listed by hand
+    changes = ["state", "half", "game_phase", "set_play", "kick_off", "goal", "goal_undone"]
+    changes += ["penalty_started", "penalty_warning", "penalty_ended", "coach_message"]
+    for change in changes:
+        assert f"<code>{change}</code>" in html
     assert "timed-penalty-started" in html and "player pushing" in html and "Pushing" in html
     data = client.get(f"/api/matches/{match['id']}/monitor/coverage").json()["gamecontroller"]
     assert data["actor"] == "GC-op" and data["penalties"]["9"]["2"]["violation"] == "Pushing"

@@ -1,5 +1,6 @@
-"""Importing the real RoboCup 2023 status messages (shared/data); skipped where the data is absent."""
+"""Importing the real RoboCup 2023 status messages, as the product ships them (webapp/demo_data)."""
 
+import gzip
 import itertools
 import math
 import subprocess
@@ -11,12 +12,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from sqlmodel import Session
 
-from tests.conftest import SHARED_DATA
+from tests.helpers import make_match
+from webapp.demo import REAL_DATA
 from webapp.ingest import spl_status
 
-CSV = SHARED_DATA / "spl-rc2023-bhuman-htwk" / "first-half.csv"
+CSV = REAL_DATA  # the shipped half (webapp/demo_data), byte for byte the shared data's once decompressed
 RC23 = {"name": "RC23", "home_team": "B-Human", "away_team": "HTWK Robots", "rule_set": "spl-2023"}
-pytestmark = pytest.mark.skipif(not CSV.exists(), reason=f"the match data is absent: {CSV} (shared/data)")
 
 
 def test_rows_times_and_agents():
@@ -33,7 +34,7 @@ def test_rows_times_and_agents():
 
 
 def test_import_into_a_match_over_the_api(client, app, tmp_path):
-    mid = client.post("/api/matches", json=RC23).json()["id"]
+    mid = make_match(client, **RC23)["id"]
     with Session(app.state.engine) as s:
         from webapp.store import get_match
 
@@ -98,8 +99,7 @@ def test_the_monitor_follows_the_imported_game(client, app):
     """Imported into a match whose GC-op is h4, the states are h4's acts: at every second of the half the monitor's
     phase is playing exactly where the messages say so, its clock shows the messages' secsRemaining, and no norm
     about the kick-off is broken."""
-    mid = client.post("/api/matches", json=RC23).json()["id"]
-    assert client.post(f"/api/matches/{mid}/agents", json={"agents": [{"key": "h4"}]}).status_code == 201
+    mid = make_match(client, ["h4"], **RC23)["id"]
     assert client.post(f"/api/matches/{mid}/contracts", json={"agent": "h4", "role": "GC-op"}).status_code == 201
     with Session(app.state.engine) as s:
         from webapp.store import get_match
@@ -127,8 +127,7 @@ def test_the_monitor_follows_the_imported_game(client, app):
 
 def test_a_second_import_of_the_file_is_refused_whole(client, app):
     """The states go in one transaction with the first poses: the file again stores no state twice."""
-    mid = client.post("/api/matches", json=RC23).json()["id"]
-    client.post(f"/api/matches/{mid}/agents", json={"agents": [{"key": "h4"}]})
+    mid = make_match(client, ["h4"], **RC23)["id"]
     client.post(f"/api/matches/{mid}/contracts", json={"agent": "h4", "role": "GC-op"})
     from webapp.errors import InputError
     from webapp.store import get_match
@@ -196,7 +195,7 @@ def test_the_command_refuses_a_bad_file_or_a_second_import_and_changes_nothing(d
 
     from webapp.models import Event, Match, Pose
 
-    header, *lines = CSV.read_text().splitlines()[:4]
+    header, *lines = gzip.decompress(CSV.read_bytes()).decode().splitlines()[:4]
     files = {
         "columns.csv": "a,b\n1,2\n",
         "empty.csv": header + "\n",

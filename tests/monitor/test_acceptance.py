@@ -177,9 +177,13 @@ def test_the_state_at_a_past_time_and_a_replay_agree():
     partial = Match()
     partial.events = [e for e in m.events if e.t <= 105]
     assert full.state(105)["obligations"] == partial.monitor().state(105)["obligations"]
-    assert fold(SOCIETY, OFFENSIVE, AGENTS, m.events).state(200) == fold(
-        SOCIETY, OFFENSIVE, AGENTS, list(m.events)
-    ).state(200)
+    # a live monitor, asked between its events (its answers kept until the next), ends where a replay ends
+    live = Monitor(SOCIETY, OFFENSIVE, AGENTS)
+    for e in m.events:
+        live.state(e.t)
+        live.apply(e)
+        live.state(e.t + 50)
+    assert live.state(200).model_dump() == fold(SOCIETY, OFFENSIVE, AGENTS, m.events).state(200).model_dump()
 
 
 def test_a_prohibited_direct_message_from_the_coach_is_a_violation():

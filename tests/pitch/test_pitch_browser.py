@@ -1,23 +1,16 @@
 """In Chromium with software WebGL: the match page's 3D view shows the field's green, both team colours, the
 white lines."""
 
-import socket
-
 import httpx
 import numpy as np
 import pytest
 
-from tests.conftest import CHROMIUM, CHROMIUM_ARGS, LiveServer, login
+from tests.conftest import CHROMIUM, CHROMIUM_ARGS, login
+from tests.helpers import LiveServer, free_port
 from webapp.app import create_app
 from webapp.settings import Settings
 
 pytestmark = pytest.mark.browser
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def test_the_3d_view_renders_the_pitch(_playwright, db_url, tmp_path, admin_token_for):

@@ -1,25 +1,19 @@
 """The pitch scene for the real SPL match: the expected nodes, and robot positions read back through viser."""
 
 import math
-import socket
 
 import numpy as np
 import pytest
 
-from tests.conftest import SHARED_DATA
+from tests.helpers import free_port
+from webapp.demo import REAL_DATA
 from webapp.ingest import spl_status
 from webapp.pitch import geometry as g
 from webapp.pitch.scene import PitchScene
 from webapp.society.spec import load_society
 
-CSV = SHARED_DATA / "spl-rc2023-bhuman-htwk" / "first-half.csv"
+CSV = REAL_DATA  # the shipped half (webapp/demo_data), byte for byte the shared data's once decompressed
 viser = pytest.importorskip("viser")
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 @pytest.fixture
@@ -39,7 +33,6 @@ def test_frames():
     assert (x, y) == (-1.0, -0.5) and abs(abs(th) - math.pi) < 1e-9  # the away team faces our goal
 
 
-@pytest.mark.skipif(not CSV.exists(), reason=f"the match data is absent: {CSV} (shared/data)")
 def test_scene_of_the_real_match(server):
     poses = spl_status.poses(spl_status.read(CSV), home_team=5)
     scene = PitchScene(server, params(), poses)
@@ -68,9 +61,29 @@ def test_a_match_exports_as_a_viser_recording(client, match):
         json={"poses": [{"agent": "b1", "t": float(t), "x": -4000 + 100 * t, "y": 0, "theta": 0} for t in range(5)]},
     )
     r = client.get(f"/matches/{mid}/pitch.viser")
-    assert r.status_code == 200 and r.headers["content-disposition"].endswith('.viser"') and len(r.content) > 1000
+    assert r.status_code == 200 and r.headers["content-disposition"].endswith('.viser"')
+    recording = _read_recording(r.content)
+    assert recording["viserVersion"] == viser.__version__
+    frames = sorted({round(t, 6) for t, _ in recording["messages"]})
+    assert frames == [0.0, 1.0, 2.0, 3.0, 4.0]  # a frame for each second of the 4 s of poses
+    nodes = {m.get("name") for _, m in recording["messages"]}
+    assert {"/field/grass", "/robots/home", "/labels/b1"} <= nodes and "/robots/away" not in nodes
+    (grass,) = [m for _, m in recording["messages"] if m.get("name") == "/field/grass" and "props" in m]
+    assert grass["props"]["dimensions"][:2] == [9.0, 6.0]  # the rule set's field, in metres
     player = client.get(f"/matches/{mid}/pitch.viser?player=true")
     assert player.status_code == 200 and "<html" in player.text.lower()
+
+
+def _read_recording(data: bytes) -> dict:
+    """A .viser file as viser writes it (viser/infra/_infra.py, StateSerializer.serialize): the inner size (8
+    bytes, little-endian), then zstd of the msgpack's length (8 bytes) and the msgpack of the messages."""
+    import msgspec
+    import zstandard
+
+    size = int.from_bytes(data[:8], "little")
+    inner = zstandard.ZstdDecompressor().decompress(data[8:], max_output_size=size)
+    n = int.from_bytes(inner[:8], "little")
+    return msgspec.msgpack.decode(inner[8 : 8 + n])
 
 
 def test_live_poses_extend_the_scene(server):
@@ -82,7 +95,6 @@ def test_live_poses_extend_the_scene(server):
     assert np.asarray(scene.handles["/robots/home"].batched_positions)[0][0] == pytest.approx(-3.0)
 
 
-@pytest.mark.skipif(not CSV.exists(), reason=f"the match data is absent: {CSV} (shared/data)")
 def test_ball_and_trails_from_the_real_match(server):
     poses = spl_status.poses(spl_status.read(CSV), home_team=5)
     scene = PitchScene(server, params(), poses)

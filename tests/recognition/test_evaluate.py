@@ -9,14 +9,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tests.conftest import SHARED_DATA
+from webapp.demo import REAL_DATA
 from webapp.recognition import evaluate as ev
 from webapp.recognition import report as pages
 from webapp.recognition.labels import OPP, OWN, Window
 from webapp.recognition.tracks import resample
 
-CSV = SHARED_DATA / "spl-rc2023-bhuman-htwk" / "first-half.csv"
-needs_data = pytest.mark.skipif(not CSV.exists(), reason=f"the match data is absent: {CSV} (shared/data)")
+CSV = REAL_DATA  # the shipped half (webapp/demo_data), byte for byte the shared data's once decompressed
 EXE = str(Path(sys.executable).with_name("touchline"))
 
 
@@ -66,7 +65,7 @@ def test_the_report_holds_every_split_model_and_goal(made_report):
     simplest = ev.candidates([OWN, OPP])[0]
     for c in chosen:  # a later candidate is chosen only for a clear gain; here the chain is all but perfect
         assert c["log_loss"]["markov_chain"] < 0.1
-        assert (c["chosen"] != simplest) is (c["gain"] >= ev.CLEAR_GAIN)
+        assert c["chosen"] == "markov_chain" != simplest and c["gain"] >= ev.CLEAR_GAIN
     # clean, separable walks: the chain is right on nearly all of them
     assert r["splits"]["5-fold by player"]["models"]["markov_chain"]["classes"][OPP]["precision"] > 0.9
     curve = split["seen_curve"]
@@ -167,7 +166,6 @@ def test_the_page_and_the_summary(made_report):
     assert pages.band_name({"low": 600.0, "high": None}) == "moved 600 mm or more in the view"
 
 
-@needs_data
 def test_recognise_and_anticipate_on_the_real_first_half(tmp_path):
     for task in ("recognise", "anticipate"):
         out = subprocess.run(
@@ -199,7 +197,6 @@ def test_recognise_and_anticipate_on_the_real_first_half(tmp_path):
     assert bands[0]["high"] == ev.MOVED_MM[0] and share_wrong[0] == max(share_wrong) > 0
 
 
-@needs_data
 def test_roles_on_the_real_first_half(tmp_path):
     out = subprocess.run(
         [EXE, "recognition", "evaluate", "--task", "role", "--train", str(CSV), "--json", "--report", str(tmp_path)],

@@ -111,8 +111,7 @@ def test_one_goalkeeper_to_learn_from_keeps_the_simplest():
     name, chosen = ev.choose(ev.TASKS["role"], made_team_windows(), GOAL_X, LENGTH, WIDTH)
     assert chosen["split"].endswith("folds by player")
     losses = chosen["log_loss"]
-    if name == "keeper_rule":
-        others = [n for n in ev.candidates([GOALKEEPER, FIELD_PLAYER]) if n != "keeper_rule"]
-        assert all(1 - losses[n] / losses["keeper_rule"] < ev.CLEAR_GAIN for n in others)
-    else:
-        assert 1 - losses[name] / losses["keeper_rule"] >= ev.CLEAR_GAIN
+    # these made keepers run out on a fixed seed, which the keeper rule (who came nearest the own goal) reads
+    # less surely than the chain, whose held-out log loss is all but 0: a clear gain, so the chain replaces it
+    assert name == "markov_chain" == chosen["chosen"] and losses["markov_chain"] < 0.001 < losses["keeper_rule"]
+    assert 1 - losses[name] / losses["keeper_rule"] >= ev.CLEAR_GAIN and "it saves" in chosen["why"]

@@ -1,5 +1,8 @@
 """Recognition in the product: stored models, beliefs at a match time, the coach's suggestion."""
 
+import html
+import re
+
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -92,14 +95,12 @@ def test_in_a_stoppage_roles_are_those_of_the_minute_before_play_stopped(client,
 def test_the_scripted_demo_keepers_are_recognised_all_match(client, demo):
     """The scripted demo's robots play their contracts: whenever the role model answers during play, each team's
     one goalkeeper is its jersey 1, the keeper the society contracts (a newcomer sees the roles agree)."""
-    answered = 0
     for t in range(50, 180, 8):
         robots = client.get(f"/api/matches/{demo}/beliefs?t={t}").json()["robots"]
-        keepers = {a for a, b in robots.items() if (b["recognised_role"] or {}).get("role") == "goalkeeper"}
+        assert all(b["recognised_role"] is not None for b in robots.values()), t  # the model answers at every time
+        keepers = {a for a, b in robots.items() if b["recognised_role"]["role"] == "goalkeeper"}
         assert keepers == {"b1", "o1"}, (t, keepers)
         assert robots["b1"]["role"] == "goalkeeper"
-        answered += 1
-    assert answered == 17
 
 
 def test_no_model_is_a_clear_409(client, match):
@@ -108,9 +109,18 @@ def test_no_model_is_a_clear_409(client, match):
 
 
 def test_the_coach_page_shows_behaviours_and_sends_the_suggestion(client, demo):
+    """The page offers the tactic library's suggestion as a form; sending it queues that very text for the GC-op."""
     page = client.get(f"/matches/{demo}/coach").text
     assert 'id="recognised"' in page and 'id="suggestion"' in page
     assert "Recognised role" in page and 'class="recognised-role"' in page
+    form = page[page.index('id="suggestion"') :]
+    text = html.unescape(re.search(r'name="text" value="([^"]*)"', form).group(1))
+    assert text
+    before = {m["id"] for m in client.get(f"/api/matches/{demo}/coach-messages").json()}
+    sent = client.post(f"/matches/{demo}/coach", data={"text": text}, follow_redirects=False)
+    assert sent.status_code == 303, sent.text[:300]
+    (queued,) = [m for m in client.get(f"/api/matches/{demo}/coach-messages").json() if m["id"] not in before]
+    assert queued["text"] == text and queued["status"] == "pending"
 
 
 @pytest.mark.parametrize("htmx", [False, True])

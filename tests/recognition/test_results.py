@@ -1,16 +1,20 @@
-"""The README's results table states the figures the evaluation gives: regenerated on the shared first half
-(fixed seeds), every number of every SPL row agrees with the README within 0.005."""
+"""The README's results table states the figures the evaluation gives. `test_the_readme_states_what_the_evaluation_
+gives` is a drift check, nothing more: it regenerates the SPL rows on the shipped first half (fixed seeds) with the
+code that wrote them and finds every number within 0.005 of the README's. That the figures are right is shown apart:
+the metrics they are made of, on cases worked by hand (`test_the_metrics_on_a_case_worked_by_hand`)."""
 
 from pathlib import Path
 
 import pytest
 
-from tests.conftest import SHARED_DATA
+from webapp.demo import REAL_DATA
 from webapp.recognition import results
+from webapp.recognition.evaluate import calibration, metrics
+from webapp.recognition.labels import OPP, OWN
+from webapp.recognition.model import UNDECIDED
 
 README = Path(__file__).resolve().parents[2] / "README.md"
-CSV = SHARED_DATA / "spl-rc2023-bhuman-htwk" / "first-half.csv"
-needs_data = pytest.mark.skipif(not CSV.exists(), reason=f"the match data is absent: {CSV} (shared/data)")
+CSV = REAL_DATA  # the shipped half (webapp/demo_data), byte for byte the shared data's once decompressed
 
 
 def test_figures_are_read_from_a_row():
@@ -25,7 +29,6 @@ def test_figures_are_read_from_a_row():
     assert {"recognise", "anticipate", "role (GK / field)", "role (4 classes)"} <= set(stated)
 
 
-@needs_data
 def test_the_readme_states_what_the_evaluation_gives():
     stated = results.stated(README)
     for row in results.rows(str(CSV), skillcorner=None):
@@ -35,3 +38,28 @@ def test_the_readme_states_what_the_evaluation_gives():
         assert len(got) == len(want), (made, stated[row.label])
         off = [(w, g) for w, g in zip(want, got, strict=True) if abs(w - g) > 0.005]
         assert off == [], f"{row.label}: the README says {stated[row.label]}; the evaluation gives {made}"
+
+
+def test_the_metrics_on_a_case_worked_by_hand():
+    """Ten windows: 6 GoToOwnGoal, 4 GoToOppGoal. Said: own for 4 of the 6 owns, opp for 1, undecided for 1; opp for
+    3 of the 4 opps, own for 1. Own: 4 right of 5 said (P 0.8), 4 of 6 found (R 0.667), F1 2 * 0.8 * 0.667 / 1.467 =
+    0.727. Opp: 3 of 4 said (P 0.75), 3 of 4 found (R 0.75), F1 0.75. Macro-F1 (0.727 + 0.75) / 2 = 0.739;
+    1 of 10 undecided."""
+    truth = [OWN] * 6 + [OPP] * 4
+    said = [OWN, OWN, OWN, OWN, OPP, UNDECIDED, OPP, OPP, OPP, OWN]
+    m = metrics(truth, said, (OWN, OPP))
+    own, opp = m["classes"][OWN], m["classes"][OPP]
+    assert (own["precision"], own["recall"]) == (0.8, pytest.approx(4 / 6)) and own["f1"] == pytest.approx(8 / 11)
+    assert (opp["precision"], opp["recall"], opp["f1"]) == (0.75, 0.75, 0.75)
+    assert m["macro_f1"] == pytest.approx((8 / 11 + 0.75) / 2) and m["undecided"] == 0.1
+    assert m["confusion"]["counts"] == [[4, 1, 1], [1, 3, 0]]
+
+
+def test_the_calibration_error_on_a_case_worked_by_hand():
+    """Four windows at confidence 0.9, three of them right (0.75): a gap of 0.15 over 4 of 10; six at 0.6, three
+    right (0.5): a gap of 0.1 over 6 of 10. ECE = 0.4 * 0.15 + 0.6 * 0.1 = 0.12."""
+    truth = [OWN] * 10
+    likeliest = [OWN, OWN, OWN, OPP, OWN, OWN, OWN, OPP, OPP, OPP]  # the four at 0.9, then the six at 0.6
+    c = calibration(truth, likeliest, [0.9] * 4 + [0.6] * 6)
+    assert c["ece"] == pytest.approx(0.12) and [b["n"] for b in c["bins"]] == [6, 4]
+    assert [b["right"] for b in c["bins"]] == [0.5, 0.75]

@@ -14,27 +14,13 @@ from sqlmodel import Session, select
 from websockets.exceptions import ConnectionClosed, InvalidStatus
 from websockets.sync.client import connect
 
-from tests.conftest import ADMIN_PASSWORD, LiveServer, free_port
+from tests.helpers import csrf_of, logged_in, make_match
 from webapp.app import create_app
 from webapp.auth import accounts
 from webapp.models import UserSession, utcnow
 from webapp.settings import Settings
 from webapp.web.pages.auth import Throttle
 from webapp.web.pages.events import resume_point
-
-
-def _login_form(c: httpx.Client) -> str:
-    return re.search(r'name="csrf_token" value="([^"]+)"', c.get("/login").text).group(1)
-
-
-def _logged_in(url: str, name: str = "admin", password: str = ADMIN_PASSWORD) -> httpx.Client:
-    c = httpx.Client(base_url=url)
-    r = c.post(
-        "/login", data={"username": name, "password": password, "csrf_token": _login_form(c), "next": "/matches"}
-    )
-    assert r.status_code == 303, r.text
-    return c
-
 
 # --- logins --------------------------------------------------------------------------------------------------
 
@@ -64,7 +50,7 @@ def test_password_checks_run_off_the_event_loop_one_at_a_time(live_server, monke
 
     def storm(n: int) -> None:
         with httpx.Client(base_url=live_server.url, timeout=30) as c:
-            token = _login_form(c)
+            token = csrf_of(c)
             for i in range(3):
                 assert (
                     c.post(
@@ -97,7 +83,7 @@ def test_the_throttle_counts_per_user_and_per_address_in_bounded_memory():
 
 def test_one_address_trying_many_names_is_paused(live_server):
     with httpx.Client(base_url=live_server.url) as c:
-        token = _login_form(c)
+        token = csrf_of(c)
         codes = [
             c.post(
                 "/login", data={"username": f"guess-{i}", "password": "wrong-password", "csrf_token": token}
@@ -108,7 +94,7 @@ def test_one_address_trying_many_names_is_paused(live_server):
 
 
 def test_sessions_end_when_idle_or_too_old(app, live_server):
-    c = _logged_in(live_server.url)
+    c = logged_in(live_server.url)
     assert c.get("/matches").status_code == 200
     with Session(app.state.engine) as session:
         row = session.exec(select(UserSession).where(UserSession.ended_at.is_(None))).one()
@@ -117,7 +103,7 @@ def test_sessions_end_when_idle_or_too_old(app, live_server):
         session.commit()
     r = c.get("/matches", follow_redirects=False)
     assert r.status_code == 303 and "/login" in r.headers["location"]
-    c = _logged_in(live_server.url)
+    c = logged_in(live_server.url)
     with Session(app.state.engine) as session:
         row = session.exec(select(UserSession).where(UserSession.ended_at.is_(None))).one()
         row.created_at, row.last_seen_at = utcnow() - timedelta(days=8), utcnow()
@@ -162,7 +148,7 @@ def test_a_stream_with_a_strange_last_event_id_still_streams(live_server, match)
 def test_the_console_refuses_an_unlinked_user_with_403(app, client, match, live_server):
     with Session(app.state.engine) as session:
         accounts.add_user(session, "visitor", "visitor-password-1")
-    c = _logged_in(live_server.url, "visitor", "visitor-password-1")
+    c = logged_in(live_server.url, "visitor", "visitor-password-1")
     page = c.get(f"/matches/{match['id']}/console")
     csrf = re.search(r'name="csrf_token" value="([^"]+)"', page.text).group(1)
     r = c.post(
@@ -208,8 +194,7 @@ def test_a_body_past_the_limit_is_refused_before_it_is_parsed(db_url, admin_toke
     from fastapi.testclient import TestClient
 
     with TestClient(app, headers={"Authorization": f"Bearer {token}"}) as c:
-        mid = c.post("/api/matches", json={"name": "m", "home_team": "a", "away_team": "b"}).json()["id"]
-        c.post(f"/api/matches/{mid}/agents", json={"agents": [{"key": "b1"}]})
+        mid = make_match(c, ["b1"])["id"]
         big = b'{"poses": [' + b",".join([b'{"agent": "b1", "t": 1, "x": 0, "y": 0, "theta": 0}'] * 3000) + b"]}"
         r = c.post(f"/api/matches/{mid}/poses", content=big, headers={"Content-Type": "application/json"})
         assert r.status_code == 413 and r.json()["detail"][0]["type"] == "body_too_large"
@@ -268,19 +253,11 @@ def test_a_recording_is_bounded_whatever_the_poses(app, client, match, monkeypat
     monkeypatch.setattr(service.PitchScene, "show", lambda self, t: shown.append(t) or original(self, t))
     monkeypatch.setattr(service, "MAX_RECORDING_FRAMES", 50)
     assert client.get(f"/matches/{match['id']}/pitch.viser").status_code == 200
-    assert len(shown) == 50 and max(shown) <= 100000
+    # 50 frames, evenly spread over the whole 100,000 s track: one every 2,000 s, the last within a step of its end
+    assert shown == pytest.approx([2000.0 * i for i in range(50)])
 
 
 # --- the 3D viewer ------------------------------------------------------------------------------------------------
-
-
-@pytest.fixture
-def served(db_url, admin_token_for):
-    pytest.importorskip("viser")
-    app = create_app(Settings(database_url=db_url, viewer_port=0, coach_udp_port=-1))
-    admin_token_for(app)
-    with LiveServer(app, free_port()) as server:
-        yield app, server
 
 
 def test_the_viewer_port_refuses_what_did_not_come_through_the_relay(served):
@@ -303,7 +280,7 @@ def test_the_relay_checks_the_origin_and_logout_closes_its_sockets(served):
 
     _app, server = served
     ws_url = server.url.replace("http://", "ws://") + "/viewer"
-    c = _logged_in(server.url)
+    c = logged_in(server.url)
     cookie = f"touchline_session={c.cookies['touchline_session']}"
     protocol = f"viser-v{viser.__version__}"
     with pytest.raises(InvalidStatus) as refused:

@@ -4,7 +4,8 @@ style is one), the 3D viewer and the standalone player included."""
 import pytest
 from sqlmodel import Session
 
-from tests.conftest import CHROMIUM, CHROMIUM_ARGS, LiveServer, free_port, login
+from tests.conftest import CHROMIUM, CHROMIUM_ARGS, login
+from tests.helpers import LiveServer, free_port
 from webapp.app import create_app
 from webapp.settings import Settings
 

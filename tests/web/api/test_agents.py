@@ -1,8 +1,10 @@
 import pytest
 
+from tests.helpers import make_match
+
 
 def _match(client):
-    return client.post("/api/matches", json={"name": "m", "home_team": "A", "away_team": "B"}).json()["id"]
+    return make_match(client)["id"]
 
 
 def test_agents_get_their_kind_and_team_from_the_key(client):

@@ -1,5 +1,7 @@
 import pytest
 
+from tests.helpers import make_match
+
 
 def _contract(client, mid, agent, role, clauses=None):
     return client.post(f"/api/matches/{mid}/contracts", json={"agent": agent, "role": role, "clauses": clauses or []})
@@ -188,7 +190,7 @@ def test_a_contract_is_removed_during_set_up(client, formed):
 
 
 def test_unknown_formation_and_missing_agents(client):
-    mid = client.post("/api/matches", json={"name": "m", "home_team": "A", "away_team": "B"}).json()["id"]
+    mid = make_match(client)["id"]
     r = client.post(f"/api/matches/{mid}/formation", json={"formation": "offensive"})
     assert r.status_code == 422 and "lacks" in r.json()["detail"][0]["msg"]
     r = client.post(f"/api/matches/{mid}/formation", json={"formation": "diamond"})

@@ -4,6 +4,8 @@ import re
 
 import pytest
 
+from tests.helpers import make_match
+
 
 def _form(**over):
     data = {
@@ -24,7 +26,7 @@ def test_the_root_leads_to_the_matches(client):
 
 
 def test_matches_page_full_and_fragment(client, htmx_headers):
-    client.post("/api/matches", json={"name": "Final", "home_team": "A", "away_team": "B"})
+    make_match(client, name="Final")
     full = client.get("/matches")
     assert full.status_code == 200 and "<html" in full.text and "Final" in full.text and 'id="match-form"' in full.text
     fragment = client.get("/matches", headers=htmx_headers)

@@ -4,6 +4,8 @@ import re
 
 import pytest
 
+from tests.helpers import make_match
+
 
 @pytest.mark.parametrize("htmx", [False, True])
 def test_setup_page_full_and_fragment(client, match, htmx_headers, htmx):
@@ -63,9 +65,7 @@ def test_switch_history_on_a_timeline(client, match):
 
 @pytest.mark.parametrize("htmx", [False, True])
 def test_a_match_is_set_up_started_paused_and_finished_on_the_pages(client, htmx_headers, htmx):
-    mid = client.post("/api/matches", json={"name": "Semi", "home_team": "B-Human", "away_team": "rUNSWift"}).json()[
-        "id"
-    ]
+    mid = make_match(client, name="Semi", home_team="B-Human", away_team="rUNSWift")["id"]
     headers = htmx_headers if htmx else {}
     page = client.get(f"/matches/{mid}/setup").text
     assert "Add the default agents (b1, b2, b3, b4, b5, b6, h1, h2, h3, h4, h5, o1" in page

@@ -9,37 +9,17 @@ import pytest
 from websockets.exceptions import InvalidStatus
 from websockets.sync.client import connect
 
-from tests.conftest import ADMIN_PASSWORD, LiveServer, free_port
-from webapp.app import create_app
+from tests.helpers import logged_in
 from webapp.pitch.client_page import with_nonce
-from webapp.settings import Settings
 
 viser = pytest.importorskip("viser")
-
-
-@pytest.fixture
-def served(db_url, admin_token_for):
-    app = create_app(Settings(database_url=db_url, viewer_port=0, coach_udp_port=-1))
-    admin_token_for(app)
-    with LiveServer(app, free_port()) as server:
-        yield app, server
-
-
-def _logged_in(url: str) -> httpx.Client:
-    c = httpx.Client(base_url=url)
-    token = re.search(r'name="csrf_token" value="([^"]+)"', c.get("/login").text).group(1)
-    r = c.post(
-        "/login", data={"username": "admin", "password": ADMIN_PASSWORD, "csrf_token": token, "next": "/matches"}
-    )
-    assert r.status_code in (200, 303)
-    return c
 
 
 def test_the_viewer_page_needs_the_login(served):
     _app, server = served
     anonymous = httpx.get(f"{server.url}/viewer/", follow_redirects=False)
     assert anonymous.status_code in (302, 303) and "/login" in anonymous.headers["location"]
-    c = _logged_in(server.url)
+    c = logged_in(server.url)
     page = c.get("/viewer/")
     c.close()
     assert page.status_code == 200 and page.headers["content-type"].startswith("text/html")
@@ -58,7 +38,7 @@ def test_the_websocket_is_relayed_for_a_signed_in_viewer_only(served):
     with pytest.raises(InvalidStatus) as refused:
         connect(ws_url, subprotocols=[protocol])
     assert refused.value.response.status_code == 403
-    c = _logged_in(server.url)
+    c = logged_in(server.url)
     cookie = f"touchline_session={c.cookies['touchline_session']}"
     c.close()
     with connect(ws_url, subprotocols=[protocol], additional_headers={"Cookie": cookie}, max_size=None) as ws:
@@ -105,7 +85,7 @@ def _wait_for(condition, seconds: float = 10.0) -> None:
 
 def test_two_viewers_watch_different_matches_and_a_closed_one_is_released(served):
     app, server = served
-    c = _logged_in(server.url)
+    c = logged_in(server.url)
     csrf = re.search(r'"X-CSRF-Token": "([^"]+)"', c.get("/matches").text).group(1)
     ids = []
     for name, agents in (("first", ("b1", "o1")), ("second", ("b1", "b2", "b3", "o1"))):
