@@ -191,12 +191,9 @@ def _tokens_revoke(args) -> int:
 
 def _import_spl_status(args) -> int:
     from webapp import store
-    from webapp.contracts.store import assign_role
     from webapp.errors import InputError, NotFound
-    from webapp.gamecontroller.mapping import mapping_for
     from webapp.ingest import spl_status
-    from webapp.models import AgentCreate, MatchCreate, MatchStatus
-    from webapp.society.spec import load_society
+    from webapp.models import MatchCreate
 
     with _session() as session:
         for path in args.paths:
@@ -208,40 +205,34 @@ def _import_spl_status(args) -> int:
             except (ValueError, OSError) as exc:  # before anything is made: a bad file changes nothing
                 print(f"{path}: not a status-message CSV ({type(exc).__name__}: {exc})", file=sys.stderr)
                 return 2
-            if args.match is not None:
-                try:
-                    match = store.get_match(session, args.match)
-                except NotFound:
-                    print(f"no match {args.match}", file=sys.stderr)
-                    return 2
-            else:
-                match = store.create_match(
-                    session,
-                    MatchCreate(
-                        name=args.name or f"{path.stem} ({path.parent.name})",
-                        competition=args.competition,
-                        home_team=args.home_name,
-                        away_team=args.away_name,
-                        rule_set=args.rule_set,
-                    ),
+            try:
+                match = (
+                    store.get_match(session, args.match)
+                    if args.match is not None
+                    else spl_status.open_match(
+                        session,
+                        MatchCreate(
+                            name=args.name or f"{path.stem} ({path.parent.name})",
+                            competition=args.competition,
+                            home_team=args.home_name,
+                            away_team=args.away_name,
+                            rule_set=args.rule_set,
+                        ),
+                    )
                 )
-                # The GameController's state changes are acts of the GC-op, as the bridge records them.
-                operator = AgentCreate(key="h1", name="GameController operator (as the status messages tell)")
-                store.add_agents(session, match, [operator], loc=("csv",))
-                assign_role(session, load_society(match.rule_set), match, "h1", mapping_for(match.rule_set).actor)
+            except NotFound:
+                print(f"no match {args.match}", file=sys.stderr)
+                return 2
 
             def progress(done: int, total: int, name: str = path.name) -> None:
                 print(f"  {name}: {done}/{total} poses ({100 * done // total} %)", flush=True)
 
             try:
-                done = spl_status.import_rows(session, rows, match, args.home_team, progress)
+                done = spl_status.import_into(session, rows, match, args.home_team, args.match is None, progress)
             except InputError as exc:  # the states and the first poses are one transaction: nothing of it is kept
                 problems = "; ".join(f"{'.'.join(map(str, p['loc']))}: {p['msg']}" for p in exc.problems)
                 print(f"{path}: refused: {problems}", file=sys.stderr)
                 return 2
-            if args.match is None:
-                for status in (MatchStatus.live, MatchStatus.finished):  # played, and over: what the file records
-                    store.change_status(session, match, status)
             print(
                 f"imported {done.poses} poses and {done.states} game-state changes from {path} "
                 f"into match {match.id} ({match.name})"

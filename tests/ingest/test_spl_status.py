@@ -219,3 +219,24 @@ def test_the_command_refuses_a_bad_file_or_a_second_import_and_changes_nothing(d
     with Session(create_engine(db_url)) as session:
         counts = [session.exec(select(func.count()).select_from(table)).one() for table in (Match, Event, Pose)]
     assert counts == [1, 11, 8956]  # one match, its 11 states and its poses, each once
+
+
+def test_a_match_opened_for_a_file_has_its_gc_op_and_ends_finished(client, app):
+    """The import's flow, as the command runs it: a new match with an agent enacting the GameController's actor,
+    the file's states recorded as that agent's acts, then the match played and over."""
+    from webapp.gamecontroller.mapping import mapping_for
+    from webapp.models import MatchCreate, MatchStatus
+
+    rows = spl_status.read(CSV)
+    with Session(app.state.engine) as s:
+        match = spl_status.open_match(
+            s, MatchCreate(name="RC23", home_team="B-Human", away_team="HTWK Robots", rule_set="spl-2023")
+        )
+        assert match.status is MatchStatus.scheduled
+        done = spl_status.import_into(s, rows, match, 5, opened=True)
+        s.refresh(match)
+        from webapp.contracts.store import initial_map
+
+        roles = initial_map(s, match.id)
+        assert match.status is MatchStatus.finished and roles["h1"] == mapping_for("spl-2023").actor == "GC-op"
+    assert done.poses == 8956 and done.states == 11 and done.left == []

@@ -280,3 +280,28 @@ def test_the_game_rules_come_from_the_spec(tmp_path):
     assert state["robots"]["b4"]["state"] != "penalized"  # 35 s of its own, over at 135
     default = Match().apply(100, "b3").monitor().state(150)
     assert default["robots"]["b3"]["state"] != "penalized"  # 45 s in the thesis's rules
+
+
+def test_a_console_shows_its_agents_newest_misses_and_what_is_owed_by_act():
+    m = Match()
+    for i, robot in enumerate(("b1", "b2", "b3", "b4", "b5", "b2")):
+        m.decide(100 + 20 * i, robot)
+    state = m.monitor().monitor.state(300)
+    missed = state.missed_by("h2")
+    assert [o.created_at for o in missed] == [200, 180, 160, 140, 120]  # the newest five, newest first
+    assert state.missed_by("h4") == [] and len(state.missed_by("h2", shown=10)) == 6
+    owed = m.decide(295, "b3").monitor().monitor.state(300).owed_acts("apply-penalty")
+    assert [o.bindings["B"] for o in owed] == ["b3"] and owed[0].norm == "N1"
+    assert m.monitor().monitor.state(300).owed_acts("adjust-clock") == []
+
+
+def test_the_gc_op_owes_a_check_for_each_message_until_it_is_made():
+    from webapp.coach.store import awaiting_check
+
+    m = Match().add(10, "b6", "send-message", receiver="h4", message="go left")
+    m.add(14, "b6", "send-message", receiver="h4", message="go right")
+    waiting = awaiting_check(m.monitor().monitor.state(15))
+    assert sorted(o.bindings["Msg"] for o in waiting) == ["go left", "go right"]
+    assert {o.holders[0] for o in waiting} == {"h4"}
+    m.add(16, "h4", "check-coach-message", message="go left", verdict=True)
+    assert [o.bindings["Msg"] for o in awaiting_check(m.monitor().monitor.state(17))] == ["go right"]

@@ -275,3 +275,14 @@ def test_when_play_began_is_read_from_the_store_as_from_the_poses(app, match, ro
         session.commit()
         stored = online.play_began_at(session, match["id"], t / 2)
     assert stored == play_began(stretches_of_play([p.t for p in poses], [p.playing for p in poses]), t / 2)
+
+
+def test_the_stored_models_are_listed_newest_first(app, demo):
+    from webapp.recognition import online
+
+    with Session(app.state.engine) as session:
+        models = online.stored_models(session)
+        newest = {task: online.newest_model(session, task) for task in ("recognise", "role")}
+    assert [m.id for m in models] == sorted((m.id for m in models), reverse=True) and len(models) == 2
+    assert {m.task for m in models} == {"recognise", "role"}
+    assert all(newest[m.task].id == m.id for m in models)  # one of each: each is its task's newest

@@ -91,6 +91,21 @@ def link_agent(session: Session, user_name: str, match_id: int, agent: str) -> A
     return link
 
 
+def user_names(session: Session) -> list[str]:
+    """Every account's name, in order: whom an admin may link to an agent."""
+    return list(session.exec(select(User.name).order_by(User.name)).all())
+
+
+def links_of(session: Session, match_id: int) -> dict[str, str]:
+    """Each agent of the match linked to an account, with that account's name."""
+    rows = session.exec(
+        select(AgentLink.agent, User.name)
+        .join(User, col(User.id) == col(AgentLink.user_id))
+        .where(AgentLink.match_id == match_id)
+    ).all()
+    return dict(rows)
+
+
 def start_session(session: Session, user: User) -> tuple[str, str]:
     """A new session (never a reused one: the key changes at every login). Answers the key and CSRF token."""
     key = secrets.token_urlsafe(32)

@@ -24,6 +24,15 @@ from webapp.society.spec import Society
 Relay = Callable[[Session, Match, CoachMessage], None]
 
 
+CHECK_ACT = "check-coach-message"  # the GC-op's check of a message (Tables B.8 and C.5)
+
+
+def awaiting_check(state) -> list:
+    """The messages the GC-op still owes a check: every active obligation that asks for one, by whichever norm of
+    the rule set asks it."""
+    return state.owed_acts(CHECK_ACT)
+
+
 def quotable(text: str) -> str:
     """A message's text made harmless inside a quoted constant of the norm language: no quotes, no line breaks."""
     return "".join(c if c.isprintable() else "?" for c in text).replace("'", "’").replace('"', "”")
@@ -164,7 +173,7 @@ def _settle(
     the right to each. The opponent's in its row (their channel is outside our society: no act of ours records
     it)."""
     if message.team is TeamSide.home:
-        check = ("check-coach-message", {"message": ref(message), "verdict": message.passed})
+        check = (CHECK_ACT, {"message": ref(message), "verdict": message.passed})
         events = [
             EventCreate(t=at, actor=operator, act=act, args=args, source="coach-queue") for act, args in [check, *acts]
         ]

@@ -85,8 +85,13 @@ def contracts_at(session: Session, match_id: int, t: float) -> dict[str, str]:
     return dict(timeline(session, match_id).at(t))
 
 
+def contracts_editable(match: Match) -> bool:
+    """Initial contracts change only before the match starts; during it players change roles by a role switch."""
+    return match.status is MatchStatus.scheduled
+
+
 def _require_set_up(match: Match) -> None:
-    if match.status is not MatchStatus.scheduled:
+    if not contracts_editable(match):
         raise InputError.at(
             ["path", "match_id"],
             f"the match is {match.status.value}: initial contracts change only before it starts; "

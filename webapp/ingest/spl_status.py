@@ -206,6 +206,45 @@ class Imported:
     left: list[StateChange]  # those not recorded (see `state_events`)
 
 
+OPERATOR_NAME = "GameController operator (as the status messages tell)"
+
+
+def open_match(session, data):
+    """A new match for a file of status messages (a `MatchCreate`), with an agent that enacts the rule set's
+    GameController actor, since the game's state changes in the file are that actor's acts, as the bridge records
+    them."""
+    from webapp import store
+    from webapp.contracts.store import assign_role
+    from webapp.gamecontroller.mapping import mapping_for
+    from webapp.models import AgentCreate
+    from webapp.society.spec import load_society
+
+    match = store.create_match(session, data)
+    store.add_agents(session, match, [AgentCreate(key="h1", name=OPERATOR_NAME)], loc=("csv",))
+    assign_role(session, load_society(match.rule_set), match, "h1", mapping_for(match.rule_set).actor)
+    return match
+
+
+def import_into(
+    session,
+    rows: list[StatusRow],
+    match,
+    home_team: int,
+    opened: bool,
+    progress: Callable[[int, int], None] | None = None,
+) -> Imported:
+    """`import_rows` into `match`; a match `open_match` made for the file is then marked as what the file records:
+    played, and over."""
+    from webapp import store
+    from webapp.models import MatchStatus
+
+    done = import_rows(session, rows, match, home_team, progress)
+    if opened:
+        for status in (MatchStatus.live, MatchStatus.finished):
+            store.change_status(session, match, status)
+    return done
+
+
 def import_file(
     session, path: Path, match, home_team: int, progress: Callable[[int, int], None] | None = None, batch: int = 5000
 ) -> Imported:

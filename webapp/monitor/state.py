@@ -153,6 +153,9 @@ class Counts(BaseModel):
     scenes_complete: int
 
 
+MISSED_SHOWN = 5  # a console shows its agent's newest violations, not the whole match's
+
+
 class MatchState(BaseModel):
     t: float
     last_seq: int = Field(description="the newest event (by seq) among those up to t")
@@ -171,3 +174,11 @@ class MatchState(BaseModel):
 
     def owed_by(self, agent: str) -> list[Obligation]:
         return [o for o in self.obligations.active if agent in o.holders]
+
+    def missed_by(self, agent: str, shown: int = MISSED_SHOWN) -> list[Obligation]:
+        """The agent's newest violations, the newest first: what a console tells its holder they missed."""
+        return list(reversed([o for o in self.violations if agent in o.holders][-shown:]))
+
+    def owed_acts(self, act: str) -> list[Obligation]:
+        """The active obligations that still ask for `act`, whoever holds them."""
+        return [o for o in self.obligations.active if any(m.act == act for m in o.missing)]

@@ -100,6 +100,11 @@ def store_model(
     return row
 
 
+def stored_models(session: Session) -> list[RecognitionModel]:
+    """Every trained model, the newest first."""
+    return list(session.exec(select(RecognitionModel).order_by(col(RecognitionModel.id).desc())).all())
+
+
 def newest_model(session: Session, task: str = "recognise") -> RecognitionModel | None:
     return session.exec(
         select(RecognitionModel).where(RecognitionModel.task == task).order_by(col(RecognitionModel.id).desc())

@@ -32,7 +32,7 @@ def queue_context(session, match, principal, error: str | None = None, error_id:
     society = load_society(match.rule_set)
     pending = coach.messages(session, match.id, CoachMessageStatus.pending)
     decided = [m for m in coach.messages(session, match.id) if m.status is not CoachMessageStatus.pending][-20:]
-    checks = [o for o in monitor.state(now).obligations.active if o.norm == "check-each-message"]
+    checks = coach.awaiting_check(monitor.state(now))
     return {
         "match": match,
         "pending": pending,

@@ -17,7 +17,6 @@ from webapp.monitor import legal
 from webapp.monitor.live import monitors
 from webapp.monitor.rules import compiled_for
 from webapp.society.spec import load_society
-from webapp.society.vocabulary import allowed_values
 from webapp.web.deps import AtDep, HtmxDep, MatchId, SessionDep, refusal, render, render_part
 from webapp.web.forms import form_dict
 from webapp.web.security import PrincipalDep
@@ -96,9 +95,7 @@ def console_page(
     part: Literal["owed"] | None = Query(None, description="owed: only what the agent owes now, for live updates"),
 ):
     match = store.get_match(session, match_id)
-    if not principal.is_admin:
-        agent = principal.agent_in(match_id)  # a person acts as the agent they are linked to, and only as that one
-    context = console_context(session, match, agent, error)
+    context = console_context(session, match, console.acting_agent(principal, match, agent or ""), error)
     context["choose_agent"] = principal.is_admin
     if part == "owed":
         return render(request, "console/owed.html", **context)
@@ -113,20 +110,9 @@ def console_context(session, match, agent: str | None, error: str | None = None,
     agent = agent if agent in roles else None
     state = monitor.state(now)
     owed = state.owed_by(agent) if agent else []
-    missed = [o for o in state.violations if agent in o.holders][-5:] if agent else []
+    missed = state.missed_by(agent) if agent else []
     options = legal.legal_acts(match.rule_set, roles.get(agent), owed) if agent else None
-    society = load_society(match.rule_set)
-    kinds = contracts.agents_of(session, match.id)
-    order = agent_keys.in_order(kinds)
-    label = {k: f"{k} ({roles[k]})" if k in roles else k for k in order}
-    choices: dict[str, list[tuple[str, str]]] = {
-        "robot": [(k, label[k]) for k in order if kinds[k] == "robot"],
-        "agent": [(k, label[k]) for k in order],
-    }
-    for type_name in society.act_types:
-        choices[type_name] = [(v, v) for v in allowed_values(society, type_name) or []]
-    # a message goes to an agent (the assistant, by key and role) or to everyone of a group
-    choices["receiver"] = [(k, label[k]) for k in order if k in roles] + choices.get("receiver", [])
+    choices = console.choices(load_society(match.rule_set), contracts.agents_of(session, match.id), roles)
     return {
         "match": match,
         "agents": agents,
@@ -137,7 +123,7 @@ def console_context(session, match, agent: str | None, error: str | None = None,
         "choices": choices,
         "error": error,
         "form": form or {},
-        "missed": list(reversed(missed)),
+        "missed": missed,
     }
 
 

@@ -3,25 +3,20 @@
 from fastapi import APIRouter, Request
 from fastapi.responses import RedirectResponse
 from pydantic import ValidationError
-from sqlmodel import col, select
 
 from webapp import agents as keys
 from webapp import store
 from webapp.acts.clock import match_now
 from webapp.auth import accounts
-from webapp.contracts import rules
+from webapp.contracts import roster, rules
 from webapp.contracts import store as contracts
 from webapp.contracts.timeline import RoleTimeline
 from webapp.errors import InputError
 from webapp.models import (
     MATCH_TRANSITIONS,
-    AgentCreate,
-    AgentLink,
     InteractionContractCreate,
     InteractionParty,
     MatchStatus,
-    TeamSide,
-    User,
 )
 from webapp.society.spec import load_society
 from webapp.web.deps import HtmxDep, MatchId, SessionDep, render, render_part
@@ -61,42 +56,19 @@ def setup_context(
         "im": im,
         "switches": switches,
         "timeline": role_drawing(society, roles, own, now),
-        "editable": match.status is MatchStatus.scheduled and is_admin,
+        "editable": contracts.contracts_editable(match) and is_admin,
         "is_admin": is_admin,
         "error_agent": error_agent,
         "error": error,
         "formation_error": formation_error,
         "errors": errors or {},
         "next_statuses": MATCH_TRANSITIONS[match.status],
-        "users": [u.name for u in session.exec(select(User).order_by(User.name)).all()] if is_admin else [],
-        "links": {
-            link.agent: name
-            for link, name in session.exec(
-                select(AgentLink, User.name)
-                .join(User, col(User.id) == col(AgentLink.user_id))
-                .where(AgentLink.match_id == match.id)
-            ).all()
-        },
+        "users": accounts.user_names(session) if is_admin else [],
+        "links": accounts.links_of(session, match.id),
         "scripted": [s.id for s in society.scenes.values() if s.has_script],
         "contracts_im": contracts.interaction_contracts(session, match.id),
-        "default_agents": default_agents(society, agents),
+        "default_agents": roster.default_agents(society, agents),
     }
-
-
-def default_agents(society, present) -> list[AgentCreate]:
-    """The thesis's agents (3.2.2): our robots b1.., the humans h1-h5, the opponent's robots o1..; those not
-    there yet."""
-    players = (
-        int(society.parameters["playersPerTeam"].value)
-        if "playersPerTeam" in society.parameters
-        else len(society.identifiers.sets.get("Robots", ())) or 6
-    )
-    wanted = (
-        [AgentCreate(key=f"b{n}", team=TeamSide.home) for n in range(1, players + 1)]
-        + [AgentCreate(key=f"h{n}") for n in range(1, 6)]
-        + [AgentCreate(key=f"o{n}", team=TeamSide.away) for n in range(1, players + 1)]
-    )
-    return [a for a in wanted if a.key not in present]
 
 
 def role_drawing(society, roles: RoleTimeline, agents, now: float) -> dict:
@@ -177,7 +149,7 @@ async def setup_action(
                 raise InputError.at(["form", "status"], f"'{form.get('status', '')}' is no status of a match") from None
             store.change_status(session, match, status, loc=("form", "status"))
         elif action == "agents":
-            missing = default_agents(society, contracts.agents_of(session, match.id))
+            missing = roster.default_agents(society, contracts.agents_of(session, match.id))
             if not missing:
                 raise InputError.at(["form", "agents"], "every default agent is there already")
             store.add_agents(session, match, missing, ("form", "agents"))
