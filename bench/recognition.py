@@ -22,7 +22,7 @@ from report import write_result  # bench/ is on the path when a benchmark runs a
 
 from webapp.ingest import spl_status
 from webapp.recognition import recordings
-from webapp.recognition.evaluate import SEEN_S, TASKS, chain_for
+from webapp.recognition.choice import SEEN_S, TASKS, chain_for
 from webapp.recognition.features import kind_of
 from webapp.recognition.keeper import KeeperRule
 from webapp.recognition.labels import role_windows, tracks_from_poses, windows

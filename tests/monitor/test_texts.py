@@ -5,9 +5,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from webapp.monitor.fold import EventView, Monitor
-from webapp.monitor.norms import filled_texts, rule_texts
 from webapp.monitor.rules import compiled_for
 from webapp.monitor.synthetic import AGENTS, CONTRACTS
+from webapp.monitor.wording import filled_texts, rule_texts
 from webapp.society.spec import load_society
 
 RULE_SETS = ["thesis", "spl-2014", "spl-2023"]

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from webapp.demo import REAL_DATA
+from webapp.recognition import choice
 from webapp.recognition import evaluate as ev
 from webapp.recognition import report as pages
 from webapp.recognition.labels import OPP, OWN, Window
@@ -61,15 +62,15 @@ def test_the_report_holds_every_split_model_and_goal(made_report):
     assert len(r["splits"]["5-fold by player"]["per_fold_macro_f1"]["markov_chain"]) == 5
     # each fold chose the product's model on its own training windows, and says on what figures
     chosen = r["splits"]["5-fold by player"]["chosen"]
-    assert len(chosen) == 5 and all(c["chosen"] in ev.CANDIDATES and "log loss" in c["why"] for c in chosen)
-    simplest = ev.candidates([OWN, OPP])[0]
+    assert len(chosen) == 5 and all(c["chosen"] in choice.CANDIDATES and "log loss" in c["why"] for c in chosen)
+    simplest = choice.candidates([OWN, OPP])[0]
     for c in chosen:  # a later candidate is chosen only for a clear gain; here the chain is all but perfect
         assert c["log_loss"]["markov_chain"] < 0.1
-        assert c["chosen"] == "markov_chain" != simplest and c["gain"] >= ev.CLEAR_GAIN
+        assert c["chosen"] == "markov_chain" != simplest and c["gain"] >= choice.CLEAR_GAIN
     # clean, separable walks: the chain is right on nearly all of them
     assert r["splits"]["5-fold by player"]["models"]["markov_chain"]["classes"][OPP]["precision"] > 0.9
     curve = split["seen_curve"]
-    assert [row["share"] for row in curve] == list(ev.TASKS["recognise"].curve)
+    assert [row["share"] for row in curve] == list(choice.TASKS["recognise"].curve)
     goals = [g["what"] for g in r["goals"]]
     assert goals[:3] == ["GoToOwnGoal precision", "GoToOppGoal precision", "macro-F1"]
     assert goals[3].startswith("macro-F1 ahead of every peer") and goals[4] == "undecided share"
@@ -126,10 +127,10 @@ def test_the_confidence_is_calibrated_and_measured(made_report):
         0.25
     )
     windows = made_windows()
-    model = ev.chain_for("recognise", 4500.0, 9000.0, 6000.0).fit(
-        [(ev.TASKS["recognise"].view(w), w.label) for w in windows]
+    model = choice.chain_for("recognise", 4500.0, 9000.0, 6000.0).fit(
+        [(choice.TASKS["recognise"].view(w), w.label) for w in windows]
     )
-    examples = [(ev.TASKS["recognise"].view(w), w.label) for w in windows]
+    examples = [(choice.TASKS["recognise"].view(w), w.label) for w in windows]
     weight = model.fit_temperature(examples)
     assert 0 < weight <= 1 and model.temperature == weight
 
@@ -137,16 +138,16 @@ def test_the_confidence_is_calibrated_and_measured(made_report):
 def test_the_margin_is_set_on_training_windows_only(made_report):
     for split in made_report["splits"].values():
         assert split["margins"] and split["undecided_below"] >= 0
-    model = ev.chain_for("recognise", 4500.0, 9000.0, 6000.0)
+    model = choice.chain_for("recognise", 4500.0, 9000.0, 6000.0)
     windows = made_windows()
-    model.fit([(ev.TASKS["recognise"].view(w), w.label) for w in windows])
-    margin = ev.calibrate_margin(model, [ev.TASKS["recognise"].view(w) for w in windows], share=0.2)
-    undecided = np.mean([model.classify(ev.TASKS["recognise"].view(w))[0] == "undecided" for w in windows])
+    model.fit([(choice.TASKS["recognise"].view(w), w.label) for w in windows])
+    margin = choice.calibrate_margin(model, [choice.TASKS["recognise"].view(w) for w in windows], share=0.2)
+    undecided = np.mean([model.classify(choice.TASKS["recognise"].view(w))[0] == "undecided" for w in windows])
     assert margin > 0 and undecided == pytest.approx(0.2, abs=0.05)
 
 
 def test_anticipate_sees_only_the_time_before(made_report):
-    task = ev.TASKS["anticipate"]
+    task = choice.TASKS["anticipate"]
     w = made_windows()[0]
     view = task.view(w)
     assert view.t[-1] <= w.track.t[0] + 1e-9 and len(view) == len(w.before)
@@ -224,14 +225,14 @@ def test_roles_on_the_real_first_half(tmp_path):
     # team's keeper to the other's where the regressions do not
     chosen = report["splits"]["5-fold by player"]["chosen"]
     assert all(c["chosen"] == "keeper_rule" for c in chosen)
-    across = [c for c in chosen if c["split"] != ev.BY_TIME]
+    across = [c for c in chosen if c["split"] != choice.BY_TIME]
     assert across and all(min(c["log_loss"], key=c["log_loss"].get) == "keeper_rule" for c in across)
     gk = {name: folds[name]["classes"]["goalkeeper"] for name in ("touchline", "markov_chain")}
     assert gk["touchline"]["precision"] >= 0.95 and gk["touchline"]["recall"] >= 0.95, gk
     # one half: also split by time, the test windows all after the training ones
-    by_time = report["splits"][ev.TIME_SPLIT]
+    by_time = report["splits"][choice.TIME_SPLIT]
     assert by_time["models"]["touchline"]["n"] > 100
-    assert {g["split"] for g in report["goals"]} == {"5-fold by player", ev.TIME_SPLIT}
+    assert {g["split"] for g in report["goals"]} == {"5-fold by player", choice.TIME_SPLIT}
 
 
 def test_skillcorner_roles_through_kloppy(tmp_path):
@@ -309,7 +310,7 @@ def test_the_report_page_in_a_browser(browser, made_report, tmp_path):
 
 def test_the_split_by_time_keeps_training_before_testing():
     windows = made_windows(every_s=20.0)
-    train, test = ev.time_split(windows, 0.6)
+    train, test = choice.time_split(windows, 0.6)
     assert train and test
     last_trained = max(w.track.t[-1] for w in train)
     assert all(w.before.t[0] >= last_trained for w in test)  # nothing a test window reads was trained on
@@ -321,7 +322,7 @@ def test_the_split_by_time_keeps_training_before_testing():
 
 def test_inner_splits_keep_a_player_of_each_class_to_learn_from():
     windows = made_windows(every_s=20.0)
-    how, splits = ev.inner_splits(windows)
+    how, splits = choice.inner_splits(windows)
     assert how == "3 folds by player" and len(splits) == 3
     for tr, te in splits:
         assert {w.agent for w in tr}.isdisjoint({w.agent for w in te})
@@ -329,7 +330,7 @@ def test_inner_splits_keep_a_player_of_each_class_to_learn_from():
     # one player of a class: split by time instead
     one = next(w.agent for w in windows if w.label == OWN)
     lone = [w for w in windows if w.label == OPP and w.agent != one] + [w for w in windows if w.agent == one]
-    how, splits = ev.inner_splits(lone)
+    how, splits = choice.inner_splits(lone)
     assert how.startswith("a split by time") and len(splits) == 1
 
 
@@ -339,8 +340,8 @@ def test_a_split_by_time_keeps_the_thesis_model():
     windows = made_windows(every_s=20.0)
     one = next(w.agent for w in windows if w.label == OWN)
     lone = [w for w in windows if w.label == OPP and w.agent != one] + [w for w in windows if w.agent == one]
-    name, chosen = ev.choose(ev.TASKS["recognise"], lone, 4500.0, 9000.0, 6000.0)
-    assert chosen["split"] == ev.BY_TIME
-    assert ev.candidates([OWN, OPP])[0] == "window_regression" != name == "markov_chain" == chosen["chosen"]
+    name, chosen = choice.choose(choice.TASKS["recognise"], lone, 4500.0, 9000.0, 6000.0)
+    assert chosen["split"] == choice.BY_TIME
+    assert choice.candidates([OWN, OPP])[0] == "window_regression" != name == "markov_chain" == chosen["chosen"]
     assert "thesis's model kept" in chosen["why"] and 0.5 <= chosen["min_belief"] <= 1
-    assert set(chosen["log_loss"]) == set(ev.candidates([OWN, OPP]))
+    assert set(chosen["log_loss"]) == set(choice.candidates([OWN, OPP]))

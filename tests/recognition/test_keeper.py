@@ -9,8 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from webapp.recognition import evaluate as ev
-from webapp.recognition import online, team
+from webapp.recognition import choice, online, team
 from webapp.recognition.features import came_nearest
 from webapp.recognition.keeper import ALONE, NEAREST, NOT_NEAREST, KeeperRule
 from webapp.recognition.labels import FIELD_PLAYER, GOALKEEPER, role_of, role_windows
@@ -66,8 +65,8 @@ def made_team_windows(keepers: int = 2, seconds: float = 180.0):
 
 def test_its_beliefs_are_the_shares_of_right_answers():
     windows = made_team_windows()
-    examples = [(ev.TASKS["role"].view(w), w.label) for w in windows]
-    rule = ev.fit_model("keeper_rule", "role", examples, GOAL_X, LENGTH, WIDTH)
+    examples = [(choice.TASKS["role"].view(w), w.label) for w in windows]
+    rule = choice.fit_model("keeper_rule", "role", examples, GOAL_X, LENGTH, WIDTH)
     assert isinstance(rule, KeeperRule) and rule.min_belief == 0.5
     readings = [rule.reading(v) for v, _ in examples]
     for reading in (NEAREST, NOT_NEAREST):
@@ -93,8 +92,8 @@ def test_stored_and_read_back_unchanged():
 
 def test_it_answers_the_goalkeeper_question_only():
     assert KeeperRule.applies({GOALKEEPER, FIELD_PLAYER}) and not KeeperRule.applies({GOALKEEPER, "defender"})
-    assert ev.candidates([GOALKEEPER, FIELD_PLAYER])[0] == "keeper_rule"
-    assert "keeper_rule" not in ev.candidates([GOALKEEPER, "defender", "midfielder", "attacker"])
+    assert choice.candidates([GOALKEEPER, FIELD_PLAYER])[0] == "keeper_rule"
+    assert "keeper_rule" not in choice.candidates([GOALKEEPER, "defender", "midfielder", "attacker"])
     windows = made_team_windows(keepers=1)
     with pytest.raises(ValueError, match="knows the roles"):
         KeeperRule(GOAL_X, Grid(1, 1, LENGTH, WIDTH)).fit([(windows[0].track, "defender")])
@@ -104,14 +103,16 @@ def test_one_goalkeeper_to_learn_from_keeps_the_simplest():
     """With one goalkeeper in the training windows the inner split is by time, which cannot show how a model
     carries over to another team's keeper: the keeper rule is kept, whatever its log loss there."""
     windows = [w for w in made_team_windows() if w.agent != "m:o1"]  # the other team's keeper held out
-    name, chosen = ev.choose(ev.TASKS["role"], windows, GOAL_X, LENGTH, WIDTH)
-    assert chosen["split"] == ev.BY_TIME and name == "keeper_rule" == chosen["chosen"]
-    assert set(chosen["log_loss"]) == set(ev.CANDIDATES) and "kept, as held-out windows of the same" in chosen["why"]
+    name, chosen = choice.choose(choice.TASKS["role"], windows, GOAL_X, LENGTH, WIDTH)
+    assert chosen["split"] == choice.BY_TIME and name == "keeper_rule" == chosen["chosen"]
+    assert (
+        set(chosen["log_loss"]) == set(choice.CANDIDATES) and "kept, as held-out windows of the same" in chosen["why"]
+    )
     # both keepers: inner folds by player, and a candidate replaces the rule only for a clear gain over it
-    name, chosen = ev.choose(ev.TASKS["role"], made_team_windows(), GOAL_X, LENGTH, WIDTH)
+    name, chosen = choice.choose(choice.TASKS["role"], made_team_windows(), GOAL_X, LENGTH, WIDTH)
     assert chosen["split"].endswith("folds by player")
     losses = chosen["log_loss"]
     # these made keepers run out on a fixed seed, which the keeper rule (who came nearest the own goal) reads
     # less surely than the chain, whose held-out log loss is all but 0: a clear gain, so the chain replaces it
     assert name == "markov_chain" == chosen["chosen"] and losses["markov_chain"] < 0.001 < losses["keeper_rule"]
-    assert 1 - losses[name] / losses["keeper_rule"] >= ev.CLEAR_GAIN and "it saves" in chosen["why"]
+    assert 1 - losses[name] / losses["keeper_rule"] >= choice.CLEAR_GAIN and "it saves" in chosen["why"]

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 from webapp.recognition import tracks as T
-from webapp.recognition.evaluate import metrics, robot_folds, robot_split
+from webapp.recognition.choice import robot_folds, robot_split
 from webapp.recognition.labels import OPP, OWN, Window, window_label
+from webapp.recognition.metrics import metrics
 from webapp.recognition.model import UNDECIDED, Grid, MarkovChainClassifier, belief_needed, decided
 
 

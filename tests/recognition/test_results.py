@@ -9,8 +9,8 @@ import pytest
 
 from webapp.demo import REAL_DATA
 from webapp.recognition import results
-from webapp.recognition.evaluate import calibration, metrics
 from webapp.recognition.labels import OPP, OWN
+from webapp.recognition.metrics import calibration, metrics
 from webapp.recognition.model import UNDECIDED
 
 README = Path(__file__).resolve().parents[2] / "README.md"

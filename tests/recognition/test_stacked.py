@@ -8,8 +8,7 @@ import numpy as np
 import pytest
 
 from tests.recognition.test_evaluate import made_windows
-from webapp.recognition import evaluate as ev
-from webapp.recognition import online
+from webapp.recognition import choice, online
 from webapp.recognition.labels import OPP, OWN
 from webapp.recognition.model import UNDECIDED, WEIGHTS, best_weight
 from webapp.recognition.stacked import TEMPERATURES, ChainWithFeatures, WindowRegression, best_temperature, tempered
@@ -18,15 +17,15 @@ from webapp.recognition.stacked import TEMPERATURES, ChainWithFeatures, WindowRe
 @pytest.fixture(scope="module")
 def fitted():
     windows = made_windows()
-    examples = [(ev.TASKS["recognise"].view(w), w.label) for w in windows]
-    model = ev.fit_model("chain_with_features", "recognise", examples, 4500.0, 9000.0, 6000.0)
+    examples = [(choice.TASKS["recognise"].view(w), w.label) for w in windows]
+    model = choice.fit_model("chain_with_features", "recognise", examples, 4500.0, 9000.0, 6000.0)
     return model, windows
 
 
 def test_it_learns_the_made_walks(fitted):
     model, windows = fitted
     assert isinstance(model, ChainWithFeatures) and model.labels == sorted([OWN, OPP])
-    views = [ev.TASKS["recognise"].view(w) for w in windows]
+    views = [choice.TASKS["recognise"].view(w) for w in windows]
     right = np.mean([model.classify(v)[0] == w.label for v, w in zip(views, windows, strict=True)])
     assert right > 0.9
     for v in views[:10]:
@@ -40,7 +39,7 @@ def test_one_rule_gives_the_answer_and_its_confidence(fitted):
     model.min_belief = 0.999  # most answers fall below it
     seen = 0
     for w in windows:
-        said, confidence, post = model.decide(ev.TASKS["recognise"].view(w), window=30)
+        said, confidence, post = model.decide(choice.TASKS["recognise"].view(w), window=30)
         top = max(post, key=lambda k: post[k])
         assert confidence == post[top]
         if said == UNDECIDED:
@@ -64,7 +63,7 @@ def test_stored_and_read_back_unchanged(fitted):
     assert data["model"] == "chain_with_features"
     again = online.from_parameters(data)
     for w in windows[:12]:
-        v = ev.TASKS["recognise"].view(w)
+        v = choice.TASKS["recognise"].view(w)
         assert again.beliefs(v) == pytest.approx(model.beliefs(v), abs=1e-12)
         assert again.classify(v)[0] == model.classify(v)[0]
     chain = online.from_parameters(online.parameters(model.chain))  # a chain is stored as one, too
@@ -73,12 +72,12 @@ def test_stored_and_read_back_unchanged(fitted):
 
 def test_train_chooses_on_the_training_windows_and_says_why():
     trained = online.train("recognise", made_windows(), 4500.0, 9000.0, 6000.0)
-    assert trained.chosen["chosen"] in ev.CANDIDATES and trained.chosen["split"] == "3 folds by player"
+    assert trained.chosen["chosen"] in choice.CANDIDATES and trained.chosen["split"] == "3 folds by player"
     assert "log loss" in trained.chosen["why"] and "fitted on those held-out windows" in trained.chosen["why"]
     # its undecided rule was read off the held-out windows, as the temperature was
     assert 0.5 <= trained.chosen["min_belief"] <= 1 and trained.model.min_belief == trained.chosen["min_belief"]
     with pytest.raises(ValueError, match="unknown candidate"):
-        ev.fit_model("hmm", "recognise", [], 4500.0, 9000.0, 6000.0)
+        choice.fit_model("hmm", "recognise", [], 4500.0, 9000.0, 6000.0)
     # the stored model's beliefs are read at the temperature fitted on the held-out windows it was chosen on
     fitted_at = trained.chosen["temperature"]
     model = trained.model
@@ -92,7 +91,7 @@ def test_a_temperature_divides_the_scores_and_is_stored(fitted):
     warm.belief_temperature = 2.5
     again = online.from_parameters(json.loads(json.dumps(online.parameters(warm))))
     for w in windows[:12]:
-        v = ev.TASKS["recognise"].view(w)
+        v = choice.TASKS["recognise"].view(w)
         cold = np.array([[model.beliefs(v)[k] for k in model.labels]])
         want = tempered(cold, 2.5)[0]
         assert [again.beliefs(v)[k] for k in model.labels] == pytest.approx(want, abs=1e-9)
@@ -133,10 +132,10 @@ def test_the_chains_fitted_weight_is_the_one_the_answers_came_from(truth_at):
 
 def test_the_window_regression_learns_and_is_stored_and_read_back():
     windows = made_windows()
-    examples = [(ev.TASKS["recognise"].view(w), w.label) for w in windows]
-    model = ev.fit_model("window_regression", "recognise", examples, 4500.0, 9000.0, 6000.0, {"c": 1.0})
+    examples = [(choice.TASKS["recognise"].view(w), w.label) for w in windows]
+    model = choice.fit_model("window_regression", "recognise", examples, 4500.0, 9000.0, 6000.0, {"c": 1.0})
     assert type(model) is WindowRegression and model.c == 1.0 and model.kind == "heading"
-    views = [ev.TASKS["recognise"].view(w) for w in windows]
+    views = [choice.TASKS["recognise"].view(w) for w in windows]
     assert np.mean([model.decide(v, len(v))[0] == w.label for v, w in zip(views, windows, strict=True)]) > 0.9
     data = json.loads(json.dumps(online.parameters(model)))
     assert data["model"] == "window_regression" and "chain" not in data
@@ -153,5 +152,5 @@ def test_a_chain_with_features_stored_before_the_field_was_stored_reads_back(fit
     del data["goal_x"], data["grid"]
     again = online.from_parameters(data)
     assert isinstance(again, ChainWithFeatures) and again.grid == model.grid and again.goal_x == model.goal_x
-    v = ev.TASKS["recognise"].view(windows[0])
+    v = choice.TASKS["recognise"].view(windows[0])
     assert again.beliefs(v) == pytest.approx(model.beliefs(v), abs=1e-12)

@@ -74,8 +74,12 @@ def test_the_spec_reports_exactly_the_real_gaps(rule_set):
     assert all(f.severity == WARNING and f.admitted_by and f.source for f in findings)
 
 
+WARNS = {"parameter-read"}  # the rules whose findings are warnings by nature: the spec still loads and runs
+
+
 def _errors(path: Path, rule: str) -> list:
-    findings = [f for f in verify(load_path(path)) if f.rule == rule and f.severity == ERROR]
+    severity = WARNING if rule in WARNS else ERROR
+    findings = [f for f in verify(load_path(path)) if f.rule == rule and f.severity == severity]
     assert findings, f"{rule} did not trip"
     return findings
 
@@ -155,6 +159,9 @@ CASES = {
             '      - "PERMITTED(coach, have-clothes(anyColor, anyPattern))"',
             '      - "PERMITTED(coach, move(NOT (head AND arms)))"',
         )
+    ],
+    "parameter-read": [
+        ("  lineWidth: {value: 50,", "  lunchBreak: {value: 30, unit: min, source: x}\n  lineWidth: {value: 50,")
     ],
     "sanction-in-penalty-set": [("      sanction: disqualification\n", "      sanction: yellowCard\n")],
     "dependency-targets-exist": [

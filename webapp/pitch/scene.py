@@ -95,7 +95,11 @@ class PitchScene:
         )
         scene.add_box("/field/grass", dimensions=(L, W, 0.002), color=FIELD_GREEN, position=(0, 0, -0.001))
         scene.add_line_segments(
-            "/field/lines", points=g.field_lines(p), colors=WHITE, thickness=3.0, thickness_units="screen"
+            "/field/lines",
+            points=g.field_lines(p),
+            colors=WHITE,
+            thickness=p["lineWidth"] * g.MM,
+            thickness_units="world",
         )
         mark = p["penaltyMarkDistance"] * g.MM
         for side, sx in (("own", -1), ("opp", 1)):

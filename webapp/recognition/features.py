@@ -8,7 +8,7 @@ often the player was its team's deepest and how near its own goal it stayed: a g
 behind everyone.
 
 The product's regression (webapp.recognition.stacked) reads "heading" or "heading_play" for behaviours, as
-evaluate.choose finds on the training windows, and "role" for roles (`kinds_of`); the peers read the thesis's
+choice.choose finds on the training windows, and "role" for roles (`kinds_of`); the peers read the thesis's
 states and actions, with the ball where the task is to anticipate (`peer_kind_of`).
 """
 
@@ -30,7 +30,7 @@ def kind_of(task: str) -> str:
 
 
 def kinds_of(task: str) -> tuple[str, ...]:
-    """The features the product's regression may read for a task, which evaluate.choose chooses between. To
+    """The features the product's regression may read for a task, which choice.choose chooses between. To
     anticipate, the regression reads where the robot is heading only: with how lately play began its confidence
     overstated how often it is right (expected calibration error 0.055 over 5 folds by player on the shared half,
     against 0.037 without), for a macro-F1 of 0.715 against 0.713."""

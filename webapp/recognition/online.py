@@ -26,7 +26,7 @@ from webapp.errors import InputError
 from webapp.models import Match, Pose, RecognitionModel
 from webapp.recognition import keeper, stacked, team
 from webapp.recognition import model as chain_model
-from webapp.recognition.evaluate import DESCRIBED, SEEN_S, TASKS, Model, choose, fit_model
+from webapp.recognition.choice import DESCRIBED, SEEN_S, TASKS, Model, choose, fit_model
 from webapp.recognition.labels import ROLE_WINDOW_S, Window, parked, tracks_from_poses
 from webapp.recognition.model import UNDECIDED
 from webapp.recognition.tracks import STEP, Track
@@ -39,7 +39,7 @@ SEEN_AT_S = 1.5  # a robot is seen at t when it has a pose this close before it 
 @dataclass(frozen=True)
 class Trained:
     model: Model
-    chosen: dict  # which candidate it is and the figures it was chosen on (evaluate.choose)
+    chosen: dict  # which candidate it is and the figures it was chosen on (choice.choose)
 
 
 def train(task: str, windows: Sequence[Window], goal_x: float, length: float, width: float) -> Trained:

@@ -13,8 +13,8 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from webapp.recognition import choice, recordings
 from webapp.recognition import evaluate as ev
-from webapp.recognition import recordings
 from webapp.recognition.labels import GOALKEEPER, OPP, OWN, role_windows, windows
 
 BEGIN, END = "<!-- results: made by `touchline recognition table` -->", "<!-- end of results -->"
@@ -114,7 +114,7 @@ def _chosen(report: dict) -> str:
     if not found:
         return ""
     counts = {n: found.count(n) for n in dict.fromkeys(found)}
-    return "; " + ", ".join(f"{ev.DESCRIBED[n]} in {k} of {len(found)} folds" for n, k in counts.items())
+    return "; " + ", ".join(f"{choice.DESCRIBED[n]} in {k} of {len(found)} folds" for n, k in counts.items())
 
 
 def _goals(report: dict) -> str:
@@ -124,8 +124,8 @@ def _goals(report: dict) -> str:
     def said(goals: list[dict]) -> str:
         return "; ".join(f"{g['what']} {g['value']:.3f} (goal {g['target']:.3f})" for g in goals)
 
-    timed = [g for g in report["goals"] if g["split"] == ev.TIME_SPLIT]
-    missed = [g for g in report["goals"] if not g["met"] and g["split"] != ev.TIME_SPLIT]
+    timed = [g for g in report["goals"] if g["split"] == choice.TIME_SPLIT]
+    missed = [g for g in report["goals"] if not g["met"] and g["split"] != choice.TIME_SPLIT]
     missed_in_time = [g for g in timed if not g["met"]]
     if not missed and not missed_in_time:
         return "all met"
@@ -144,7 +144,7 @@ def markdown_row(row: Row, report: dict) -> str:
         data,
         _cell(report, "touchline", main=True) + _chosen(report),
         *(_cell(report, p) for p in PEERS),
-        _cell(report, "touchline", split=ev.TIME_SPLIT),
+        _cell(report, "touchline", split=choice.TIME_SPLIT),
     ]
     return "| " + " | ".join([*cells, _goals(report)]) + " |"
 

@@ -23,7 +23,7 @@ from webapp.recognition.model import to_dict as chain_to_dict
 from webapp.recognition.tracks import Track
 
 C = 0.1  # the inverse strength of the L2 penalty: the windows overlap, so they are fewer than they look
-PENALTIES = (0.1, 1.0)  # the strengths evaluate.choose tries on held-out windows, C among them
+PENALTIES = (0.1, 1.0)  # the strengths choice.choose tries on held-out windows, C among them
 TEMPERATURES = np.geomspace(0.25, 16.0, 49)  # what `best_temperature` chooses from
 
 

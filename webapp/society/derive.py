@@ -160,7 +160,7 @@ def derive(base: dict, data: dict, problems: list[str], name: str) -> tuple[dict
         container[last] = entry["with"]
         departures.append({"what": "section", "id": str(section), "why": str(entry["why"]), "also": []})
     # Scenes, norms and acts go before roles: what a removed role takes with it is then what is left of it elsewhere.
-    order = ["count-rule", "objective", "scene", "monitor-norm", "act", "violation", "role"]
+    order = ["count-rule", "parameter", "objective", "scene", "monitor-norm", "act", "violation", "role"]
     removals = sorted(
         data.get("removed", []) or [],
         key=lambda e: order.index(str(e.get("what"))) if str(e.get("what")) in order else -1,
@@ -180,6 +180,14 @@ def derive(base: dict, data: dict, problems: list[str], name: str) -> tuple[dict
                 problems.append(f"{name}: removes the count rule of {ident}, which has none in {data.get('extends')}")
                 continue
             del entry_v["count_rule"]
+            departures.append({"what": what, "id": ident, "why": why, "also": []})
+            continue
+        if what == "parameter" and why:
+            parameters = merged.get("parameters", {}) or {}
+            if ident not in parameters:
+                problems.append(f"{name}: removes parameter {ident}, which {data.get('extends')} does not have")
+                continue
+            del parameters[ident]
             departures.append({"what": what, "id": ident, "why": why, "also": []})
             continue
         if what == "objective" and why:

@@ -378,6 +378,20 @@ class Society:
 # ------------------------------------------------------------------------------------------------- loading
 
 
+# The parameters the product's code reads by name (not through a `$name` in the spec): the field's drawing, the
+# coach's message checks, the clock's and the match's bounds, the GameController's mapping. tests/society/
+# test_parameters.py holds this list to the code's own string literals, so it cannot drift from what is read.
+READ_BY_CODE = frozenset(
+    {
+        "borderStrip", "centreCircleDiameter", "coachMessageVersion", "fieldLength", "fieldWidth", "goalAreaLength",
+        "goalAreaWidth", "goalDepth", "goalHeight", "goalPostDiameter", "goalWidth", "halfDuration", "halfTimeBreak",
+        "kickoffReadyMax", "lineWidth", "msgDelayMax", "msgDelayMin", "msgMaxBytes", "msgMinInterval",
+        "overtimeHalfDuration", "penaltyAreaLength", "penaltyAreaWidth", "penaltyMarkDistance", "penaltyShootoutMax",
+        "playersPerTeam", "timeoutMax",
+    }
+)  # fmt: skip
+
+
 class _Reader:
     def __init__(self, file: str, parameters: dict[str, Parameter], problems: list[str]):
         self.file = file

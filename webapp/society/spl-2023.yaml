@@ -18,17 +18,12 @@ parameters:
   halfTimeBreak: {value: 10, unit: min, source: "GameController 3, 2023: half-time break 600 s"}
   penaltyShootoutMax: {value: 3, unit: min, source: "GameController 3, 2023: 3 shots a team (then sudden death), 30 s each"}
   kickoffReadyMax: {value: 45, unit: s, source: "GameController 3, 2023: the ready state lasts 45 s"}
+  timeoutMax: {value: 300, unit: s, source: "GameController 3, 2023: one timeout of 300 s per team (the timeout norms read it)"}
 
 added_parameters:
   playersPerTeam: {value: 7, unit: count, source: "GameController 3, 2023: 7 players a team (5 in the Challenge Shield)"}
   penaltyIncrement: {value: 10, unit: s, source: "GameController 3, 2023: each further incremental penalty of the team adds 10 s"}
   shortPenalty: {value: 15, unit: s, source: "GameController 3, 2023: illegal position in set and motion in set, 15 s"}
-  teamMessageBudget: {value: 1200, unit: count, source: "GameController 3, 2023: 1,200 team messages per team per game"}
-  teamMessageBudgetExtra: {value: 60, unit: count, source: "GameController 3, 2023: 60 more per minute of extra time"}
-  timeoutDuration: {value: 300, unit: s, source: "GameController 3, 2023: one timeout of 300 s per team"}
-  refereeTimeoutDuration: {value: 600, unit: s, source: "GameController 3, 2023: referee timeout 600 s"}
-  mercyRuleGoals: {value: 10, unit: count, source: "GameController 3, 2023: the mercy rule ends the game at a difference of 10 goals"}
-  delayedStateShown: {value: 15, unit: s, source: "GameController 3, 2023: after a goal and after the switch to playing, the players see the previous state for 15 s"}
   kickOffDuration: {value: 10, unit: s, source: "GameController 3, 2023 set plays: kick-off 10 s (ready 45 s)"}
   kickInDuration: {value: 30, unit: s, source: "GameController 3, 2023 set plays: kick-in 30 s"}
   goalKickDuration: {value: 30, unit: s, source: "GameController 3, 2023 set plays: goal kick 30 s"}
@@ -43,6 +38,9 @@ removed:
   - what: count-rule
     id: Pushing
     why: "The 2023 rules eject no one for repeated pushing: player pushing is an incremental penalty (45 s, 10 s more for each further penalty of the team)."
+  - what: parameter
+    id: pushingFreeCount
+    why: "Only the Pushing count read it (the team's pushes before the escalation), which the 2023 rules do not have."
   - what: objective
     id: GC-op.o3
     why: "The GC-op's objective of handling coach messages: there are none."

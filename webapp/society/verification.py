@@ -8,12 +8,13 @@ a listed gap that verification no longer finds is reported too.
 from __future__ import annotations
 
 import itertools
+import re
 from collections.abc import Callable, Iterator
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields
 
 from webapp import agents as agent_keys
 from webapp.society import language as lang
-from webapp.society.spec import Society, Text
+from webapp.society.spec import READ_BY_CODE, Society, Text
 
 ERROR, WARNING, INFO = "error", "warning", "info"
 
@@ -220,6 +221,31 @@ def _om4(society: Society):
 
 
 # ------------------------------------------------------------------------------------------- design checks
+
+
+def parameters_read(society: Society) -> set[str]:
+    """The parameters something reads: a `$name` in any part of the spec (its texts, the game's rules, the timers,
+    the count rules, ...), or the product's code by name (`READ_BY_CODE`)."""
+    found = set(READ_BY_CODE)
+    for part in fields(society):
+        if part.name != "parameters":
+            found |= set(re.findall(r"\$([A-Za-z]\w*)", repr(getattr(society, part.name))))
+    return found
+
+
+@rule("parameter-read", "Every parameter is read by a norm, a rule of the game or the product's code")
+def _parameter_read(society: Society):
+    read = parameters_read(society)
+    for name, p in society.parameters.items():
+        if name not in read:
+            yield Finding(
+                "parameter-read",
+                name,
+                f"parameter ${name} is read by nothing: no norm, rule of the game or code names it, so its value "
+                "changes nothing",
+                p.source or society.file,
+                WARNING,
+            )
 
 
 @rule("role-has-objective", "Each role has at least one objective")
