@@ -71,3 +71,41 @@ def test_no_module_uses_a_private_name_of_another():
             ):
                 wrong.append(f"{path.relative_to(ROOT)}:{node.lineno}: {node.value.id}.{node.attr}")
     assert wrong == []
+
+
+# A third party's private attributes the product reads, each held by a contract test against a pinned version.
+PINNED_PRIVATE = {
+    ("pitch/service.py", "_websock_server"): "tests/pitch/test_viser_contract.py",
+    ("pitch/service.py", "_live_connections"): "tests/pitch/test_viser_contract.py",
+}
+
+
+def test_no_module_reads_a_third_partys_private_attributes():
+    """`x._name` where nothing of the product defines `_name` (a function, class, argument, name or attribute set
+    anywhere in webapp) reaches into another library; only the pinned hooks above may, each with its contract."""
+    trees = {path: ast.parse(path.read_text()) for path in _modules()}
+    ours: set[str] = set()
+    for tree in trees.values():
+        for n in ast.walk(tree):
+            if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+                ours.add(n.name)
+            elif isinstance(n, ast.Attribute) and isinstance(n.ctx, ast.Store):
+                ours.add(n.attr)
+            elif isinstance(n, ast.Name) and isinstance(n.ctx, ast.Store):
+                ours.add(n.id)
+            elif isinstance(n, ast.arg):
+                ours.add(n.arg)
+            elif isinstance(n, ast.alias):
+                ours.add(n.asname or n.name.split(".")[-1])
+    found = {
+        (str(path.relative_to(ROOT)), n.attr)
+        for path, tree in trees.items()
+        for n in ast.walk(tree)
+        if isinstance(n, ast.Attribute)
+        and n.attr.startswith("_")
+        and not n.attr.startswith("__")
+        and n.attr not in ours
+    }
+    assert found == set(PINNED_PRIVATE)
+    for contract in set(PINNED_PRIVATE.values()):
+        assert (ROOT.parent / contract).exists()

@@ -182,3 +182,30 @@ def test_a_broken_game_section_is_refused_with_every_reason():
     assert "game.penalties.timed: 'yellowCard' is not a penalty of the rule set" in problems
     assert "game.penalties.timed.yellowCard.duration: unknown parameter '$cardDuration'" in problems
     assert compile_game(society).timed  # the section as it is compiles
+
+
+def test_the_coverage_lists_every_norm_library_entry_with_what_judges_it():
+    """Appendix D's entries are in the coverage report: monitored where a count or a timer stands for them (the
+    thesis's Pushing count; its fallen and ball-holding timers), the others with why not."""
+    from webapp.monitor.rules import compile_society
+
+    thesis = load_society("thesis")
+    rows = {r["id"]: r for r in compile_society(thesis).coverage if r["id"].startswith("norm_library.")}
+    expected = {f"norm_library.{v.key}" for v in thesis.violations} | {
+        f"norm_library.{g.id}" for g in thesis.game_situations
+    }
+    assert set(rows) == expected and "norm_library.GoalScored" in rows
+    monitored = {k for k, r in rows.items() if r["monitored"]}
+    assert monitored == {
+        "norm_library.Pushing",
+        "norm_library.BallHolding",
+        "norm_library.Inactive.1",
+        "norm_library.Inactive.2",
+    }
+    assert (
+        "Pushing.count" in rows["norm_library.Pushing"]["why"]
+        and "ball-holding" in rows["norm_library.BallHolding"]["why"]
+    )
+    assert "no act records" in rows["norm_library.ArmPlay"]["why"]
+    spl = {r["id"]: r for r in compile_society(load_society("spl-2023")).coverage}
+    assert spl["norm_library.Pushing"]["monitored"] is False  # the 2023 rules have no Pushing count

@@ -138,7 +138,7 @@ def submit(
     return message
 
 
-def _decide(session: Session, match: Match, message: CoachMessage, t: float | None, by_agent: str) -> float:
+def _decide(session: Session, match: Match, message: CoachMessage, t: float | None) -> float:
     now = fates.fates(session, match.id, [message])[message.id]
     if now.status is not CoachMessageStatus.pending:
         raise InputError.at(
@@ -200,7 +200,7 @@ def forward(
     principal: Principal | None = None,
 ) -> CoachMessageView:
     """Forward to the players: recorded as events, then handed to `relay` (a real GameController), if any."""
-    at = _decide(session, match, message, t, operator)
+    at = _decide(session, match, message, t)
     if not message.passed and not override:
         failed = ", ".join(c["name"] for c in message.checks if not c["verdict"])
         raise InputError.at(
@@ -234,7 +234,7 @@ def drop(
     by: str = "",
     principal: Principal | None = None,
 ) -> CoachMessageView:
-    at = _decide(session, match, message, t, operator)
+    at = _decide(session, match, message, t)
     acts = [("drop", {"message": ref(message), "reason": reason.strip()})]
     _settle(session, principal, match, message, operator, at, CoachMessageStatus.dropped, acts, by, reason)
     session.commit()

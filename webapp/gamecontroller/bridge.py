@@ -387,7 +387,7 @@ class Bridge:
                 and self.settings.gc_open_match
                 and self.settings.gc_match is None
             ):
-                fed = self._open_match(session, packet)
+                fed = self._open_match(session)
             if fed is None:
                 stats.counts["no match to feed"] += 1
                 return
@@ -405,7 +405,7 @@ class Bridge:
             self._tick(match_id, new, packet, at)
             if not changes and _without_time(new) == _without_time(view):
                 return
-            self._record(session, match_id, mapping, new, changes, at)
+            self._record(session, match_id, mapping, new, changes)
 
     def _tick(self, match_id: int, view: View, packet: pk.ControlData, at: float) -> None:
         previous = self.clock
@@ -419,7 +419,7 @@ class Bridge:
             self.views[match_id] = View.from_json(row.view if row else None)
         return self.views[match_id]
 
-    def _record(self, session: Session, match_id: int, mapping, new: View, changes, at: float) -> None:
+    def _record(self, session: Session, match_id: int, mapping, new: View, changes) -> None:
         robots = sorted({c.robot for c in changes if c.robot})
         self._ensure_robots(session, match_id, robots)
         operator = contracts.timeline(session, match_id).holder(mapping.actor, new.t) if changes else None
@@ -485,7 +485,7 @@ class Bridge:
         self.views[match_id] = new
         self.stats.counts["events recorded"] += len(rows)
 
-    def _open_match(self, session: Session, packet: pk.ControlData) -> tuple[int, str]:
+    def _open_match(self, session: Session) -> tuple[int, str]:
         """A GameController 3 started and nothing is live: a live match under the rules it applies, with an
         operator agent enacting the GC-op, so its changes are recorded from the first packet."""
         by_side = {side: number for number, side in self.sides.items()}

@@ -365,4 +365,44 @@ def compile_society(society: Society) -> MonitorRules:
     out.coverage += scene_coverage
     out.counts, count_coverage = compile_counts(society)
     out.coverage += count_coverage
+    out.coverage += library_coverage(society, out.counts)
     return out
+
+
+def library_coverage(society: Society, counts: list[CountRule]) -> list[dict]:
+    """The norm library's entries (Appendix D) with what the monitor does of each. Their conditions are the robots'
+    play (a push, a hand on the ball, where the ball went), which no act records; the monitor judges a violation
+    where something recorded stands for it: a count of the decisions, or a timer of a robot's condition."""
+    counted = {c.violation for c in counts}
+    timed: dict[str, list[str]] = {}
+    for timer in society.timers:
+        timed.setdefault(timer.violation, []).append(timer.id)
+    rows = []
+    for v in society.violations:
+        by = ([f"the count of its decisions ({v.key}.count)"] if v.id in counted else []) + [
+            f"the timer {t}" for t in timed.get(v.id, [])
+        ]
+        rows.append(
+            {
+                "id": f"norm_library.{v.key}",
+                "text": v.norm.text,
+                "source": f"Appendix D, {v.id}",
+                "monitored": bool(by),
+                "why": "judged by " + " and ".join(by)
+                if by
+                else "its condition is the robots' play, which no act records: the h-ref's decision of it is "
+                "judged by the penalty norms and scenes",
+            }
+        )
+    for g in society.game_situations:
+        rows.append(
+            {
+                "id": f"norm_library.{g.id}",
+                "text": g.norm.text,
+                "source": f"Appendix D, {g.id}",
+                "monitored": False,
+                "why": "its condition (where the ball is, who touched it) no act records: the h-ref tells the "
+                "situation with an inform, which the scenes follow",
+            }
+        )
+    return rows

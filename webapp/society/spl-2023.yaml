@@ -6,7 +6,7 @@ rule_set: spl-2023
 extends: thesis
 title: "SPL 2023 rules (GameController 3)"
 description: >
-  Today's Standard Platform League: seven robots a side, no coach, team messages within a budget, the 2023
+  Today's Standard Platform League: seven robots a side, no coach, the 2023
   penalties (incremental ones grow by 10 s with each further penalty of the team), set plays, the field of 2020.
 source: "RoboCup SPL rules 2023; GameController 3's 2023 defaults (shared/design/gamecontroller.md)"
 

@@ -588,7 +588,7 @@ def _unify(society: Society, a, b, wild: set[str]) -> bool:
     return len(ca) == len(cb) and all(_unify(society, x, y, wild) for x, y in zip(ca, cb, strict=False))
 
 
-def _literals(society: Society, condition, wild: set[str]) -> list[tuple[bool, object]]:
+def _literals(society: Society, condition) -> list[tuple[bool, object]]:
     """The conjuncts of a condition as (polarity, atom); quantifiers over role sets are instantiated."""
     out: list[tuple[bool, object]] = []
 
@@ -614,7 +614,7 @@ def _literals(society: Society, condition, wild: set[str]) -> list[tuple[bool, o
 
 def _condition_literals(society: Society, conditions: tuple, quantifiers: tuple) -> list[tuple[bool, object]]:
     """A norm's conditions as literals; a norm under `forall v in S:` holds its condition for every member."""
-    literals = [lit for c in conditions for lit in _literals(society, c, set())]
+    literals = [lit for c in conditions for lit in _literals(society, c)]
     for kind, var, domain in quantifiers:
         members = society.roles_of(domain.text) if kind == "forall" and isinstance(domain, lang.Name) else None
         if not members:
