@@ -18,6 +18,7 @@ from webapp.coach import fate as fates
 from webapp.contracts import store as contracts
 from webapp.errors import InputError, NotFound
 from webapp.models import CoachMessage, CoachMessageStatus, CoachMessageView, EventCreate, Match, TeamSide, utcnow
+from webapp.monitor.state import MatchState, Obligation
 from webapp.society.spec import Society
 
 # Sends a forwarded message on to the robots (the GameController bridge's relay); it records how that went.
@@ -27,7 +28,7 @@ Relay = Callable[[Session, Match, CoachMessage], None]
 CHECK_ACT = "check-coach-message"  # the GC-op's check of a message (Tables B.8 and C.5)
 
 
-def awaiting_check(state) -> list:
+def awaiting_check(state: MatchState) -> list[Obligation]:
     """The messages the GC-op still owes a check: every active obligation that asks for one, by whichever norm of
     the rule set asks it."""
     return state.owed_acts(CHECK_ACT)

@@ -19,7 +19,7 @@ from dataclasses import dataclass, replace
 from itertools import groupby
 from pathlib import Path
 
-from webapp.models import PoseCreate
+from webapp.models import Match, MatchCreate, PoseCreate
 
 TRUE = {"true", "True", "TRUE", "1"}
 
@@ -209,7 +209,7 @@ class Imported:
 OPERATOR_NAME = "GameController operator (as the status messages tell)"
 
 
-def open_match(session, data):
+def open_match(session, data: MatchCreate) -> Match:
     """A new match for a file of status messages (a `MatchCreate`), with an agent that enacts the rule set's
     GameController actor, since the game's state changes in the file are that actor's acts, as the bridge records
     them."""
