@@ -60,6 +60,7 @@ bench: setup
 	$(BIN)/python bench/pitch.py
 	$(BIN)/python bench/recognition.py
 	$(BIN)/python bench/gamecontroller.py
+	$(BIN)/python bench/pages.py
 
 clean:
 	rm -rf $(VENV) node_modules $(VENDOR) .stamp-python build webapp/monitor/*.so

@@ -307,11 +307,8 @@ def main() -> int:
                     f"ratio {ratio[f'gc_op_events_batches_of_{n}']:.2f}"
                 )
             print(f"  an empty round trip (GET /api/health) takes {app['health_round_trip_ms']:.2f} ms")
-    write_result("ingest", result)
-    print(
-        f"goal: ratio >= {result['goal']}; each rate the best of {args.repeats} runs; "
-        "written to bench/results/ingest.json"
-    )
+    path = write_result("ingest", result)
+    print(f"goal: ratio >= {result['goal']}; each rate the best of {args.repeats} runs; written to {path}")
     return 0
 
 

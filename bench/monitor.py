@@ -23,17 +23,20 @@ import statistics
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 from report import write_result  # bench/ is on the path when a benchmark runs as a script
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the synthetic match lives in tests/
 
 if __name__ == "__main__" and "--pure" in sys.argv:
     from pure_python import read_monitor_from_source
 
     read_monitor_from_source()
 
+from tests.synthetic import AGENTS, CONTRACTS, events
 from webapp.monitor import fold as fold_module  # after the choice of compiled or plain
 from webapp.monitor.fold import EventView, Monitor, fold, long_lived
-from webapp.monitor.synthetic import AGENTS, CONTRACTS, events
 from webapp.society.spec import load_society
 
 ROBOT = "b3"

@@ -8,7 +8,7 @@ at most 100 ms), against an empty round trip (GET /api/health) timed by the same
 Then a login storm: 8 clients trying made-up user names without pause (the per-address throttle set out of the
 way, so every try is a real argon2 check), and /api/health timed meanwhile (goal: p95 under 50 ms), against
 /api/health timed on the quiet server in the same run.
-Run: `.venv/bin/python bench/pages.py` (skips with a message when shared/data is absent).
+Run: `.venv/bin/python bench/pages.py`.
 """
 
 from __future__ import annotations
@@ -32,20 +32,21 @@ from ingest import free_port
 from report import write_result
 
 from tests.serving import EXE, start_server
+from webapp.demo import REAL_DATA
 
-CSV = Path(__file__).resolve().parents[2] / "shared" / "data" / "spl-rc2023-bhuman-htwk" / "first-half.csv"
+CSV = REAL_DATA  # the shipped half (webapp/demo_data), as the product loads it
 PASSWORD = "bench-password-1"
 
 
 def build_match(url: str) -> int:
     """The real first half's poses and a scripted match of every scene type, with its contracts and a model."""
+    from tests import synthetic
     from webapp import store
     from webapp.auth import accounts
     from webapp.contracts import store as contracts
     from webapp.db import make_engine, upgrade
     from webapp.ingest import spl_status
     from webapp.models import AgentCreate, EventCreate, MatchCreate, MatchStatus, SocialContractCreate
-    from webapp.monitor import synthetic
     from webapp.society.spec import load_society
 
     upgrade(url)
@@ -147,9 +148,6 @@ def main() -> int:
     parser.add_argument("--rounds", type=int, default=25, help="times each client loads every page")
     parser.add_argument("--pace", type=float, default=0.8, help="seconds between one client's requests")
     args = parser.parse_args()
-    if not CSV.exists():
-        print(f"skipped: the real match data is absent ({CSV}; shared/data)")
-        return 0
     with tempfile.TemporaryDirectory() as tmp:
         url = f"sqlite:///{tmp}/pages.db"
         match_id = build_match(url)

@@ -5,7 +5,7 @@ Reported: the server's cost per frame for the batched meshes and for the per-rob
 (batched / per-robot, lower is better), the server process's share of one core while streaming (CPU time over
 wall time; the clients run in processes of their own, so it is the server's alone; goal at most 15%), and the
 bytes per second each client receives. Run: `make bench` or
-`.venv/bin/python bench/pitch.py`. Needs the match data in ../shared/data.
+`.venv/bin/python bench/pitch.py`.
 """
 
 from __future__ import annotations
@@ -23,13 +23,14 @@ import viser
 from report import write_result  # bench/ is on the path when a benchmark runs as a script
 from websockets.sync.client import connect
 
+from webapp.demo import REAL_DATA
 from webapp.ingest import spl_status
 from webapp.pitch import geometry as g
 from webapp.pitch.scene import TEAM_COLOURS, PitchScene
 from webapp.society.spec import load_society
 
 ROOT = Path(__file__).resolve().parents[1]
-CSV = ROOT.parent / "shared" / "data" / "spl-rc2023-bhuman-htwk" / "first-half.csv"
+CSV = REAL_DATA  # the shipped half (webapp/demo_data), as the product loads it
 FPS = 30
 
 
@@ -128,9 +129,6 @@ def main() -> int:
     parser.add_argument("--seconds", type=float, default=10.0)
     parser.add_argument("--clients", type=int, default=3)
     args = parser.parse_args()
-    if not CSV.exists():
-        print(f"skipped: the match data is absent ({CSV})")
-        return 0
     poses = spl_status.poses(spl_status.read(CSV), home_team=5)
     params = {n: p.value for n, p in load_society().parameters.items()}
     batched = run(PitchScene, poses, params, args.seconds, 300.0, args.clients)
@@ -153,8 +151,7 @@ def main() -> int:
         "core_share": batched["core_share"],
         "goal_core_share": 0.15,
     }
-    write_result("pitch", result)
-    print("written to bench/results/pitch.json")
+    print(f"written to {write_result('pitch', result)}")
     return 0
 
 

@@ -6,11 +6,12 @@ chooses for goalkeeper or field player) against the HMM on role windows.
 Reported, each as a ratio model / HMM (lower is better for times, higher for throughput): training time on
 the half, the online update cost per new sample (a robot's posterior over its newest transitions as each pose
 arrives), and classification throughput (windows per second). Run: `make bench` or
-`.venv/bin/python bench/recognition.py`. Needs the match data in ../shared/data and the dev extra (hmmlearn).
+`.venv/bin/python bench/recognition.py`. Needs the dev extra (hmmlearn).
 """
 
 from __future__ import annotations
 
+import argparse
 import statistics
 import sys
 import time
@@ -20,6 +21,7 @@ from typing import Any, TypeVar
 
 from report import write_result  # bench/ is on the path when a benchmark runs as a script
 
+from webapp.demo import REAL_DATA
 from webapp.ingest import spl_status
 from webapp.recognition import recordings
 from webapp.recognition.choice import SEEN_S, TASKS, chain_for
@@ -35,15 +37,16 @@ from webapp.society.spec import load_society
 T = TypeVar("T")
 
 ROOT = Path(__file__).resolve().parents[1]
-CSV = ROOT.parent / "shared" / "data" / "spl-rc2023-bhuman-htwk" / "first-half.csv"
+CSV = REAL_DATA  # the shipped half (webapp/demo_data), as the product loads it
 REPEATS = 5
+CAP: int | None = None  # the windows and online samples measured at most (all by default)
 
 
-def timed(fn: Callable[[T], object], given: Callable[[], T], repeats: int = REPEATS) -> float:
+def timed(fn: Callable[[T], object], given: Callable[[], T], repeats: int | None = None) -> float:
     """The median wall time of fn over a few runs, each on what `given` makes anew outside the clock: tracks that
     have worked nothing out yet (a track keeps what is derived from it), as the product meets each new pose."""
     times = []
-    for _ in range(repeats):
+    for _ in range(min(repeats or REPEATS, REPEATS)):
         x = given()
         began = time.perf_counter()
         fn(x)
@@ -70,13 +73,16 @@ def against_hmm(name: str, train: dict, online: dict, classify: dict) -> dict:
 
 
 def main() -> int:
-    if not CSV.exists():
-        print(f"skipped: the match data is absent ({CSV})")
-        return 0
+    global REPEATS, CAP
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=REPEATS, help="timed runs of each figure (the median is kept)")
+    parser.add_argument("--windows", type=int, default=None, help="at most this many windows (and online samples)")
+    args = parser.parse_args()
+    REPEATS, CAP = args.repeats, args.windows
     params = load_society().parameters
     goal_x, length, width = params["fieldLength"].value / 2, params["fieldLength"].value, params["fieldWidth"].value
     tracks = tracks_from_poses(spl_status.poses(spl_status.read(CSV), home_team=5))
-    found = windows(tracks, goal_x)
+    found = windows(tracks, goal_x)[:CAP]
     examples = [(TASKS["recognise"].view(w), w.label) for w in found]
     print(f"{len(found)} windows from {len(tracks)} tracks")
 
@@ -99,7 +105,7 @@ def main() -> int:
     # online: as each sample of the longest track arrives, the posterior over the newest transitions (the HMM's
     # answer over the same samples)
     longest = max(tracks, key=len)
-    steps = range(seen_n + 1, len(longest))
+    steps = range(seen_n + 1, len(longest))[:CAP]
     views = [longest.slice(i - seen_n - 1, i) for i in steps]
     tracks_seen = [track for track, _ in examples]
 
@@ -136,15 +142,14 @@ def main() -> int:
             f"{classify[name]:,.0f} windows/s against {classify['hmm']:,.0f} (ratio {f['classify_throughput']:.2f})"
         )
     result["roles"] = roles(goal_x, length, width)
-    write_result("recognition", result)
-    print("written to bench/results/recognition.json")
+    print(f"written to {write_result('recognition', result)}")
     return 0
 
 
 def roles(goal_x: float, length: float, width: float) -> dict:
     """The keeper rule against the HMM on the half's 30-s role windows (each robot among its team-mates)."""
     rec = recordings.read(str(CSV), length=length, width=width, progress=sys.stdout)
-    found = role_windows(rec.tracks, rec.roles.get)
+    found = role_windows(rec.tracks, rec.roles.get)[:CAP]
     examples = [(w.track, w.label) for w in found]
 
     def rule(examples):
@@ -160,7 +165,7 @@ def roles(goal_x: float, length: float, width: float) -> dict:
     ours, peer = rule(unseen_examples(examples)), hmm(unseen_examples(examples))
     size = len(found[0].track)  # a role window's samples
     longest = max(rec.tracks, key=len)
-    steps = range(size, len(longest))
+    steps = range(size, len(longest))[:CAP]
     views = [longest.slice(i - size, i) for i in steps]
     online = {
         "keeper_rule": timed(lambda v: [ours.beliefs(t) for t in v], lambda: unseen(views), 3) / len(steps),

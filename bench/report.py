@@ -1,9 +1,11 @@
-"""Where every benchmark writes its figures: bench/results/<name>.json."""
+"""Where every benchmark writes its figures: bench/results/<name>.json (or $TOUCHLINE_BENCH_RESULTS/<name>.json)."""
 
 import json
+import os
 from pathlib import Path
 
-RESULTS = Path(__file__).resolve().parent / "results"
+# the suite runs every benchmark at a small size and points this elsewhere, so a full run's figures stay
+RESULTS = Path(os.environ.get("TOUCHLINE_BENCH_RESULTS") or Path(__file__).resolve().parent / "results")
 
 
 def write_result(name: str, result: dict) -> Path:

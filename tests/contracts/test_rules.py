@@ -2,9 +2,9 @@
 
 from types import SimpleNamespace
 
+from tests.synthetic import AGENTS, CONTRACTS
 from webapp.contracts import rules
 from webapp.contracts.timeline import RoleTimeline
-from webapp.monitor.synthetic import AGENTS, CONTRACTS
 from webapp.society.spec import load_society
 
 SOCIETY = load_society()

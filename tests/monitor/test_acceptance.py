@@ -1,8 +1,8 @@
 """The monitor's acceptance cases (N1: IF DONE(h-ref, decide-penalty(b, ...)) THEN OBLIGED(a-ref, apply-penalty(b, ...)
 BEFORE 10 s)), and the semantics of HOUSE.md's "Monitor semantics"."""
 
+from tests.synthetic import AGENTS, CONTRACTS
 from webapp.monitor.fold import EventView, Monitor, fold
-from webapp.monitor.synthetic import AGENTS, CONTRACTS
 from webapp.society.spec import load_society
 
 SOCIETY = load_society()

@@ -5,8 +5,8 @@ first) equals that of a fresh monitor that has seen only the events up to t, fie
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from tests.synthetic import AGENTS, CONTRACTS
 from webapp.monitor.fold import EventView, Monitor
-from webapp.monitor.synthetic import AGENTS, CONTRACTS
 from webapp.society.spec import load_society
 from webapp.society.vocabulary import allowed_values
 

@@ -5,8 +5,8 @@ from collections import Counter
 
 import pytest
 
+from tests.synthetic import AGENTS, CONTRACTS, events
 from webapp.monitor.fold import EventView, Monitor, fold
-from webapp.monitor.synthetic import AGENTS, CONTRACTS, events
 from webapp.society.spec import load_society
 
 SOCIETY = load_society()

@@ -4,9 +4,9 @@ and an event's plan, kept per shape, is always the one for the contracts it is a
 from hypothesis import given
 from hypothesis import strategies as st
 
+from tests.synthetic import AGENTS, CONTRACTS
 from webapp.monitor.fold import EventView
 from webapp.monitor.matching import QUOTED, EventPlan, Matcher, parsed
-from webapp.monitor.synthetic import AGENTS, CONTRACTS
 from webapp.society import language as lang
 from webapp.society.spec import load_society
 

@@ -10,8 +10,8 @@ reelay = pytest.importorskip("reelay", reason="reelay is a test and bench depend
 
 from monitor import ours_overdue, reelay_verdicts  # noqa: E402  (bench/monitor.py)
 
+from tests.synthetic import AGENTS, CONTRACTS, events  # noqa: E402
 from webapp.monitor.fold import Monitor  # noqa: E402
-from webapp.monitor.synthetic import AGENTS, CONTRACTS, events  # noqa: E402
 from webapp.society.spec import load_society  # noqa: E402
 
 

@@ -4,9 +4,9 @@ as when written out with the values, for every monitored norm of every rule set 
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from tests.synthetic import AGENTS, CONTRACTS
 from webapp.monitor.fold import EventView, Monitor
 from webapp.monitor.rules import compiled_for
-from webapp.monitor.synthetic import AGENTS, CONTRACTS
 from webapp.monitor.wording import filled_texts, rule_texts
 from webapp.society.spec import load_society
 

@@ -80,13 +80,13 @@ def rounds(seed: int = 7) -> Iterator[list[tuple]]:
                 "inform",
                 {
                     "receiver": "society",
-                    "content": f"decide-request(h-tm, pickup({helper}), '{'accept' if accept else 'reject'}')",
+                    "content": f"decide-request(h5, pickup({helper}), '{'accept' if accept else 'reject'}')",
                 },
             ),
         ]
         if accept:
             steps += [
-                (63, "h1", "request", {"receiver": "h3", "content": f"apply-request(h-tm, pickup({helper}))"}),
+                (63, "h1", "request", {"receiver": "h3", "content": f"apply-request(h5, pickup({helper}))"}),
                 (66, "h3", "apply-request", {"applicant": "h5", "request": f"pickup({helper})"}),
                 (80, "h5", "repair", {"robot": helper}),
             ]
