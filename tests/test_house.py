@@ -5,7 +5,7 @@ import ast
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1] / "webapp"
-# A room imports from the rooms before it in this order, never from one after it (README, Layout).
+# A room imports from the rooms before it in this order, never from one after it (docs/layout.md).
 ROOMS = ["agents", "society", "contracts", "monitor", "acts", "coach", "gamecontroller", "ingest", "recognition"]
 ROOMS += ["pitch", "web"]
 

@@ -2,5 +2,5 @@
 
 from pathlib import Path
 
-# The product's design keeps templates/, static/ and migrations/ beside the package (see README "Layout").
+# The product's design keeps templates/, static/ and migrations/ beside the package (see docs/layout.md).
 PROJECT_ROOT = Path(__file__).resolve().parent.parent

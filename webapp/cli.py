@@ -518,11 +518,16 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--json", action="store_true", help="print the JSON report instead of the summary")
     evaluate.set_defaults(func=_recognition_evaluate)
     table = rec_sub.add_parser(
-        "table", help="evaluate every task on the shared recordings and make the README's results table"
+        "table", help="evaluate every task on the shared recordings and make docs/recognition.md's results table"
     )
     table.add_argument("--spl", default="../shared/data/spl-rc2023-bhuman-htwk/first-half.csv")
-    table.add_argument("--no-skillcorner", action="store_true", help="keep the README's SkillCorner row as it is")
-    table.add_argument("--write", type=Path, default=None, help="put the table into this README, between its markers")
+    table.add_argument("--no-skillcorner", action="store_true", help="keep the page's SkillCorner row as it is")
+    table.add_argument(
+        "--write",
+        type=Path,
+        default=None,
+        help="put the table into this page (docs/recognition.md) between its markers",
+    )
     table.add_argument("--rule-set", default="thesis")
     table.set_defaults(func=_recognition_table)
     train = rec_sub.add_parser("train", help="train the product's Markov chain on recordings and store it")

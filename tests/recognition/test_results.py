@@ -1,7 +1,8 @@
-"""The README's results table states the figures the evaluation gives. `test_the_readme_states_what_the_evaluation_
-gives` is a drift check, nothing more: it regenerates the SPL rows on the shipped first half (fixed seeds) with the
-code that wrote them and finds every number within 0.005 of the README's. That the figures are right is shown apart:
-the metrics they are made of, on cases worked by hand (`test_the_metrics_on_a_case_worked_by_hand`)."""
+"""The results table (docs/recognition.md) states the figures the evaluation gives.
+`test_the_results_table_states_what_the_evaluation_gives` is a drift check, nothing more: it regenerates the SPL rows on
+the shipped first half (fixed seeds) with the code that wrote them and finds every number within 0.005 of the
+page's. That the figures are right is shown apart: the metrics they are made of, on cases worked by hand
+(`test_the_metrics_on_a_case_worked_by_hand`)."""
 
 from pathlib import Path
 
@@ -13,7 +14,7 @@ from webapp.recognition.labels import OPP, OWN
 from webapp.recognition.metrics import calibration, metrics
 from webapp.recognition.model import UNDECIDED
 
-README = Path(__file__).resolve().parents[2] / "README.md"
+PAGE = Path(__file__).resolve().parents[2] / "docs" / "recognition.md"  # where the results table stands
 CSV = REAL_DATA  # the shipped half (webapp/demo_data), byte for byte the shared data's once decompressed
 
 
@@ -25,19 +26,19 @@ def test_figures_are_read_from_a_row():
         0.783,
         2.9,
     ]
-    stated = results.stated(README)
+    stated = results.stated(PAGE)
     assert {"recognise", "anticipate", "role (GK / field)", "role (4 classes)"} <= set(stated)
 
 
-def test_the_readme_states_what_the_evaluation_gives():
-    stated = results.stated(README)
+def test_the_results_table_states_what_the_evaluation_gives():
+    stated = results.stated(PAGE)
     for row in results.rows(str(CSV), skillcorner=None):
         report = results.evaluate_row(row, 4500.0, 9000.0, 6000.0, lambda _: None)
         made = results.markdown_row(row, report)
         want, got = results.figures(stated[row.label]), results.figures(made)
         assert len(got) == len(want), (made, stated[row.label])
         off = [(w, g) for w, g in zip(want, got, strict=True) if abs(w - g) > 0.005]
-        assert off == [], f"{row.label}: the README says {stated[row.label]}; the evaluation gives {made}"
+        assert off == [], f"{row.label}: docs/recognition.md says {stated[row.label]}; the evaluation gives {made}"
 
 
 def test_the_metrics_on_a_case_worked_by_hand():

@@ -39,7 +39,7 @@ SEEN_S = 3.0  # recognise: the classifier sees the window's first 3 s
 # every abstention is a window whose plan goes unnamed.
 UNDECIDED_SHARE = 0.02
 
-# The product's chain per task (chosen on the first half by k-fold by robot; see the README) and the thesis's.
+# The product's chain per task (chosen on the first half by k-fold by robot; see docs/recognition.md) and the thesis's.
 CHAINS = {
     "recognise": {"grid": (4, 2), "angles": False, "shrinkage": 300.0},
     "anticipate": {"grid": (4, 2), "angles": False, "shrinkage": 1000.0, "context": ("ball",)},

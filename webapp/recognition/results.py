@@ -1,8 +1,8 @@
-"""The README's results table, made from the recordings by one command (`touchline recognition table`), so the
-figures it states are the figures the evaluation gives.
+"""The results table of docs/recognition.md, made from the recordings by one command (`touchline recognition
+table`), so the figures it states are the figures the evaluation gives.
 
 Each row is one task on one recording, evaluated as `touchline recognition evaluate` does (k folds by player,
-pooled, fixed seeds); the table sits between two markers in the README and `--write` replaces it there.
+pooled, fixed seeds); the table sits between two markers on that page and `--write` replaces it there.
 """
 
 from __future__ import annotations
@@ -154,14 +154,14 @@ def table(lines: Sequence[str]) -> str:
 
 
 def write(readme: Path, made: str) -> None:
-    """Put the table in the README between its markers."""
+    """Put the table on the page between its markers."""
     text = readme.read_text()
     start, end = text.index(BEGIN), text.index(END) + len(END)
     readme.write_text(text[:start] + made + text[end:])
 
 
 def stated(readme: Path) -> dict[str, str]:
-    """The README's rows as it states them, by their first cell."""
+    """The page's rows as it states them, by their first cell."""
     text = readme.read_text()
     block = text[text.index(BEGIN) : text.index(END)]
     return {
