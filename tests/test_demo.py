@@ -64,7 +64,8 @@ def test_demo_page_is_not_empty(db_url, client):
         match, _ = load_demo(session)
     engine.dispose()
     page = client.get(f"/matches/{match.id}")
-    assert "decide-penalty" in page.text and "poses stored" in page.text
+    # the newest events first, the older ones a press away and counted
+    assert "check-coach-message" in page.text and "more, not shown" in page.text and "poses stored" in page.text
 
 
 def test_the_real_first_half_ships_with_its_licence_and_is_the_second_demo_match(db_url, client):

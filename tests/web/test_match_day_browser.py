@@ -106,10 +106,10 @@ def test_a_match_day(live_server, browser, app):
     coach.wait_for_selector("#my-messages >> text=it names a number", timeout=10_000)  # the coach sees the fate, live
 
     # what the society view shows of the day, and the public display
-    admin.goto(f"{url}/matches/{mid}/monitor")
-    board = admin.locator("#obligations").inner_text()
-    assert "did apply standardRemovalPenalty to b3" in board
-    assert "h4 had to set the clock: timed-penalty-10sec-left b3" in board
+    admin.goto(f"{url}/matches/{mid}/monitor?state=fulfilled")  # the newest few by default; a filter keeps more
+    assert "did apply standardRemovalPenalty to b3" in admin.locator("#obligations").inner_text()
+    admin.goto(f"{url}/matches/{mid}/monitor?state=violated")
+    assert "h4 had to set the clock: timed-penalty-10sec-left b3" in admin.locator("#obligations").inner_text()
     display = browser.new_context(viewport={"width": 1600, "height": 900}).new_page()
     display.goto(f"{url}/matches/{mid}/display")
     display.wait_for_selector("#display-messages >> text=push up together", timeout=10_000)

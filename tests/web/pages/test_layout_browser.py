@@ -78,3 +78,41 @@ def test_no_page_overflows_the_window(live_server, browser, busy_match, width):
             too_wide[path] = (scroll, page.evaluate(OFFENDERS, width))
     context.close()
     assert too_wide == {}, f"pages wider than {width} px: {too_wide}"
+
+
+PHONE = {"width": 390, "height": 844}
+SCREENS = 5.5  # "about five phone screens": a page a person reads through, its long parts paged or folded
+
+
+def test_no_page_of_the_demo_is_taller_than_about_five_phone_screens(live_server, browser, app):
+    """Both demo matches (the scripted one, with every scene and fate, and the real half), and the society's pages,
+    at a phone's size with their default filters: each ends within about five screens, and a page that holds back
+    rows says how many."""
+    from sqlmodel import Session
+
+    from webapp.demo import load_demo_matches
+
+    with Session(app.state.engine) as session:
+        scripted, real = (m.id for m, _ in load_demo_matches(session))
+    pages = ["/matches", "/recognition"] + [
+        f"/society{p}" for p in ("", "/roles", "/roles/h-ref", "/scenes", "/scenes/kick-off", "/norm-library")
+    ]
+    pages += [f"/society{p}" for p in ("/parameters", "/verification", "/dependencies", "/ontology", "/norm-analysis")]
+    for mid in (scripted, real):
+        pages += [f"/matches/{mid}{p}" for p in ("", "/monitor", "/console?agent=h1", "/coach-queue", "/coach")]
+        pages += [f"/matches/{mid}{p}" for p in ("/display", "/setup", "/monitor/coverage")]
+    context = browser.new_context(viewport=PHONE)
+    page = context.new_page()
+    login(page, live_server.url)
+    tall = {}
+    for path in pages:
+        page.goto(f"{live_server.url}{path}")
+        page.wait_for_load_state("load")
+        height = page.evaluate("() => document.documentElement.scrollHeight")
+        if height > SCREENS * PHONE["height"]:
+            tall[path] = round(height / PHONE["height"], 1)
+    page.goto(f"{live_server.url}/matches/{scripted}")
+    held_back = page.locator("#older-events").inner_text()
+    context.close()
+    assert tall == {}, f"pages taller than {SCREENS} phone screens: {tall}"
+    assert "more, not shown" in held_back

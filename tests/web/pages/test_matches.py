@@ -79,8 +79,8 @@ def test_match_page_shows_agents_and_the_event_log_newest_first(client, match):
     page = client.get(f"/matches/{mid}")
     assert page.status_code == 200 and "<code>b1</code>" in page.text
     seqs = [int(s) for s in re.findall(r'data-seq="(\d+)"', page.text)]
-    assert seqs == list(range(60, 10, -1))  # one page of 50, newest first
-    assert f"/matches/{mid}/events?before_seq=11" in page.text
+    assert seqs == list(range(60, 45, -1))  # one page of 15, newest first
+    assert f"/matches/{mid}/events?before_seq=46" in page.text and "(45 more, not shown)" in page.text
     assert f'sse-connect="/matches/{mid}/events/stream?after_seq=60"' in page.text
 
 

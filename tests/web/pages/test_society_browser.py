@@ -22,4 +22,6 @@ def test_switching_rule_set_keeps_the_page(live_server, page):
     page.goto(f"{live_server.url}/society/parameters")
     page.click("nav.subnav .rule-sets >> text=spl-2014")
     assert page.url.endswith("/society/parameters?rule_set=spl-2014")
+    assert not page.locator("#parameters").is_visible()  # folded, its summary counting them
+    page.click("#parameters-fold summary")
     assert "40 bytes" in page.locator("#parameters").inner_text()

@@ -11,7 +11,7 @@ from webapp.web.forms import form_dict, parse_form
 from webapp.web.security import AdminDep
 
 router = APIRouter()
-PAGE = 50
+PAGE = 15  # the newest events a page shows at first: about two phone screens; older ones a press away
 
 
 def _list_context(session, form=None, errors=None, created=None, created_match=None):

@@ -22,7 +22,8 @@ from webapp.web.forms import form_dict
 from webapp.web.security import PrincipalDep
 
 router = APIRouter()
-PAGE_LIMIT = 50  # the newest of each list on the page; the counts are whole, the state API gives more
+PAGE_LIMIT = 4  # the newest of each list on the page (a phone's screen or two); the counts are whole, the API has all
+FILTERED_LIMIT = 50  # with a filter chosen, the newest of what it keeps: the filter is applied to these
 
 
 @router.get("/matches/{match_id}/monitor/coverage")
@@ -44,7 +45,7 @@ def _context(session, match, t: float | None, agent: str | None = None, status: 
     monitor = monitors.get(session, match)
     now = match_now(session, match, monitor)
     at = now if t is None else t
-    state = monitor.state(at, limit=PAGE_LIMIT)
+    state = monitor.state(at, limit=FILTERED_LIMIT if agent or status else PAGE_LIMIT)
     owed: dict[str, list] = {}
     for ob in state.obligations.active:
         for h in ob.holders:
