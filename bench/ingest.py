@@ -4,7 +4,7 @@ executemany of the same rows into the same schema, in the same run.
 Events go in batches of 500 (as an import or the GameController bridge sends them) and of 50 (where one HTTP
 round trip per batch bounds the ratio near 0.2); by an admin's token (any actor) and by the GC operator's own
 token, whose every act the policy checks against the GC-op role's rights at its time. Poses go in batches of
-500. The figure is the ratio app/raw (goal: at least 0.3 at batches of 500). Each rate, the app's and the raw
+500. The figure is the ratio app/raw (goal: at least 0.4 at batches of 500). Each rate, the app's and the raw
 baseline's alike, is the best of `--repeats` runs (3 by default, each into a match of its own): on a shared
 machine one run's rate moves by a factor of two with what else runs, and the best is the steadiest estimate of
 what the code costs. Run: `make bench` or `.venv/bin/python bench/ingest.py`.
@@ -279,7 +279,7 @@ def main() -> int:
     poses, events, operator = pose_rows(args.poses), event_rows(args.events), operator_rows(args.events)
     result: dict = {
         "rows": {"poses": args.poses, "events": args.events},
-        "goal": 0.3,
+        "goal": 0.4,
         "repeats": args.repeats,
         "runs": [],
     }

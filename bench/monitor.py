@@ -194,11 +194,11 @@ def main() -> int:
             "reelay_updates_per_s": reelay_updates / reelay_s,
             "touchline_events_per_s_all_norms": 20000 / ours_20k,
         },
-        "goals": {"fold_events_per_s": 100_000, "late_vs_early": 1.3, "state_at_t_median_ms": 10},
+        "goals": {"fold_events_per_s": 150_000, "late_vs_early": 1.3, "state_at_t_median_ms": 10},
     }
     write_result("monitor", result)
     print(
-        f"fold: {result['fold_events_per_s']:,.0f} events/s over {args.events:,} events (goal 100,000), as "
+        f"fold: {result['fold_events_per_s']:,.0f} events/s over {args.events:,} events (goal 150,000), as "
         f"the server replays, best of 3 runs ({', '.join(f'{r:,.0f}' for r in result['fold_events_per_s_runs'])}); "
         f"{result['fold_events_per_s_fastest_chunks']:,.0f} events/s with each 1,000 events at their fastest"
     )

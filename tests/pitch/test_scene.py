@@ -106,3 +106,20 @@ def test_ball_and_trails_from_the_real_match(server):
     assert segs.shape[1:] == (2, 3) and len(segs) > 20 and colours.shape == segs.shape
     scene.show(300.0)
     assert scene.handles["/ball"].visible and scene.handles["/trails"] is not None
+
+
+def test_a_recording_is_built_once_per_version_of_the_match(client, match):
+    """A second download of an unchanged match is the recording already built; a new pose makes it anew."""
+    from webapp.pitch.service import recordings
+
+    mid = match["id"]
+    poses = [{"agent": "b1", "t": float(t), "x": -4000 + 100 * t, "y": 0, "theta": 0} for t in range(3)]
+    client.post(f"/api/matches/{mid}/poses", json={"poses": poses})
+    before = recordings.builds
+    first = client.get(f"/matches/{mid}/pitch.viser").content
+    again = client.get(f"/matches/{mid}/pitch.viser").content
+    assert recordings.builds == before + 1 and again == first
+    more = [{"agent": "b1", "t": 5.0, "x": -3000, "y": 0, "theta": 0}]
+    assert client.post(f"/api/matches/{mid}/poses", json={"poses": more}).status_code == 201
+    longer = _read_recording(client.get(f"/matches/{mid}/pitch.viser").content)
+    assert recordings.builds == before + 2 and round(max(t for t, _ in longer["messages"])) == 5

@@ -12,11 +12,14 @@ import logging
 import secrets
 import threading
 import time
+from collections import OrderedDict
 from typing import Any, Literal, overload
 
 import numpy as np
+from sqlalchemy import func
 from sqlmodel import Session, col, select
 
+from webapp.db import database_key
 from webapp.errors import NotFound
 from webapp.models import Match, Pose
 from webapp.pitch.scene import PitchScene, behaviour_colour
@@ -331,3 +334,52 @@ def record(engine, match_id: int, fps: float = 5.0, as_html: bool = False) -> by
         return serializer.as_html() if as_html else serializer.serialize()
     finally:
         server.stop()
+
+
+KEPT_RECORDINGS = 8  # recordings kept built, the newest asked for: a few matches reviewed at once
+
+
+class Recordings:
+    """Each match's recording built once per version of the match (its events and its poses), not per download:
+    a second download of an unchanged match is served as built, a new event or pose makes the next one anew."""
+
+    def __init__(self, kept: int = KEPT_RECORDINGS):
+        self.kept = kept
+        self._built: OrderedDict[tuple, bytes | str] = OrderedDict()
+        self._lock = threading.Lock()
+        self._building: dict[tuple, threading.Lock] = {}
+        self.builds = 0
+
+    @staticmethod
+    def version(engine, match_id: int) -> tuple:
+        with Session(engine) as session:
+            match = session.get(Match, match_id)
+            if match is None:
+                raise NotFound(f"match {match_id}")
+            count, newest = session.exec(
+                select(func.count(col(Pose.id)), func.max(col(Pose.id))).where(Pose.match_id == match_id)
+            ).one()
+            return (database_key(session), match_id, match.rule_set, match.last_seq, count, newest)
+
+    def get(self, engine, match_id: int, as_html: bool = False) -> bytes | str:
+        key = (*self.version(engine, match_id), as_html)
+        with self._lock:
+            if key in self._built:
+                self._built.move_to_end(key)
+                return self._built[key]
+            building = self._building.setdefault(key, threading.Lock())
+        with building:  # one build per version, however many ask at once
+            with self._lock:
+                if key in self._built:
+                    return self._built[key]
+            made = record(engine, match_id, as_html=True) if as_html else record(engine, match_id)
+            with self._lock:
+                self.builds += 1
+                self._built[key] = made
+                self._building.pop(key, None)
+                while len(self._built) > self.kept:
+                    self._built.popitem(last=False)
+            return made
+
+
+recordings = Recordings()

@@ -86,14 +86,14 @@ def pitch_recording(request: Request, match_id: MatchId, session: SessionDep, pl
     from fastapi.responses import HTMLResponse, Response
 
     from webapp.pitch.client_page import STYLE_HASHES, player_with_nonce
-    from webapp.pitch.service import record
+    from webapp.pitch.service import recordings
     from webapp.web.headers import new_nonce, nonce_policy
 
     match = store.get_match(session, match_id)
     if player:
         # The player page is viser's own, with its scripts inline: they run under a nonce of this answer's.
         nonce = new_nonce()
-        html = player_with_nonce(record(request.app.state.engine, match.id, as_html=True), nonce)
+        html = player_with_nonce(str(recordings.get(request.app.state.engine, match.id, as_html=True)), nonce)
         return HTMLResponse(
             html,
             headers={
@@ -101,7 +101,7 @@ def pitch_recording(request: Request, match_id: MatchId, session: SessionDep, pl
                 "Content-Security-Policy": nonce_policy(nonce, False, STYLE_HASHES),
             },
         )
-    data = record(request.app.state.engine, match.id)
+    data = recordings.get(request.app.state.engine, match.id)
     return Response(
         data,
         media_type="application/octet-stream",
