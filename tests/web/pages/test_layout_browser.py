@@ -15,6 +15,22 @@ OFFENDERS = """(width) => [...document.querySelectorAll('body *')]
     + (e.className ? '.' + String(e.className).split(' ')[0] : ''))"""
 
 
+def _measured(browser, url: str, viewport: dict, pages: list[str], extent: str) -> dict[str, tuple[int, list]]:
+    """Each page's document extent (scrollWidth or scrollHeight) in a logged-in browser of that size, with the
+    elements that stick out past the window's width."""
+    context = browser.new_context(viewport=viewport)
+    page = context.new_page()
+    login(page, url)
+    found = {}
+    for path in pages:
+        page.goto(f"{url}{path}")
+        page.wait_for_load_state("load")
+        size = page.evaluate(f"() => document.documentElement.{extent}")
+        found[path] = (size, page.evaluate(OFFENDERS, viewport["width"]))
+    context.close()
+    return found
+
+
 @pytest.fixture
 def busy_match(live_server, match):
     """A match with agents, contracts, scenes, obligations, violations and coach messages: the pages' widest content."""
@@ -66,17 +82,8 @@ def test_no_page_overflows_the_window(live_server, browser, busy_match, width):
         "/society/dependencies",
         "/login",
     ]
-    context = browser.new_context(viewport={"width": width, "height": 900})
-    page = context.new_page()
-    login(page, live_server.url)
-    too_wide = {}
-    for path in pages:
-        page.goto(f"{live_server.url}{path}")
-        page.wait_for_load_state("load")
-        scroll = page.evaluate("() => document.documentElement.scrollWidth")
-        if scroll > width:
-            too_wide[path] = (scroll, page.evaluate(OFFENDERS, width))
-    context.close()
+    widths = _measured(browser, live_server.url, {"width": width, "height": 900}, pages, "scrollWidth")
+    too_wide = {path: (scroll, offenders) for path, (scroll, offenders) in widths.items() if scroll > width}
     assert too_wide == {}, f"pages wider than {width} px: {too_wide}"
 
 
@@ -101,18 +108,13 @@ def test_no_page_of_the_demo_is_taller_than_about_five_phone_screens(live_server
     for mid in (scripted, real):
         pages += [f"/matches/{mid}{p}" for p in ("", "/monitor", "/console?agent=h1", "/coach-queue", "/coach")]
         pages += [f"/matches/{mid}{p}" for p in ("/display", "/setup", "/monitor/coverage")]
+    heights = _measured(browser, live_server.url, PHONE, pages, "scrollHeight")
+    tall = {path: round(h / PHONE["height"], 1) for path, (h, _) in heights.items() if h > SCREENS * PHONE["height"]}
+    assert tall == {}, f"pages taller than {SCREENS} phone screens: {tall}"
     context = browser.new_context(viewport=PHONE)
     page = context.new_page()
     login(page, live_server.url)
-    tall = {}
-    for path in pages:
-        page.goto(f"{live_server.url}{path}")
-        page.wait_for_load_state("load")
-        height = page.evaluate("() => document.documentElement.scrollHeight")
-        if height > SCREENS * PHONE["height"]:
-            tall[path] = round(height / PHONE["height"], 1)
     page.goto(f"{live_server.url}/matches/{scripted}")
     held_back = page.locator("#older-events").inner_text()
     context.close()
-    assert tall == {}, f"pages taller than {SCREENS} phone screens: {tall}"
     assert "more, not shown" in held_back
