@@ -8,12 +8,15 @@ at most 100 ms), against an empty round trip (GET /api/health) timed by the same
 Then a login storm: 8 clients trying made-up user names without pause (the per-address throttle set out of the
 way, so every try is a real argon2 check), and /api/health timed meanwhile (goal: p95 under 50 ms), against
 /api/health timed on the quiet server in the same run.
+Last, a crowd at once (bench/crowd.py, from a process of its own): 200 open live pages, 50 concurrent logins and
+50 concurrent token requests, /api/health timed meanwhile (goal: p95 under 100 ms, nothing answers 500).
 Run: `.venv/bin/python bench/pages.py`.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import re
 import statistics
@@ -38,7 +41,7 @@ CSV = REAL_DATA  # the shipped half (webapp/demo_data), as the product loads it
 PASSWORD = "bench-password-1"
 
 
-def build_match(url: str) -> int:
+def build_match(url: str, crowd_users: int) -> tuple[int, str]:
     """The real first half's poses and a scripted match of every scene type, with its contracts and a model."""
     from tests import synthetic
     from webapp import store
@@ -73,7 +76,10 @@ def build_match(url: str) -> int:
         match.status = MatchStatus.live
         session.add(match)
         session.commit()
-        accounts.add_user(session, "bench", PASSWORD, admin=True)
+        bench = accounts.add_user(session, "bench", PASSWORD, admin=True)
+        token = accounts.create_token(session, "bench-crowd", user=bench)
+        for i in range(crowd_users):
+            accounts.add_user(session, f"crowd-{i}", PASSWORD)
         match_id, events = match.id, len(rows)
     engine.dispose()
     subprocess.run(
@@ -83,7 +89,7 @@ def build_match(url: str) -> int:
         capture_output=True,
     )
     print(f"match {match_id}: {events} scripted events, the real first half's poses, a trained model")
-    return match_id
+    return match_id, token
 
 
 def logged_in(base: str) -> httpx.Client:
@@ -142,15 +148,52 @@ def login_storm(base: str, clients: int) -> dict:
     }
 
 
+def the_crowd(base: str, match_id: int, token: str, args) -> dict:
+    """bench/crowd.py from a process of its own: the live pages, logins and token requests at once."""
+    done = subprocess.run(
+        [
+            sys.executable,
+            str(Path(__file__).with_name("crowd.py")),
+            "--url",
+            base,
+            "--match",
+            str(match_id),
+            "--token",
+            token,
+            "--admin",
+            "bench",
+            "--password",
+            PASSWORD,
+            "--live",
+            str(args.live),
+            "--logins",
+            str(args.crowd_logins),
+            "--tokens",
+            str(args.crowd_tokens),
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+        timeout=600,
+    )
+    figures = json.loads(done.stdout)
+    figures["goal_health_p95_ms"] = 100
+    figures["met"] = figures["health_p95_ms"] < 100 and figures["answered_500"] == 0
+    return figures
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--clients", type=int, default=8)
     parser.add_argument("--rounds", type=int, default=25, help="times each client loads every page")
     parser.add_argument("--pace", type=float, default=0.8, help="seconds between one client's requests")
+    parser.add_argument("--live", type=int, default=200, help="the crowd's open live pages")
+    parser.add_argument("--crowd-logins", type=int, default=50, help="the crowd's concurrent logins")
+    parser.add_argument("--crowd-tokens", type=int, default=50, help="the crowd's concurrent token requests")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         url = f"sqlite:///{tmp}/pages.db"
-        match_id = build_match(url)
+        match_id, token = build_match(url, args.crowd_logins)
         pages = {
             "match page": f"/matches/{match_id}",
             "society view": f"/matches/{match_id}/monitor",
@@ -208,6 +251,7 @@ def main() -> int:
                 t.join()
             elapsed = time.perf_counter() - start
             storm = login_storm(base, args.clients)
+            crowd = the_crowd(base, match_id, token, args)
         finally:
             server.terminate()
             server.wait(timeout=30)
@@ -242,6 +286,13 @@ def main() -> int:
         f"login storm: {storm['logins_tried']} logins tried ({storm['refused_401']} real password checks refused); "
         f"/api/health p95 {storm['storm_p95_ms']} ms during it against {storm['quiet_p95_ms']} ms quiet "
         f"({storm['storm_over_quiet']}x; goal < 50 ms: {'met' if storm['met'] else 'MISSED'})"
+    )
+    result["crowd"] = crowd
+    print(
+        f"a crowd at once: {crowd['live_pages']} live pages ({crowd['pages_got_the_event']} got the event), "
+        f"{crowd['logins']} logins, {crowd['token_requests']} token requests; {crowd['answered_500']} answered 500; "
+        f"/api/health p95 {crowd['health_p95_ms']} ms (median {crowd['health_median_ms']} ms; goal < 100 ms: "
+        f"{'met' if crowd['met'] else 'MISSED'})"
     )
     write_result("pages", result)
     return 0

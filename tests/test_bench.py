@@ -23,7 +23,10 @@ SMALL = {
     "pitch": (["--seconds", "1", "--clients", "1"], ["ratio_batched_per_robot", "core_share"]),
     "recognition": (["--repeats", "1", "--windows", "40"], ["ratio", "roles", "windows"]),
     "gamecontroller": (["--rates", "200", "--seconds", "1", "--latency-samples", "2"], ["goal", "rates"]),
-    "pages": (["--clients", "1", "--rounds", "1", "--pace", "0"], ["pages", "failures", "login_storm"]),
+    "pages": (
+        ["--clients", "1", "--rounds", "1", "--pace", "0", "--live", "5", "--crowd-logins", "2", "--crowd-tokens", "2"],
+        ["pages", "failures", "login_storm", "crowd"],
+    ),
 }
 
 

@@ -10,6 +10,7 @@ from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import FileResponse, JSONResponse, RedirectResponse
 from fastapi.staticfiles import StaticFiles
+from sqlalchemy.exc import TimeoutError as PoolTimeout
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from webapp import PROJECT_ROOT
@@ -20,6 +21,7 @@ from webapp.settings import Settings, get_settings
 from webapp.web.api import router as api_router
 from webapp.web.body import register_body_schemas
 from webapp.web.deps import render
+from webapp.web.feeds import Feeds
 from webapp.web.forms import in_words
 from webapp.web.headers import SecurityHeaders
 from webapp.web.limits import RequestLimits
@@ -82,6 +84,7 @@ TITLES = {
     409: "Not now",
     413: "Too large",
     415: "Not a form",
+    503: "Busy",
     422: "Not accepted",
 }
 
@@ -151,8 +154,11 @@ def create_app(settings: Settings | None = None, migrate: bool = True) -> FastAP
         redoc_url=None,
     )
     app.state.settings = settings
-    app.state.engine = make_engine(settings.database_url)
+    app.state.engine = make_engine(
+        settings.database_url, pool_size=settings.database_pool, pool_timeout=settings.database_pool_timeout
+    )
     app.state.login_throttle = Throttle()
+    app.state.feeds = Feeds(app.state.engine, settings.sse_poll_seconds)
 
     @app.exception_handler(InputError)
     async def _input_error(request: Request, exc: InputError):
@@ -197,6 +203,14 @@ def create_app(settings: Settings | None = None, migrate: bool = True) -> FastAP
         if request.headers.get("HX-Request"):
             return error_page(request, 403, [{"loc": [], "msg": exc.reason}])
         return render(request, "forbidden.html", status_code=403, reason=exc.reason)
+
+    @app.exception_handler(PoolTimeout)
+    async def _pool_full(request: Request, exc: PoolTimeout):
+        # every connection to the store stayed busy for the pool's timeout: a 503 to retry, never a hang
+        detail = "the match store is busy; try again in a moment"
+        if _wants_json(request):
+            return JSONResponse({"detail": detail}, status_code=503, headers={"Retry-After": "2"})
+        return error_page(request, 503, [{"loc": [], "msg": detail}])
 
     @app.exception_handler(RequestValidationError)
     async def _invalid(request: Request, exc: RequestValidationError):

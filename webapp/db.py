@@ -26,15 +26,23 @@ def _sqlite_pragmas(dbapi_connection, _record) -> None:
     cursor.close()
 
 
-def make_engine(database_url: str) -> Engine:
+def make_engine(database_url: str, pool_size: int = 15, pool_timeout: float = 30.0) -> Engine:
+    """The store's engine with a pool of `pool_size` connections. Every checkout happens in a worker thread
+    (routes that touch the store are plain functions, or hand their work to one), so a full pool makes a request
+    wait, never the event loop; `pool_timeout` bounds that wait (a 503 past it)."""
     url = make_url(database_url)
+    pool = {"pool_size": pool_size, "max_overflow": 0, "pool_timeout": pool_timeout}
     if url.get_backend_name() == "sqlite":
         if url.database and url.database != ":memory:":
             Path(url.database).expanduser().parent.mkdir(parents=True, exist_ok=True)
-        engine = create_engine(url, connect_args={"check_same_thread": False, "timeout": BUSY_TIMEOUT_MS / 1000})
+        else:
+            pool = {}  # an in-memory database is one connection, kept by its own pool
+        engine = create_engine(
+            url, connect_args={"check_same_thread": False, "timeout": BUSY_TIMEOUT_MS / 1000}, **pool
+        )
         event.listen(engine, "connect", _sqlite_pragmas)
         return engine
-    return create_engine(url, pool_pre_ping=True)
+    return create_engine(url, pool_pre_ping=True, **pool)
 
 
 def alembic_config(database_url: str) -> Config:

@@ -10,6 +10,15 @@ class Settings(BaseSettings):
     model_config = SettingsConfigDict(env_prefix="TOUCHLINE_", extra="ignore")
 
     database_url: str = Field(default="sqlite:///./touchline.db", description="SQLAlchemy URL of the match store")
+    database_pool: int = Field(
+        default=15,
+        ge=1,
+        le=1000,
+        description="connections to the match store kept open (PostgreSQL: within max_connections)",
+    )
+    database_pool_timeout: float = Field(
+        default=30, gt=0, le=3600, description="seconds a request waits for a free connection before a 503"
+    )
     host: str = Field(default="127.0.0.1", description="address the web app binds to")
     port: int = Field(default=8000, ge=0, le=65535, description="port of the web app")
     viewer_port: int = Field(

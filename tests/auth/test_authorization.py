@@ -337,3 +337,40 @@ def test_pages_and_api_need_a_login(anon):
     r = anon.get("/matches", follow_redirects=False)
     assert r.status_code == 303 and r.headers["location"] == "/login?next=/matches&why=login"
     assert anon.get("/login").status_code == 200
+
+
+def test_an_unexpected_error_answers_500_with_the_security_headers(settings, admin_token_for):
+    from fastapi.testclient import TestClient
+
+    from webapp.app import create_app
+
+    app = create_app(settings)
+
+    @app.get("/api/boom")
+    def boom():
+        raise RuntimeError("a bug")
+
+    with TestClient(app, raise_server_exceptions=False) as c:
+        r = c.get("/api/boom")
+    assert r.status_code == 500
+    assert r.headers["x-content-type-options"] == "nosniff" and r.headers["x-frame-options"] == "DENY"
+    assert "default-src 'self'" in r.headers["content-security-policy"]
+
+
+def test_a_store_busy_past_the_pool_timeout_answers_503_not_a_hang(settings, admin_token_for):
+    """Every pooled connection held elsewhere: a request waits the pool's timeout in a worker thread, then 503."""
+    from fastapi.testclient import TestClient
+
+    from webapp.app import create_app
+
+    app = create_app(settings.model_copy(update={"database_pool": 1, "database_pool_timeout": 0.3}))
+    token = admin_token_for(app)
+    with TestClient(app, headers={"Authorization": f"Bearer {token}"}) as c:
+        held = app.state.engine.connect()  # the pool's one connection, taken
+        try:
+            r = c.get("/api/matches")
+        finally:
+            held.close()
+        assert r.status_code == 503 and r.headers["retry-after"] == "2", r.text
+        assert "busy" in r.json()["detail"]
+        assert c.get("/api/matches").status_code == 200  # given back: served again

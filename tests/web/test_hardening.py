@@ -6,6 +6,7 @@ import asyncio
 import contextlib
 import re
 import threading
+import time
 from datetime import timedelta
 
 import httpx
@@ -69,16 +70,66 @@ def test_password_checks_run_off_the_event_loop_one_at_a_time(live_server, monke
     assert overlaps[0] == 1  # one at a time
 
 
+def _failed(throttle: Throttle, keys: list[str]) -> None:
+    assert throttle.begin(dict.fromkeys(keys, 10_000), 300) == 0
+    throttle.finish(keys, failed=True)
+
+
 def test_the_throttle_counts_per_user_and_per_address_in_bounded_memory():
     throttle = Throttle(max_keys=100)
     for i in range(5_000):
-        throttle.fail([f"user:made-up-{i}", "address:10.0.0.9"])
+        _failed(throttle, [f"user:made-up-{i}", "address:10.0.0.9"])
     assert len(throttle) <= 100
-    assert throttle.wait({"address:10.0.0.9": 30}, 300) > 0  # one address trying many names is paused
-    assert throttle.wait({"user:someone-else": 5, "address:10.0.0.7": 30}, 300) == 0
+    assert throttle.begin({"address:10.0.0.9": 30}, 300) > 0  # one address trying many names is paused
+    assert throttle.begin({"user:someone-else": 5, "address:10.0.0.7": 30}, 300) == 0
+    throttle.finish(["user:someone-else", "address:10.0.0.7"], failed=False)
     for _ in range(5):
-        throttle.fail(["user:admin", "address:10.0.0.7"])
-    assert throttle.wait({"user:admin": 5, "address:10.0.0.8": 30}, 300) > 0  # and one name from many addresses
+        _failed(throttle, ["user:admin", "address:10.0.0.7"])
+    assert throttle.begin({"user:admin": 5, "address:10.0.0.8": 30}, 300) > 0  # and one name from many addresses
+
+
+def test_attempts_in_flight_count_against_the_limit_atomically():
+    """14 guesses at once for one user with a limit of 5: only 5 are let through to a password check (the
+    others are asked to retry once those are done), and each one finished frees its place."""
+    throttle = Throttle()
+    keys = {"user:admin": 5}
+    granted = [throttle.begin(keys, 300) == 0 for _ in range(14)]
+    assert granted.count(True) == 5
+    throttle.finish(keys, failed=False)  # one succeeded: its place is free again
+    assert throttle.begin(keys, 300) == 0
+    for _ in range(5):
+        throttle.finish(keys, failed=True)
+    assert throttle.begin(keys, 300) > 1  # five failed in the window: a pause of the window's length
+
+
+def test_concurrent_wrong_passwords_for_one_user_are_checked_at_most_the_limit(live_server, monkeypatch):
+    """Over HTTP, 14 concurrent wrong passwords for one user: at most 5 reach argon2, the rest are 429."""
+    checks = []
+    original = accounts.verify_password
+
+    def slow(password, stored):
+        checks.append(password)
+        time.sleep(0.05)  # a check in flight while the others arrive
+        return original(password, stored)
+
+    monkeypatch.setattr(accounts, "verify_password", slow)
+    codes: list[int] = []
+
+    def guess(i: int) -> None:
+        with httpx.Client(base_url=live_server.url, timeout=30) as c:
+            token = csrf_of(c)
+            codes.append(
+                c.post("/login", data={"username": "admin", "password": f"guess-{i}", "csrf_token": token}).status_code
+            )
+
+    threads = [threading.Thread(target=guess, args=(i,)) for i in range(14)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert len(checks) <= 5
+    assert sorted(set(codes)) == [401, 429]
+    assert codes.count(401) == len(checks)
 
 
 def test_one_address_trying_many_names_is_paused(live_server):

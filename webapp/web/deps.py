@@ -3,27 +3,44 @@
 from __future__ import annotations
 
 import math
-from collections.abc import AsyncIterator
-from typing import Annotated
+from collections.abc import AsyncIterator, Callable
+from typing import Annotated, TypeVar
 
 from fastapi import Depends, Path, Query, Request
 from fastapi.templating import Jinja2Templates
 from sqlmodel import Session
+from starlette.concurrency import run_in_threadpool
 
 from webapp import PROJECT_ROOT
 from webapp.errors import Forbidden, InputError
 from webapp.models import DB_INT_MAX
 from webapp.settings import Settings
 
+T = TypeVar("T")
 templates = Jinja2Templates(directory=str(PROJECT_ROOT / "templates"))
 
 
 async def get_session(request: Request) -> AsyncIterator[Session]:
     # async: made and closed on the event loop, not in a worker thread each (opening a Session does no I/O; the
-    # connection is taken when the route first uses it, in the route's thread, and closing it is a rollback at
-    # most); a batch from a robot saves two thread hops
+    # connection is taken when the route first uses it, in a worker thread, and closing it is a rollback at
+    # most); a batch from a robot saves two thread hops. Its scope is the route function: the connection goes
+    # back to the pool when the route returns, not after a slow client has read the answer.
     with Session(request.app.state.engine) as session:
         yield session
+
+
+async def in_short_checkout(session: Session, work: Callable[[], T]) -> T:
+    """Store work of an async route, in a worker thread (a pool checkout may wait, never on the event loop),
+    with the connection given back when it is done: the request may yet wait (for its body, for a password
+    check), and holds no connection meanwhile. The session stays usable; its next use checks out again."""
+
+    def run() -> T:
+        try:
+            return work()
+        finally:
+            session.close()
+
+    return await run_in_threadpool(run)
 
 
 def get_settings(request: Request) -> Settings:
@@ -34,7 +51,7 @@ def is_htmx(request: Request) -> bool:
     return request.headers.get("HX-Request") == "true"
 
 
-SessionDep = Annotated[Session, Depends(get_session)]
+SessionDep = Annotated[Session, Depends(get_session, scope="function")]
 SettingsDep = Annotated[Settings, Depends(get_settings)]
 HtmxDep = Annotated[bool, Depends(is_htmx)]
 MatchId = Annotated[int, Path(ge=1, le=DB_INT_MAX, description="the match's id")]

@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from typing import Any, TypeVar
+from typing import Annotated, Any, TypeVar
 
-from fastapi import Request
+from fastapi import Depends, Request
 from pydantic import BaseModel, ValidationError
 
 M = TypeVar("M", bound=BaseModel)
@@ -13,6 +13,11 @@ M = TypeVar("M", bound=BaseModel)
 async def form_dict(request: Request) -> dict[str, str]:
     form = await request.form()
     return {k: v for k, v in form.items() if isinstance(v, str)}
+
+
+# A posted form, read on the event loop before the route runs: a route taking it can be a plain function, which
+# FastAPI runs in a worker thread, so its store work (and any wait for a pooled connection) is off the loop.
+FormDep = Annotated[dict[str, str], Depends(form_dict)]
 
 
 def in_words(msg: str) -> str:

@@ -46,8 +46,12 @@ class SecurityHeaders:
             return
         framed = scope.get("path", "").startswith(FRAMED_PREFIXES)
 
+        started = False
+
         async def send_with_headers(message: Message) -> None:
+            nonlocal started
             if message["type"] == "http.response.start":
+                started = True
                 headers = list(message.get("headers", []))
                 extra = [
                     (b"x-content-type-options", b"nosniff"),
@@ -60,4 +64,22 @@ class SecurityHeaders:
                 message["headers"] = headers + extra
             await send(message)
 
-        await self.app(scope, receive, send_with_headers)
+        try:
+            await self.app(scope, receive, send_with_headers)
+        except Exception:
+            # an unexpected error: the 500 carries the headers too (the server's own error page, outside this
+            # middleware, would not); the error goes on up to be logged, the answer already sent
+            if not started:
+                body = b"Internal Server Error"
+                await send_with_headers(
+                    {
+                        "type": "http.response.start",
+                        "status": 500,
+                        "headers": [
+                            (b"content-type", b"text/plain; charset=utf-8"),
+                            (b"content-length", b"%d" % len(body)),
+                        ],
+                    }
+                )
+                await send_with_headers({"type": "http.response.body", "body": body})
+            raise

@@ -17,7 +17,7 @@ from sqlmodel import Session
 from webapp.auth import accounts
 from webapp.auth.accounts import Principal
 from webapp.errors import Forbidden, InputError
-from webapp.web.deps import SessionDep
+from webapp.web.deps import SessionDep, in_short_checkout
 
 SESSION_COOKIE = "touchline_session"
 CSRF_HEADER = "X-CSRF-Token"
@@ -49,12 +49,12 @@ async def get_principal(request: Request, session: SessionDep) -> Principal:
         scheme, _, token = auth.partition(" ")
         if scheme.lower() != "bearer" or not token:
             raise Unauthorized("the Authorization header takes 'Bearer <token>'")
-        found = accounts.principal_from_token(session, token.strip())
+        found = await in_short_checkout(session, lambda: accounts.principal_from_token(session, token.strip()))
         if found is None:
             raise Unauthorized("the bearer token is unknown or revoked")
         principal = found
     elif SESSION_COOKIE in request.cookies:
-        principal = principal_from_cookie(request, session) or principal
+        principal = await in_short_checkout(session, lambda: principal_from_cookie(request, session)) or principal
     if principal.via == "session" and request.method in UNSAFE:
         await _check_csrf(request, principal)
     request.state.principal = principal

@@ -18,7 +18,7 @@ from webapp.monitor.live import monitors
 from webapp.recognition import online
 from webapp.society.spec import load_society
 from webapp.web.deps import AtDep, HtmxDep, MatchId, SessionDep, refusal, render, render_part
-from webapp.web.forms import form_dict
+from webapp.web.forms import FormDep
 from webapp.web.security import PrincipalDep
 
 router = APIRouter()
@@ -61,15 +61,15 @@ def queue_page(request: Request, match_id: MatchId, session: SessionDep, htmx: H
 
 
 @router.post("/matches/{match_id}/coach-queue/{message_id}")
-async def decide(
+def decide(
     request: Request,
     match_id: MatchId,
     session: SessionDep,
     htmx: HtmxDep,
     principal: PrincipalDep,
+    form: FormDep,
     message_id: int = Path(ge=1, le=DB_INT_MAX),
 ):
-    form = await form_dict(request)
     match = store.get_match(session, match_id)
     error, status = None, 200
     try:
@@ -162,8 +162,9 @@ def coach_page(request: Request, match_id: MatchId, session: SessionDep, htmx: H
 
 
 @router.post("/matches/{match_id}/coach")
-async def coach_send(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep, principal: PrincipalDep):
-    form = await form_dict(request)
+def coach_send(
+    request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep, principal: PrincipalDep, form: FormDep
+):
     match = store.get_match(session, match_id)
     text = form.get("text", "")
     error, status = None, 200

@@ -1,7 +1,5 @@
 """The match's event log: older pages for htmx, and new events live through server-sent events."""
 
-import asyncio
-
 from fastapi import APIRouter, Query, Request
 from fastapi.responses import StreamingResponse
 from sqlmodel import Session
@@ -10,6 +8,7 @@ from starlette.concurrency import run_in_threadpool
 from webapp import store
 from webapp.models import DB_INT_MAX
 from webapp.web.deps import HtmxDep, MatchId, SessionDep, render, templates
+from webapp.web.feeds import read_rows
 from webapp.web.pages.matches import PAGE, match_page
 
 router = APIRouter()
@@ -50,29 +49,36 @@ def resume_point(last_event_id: str, after_seq: int) -> int:
 
 @router.get("/matches/{match_id}/events/stream")
 async def event_stream(request: Request, match_id: MatchId, after_seq: int = Query(0, ge=0, le=DB_INT_MAX)):
-    """Server-sent events: each new event as a table row, newest first, polling the store (the source of truth)."""
+    """Server-sent events: each new event as a table row, from the match's one shared reader (webapp.web.feeds);
+    the stream holds no connection, and one that fell behind catches up on short checkouts of its own."""
     engine = request.app.state.engine
-    # A stream lives long: it holds no session (nor pooled connection) between polls.
-    with Session(engine) as session:
-        store.get_match(session, match_id)
+    newest = await run_in_threadpool(_newest_seq, engine, match_id)  # 404 for no such match
     poll = request.app.state.settings.sse_poll_seconds
     # A reconnecting EventSource tells where it stopped; that wins over the page's starting point.
     cursor = resume_point(request.headers.get("Last-Event-ID", ""), after_seq)
     row = templates.get_template("events/row.html")
-
-    def fetch(after: int):
-        with Session(engine) as s:
-            return list(store.list_events(s, match_id, after_seq=after, limit=200))
+    feed = request.app.state.feeds.of(match_id, newest, lambda e: row.render(e=e))
 
     async def stream():
         nonlocal cursor
-        yield ": connected\n\n"
-        while not await request.is_disconnected():
-            events = await run_in_threadpool(fetch, cursor)
-            for e in events:
-                yield sse_message("event", row.render(e=e), e.seq)
-                cursor = e.seq
-            if not events:
-                await asyncio.sleep(poll)
+        feed.follow()
+        try:
+            yield ": connected\n\n"
+            while not await request.is_disconnected():
+                rows = feed.after(cursor)
+                if rows is None:  # behind what the feed keeps: catch up alone
+                    rows = await run_in_threadpool(read_rows, engine, match_id, cursor, lambda e: row.render(e=e))
+                for seq, html in rows:
+                    yield sse_message("event", html, seq)
+                    cursor = seq
+                if not rows:
+                    await feed.arrival(poll)
+        finally:
+            feed.leave()
 
     return StreamingResponse(stream(), media_type="text/event-stream", headers={"Cache-Control": "no-store"})
+
+
+def _newest_seq(engine, match_id: int) -> int:
+    with Session(engine) as session:
+        return store.get_match(session, match_id).last_seq

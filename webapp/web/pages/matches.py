@@ -7,7 +7,7 @@ from webapp.gamecontroller.bridge import link_of
 from webapp.models import DB_INT_MAX, MatchCreate, Pose
 from webapp.society import rule_set_names
 from webapp.web.deps import HtmxDep, MatchId, SessionDep, render
-from webapp.web.forms import form_dict, parse_form
+from webapp.web.forms import FormDep, parse_form
 from webapp.web.security import AdminDep
 
 router = APIRouter()
@@ -35,8 +35,7 @@ def matches_page(
 
 
 @router.post("/matches")
-async def create_match(request: Request, session: SessionDep, htmx: HtmxDep, _admin: AdminDep):
-    form = await form_dict(request)
+def create_match(request: Request, session: SessionDep, htmx: HtmxDep, _admin: AdminDep, form: FormDep):
     data, errors = parse_form(
         MatchCreate, {k: v for k, v in form.items() if k in MatchCreate.model_fields and k != "csrf_token"}
     )

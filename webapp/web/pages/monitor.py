@@ -18,7 +18,7 @@ from webapp.monitor.live import monitors
 from webapp.monitor.rules import compiled_for
 from webapp.society.spec import load_society
 from webapp.web.deps import AtDep, HtmxDep, MatchId, SessionDep, refusal, render, render_part
-from webapp.web.forms import form_dict
+from webapp.web.forms import FormDep
 from webapp.web.security import PrincipalDep
 
 router = APIRouter()
@@ -129,8 +129,9 @@ def console_context(session, match, agent: str | None, error: str | None = None,
 
 
 @router.post("/matches/{match_id}/console")
-async def console_act(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep, principal: PrincipalDep):
-    form = await form_dict(request)
+def console_act(
+    request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep, principal: PrincipalDep, form: FormDep
+):
     match = store.get_match(session, match_id)
     agent = console.acting_agent(principal, match, form.get("agent", ""))
     error, status = None, 200

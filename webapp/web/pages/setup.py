@@ -20,7 +20,7 @@ from webapp.models import (
 )
 from webapp.society.spec import load_society
 from webapp.web.deps import HtmxDep, MatchId, SessionDep, render, render_part
-from webapp.web.forms import form_dict
+from webapp.web.forms import FormDep
 from webapp.web.security import AdminDep
 
 router = APIRouter()
@@ -87,8 +87,7 @@ def setup_page(request: Request, match_id: MatchId, session: SessionDep, htmx: H
 
 
 @router.post("/matches/{match_id}/setup/contract")
-async def set_role(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep, _admin: AdminDep):
-    form = await form_dict(request)
+def set_role(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep, _admin: AdminDep, form: FormDep):
     agent, role = form.get("agent", ""), form.get("role", "")
     clauses = [c.strip() for c in form.get("clauses", "").splitlines() if c.strip()]
     match = store.get_match(session, match_id)
@@ -110,8 +109,9 @@ async def set_role(request: Request, match_id: MatchId, session: SessionDep, htm
 
 
 @router.post("/matches/{match_id}/setup/formation")
-async def set_formation(request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep, _admin: AdminDep):
-    form = await form_dict(request)
+def set_formation(
+    request: Request, match_id: MatchId, session: SessionDep, htmx: HtmxDep, _admin: AdminDep, form: FormDep
+):
     match = store.get_match(session, match_id)
     error = None
     try:
@@ -130,14 +130,19 @@ SETUP_ACTIONS = ("status", "agents", "link", "interaction")
 
 
 @router.post("/matches/{match_id}/setup/{action}")
-async def setup_action(
-    request: Request, match_id: MatchId, action: str, session: SessionDep, htmx: HtmxDep, _admin: AdminDep
+def setup_action(
+    request: Request,
+    match_id: MatchId,
+    action: str,
+    session: SessionDep,
+    htmx: HtmxDep,
+    _admin: AdminDep,
+    form: FormDep,
 ):
     """Set-up from the page: start, pause and finish; add the default agents; link an account; an interaction
     contract."""
     if action not in SETUP_ACTIONS:
         raise InputError.at(["path", "action"], f"'{action}' is no set-up action ({', '.join(SETUP_ACTIONS)})")
-    form = await form_dict(request)
     match = store.get_match(session, match_id)
     society = load_society(match.rule_set)
     errors: dict[str, str] = {}
