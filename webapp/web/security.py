@@ -54,7 +54,8 @@ async def get_principal(request: Request, session: SessionDep) -> Principal:
             raise Unauthorized("the bearer token is unknown or revoked")
         principal = found
     elif SESSION_COOKIE in request.cookies:
-        principal = await in_short_checkout(session, lambda: principal_from_cookie(request, session)) or principal
+        from_cookie = await in_short_checkout(session, lambda: principal_from_cookie(request, session))
+        principal = from_cookie or principal
     if principal.via == "session" and request.method in UNSAFE:
         await _check_csrf(request, principal)
     request.state.principal = principal
