@@ -184,7 +184,12 @@ class EventFields(BaseModel):
         description="the act's name: a letter, then letters, digits, '-' or '_'",
     )
     args: dict[str, Any] = PydanticField(default_factory=dict)
-    source: str = PydanticField(default="api", min_length=1, max_length=40)
+    source: str = PydanticField(
+        default="api",
+        min_length=1,
+        max_length=40,
+        description="where the event came from, set by the server: api, console, gamecontroller, import",
+    )
     corrects_seq: int | None = PydanticField(
         default=None, ge=1, le=DB_INT_MAX, description="seq of the event this one corrects"
     )

@@ -450,6 +450,16 @@ def newest_pose_time(session: Session, match_id: int, at: float | None = None) -
     return session.exec(query).one()
 
 
+def corrected_events(session: Session, match_id: int, seqs: list[int]) -> dict[int, tuple[str, str, float, str]]:
+    """The events that corrections name, by seq: (actor, act, t, source), for the right to correct them."""
+    rows = session.exec(
+        select(Event.seq, Event.actor, Event.act, Event.t, Event.source).where(
+            Event.match_id == match_id, col(Event.seq).in_(sorted(set(seqs)))
+        )
+    ).all()
+    return {seq: (actor, act, t, source) for seq, actor, act, t, source in rows}
+
+
 def event_sources(session: Session, match_id: int) -> set[str]:
     """What the match's events were recorded from (api, gamecontroller, status messages, ...)."""
     return set(session.exec(select(Event.source).where(Event.match_id == match_id).distinct()).all())

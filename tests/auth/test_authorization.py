@@ -374,3 +374,83 @@ def test_a_store_busy_past_the_pool_timeout_answers_503_not_a_hang(settings, adm
         assert r.status_code == 503 and r.headers["retry-after"] == "2", r.text
         assert "busy" in r.json()["detail"]
         assert c.get("/api/matches").status_code == 200  # given back: served again
+
+
+def _correction(t, actor, act, seq, **args):
+    return {"events": [{"t": t, "actor": actor, "act": act, "args": args, "corrects_seq": seq}]}
+
+
+def test_correcting_an_act_is_a_right_of_the_rule_set(app, client, society_match):
+    """thesis.yaml `corrections`: an author within 30 s, the h-ref over the referees' acts, the GC-op over the
+    GameController's; nobody else. The corrected act and the correction both stay in the log."""
+    from webapp.monitor.legal import acts_of_roles
+
+    mid, tokens, _message = society_match
+    with _as(app, tokens["referee"]) as c:
+        decided = c.post(
+            f"/api/matches/{mid}/events", json=_event(10, "h1", "decide-penalty", robot="b3", violation="Pushing")
+        )
+    assert decided.status_code == 201, decided.text
+    decided_seq = decided.json()["events"][0]["seq"]
+    with _as(app, tokens["assistant"]) as c:
+        applied = c.post(
+            f"/api/matches/{mid}/events",
+            json=_event(12, "h2", "apply-penalty", robot="b3", penalty="standardRemovalPenalty"),
+        )
+    applied_seq = applied.json()["events"][0]["seq"]
+
+    # the team member may record acts of its own, but not erase the referee's decision with one
+    own_act = sorted(acts_of_roles("thesis")["h-tm"])[0]
+    with _as(app, tokens["teammember"]) as c:
+        r = c.post(f"/api/matches/{mid}/events", json=_correction(20, "h5", own_act, decided_seq))
+    assert r.status_code == 403, r.text
+    problem = r.json()["detail"][0]
+    assert problem["loc"][-1] == "corrects_seq" and "may not correct event" in problem["msg"]
+
+    # the assistant corrects its own act within the window, not after it
+    with _as(app, tokens["assistant"]) as c:
+        late = c.post(
+            f"/api/matches/{mid}/events",
+            json=_correction(50, "h2", "apply-penalty", applied_seq, robot="b3", penalty="standardRemovalPenalty"),
+        )
+        assert late.status_code == 403 and "within 30 s" in late.json()["detail"][0]["msg"]
+        soon = c.post(
+            f"/api/matches/{mid}/events",
+            json=_correction(30, "h2", "apply-penalty", applied_seq, robot="b4", penalty="standardRemovalPenalty"),
+        )
+        assert soon.status_code == 201, soon.text
+    # the head referee corrects the assistant's act at any time, restating an act it has no right to itself
+    with _as(app, tokens["referee"]) as c:
+        r = c.post(
+            f"/api/matches/{mid}/events",
+            json=_correction(200, "h1", "apply-penalty", applied_seq, robot="b5", penalty="standardRemovalPenalty"),
+        )
+        assert r.status_code == 201, r.text
+        # but a new act of that kind, correcting nothing, is still not its right
+        r = c.post(
+            f"/api/matches/{mid}/events",
+            json=_event(210, "h1", "apply-penalty", robot="b5", penalty="standardRemovalPenalty"),
+        )
+        assert r.status_code == 403
+    logged = client.get(f"/api/matches/{mid}/events").json()
+    assert [(e["act"], e["corrects_seq"]) for e in logged if e["act"] == "apply-penalty"] == [
+        ("apply-penalty", None),
+        ("apply-penalty", applied_seq),
+        ("apply-penalty", applied_seq),
+    ]
+
+
+def test_the_source_is_set_by_the_server(app, client, society_match):
+    mid, _tokens, _message = society_match
+    forged = _event(10, "h5", "decide-penalty", robot="b3", violation="Pushing")
+    forged["events"][0]["source"] = "gamecontroller"
+    before = client.get(f"/api/matches/{mid}/events").json()
+    r = client.post(f"/api/matches/{mid}/events", json=forged)
+    assert r.status_code == 422
+    problem = r.json()["detail"][0]
+    assert problem["loc"] == ["body", "events", 0, "source"] and "set by the server" in problem["msg"]
+    assert client.get(f"/api/matches/{mid}/events").json() == before  # nothing stored
+    r = client.post(
+        f"/api/matches/{mid}/events", json=_event(10, "h1", "decide-penalty", robot="b3", violation="Pushing")
+    )
+    assert r.json()["events"][0]["source"] == "api"

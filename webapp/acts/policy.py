@@ -21,9 +21,11 @@ from webapp.contracts.timeline import RoleTimeline
 from webapp.errors import Forbidden, InputError, Loc
 from webapp.models import Match, RoleSwitchCreate, TeamSide
 from webapp.monitor.legal import acts_of_roles
+from webapp.society.sections import Corrections
 from webapp.society.spec import load_society
 
 Act = tuple[str, str, float]  # (actor, act, t)
+Corrected = tuple[str, str, float, str]  # a corrected event's (actor, act, t, source)
 
 
 def field_network(match_id: int, agent: str) -> Principal:
@@ -32,10 +34,17 @@ def field_network(match_id: int, agent: str) -> Principal:
 
 
 def check_acts(
-    principal: Principal, match_id: int, rule_set: str, acts: Sequence[Act], roles: RoleTimeline, loc: Loc
+    principal: Principal,
+    match_id: int,
+    rule_set: str,
+    acts: Sequence[Act],
+    roles: RoleTimeline,
+    loc: Loc,
+    restated: frozenset[int] = frozenset(),
 ) -> None:
-    """Each (actor, act, t) must be the principal's own agent, whose role at t has the right to the act. Pure:
-    the caller reads the role timeline once, however many acts there are."""
+    """Each (actor, act, t) must be the principal's own agent, whose role at t has the right to the act (but for
+    the acts at the indexes `restated`: corrections that restate the act they correct, by right of correction).
+    Pure: the caller reads the role timeline once, however many acts there are."""
     if principal.is_admin:
         return
     own = principal.agent_in(match_id)
@@ -48,7 +57,7 @@ def check_acts(
         if actor != own:
             raise Forbidden(f"{principal.name} acts as {own}, not as {actor}", [*loc, i, "actor"])
         in_force = roles.at(t)
-        if (act, id(in_force)) in allowed:
+        if (act, id(in_force)) in allowed or i in restated:
             continue
         role = in_force.get(actor)
         if role is None:
@@ -73,16 +82,70 @@ def _rights(rule_set: str) -> dict[str, frozenset[str]]:
     return {role: frozenset(acts) for role, acts in acts_of_roles(rule_set).items()}
 
 
+def check_corrections(
+    principal: Principal,
+    rules: Corrections,
+    acts: Sequence[Act],
+    corrects: Sequence[int | None],
+    corrected: dict[int, Corrected],
+    roles: RoleTimeline,
+    loc: Loc,
+) -> frozenset[int]:
+    """Each correction (an act naming the seq of an earlier one) must be the rule set's right: the act's own
+    author within the undo window, a role over the corrected actor's role (the head referee over the referees'),
+    a role that keeps the GameController's record over what the GameController recorded; admins correct
+    anything. Answers the indexes of corrections that restate the act they correct (the corrector needs no
+    right to that act: correcting it is the right). Pure."""
+    restated: set[int] = set()
+    for i, ((actor, act, t), seq) in enumerate(zip(acts, corrects, strict=True)):
+        if seq is None or principal.is_admin:
+            continue
+        old = corrected.get(seq)
+        if old is None:
+            continue  # the store refuses a correction of no event, with its own message
+        old_actor, old_act, old_t, old_source = old
+        role = roles.role_of(actor, t)
+        if actor == old_actor and t - old_t <= rules.undo_window:
+            why = "its own act"
+        elif role is not None and roles.role_of(old_actor, old_t) in rules.by_role.get(role, ()):
+            why = "the act of a role it corrects"
+        elif role is not None and old_source == "gamecontroller" and role in rules.gamecontroller:
+            why = "the GameController's act"
+        else:
+            own = "its own act only within" if actor == old_actor else "another's act only by right, or within"
+            raise Forbidden(
+                f"{actor} ({role or 'no role'}) may not correct event {seq} ({old_act} by {old_actor} at t={old_t}):"
+                f" an author corrects {own} {rules.undo_window:g} s; "
+                + "; ".join(f"{r} corrects the acts of {', '.join(of)}" for r, of in rules.by_role.items())
+                + (f"; {', '.join(rules.gamecontroller)} the GameController's" if rules.gamecontroller else ""),
+                [*loc, i, "corrects_seq"],
+            )
+        if act == old_act and why != "its own act":
+            restated.add(i)
+    return frozenset(restated)
+
+
 def authorize_acts(
-    session: Session, principal: Principal, match_id: int, acts: Sequence[Act], loc: Loc = ("body", "events")
+    session: Session,
+    principal: Principal,
+    match_id: int,
+    acts: Sequence[Act],
+    loc: Loc = ("body", "events"),
+    corrects: Sequence[int | None] = (),
 ) -> None:
-    """check_acts with the match's rule set and role timeline read from the store (once, and not at all for an
-    admin); an unknown match is a 404."""
+    """check_acts and check_corrections with the match's rule set, its role timeline and the corrected events
+    read from the store (once, and not at all for an admin); an unknown match is a 404. `corrects`, when given,
+    holds each act's corrects_seq."""
     if principal.is_admin:
         return
-    check_acts(
-        principal, match_id, store.rule_set_of(session, match_id), acts, contracts.timeline(session, match_id), loc
-    )
+    rule_set = store.rule_set_of(session, match_id)
+    roles = contracts.timeline(session, match_id)
+    restated: frozenset[int] = frozenset()
+    if any(seq is not None for seq in corrects):
+        corrected = store.corrected_events(session, match_id, [s for s in corrects if s is not None])
+        rules = load_society(rule_set).corrections
+        restated = check_corrections(principal, rules, acts, corrects, corrected, roles, loc)
+    check_acts(principal, match_id, rule_set, acts, roles, loc, restated)
 
 
 def authorize_poses(principal: Principal, match_id: int, agents: Sequence[str], loc: Loc = ("body", "poses")) -> None:

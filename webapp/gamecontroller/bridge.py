@@ -457,7 +457,8 @@ class Bridge:
         try:
             if events and operator is not None:
                 acting, acts = policy.field_network(match_id, operator), [(e.actor, e.act, e.t) for e in events]
-                policy.authorize_acts(session, acting, match_id, acts, ("gamecontroller",))
+                corrects = [e.corrects_seq for e in events]
+                policy.authorize_acts(session, acting, match_id, acts, ("gamecontroller",), corrects)
         except Forbidden as exc:
             self.stats.counts["refused by the rights"] += 1
             log.error("match %s: the GameController's acts lack a right of %s: %s", match_id, mapping.actor, exc)

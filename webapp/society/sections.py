@@ -349,6 +349,18 @@ class PenaltyCodeEntry(Section):
     substitute: bool = False
 
 
+class Corrections(Section):
+    """Who may correct (or undo) a recorded act: its author, within a window; a role over the acts of others;
+    the roles that correct what the GameController recorded. Touchline's rule of the record: the thesis gives
+    the head referee the last word on the game (Table B.7), and the GC-op keeps the GameController's record."""
+
+    source: str = ""
+    undo_window: float = Field(default=0.0, ge=0)  # match seconds after its own act an author may still correct it
+    by_role: dict[str, Names] = {}  # a role -> the roles whose acts it corrects, whenever
+    gamecontroller: Names = ()  # the roles that correct the acts the GameController recorded
+    note: str = ""
+
+
 class GameController(Section):
     """How control data becomes acts: the packet changes and the penalty codes per packet version (compiled in
     webapp.gamecontroller.mapping against the vocabulary)."""

@@ -293,6 +293,7 @@ class Society:
     monitor_norms: tuple[MonitoredNorm, ...] = ()
     timers: tuple[Timer, ...] = ()
     gamecontroller: sec.GameController = field(default_factory=sec.GameController)  # see gamecontroller.mapping
+    corrections: sec.Corrections = field(default_factory=sec.Corrections)  # see webapp.acts.policy
     game: sec.Game = field(default_factory=sec.Game)  # compiled in webapp.monitor.game_rules
     departures: tuple[sec.Departure, ...] = ()  # what a derived rule set took out of its base, and why
     texts: list[Text] = field(default_factory=list)
@@ -696,6 +697,7 @@ def _build(data: dict, file: str, problems: list[str]) -> Society:
         act_types=act_types,
         tactics=tactics,
         gamecontroller=read.one(sec.GameController, data.get("gamecontroller"), "gamecontroller"),
+        corrections=read.one(sec.Corrections, data.get("corrections"), "corrections"),
         game=read.one(sec.Game, data.get("game"), "game"),
         monitor_norms=monitor_norms,
         timers=timers,

@@ -1058,6 +1058,19 @@ tactics:
 # of `{...}` are filled in from the packet: {value} the field's named value, {team} the side (home or away),
 # {robot} the robot's agent key, {violation} {penalty} {remaining} from the penalty tables below, {message}
 # a coach message. An argument whose value is unknown (a penalty without a thesis violation) is left out.
+# Who may correct a recorded act (an event naming another in corrects_seq); both stay in the log, the monitor
+# folds the correction in place of the act it corrects.
+corrections:
+  source: "Touchline: the record's rule; Table B.7 (the h-ref decides the game), Table B.8 (the GC-op keeps the GameController)"
+  undo_window: 30
+  by_role:
+    h-ref: [h-ref, a-ref]
+    GC-op: [GC-op]
+  gamecontroller: [GC-op]
+  note: >-
+    An author corrects its own act within 30 s of match time; the head referee corrects the referees' acts and the
+    GC-op the GameController's at any time; admins correct anything. Any other correction is refused (403).
+
 gamecontroller:
   source: "RoboCupGameControlData.h of the 2015 GameController and of GameController 3 (shared/design/gamecontroller.md)"
   actor: GC-op

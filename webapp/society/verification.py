@@ -248,6 +248,20 @@ def _parameter_read(society: Society):
             )
 
 
+@rule("corrections-roles", "The corrections section names roles of the society")
+def _corrections_roles(society: Society):
+    rules = society.corrections
+    named = [*rules.by_role, *(r for of in rules.by_role.values() for r in of), *rules.gamecontroller]
+    for role in dict.fromkeys(named):
+        if role not in society.roles:
+            yield Finding(
+                "corrections-roles",
+                role,
+                f"corrections name {role}, which is no role of this society: nobody gets that right",
+                rules.source or society.file,
+            )
+
+
 @rule("role-has-objective", "Each role has at least one objective")
 def _role_objective(society: Society):
     for role in society.roles.values():
