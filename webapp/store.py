@@ -452,12 +452,8 @@ def newest_pose_time(session: Session, match_id: int, at: float | None = None) -
 
 def corrected_events(session: Session, match_id: int, seqs: list[int]) -> dict[int, tuple[str, str, float, str]]:
     """The events that corrections name, by seq: (actor, act, t, source), for the right to correct them."""
-    rows = session.exec(
-        select(Event.seq, Event.actor, Event.act, Event.t, Event.source).where(
-            Event.match_id == match_id, col(Event.seq).in_(sorted(set(seqs)))
-        )
-    ).all()
-    return {seq: (actor, act, t, source) for seq, actor, act, t, source in rows}
+    rows = session.exec(select(Event).where(Event.match_id == match_id, col(Event.seq).in_(sorted(set(seqs))))).all()
+    return {e.seq: (e.actor, e.act, e.t, e.source) for e in rows}
 
 
 def event_sources(session: Session, match_id: int) -> set[str]:
