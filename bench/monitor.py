@@ -116,13 +116,14 @@ def main() -> int:
         n = max(1, window // chunk)
         return sum(spans[:n]) / window, sum(spans[-n:]) / window
 
-    # As the server replays a match (the collector paused, webapp.monitor.fold.long_lived), three times: these
-    # machines' timings move by tens of percent between runs, so the best run is the rate, and each run of
-    # events is timed at its fastest of the three (what an event costs without the machine's interruptions).
-    # Once plainly beside it, the collector running.
-    _, plain_s, plain_spans = timed_fold(paused=False)
+    # As the server replays a match (the collector running: it is the process's, and a request never pauses
+    # it), three times: these machines' timings move by tens of percent between runs, so the best run is the
+    # rate, and each run of events is timed at its fastest of the three (what an event costs without the
+    # machine's interruptions). Once beside it as an offline fold does it (the collector paused,
+    # webapp.monitor.fold.long_lived).
+    _, plain_s, plain_spans = timed_fold(paused=True)
     plain_early, plain_late = early_late(plain_spans)
-    runs = [timed_fold(paused=True) for _ in range(3)]
+    runs = [timed_fold(paused=False) for _ in range(3)]
     monitor, fold_s, _ = min(runs, key=lambda r: r[1])
     fastest = [min(r[2][k] for r in runs) for k in range(len(starts))]
     early_s, late_s = early_late(fastest)
@@ -175,7 +176,7 @@ def main() -> int:
             "last_10k": late_s * 1e6,
             "late_vs_early": late_s / early_s,
         },
-        "plain_fold": {
+        "offline_fold_collector_paused": {
             "events_per_s": args.events / plain_s,
             "first_10k_us": plain_early * 1e6,
             "last_10k_us": plain_late * 1e6,
@@ -209,10 +210,11 @@ def main() -> int:
         )
     else:
         print("  as plain Python: the hot modules were not compiled (run `make setup`)")
-    plain = result["plain_fold"]
+    plain = result["offline_fold_collector_paused"]
     print(
-        f"  plain, the collector running: {plain['events_per_s']:,.0f} events/s; {plain['first_10k_us']:.1f} us early, "
-        f"{plain['last_10k_us']:.1f} us late (late/early = {plain['late_vs_early']:.2f})"
+        f"  offline, the collector paused: {plain['events_per_s']:,.0f} events/s; "
+        f"{plain['first_10k_us']:.1f} us early, {plain['last_10k_us']:.1f} us late "
+        f"(late/early = {plain['late_vs_early']:.2f})"
     )
     cost = result["event_us"]
     print(

@@ -609,6 +609,10 @@ class GameControllerLink(BaseModel):
     control_port: int | None = None
     status_port: int | None = None
     gc_address: str | None = None
+    trusted: str = PydanticField(default="", description="whose control and status data are taken")
+    untrusted: dict[str, int] = PydanticField(
+        default_factory=dict, description="datagrams refused from other addresses, by address (the ten most)"
+    )
     coach_port: int | None = None
     teams: dict[str, str] = PydanticField(default_factory=dict, description="SPL team number -> home or away")
     match_id: int | None = PydanticField(default=None, description="the match the GameController feeds")

@@ -85,6 +85,11 @@ class Settings(BaseSettings):
     gc_match: int | None = Field(
         default=None, description="the match the GameController feeds (default: the newest live match)"
     )
+    gc_network: str = Field(
+        default="",
+        description="the network the GameController sends from (e.g. 10.0.0.0/24), for a set-up of two machines; "
+        "empty: only TOUCHLINE_GC_ADDRESS, or else the first GameController heard",
+    )
     gc_open_match: bool = Field(
         default=True, description="when no match is live and a GameController 3 sends, open a live match for it"
     )

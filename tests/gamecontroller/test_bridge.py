@@ -460,3 +460,62 @@ def test_a_2015_gamecontroller_waits_for_a_match_made_by_hand(field):
     field.packet_9(state=1, kick_off_team=BLUE, teams=teams())
     field.settle(lambda: field.link()["counts"].get("no match to feed", 0) >= 1)
     assert field.get("/api/matches") == []
+
+
+def test_only_the_gamecontrollers_address_is_heard(field):
+    """A forged penalty from another address on the field network (127.0.0.99) is counted, shown, never stored;
+    the GameController (TOUCHLINE_GC_ADDRESS 127.0.0.1) is heard as before."""
+    match_id = field.new_match()
+    play_2015_first_minutes(field)
+    field.settle(lambda: len(field.gc_events(match_id)) >= 7)
+    stored = len(field.events(match_id))
+    forger = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    forger.bind(("127.0.0.99", 0))
+    try:
+        for n in range(3):
+            raw = wire.control_9(
+                packet_number=field.number + 1 + n,
+                state=3,
+                kick_off_team=BLUE,
+                secs_remaining=570,
+                teams=teams(b3=(2, 45), red_score=1),
+            )
+            forger.sendto(raw, ("127.0.0.1", field.bridge.control_port))
+            status = wire.status_4("127.0.0.99", BLUE, 2, 1000.0, 0.0, 0.0)
+            forger.sendto(status, ("127.0.0.1", field.bridge.status_port))
+    finally:
+        forger.close()
+    field.settle(lambda: field.link()["untrusted"].get("127.0.0.99") == 6)
+    assert len(field.events(match_id)) == stored
+    link = field.link()
+    assert link["counts"]["refused: not the GameController's address"] == 6
+    assert link["trusted"] == "the address 127.0.0.1"
+    page = httpx.get(f"{field.url}/gamecontroller", headers=field.headers, timeout=10)
+    assert page.status_code == 200 and "<code>127.0.0.99</code> 6" in page.text  # the link page shows who was refused
+    field.packet_9(state=3, kick_off_team=BLUE, secs_remaining=570, teams=teams(score=1))
+    field.settle(lambda: field.get(f"/api/matches/{match_id}/state")["score"] == {"home": 1})
+
+
+def test_a_packet_no_match_can_have_is_refused_and_the_real_one_goes_on(field):
+    """255:255 (510 goals in one packet) and second overtime at secsRemaining -32768 (match time far past the
+    rule set's end: a clock below 0 is real, GC 3 lets a half overflow until the operator ends it, but not by
+    nine hours) are refused, counted and never adopted; the GameController's next real change is recorded."""
+    match_id = field.new_match()
+    play_2015_first_minutes(field)
+    field.settle(lambda: len(field.gc_events(match_id)) >= 7)
+    stored = len(field.events(match_id))
+    field.packet_9(state=3, kick_off_team=BLUE, secs_remaining=575, teams=teams(score=255, red_score=255))
+    field.packet_9(
+        state=3, kick_off_team=BLUE, secondary_state=2, first_half=False, secs_remaining=-32768 % 65536, teams=teams()
+    )
+    field.settle(lambda: sum(v for k, v in field.link()["counts"].items() if k.startswith("refused:")) >= 4)
+    counts = field.link()["counts"]
+    assert counts["refused: more than one goal at once"] == 2
+    # second overtime at t >= 1,500 s, from t = 20 s a moment ago: past the end, or a jump no clock makes
+    assert counts.get("refused: past the end of the match", 0) + counts.get("refused: a jump of match time", 0) == 2
+    assert len(field.events(match_id)) == stored
+    state = field.get(f"/api/matches/{match_id}/state")
+    assert state["score"] == {} and state["t"] < 100
+    field.packet_9(state=3, kick_off_team=BLUE, secs_remaining=570, teams=teams(score=1))
+    field.settle(lambda: field.get(f"/api/matches/{match_id}/state")["score"] == {"home": 1})
+    assert 30.0 <= field.get(f"/api/matches/{match_id}/state")["t"] < 35  # 30 s, and the clock runs on since

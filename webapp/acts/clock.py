@@ -16,11 +16,10 @@ from sqlmodel import Session
 
 from webapp import store
 from webapp.models import Match, MatchStatus
-from webapp.monitor.fold import Monitor
-from webapp.monitor.live import monitors
+from webapp.monitor.live import LiveMonitor, monitors
 
 
-def match_now(session: Session, match: Match, monitor: Monitor | None = None) -> float:
+def match_now(session: Session, match: Match, monitor: LiveMonitor | None = None) -> float:
     monitor = monitor or monitors.get(session, match)
     t = monitor.now
     if match.status is MatchStatus.finished:

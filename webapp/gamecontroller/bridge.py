@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import asyncio
 import functools
+import ipaddress
 import logging
 import queue
 import socket
@@ -58,6 +59,70 @@ POSE_FLUSH_SECONDS = 0.2
 TRUE_DATA_HOLD = 3.0  # while GC 3's true data arrives, the players' (delayed) control data is not read
 PLAYING = 3
 SAME_TIME_SLACK = 0.05  # s
+MERCY_DIFFERENCE = 10  # SPL rules: a game ends when one team leads by 10 goals, so no score differs by more
+
+
+class Trust:
+    """Which addresses speak for the GameController: TOUCHLINE_GC_NETWORK when set, else TOUCHLINE_GC_ADDRESS,
+    else the first address that sent control data of the match's teams (and only it, from then on). Anyone
+    else on the field network is counted and shown, never heard."""
+
+    def __init__(self, address: str, network: str):
+        self.network = ipaddress.ip_network(network, strict=False) if network else None
+        self.address = _resolved(address) if address and self.network is None else None
+        self.first: str | None = None
+        self.refused: Counter = Counter()  # address -> datagrams not taken
+
+    @property
+    def rule(self) -> str:
+        if self.network is not None:
+            return f"the network {self.network}"
+        if self.address is not None:
+            return f"the address {self.address}"
+        return f"the first GameController heard ({self.first})" if self.first else "the first GameController heard"
+
+    def admits(self, host: str) -> bool:
+        if self.network is not None:
+            try:
+                return ipaddress.ip_address(host) in self.network
+            except ValueError:
+                return False
+        if self.address is not None:
+            return host == self.address
+        return self.first is None or host == self.first
+
+    def heard(self, host: str) -> None:
+        """A control packet of the match's teams came from `host`: without a configured address, it is the one."""
+        if self.network is None and self.address is None and self.first is None:
+            self.first = host
+            log.info("the GameController is at %s: only it is heard from now on", host)
+
+
+def _resolved(address: str) -> str:
+    try:
+        return socket.gethostbyname(address)
+    except OSError:
+        return address
+
+
+def implausible(
+    view: View, new: View, limit: float, half: float, elapsed: float | None, fresh: bool
+) -> str | None:
+    """Why the view a packet brings cannot be the match's (None: it can): past the rule set's end; match time
+    moved by more than a half beyond the wall time since the last packet adopted (no clock runs faster than
+    the wall; a half is the most a stopped or replayed clock can make up at once); more than one goal at once
+    (or, on a first sight, a score no game reaches). Such a packet is refused, counted and shown, never adopted."""
+    if new.t > limit:
+        return "past the end of the match"
+    if elapsed is not None and new.t - view.t > elapsed + half:
+        return "a jump of match time"
+    scores = [new.scores.get(side, 0) for side in ("home", "away")]
+    if fresh:
+        if abs(scores[0] - scores[1]) > MERCY_DIFFERENCE:
+            return "a score no game reaches"
+    elif any(new.scores.get(side, 0) - view.scores.get(side, 0) > 1 for side in ("home", "away")):
+        return "more than one goal at once"
+    return None
 
 
 class PacketOrder:
@@ -185,6 +250,8 @@ class Bridge:
         self.engine, self.settings = engine, settings
         self.sides = settings.team_sides()
         self.stats = LinkStats()
+        self.trust = Trust(settings.gc_address, settings.gc_network)
+        self.adopted_at: dict[int, float] = {}  # match -> when its view last took a packet (monotonic)
         self.order = PacketOrder()
         self.inbox: queue.Queue = queue.Queue(maxsize=200_000)
         self.views: dict[int, View] = {}
@@ -277,9 +344,20 @@ class Bridge:
 
     # --- receiving (on the event loop: parse, count, hand over) ----------------------------------------
 
+    def _untrusted(self, addr) -> bool:
+        host = addr[0] if addr else ""
+        if self.trust.admits(host):
+            return False
+        self.stats.counts["refused: not the GameController's address"] += 1
+        if len(self.trust.refused) < 1000 or host in self.trust.refused:
+            self.trust.refused[host] += 1
+        return True
+
     def _control_datagram(self, data: bytes, addr) -> None:
         now = time.monotonic()
         self.stats.counts["control datagrams"] += 1
+        if self._untrusted(addr):
+            return
         try:
             if data[:4] == pk.STATUS_HEADER:
                 ret = pk.parse_return(data)
@@ -293,11 +371,19 @@ class Bridge:
         except pk.Malformed as exc:
             self.stats.malformed_datagram("control", exc, addr)
             return
+        if {t.number for t in packet.teams} <= self.sides.keys():
+            self.trust.heard(addr[0] if addr else "")
         self._hand_over(("control", packet, now))
 
     def _status_datagram(self, data: bytes, addr) -> None:
         now = time.monotonic()
         self.stats.counts["status datagrams"] += 1
+        # GC 3 forwards the robots' status messages itself: they come from its address, like its control data
+        if self.trust.first is None and self.trust.address is None and self.trust.network is None:
+            self.stats.counts["status: before the GameController is known"] += 1
+            return
+        if self._untrusted(addr):
+            return
         try:
             message = pk.parse_status(data)
         except pk.Malformed as exc:
@@ -402,6 +488,22 @@ class Bridge:
                 return
             view = self._view(session, match_id)
             new, changes = translate(mapping, view, packet, self.sides, restarted=verdict == "restart")
+            adopted = self.adopted_at.get(match_id)
+            why = implausible(
+                view,
+                new,
+                load_society(rule_set).match_time_limit,
+                mapping.half,
+                None if adopted is None else at - adopted,
+                fresh=adopted is None,
+            )
+            if why is not None:
+                stats.counts[f"refused: {why}"] += 1
+                if why not in self.warned:
+                    self.warned.add(why)
+                    log.warning("match %s: refused a GameController packet: %s (t=%.1f)", match_id, why, new.t)
+                return
+            self.adopted_at[match_id] = at
             self._tick(match_id, new, packet, at)
             if not changes and _without_time(new) == _without_time(view):
                 return
@@ -708,6 +810,8 @@ class Bridge:
                 "control_port": self.control_port,
                 "status_port": self.status_port,
                 "gc_address": s.gc_address or None,
+                "trusted": self.trust.rule,
+                "untrusted": dict(self.trust.refused.most_common(10)),
                 "coach_port": s.gc_coach_port if s.gc_address else None,
                 "teams": {str(n): side for n, side in sorted(self.sides.items())},
                 "match_id": self.fed[0] if self.fed else None,

@@ -76,8 +76,10 @@ class Monitor:
         # The state at a time, for the events applied so far, is one answer: kept until the next event (callers
         # read it and never change it), so many viewers of one match cost one computation.
         self._answers: dict[tuple[float, int], out.MatchState] = {}
+        self.version = 0  # events applied so far: an answer computed across an `apply` is not kept
 
     def apply(self, event: EventView) -> None:
+        self.version += 1
         if self._answers:
             self._answers.clear()
         t = event.t
@@ -134,11 +136,12 @@ class Monitor:
         t = self.now if t is None else t
         answer = self._answers.get((t, limit))
         if answer is None:
-            with collector_paused():
-                answer = self._state(t, limit)
-            if len(self._answers) >= 64:
-                self._answers.clear()
-            self._answers[t, limit] = answer
+            version = self.version
+            answer = self._state(t, limit)
+            if self.version == version:  # no event arrived meanwhile: the answer holds until the next one
+                if len(self._answers) >= 64:
+                    self._answers.clear()
+                self._answers[t, limit] = answer
         return answer
 
     def _state(self, t: float, limit: int) -> out.MatchState:
@@ -207,7 +210,9 @@ def collector_paused() -> Iterator[None]:
 
 @contextmanager
 def long_lived() -> Iterator[None]:
-    """A replay builds hundreds of thousands of records that live as long as the match: the cyclic collector
+    """For offline folds only (a command, a benchmark; never a request: the collector is the process's).
+
+    A replay builds hundreds of thousands of records that live as long as the match: the cyclic collector
     would scan them again and again (its passes grow with the heap, so late events would cost more than early
     ones). It pauses during the replay, and what the replay built is moved out of its sight afterwards; the
     records hold no reference cycles, so they are freed by reference counting when the monitor goes."""
