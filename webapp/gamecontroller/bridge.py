@@ -105,9 +105,7 @@ def _resolved(address: str) -> str:
         return address
 
 
-def implausible(
-    view: View, new: View, limit: float, half: float, elapsed: float | None, fresh: bool
-) -> str | None:
+def implausible(view: View, new: View, limit: float, half: float, elapsed: float | None, fresh: bool) -> str | None:
     """Why the view a packet brings cannot be the match's (None: it can): past the rule set's end; match time
     moved by more than a half beyond the wall time since the last packet adopted (no clock runs faster than
     the wall; a half is the most a stopped or replayed clock can make up at once); more than one goal at once
