@@ -610,6 +610,9 @@ class GameControllerLink(BaseModel):
     status_port: int | None = None
     gc_address: str | None = None
     trusted: str = PydanticField(default="", description="whose control and status data are taken")
+    unstored: dict[str, str] = PydanticField(
+        default_factory=dict, description="match -> why the GameController's newest changes wait to be stored"
+    )
     untrusted: dict[str, int] = PydanticField(
         default_factory=dict, description="datagrams refused from other addresses, by address (the ten most)"
     )

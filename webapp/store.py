@@ -109,6 +109,9 @@ def add_agents(session: Session, match: Match, agents: Sequence[AgentCreate], lo
     session.commit()
     for row in rows:
         session.refresh(row)
+    known = _known_agents.get((database_key(session), match.id))
+    if known is not None:  # the cache answers "known" for the new agents at once (an act may name one next)
+        known.update({row.key: row.kind.value if hasattr(row.kind, "value") else str(row.kind) for row in rows})
     return rows
 
 

@@ -519,3 +519,57 @@ def test_a_packet_no_match_can_have_is_refused_and_the_real_one_goes_on(field):
     field.packet_9(state=3, kick_off_team=BLUE, secs_remaining=570, teams=teams(score=1))
     field.settle(lambda: field.get(f"/api/matches/{match_id}/state")["score"] == {"home": 1})
     assert 30.0 <= field.get(f"/api/matches/{match_id}/state")["t"] < 35  # 30 s, and the clock runs on since
+
+
+def test_a_robot_first_named_by_a_packet_joins_before_its_changes_are_stored(field):
+    """A goal and the first penalty of a robot the match does not know yet (b5): the robot joins the match,
+    then both changes are stored; Touchline and the GameController agree, 1:0."""
+    m = field.post("/api/matches", {"name": "Friendly", "home_team": "Blue Spider", "away_team": "Crude Scientists"})
+    field.post(f"/api/matches/{m['id']}/agents", {"agents": [{"key": k} for k in ("b1", "h4")]})
+    field.post(f"/api/matches/{m['id']}/contracts", {"agent": "h4", "role": "GC-op"})
+    field.app.state.settings.gc_match = m["id"]
+    field.bridge.fed = None
+    field.packet_9(state=3, kick_off_team=BLUE, secs_remaining=590, teams=teams())
+    players = [(0, 0), (0, 0), (0, 0), (0, 0), (2, 45), (14, 0)]
+    field.packet_9(
+        state=3,
+        kick_off_team=BLUE,
+        secs_remaining=589,
+        teams=({"number": BLUE, "score": 1, "players": players}, {"number": RED}),
+    )
+    field.settle(lambda: any(e["args"].get("robot") == "b5" for e in field.gc_events(m["id"])))
+    agents = {a["key"] for a in field.get(f"/api/matches/{m['id']}/agents")}
+    assert "b5" in agents
+    state = field.get(f"/api/matches/{m['id']}/state")
+    assert state["score"] == {"home": 1} and state["robots"]["b5"]["state"] == "penalized"
+    assert "refused by the vocabulary" not in field.link()["counts"]
+
+
+def test_a_change_that_cannot_be_stored_waits_is_shown_and_is_stored_later(field, monkeypatch):
+    """The store refuses the goal once (as it would refuse any act it cannot take): the bridge's view stays, the
+    link page says what waits, and the GameController's next packet stores it; nothing is lost or doubled."""
+    from webapp.errors import InputError
+    from webapp.gamecontroller import bridge as bridge_module
+
+    match_id = field.new_match()
+    play_2015_first_minutes(field)
+    field.settle(lambda: len(field.gc_events(match_id)) >= 7)
+    real = bridge_module.store.append_events
+    refusals = []
+
+    def refuse_once(session, mid, events, **kw):
+        if not refusals:
+            refusals.append(len(events))
+            raise InputError.at(["gamecontroller", 0, "act"], "refused for the test")
+        return real(session, mid, events, **kw)
+
+    monkeypatch.setattr(bridge_module.store, "append_events", refuse_once)
+    field.packet_9(repeat=1, state=3, kick_off_team=BLUE, secs_remaining=570, teams=teams(score=1))
+    field.settle(lambda: refusals)
+    assert field.link()["unstored"] == {str(match_id): "refused for the test"}
+    page = httpx.get(f"{field.url}/gamecontroller", headers=field.headers, timeout=10)
+    assert "wait to be stored (refused for the test)" in page.text
+    field.packet_9(repeat=2, state=3, kick_off_team=BLUE, secs_remaining=569, teams=teams(score=1))
+    field.settle(lambda: field.get(f"/api/matches/{match_id}/state")["score"] == {"home": 1})
+    goals = [e for e in field.gc_events(match_id) if "GoalScored" in str(e["args"].get("content"))]
+    assert len(goals) == 1 and field.link()["unstored"] == {}

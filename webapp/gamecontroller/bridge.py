@@ -250,6 +250,7 @@ class Bridge:
         self.stats = LinkStats()
         self.trust = Trust(settings.gc_address, settings.gc_network)
         self.adopted_at: dict[int, float] = {}  # match -> when its view last took a packet (monotonic)
+        self.unstored: dict[int, str] = {}  # match -> why the GameController's newest changes wait to be stored
         self.order = PacketOrder()
         self.inbox: queue.Queue = queue.Queue(maxsize=200_000)
         self.views: dict[int, View] = {}
@@ -568,8 +569,12 @@ class Bridge:
         except InputError as exc:
             session.rollback()
             self.stats.counts["refused by the vocabulary"] += 1
-            log.error("match %s: the vocabulary refused the GameController's acts: %s", match_id, exc.problems)
-            self.views[match_id] = new  # the spec's mapping is wrong; retrying every packet would not mend it
+            why = "; ".join(p["msg"] for p in exc.problems[:3])
+            if self.unstored.get(match_id) != why:
+                log.error("match %s: the vocabulary refused the GameController's acts: %s", match_id, exc.problems)
+            # the view stays where it was: the next packet brings the same changes again, and they are stored
+            # once they can be; until then the link page shows what waits and why
+            self.unstored[match_id] = why
             return
         for side in ("home", "away"):
             seqs = [rows[i]["seq"] for i, s in goals if s == side]
@@ -584,6 +589,7 @@ class Bridge:
             session.add(row)
         session.commit()
         self.views[match_id] = new
+        self.unstored.pop(match_id, None)
         self.stats.counts["events recorded"] += len(rows)
 
     def _open_match(self, session: Session) -> tuple[int, str]:
@@ -809,6 +815,7 @@ class Bridge:
                 "status_port": self.status_port,
                 "gc_address": s.gc_address or None,
                 "trusted": self.trust.rule,
+                "unstored": {str(m): why for m, why in self.unstored.items()},
                 "untrusted": dict(self.trust.refused.most_common(10)),
                 "coach_port": s.gc_coach_port if s.gc_address else None,
                 "teams": {str(n): side for n, side in sorted(self.sides.items())},
