@@ -190,47 +190,66 @@ def _tokens_revoke(args) -> int:
 
 
 def _import_spl_status(args) -> int:
+    from pydantic import ValidationError
+
     from webapp import store
     from webapp.errors import InputError, NotFound
     from webapp.ingest import spl_status
     from webapp.models import MatchCreate
+    from webapp.society.spec import load_society
 
     with _session() as session:
         for path in args.paths:
             if not path.exists():
                 print(f"no such file: {path}", file=sys.stderr)
                 return 2
+            # The whole file is read and held against the rules first: a file refused makes no match and
+            # changes none.
             try:
                 rows = spl_status.read(path)
-            except (ValueError, OSError) as exc:  # before anything is made: a bad file changes nothing
-                print(f"{path}: not a status-message CSV ({type(exc).__name__}: {exc})", file=sys.stderr)
-                return 2
-            try:
-                match = (
-                    store.get_match(session, args.match)
-                    if args.match is not None
-                    else spl_status.open_match(
-                        session,
-                        MatchCreate(
-                            name=args.name or f"{path.stem} ({path.parent.name})",
-                            competition=args.competition,
-                            home_team=args.home_name,
-                            away_team=args.away_name,
-                            rule_set=args.rule_set,
-                        ),
+                target = store.get_match(session, args.match) if args.match is not None else None
+                data = (
+                    MatchCreate(
+                        name=args.name or f"{path.stem} ({path.parent.name})"[:200],
+                        competition=args.competition,
+                        home_team=args.home_name,
+                        away_team=args.away_name,
+                        rule_set=args.rule_set,
                     )
+                    if target is None
+                    else None
                 )
+                rule_set = target.rule_set if target is not None else data.rule_set if data is not None else ""
+                spl_status.check(rows, load_society(rule_set))
+                if target is not None:
+                    spl_status.not_imported(session, target, spl_status.poses(rows, args.home_team))
             except NotFound:
                 print(f"no match {args.match}", file=sys.stderr)
                 return 2
+            except ValidationError as exc:
+                problems = "; ".join(f"{'.'.join(map(str, e['loc']))}: {e['msg']}" for e in exc.errors())
+                print(f"{path}: refused: {problems}", file=sys.stderr)
+                return 2
+            except (ValueError, OSError) as exc:  # Refused, with the line and the reason
+                print(f"{path}: refused: {exc}", file=sys.stderr)
+                return 2
+            if target is not None:
+                match = target
+            else:
+                assert data is not None  # made above whenever there is no target
+                match = spl_status.open_match(session, data)
 
             def progress(done: int, total: int, name: str = path.name) -> None:
                 print(f"  {name}: {done}/{total} poses ({100 * done // total} %)", flush=True)
 
             try:
                 done = spl_status.import_into(session, rows, match, args.home_team, args.match is None, progress)
-            except InputError as exc:  # the states and the first poses are one transaction: nothing of it is kept
-                problems = "; ".join(f"{'.'.join(map(str, p['loc']))}: {p['msg']}" for p in exc.problems)
+            except (InputError, ValueError) as exc:  # a race with another writer: the states and first poses go
+                problems = (  # in one transaction, so nothing of them is kept
+                    "; ".join(f"{'.'.join(map(str, p['loc']))}: {p['msg']}" for p in exc.problems)
+                    if isinstance(exc, InputError)
+                    else str(exc)
+                )
                 print(f"{path}: refused: {problems}", file=sys.stderr)
                 return 2
             print(
@@ -250,7 +269,10 @@ def _import_tracking(args) -> int:
     if not args.raw.exists():
         print(f"no such file: {args.raw}", file=sys.stderr)
         return 2
+    from webapp.society.spec import load_society
+
     _, length, width = _field(args.rule_set)
+    params = load_society(args.rule_set).parameters
     try:
         recording = tracking.read(
             args.provider,
@@ -261,8 +283,9 @@ def _import_tracking(args) -> int:
             sample_rate=args.sample_rate,
             limit=args.limit,
             progress=lambda done, total: print(f"  read {done}/{total} frames", flush=True),
+            border=params["borderStrip"].value if "borderStrip" in params else 0.0,
         )
-    except (FileNotFoundError, ValueError) as exc:
+    except (FileNotFoundError, ValueError) as exc:  # read and checked whole before a match is made
         print(str(exc), file=sys.stderr)
         return 2
     with _session() as session:

@@ -453,6 +453,15 @@ def newest_pose_time(session: Session, match_id: int, at: float | None = None) -
     return session.exec(query).one()
 
 
+def poses_between(session: Session, match_id: int, agents: Sequence[str], t0: float, t1: float) -> int:
+    """How many poses of these agents the match holds from t0 to t1."""
+    return session.exec(
+        select(func.count())
+        .select_from(Pose)
+        .where(Pose.match_id == match_id, col(Pose.agent).in_(list(agents)), Pose.t >= t0, Pose.t <= t1)
+    ).one()
+
+
 def corrected_events(session: Session, match_id: int, seqs: list[int]) -> dict[int, tuple[str, str, float, str]]:
     """The events that corrections name, by seq: (actor, act, t, source), for the right to correct them."""
     rows = session.exec(select(Event).where(Event.match_id == match_id, col(Event.seq).in_(sorted(set(seqs))))).all()

@@ -134,7 +134,7 @@ def test_a_second_import_of_the_file_is_refused_whole(client, app):
 
     with Session(app.state.engine) as s:
         spl_status.import_file(s, CSV, get_match(s, mid), home_team=5)
-    with Session(app.state.engine) as s, pytest.raises(InputError, match="already has a pose"):
+    with Session(app.state.engine) as s, pytest.raises(ValueError, match="it was imported before"):
         spl_status.import_file(s, CSV, get_match(s, mid), home_team=5)
     assert len(client.get(f"/api/matches/{mid}/events").json()) == 11
 
@@ -215,10 +215,72 @@ def test_the_command_refuses_a_bad_file_or_a_second_import_and_changes_nothing(d
     assert _command(db_url, "--match", "9", str(CSV)).stderr.strip() == "no match 9"
     assert _command(db_url, str(CSV)).returncode == 0
     again = _command(db_url, "--match", "1", str(CSV))
-    assert again.returncode == 2 and "refused: csv.0.t: agent b7 already has a pose at t=0.0" in again.stderr
+    assert again.returncode == 2 and "poses of these robots at this file's times already" in again.stderr
     with Session(create_engine(db_url)) as session:
         counts = [session.exec(select(func.count()).select_from(table)).one() for table in (Match, Event, Pose)]
     assert counts == [1, 11, 8956]  # one match, its 11 states and its poses, each once
+
+
+def _counts(db_url) -> list[int]:
+    from sqlmodel import create_engine, func, select
+
+    from webapp.models import Agent, Event, Match, Pose
+
+    engine = create_engine(db_url)
+    try:
+        with Session(engine) as session:
+            return [session.exec(select(func.count()).select_from(t)).one() for t in (Match, Agent, Event, Pose)]
+    finally:
+        engine.dispose()
+
+
+def test_a_file_with_a_value_no_status_message_has_is_refused_whole_and_makes_no_match(db_url, tmp_path):
+    """Every row is checked before anything is stored: a number that is not finite, a player number no
+    GameController sends (GC 3: 1 to 20), a robot off the field and its border strip (spl-2023: 9 x 6 m and
+    0.7 m), binary data; the refusal names the line and the reason, and no match is made, none changed."""
+    header, *lines = gzip.decompress(CSV.read_bytes()).decode().splitlines()
+    columns = header.split(",")
+
+    def with_value(column: str, value: str, line: int = 3) -> str:
+        cells = lines[line - 2].split(",")
+        cells[columns.index(column)] = value
+        return "\n".join([header, *lines[: line - 2], ",".join(cells), *lines[line - 1 :]]) + "\n"
+
+    cases = {
+        "nan.csv": (with_value("x", "nan"), "line 3: x is nan, not a finite number"),
+        "inf.csv": (with_value("bally", "inf", 5), "line 5: bally is inf, not a finite number"),
+        "zero.csv": (with_value("player", "0"), "line 3: player number 0 is not one a GameController sends"),
+        "minus.csv": (with_value("player", "-3"), "line 3: player number -3 is not one"),
+        "huge.csv": (with_value("player", "1e20"), "line 3: invalid literal for int()"),
+        "far.csv": (with_value("x", "1e308", 7), "line 7: position (1e+308, "),
+        "off.csv": (with_value("y", "3800"), "is off the field and its border strip (|x| <= 5200, |y| <= 3700)"),
+    }
+    assert _command(db_url, str(CSV), "--rule-set", "spl-2023").returncode == 0  # a match to import into
+    before = _counts(db_url)
+    for name, (text, reason) in cases.items():
+        (tmp_path / name).write_text(text)
+        for extra in ((), ("--match", "1")):
+            done = _command(db_url, "--rule-set", "spl-2023", *extra, str(tmp_path / name))
+            assert done.returncode == 2 and reason in done.stderr, (name, extra, done.stderr)
+            assert "Traceback" not in done.stderr
+    (tmp_path / "binary.csv").write_bytes(header.encode() + b"\n" + bytes(range(128, 256)) * 4)
+    done = _command(db_url, str(tmp_path / "binary.csv"))
+    assert done.returncode == 2 and "it is not text" in done.stderr and "Traceback" not in done.stderr
+    assert _counts(db_url) == before  # no match made, the one there unchanged
+
+
+def test_a_compressed_file_may_not_expand_without_bound(tmp_path):
+    bomb = tmp_path / "bomb.csv.gz"
+    with gzip.open(bomb, "wb") as f:
+        f.write(b",".join(c.encode() for c in spl_status.COLUMNS) + b"\n")
+        for _ in range(64):
+            f.write(b" " * (1 << 20))  # 64 MiB of blanks, a few hundred kB compressed
+    assert bomb.stat().st_size < 1 << 20
+    from webapp.ingest import checks
+
+    with pytest.raises(ValueError, match="expands past 16 MiB"), checks.bounded(bomb, limit=16 << 20) as f:
+        while f.read(1 << 16):
+            pass
 
 
 def test_a_match_opened_for_a_file_has_its_gc_op_and_ends_finished(client, app):

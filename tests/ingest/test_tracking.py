@@ -100,3 +100,56 @@ def test_another_provider_and_clear_errors(tmp_path, db_url):
         [exe, "import", "tracking", str(tmp_path / "missing.json")], capture_output=True, text=True, env=env
     )
     assert r.returncode == 2 and "no such file" in r.stderr
+
+
+def test_a_recording_that_cannot_be_a_match_is_refused_whole_and_makes_no_match(tmp_path, db_url):
+    """Read and checked whole before a match is made: meta data that is no meta data ({}), raw data that is
+    binary, positions that are all NaN, one position far off the field (x = 1e308 m): each refused with its
+    reason, no traceback, no match."""
+    import json
+    import shutil
+
+    from sqlmodel import create_engine, func, select
+
+    from webapp.db import upgrade
+    from webapp.models import Match
+
+    upgrade(db_url)
+    meta = SKILLCORNER.with_name("skillcorner_match_data.json")
+    frames = json.loads(SKILLCORNER.read_text())[:3000]
+
+    def recording(name: str, frames_, meta_text: str | None = None) -> Path:
+        folder = tmp_path / name
+        folder.mkdir()
+        raw = folder / SKILLCORNER.name
+        raw.write_text(json.dumps(frames_))
+        if meta_text is None:
+            shutil.copy(meta, folder / meta.name)
+        else:
+            (folder / meta.name).write_text(meta_text)
+        return raw
+
+    def with_x(value: float, every: bool):
+        out = json.loads(json.dumps(frames))
+        for frame in out:
+            for i, d in enumerate(frame["data"]):
+                if "trackable_object" in d and (every or i == 0):
+                    d["x"] = value
+        return out
+
+    cases = {
+        "meta": (recording("meta", frames, "{}"), "cannot be read as skillcorner tracking data"),
+        "binary": (recording("binary", frames), "cannot be read as skillcorner tracking data"),
+        "nan": (recording("nan", with_x(float("nan"), every=True)), "no player has a position"),
+        "far": (recording("far", with_x(1e308, every=False)), "is off the field and its border strip"),
+    }
+    (tmp_path / "binary" / SKILLCORNER.name).write_bytes(bytes(range(256)) * 64)
+    exe = str(Path(sys.executable).with_name("touchline"))
+    env = {"TOUCHLINE_DATABASE_URL": db_url, "PATH": "/usr/bin:/bin"}
+    for name, (raw, reason) in cases.items():
+        r = subprocess.run([exe, "import", "tracking", str(raw)], capture_output=True, text=True, env=env)
+        assert r.returncode == 2 and reason in r.stderr and "Traceback" not in r.stderr, (name, r.stderr[-800:])
+    engine = create_engine(db_url)
+    with Session(engine) as s:
+        assert s.exec(select(func.count()).select_from(Match)).one() == 0
+    engine.dispose()

@@ -13,12 +13,12 @@ bridge records a packet's, as acts of the GC-op.
 from __future__ import annotations
 
 import csv
-import gzip
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, replace
 from itertools import groupby
 from pathlib import Path
 
+from webapp.ingest.checks import FieldBounds, Refused, bounded, finite, player_number
 from webapp.models import Match, MatchCreate, PoseCreate
 
 TRUE = {"true", "True", "TRUE", "1"}
@@ -37,6 +37,7 @@ class StatusRow:
     ball_x: float
     ball_y: float
     secs_remaining: int
+    line: int = 0  # where it stands in its file (1 is the header)
 
 
 HALF_SECONDS = 600  # the half the messages' clock counts down (secsRemaining)
@@ -44,29 +45,39 @@ COLUMNS = ("playing", "player", "team", "fallen", "x", "y", "theta", "ballage", 
 
 
 def read(path: Path) -> list[StatusRow]:
-    """The rows of a status-message CSV (gzip-compressed when its name ends in .gz); a file without the columns
-    or without a row is refused (ValueError) with what it lacks."""
-    with gzip.open(path, "rt", newline="") if path.suffix == ".gz" else path.open(newline="") as f:
-        reader = csv.DictReader(f)
-        missing = [c for c in COLUMNS if c not in (reader.fieldnames or ())]
-        if missing:
-            raise ValueError(f"it has no column {', '.join(missing)}")
-        rows = []
-        for line, r in enumerate(reader, 2):  # line 1 is the header
-            try:
-                rows.append(_row(r))
-            except (TypeError, ValueError) as exc:  # a short row reads None, a bad number raises
-                raise ValueError(f"line {line}: {exc}") from None
+    """The rows of a status-message CSV (gzip-compressed when its name ends in .gz, and bounded in what it may
+    expand to); a file without the columns, without a row, or with a row that is no status message (a number
+    that is not finite, a player number no GameController sends) is refused (Refused, a ValueError) with the line
+    and what is wrong. `check` then holds the rows against a rule set's field and match."""
+    try:
+        with bounded(path) as f:
+            reader = csv.DictReader(f)
+            missing = [c for c in COLUMNS if c not in (reader.fieldnames or ())]
+            if missing:
+                raise Refused(f"it has no column {', '.join(missing)}")
+            rows = []
+            for line, r in enumerate(reader, 2):  # line 1 is the header
+                try:
+                    rows.append(_row(r, line))
+                except Refused:
+                    raise
+                except (TypeError, ValueError) as exc:  # a short row reads None, a bad number raises
+                    raise Refused(f"line {line}: {exc}") from None
+    except UnicodeDecodeError as exc:
+        raise Refused(f"it is not text ({exc.reason} at byte {exc.start})") from None
+    except (csv.Error, EOFError, OSError) as exc:  # a broken gzip stream, a NUL in a field, ...
+        raise Refused(f"it cannot be read as CSV: {exc}") from None
     if not rows:
-        raise ValueError("it has no status message")
+        raise Refused("it has no status message")
     return rows
 
 
-def _row(r: dict) -> StatusRow:
+def _row(r: dict, line: int) -> StatusRow:
+    where = f"line {line}"
     secs = int(r["secsremaining"])
     if not 0 <= secs <= HALF_SECONDS:
-        raise ValueError(f"secsremaining {secs} is not a time of a half (0 to {HALF_SECONDS})")
-    return StatusRow(
+        raise Refused(f"{where}: secsremaining {secs} is not a time of a half (0 to {HALF_SECONDS})")
+    row = StatusRow(
         r["playing"] in TRUE,
         int(r["player"]),
         int(r["team"]),
@@ -78,7 +89,35 @@ def _row(r: dict) -> StatusRow:
         float(r["ballx"]),
         float(r["bally"]),
         secs,
+        line,
     )
+    finite(where, x=row.x, y=row.y, theta=row.theta, ballage=row.ball_age, ballx=row.ball_x, bally=row.ball_y)
+    player_number(where, row.player)
+    if not 0 <= row.team <= 255:
+        raise Refused(f"{where}: team number {row.team} is not an SPL team number (0 to 255)")
+    return row
+
+
+def not_imported(session, match, found: list[PoseCreate]) -> None:
+    """Refused when the match holds a pose of the file's robots at the file's times already: the file (or one
+    of the same half) was imported into it before."""
+    from webapp import store
+
+    if not found:
+        return
+    agents = sorted({p.agent for p in found})
+    clash = store.poses_between(session, match.id, agents, min(p.t for p in found), max(p.t for p in found))
+    if clash:
+        raise Refused(
+            f"match {match.id} has {clash} poses of these robots at this file's times already: it was imported before"
+        )
+
+
+def check(rows: list[StatusRow], society) -> None:
+    """The rows against the rule set: each robot on its field or the border strip (Refused names the line)."""
+    bounds = FieldBounds.of(society)
+    for row in rows:
+        bounds.position(f"line {row.line}", row.x, row.y)
 
 
 def timed(rows: list[StatusRow], half_seconds: int = HALF_SECONDS) -> Iterator[tuple[float, StatusRow]]:
@@ -260,13 +299,15 @@ def import_rows(
     progress: Callable[[int, int], None] | None = None,
     batch: int = 5000,
 ) -> Imported:
-    """Add the rows' robots as agents (when missing), their game-state changes and their poses. The changes go in
-    one transaction with the first poses, so a file imported twice is refused whole (its poses are stored) and
-    stores no change twice."""
+    """Add the rows' robots as agents (when missing), their game-state changes and their poses. The rows are held
+    against the match's rule set and the match's poses first (`check`, `not_imported`): a file refused changes
+    nothing. The changes go in one transaction with the first poses."""
     from webapp import store
     from webapp.society.spec import load_society
 
+    check(rows, load_society(match.rule_set))
     found = poses(rows, home_team)
+    not_imported(session, match, found)
     add_robots(session, match, rows, home_team)
     changes = game_states(rows, load_society(match.rule_set).parameters["kickoffReadyMax"].seconds)
     events, left = state_events(session, match, changes)

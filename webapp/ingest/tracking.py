@@ -18,6 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
+from webapp.ingest.checks import Refused
+
 PERIOD_S = 3000.0  # clock offset between periods: longer than any half, so periods never overlap
 MOVING_MM_S = 300.0  # slower than this, a player keeps the heading it had
 
@@ -104,14 +106,25 @@ def read(
     sample_rate: float | None = None,
     limit: int | None = None,
     progress: Callable[[int, int], None] | None = None,
+    border: float | None = None,
 ) -> TrackingData:
-    """Every player's positions in its own-team frame on a `length` x `width` mm field."""
+    """Every player's positions in its own-team frame on a `length` x `width` mm field. The whole recording is
+    read and checked before anything is stored: a file the provider's reader cannot read, a position off the
+    field and its `border` strip (when one is given: an import into a match), two players of a team with one number, or no position at all is refused
+    (Refused, a ValueError) with what is wrong."""
     from kloppy.domain import BallState, Orientation
 
     meta = meta or meta_beside(raw)
-    dataset = _loader(provider)(str(meta), str(raw), coordinates="kloppy", sample_rate=sample_rate, limit=limit)
-    dataset = dataset.transform(to_orientation=Orientation.STATIC_HOME_AWAY)
-    home_team, away_team = dataset.metadata.teams
+    loader = _loader(provider)
+    try:
+        dataset = loader(str(meta), str(raw), coordinates="kloppy", sample_rate=sample_rate, limit=limit)
+        dataset = dataset.transform(to_orientation=Orientation.STATIC_HOME_AWAY)
+        home_team, away_team = dataset.metadata.teams
+    except FileNotFoundError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - kloppy's readers raise what their parsers raise on a foreign file
+        raise Refused(f"{raw.name} (with {meta.name}) cannot be read as {provider} tracking data: {exc!r}") from None
+    x_max, y_max = (length / 2 + border, width / 2 + border) if border is not None else (np.inf, np.inf)
     players: dict[str, PlayerTrack] = {}
     for team, letter in ((home_team, "b"), (away_team, "o")):
         for p in team.players:
@@ -138,6 +151,11 @@ def read(
             if c is None or track is None or c.x is None or c.y is None or not (np.isfinite(c.x) and np.isfinite(c.y)):
                 continue
             x, y = (c.x - 0.5) * length, (0.5 - c.y) * width
+            if abs(x) > x_max or abs(y) > y_max:
+                raise Refused(
+                    f"frame {i + 1}: player {track.key} at ({x:g}, {y:g}) mm is off the field and its border strip "
+                    f"(|x| <= {x_max:g}, |y| <= {y_max:g})"
+                )
             bx, by = ball
             if player.player_id in away_ids:
                 x, y, bx, by = -x, -y, -bx, -by
@@ -150,7 +168,13 @@ def read(
             progress(i + 1, total)
     for track in players.values():
         track.theta = headings(np.array(track.t), np.array(track.x), np.array(track.y))
-    return TrackingData(home_team.name, away_team.name, {k: v for k, v in players.items() if v.t}, total)
+    found = {k: v for k, v in players.items() if v.t}
+    if not found:
+        raise Refused(f"{raw.name}: no player has a position in any of its {total} frames")
+    keys = [p.key for p in found.values()]
+    if len(set(keys)) != len(keys):
+        raise Refused(f"{raw.name}: two players of one team wear the same number")
+    return TrackingData(home_team.name, away_team.name, found, total)
 
 
 def headings(t: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
