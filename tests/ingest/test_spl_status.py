@@ -129,7 +129,6 @@ def test_a_second_import_of_the_file_is_refused_whole(client, app):
     """The states go in one transaction with the first poses: the file again stores no state twice."""
     mid = make_match(client, ["h4"], **RC23)["id"]
     client.post(f"/api/matches/{mid}/contracts", json={"agent": "h4", "role": "GC-op"})
-    from webapp.errors import InputError
     from webapp.store import get_match
 
     with Session(app.state.engine) as s:

@@ -110,8 +110,8 @@ def read(
 ) -> TrackingData:
     """Every player's positions in its own-team frame on a `length` x `width` mm field. The whole recording is
     read and checked before anything is stored: a file the provider's reader cannot read, a position off the
-    field and its `border` strip (when one is given: an import into a match), two players of a team with one number, or no position at all is refused
-    (Refused, a ValueError) with what is wrong."""
+    field and its `border` strip (when one is given: an import into a match), two players of a team with one
+    number, or no position at all is refused (Refused, a ValueError) with what is wrong."""
     from kloppy.domain import BallState, Orientation
 
     meta = meta or meta_beside(raw)
