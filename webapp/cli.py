@@ -22,7 +22,17 @@ def _serve(args) -> int:
     port = args.port if args.port is not None else settings.port
     upgrade(settings.database_url)
     print(f"Touchline serving at http://{host}:{port}  (database: {settings.database_url})", flush=True)
-    uvicorn.run(create_app(settings, migrate=False), host=host, port=port, log_level=args.log_level)
+    # X-Forwarded-For names the client only behind a proxy the operator names: otherwise anyone could pick the
+    # address the login throttle counts (uvicorn would trust it from 127.0.0.1 by default)
+    trusted = settings.forwarded_allow_ips
+    uvicorn.run(
+        create_app(settings, migrate=False),
+        host=host,
+        port=port,
+        log_level=args.log_level,
+        proxy_headers=bool(trusted),
+        forwarded_allow_ips=trusted or None,
+    )
     return 0
 
 

@@ -27,6 +27,11 @@ class Settings(BaseSettings):
         le=65535,
         description="loopback port of the 3D viewer's viser server, relayed at /viewer; 0: any free port; -1: off",
     )
+    forwarded_allow_ips: str = Field(
+        default="",
+        description="addresses of the reverse proxies whose X-Forwarded-For and -Proto are believed "
+        "(comma-separated, as uvicorn takes them); empty: none, the connection's address is the client's",
+    )
     secret_key: str | None = Field(
         default=None, description="signs session cookies; made and kept in the store when not given"
     )

@@ -38,3 +38,27 @@ def test_viser_is_within_the_pinned_minor_range():
 
     major, minor = (int(x) for x in version("viser").split(".")[:2])
     assert (major, minor) == (1, 1), "viser moved past the tested range: rerun this contract, then widen the pin"
+
+
+def test_a_recordings_server_lets_no_websocket_read_its_scene():
+    """The temporary server a `.viser` recording is built on closes every websocket at its handshake (4403),
+    before any of the scene is sent: a local process that finds its port reads nothing of the match."""
+    from websockets.exceptions import ConnectionClosed
+
+    from webapp.pitch.service import closed_server
+
+    server = closed_server(viser)
+    try:
+        server.scene.add_box("/match/secret-robot", dimensions=(1, 1, 1))
+        url = f"ws://127.0.0.1:{server.get_port()}"
+        received: list[bytes] = []
+        with (
+            connect(url, subprotocols=[f"viser-v{viser.__version__}"]) as ws,
+            pytest.raises(ConnectionClosed) as closed,
+        ):
+            while True:
+                received.append(ws.recv(timeout=10))
+        assert closed.value.rcvd is not None and closed.value.rcvd.code == 4403
+        assert received == []  # not one message: the scene, the GUI and the theme stay unsent
+    finally:
+        server.stop()

@@ -352,3 +352,71 @@ def test_the_relay_checks_the_origin_and_logout_closes_its_sockets(served):
                 ws.recv(timeout=10)
     assert closed.value.rcvd.code == 4401
     c.close()
+
+
+def test_a_viewer_closes_when_its_session_expires(db_url, admin_token_for):
+    """An open 3D viewer does not keep its session alive: idle past TOUCHLINE_SESSION_IDLE_SECONDS (2 s here),
+    the session ends and the viewer's websocket is closed (4401), as the pages would send it to the login."""
+    import time
+
+    import viser
+
+    from tests.helpers import LiveServer
+    from webapp.app import create_app
+    from webapp.settings import Settings
+
+    app = create_app(Settings(database_url=db_url, viewer_port=0, coach_udp_port=-1, session_idle_seconds=2.0))
+    admin_token_for(app)
+    with LiveServer(app) as server:
+        c = logged_in(server.url)
+        cookie = f"touchline_session={c.cookies['touchline_session']}"
+        host = server.url.removeprefix("http://")
+        opened = time.monotonic()
+        with connect(
+            server.url.replace("http://", "ws://") + "/viewer",
+            subprotocols=[f"viser-v{viser.__version__}"],
+            additional_headers={"Cookie": cookie, "Origin": f"http://{host}"},
+            max_size=None,
+        ) as ws:
+            ws.recv(timeout=10)  # the scene arrives: the viewer is open
+            with pytest.raises(ConnectionClosed) as closed:
+                while True:
+                    ws.recv(timeout=15)
+        assert closed.value.rcvd.code == 4401 and "session has ended" in closed.value.rcvd.reason
+        assert time.monotonic() - opened >= 2.0  # not before the session's idle time
+        assert c.get("/matches", follow_redirects=False).status_code == 303  # the pages agree: log in again
+        c.close()
+
+
+@pytest.mark.parametrize("trusted", ["", "127.0.0.1"])
+def test_forwarded_headers_name_the_client_only_behind_a_configured_proxy(db_url, trusted):
+    """`touchline serve` as deployed: 36 wrong logins from 127.0.0.1, each claiming another X-Forwarded-For.
+    Unconfigured, the header is not believed: the per-address limit (30) pauses the 31st. Behind a proxy named
+    in TOUCHLINE_FORWARDED_ALLOW_IPS, each forwarded address counts on its own."""
+    import os
+
+    from tests.helpers import free_port
+    from tests.serving import start_server
+
+    port = free_port()
+    env = {**os.environ, "TOUCHLINE_DATABASE_URL": db_url, "TOUCHLINE_COACH_UDP_PORT": "-1"}
+    env["TOUCHLINE_FORWARDED_ALLOW_IPS"] = trusted
+    server = start_server(env, port)
+    try:
+        with httpx.Client(base_url=f"http://127.0.0.1:{port}", timeout=30) as c:
+            token = csrf_of(c)
+            codes = [
+                c.post(
+                    "/login",
+                    data={"username": f"guess-{i}", "password": "wrong-password", "csrf_token": token},
+                    headers={"X-Forwarded-For": f"10.1.{i // 250}.{i % 250}"},
+                ).status_code
+                for i in range(36)
+            ]
+    finally:
+        server.terminate()
+        server.wait(timeout=30)
+    if trusted:
+        assert codes == [401] * 36
+    else:
+        assert codes[:30] == [401] * 30 and codes[30:] == [429] * 6

@@ -193,9 +193,10 @@ def principal_from_token(session: Session, token: str) -> Principal | None:
 
 
 def principal_from_session(
-    session: Session, key: str, idle_seconds: float = 12 * 3600, max_seconds: float = 7 * 86400
+    session: Session, key: str, idle_seconds: float = 12 * 3600, max_seconds: float = 7 * 86400, touch: bool = True
 ) -> Principal | None:
-    """The principal of a live session; an idle or too old one is ended here and answers None."""
+    """The principal of a live session; an idle or too old one is ended here and answers None. `touch`: the
+    asking counts as the session's use (a request does; a check that an open viewer may stay open does not)."""
     row = session.exec(select(UserSession).where(UserSession.key_hash == digest(key))).first()
     if row is None or row.ended_at is not None:
         return None
@@ -207,7 +208,7 @@ def principal_from_session(
         session.add(row)
         session.commit()
         return None
-    if (now - seen).total_seconds() > 60:
+    if touch and (now - seen).total_seconds() > 60:
         row.last_seen_at = now
         session.add(row)
         session.commit()

@@ -302,6 +302,22 @@ class PitchService:
         self.server.stop()
 
 
+def closed_server(viser):
+    """A viser server no websocket may join: a recording's scene is built on it (viser serializes only what a
+    server's scene holds) and nobody reads it live. Every connection is closed at its handshake, before any of
+    the scene is sent; the recording goes out through the authenticated download alone."""
+    server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
+    transport = server._websock_server
+
+    async def refuse(handle) -> None:
+        connection = transport._live_connections.get(handle.client_id)
+        if connection is not None:
+            await connection.close(4403, "a recording is downloaded from the dashboard, not watched here")
+
+    transport.on_client_connect(refuse)
+    return server
+
+
 @overload
 def record(engine, match_id: int, fps: float = ..., as_html: Literal[False] = ...) -> bytes: ...
 @overload
@@ -309,8 +325,8 @@ def record(engine, match_id: int, fps: float = ..., *, as_html: Literal[True]) -
 def record(engine, match_id: int, fps: float = 5.0, as_html: bool = False) -> bytes | str:
     """A `.viser` recording of a match's poses (viser's scene serializer), or the same as a standalone player page.
 
-    The scene is built on a server of its own (any free port, on the loopback, never announced), so a recording
-    touches no viewer's scene."""
+    The scene is built on a server of its own (any free port, on the loopback, `closed_server`: no websocket may
+    join it), so a recording touches no viewer's scene and nobody watches it being built."""
     import viser
 
     with Session(engine) as session:
@@ -319,7 +335,7 @@ def record(engine, match_id: int, fps: float = 5.0, as_html: bool = False) -> by
             raise NotFound(f"match {match_id}")
         poses = session.exec(select(Pose).where(Pose.match_id == match_id)).all()
     params = {n: p.value for n, p in load_society(match.rule_set).parameters.items()}
-    server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
+    server = closed_server(viser)
     try:
         server.gui.configure_theme(show_share_button=False)
         serializer = server.get_scene_serializer()

@@ -98,13 +98,15 @@ class LiveSockets:
 live_sockets = LiveSockets()
 
 
-def principal_from_cookie(connection, session: Session) -> Principal | None:
+def principal_from_cookie(connection, session: Session, touch: bool = True) -> Principal | None:
     """The signed-in account of a request's or a websocket's session cookie, if it is valid."""
     key = session_key(connection, session)
     if key is None:
         return None
     settings = connection.app.state.settings
-    return accounts.principal_from_session(session, key, settings.session_idle_seconds, settings.session_max_seconds)
+    return accounts.principal_from_session(
+        session, key, settings.session_idle_seconds, settings.session_max_seconds, touch=touch
+    )
 
 
 async def _check_csrf(request: Request, principal: Principal) -> None:

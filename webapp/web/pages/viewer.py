@@ -9,6 +9,7 @@ from urllib.parse import urlsplit
 from fastapi import APIRouter, WebSocket
 from fastapi.responses import HTMLResponse
 from sqlmodel import Session
+from starlette.concurrency import run_in_threadpool
 from starlette.requests import Request
 from websockets.asyncio.client import connect
 from websockets.typing import Subprotocol
@@ -57,9 +58,12 @@ async def viewer_socket(websocket: WebSocket) -> None:
         # a page of another site cannot open the viewer with the visitor's cookie (cross-site websocket hijacking)
         await websocket.close(code=FOREIGN_ORIGIN, reason="the viewer opens from the dashboard's own pages only")
         return
-    with Session(app.state.engine) as session:
-        principal = principal_from_cookie(websocket, session)
-        key = session_key(websocket, session)
+
+    def signed_in(touch: bool = True):
+        with Session(app.state.engine) as session:
+            return principal_from_cookie(websocket, session, touch=touch), session_key(websocket, session)
+
+    principal, key = await run_in_threadpool(signed_in)  # a pool checkout may wait: never on the event loop
     if principal is None or key is None:
         await websocket.close(code=LOG_IN_FIRST, reason="log in to the dashboard first")
         return
@@ -91,7 +95,23 @@ async def viewer_socket(websocket: WebSocket) -> None:
                 elif message.get("text") is not None:
                     await upstream.send(message["text"])
 
-        tasks = [asyncio.create_task(to_viewer()), asyncio.create_task(to_viser())]
+        async def session_lasts() -> None:
+            # an open viewer does not keep its session alive: once the session ends (idle, too old, logged out
+            # elsewhere) the viewer closes, as the pages would send it to the login
+            settings = app.state.settings
+            every = max(0.2, min(30.0, settings.session_idle_seconds / 4))
+            while True:
+                await asyncio.sleep(every)
+                still, _ = await run_in_threadpool(signed_in, False)
+                if still is None:
+                    await websocket.close(code=LOG_IN_FIRST, reason="the session has ended: log in again")
+                    return
+
+        tasks = [
+            asyncio.create_task(to_viewer()),
+            asyncio.create_task(to_viser()),
+            asyncio.create_task(session_lasts()),
+        ]
         try:
             _, pending = await asyncio.wait(tasks, return_when=asyncio.FIRST_COMPLETED)
             for task in pending:
