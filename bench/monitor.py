@@ -195,7 +195,10 @@ def main() -> int:
             "reelay_updates_per_s": reelay_updates / reelay_s,
             "touchline_events_per_s_all_norms": 20000 / ours_20k,
         },
-        "goals": {"fold_events_per_s": 150_000, "late_vs_early": 1.3, "state_at_t_median_ms": 10},
+        "goals": {"fold_events_per_s": 150_000, "late_vs_early": 1.3, "state_at_t_median_ms": 10, "correction_ms": 50},
+        # a correction or a back-dated event makes the live monitor (webapp.monitor.live) fold the match again
+        # from its first event: the refold is its cost
+        "correction_ms": refold * 1000,
     }
     write_result("monitor", result)
     print(
@@ -225,6 +228,11 @@ def main() -> int:
     print(
         f"append one event: {result['append_one_ms']:.3f} ms; refold from scratch: {result['refold_ms']:,.0f} ms "
         f"(append/refold = {result['append_vs_refold']:.2e})"
+    )
+    print(
+        f"a correction (or a back-dated event) on this match: the live monitor folds it again from the start, "
+        f"{result['correction_ms']:,.0f} ms (goal at most 50 ms: "
+        f"{'met' if result['correction_ms'] <= 50 else 'MISSED, no checkpoints yet'})"
     )
     print(
         f"state at t: median {result['state_at_t_ms']['median']:.1f} ms, max "
