@@ -4,7 +4,8 @@ websocket clients, against the same frames sent as one scene node per robot, in 
 Reported: the server's cost per frame for the batched meshes and for the per-robot baseline, their ratio
 (batched / per-robot, lower is better), the server process's share of one core while streaming (CPU time over
 wall time; the clients run in processes of their own, so it is the server's alone; goal at most 15%), and the
-bytes per second each client receives. Run: `make bench` or
+bytes per second each client receives. First, a real half's `.viser` recording: the time to build it, and to
+serve it once built (goal: ready in at most 1 s from the request). Run: `make bench` or
 `.venv/bin/python bench/pitch.py`.
 """
 
@@ -124,11 +125,62 @@ def run(scene_class, poses, params, seconds: float, start: float, clients: int) 
         server.stop()
 
 
+def recording_wait(rows: int | None) -> dict:
+    """A real half's `.viser` recording: the build itself (what a request waits that comes while its match is
+    built), and the answer once built (what the first download of a finished match gets, the recording built
+    ahead when the server started: webapp.pitch.service.Recordings.ahead). Against a store of its own."""
+    import tempfile
+
+    from sqlmodel import Session
+
+    from webapp.db import make_engine, upgrade
+    from webapp.models import MatchCreate, MatchStatus
+    from webapp.pitch.service import Recordings
+
+    with tempfile.TemporaryDirectory() as tmp:
+        url = f"sqlite:///{tmp}/pitch.db"
+        upgrade(url)
+        engine = make_engine(url)
+        with Session(engine) as session:
+            match = spl_status.open_match(session, MatchCreate(name="half", home_team="B-Human", away_team="HTWK"))
+            read = spl_status.read(CSV)
+            spl_status.import_into(session, read[:rows] if rows else read, match, 5, opened=True)
+            assert match.status is MatchStatus.finished
+            match_id = match.id
+        built = Recordings()
+        start = time.perf_counter()
+        data, _html = built.both(engine, match_id)
+        build_s = time.perf_counter() - start
+        served = []
+        for _ in range(5):
+            start = time.perf_counter()
+            built.get(engine, match_id)
+            served.append(time.perf_counter() - start)
+        engine.dispose()
+    return {
+        "poses": len(read[:rows] if rows else read),
+        "bytes": len(data),
+        "build_s": build_s,
+        "served_once_built_s": statistics.median(served),
+        "goal_ready_s": 1.0,
+        "builds": built.builds,
+    }
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=10.0)
     parser.add_argument("--clients", type=int, default=3)
+    parser.add_argument("--recording-rows", type=int, default=None, help="status messages of the half recorded")
     args = parser.parse_args()
+    download = recording_wait(args.recording_rows)
+    print(
+        f"a real half's 3D recording ({download['poses']:,} poses, {download['bytes'] / 1e6:.2f} MB): built in "
+        f"{download['build_s']:.2f} s (the wait of a request during its build), once per version of the match "
+        f"({download['builds']} build for 6 asks); served once built (ahead, at the server's start, for a finished "
+        f"match) in {download['served_once_built_s'] * 1000:.1f} ms (goal: ready in at most 1 s: "
+        f"{'met' if download['served_once_built_s'] <= 1.0 else 'MISSED'})"
+    )
     poses = spl_status.poses(spl_status.read(CSV), home_team=5)
     params = {n: p.value for n, p in load_society().parameters.items()}
     batched = run(PitchScene, poses, params, args.seconds, 300.0, args.clients)
@@ -150,6 +202,7 @@ def main() -> int:
         "ratio_batched_per_robot": batched["frame_ms_median"] / per_robot["frame_ms_median"],
         "core_share": batched["core_share"],
         "goal_core_share": 0.15,
+        "recording": download,
     }
     print(f"written to {write_result('pitch', result)}")
     return 0

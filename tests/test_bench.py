@@ -20,7 +20,10 @@ BENCH = Path(__file__).resolve().parents[1] / "bench"
 SMALL = {
     "ingest": (["--poses", "2000", "--events", "1000", "--clients", "1", "--repeats", "1"], ["goal"]),
     "monitor": (["--events", "3000", "--appends", "50"], ["fold_events_per_s", "state_at_t_ms", "reelay", "goals"]),
-    "pitch": (["--seconds", "1", "--clients", "1"], ["ratio_batched_per_robot", "core_share"]),
+    "pitch": (
+        ["--seconds", "1", "--clients", "1", "--recording-rows", "300"],
+        ["ratio_batched_per_robot", "core_share", "recording"],
+    ),
     "recognition": (["--repeats", "1", "--windows", "40"], ["ratio", "roles", "windows"]),
     "gamecontroller": (["--rates", "200", "--seconds", "1", "--latency-samples", "2"], ["goal", "rates"]),
     "pages": (

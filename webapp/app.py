@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import threading
 from contextlib import asynccontextmanager
 from urllib.parse import quote
 
@@ -125,6 +126,13 @@ def create_app(settings: Settings | None = None, migrate: bool = True) -> FastAP
                 logging.getLogger("touchline.pitch").error(
                     "the 3D viewer could not start on port %s: %s", settings.viewer_port, exc
                 )
+        ahead = threading.Event()  # set at shutdown: the builder of recordings stops
+        if app.state.pitch is not None and settings.recordings_ahead:
+            from webapp.pitch.service import recordings
+
+            threading.Thread(
+                target=recordings.ahead, args=(app.state.engine, ahead), name="recordings-ahead", daemon=True
+            ).start()
         app.state.coach_listener = None
         if settings.coach_udp_port >= 0:
             app.state.coach_listener = await udp.start(
@@ -137,6 +145,7 @@ def create_app(settings: Settings | None = None, migrate: bool = True) -> FastAP
             app.state.gamecontroller = Bridge(app.state.engine, settings)
             await app.state.gamecontroller.start()
         yield
+        ahead.set()
         if app.state.gamecontroller is not None:
             await app.state.gamecontroller.close()
         if app.state.coach_listener is not None and app.state.coach_listener.transport is not None:

@@ -32,6 +32,10 @@ class Settings(BaseSettings):
         description="addresses of the reverse proxies whose X-Forwarded-For and -Proto are believed "
         "(comma-separated, as uvicorn takes them); empty: none, the connection's address is the client's",
     )
+    recordings_ahead: bool = Field(
+        default=True,
+        description="with the 3D viewer on, build the newest finished matches' 3D recordings ahead of the first ask",
+    )
     secret_key: str | None = Field(
         default=None, description="signs session cookies; made and kept in the store when not given"
     )

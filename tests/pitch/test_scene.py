@@ -1,6 +1,7 @@
 """The pitch scene for the real SPL match: the expected nodes, and robot positions read back through viser."""
 
 import math
+import time
 
 import numpy as np
 import pytest
@@ -123,3 +124,34 @@ def test_a_recording_is_built_once_per_version_of_the_match(client, match):
     assert client.post(f"/api/matches/{mid}/poses", json={"poses": more}).status_code == 201
     longer = _read_recording(client.get(f"/matches/{mid}/pitch.viser").content)
     assert recordings.builds == before + 2 and round(max(t for t, _ in longer["messages"])) == 5
+
+
+def test_a_finished_matchs_recording_is_built_ahead_of_the_first_download(client, match, app):
+    """The builder of recordings (started with the app when the 3D viewer is on) builds a finished match's
+    recording and its player page in one build; the first download is then served as built."""
+    import threading
+
+    from webapp.pitch.service import Recordings
+
+    mid = match["id"]
+    poses = [{"agent": "b1", "t": float(t), "x": -4000 + 100 * t, "y": 0, "theta": 0} for t in range(3)]
+    client.post(f"/api/matches/{mid}/poses", json={"poses": poses})
+    for status in ("live", "finished"):
+        assert client.patch(f"/api/matches/{mid}", json={"status": status}).status_code == 200
+    ahead, stop = Recordings(), threading.Event()
+    builder = threading.Thread(target=ahead.ahead, args=(app.state.engine, stop, 0.05))
+    builder.start()
+    try:
+        deadline = time.monotonic() + 30
+        while ahead.builds == 0 and time.monotonic() < deadline:
+            time.sleep(0.05)
+    finally:
+        stop.set()
+        builder.join(timeout=30)
+    assert ahead.builds == 1
+    data, html = ahead.both(app.state.engine, mid)
+    assert ahead.builds == 1  # served as built: no second build, for the file or the player page
+    assert _read_recording(data)["messages"] and "<html" in html.lower()
+    import base64
+
+    assert base64.b64encode(data).decode() in html  # the player page plays the very same recording

@@ -21,7 +21,7 @@ from sqlmodel import Session, col, select
 
 from webapp.db import database_key
 from webapp.errors import NotFound
-from webapp.models import Match, Pose
+from webapp.models import Match, MatchStatus, Pose
 from webapp.pitch.scene import PitchScene, behaviour_colour
 from webapp.recognition.online import beliefs, newest_model
 from webapp.society.spec import load_society
@@ -323,7 +323,13 @@ def record(engine, match_id: int, fps: float = ..., as_html: Literal[False] = ..
 @overload
 def record(engine, match_id: int, fps: float = ..., *, as_html: Literal[True]) -> str: ...
 def record(engine, match_id: int, fps: float = 5.0, as_html: bool = False) -> bytes | str:
-    """A `.viser` recording of a match's poses (viser's scene serializer), or the same as a standalone player page.
+    """A `.viser` recording of a match's poses (viser's scene serializer), or the same as a standalone player page."""
+    data, html = record_both(engine, match_id, fps)
+    return html if as_html else data
+
+
+def record_both(engine, match_id: int, fps: float = 5.0) -> tuple[bytes, str]:
+    """A match's recording as a `.viser` file and as a standalone player page, from one build of its scene.
 
     The scene is built on a server of its own (any free port, on the loopback, `closed_server`: no websocket may
     join it), so a recording touches no viewer's scene and nobody watches it being built."""
@@ -347,7 +353,10 @@ def record(engine, match_id: int, fps: float = 5.0, as_html: bool = False) -> by
         for i in range(steps):
             scene.show(i / fps)
             serializer.insert_sleep(1 / fps)
-        return serializer.as_html() if as_html else serializer.serialize()
+        data = serializer.serialize()
+        # viser serializes a scene once; its player page wraps the same bytes, so it is handed those
+        serializer.serialize = lambda: data
+        return data, serializer.as_html()
     finally:
         server.stop()
 
@@ -361,7 +370,7 @@ class Recordings:
 
     def __init__(self, kept: int = KEPT_RECORDINGS):
         self.kept = kept
-        self._built: OrderedDict[tuple, bytes | str] = OrderedDict()
+        self._built: OrderedDict[tuple, tuple[bytes, str]] = OrderedDict()
         self._lock = threading.Lock()
         self._building: dict[tuple, threading.Lock] = {}
         self.builds = 0
@@ -378,7 +387,11 @@ class Recordings:
             return (database_key(session), match_id, match.rule_set, match.last_seq, count, newest)
 
     def get(self, engine, match_id: int, as_html: bool = False) -> bytes | str:
-        key = (*self.version(engine, match_id), as_html)
+        data, html = self.both(engine, match_id)
+        return html if as_html else data
+
+    def both(self, engine, match_id: int) -> tuple[bytes, str]:
+        key = self.version(engine, match_id)
         with self._lock:
             if key in self._built:
                 self._built.move_to_end(key)
@@ -388,7 +401,7 @@ class Recordings:
             with self._lock:
                 if key in self._built:
                     return self._built[key]
-            made = record(engine, match_id, as_html=True) if as_html else record(engine, match_id)
+            made = record_both(engine, match_id)
             with self._lock:
                 self.builds += 1
                 self._built[key] = made
@@ -396,6 +409,30 @@ class Recordings:
                 while len(self._built) > self.kept:
                     self._built.popitem(last=False)
             return made
+
+    def ahead(self, engine, stop: threading.Event, every: float = 60.0) -> None:
+        """Build ahead (a thread of its own): the newest finished matches with poses, as many as are kept, again
+        whenever one changed, so the first person to open a finished match's 3D recording is served a built one.
+        A request that comes while its match is being built waits for that one build."""
+        while not stop.is_set():
+            for match_id in self._finished_with_poses(engine):
+                if stop.is_set():
+                    return
+                try:
+                    self.both(engine, match_id)
+                except Exception as exc:  # noqa: BLE001 - a match that cannot be drawn is built when asked, or not
+                    log.warning("the recording of match %s could not be built ahead: %s", match_id, exc)
+            stop.wait(every)
+
+    def _finished_with_poses(self, engine) -> list[int]:
+        with Session(engine) as session:
+            ids = session.exec(
+                select(Match.id)
+                .where(Match.status == MatchStatus.finished, col(Match.id).in_(select(Pose.match_id).distinct()))
+                .order_by(col(Match.id).desc())
+                .limit(self.kept)
+            ).all()
+        return [i for i in ids if i is not None]
 
 
 recordings = Recordings()
