@@ -84,6 +84,38 @@ def reelay_verdicts(stream: list[EventView], samples: list[float]) -> tuple[dict
     return verdict, elapsed, len(times)
 
 
+def correction_cost(society, stream: list[EventView]) -> dict:
+    """A correction of the newest act, and an act entered 10 s late, on the whole match, as the live monitor
+    folds them (webapp.monitor.checkpoints: from the checkpoint that follows behind); each on a fresh copy, the
+    median of three."""
+    from webapp.monitor.checkpoints import CheckpointedMonitor
+
+    newest = stream[-1]
+
+    def timed(event: EventView) -> tuple[float, int]:
+        live = CheckpointedMonitor(lambda: Monitor(society, CONTRACTS, AGENTS), stream)
+        live.rebuild()
+        refolded = len(live.pending)
+        start = time.perf_counter()
+        path = live.feed([event])
+        took = time.perf_counter() - start
+        assert path == "from the checkpoint", path
+        return took, refolded
+
+    fix = EventView(newest.seq + 1, newest.t, newest.actor, newest.act, dict(newest.args), corrects_seq=newest.seq)
+    late = EventView(newest.seq + 1, newest.t - 10, "h1", "inform", {"receiver": "society", "content": "'late'"})
+    fixes = sorted(timed(fix) for _ in range(3))
+    lates = sorted(timed(late)[0] for _ in range(3))
+    from webapp.monitor.checkpoints import LAG
+
+    return {
+        "lag_s": LAG,
+        "events_refolded": fixes[1][1],
+        "correction_ms": fixes[1][0] * 1000,
+        "late_entry_ms": lates[1] * 1000,
+    }
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--events", type=int, default=100_000)
@@ -144,6 +176,8 @@ def main() -> int:
     fold(society, CONTRACTS, AGENTS, stream)
     refold = time.perf_counter() - start
 
+    correction = correction_cost(society, stream)
+
     end = stream[-1].t
     query_times = []
     for frac in (0.1, 0.2, 0.25, 0.33, 0.5, 0.6, 0.75, 0.8, 0.9, 0.95, 1.0):
@@ -196,9 +230,8 @@ def main() -> int:
             "touchline_events_per_s_all_norms": 20000 / ours_20k,
         },
         "goals": {"fold_events_per_s": 150_000, "late_vs_early": 1.3, "state_at_t_median_ms": 10, "correction_ms": 50},
-        # a correction or a back-dated event makes the live monitor (webapp.monitor.live) fold the match again
-        # from its first event: the refold is its cost
-        "correction_ms": refold * 1000,
+        "correction_ms": correction["correction_ms"],
+        "correction": correction,
     }
     write_result("monitor", result)
     print(
@@ -229,10 +262,12 @@ def main() -> int:
         f"append one event: {result['append_one_ms']:.3f} ms; refold from scratch: {result['refold_ms']:,.0f} ms "
         f"(append/refold = {result['append_vs_refold']:.2e})"
     )
+    c = result["correction"]
     print(
-        f"a correction (or a back-dated event) on this match: the live monitor folds it again from the start, "
-        f"{result['correction_ms']:,.0f} ms (goal at most 50 ms: "
-        f"{'met' if result['correction_ms'] <= 50 else 'MISSED, no checkpoints yet'})"
+        f"a correction of the newest act on this match, as the live monitor folds it (from its checkpoint "
+        f"{c['lag_s']:.0f} s behind: {c['events_refolded']:,} events): {c['correction_ms']:.1f} ms; a late entry "
+        f"10 s back: {c['late_entry_ms']:.1f} ms; from the start, as before checkpoints: {refold * 1000:,.0f} ms "
+        f"(goal at most 50 ms: {'met' if c['correction_ms'] <= 50 and c['late_entry_ms'] <= 50 else 'MISSED'})"
     )
     print(
         f"state at t: median {result['state_at_t_ms']['median']:.1f} ms, max "

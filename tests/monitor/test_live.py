@@ -100,3 +100,36 @@ def test_an_answer_is_never_read_while_events_are_applied(app, client):
         if k not in reference:
             reference[k] = fold(society, inputs[0], inputs[1], events[:k], teams=inputs[2]).state(1000.0)
         assert state == reference[k], k
+
+
+@pytest.mark.store
+def test_a_correction_on_a_long_match_is_folded_from_its_checkpoint(app, client, monkeypatch):
+    """Past CHECKPOINT_FROM events the live monitor keeps a checkpoint (made in a thread of its own); a
+    correction of a recent act is then folded from it, and answers as a replay from the start would."""
+    from webapp.monitor import live
+
+    monkeypatch.setattr(live, "CHECKPOINT_FROM", 50)
+    mid = make_match(client, ["h1", "h2"], name="Long")["id"]
+    informs = [
+        {"t": i, "actor": "h1", "act": "inform", "args": {"receiver": "h2", "content": "'x'"}} for i in range(300)
+    ]
+    assert client.post(f"/api/matches/{mid}/events", json={"events": informs}).status_code == 201
+    with Session(app.state.engine) as s:
+        monitors.get(s, s.get(Match, mid))
+        key = database_key(s)
+    entry = monitors._entries[(key, mid)]
+    deadline = time.monotonic() + 30
+    while entry.monitor.checkpoint is None and time.monotonic() < deadline:
+        time.sleep(0.02)
+    assert entry.monitor.checkpoint is not None and entry.monitor.checkpoint_t <= 299 - entry.monitor.lag
+    fix = {"t": 299, "actor": "h1", "act": "inform", "args": {"receiver": "h2", "content": "'y'"}, "corrects_seq": 300}
+    assert client.post(f"/api/matches/{mid}/events", json={"events": [fix]}).status_code == 201
+    with Session(app.state.engine) as s:
+        answer = monitors.get(s, s.get(Match, mid)).state(299.0)
+        events = [
+            EventView(e.seq, e.t, e.actor, e.act, e.args, e.corrects_seq) for e in store.list_events(s, mid, limit=1000)
+        ]
+        inputs = (contracts.initial_map(s, mid), contracts.agents_of(s, mid), contracts.teams_of(s, mid))
+        society = load_society(s.get(Match, mid).rule_set)
+    assert entry.monitor.from_checkpoint == 1 and entry.monitor.replays == 1  # the first load, then no replay
+    assert answer == fold(society, inputs[0], inputs[1], events, teams=inputs[2]).state(299.0)
