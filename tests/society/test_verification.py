@@ -174,6 +174,7 @@ CASES = {
     "rsct-prose-agrees": [
         ("{type: network, between: [attacker, defender, goalkeeper]", "{type: network, between: [attacker, coach]")
     ],
+    "corrections-roles": [("    h-ref: [h-ref, a-ref]\n", "    h-ref: [h-ref, a-referee]\n")],
     "formations-valid": [
         (
             "contracts: {b1: goalkeeper, b2: defender, b3: attacker,",
