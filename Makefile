@@ -58,6 +58,7 @@ bench: setup
 	$(BIN)/python bench/ingest.py
 	$(BIN)/python bench/monitor.py
 	$(BIN)/python bench/pitch.py
+	$(BIN)/python bench/viewer.py
 	$(BIN)/python bench/recognition.py
 	$(BIN)/python bench/gamecontroller.py
 	$(BIN)/python bench/pages.py

@@ -26,6 +26,7 @@ SMALL = {
     ),
     "recognition": (["--repeats", "1", "--windows", "40"], ["ratio", "roles", "windows"]),
     "gamecontroller": (["--rates", "200", "--seconds", "1", "--latency-samples", "2"], ["goal", "rates"]),
+    "viewer": (["--repeats", "1", "--rows", "300"], ["panel_s_median", "recording_once_built_s"]),
     "pages": (
         ["--clients", "1", "--rounds", "1", "--pace", "0", "--live", "5", "--crowd-logins", "2", "--crowd-tokens", "2"],
         ["pages", "failures", "login_storm", "crowd"],
