@@ -9,7 +9,6 @@ Health's p95 during the crowd is a figure, reported by bench/pages.py against it
 
 from __future__ import annotations
 
-import asyncio
 import json
 import subprocess
 import sys
@@ -28,14 +27,6 @@ from webapp.settings import Settings
 CROWD = Path(__file__).resolve().parents[2] / "bench" / "crowd.py"
 
 
-def _on_the_loop() -> bool:
-    try:
-        asyncio.get_running_loop()
-    except RuntimeError:
-        return False
-    return True
-
-
 @pytest.mark.store
 def test_a_crowd_at_once_freezes_nothing(db_url, admin_token_for, tmp_path):
     app = create_app(
@@ -51,12 +42,13 @@ def test_a_crowd_at_once_freezes_nothing(db_url, admin_token_for, tmp_path):
     token = admin_token_for(app)
     checkouts, on_loop = [0], []
     lock = threading.Lock()
+    loop_thread: list[threading.Thread] = []  # the server's: uvicorn runs its event loop in the LiveServer's thread
 
     @event.listens_for(app.state.engine, "checkout")
     def _watch(*_):
         with lock:
             checkouts[0] += 1
-            if _on_the_loop():
+            if threading.current_thread() in loop_thread:
                 on_loop.append(threading.current_thread().name)
 
     with Session(app.state.engine) as session:
@@ -64,6 +56,8 @@ def test_a_crowd_at_once_freezes_nothing(db_url, admin_token_for, tmp_path):
             accounts.add_user(session, f"crowd-{i}", ADMIN_PASSWORD)
     with LiveServer(app) as server:
         import httpx
+
+        loop_thread.append(server.thread)
 
         with httpx.Client(base_url=server.url, headers={"Authorization": f"Bearer {token}"}) as c:
             match = make_match(c, ["h1", "h2"], name="Crowd")

@@ -73,11 +73,21 @@ def test_the_scoreboard_names_the_teams_and_their_goals(client, played, htmx_hea
     assert _score(client.get(f"/matches/{played}/monitor?t=65", headers=headers).text) == "B-Human 0 – 0 HTWK Robots"
 
 
-def test_a_record_of_status_messages_does_not_claim_a_score(client, played):
+def test_a_record_of_status_messages_does_not_claim_a_score(client, played, app):
     """The robots' status messages tell the game's states but no goal: their record shows no score, until a goal
-    is recorded."""
-    kick_off = _event(1, "h4", "inform", {"receiver": "Robots", "content": "'playing'"}, "status messages")
-    assert client.post(f"/api/matches/{played}/events", json={"events": [kick_off]}).status_code == 201
+    is recorded. The kick-off is stored as the status-message import stores it (the API sets its own source)."""
+    from sqlmodel import Session
+
+    from webapp import store
+    from webapp.ingest import spl_status
+    from webapp.models import EventCreate
+
+    kick_off = EventCreate(
+        t=1, actor="h4", act="inform", args={"receiver": "Robots", "content": "'playing'"}, source=spl_status.SOURCE
+    )
+    with Session(app.state.engine) as session:
+        store.append_events(session, played, [kick_off], loc=("csv",))
+        session.commit()
     assert _score(client.get(f"/matches/{played}/monitor").text) == "not in the record"
     assert _display_goals(client.get(f"/matches/{played}/display").text) == ["–", "–"]
     goal = _event(70, "h1", "inform", {"receiver": "society", "content": "gameSituation(GoalScored, home)"})
