@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import logging
 from collections import deque
 from collections.abc import Callable
 
@@ -19,6 +20,7 @@ from starlette.concurrency import run_in_threadpool
 
 from webapp import store
 
+log = logging.getLogger("touchline.feeds")
 KEPT = 200  # rows a feed keeps for its pages; one fetch takes at most this many
 Rows = list[tuple[int, str]]  # (seq, the row's html)
 
@@ -53,7 +55,12 @@ class MatchFeed:
 
     async def _run(self) -> None:
         while self.followers > 0:
-            rows = await run_in_threadpool(read_rows, self.engine, self.match_id, self.newest, self.render)
+            try:
+                rows = await run_in_threadpool(read_rows, self.engine, self.match_id, self.newest, self.render)
+            except Exception:  # a store that fails a moment (busy, restarting): the pages wait, the feed goes on
+                log.exception("the live feed of match %s could not read the store", self.match_id)
+                await asyncio.sleep(self.poll)
+                continue
             if rows:
                 for row in rows:
                     if len(self.rows) == KEPT:
