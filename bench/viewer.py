@@ -3,8 +3,8 @@ Chromium with software WebGL, as the tests run it.
 
 Figures: a real half's `.viser` recording asked for the moment the server answers (it may still be being built
 ahead: the wait a request has then), and asked again once built (goal: ready in at most 1 s); the viewer's panel
-(its match, time slider and markers) ready after opening `/viewer/` (goal: at most 2 s), against an empty page
-(the login page) opened by the same browser in the same run.
+(its match, time slider and markers) ready after opening `/viewer/` in a new tab (goal: at most 2 s), against
+the matches page opened the same way by the same browser in the same run.
 Run: `.venv/bin/python bench/viewer.py`.
 """
 
@@ -89,23 +89,29 @@ def main() -> int:
             assert first.status_code == 200, first.status_code
             with sync_playwright() as p:
                 browser = p.chromium.launch(executable_path=CHROMIUM, headless=True, args=ARGS)
-                page = browser.new_page(viewport={"width": 1280, "height": 900})
+                context = browser.new_context(viewport={"width": 1280, "height": 900})
+                page = context.new_page()
                 page.goto(f"{base}/login")
                 page.fill("input[name=username]", "bench")
                 page.fill("input[name=password]", PASSWORD)
                 page.click("#login-form button[type=submit]")
                 page.wait_for_url(lambda u: "/login" not in u)
+                page.close()
                 panel, empty = [], []
-                for _ in range(args.repeats):
+                for _ in range(args.repeats):  # each opening in a tab of its own, as a person opens a link
+                    page = context.new_page()
                     start = time.perf_counter()
-                    page.goto(f"{base}/login?next=/matches")
-                    page.locator("#login-form").wait_for()
+                    page.goto(f"{base}/matches")
+                    page.locator("main").first.wait_for()
                     empty.append(time.perf_counter() - start)
+                    page.close()
+                    page = context.new_page()
                     start = time.perf_counter()
                     page.goto(f"{base}/viewer/")
                     page.get_by_text("Markers").first.wait_for(timeout=60_000)
                     page.get_by_text("Match time (s)").first.wait_for(timeout=60_000)
                     panel.append(time.perf_counter() - start)
+                    page.close()
                 browser.close()
         finally:
             server.terminate()
@@ -130,8 +136,8 @@ def main() -> int:
     )
     print(
         f"the viewer's panel ready after opening /viewer/: median {result['panel_s_median']:.2f} s, max "
-        f"{result['panel_s_max']:.2f} s over {args.repeats} openings, {result['panel_over_empty_page']:.0f}x an "
-        f"empty page ({result['empty_page_s_median'] * 1000:.0f} ms) (goal at most 2 s: "
+        f"{result['panel_s_max']:.2f} s over {args.repeats} openings, {result['panel_over_empty_page']:.1f}x the "
+        f"matches page ({result['empty_page_s_median'] * 1000:.0f} ms) (goal at most 2 s: "
         f"{'met' if result['panel_s_median'] <= 2.0 else 'MISSED'})"
     )
     write_result("viewer", result)
