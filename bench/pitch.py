@@ -125,28 +125,37 @@ def run(scene_class, poses, params, seconds: float, start: float, clients: int) 
         server.stop()
 
 
+def import_half(url: str, rows: int | None = None) -> int:
+    """A new store at `url` holding the real half (its first `rows` status messages) as a finished match."""
+    from sqlmodel import Session
+
+    from webapp.db import make_engine, upgrade
+    from webapp.models import MatchCreate
+
+    upgrade(url)
+    engine = make_engine(url)
+    with Session(engine) as session:
+        match = spl_status.open_match(session, MatchCreate(name="half", home_team="B-Human", away_team="HTWK"))
+        read = spl_status.read(CSV)
+        spl_status.import_into(session, read[:rows] if rows else read, match, 5, opened=True)
+        match_id = match.id
+    engine.dispose()
+    return match_id
+
+
 def recording_wait(rows: int | None) -> dict:
     """A real half's `.viser` recording: the build itself (what a request waits that comes while its match is
     built), and the answer once built (what the first download of a finished match gets, the recording built
     ahead when the server started: webapp.pitch.service.Recordings.ahead). Against a store of its own."""
     import tempfile
 
-    from sqlmodel import Session
-
-    from webapp.db import make_engine, upgrade
-    from webapp.models import MatchCreate, MatchStatus
+    from webapp.db import make_engine
     from webapp.pitch.service import Recordings
 
     with tempfile.TemporaryDirectory() as tmp:
         url = f"sqlite:///{tmp}/pitch.db"
-        upgrade(url)
+        match_id = import_half(url, rows)
         engine = make_engine(url)
-        with Session(engine) as session:
-            match = spl_status.open_match(session, MatchCreate(name="half", home_team="B-Human", away_team="HTWK"))
-            read = spl_status.read(CSV)
-            spl_status.import_into(session, read[:rows] if rows else read, match, 5, opened=True)
-            assert match.status is MatchStatus.finished
-            match_id = match.id
         built = Recordings()
         start = time.perf_counter()
         data, _html = built.both(engine, match_id)
@@ -158,7 +167,7 @@ def recording_wait(rows: int | None) -> dict:
             served.append(time.perf_counter() - start)
         engine.dispose()
     return {
-        "poses": len(read[:rows] if rows else read),
+        "poses": rows or len(spl_status.read(CSV)),
         "bytes": len(data),
         "build_s": build_s,
         "served_once_built_s": statistics.median(served),

@@ -23,10 +23,10 @@ from sqlmodel import Session
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from ingest import free_port
+from pitch import import_half
 from report import write_result
 
 from tests.serving import start_server
-from webapp.demo import REAL_DATA
 
 PASSWORD = "bench-password-1"
 CHROMIUM = os.environ.get("TOUCHLINE_CHROMIUM", "/usr/bin/chromium")
@@ -42,19 +42,14 @@ ARGS = [
 
 
 def build(url: str, rows: int | None) -> int:
+    """The real half as a finished match (bench/pitch.py's), and an admin to log in as."""
     from webapp.auth import accounts
-    from webapp.db import make_engine, upgrade
-    from webapp.ingest import spl_status
-    from webapp.models import MatchCreate
+    from webapp.db import make_engine
 
-    upgrade(url)
+    match_id = import_half(url, rows)
     engine = make_engine(url)
     with Session(engine) as session:
-        match = spl_status.open_match(session, MatchCreate(name="half", home_team="B-Human", away_team="HTWK"))
-        read = spl_status.read(REAL_DATA)
-        spl_status.import_into(session, read[:rows] if rows else read, match, 5, opened=True)
         accounts.add_user(session, "bench", PASSWORD, admin=True)
-        match_id = match.id
     engine.dispose()
     return match_id
 
