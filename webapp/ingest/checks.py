@@ -1,5 +1,5 @@
 """What an imported file must hold before anything of it is stored: finite numbers, player numbers a
-GameController can send, positions on the rule set's field and its border strip, times within a match.
+GameController can send, positions on the rule set's field and its border strip.
 
 An importer checks the whole file first and refuses it with the first line that breaks a rule and why; only a
 file that passes makes a match or changes one. A compressed file is read through `bounded`, so a small file
@@ -30,13 +30,16 @@ class FieldBounds:
 
     x: float
     y: float
-    match_time: float
 
     @classmethod
     def of(cls, society: Society) -> FieldBounds:
         p = society.parameters
         border = p["borderStrip"].value if "borderStrip" in p else 0.0
-        return cls(p["fieldLength"].value / 2 + border, p["fieldWidth"].value / 2 + border, society.match_time_limit)
+        return cls.around(p["fieldLength"].value, p["fieldWidth"].value, border)
+
+    @classmethod
+    def around(cls, length: float, width: float, border: float) -> FieldBounds:
+        return cls(length / 2 + border, width / 2 + border)
 
     def position(self, where: str, x: float, y: float) -> None:
         finite(where, x=x, y=y)
@@ -45,11 +48,6 @@ class FieldBounds:
                 f"{where}: position ({x:g}, {y:g}) mm is off the field and its border strip "
                 f"(|x| <= {self.x:g}, |y| <= {self.y:g})"
             )
-
-    def time(self, where: str, t: float) -> None:
-        finite(where, t=t)
-        if not 0 <= t <= self.match_time:
-            raise Refused(f"{where}: time {t:g} s is outside a match of this rule set (0 to {self.match_time:g} s)")
 
 
 def finite(where: str, **values: float | None) -> None:

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from webapp.ingest.checks import Refused
+from webapp.ingest.checks import FieldBounds, Refused
 
 PERIOD_S = 3000.0  # clock offset between periods: longer than any half, so periods never overlap
 MOVING_MM_S = 300.0  # slower than this, a player keeps the heading it had
@@ -124,7 +124,7 @@ def read(
         raise
     except Exception as exc:  # noqa: BLE001 - kloppy's readers raise what their parsers raise on a foreign file
         raise Refused(f"{raw.name} (with {meta.name}) cannot be read as {provider} tracking data: {exc!r}") from None
-    x_max, y_max = (length / 2 + border, width / 2 + border) if border is not None else (np.inf, np.inf)
+    bounds = FieldBounds.around(length, width, border) if border is not None else FieldBounds(np.inf, np.inf)
     players: dict[str, PlayerTrack] = {}
     for team, letter in ((home_team, "b"), (away_team, "o")):
         for p in team.players:
@@ -151,11 +151,7 @@ def read(
             if c is None or track is None or c.x is None or c.y is None or not (np.isfinite(c.x) and np.isfinite(c.y)):
                 continue
             x, y = (c.x - 0.5) * length, (0.5 - c.y) * width
-            if abs(x) > x_max or abs(y) > y_max:
-                raise Refused(
-                    f"frame {i + 1}: player {track.key} at ({x:g}, {y:g}) mm is off the field and its border strip "
-                    f"(|x| <= {x_max:g}, |y| <= {y_max:g})"
-                )
+            bounds.position(f"frame {i + 1}: player {track.key}", x, y)
             bx, by = ball
             if player.player_id in away_ids:
                 x, y, bx, by = -x, -y, -bx, -by
