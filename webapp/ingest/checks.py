@@ -42,12 +42,12 @@ class FieldBounds:
         return cls(length / 2 + border, width / 2 + border)
 
     def position(self, where: str, x: float, y: float) -> None:
-        finite(where, x=x, y=y)
-        if abs(x) > self.x or abs(y) > self.y:
+        if abs(x) > self.x or abs(y) > self.y:  # an infinite position is off the field too
             raise Refused(
                 f"{where}: position ({x:g}, {y:g}) mm is off the field and its border strip "
                 f"(|x| <= {self.x:g}, |y| <= {self.y:g})"
             )
+        finite(where, x=x, y=y)
 
 
 def finite(where: str, **values: float | None) -> None:
