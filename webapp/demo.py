@@ -16,6 +16,7 @@ from sqlmodel import Session, select
 from webapp import PROJECT_ROOT, store
 from webapp.coach import store as coach
 from webapp.contracts import store as contracts
+from webapp.gamecontroller.matches import OPERATOR, open_match
 from webapp.models import (
     AgentCreate,
     EventCreate,
@@ -194,7 +195,7 @@ def load_real_match(session: Session) -> tuple[Match, bool]:
     existing = session.exec(select(Match).where(Match.name == REAL_NAME)).first()
     if existing is not None:
         return existing, False
-    match = store.create_match(
+    match = open_match(
         session,
         MatchCreate(
             name=REAL_NAME,
@@ -204,8 +205,11 @@ def load_real_match(session: Session) -> tuple[Match, bool]:
             away_team="HTWK Robots",
             rule_set="spl-2023",
         ),
+        dict(HUMANS)[OPERATOR],
+        ("demo", "agents"),
     )
-    store.add_agents(session, match, [AgentCreate(key=k, name=n) for k, n in HUMANS], loc=("demo", "agents"))
+    crew = [AgentCreate(key=k, name=n) for k, n in HUMANS if k != OPERATOR]
+    store.add_agents(session, match, crew, loc=("demo", "agents"))
     rows = spl_status.read(REAL_DATA)
     spl_status.add_robots(session, match, rows, REAL_HOME_TEAM)
     society = load_society(match.rule_set)
@@ -215,7 +219,6 @@ def load_real_match(session: Session) -> tuple[Match, bool]:
         ("h1", "h-ref"),
         ("h2", "a-ref"),
         ("h3", "a-ref"),
-        ("h4", "GC-op"),
         ("h5", "h-tm"),
     ):
         if role:

@@ -620,6 +620,11 @@ class GameControllerLink(BaseModel):
     teams: dict[str, str] = PydanticField(default_factory=dict, description="SPL team number -> home or away")
     match_id: int | None = PydanticField(default=None, description="the match the GameController feeds")
     version: int | None = None
+    era: str = PydanticField(default="", description="which GameController sends this version")
+    rule_set: str | None = PydanticField(default=None, description="the rule set of the fed match")
+    true_data: int = PydanticField(default=0, description="control packets read from GC 3's true data (RGTD)")
+    delayed_data: int = PydanticField(default=0, description="control packets read from the players' data (RGme)")
+    true_share: float | None = PydanticField(default=None, description="true data among the control packets read")
     header: str | None = None
     versions: dict[str, int] = PydanticField(default_factory=dict)
     control_per_second: float = 0.0

@@ -62,10 +62,10 @@ class Field:
         return self.app.state.gamecontroller
 
     def control(self, raw: bytes) -> None:
-        self.out.sendto(raw, ("127.0.0.1", self.bridge.control_port))
+        self.out.sendto(raw, ("127.0.0.1", self.bridge.listener.control_port))
 
     def status(self, raw: bytes) -> None:
-        self.out.sendto(raw, ("127.0.0.1", self.bridge.status_port))
+        self.out.sendto(raw, ("127.0.0.1", self.bridge.listener.status_port))
 
     def packet_9(self, repeat: int = 2, number: int | None = None, **kw) -> bytes:
         """Control data as the 2015 GameController sends it, twice (it repeats every half second)."""
@@ -100,10 +100,10 @@ class Field:
         """Wait until the bridge has stored what was sent (and `predicate` holds)."""
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
-            quiet = self.bridge.inbox.empty() and not self.bridge.poses
+            quiet = self.bridge.idle()
             if quiet and (predicate is None or predicate()):
                 time.sleep(0.15)
-                if self.bridge.inbox.empty() and not self.bridge.poses:
+                if self.bridge.idle():
                     return
             time.sleep(0.05)
         raise AssertionError("the bridge did not get there in time")
@@ -370,7 +370,7 @@ def test_no_operator_means_the_changes_wait_for_one(field):
     m = field.post("/api/matches", {"name": "Friendly", "home_team": "Blue Spider", "away_team": "Crude Scientists"})
     field.post(f"/api/matches/{m['id']}/agents", {"agents": [{"key": k} for k in ("b1", "h4")]})
     field.app.state.settings.gc_match = m["id"]
-    field.bridge.fed = None
+    field.bridge.recorder.fed = None
     field.packet_9(state=1, teams=teams())
     field.settle()
     assert field.gc_events(m["id"]) == [] and field.link()["counts"]["no GC-op to record"] >= 1
@@ -480,9 +480,9 @@ def test_only_the_gamecontrollers_address_is_heard(field):
                 secs_remaining=570,
                 teams=teams(b3=(2, 45), red_score=1),
             )
-            forger.sendto(raw, ("127.0.0.1", field.bridge.control_port))
+            forger.sendto(raw, ("127.0.0.1", field.bridge.listener.control_port))
             status = wire.status_4("127.0.0.99", BLUE, 2, 1000.0, 0.0, 0.0)
-            forger.sendto(status, ("127.0.0.1", field.bridge.status_port))
+            forger.sendto(status, ("127.0.0.1", field.bridge.listener.status_port))
     finally:
         forger.close()
     field.settle(lambda: field.link()["untrusted"].get("127.0.0.99") == 6)
@@ -528,7 +528,7 @@ def test_a_robot_first_named_by_a_packet_joins_before_its_changes_are_stored(fie
     field.post(f"/api/matches/{m['id']}/agents", {"agents": [{"key": k} for k in ("b1", "h4")]})
     field.post(f"/api/matches/{m['id']}/contracts", {"agent": "h4", "role": "GC-op"})
     field.app.state.settings.gc_match = m["id"]
-    field.bridge.fed = None
+    field.bridge.recorder.fed = None
     field.packet_9(state=3, kick_off_team=BLUE, secs_remaining=590, teams=teams())
     players = [(0, 0), (0, 0), (0, 0), (0, 0), (2, 45), (14, 0)]
     field.packet_9(

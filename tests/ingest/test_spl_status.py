@@ -299,5 +299,5 @@ def test_a_match_opened_for_a_file_has_its_gc_op_and_ends_finished(client, app):
         from webapp.contracts.store import initial_map
 
         roles = initial_map(s, match.id)
-        assert match.status is MatchStatus.finished and roles["h1"] == mapping_for("spl-2023").actor == "GC-op"
+        assert match.status is MatchStatus.finished and roles["h4"] == mapping_for("spl-2023").actor == "GC-op"
     assert done.poses == 8956 and done.states == 11 and done.left == []

@@ -21,12 +21,12 @@ from typing import Any
 from webapp.agents import robot_key
 from webapp.coach.store import quotable
 from webapp.gamecontroller.packets import ControlData
+from webapp.gamecontroller.versions import KICKING_NONE, dialect
 from webapp.society.spec import Society, load_society
 from webapp.society.vocabulary import check_value
 
 PLACEHOLDERS = {"value", "team", "robot", "violation", "penalty", "remaining", "message"}
 _WHOLE = re.compile(r"^\{([a-z]+)\}$")
-KICK_OFF_NONE = 255
 SHOOTOUT, OVERTIME, TIMEOUT = 1, 2, 3
 
 
@@ -302,18 +302,23 @@ def translate(
                 "game_phase", {"value": rules["game_phase"].values.get(packet.game_phase, f"phase{packet.game_phase}")}
             )
         new.game_phase = packet.game_phase
+    meaning = dialect(packet.version)  # what this version's values mean (versions.py)
     if packet.state != view.state:
-        emit("state", {"value": rules["state"].values.get(packet.state, f"state{packet.state}")})
+        known = packet.state in meaning.states  # a code of another version (standby before 17) is not read as it
+        value = rules["state"].values.get(packet.state) if known else None
+        emit("state", {"value": value or f"state{packet.state}"})
         new.state = packet.state
-    kicking_side = sides.get(packet.kicking_team)
-    if packet.version >= 18 and packet.set_play != view.set_play:
-        name = rules["set_play"].values.get(packet.set_play)
+    none = meaning.kicking_none and packet.kicking_team == KICKING_NONE
+    kicking_side = None if none else sides.get(packet.kicking_team)
+    gc3 = packet.version != 9
+    if gc3 and packet.set_play != view.set_play:
+        name = rules["set_play"].values.get(packet.set_play) if packet.set_play in meaning.set_plays else None
         if name is not None and kicking_side is not None:
             emit("set_play", {"value": name, "team": kicking_side})
         new.set_play = packet.set_play
-    # Version 9 names the kick-off team; version 18 names the kicking team of whatever comes next, which is a
-    # kick-off only outside set plays and before play.
-    is_kick_off = packet.version < 18 or (packet.set_play == 0 and packet.state != 3)
+    # Version 9 names the kick-off team; GC 3 names the kicking team of whatever comes next, which is a kick-off
+    # only outside set plays and before play.
+    is_kick_off = not gc3 or (packet.set_play == 0 and packet.state != 3)
     if packet.kicking_team != view.kicking and is_kick_off and kicking_side is not None:
         emit("kick_off", {"team": kicking_side})
     new.kicking = packet.kicking_team

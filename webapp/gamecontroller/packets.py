@@ -1,7 +1,8 @@
 """The GameController's datagrams, byte for byte (RoboCupGameControlData.h of the 2015 GC and of GC 3).
 
-Control data "RGme" version 9 (2015, 244 bytes) and version 18 (GC 3, 118 bytes); "RGTD", GC 3's true data
-to monitors, has the layout of version 18. Status data "RGrt" version 2 (2015 return data, 8 bytes) and
+Control data "RGme" version 9 (2015, 244 bytes) and versions 15 to 18 (GC 3, 118 bytes, one layout; what their
+values mean per version is in `versions`); "RGTD", GC 3's true data to monitors, has the same layout. Status data
+"RGrt" version 2 (2015 return data, 8 bytes) and
 version 4 (GC 3, 32 bytes; forwarded to monitors on port 3940 behind the sender's IPv4 address). All integers
 little-endian, no padding. A datagram of the wrong size, header or version raises `Malformed` with its kind,
 so that listeners count it and carry on.
@@ -13,6 +14,7 @@ import struct
 from dataclasses import dataclass
 
 from webapp.coach.udp import Malformed  # one kind of error for every datagram of the field network
+from webapp.gamecontroller.versions import GC3_VERSIONS
 
 CONTROL_HEADERS = (b"RGme", b"RGTD")
 STATUS_HEADER = b"RGrt"
@@ -29,9 +31,9 @@ PLAYERS_9 = 11
 TEAM_9_SIZE = TEAM_9.size + ROBOT_9.size * (1 + PLAYERS_9)  # the coach's RobotInfo, then the players'
 SIZE_9 = CONTROL_9.size + 2 * TEAM_9_SIZE
 
-# Control data, version 18: header, version u8, packetNumber, playersPerTeam, competitionPhase,
+# Control data, versions 15 to 18: header, version u8, packetNumber, playersPerTeam, competitionPhase,
 # competitionType, gamePhase, state, setPlay, firstHalf, kickingTeam, secsRemaining i16, secondaryTime i16.
-VERSION_GC3 = 18  # GameController 3's control data
+VERSIONS_GC3 = GC3_VERSIONS  # GameController 3's control data
 CONTROL_18 = struct.Struct("<4sBBBBBBBBBBhh")
 TEAM_18 = struct.Struct(
     "<BBBBBBHH"
@@ -44,6 +46,7 @@ SIZE_18 = CONTROL_18.size + 2 * TEAM_18_SIZE
 RETURN_2 = struct.Struct("<4sBBBB")  # header, version, team, player, message
 STATUS_4 = struct.Struct("<4sBBBB3ff2f")  # header, version, playerNum, teamNum, fallen, pose, ballAge, ball
 RETURN_MESSAGES = {0: "penalise", 1: "unpenalise", 2: "alive"}
+VRC_VERSION = 255  # "RGrt" version 255: a Visual Referee Challenge message (a robot's reading of a referee signal)
 MAX_DATAGRAM = 512  # nothing the GameController sends is larger; a larger datagram is refused unread
 
 
@@ -60,8 +63,9 @@ class TeamInfo:
     players: tuple[RobotInfo, ...]
     coach_sequence: int | None = None  # version 9 only
     coach_message: str | None = None
-    goalkeeper: int | None = None  # version 18 only
+    goalkeeper: int | None = None  # GC 3 only
     message_budget: int | None = None
+    penalty_shot: int = 0  # version 18 outside a shoot-out: the team's fallback mode
 
 
 @dataclass(frozen=True)
@@ -72,12 +76,14 @@ class ControlData:
     players_per_team: int
     state: int
     first_half: bool
-    kicking_team: int  # version 9: kickOffTeam; version 18: kickingTeam (255: none)
-    game_phase: int  # version 9: secondaryState; version 18: gamePhase
-    set_play: int  # version 18 only (0 otherwise)
+    kicking_team: int  # version 9: kickOffTeam; GC 3: kickingTeam (255 from version 18: none)
+    game_phase: int  # version 9: secondaryState; GC 3: gamePhase
+    set_play: int  # GC 3 only (0 otherwise)
     secs_remaining: int
     secondary_time: int
     teams: tuple[TeamInfo, TeamInfo]
+    competition_phase: int = 0  # version 9: gameType; GC 3: competitionPhase (1: play-off)
+    competition_type: int = 0  # GC 3 only
 
     def team(self, number: int) -> TeamInfo | None:
         return next((t for t in self.teams if t.number == number), None)
@@ -99,7 +105,7 @@ class StatusMessage:
     address: str
     team: int
     player: int
-    fallen: bool | None  # None: the robot left it unset (255)
+    fallen: bool | None  # None: unset (255) or a value that is neither 0 nor 1
     x: float
     y: float
     theta: float
@@ -133,11 +139,13 @@ def parse_control(data: bytes) -> ControlData:
     if data[4] == 9 and data[5] == 0 and header == b"RGme":
         _sized(data, SIZE_9, "control data version 9")
         return _control_9(data)
-    if data[4] == 18:
-        _sized(data, SIZE_18, "control data version 18")
+    if data[4] in VERSIONS_GC3:
+        _sized(data, SIZE_18, f"control data version {data[4]}")
         return _control_18(data)
     version = struct.unpack_from("<H", data, 4)[0] if data[5] == 0 else data[4]
-    raise Malformed("version", f"control data version {version}; known: 9 (2015) and 18 (GameController 3)")
+    raise Malformed(
+        "version", f"control data version {version}; known: 9 (2015) and 15 to 18 (GameController 3, 2023-2025)"
+    )
 
 
 def _control_9(data: bytes) -> ControlData:
@@ -146,7 +154,7 @@ def _control_9(data: bytes) -> ControlData:
         version,
         number,
         per_team,
-        _game_type,
+        game_type,
         state,
         first_half,
         kick_off,
@@ -175,6 +183,7 @@ def _control_9(data: bytes) -> ControlData:
         secs,
         secondary_time,
         (teams[0], teams[1]),
+        game_type,
     )
 
 
@@ -184,8 +193,8 @@ def _control_18(data: bytes) -> ControlData:
         version,
         number,
         per_team,
-        _phase,
-        _type,
+        competition_phase,
+        competition_type,
         game_phase,
         state,
         set_play,
@@ -197,7 +206,7 @@ def _control_18(data: bytes) -> ControlData:
     teams = []
     for side in range(2):
         offset = CONTROL_18.size + side * TEAM_18_SIZE
-        team_number, _fp, _gk_colour, goalkeeper, score, _shot, _single, budget = TEAM_18.unpack_from(data, offset)
+        team_number, _fp, _gk_colour, goalkeeper, score, shot, _single, budget = TEAM_18.unpack_from(data, offset)
         teams.append(
             TeamInfo(
                 team_number,
@@ -205,6 +214,7 @@ def _control_18(data: bytes) -> ControlData:
                 _robots(data, offset + TEAM_18.size, PLAYERS_18),
                 goalkeeper=goalkeeper,
                 message_budget=budget,
+                penalty_shot=shot,
             )
         )
     return ControlData(
@@ -220,7 +230,14 @@ def _control_18(data: bytes) -> ControlData:
         secs,
         secondary_time,
         (teams[0], teams[1]),
+        competition_phase,
+        competition_type,
     )
+
+
+def is_vrc(data: bytes, offset: int = 0) -> bool:
+    """A Visual Referee Challenge message ("RGrt" version 255): no status message, and no malformed one either."""
+    return len(data) > offset + 4 and data[offset : offset + 4] == STATUS_HEADER and data[offset + 4] == VRC_VERSION
 
 
 def parse_return(data: bytes) -> ReturnData:
@@ -250,6 +267,7 @@ def parse_status(data: bytes) -> StatusMessage:
     if any(v != v or v in (float("inf"), float("-inf")) for v in values):
         raise Malformed("value", "a pose or ball value is not a finite number")
     address = ".".join(str(b) for b in data[:4])
+    # fallen is 1 (fallen) or 0 (can play); 255 is the constructor's "unset", and any other value tells nothing
     return StatusMessage(
-        address, team, player, None if fallen == 255 else bool(fallen), x, y, theta, ball_age, ball_x, ball_y
+        address, team, player, None if fallen > 1 else bool(fallen), x, y, theta, ball_age, ball_x, ball_y
     )

@@ -249,19 +249,11 @@ OPERATOR_NAME = "GameController operator (as the status messages tell)"
 
 
 def open_match(session, data: MatchCreate) -> Match:
-    """A new match for a file of status messages (a `MatchCreate`), with an agent that enacts the rule set's
-    GameController actor, since the game's state changes in the file are that actor's acts, as the bridge records
-    them."""
-    from webapp import store
-    from webapp.contracts.store import assign_role
-    from webapp.gamecontroller.mapping import mapping_for
-    from webapp.models import AgentCreate
-    from webapp.society.spec import load_society
+    """A new match for a file of status messages, with the GameController's operator (`matches.open_match`): the
+    game's state changes in the file are that actor's acts, as the bridge records them."""
+    from webapp.gamecontroller.matches import open_match as open_gc_match
 
-    match = store.create_match(session, data)
-    store.add_agents(session, match, [AgentCreate(key="h1", name=OPERATOR_NAME)], loc=("csv",))
-    assign_role(session, load_society(match.rule_set), match, "h1", mapping_for(match.rule_set).actor)
-    return match
+    return open_gc_match(session, data, OPERATOR_NAME, ("csv",))
 
 
 def import_into(

@@ -150,8 +150,10 @@ replaced:
         8: {name: "request for pick-up", penalty: standardRemovalPenalty}
         14: {name: "substitute", substitute: true}
         15: {name: "manual", penalty: HrefDecision}
-      18:
-        1: {name: "illegal ball contact", violation: BallHolding, penalty: illegalBallContact}
+      # GameController 3: versions 15 to 18 share their codes but 11 (versions.py). Code 1 is ball holding *or*
+      # playing with arms/hands (GC 3 sends both as 1): the packet cannot tell which violation it was.
+      15: &gc3
+        1: {name: "illegal ball contact (ball holding, or arms/hands)", penalty: illegalBallContact}
         2: {name: "player pushing", violation: Pushing, penalty: playerPushing}
         3: {name: "illegal motion in set", penalty: illegalMotionInSet}
         4: {name: "inactive player", violation: Inactive, penalty: inactivePlayer}
@@ -161,6 +163,12 @@ replaced:
         8: {name: "local game stuck", violation: Inactive, penalty: localGameStuck}
         9: {name: "illegal position in set", penalty: illegalPositionInSet}
         10: {name: "player stance", penalty: playerStance}
-        11: {name: "illegal motion in standby (2024)", penalty: standardRemovalPenalty}
         14: {name: "substitute", substitute: true}
         15: {name: "manual", penalty: HrefDecision}
+      16:
+        <<: *gc3
+        11: {name: "illegal motion in initial (2024)", penalty: standardRemovalPenalty}
+      17: &gc3-standby
+        <<: *gc3
+        11: {name: "illegal motion in standby (2024)", penalty: standardRemovalPenalty}
+      18: *gc3-standby

@@ -1156,8 +1156,10 @@ gamecontroller:
       9: {name: "coach motion", violation: CoachMotion, penalty: disqualification}
       14: {name: "substitute", substitute: true}
       15: {name: "manual", penalty: HrefDecision}
-    18:
-      1: {name: "illegal ball contact", violation: BallHolding, penalty: standardRemovalPenalty}
+    # GameController 3: versions 15 to 18 share their codes but 11 (versions.py). Code 1 is ball holding *or*
+    # playing with arms/hands: the packet cannot tell which violation it was.
+    15: &gc3
+      1: {name: "illegal ball contact (ball holding, or arms/hands)", penalty: standardRemovalPenalty}
       2: {name: "player pushing", violation: Pushing, penalty: standardRemovalPenalty}
       3: {name: "illegal motion in set", penalty: standardRemovalPenalty}
       4: {name: "inactive player", violation: Inactive, penalty: standardRemovalPenalty}
@@ -1167,9 +1169,15 @@ gamecontroller:
       8: {name: "local game stuck", violation: Inactive, penalty: standardRemovalPenalty}
       9: {name: "illegal position in set", penalty: standardRemovalPenalty}
       10: {name: "player stance", penalty: standardRemovalPenalty}
-      11: {name: "illegal motion in standby", penalty: standardRemovalPenalty}
       14: {name: "substitute", substitute: true}
       15: {name: "manual", penalty: HrefDecision}
+    16:
+      <<: *gc3
+      11: {name: "illegal motion in initial", penalty: standardRemovalPenalty}
+    17: &gc3-standby
+      <<: *gc3
+      11: {name: "illegal motion in standby", penalty: standardRemovalPenalty}
+    18: *gc3-standby
 
 # Where the spec departs from the letter of the thesis text, and why.
 errata:
