@@ -5,9 +5,12 @@ and the delay from a control packet to the state API showing it.
 twice a second, four clients load the match page, the society view and the state API without pause, and a
 sender offers GC 3 status messages of 20 robots at rising rates. Figures: the rate stored and the share lost at
 each offered rate (goal: at least 2,000 messages/s sustained, 50 times a full GC 3 match of 20 robots at 2 Hz),
-the raw rate of sqlite3 executemany of the same poses (the store's ceiling, same run), and the delay from a
+the raw rate of sqlite3 executemany of the same poses (the store's ceiling, same run), the delay from a
 penalty in the control data to /state showing it (goal: p95 under 1 s), against an empty round trip
-(GET /api/health) in the same run. Run: `.venv/bin/python bench/gamecontroller.py`.
+(GET /api/health) in the same run, and the share of GC 3's true data used over the whole run (at least
+`--true-data-seconds`) from a sender that restarts its numbering on every request, as GC 3's runtime does
+(goal: at least 99 %, and the players' delayed data never read meanwhile).
+Run: `.venv/bin/python bench/gamecontroller.py`.
 """
 
 from __future__ import annotations
@@ -30,47 +33,33 @@ from ingest import _admin_token, _health_round_trip, free_port
 from report import write_result
 
 from tests.gamecontroller import wire
+from tests.gamecontroller.gc3 import GC3Runtime
 from tests.serving import start_server
 
 HOME, AWAY = 5, 13
 ROBOTS = [(team, player) for team in (HOME, AWAY) for player in range(1, 11)]  # 20 robots
 
 
-class FakeGameController:
-    """Control data twice a second, the clock running; `penalize` puts a robot's penalty into it."""
+class FakeGame:
+    """The game a GameController 3 plays: its clock running in playing; `penalty` puts a robot's penalty into it.
+    Sent by `GC3Runtime`, which behaves as GC 3's runtime on the network (true data restarted on each request)."""
 
-    def __init__(self, port: int):
-        self.port, self.sock = port, socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        self.number, self.secs, self.penalty = 0, 600, None
-        self.stop = threading.Event()
-        self.thread = threading.Thread(target=self._run, daemon=True)
+    def __init__(self):
+        self.started, self.penalty = time.monotonic(), None
 
-    def packet(self) -> bytes:
+    def packet(self, header: bytes, number: int) -> bytes:
         home = {"number": HOME, "players": [(0, 0)] * 10}
         if self.penalty is not None:
             home["players"][self.penalty - 1] = (2, 45)
-        self.number += 1
         return wire.control_18(
-            header=b"RGTD",
-            packet_number=self.number,
+            header=header,
+            packet_number=number,
             state=3,
             kicking_team=HOME,
-            secs_remaining=self.secs,
+            secs_remaining=600 - int(time.monotonic() - self.started),
             teams=(home, {"number": AWAY}),
             players_per_team=10,
         )
-
-    def send(self) -> None:
-        self.sock.sendto(self.packet(), ("127.0.0.1", self.port))
-
-    def _run(self) -> None:
-        start, tick = time.perf_counter(), 0
-        while not self.stop.is_set():
-            self.send()
-            tick += 1
-            if tick % 2 == 0:
-                self.secs -= 1
-            time.sleep(max(0.0, start + tick * 0.5 - time.perf_counter()))  # on the half second, as a GameController
 
 
 def page_load(base: str, token: str, match_id: int, stop: threading.Event, counts: list[int]) -> None:
@@ -175,10 +164,16 @@ def main() -> int:
     parser.add_argument("--rates", type=int, nargs="+", default=[2000, 4000, 8000])
     parser.add_argument("--seconds", type=float, default=8.0)
     parser.add_argument("--latency-samples", type=int, default=20)
+    parser.add_argument("--true-data-seconds", type=float, default=60.0, help="the least time true data is measured")
     args = parser.parse_args()
-    result: dict = {"goal": {"status_per_s": 2000, "latency_p95_s": 1.0}, "rates": []}
+    result: dict = {
+        "goal": {"status_per_s": 2000, "latency_p95_s": 1.0, "true_data_used": 0.99, "delayed_read_meanwhile": 0},
+        "rates": [],
+    }
     with tempfile.TemporaryDirectory() as tmp:
         control, status, port = free_port(), free_port(), free_port()
+        game = FakeGame()
+        gc = GC3Runtime(control, game.packet)
         env = {
             **os.environ,
             "TOUCHLINE_DATABASE_URL": f"sqlite:///{tmp}/gc.db",
@@ -189,12 +184,13 @@ def main() -> int:
             "TOUCHLINE_GC_STATUS_PORT": str(status),
             "TOUCHLINE_SPL_TEAMS": f"{HOME}:home,{AWAY}:away",
             "TOUCHLINE_GC_MATCH": "1",
+            "TOUCHLINE_GC_ADDRESS": "127.0.0.1",
+            "TOUCHLINE_GC_MONITOR_PORT": str(gc.monitor_port),
         }
         token = _admin_token(env)
         server_log = open(Path(tmp) / "server.log", "w+")  # noqa: SIM115  closed in the finally below, after its tail is read
         server = start_server(env, port, stderr=server_log)
         base = f"http://127.0.0.1:{port}"
-        gc = FakeGameController(control)
         stop_pages = threading.Event()
         statuses: list[int] = []
         try:
@@ -203,7 +199,12 @@ def main() -> int:
                 keys = [f"b{i}" for i in range(1, 11)] + [f"o{i}" for i in range(1, 11)] + ["h1", "h2", "h4"]
                 c.post(f"/api/matches/{mid}/agents", json={"agents": [{"key": k} for k in keys]}).raise_for_status()
                 c.post(f"/api/matches/{mid}/contracts", json={"agent": "h4", "role": "GC-op"}).raise_for_status()
-                gc.thread.start()
+                gc.start()
+                deadline = time.monotonic() + 10
+                while link(c)["true_data"] == 0 and time.monotonic() < deadline:
+                    time.sleep(0.1)
+                first = link(c)
+                true_from = (time.monotonic(), gc.true_sent, first["true_data"], first["delayed_data"], gc.requests)
                 time.sleep(1.5)
                 pages = [
                     threading.Thread(target=page_load, args=(base, token, mid, stop_pages, statuses), daemon=True)
@@ -247,18 +248,38 @@ def main() -> int:
                 with httpx.Client(base_url=base, timeout=30, headers={"Authorization": f"Bearer {token}"}) as watcher:
                     for i in range(args.latency_samples):
                         robot = i % 10 + 1
-                        gc.penalty = robot
+                        game.penalty = robot
                         sent_at = time.perf_counter()
-                        gc.send()
+                        gc.send_true("127.0.0.1")
                         while time.perf_counter() - sent_at < 5:
                             robots = watcher.get(f"/api/matches/{mid}/state").json()["robots"]
                             if robots.get(f"b{robot}", {}).get("state") == "penalized":
                                 break
                         delays.append(time.perf_counter() - sent_at)
-                        gc.penalty = None
-                        gc.send()
+                        game.penalty = None
+                        gc.send_true("127.0.0.1")
                         time.sleep(1.0)
                 streaming.join()
+                time.sleep(max(0.0, true_from[0] + args.true_data_seconds - time.monotonic()))
+                time.sleep(0.6)  # the last packet sent arrives
+                last = link(c)
+                sent_true = gc.true_sent - true_from[1]
+                used = last["true_data"] - true_from[2]
+                result["true_data"] = {
+                    "seconds": round(time.monotonic() - true_from[0], 1),
+                    "sent": sent_true,
+                    "used": used,
+                    "share_used": round(used / sent_true, 4) if sent_true else None,
+                    "delayed_read_meanwhile": last["delayed_data"] - true_from[3],
+                    "requests_meanwhile": gc.requests - true_from[4],
+                    "reordered": last["counts"].get("reordered", 0),
+                }
+                td = result["true_data"]
+                print(
+                    f"true data over {td['seconds']} s: {used:,} of {sent_true:,} packets used ({td['share_used']}; "
+                    f"goal 0.99), delayed data read meanwhile {td['delayed_read_meanwhile']} (goal 0), requests "
+                    f"{td['requests_meanwhile']}"
+                )
                 health = _health_round_trip(port, 200)
                 delays.sort()
                 p95 = delays[min(len(delays) - 1, round(0.95 * (len(delays) - 1)))]
@@ -278,7 +299,7 @@ def main() -> int:
                 )
         finally:
             stop_pages.set()
-            gc.stop.set()
+            gc.close()
             time.sleep(0.5)  # let the page clients finish their last request
             server.terminate()
             server.wait(timeout=30)

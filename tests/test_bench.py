@@ -25,7 +25,10 @@ SMALL = {
         ["ratio_batched_per_robot", "core_share", "recording"],
     ),
     "recognition": (["--repeats", "1", "--windows", "40"], ["ratio", "roles", "windows"]),
-    "gamecontroller": (["--rates", "200", "--seconds", "1", "--latency-samples", "2"], ["goal", "rates"]),
+    "gamecontroller": (
+        ["--rates", "200", "--seconds", "1", "--latency-samples", "2", "--true-data-seconds", "3"],
+        ["goal", "rates", "true_data"],
+    ),
     "viewer": (["--repeats", "1", "--rows", "300"], ["panel_s_median", "recording_once_built_s"]),
     "pages": (
         ["--clients", "1", "--rounds", "1", "--pace", "0", "--live", "5", "--crowd-logins", "2", "--crowd-tokens", "2"],

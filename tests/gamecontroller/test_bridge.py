@@ -436,7 +436,7 @@ def test_the_monitor_page_updates_from_packets_alone(field, browser):
     page = context.new_page()
     page.goto(f"{field.url}/matches/{match_id}")
     link = page.locator("#gc-link")
-    assert "RGme version 9 (2015)" in link.inner_text() and "receiving" in link.inner_text()
+    assert "RGme version 9 (2015 GameController)" in link.inner_text() and "receiving" in link.inner_text()
     context.close()
 
 

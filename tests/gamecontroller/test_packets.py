@@ -8,6 +8,7 @@ import pytest
 
 from tests.gamecontroller import wire
 from webapp.gamecontroller import packets as pk
+from webapp.gamecontroller import versions
 
 TEAMS = ({"number": 35, "players": [(0, 0), (0, 0), (2, 37), (0, 0), (0, 0), (14, 0)]}, {"number": 23})
 
@@ -115,3 +116,37 @@ def test_malformed_status_data(raw, kind):
     with pytest.raises(pk.Malformed) as info:
         pk.parse_status(raw)
     assert info.value.kind == kind
+
+
+@pytest.mark.parametrize("version", [15, 16, 17, 18])
+def test_every_version_gamecontroller_3_has_sent_is_read(version):
+    """GC 3 sent 15 at RoboCup 2023, 16 and 17 in 2024, 18 from July 2024: one layout (RoboCupGameControlData.h,
+    game_controller_msgs/src/control_message.rs of RoboCup-SPL/GameController3)."""
+    raw = wire.control_18(
+        version=version, state=2, set_play=3, kicking_team=5, competition_phase=1, teams=({"number": 5}, {"number": 13})
+    )
+    packet = pk.parse_control(raw)
+    assert (packet.version, packet.state, packet.set_play, packet.kicking_team) == (version, 2, 3, 5)
+    assert packet.competition_phase == 1  # a play-off
+
+
+def test_each_version_means_its_own_values():
+    """control_message.rs: standby (state 5) from 17; code 11 is motion in initial in 16, in standby from 17;
+    kickingTeam 255 (KICKING_TEAM_NONE) names no team from 18 only."""
+    assert versions.dialect(15).state(5) == "state 5" and versions.dialect(17).state(5) == "standby"
+    assert versions.dialect(15).penalty(11) == "penalty 11"
+    assert versions.dialect(16).penalty(11) == "illegal motion in initial"
+    assert versions.dialect(18).penalty(11) == "illegal motion in standby"
+    assert versions.dialect(18).kicking_none and not versions.dialect(17).kicking_none
+    assert versions.dialect(15).competition_types[1] != versions.dialect(18).competition_types[1]
+
+
+def test_a_visual_referee_message_is_told_from_a_status_message():
+    vrc = b"\x0a\x00\x00\x01RGrt" + bytes([255]) + bytes(27)
+    assert pk.is_vrc(vrc, 4) and not pk.is_vrc(wire.status_4("10.0.0.1", 1, 1, 0, 0, 0), 4)
+
+
+@pytest.mark.parametrize(("fallen", "read"), [(0, False), (1, True), (2, None), (255, None)])
+def test_a_fallen_flag_above_1_tells_nothing(fallen, read):
+    """RoboCupGameControlData.h: 1 fallen, 0 can play; the constructor's 255 is unset, and so is any other value."""
+    assert pk.parse_status(wire.status_4("10.0.0.1", 1, 1, 0, 0, 0, fallen=fallen)).fallen is read

@@ -51,11 +51,15 @@ def control_18(
     secondary_time=0,
     teams,
     players_per_team=7,
+    version=18,
+    competition_phase=0,
+    competition_type=0,
 ) -> bytes:
-    """GC 3, version 18, 118 bytes. teams in the order of the field sides (left goal first)."""
+    """GC 3, versions 15 to 18 (one layout), 118 bytes. teams in the order of the field sides (left goal first)."""
     out = bytearray(118)
     out[0:4] = header
-    out[4], out[5], out[6], out[7], out[8] = 18, packet_number % 256, players_per_team, 0, 0
+    out[4], out[5], out[6] = version, packet_number % 256, players_per_team
+    out[7], out[8] = competition_phase, competition_type
     out[9], out[10], out[11], out[12], out[13] = game_phase, state, set_play, int(first_half), kicking_team
     struct.pack_into("<hh", out, 14, secs_remaining, secondary_time)
     for base, team in zip((18, 68), teams, strict=False):

@@ -55,7 +55,7 @@ class PacketOrder:
                 del self.retired[stream]
             elif (number - old) % 256 <= RESTART_NUMBERS and not 0 <= (number - last) % 256 <= 2 * RESTART_NUMBERS:
                 return "stale"  # sent by the old sender before the request cancelled it, and late
-        if asked is not None and number < RESTART_NUMBERS and number != last:
+        if asked is not None and number < RESTART_NUMBERS:
             self.requested.pop(stream, None)
             self.retired[stream] = (last, at)
             self.last[stream] = number
