@@ -231,8 +231,11 @@ def _import_spl_status(args) -> int:
                 )
                 rule_set = target.rule_set if target is not None else data.rule_set if data is not None else ""
                 spl_status.check(rows, load_society(rule_set))
+                start = spl_status.half_start(session, target, args.half) if target is not None else 0.0
+                if target is None and args.half == 2:
+                    start = float(spl_status.HALF_SECONDS)
                 if target is not None:
-                    spl_status.not_imported(session, target, spl_status.poses(rows, args.home_team))
+                    spl_status.not_imported(session, target, spl_status.poses(rows, args.home_team, start=start))
             except NotFound:
                 print(f"no match {args.match}", file=sys.stderr)
                 return 2
@@ -253,7 +256,9 @@ def _import_spl_status(args) -> int:
                 print(f"  {name}: {done}/{total} poses ({100 * done // total} %)", flush=True)
 
             try:
-                done = spl_status.import_into(session, rows, match, args.home_team, args.match is None, progress)
+                done = spl_status.import_into(
+                    session, rows, match, args.home_team, args.match is None, progress, start=start
+                )
             except (InputError, ValueError) as exc:  # a race with another writer: the states and first poses go
                 problems = (  # in one transaction, so nothing of them is kept
                     "; ".join(f"{'.'.join(map(str, p['loc']))}: {p['msg']}" for p in exc.problems)
@@ -496,6 +501,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--rule-set",
         default="spl-2023",
         help="the rules the match was played under (default spl-2023: GameController 3's data)",
+    )
+    spl.add_argument(
+        "--half",
+        type=int,
+        choices=(1, 2),
+        default=1,
+        help="which half the file records (2: it begins after what the match holds of the first, 600 s at least)",
     )
     spl.set_defaults(func=_import_spl_status)
 

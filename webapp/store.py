@@ -453,6 +453,14 @@ def newest_pose_time(session: Session, match_id: int, at: float | None = None) -
     return session.exec(query).one()
 
 
+def latest_time(session: Session, match_id: int) -> float | None:
+    """The latest match time the match records, of a pose or an event (None: it records neither)."""
+    pose = session.exec(select(func.max(Pose.t)).where(Pose.match_id == match_id)).one()
+    event = session.exec(select(func.max(Event.t)).where(Event.match_id == match_id)).one()
+    times = [float(t) for t in (pose, event) if t is not None]
+    return max(times) if times else None
+
+
 def poses_between(session: Session, match_id: int, agents: Sequence[str], t0: float, t1: float) -> int:
     """How many poses of these agents the match holds from t0 to t1."""
     return session.exec(

@@ -2,13 +2,14 @@
 
 import json
 
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from tests.gamecontroller import wire
 from webapp.gamecontroller import packets as pk
-from webapp.gamecontroller.bridge import PacketOrder
 from webapp.gamecontroller.mapping import View, compile_mapping, mapping_for, match_time, translate
+from webapp.gamecontroller.streams import PacketOrder
 from webapp.society.spec import load_society
 
 SIDES = {35: "home", 23: "away"}
@@ -160,6 +161,40 @@ def test_gamecontroller_3_set_plays_and_kick_off_by_team_number():
     assert [a[1]["content"] for a in acts(changes[2])] == ["setPlay(kickIn, home)"]
     assert changes[3] == []
     assert acts(changes[4])[1][1]["violation"] == "Inactive" and acts(changes[4])[1][1]["robot"] == "b2"
+
+
+@pytest.mark.parametrize("version", [15, 16, 17, 18])
+def test_each_gamecontroller_3_version_records_its_set_plays_and_kick_offs(version):
+    """Versions 15 to 18 share the layout and the set-play codes (RoboCupGameControlData.h of GameController 3):
+    a 2023 GameController's kick-in is recorded as a 2025 one's."""
+
+    def p(**kw):
+        return pk.parse_control(wire.control_18(version=version, teams=({"number": 23}, {"number": 35}), **kw))
+
+    _view, changes = run([p(state=1, kicking_team=23), p(state=3, set_play=4, kicking_team=35)])
+    assert [a[1]["content"] for a in acts(changes[0])] == ["'ready'", "gameSituation(KickOff, away)"]
+    assert [a[1]["content"] for a in acts(changes[1])] == ["'playing'", "setPlay(kickIn, home)"]
+
+
+def test_a_state_or_penalty_is_read_as_its_version_means_it():
+    """control_message.rs of GameController 3: standby (5) from version 17; penalty 11 is motion in initial in 16
+    and motion in standby from 17; kickingTeam 255 names no team from 18."""
+
+    def p(version, **kw):
+        return pk.parse_control(wire.control_18(version=version, **kw))
+
+    teams = ({"number": 23}, {"number": 35})
+    _v, standby = run([p(17, state=5, teams=teams)])
+    _v, unknown = run([p(15, state=5, teams=teams)])
+    assert acts(standby[0])[0][1]["content"] == "'standby'" and acts(unknown[0])[0][1]["content"] == "'state5'"
+    mapping = mapping_for("spl-2023")
+    assert mapping.penalty(16, 11).name.startswith("illegal motion in initial")
+    assert mapping.penalty(17, 11).name.startswith("illegal motion in standby")
+    assert mapping.penalty(15, 11).name == "penalty 11"
+    # code 1 is ball holding or playing with arms/hands: no violation is claimed for it
+    assert all(mapping.penalty(v, 1).violation is None for v in (15, 16, 17, 18))
+    _v, none = run([p(18, state=1, kicking_team=255, teams=teams)])
+    assert [a[1]["content"] for a in acts(none[0])] == ["'ready'"]
 
 
 def test_substitutes_are_no_penalties():

@@ -41,7 +41,7 @@ def test_import_into_a_match_over_the_api(client, app, tmp_path):
         done = spl_status.import_file(s, CSV, get_match(s, mid), home_team=5)
     assert done.poses == 8956
     # Nobody enacts the GC-op, whose acts the game's states are: none is recorded, and each is named as left out.
-    assert done.states == 0 and len(done.left) == 11 and all("nobody enacts GC-op" in c.why for c in done.left)
+    assert done.states == 0 and len(done.left) == 12 and all("nobody enacts GC-op" in c.why for c in done.left)
     assert client.get(f"/api/matches/{mid}/events").json() == []
     keeper = client.get(f"/api/matches/{mid}/poses?agent=b1&limit=100000").json()
     assert len(keeper) > 400 and all(p["ball_age"] is not None for p in keeper)
@@ -55,7 +55,7 @@ def test_the_command_shows_progress(db_url):
     out = subprocess.run(
         [exe, "import", "spl-status-csv", str(CSV)], capture_output=True, text=True, env=env, check=True
     ).stdout
-    assert "(100 %)" in out and "imported 8956 poses and 11 game-state changes" in out
+    assert "(100 %)" in out and "imported 8956 poses and 12 game-state changes" in out
 
 
 def test_an_import_of_2023_data_is_judged_by_the_2023_rules(db_url):
@@ -82,17 +82,19 @@ def _flag_turns(rows):
 
 def test_the_game_states_the_messages_tell():
     """Each turn of the flag is one change: to playing, or to ready (the clock ran on through all four stops);
-    set comes at the latest it can have, 45 s into ready or at the kick-off, whichever is sooner."""
+    set comes at the latest it can have, 45 s into ready or at the kick-off, whichever is sooner; the record ends
+    with the clock standing at 7 (129 messages, seven times a median second of play): the half was finished."""
     rows = spl_status.read(CSV)
     changes = spl_status.game_states(rows, ready_max=45.0)
-    P, R, S = spl_status.PLAYING, spl_status.READY, spl_status.SET
-    assert [c.state for c in changes] == [P] + [R, S, P] * 3 + [R]
+    P, R, S, F = spl_status.PLAYING, spl_status.READY, spl_status.SET, spl_status.FINISHED
+    assert [c.state for c in changes] == [P] + [R, S, P] * 3 + [R, F]
+    assert changes[-1].t == 600 - 7
     turns = _flag_turns(rows)
-    assert [(c.t, c.state == P) for c in changes if c.state != S] == turns
+    assert [(c.t, c.state == P) for c in changes if c.state not in (S, F)] == turns
     for ready, set_, playing in zip(changes[1::3], changes[2::3], changes[3::3], strict=False):
         assert set_.t == min(ready.t + 45.0, playing.t)
-    # the last stop, at 578.4 s, lasts 15.6 s to the end of the record: ready, and no set yet
-    assert changes[-1].t > 578 and max(t for t, _ in spl_status.timed(rows)) - changes[-1].t < 45
+    # the last stop, at 578.4 s, lasts 15.6 s to the end of the record: ready, no set yet, then finished
+    assert changes[-2].t > 578 and max(t for t, _ in spl_status.timed(rows)) - changes[-2].t < 45
 
 
 def test_the_monitor_follows_the_imported_game(client, app):
@@ -105,9 +107,9 @@ def test_the_monitor_follows_the_imported_game(client, app):
         from webapp.store import get_match
 
         done = spl_status.import_file(s, CSV, get_match(s, mid), home_team=5)
-    assert done.states == 11 and done.left == []
+    assert done.states == 12 and done.left == []
     events = client.get(f"/api/matches/{mid}/events").json()
-    assert len(events) == 11 and {(e["actor"], e["act"], e["source"]) for e in events} == {
+    assert len(events) == 12 and {(e["actor"], e["act"], e["source"]) for e in events} == {
         ("h4", "inform", "status messages")
     }
     rows = spl_status.read(CSV)
@@ -122,7 +124,8 @@ def test_the_monitor_follows_the_imported_game(client, app):
         assert (state["clock"]["phase"] == "playing") == playing, second
         assert abs(state["clock"]["remaining"] - (secs - 0.5)) <= 1.0, (second, state["clock"], secs)
         assert state["violations"] == [], second
-    assert client.get(f"/api/matches/{mid}/state?t=594").json()["clock"]["phase"] == "ready"
+    assert client.get(f"/api/matches/{mid}/state?t=590").json()["clock"]["phase"] == "ready"
+    assert client.get(f"/api/matches/{mid}/state?t=594").json()["clock"]["phase"] == "finished"
 
 
 def test_a_second_import_of_the_file_is_refused_whole(client, app):
@@ -135,7 +138,7 @@ def test_a_second_import_of_the_file_is_refused_whole(client, app):
         spl_status.import_file(s, CSV, get_match(s, mid), home_team=5)
     with Session(app.state.engine) as s, pytest.raises(ValueError, match="it was imported before"):
         spl_status.import_file(s, CSV, get_match(s, mid), home_team=5)
-    assert len(client.get(f"/api/matches/{mid}/events").json()) == 11
+    assert len(client.get(f"/api/matches/{mid}/events").json()) == 12
 
 
 def _rows(segments):
@@ -151,6 +154,25 @@ def _rows(segments):
     return rows
 
 
+def _clock_stood_at_the_end(rows) -> bool:
+    """The record ends out of play, its last clock value held by more than twice the messages of a median second
+    of play (counted here from the rows, as a person would count them)."""
+    if not any(r.playing for r in rows) or rows[-1].playing:
+        return False
+    per_second = sorted(
+        sum(1 for r in rows if r.playing and r.secs_remaining == v)
+        for v in {r.secs_remaining for r in rows if r.playing}
+    )
+    mid = len(per_second) // 2
+    median = per_second[mid] if len(per_second) % 2 else (per_second[mid - 1] + per_second[mid]) / 2
+    tail = len(
+        list(
+            itertools.takewhile(lambda r: not r.playing and r.secs_remaining == rows[-1].secs_remaining, reversed(rows))
+        )
+    )
+    return tail > 2 * median
+
+
 segment = st.tuples(st.booleans(), st.integers(1, 70), st.booleans(), st.integers(1, 3))
 
 
@@ -161,6 +183,12 @@ def test_every_turn_of_the_flag_is_one_state_change(segments):
     changes = spl_status.game_states(rows, ready_max=45.0)
     P, R, S, F = spl_status.PLAYING, spl_status.READY, spl_status.SET, spl_status.FINISHED
     timed = list(spl_status.timed(rows))
+    ends_finished = _clock_stood_at_the_end(rows)
+    if ends_finished and changes and changes[-1].why.startswith("the record ends"):
+        assert changes[-1].state == F and changes[-1].t <= timed[-1][0]
+        changes = changes[:-1]
+    else:
+        assert not ends_finished or (changes and changes[-1].state == F)
     assert [(c.t, c.state == P) for c in changes if c.state != S] == _flag_turns(rows)
     assert [c.t for c in changes] == sorted(c.t for c in changes)
     for i, change in enumerate(changes):
@@ -169,7 +197,7 @@ def test_every_turn_of_the_flag_is_one_state_change(segments):
         stop = [r for t, r in timed if t >= change.t]
         stop = stop[: next((k for k, r in enumerate(stop) if r.playing), len(stop))]
         clock_ran = stop[-1].secs_remaining < stop[0].secs_remaining
-        assert change.state == (R if clock_ran else F if stop[0].secs_remaining == 0 else None)
+        assert change.state == (R if clock_ran else F if stop[0].secs_remaining <= 0 else None)
         following = changes[i + 1] if i + 1 < len(changes) else None
         resumes = next((c.t for c in changes[i + 1 :] if c.state == P), None)
         if change.state != R:
@@ -205,7 +233,7 @@ def test_the_command_refuses_a_bad_file_or_a_second_import_and_changes_nothing(d
         "columns.csv": "it has no column playing, player, team",
         "empty.csv": "it has no status message",
         "number.csv": "line 4: could not convert string to float: 'abc'",
-        "clock.csv": "line 2: secsremaining 700 is not a time of a half (0 to 600)",
+        "clock.csv": "line 2: secsremaining 700 is more than a half's 600 s",
     }
     for name, text in files.items():
         (tmp_path / name).write_text(text)
@@ -217,7 +245,7 @@ def test_the_command_refuses_a_bad_file_or_a_second_import_and_changes_nothing(d
     assert again.returncode == 2 and "poses of these robots at this file's times already" in again.stderr
     with Session(create_engine(db_url)) as session:
         counts = [session.exec(select(func.count()).select_from(table)).one() for table in (Match, Event, Pose)]
-    assert counts == [1, 11, 8956]  # one match, its 11 states and its poses, each once
+    assert counts == [1, 12, 8956]  # one match, its 12 states and its poses, each once
 
 
 def _counts(db_url) -> list[int]:
@@ -300,4 +328,48 @@ def test_a_match_opened_for_a_file_has_its_gc_op_and_ends_finished(client, app):
 
         roles = initial_map(s, match.id)
         assert match.status is MatchStatus.finished and roles["h4"] == mapping_for("spl-2023").actor == "GC-op"
-    assert done.poses == 8956 and done.states == 11 and done.left == []
+    assert done.poses == 8956 and done.states == 12 and done.left == []
+
+
+def _overflowing_half(path: Path) -> Path:
+    """The shipped half as GameController 3 runs a half out (timer.rs: behaviorAtZero overflow): its clock after
+    the kick-off 10 s lower, so play goes on past 0 and the half ends, finished by hand, with the clock at -3."""
+    header, *lines = gzip.decompress(CSV.read_bytes()).decode().splitlines()
+    out, played = [header], False
+    for line in filter(None, lines):
+        cells = line.split(",")
+        played = played or cells[0] == "true"
+        if played:
+            cells[10] = str(int(cells[10]) - 10)
+        out.append(",".join(cells))
+    path.write_text("\n".join(out) + "\n")
+    return path
+
+
+def test_a_half_whose_clock_runs_below_0_is_read_and_goes_on_past_its_length():
+    rows = spl_status.read(_overflowing_half(Path(__file__).with_name("overflow.csv")))
+    Path(__file__).with_name("overflow.csv").unlink()
+    assert min(r.secs_remaining for r in rows) == -3
+    changes = spl_status.game_states(rows, ready_max=45.0)
+    assert changes[-1].state == spl_status.FINISHED and changes[-1].t == 600 + 3
+    assert max(t for t, _ in spl_status.timed(rows)) > 603  # the match clock goes on past the half's 600 s
+
+
+def test_the_command_imports_a_second_half_after_the_first(db_url, tmp_path):
+    """`--half 2 --match N`: the second half begins after what the match holds of the first (600 s at least), and
+    its clock below 0 goes on past 1,200 s, until it is finished."""
+    from sqlmodel import create_engine, select
+
+    from webapp.models import Event, Pose
+
+    assert _command(db_url, str(CSV)).returncode == 0
+    done = _command(db_url, str(_overflowing_half(tmp_path / "second-half.csv")), "--match", "1", "--half", "2")
+    assert done.returncode == 0, done.stderr
+    with Session(create_engine(db_url)) as s:
+        times = s.exec(select(Pose.t).where(Pose.match_id == 1)).all()
+        states = [(e.t, e.args["content"]) for e in s.exec(select(Event).where(Event.match_id == 1)).all()]
+    assert len(times) == 2 * 8956 and max(times) > 1200
+    assert (593.0, "'finished'") in states and (1203.0, "'finished'") in states
+    assert min(t for t, c in states if t >= 600) > 600  # the second half's first state after the first's finish
+    again = _command(db_url, str(tmp_path / "second-half.csv"), "--match", "1", "--half", "2")
+    assert again.returncode == 2 and "imported before" in again.stderr

@@ -13,6 +13,8 @@ bridge records a packet's, as acts of the GC-op.
 from __future__ import annotations
 
 import csv
+import statistics
+from collections import Counter
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, replace
 from itertools import groupby
@@ -41,6 +43,8 @@ class StatusRow:
 
 
 HALF_SECONDS = 600  # the half the messages' clock counts down (secsRemaining)
+CLOCK_MIN = -32768  # secsRemaining is an int16: GameController 3's half clock overflows below 0 until the half is
+# finished by hand (timer.rs: behaviorAtZero overflow), so any value down to the type's least is a time of the half
 COLUMNS = ("playing", "player", "team", "fallen", "x", "y", "theta", "ballage", "ballx", "bally", "secsremaining")
 
 
@@ -75,8 +79,13 @@ def read(path: Path) -> list[StatusRow]:
 def _row(r: dict, line: int) -> StatusRow:
     where = f"line {line}"
     secs = int(r["secsremaining"])
-    if not 0 <= secs <= HALF_SECONDS:
-        raise Refused(f"{where}: secsremaining {secs} is not a time of a half (0 to {HALF_SECONDS})")
+    if secs < CLOCK_MIN:
+        raise Refused(f"{where}: secsremaining {secs} is below what the GameController sends ({CLOCK_MIN})")
+    if secs > HALF_SECONDS:
+        raise Refused(
+            f"{where}: secsremaining {secs} is more than a half's {HALF_SECONDS} s: extra time, which the status "
+            "messages cannot place on the match clock (the GameController's log can)"
+        )
     row = StatusRow(
         r["playing"] in TRUE,
         int(r["player"]),
@@ -120,11 +129,14 @@ def check(rows: list[StatusRow], society) -> None:
         bounds.position(f"line {row.line}", row.x, row.y)
 
 
-def timed(rows: list[StatusRow], half_seconds: int = HALF_SECONDS) -> Iterator[tuple[float, StatusRow]]:
-    """Match time for each row: the second it was sent in, plus its place among that second's messages."""
+def timed(
+    rows: list[StatusRow], half_seconds: int = HALF_SECONDS, start: float = 0.0
+) -> Iterator[tuple[float, StatusRow]]:
+    """Match time for each row: the half's start on the match clock, the second it was sent in (a clock below 0
+    goes on past the half's length), plus its place among that second's messages."""
     for secs, group in groupby(rows, key=lambda r: r.secs_remaining):
         batch = list(group)
-        base = half_seconds - secs
+        base = start + half_seconds - secs
         for i, row in enumerate(batch):
             yield round(base + i / len(batch), 4), row
 
@@ -140,45 +152,74 @@ class StateChange:
     why: str
 
 
-def game_states(rows: list[StatusRow], ready_max: float, half_seconds: int = HALF_SECONDS) -> list[StateChange]:
+def game_states(
+    rows: list[StatusRow], ready_max: float, half_seconds: int = HALF_SECONDS, start: float = 0.0
+) -> list[StateChange]:
     """The GameController's state changes that the messages tell, from the turns of the `playing` flag.
 
     The flag turning true is the switch to PLAYING. Turning false, it is one of two: READY when the clock still
     runs during the stop (a goal or a global game stuck: the GameController leaves PLAYING only for READY while the
     half goes on, and its clock runs in READY and SET once the half has started), FINISHED when the clock has run
-    out. A stop whose clock stands with time left (a timeout, a stopped half) tells no state: its change has none.
+    out (at 0 or below: GameController 3's clock overflows until the operator finishes the half). A stop whose
+    clock stands with time left (a timeout, a stopped half) tells no state: its change has none.
     The flag reads false in READY and SET alike, so SET is recorded at the latest it can have begun: PLAYING follows
     SET only, and the GameController ends READY by itself after `ready_max` seconds (a record that ends sooner
     tells no SET). Before the first PLAYING the flag tells nothing (the clock stands, so every message is stamped
-    in the first second): a match starts in its rules' initial state."""
-    runs = [(playing, list(run)) for playing, run in groupby(timed(rows, half_seconds), key=lambda tr: tr[1].playing)]
+    in the first second): a match starts in its rules' initial state.
+    A file is one half: when it ends in a stop whose clock stands still (`_stands_at_end`), the half was finished
+    there, where the clock stopped for good."""
+    runs = [
+        (playing, list(run)) for playing, run in groupby(timed(rows, half_seconds, start), key=lambda tr: tr[1].playing)
+    ]
     changes: list[StateChange] = []
     for index, (playing, run) in enumerate(runs):
-        start, first = run[0]
+        first_t, first = run[0]
         if playing:
-            changes.append(StateChange(start, PLAYING, "the messages' game state turns to playing"))
+            changes.append(StateChange(first_t, PLAYING, "the messages' game state turns to playing"))
             continue
         if index == 0:
             continue
         resumes = runs[index + 1][1][0][0] if index + 1 < len(runs) else None
         if min(r.secs_remaining for _, r in run) < first.secs_remaining:
-            changes.append(StateChange(start, READY, "play stops and the clock runs on: a goal or a game stuck"))
-            set_by = start + ready_max
+            changes.append(StateChange(first_t, READY, "play stops and the clock runs on: a goal or a game stuck"))
+            set_by = first_t + ready_max
             if resumes is not None or run[-1][0] >= set_by:
                 why = "set at the latest: ready ends by itself after its limit, and playing follows set only"
                 changes.append(StateChange(set_by if resumes is None else min(set_by, resumes), SET, why))
-        elif first.secs_remaining == 0:
-            changes.append(StateChange(start, FINISHED, "play stops as the clock runs out"))
+        elif first.secs_remaining <= 0:
+            changes.append(StateChange(first_t, FINISHED, "play stops as the clock runs out"))
+            continue
         else:
-            changes.append(StateChange(start, None, "play stops and the clock stands with time left"))
+            changes.append(StateChange(first_t, None, "play stops and the clock stands with time left"))
+        if resumes is None and _stands_at_end(rows):
+            stopped = start + half_seconds - run[-1][1].secs_remaining  # the start of the clock's last second
+            why = "the record ends in a stop with the clock standing still: the half was finished when it stopped"
+            changes.append(StateChange(max(stopped, changes[-1].t), FINISHED, why))
     return changes
+
+
+def _stands_at_end(rows: list[StatusRow]) -> bool:
+    """Whether the record's last clock value, in a stop, holds more messages than two seconds of play do (the
+    median second of play): the clock stood there, it did not just run out of record."""
+    played = Counter(r.secs_remaining for r in rows if r.playing)
+    if not played or rows[-1].playing:
+        return False
+    last = rows[-1].secs_remaining
+    tail = 0
+    for r in reversed(rows):
+        if r.playing or r.secs_remaining != last:
+            break
+        tail += 1
+    return tail > 2 * statistics.median(played.values())
 
 
 def agent_key(row: StatusRow, home_team: int) -> str:
     return f"{'b' if row.team == home_team else 'o'}{row.player}"
 
 
-def poses(rows: list[StatusRow], home_team: int, half_seconds: int = HALF_SECONDS) -> list[PoseCreate]:
+def poses(
+    rows: list[StatusRow], home_team: int, half_seconds: int = HALF_SECONDS, start: float = 0.0
+) -> list[PoseCreate]:
     return [
         PoseCreate(
             agent=agent_key(r, home_team),
@@ -192,7 +233,7 @@ def poses(rows: list[StatusRow], home_team: int, half_seconds: int = HALF_SECOND
             ball_x=r.ball_x,
             ball_y=r.ball_y,
         )
-        for t, r in timed(rows, half_seconds)
+        for t, r in timed(rows, half_seconds, start)
     ]
 
 
@@ -256,6 +297,16 @@ def open_match(session, data: MatchCreate) -> Match:
     return open_gc_match(session, data, OPERATOR_NAME, ("csv",))
 
 
+def half_start(session, match, half: int) -> float:
+    """Where a file's half begins on the match clock: 0 for the first; the second after the first as recorded
+    (its last pose or event, which an overflowing first half puts past 600 s), else at the half's length."""
+    from webapp import store
+
+    if half == 1:
+        return 0.0
+    return max(float(HALF_SECONDS), store.latest_time(session, match.id) or 0.0)
+
+
 def import_into(
     session,
     rows: list[StatusRow],
@@ -263,13 +314,14 @@ def import_into(
     home_team: int,
     opened: bool,
     progress: Callable[[int, int], None] | None = None,
+    start: float = 0.0,
 ) -> Imported:
     """`import_rows` into `match`; a match `open_match` made for the file is then marked as what the file records:
     played, and over."""
     from webapp import store
     from webapp.models import MatchStatus
 
-    done = import_rows(session, rows, match, home_team, progress)
+    done = import_rows(session, rows, match, home_team, progress, start=start)
     if opened:
         for status in (MatchStatus.live, MatchStatus.finished):
             store.change_status(session, match, status)
@@ -290,6 +342,7 @@ def import_rows(
     home_team: int,
     progress: Callable[[int, int], None] | None = None,
     batch: int = 5000,
+    start: float = 0.0,
 ) -> Imported:
     """Add the rows' robots as agents (when missing), their game-state changes and their poses. The rows are held
     against the match's rule set and the match's poses first (`check`, `not_imported`): a file refused changes
@@ -298,10 +351,10 @@ def import_rows(
     from webapp.society.spec import load_society
 
     check(rows, load_society(match.rule_set))
-    found = poses(rows, home_team)
+    found = poses(rows, home_team, start=start)
     not_imported(session, match, found)
     add_robots(session, match, rows, home_team)
-    changes = game_states(rows, load_society(match.rule_set).parameters["kickoffReadyMax"].seconds)
+    changes = game_states(rows, load_society(match.rule_set).parameters["kickoffReadyMax"].seconds, start=start)
     events, left = state_events(session, match, changes)
     if events:
         store.append_events(session, match.id, events, loc=("csv", "playing"))
