@@ -96,7 +96,7 @@ def test_the_real_first_half_ships_with_its_licence_and_is_the_second_demo_match
     assert contracts["b1"] == "goalkeeper" and "coach" not in contracts.values()
     # the game's states, as the messages tell them, are the GC-op's acts: the monitor follows the real game
     events = client.get(f"/api/matches/{real['id']}/events").json()
-    assert len(events) == 11 and {(e["actor"], e["source"]) for e in events} == {("h4", "status messages")}
+    assert len(events) == 12 and {(e["actor"], e["source"]) for e in events} == {("h4", "status messages")}
     stop, play = (client.get(f"/api/matches/{real['id']}/state?t={t}").json()["clock"] for t in (100, 400))
     assert stop["phase"] == "ready" and play["phase"] == "playing" and abs(play["remaining"] - 200) < 1
 

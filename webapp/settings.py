@@ -103,9 +103,10 @@ class Settings(BaseSettings):
         default=True, description="when no match is live and a GameController 3 sends, open a live match for it"
     )
     gc3_rule_set: str = Field(
-        default="spl-2023",
+        default="",
         max_length=50,
-        description="the rules of the matches opened for a GameController 3 (the rules it applies)",
+        description="the rules of the matches opened for a GameController 3 (empty: by its control data's version, "
+        "15 spl-2023, 16 to 18 spl-2025, five a side the Challenge Shield)",
     )
     gc_receive_buffer: int = Field(
         default=4 << 20, ge=65536, le=1 << 28, description="receive buffer of the bridge's sockets, bytes"

@@ -441,19 +441,38 @@ def test_the_monitor_page_updates_from_packets_alone(field, browser):
 
 
 def test_a_gamecontroller_3_with_no_live_match_opens_one_under_the_2023_rules(field):
+    """Control data version 15 is the GameController 3 of RoboCup 2023 (RoboCupGameControlData.h at its 2023
+    commit): the match it opens is judged by spl-2023, whose numbers are that GameController's params.yaml."""
     sides = ({"number": RED}, {"number": BLUE})
     for n, state in enumerate([1, 1, 3]):
-        field.control(wire.control_18(packet_number=n, state=state, kicking_team=BLUE, secs_remaining=600, teams=sides))
+        field.control(
+            wire.control_18(
+                version=15, packet_number=n, state=state, kicking_team=BLUE, secs_remaining=600, teams=sides
+            )
+        )
         time.sleep(0.02)
     field.settle(lambda: any(m["status"] == "live" for m in field.get("/api/matches")))
     (match,) = field.get("/api/matches")
     assert match["rule_set"] == "spl-2023" and match["status"] == "live" and str(BLUE) in match["home_team"]
+    agents = {a["key"]: a for a in field.get(f"/api/matches/{match['id']}/agents")}
+    assert agents["h4"]["name"] == "GameController operator"  # the GC-op, as every import and the demo name it
     field.settle(lambda: len(field.gc_events(match["id"])) >= 2)
     assert [e["args"]["content"] for e in field.gc_events(match["id"]) if e["act"] == "inform"][:2] == [
         "'ready'",
         "gameSituation(KickOff, home)",
     ]
     assert field.link()["counts"]["matches opened"] == 1
+
+
+@pytest.mark.parametrize(
+    ("version", "players", "rules"), [(18, 7, "spl-2025"), (16, 7, "spl-2025"), (15, 5, "spl-2023-shield")]
+)
+def test_the_rules_of_an_opened_match_follow_the_version_and_the_team_size(field, version, players, rules):
+    sides = ({"number": RED}, {"number": BLUE})
+    field.control(wire.control_18(version=version, state=1, players_per_team=players, kicking_team=BLUE, teams=sides))
+    field.settle(lambda: any(m["status"] == "live" for m in field.get("/api/matches")))
+    (match,) = field.get("/api/matches")
+    assert match["rule_set"] == rules
 
 
 def test_a_2015_gamecontroller_waits_for_a_match_made_by_hand(field):

@@ -11,7 +11,7 @@ from webapp.society.spec import READ_BY_CODE, load_path, load_society
 from webapp.society.verification import WARNING, parameters_read, verify
 
 WEBAPP = Path(__file__).resolve().parents[2] / "webapp"
-RULE_SETS = ("thesis", "spl-2014", "spl-2023")
+RULE_SETS = ("thesis", "spl-2014", "spl-2023", "spl-2023-shield", "spl-2025")
 
 
 def _named_in_code(names: set[str]) -> set[str]:
@@ -59,3 +59,46 @@ def test_spl_2023_reads_its_timeout_from_the_gamecontroller_and_drops_the_pushin
     assert "pushingFreeCount" not in spl.parameters and "pushingFreeCount" in load_society("thesis").parameters
     unread = {"teamMessageBudget", "teamMessageBudgetExtra", "timeoutDuration", "refereeTimeoutDuration"}
     assert not (unread | {"mercyRuleGoals", "delayedStateShown"}) & set(spl.parameters)
+
+
+@pytest.mark.parametrize(
+    ("rule_set", "params"),
+    [
+        ("spl-2023", "gc3-2023-07/champions_cup/params.yaml"),
+        ("spl-2023-shield", "gc3-2023-07/challenge_shield/params.yaml"),
+        ("spl-2025", "gc3-2026-03/champions_cup/params.yaml"),
+    ],
+)
+def test_a_gamecontroller_3_rule_set_takes_its_numbers_from_the_gamecontrollers_params(rule_set, params):
+    """config/<competition>/params.yaml of RoboCup-SPL/GameController3 (shipped under competitions/ with its MIT
+    LICENSE): the rule set's numbers are that file's, read, not retyped."""
+    import yaml
+
+    from webapp.society.competition import COMPETITIONS
+
+    raw = yaml.safe_load((COMPETITIONS / params).read_text())
+    assert (COMPETITIONS / params).parents[1].joinpath("LICENSE").read_text().startswith("MIT License")
+    p = load_society(rule_set).parameters
+    assert p["halfDuration"].seconds == raw["halfDuration"]["secs"]
+    assert p["halfTimeBreak"].seconds == raw["halfTimeBreakDuration"]["secs"]
+    assert p["timeoutMax"].seconds == raw["timeoutDuration"]["secs"]
+    assert p["kickoffReadyMax"].seconds == raw["setPlays"]["kickOff"]["readyDuration"]["secs"]
+    assert p["playersPerTeam"].value == raw["playersPerTeam"]
+    for name, penalty in (("BallHolding", "ballHolding"), ("PlayerPushing", "playerPushing")):
+        assert p[f"penalty{name}"].seconds == raw["penalties"][penalty]["duration"]["secs"]
+        increment = raw["penaltyDurationIncrement"]["secs"] if raw["penalties"][penalty]["incremental"] else 0
+        assert p[f"increment{name}"].seconds == increment
+    assert p["penaltyMotionInSet"].seconds == raw["penalties"]["motionInSet"]["duration"]["secs"]
+    assert all(params.split("/", 1)[1] in p[n].source for n in ("halfDuration", "penaltyBallHolding"))
+    if rule_set == "spl-2025":
+        assert p["penaltyMotionInStandby"].seconds == raw["penalties"]["motionInStandby"]["duration"]["secs"]
+
+
+def test_a_competition_field_that_does_not_exist_is_a_problem_of_the_load(tmp_path):
+    from webapp.society.spec import SpecError
+
+    text = (SPEC_DIR / "spl-2023.yaml").read_text().replace("halfDuration: halfDuration", "halfDuration: halfLength", 1)
+    (tmp_path / "spl-2023.yaml").write_text(text)
+    (tmp_path / "thesis.yaml").write_text((SPEC_DIR / "thesis.yaml").read_text())
+    with pytest.raises(SpecError, match="have no halfLength"):
+        load_path(tmp_path / "spl-2023.yaml")

@@ -14,7 +14,7 @@ def thesis():
 
 
 def test_rule_sets():
-    assert rule_set_names() == ("thesis", "spl-2014", "spl-2023")
+    assert rule_set_names() == ("thesis", "spl-2014", "spl-2023", "spl-2023-shield", "spl-2025")
 
 
 def test_identifiers(thesis):

@@ -16,6 +16,20 @@ from webapp.models import AgentCreate, Match, MatchCreate
 from webapp.society.spec import load_society
 
 OPERATOR = "h4"
+# The rules a GameController 3 applies, by the version of its control data: 15 is the GameController of RoboCup
+# 2023, 16 to 18 that of 2024-2025, whose last release the spl-2025 rule set follows; five players a team is
+# the Challenge Shield (its params.yaml's playersPerTeam).
+RULES_BY_VERSION = {15: "spl-2023", 16: "spl-2025", 17: "spl-2025", 18: "spl-2025"}
+SHIELD = {"spl-2023": "spl-2023-shield"}
+
+
+def rule_set_for(version: int, players_per_team: int, configured: str = "") -> str:
+    """The rule set of a match opened for a GameController 3: `configured` (TOUCHLINE_GC3_RULE_SET) when set, else
+    the one its version and team size tell."""
+    if configured:
+        return configured
+    rules = RULES_BY_VERSION.get(version, "spl-2025")
+    return SHIELD.get(rules, rules) if players_per_team == 5 else rules
 
 
 def open_match(session: Session, data: MatchCreate, operator_name: str, loc: tuple[str, ...]) -> Match:

@@ -19,7 +19,7 @@ from webapp.errors import Forbidden, InputError
 from webapp.gamecontroller import packets as pk
 from webapp.gamecontroller.linkstats import LinkStats
 from webapp.gamecontroller.mapping import MappingError, View, mapping_for, translate
-from webapp.gamecontroller.matches import open_match
+from webapp.gamecontroller.matches import open_match, rule_set_for
 from webapp.gamecontroller.poses import PoseBatcher
 from webapp.gamecontroller.relay import CoachRelay
 from webapp.gamecontroller.streams import PacketOrder
@@ -89,7 +89,7 @@ class Recorder:
                 and self.settings.gc_open_match
                 and self.settings.gc_match is None
             ):
-                fed = self._open_match(session, packet.version)
+                fed = self._open_match(session, packet)
             if fed is None:
                 stats.counts["no match to feed"] += 1
                 return
@@ -205,11 +205,12 @@ class Recorder:
         self.unstored.pop(match_id, None)
         self.stats.counts["events recorded"] += len(rows)
 
-    def _open_match(self, session: Session, version: int) -> tuple[int, str]:
+    def _open_match(self, session: Session, packet: pk.ControlData) -> tuple[int, str]:
         """A GameController 3 started and nothing is live: a live match under the rules it applies, with an
         operator agent enacting the GC-op, so its changes are recorded from the first packet."""
         by_side = {side: number for number, side in self.sides.items()}
-        rule_set = self.settings.gc3_rule_set
+        version = packet.version
+        rule_set = rule_set_for(version, packet.players_per_team, self.settings.gc3_rule_set)
         match = open_match(
             session,
             MatchCreate(

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from webapp import agents as agent_keys
-from webapp.society import SPEC_DIR
+from webapp.society import SPEC_DIR, competition
 from webapp.society import language as lang
 from webapp.society import sections as sec
 from webapp.society.derive import derive
@@ -31,6 +31,7 @@ EXTENDABLE = {
     "added_parameters",
     "removed",
     "replaced",
+    "competition",
 }
 
 
@@ -473,11 +474,16 @@ def _cardinality(raw: dict | None) -> Cardinality:
     )
 
 
-def load_path(path: Path) -> Society:
+def _resolved(path: Path, problems: list[str], seen: tuple[str, ...] = ()) -> tuple[dict, list[dict], str | None]:
+    """A rule set's spec data with what it extends applied (a chain: spl-2025 extends spl-2023 extends thesis),
+    its departures from its base, and the base's name; a `competition:` (its own, else the base's) sets the
+    parameters it names from the GameController's own parameters."""
     data = load_yaml(path)
-    problems: list[str] = []
     base_name = data.get("extends")
-    if base_name:
+    departures: list[dict]
+    if not base_name:
+        merged, departures = data, []
+    else:
         extra = set(map(str, data)) - EXTENDABLE
         if extra:
             problems.append(
@@ -485,15 +491,32 @@ def load_path(path: Path) -> Society:
                 f"and replaces whole sections only; found {', '.join(sorted(extra))}"
             )
         base_path = path.with_name(f"{base_name}.yaml")
-        if not base_path.exists():
+        if not base_path.exists() or base_path.name in seen:
             raise SpecError([f"{path.name}: extends unknown rule set '{base_name}'"])
-        data, departures = derive(load_yaml(base_path), data, problems, path.name)
-    else:
-        departures = []
+        base, _, _ = _resolved(base_path, problems, (*seen, path.name))
+        merged, departures = derive(base, data, problems, path.name)
+        own, inherited = data.get("competition"), base.get("competition")
+        if own or inherited:
+            # a competition of its own may name only its params.yaml: the fields read stay the base's
+            fields = (own or {}).get("parameters") or (inherited or {}).get("parameters")
+            merged["competition"] = {**(inherited or {}), **(own or {}), "parameters": fields}
+    if merged.get("competition"):
+        try:
+            given = competition.load(merged["competition"])
+        except competition.CompetitionError as exc:
+            problems.append(f"{path.name}: {exc}")
+        else:
+            merged["parameters"] = {**(merged.get("parameters") or {}), **given}
+    return merged, departures, str(base_name) if base_name else None
+
+
+def load_path(path: Path) -> Society:
+    problems: list[str] = []
+    data, departures, base_name = _resolved(path, problems)
     society = _build(data, path.name, problems)
     return replace(
         society,
-        extends=str(base_name) if base_name else None,
+        extends=base_name,
         departures=sec.SpecSections(path.name, problems).many(sec.Departure, departures, "departures"),
     )
 

@@ -10,26 +10,44 @@ description: >
   penalties (incremental ones grow by 10 s with each further penalty of the team), set plays, the field of 2020.
 source: "RoboCup SPL rules 2023; GameController 3's 2023 defaults (shared/design/gamecontroller.md)"
 
+# The numbers GameController 3 applies are read from its own params.yaml (competitions/README.md), not retyped.
+competition:
+  params: gc3-2023-07/champions_cup/params.yaml
+  source: "GameController 3 of RoboCup 2023 (785860b), config/champions_cup/params.yaml"
+  parameters:
+    halfDuration: halfDuration
+    halfTimeBreak: halfTimeBreakDuration
+    kickoffReadyMax: setPlays.kickOff.readyDuration
+    timeoutMax: timeoutDuration
+    playersPerTeam: playersPerTeam
+    kickOffDuration: setPlays.kickOff.duration
+    kickInDuration: setPlays.kickIn.duration
+    goalKickDuration: setPlays.goalKick.duration
+    cornerKickDuration: setPlays.cornerKick.duration
+    pushingFreeKickDuration: setPlays.pushingFreeKick.duration
+    penaltyKickDuration: setPlays.penaltyKick.duration
+    penaltyPickedUp: penalties.pickedUp.duration
+    penaltyFallenInactive: penalties.fallenInactive.duration
+    penaltyLocalGameStuck: penalties.localGameStuck.duration
+    penaltyIllegalPositionInSet: penalties.illegalPositionInSet.duration
+    penaltyMotionInSet: penalties.motionInSet.duration
+    penaltyIllegalPosition: penalties.illegalPosition.duration
+    penaltyBallHolding: penalties.ballHolding.duration
+    penaltyPlayerStance: penalties.playerStance.duration
+    penaltyPlayerPushing: penalties.playerPushing.duration
+    penaltyLeavingTheField: penalties.leavingTheField.duration
+    incrementIllegalPosition: penalties.illegalPosition.incremental ? penaltyDurationIncrement
+    incrementBallHolding: penalties.ballHolding.incremental ? penaltyDurationIncrement
+    incrementPlayerStance: penalties.playerStance.incremental ? penaltyDurationIncrement
+    incrementPlayerPushing: penalties.playerPushing.incremental ? penaltyDurationIncrement
+    incrementLeavingTheField: penalties.leavingTheField.incremental ? penaltyDurationIncrement
+
 parameters:
   penaltyAreaLength: {value: 1650, unit: mm, source: "SPL rules since 2020: penalty area 1,650 x 4,000 mm"}
   penaltyAreaWidth: {value: 4000, unit: mm, source: "SPL rules since 2020: penalty area 1,650 x 4,000 mm"}
   goalAreaLength: {value: 600, unit: mm, source: "SPL rules since 2020: goal area 600 x 2,200 mm"}
   goalAreaWidth: {value: 2200, unit: mm, source: "SPL rules since 2020: goal area 600 x 2,200 mm"}
-  halfTimeBreak: {value: 10, unit: min, source: "GameController 3, 2023: half-time break 600 s"}
   penaltyShootoutMax: {value: 3, unit: min, source: "GameController 3, 2023: 3 shots a team (then sudden death), 30 s each"}
-  kickoffReadyMax: {value: 45, unit: s, source: "GameController 3, 2023: the ready state lasts 45 s"}
-  timeoutMax: {value: 300, unit: s, source: "GameController 3, 2023: one timeout of 300 s per team (the timeout norms read it)"}
-
-added_parameters:
-  playersPerTeam: {value: 7, unit: count, source: "GameController 3, 2023: 7 players a team (5 in the Challenge Shield)"}
-  penaltyIncrement: {value: 10, unit: s, source: "GameController 3, 2023: each further incremental penalty of the team adds 10 s"}
-  shortPenalty: {value: 15, unit: s, source: "GameController 3, 2023: illegal position in set and motion in set, 15 s"}
-  kickOffDuration: {value: 10, unit: s, source: "GameController 3, 2023 set plays: kick-off 10 s (ready 45 s)"}
-  kickInDuration: {value: 30, unit: s, source: "GameController 3, 2023 set plays: kick-in 30 s"}
-  goalKickDuration: {value: 30, unit: s, source: "GameController 3, 2023 set plays: goal kick 30 s"}
-  cornerKickDuration: {value: 30, unit: s, source: "GameController 3, 2023 set plays: corner kick 30 s"}
-  pushingFreeKickDuration: {value: 30, unit: s, source: "GameController 3, 2023 set plays: pushing free kick 30 s"}
-  penaltyKickDuration: {value: 30, unit: s, source: "GameController 3, 2023 set plays: penalty kick 30 s (ready 30 s)"}
 
 removed:
   - what: role
@@ -123,16 +141,16 @@ replaced:
         end: {act: adjust-clock, args: {state: timed-penalty-ended}, source: "the robot may return"}
         timed:
           standardRemovalPenalty: {duration: $srpDuration, warning: $srpWarningAt, source: "45 s"}
-          requestForPickup: {duration: $srpDuration, source: "picked up: 45 s"}
-          inactivePlayer: {duration: $srpDuration, source: "fallen or inactive: 45 s"}
-          localGameStuck: {duration: $srpDuration, source: "local game stuck: 45 s"}
-          illegalPositionInSet: {duration: $shortPenalty, source: "illegal position in set: 15 s"}
-          illegalMotionInSet: {duration: $shortPenalty, source: "motion in set: 15 s"}
-          illegalPosition: {duration: $srpDuration, increment: $penaltyIncrement, source: "illegal position: 45 s, +10 s each further of the team"}
-          illegalBallContact: {duration: $srpDuration, increment: $penaltyIncrement, source: "ball holding, arms or hands: 45 s, incremental"}
-          playerStance: {duration: $srpDuration, increment: $penaltyIncrement, source: "player stance: 45 s, incremental"}
-          playerPushing: {duration: $srpDuration, increment: $penaltyIncrement, source: "player pushing: 45 s, incremental"}
-          leavingTheField: {duration: $srpDuration, increment: $penaltyIncrement, source: "leaving the field: 45 s, incremental"}
+          requestForPickup: {duration: $penaltyPickedUp, source: "picked up"}
+          inactivePlayer: {duration: $penaltyFallenInactive, source: "fallen or inactive"}
+          localGameStuck: {duration: $penaltyLocalGameStuck, source: "local game stuck"}
+          illegalPositionInSet: {duration: $penaltyIllegalPositionInSet, source: "illegal position in set"}
+          illegalMotionInSet: {duration: $penaltyMotionInSet, source: "motion in set"}
+          illegalPosition: {duration: $penaltyIllegalPosition, increment: $incrementIllegalPosition, source: "illegal position"}
+          illegalBallContact: {duration: $penaltyBallHolding, increment: $incrementBallHolding, source: "ball holding, arms or hands"}
+          playerStance: {duration: $penaltyPlayerStance, increment: $incrementPlayerStance, source: "player stance"}
+          playerPushing: {duration: $penaltyPlayerPushing, increment: $incrementPlayerPushing, source: "player pushing"}
+          leavingTheField: {duration: $penaltyLeavingTheField, increment: $incrementLeavingTheField, source: "leaving the field"}
         source: "GameController 3, 2023 penalties (\"+\" incremental: each further penalty of the team adds 10 s)"
       requests: {ask: request, decide: decide-request, apply: apply-request, source: "Tables B.5 to B.7"}
       stuck: {after: $gameStuck, by: robot, source: "Appendix D, GameStuck"}
