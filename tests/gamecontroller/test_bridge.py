@@ -11,6 +11,7 @@ from sqlmodel import Session
 
 from tests.conftest import login
 from tests.gamecontroller import wire
+from tests.gamecontroller.network import bridge_settings
 from tests.helpers import LiveServer, free_port
 from webapp.app import create_app
 from webapp.coach import udp
@@ -33,19 +34,8 @@ def fake_gc():
 @pytest.fixture
 def settings(db_url, fake_gc) -> Settings:
     port = fake_gc.getsockname()[1]
-    return Settings(
-        database_url=db_url,
-        sse_poll_seconds=0.1,
-        viewer_port=-1,
-        coach_udp_port=-1,
-        gc_host="127.0.0.1",
-        gc_control_port=0,
-        gc_status_port=0,
-        spl_teams=f"{BLUE}:home,{RED}:away",
-        gc_address="127.0.0.1",
-        gc_coach_port=port,
-        gc_monitor_port=port,
-        gc_delivery_seconds=1.0,
+    return bridge_settings(
+        db_url, f"{BLUE}:home,{RED}:away", gc_coach_port=port, gc_monitor_port=port, gc_delivery_seconds=1.0
     )
 
 
@@ -252,8 +242,10 @@ def test_bad_datagrams_are_counted_and_never_stored(field):
         b"\x0a\x00\x00\x01RGme" + bytes(28),
         wire.status_4("10.0.0.1", BLUE, 2, 0, 0, 0)[:30],
         b"\x0a\x00\x00\x01RGrt\x03" + bytes(27),
+        b"\x0a\x00\x00\x01RGrt\xff" + bytes(27),  # a Visual Referee Challenge message: counted as such
     ):
         field.status(raw)
+    field.control(b"RGrt\xff" + bytes(27))
     foreign = ({"number": 99}, {"number": RED})
     field.packet_9(state=3, teams=foreign)
     field.status(wire.status_4("10.0.0.9", 99, 2, 0, 0, 0))
@@ -275,6 +267,7 @@ def test_bad_datagrams_are_counted_and_never_stored(field):
         "status:version": 1,
     }
     assert link["counts"]["foreign"] == 3 and link["counts"]["status: foreign"] == 1
+    assert link["counts"]["Visual Referee Challenge messages"] == 2
     assert [e["args"]["content"] for e in field.gc_events(match_id)] == ["'ready'"]
     assert field.get(f"/api/matches/{match_id}/poses") == []
 

@@ -15,6 +15,7 @@ import pytest
 
 from tests.gamecontroller import wire
 from tests.gamecontroller.gc3 import GC3Runtime
+from tests.gamecontroller.network import bridge_settings
 from tests.helpers import LiveServer, free_port
 from webapp.settings import Settings
 
@@ -44,18 +45,7 @@ def runtime():
 
 @pytest.fixture
 def settings(db_url, runtime) -> Settings:
-    return Settings(
-        database_url=db_url,
-        sse_poll_seconds=0.1,
-        viewer_port=-1,
-        coach_udp_port=-1,
-        gc_host="127.0.0.1",
-        gc_control_port=0,
-        gc_status_port=0,
-        spl_teams=f"{HOME}:home,{AWAY}:away",
-        gc_address="127.0.0.1",
-        gc_monitor_port=runtime.monitor_port,
-    )
+    return bridge_settings(db_url, f"{HOME}:home,{AWAY}:away", gc_monitor_port=runtime.monitor_port)
 
 
 def wait(predicate, timeout: float = 10.0) -> None:

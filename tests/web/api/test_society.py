@@ -13,7 +13,8 @@ def test_verification_json(client):
 
 
 def test_rule_sets(client):
-    assert [r["rule_set"] for r in client.get("/api/society/rule-sets").json()] == ["thesis", "spl-2014", "spl-2023"]
+    names = [r["rule_set"] for r in client.get("/api/society/rule-sets").json()]
+    assert names == ["thesis", "spl-2014", "spl-2023", "spl-2023-shield", "spl-2025"]
 
 
 def test_unknown_rule_set_is_422_naming_the_field(client):

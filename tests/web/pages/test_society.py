@@ -77,7 +77,12 @@ def test_a_derived_rule_set_lists_what_it_took_out_and_why(client):
     section = page[page.index('id="departures"') :]
     assert "Differences from thesis" in section and "role <code>coach</code>" in section and "2018" in section
     assert "formations[offensive].contracts.b6" in section  # what went with the coach
-    assert "<code>$penaltyIncrement</code></td><td>(new)</td><td>10 s</td>" in section
+    assert "<code>$incrementBallHolding</code></td><td>(new)</td><td>10 s</td>" in section
+    assert "config/champions_cup/params.yaml: penalties.ballHolding.incremental ? penaltyDurationIncrement" in section
+    shield = client.get("/society?rule_set=spl-2023-shield").text
+    shield = shield[shield.index('id="departures"') :]
+    assert "Differences from spl-2023" in shield
+    assert "<code>$playersPerTeam</code></td><td>7 count</td><td>5 count</td>" in shield
     assert "<code>$penaltyAreaLength</code></td><td>600 mm</td><td>1650 mm</td>" in section
     assert "verification page" in section
     assert 'id="departures"' not in client.get("/society?rule_set=thesis").text
