@@ -118,13 +118,79 @@ def test_match_time_runs_over_halves_and_overtime():
     assert match_time(MAPPING, packet_9(secs_remaining=600), 0) == 0
     assert match_time(MAPPING, packet_9(secs_remaining=10, first_half=False), 1) == 1190
     assert match_time(MAPPING, packet_9(secs_remaining=100, secondary_state=2), 2) == 1400
-    assert match_time(MAPPING, packet_9(secondary_state=1), 4) == 1800
+    # no overtime was played: the shoot-out comes right after the second half (no SPL GameController since 2014
+    # plays overtime), not after two halves of overtime that never were
+    assert match_time(MAPPING, packet_9(secondary_state=1), 4) == 1200
     view, changes = run([packet_9(state=4, secs_remaining=0), packet_9(state=0, first_half=False, secs_remaining=600)])
     assert [a[1].get("state") or a[1].get("content") for a in acts(changes[1])] == ["half-game", "'initial'"]
     assert view.t == 600 and view.period == 1
     # a restarted GameController showing the first half again moves the match neither back nor to a new half
     view, changes = translate(MAPPING, view, packet_9(state=0, first_half=True, secs_remaining=600), SIDES)
     assert view.t == 600 and view.period == 1 and changes == []
+
+
+def gc3(secs, state=3, first_half=True, game_phase=0):
+    return pk.parse_control(
+        wire.control_18(
+            version=15,
+            state=state,
+            first_half=first_half,
+            game_phase=game_phase,
+            secs_remaining=secs,
+            teams=({"number": 35}, {"number": 23}),
+        )
+    )
+
+
+def test_an_overflowing_half_goes_on_past_its_length_and_the_next_starts_where_it_ended():
+    """GameController 3's half clock overflows below 0 until the operator finishes the half (timer.rs,
+    behaviorAtZero overflow; finish_half.rs): the match clock goes on, and the second half begins after it."""
+    view, _ = run([gc3(600, state=1), gc3(2), gc3(0), gc3(-1), gc3(-30), gc3(-30, state=4)])
+    assert view.t == 630
+    view, _ = run([gc3(600, state=0, first_half=False), gc3(600, state=1, first_half=False)], view)
+    assert view.t == 630 and view.period == 1
+    view, _ = run([gc3(590, first_half=False)], view)
+    assert view.t == 640  # not frozen until 1,210: it runs on from where the first half ended
+
+
+def test_a_timeouts_rewind_or_extra_time_neither_moves_time_back_nor_freezes_it():
+    """timeout.rs: a timeout rewinds the half's clock (timeoutRewindTimer); secsRemaining rises."""
+    view, _ = run([gc3(600, state=1), gc3(500), gc3(500, state=0, game_phase=3), gc3(530, state=0, game_phase=3)])
+    assert view.t == 100
+    view, _ = run([gc3(530, state=1), gc3(529)], view)
+    assert view.t == 101
+
+
+def test_the_shoot_out_sits_after_the_second_half_each_shot_at_its_own_time():
+    view, _ = run([gc3(600, state=1, first_half=False), gc3(0, first_half=False), gc3(0, state=4, first_half=False)])
+    assert view.t == 600 + 600
+    shots = [
+        gc3(30, state=2, game_phase=1),
+        gc3(20, game_phase=1),
+        gc3(30, state=2, game_phase=1),
+        gc3(5, game_phase=1),
+    ]
+    view, _ = run(shots, view)
+    assert view.period == 4 and view.t == 1200 + 10 + 25
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.tuples(st.integers(-40, 600), st.booleans()), min_size=1, max_size=40))
+def test_match_time_never_goes_back_and_is_the_sum_of_the_clocks_falls(steps):
+    """Within a half, whatever secsRemaining does (falls, rises, jumps), the match time after each packet is its
+    first reading plus every fall since; no rise takes any back."""
+    packets = [gc3(secs, state=3 if playing else 1) for secs, playing in steps]
+    view, expected, last, times = View(), None, None, []
+    for p in packets:
+        view, _ = translate(MAPPING, view, p, SIDES)
+        times.append(view.t)
+        if expected is None:
+            expected = float(min(max(600 - p.secs_remaining, 0), 600 + 3600))
+        else:
+            expected += max(0, last - p.secs_remaining)
+        last = p.secs_remaining
+        assert view.t == expected
+    assert times == sorted(times)
 
 
 def test_an_undo_corrects_the_newest_goal_and_a_restart_keeps_the_goals():

@@ -5,9 +5,12 @@ The GameController repeats its whole state twice a second; what Touchline record
 Touchline resumes where it stopped); `translate` compares a packet with it and answers the changes, as acts
 of the spec's vocabulary, and the view after them. Nothing here reads a clock or the network.
 
-Match time (documented in the spec's `match_time`): the periods before the current one plus the part of the
-current one that the GameController's clock has run (its length minus secsRemaining); it never goes back,
-so a reordered or restarted GameController cannot move the match into the past.
+Match time (documented in the spec's `match_time`) is the time the GameController's clock has run: a period
+starts where the one before it ended (at its nominal start at the earliest), and within it each fall of
+secsRemaining adds to the match time. A rise (a timeout's rewind, extra time, a restarted GameController) adds
+nothing and freezes nothing: the next fall goes on from there. A clock that overflows below 0 (GameController 3
+until the half is finished) goes on past the half's length. It never goes back, so a reordered or restarted
+GameController cannot move the match into the past.
 """
 
 from __future__ import annotations
@@ -234,6 +237,7 @@ class View:
     scores: dict[str, int] = field(default_factory=dict)  # as the GameController last said
     penalties: dict[str, list] = field(default_factory=dict)  # robot -> [code, secs, warned]
     coach_sequence: dict[str, int] = field(default_factory=dict)
+    secs: int | None = None  # the period's secsRemaining in the packet last adopted (None: none seen yet)
 
     def as_json(self) -> dict:
         return {k: getattr(self, k) for k in self.__dataclass_fields__}
@@ -269,12 +273,30 @@ def period_of(packet: ControlData, previous: int) -> int:
     return 0 if packet.first_half else 1
 
 
+def period_start(mapping: Mapping, period: int) -> float:
+    """Where a period starts at the earliest: the halves, the halves of overtime, then the shoot-out, which comes
+    right after the second half when no overtime was played (no SPL GameController since 2014 plays one)."""
+    lengths = (mapping.half, mapping.half, mapping.overtime_half, mapping.overtime_half)
+    return float(sum(lengths[: min(period, 2)])) if period >= 4 else float(sum(lengths[:period]))
+
+
 def match_time(mapping: Mapping, packet: ControlData, period: int) -> float:
+    """The match time a packet tells on its own (a first sight): the period's start plus what its clock has run."""
     lengths = (mapping.half, mapping.half, mapping.overtime_half, mapping.overtime_half)
     if period >= 4:
-        return float(sum(lengths))
-    run = min(max(lengths[period] - packet.secs_remaining, 0.0), lengths[period] + 3600)  # overtime clocks go negative
-    return float(sum(lengths[:period]) + run)
+        return period_start(mapping, period)
+    run = min(max(lengths[period] - packet.secs_remaining, 0.0), lengths[period] + 3600)  # clocks overflow below 0
+    return period_start(mapping, period) + run
+
+
+def clock_step(mapping: Mapping, view: View, packet: ControlData, period: int) -> float:
+    """The match time after `packet` (see the module's docstring)."""
+    if view.secs is None or view.state is None:
+        return max(view.t, match_time(mapping, packet, period))
+    if period != view.period:
+        start = max(view.t, period_start(mapping, period))
+        return start + max(0.0, match_time(mapping, packet, period) - period_start(mapping, period))
+    return view.t + max(0, view.secs - packet.secs_remaining)
 
 
 def translate(
@@ -292,8 +314,8 @@ def translate(
             changes.append(Change(rule_id, rendered, **extra))
 
     period = max(view.period, period_of(packet, view.period))
-    new.period = period
-    new.t = max(view.t, match_time(mapping, packet, period))
+    new.t = clock_step(mapping, view, packet, period)
+    new.period, new.secs = period, packet.secs_remaining
     if period > view.period and period in (1, 3) and view.state is not None:
         emit("half", {})
     if packet.game_phase != view.game_phase:

@@ -1075,10 +1075,12 @@ gamecontroller:
   source: "RoboCupGameControlData.h of the 2015 GameController and of GameController 3 (shared/design/gamecontroller.md)"
   actor: GC-op
   match_time: >-
-    Match time is the GameController's clock: t = the periods before this one + (the period's length -
-    secsRemaining). Periods: the first and second half ($halfDuration each), the two halves of overtime
-    ($overtimeHalfDuration each), then the penalty shoot-out. The clock stands while the GameController's
-    does (before a half's kick-off, in timeouts, once finished); t never goes back.
+    Match time is the time the GameController's clock has run: a period (the first and second half,
+    $halfDuration each; the two halves of overtime, $overtimeHalfDuration each; the penalty shoot-out, right after
+    the last half played) starts where the one before it ended, at its nominal start at the earliest, and within
+    it each fall of secsRemaining adds to the match time. A rise (a timeout's rewind, extra time, a restarted
+    GameController) adds nothing and freezes nothing; a clock that overflows below 0 goes on past the half's length
+    until the half is finished. The clock stands while the GameController's does; t never goes back.
   changes:
     - id: state
       packet: "state (both versions)"
