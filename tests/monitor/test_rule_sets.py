@@ -80,10 +80,12 @@ def test_a_penalty_lasts_what_the_rule_set_says_and_grows_with_the_team_in_2023(
     assert (
         thesis.robots["b4"].state == "penalized" and thesis.robots["b4"].remaining is None
     )  # no such timed penalty in 2014
-    assert (
-        _state("spl-2023", 146).robots["b4"].state == "penalized"
-        and _state("spl-2023", 156).robots["b4"].state != "penalized"
-    )
+    # GameController 3 clips a penalty's timer at 0 and keeps the robot penalized until it is unpenalized
+    # (actions/penalize.rs: BehaviorAtZero::Clip); the thesis's penalty ends with its 45 s
+    assert _state("spl-2023", 146).robots["b4"].remaining == 10
+    held = _state("spl-2023", 156).robots["b4"]
+    assert held.state == "penalized" and held.remaining == 0
+    assert _state("thesis", 146).robots["b2"].state != "penalized"
 
 
 def _clock(rule_set: str, states: list[tuple[float, str]], t: float):

@@ -22,6 +22,23 @@ from webapp.society import language as lang
 from webapp.society.spec import Society, Timer
 
 
+def run_time(phases: Log[str], runs: frozenset[str], start: float, end: float) -> float:
+    """How long the game was in one of `runs` between start and end (the phases log holds when each began)."""
+    i = phases.index_at(start)
+    t, phase = start, phases.values[i] if i >= 0 else ""
+    total = 0.0
+    times = phases.times
+    for j in range(i + 1, len(times)):
+        if times[j] > end:
+            break
+        if phase in runs:
+            total += times[j] - t
+        t, phase = times[j], phases.values[j]
+    if phase in runs:
+        total += end - t
+    return total
+
+
 @dataclass(eq=False, slots=True)
 class PenaltyRecord:
     robot: str
@@ -32,15 +49,47 @@ class PenaltyRecord:
     started_by: str  # the start act that began it; the other start act completes the same penalty
     ended_at: float | None = None
     warned_at: float | None = None
+    # A clock that runs only in some states (GameController 3: ready and playing): `count` seconds at the start,
+    # counted down while the game's phase is in `runs`; then `ends_at` is None and the remaining time is asked.
+    phases: Log[str] | None = None
+    runs: frozenset[str] = frozenset()
+    count: float | None = None
+    holds: bool = False  # at 0 it stays in force until it is ended
+    warn_after: float | None = None  # of the clock's run, for a clock that runs in some states only
+
+    def remaining_at(self, t: float) -> float | None:
+        if self.phases is None:
+            return None if self.ends_at is None else self.ends_at - t
+        if self.count is None:
+            return None
+        return max(0.0, self.count - run_time(self.phases, self.runs, self.applied_at, t))
 
     def active(self, t: float) -> bool:
         if self.applied_at > t or (self.ended_at is not None and self.ended_at <= t):
             return False
-        return self.ends_at is None or t < self.ends_at
+        if self.phases is None:
+            return self.ends_at is None or t < self.ends_at
+        if self.holds or self.count is None:
+            return True
+        left = self.remaining_at(t)
+        return left is None or left > 0
+
+    def warned_due(self, t: float) -> bool:
+        """Whether its 10-s-left signal is due by t."""
+        if self.phases is None:
+            return self.warning_at is not None and t >= self.warning_at
+        left = self.remaining_at(t)
+        return (
+            self.warn_after is not None
+            and self.count is not None
+            and left is not None
+            and (self.count - left >= self.warn_after)
+        )
 
     def fields(self, t: float) -> dict:
         """Its `state.Penalty` at t, as the model's fields (a question validates many at once)."""
         active = self.active(t)
+        left = self.remaining_at(t) if active else None
         return {
             "robot": self.robot,
             "penalty": self.names.at(t) or "",
@@ -49,7 +98,7 @@ class PenaltyRecord:
             "ended_at": self.ended_at if self.ended_at is not None and self.ended_at <= t else None,
             "warned_at": self.warned_at if self.warned_at is not None and self.warned_at <= t else None,
             "active": active,
-            "remaining": round(self.ends_at - t, 3) if active and self.ends_at is not None else None,
+            "remaining": round(left, 3) if left is not None else None,
         }
 
 
@@ -262,26 +311,43 @@ class GameBook:
             return
         timed = rules.timed_penalty(name) if name else (rules.timed[0][1] if rules.timed else None)
         remaining = args.get("remaining")
+        count: float | None
         if isinstance(remaining, (int, float)):
-            ends = event.t + float(remaining)  # the GameController's own count
+            count = float(remaining)  # the GameController's own count
         elif timed is not None:
             # incremental penalties grow by the increment for each earlier one of the robot's team (GC 3)
             team = self.teams.get(robot, robot)
-            ends = event.t + timed.duration + timed.increment * self._incremental[team]
+            count = timed.duration + timed.increment * self._incremental[team]
             if timed.increment:
                 self._incremental[team] += 1
         else:
-            ends = None
+            count = None
         names: Log[str] = Log()
         names.add(event.t, str(name or (rules.timed[0][0] if rules.timed and timed else "")))
-        rec = PenaltyRecord(
-            robot,
-            names,
-            event.t,
-            ends,
-            event.t + timed.warning if timed and timed.warning is not None else None,
-            act,
-        )
+        warning = timed.warning if timed else None
+        if rules.penalty_runs is None:
+            rec = PenaltyRecord(
+                robot,
+                names,
+                event.t,
+                None if count is None else event.t + count,
+                None if warning is None else event.t + warning,
+                act,
+            )
+        else:  # its clock runs in some states only: timer.rs of GameController 3, RunCondition::ReadyOrPlaying
+            rec = PenaltyRecord(
+                robot,
+                names,
+                event.t,
+                None,
+                None,
+                act,
+                phases=self.phases,
+                runs=rules.penalty_runs,
+                count=count,
+                holds=rules.penalty_holds,
+                warn_after=warning,
+            )
         self.penalties.add(event.t, rec)
         self._by_robot[robot].add(event.t, rec)
 
@@ -374,8 +440,9 @@ class GameBook:
             )
             if penalty is not None:
                 entry.penalty = penalty.names.at(t)
-                if penalty.ends_at is not None:
-                    entry.remaining = round(penalty.ends_at - t, 3)
+                left = penalty.remaining_at(t)
+                if left is not None:
+                    entry.remaining = round(left, 3)
             entry.conditions = conditions.get(key, {})
             answer[key] = entry
         return answer
@@ -396,19 +463,14 @@ class GameBook:
                 )
         for key in self.robots:
             p = self._active(key, t)
-            if (
-                p is not None
-                and p.warning_at is not None
-                and t >= p.warning_at
-                and (p.warned_at is None or p.warned_at > t)
-            ):
+            if p is not None and p.warned_due(t) and (p.warned_at is None or p.warned_at > t):
                 timed = self.rules.timed_penalty(p.names.at(t))
                 alerts.append(
                     out.Alert(
                         kind="penalty-warning",
                         robot=key,
                         since=p.applied_at,
-                        message=f"{key}: {(p.ends_at or t) - t:.0f} s left of {p.names.at(t)}; the GC-op announces it"
+                        message=f"{key}: {p.remaining_at(t) or 0:.0f} s left of {p.names.at(t)}; the GC-op announces it"
                         f" ({timed.source if timed else ''})",
                     )
                 )

@@ -59,6 +59,8 @@ class GameRules:
     set_play_act: str | None = None
     set_play_predicate: str = "setPlay"
     set_plays: tuple[tuple[str, float], ...] = ()  # name -> how long it lasts
+    penalty_runs: frozenset[str] | None = None  # the states a penalty's clock runs in (None: it always runs)
+    penalty_holds: bool = False  # at 0 the robot stays penalized until the penalty is ended
 
     def clock_runs(self, phase: str, played: float) -> bool:
         """Whether the half's clock runs in a state entered with `played` seconds of the half behind it."""
@@ -145,6 +147,11 @@ def compile_game(society: Society) -> GameRules:
                 ),
             )
         )
+    clock = raw.penalties.clock
+    if clock is not None:
+        for name in clock.runs:
+            if values and name not in values:
+                problems.append(f"game.penalties.clock.runs: '{name}' is not one of the states {list(values)}")
     plays = raw.set_plays
     set_plays = tuple(
         (n, d)
@@ -177,6 +184,8 @@ def compile_game(society: Society) -> GameRules:
         set_play_act=act(plays.act, "set_plays.act") if plays else None,
         set_play_predicate=plays.predicate if plays else "setPlay",
         set_plays=set_plays,
+        penalty_runs=frozenset(clock.runs) if clock is not None else None,
+        penalty_holds=clock is not None and clock.at_zero == "holds",
     )
     if problems:
         raise SpecError(problems)

@@ -9,7 +9,7 @@ its path, so a misspelt `switchable:` cannot silently empty the role evolution.
 
 from __future__ import annotations
 
-from typing import Any, TypeVar, cast
+from typing import Any, Literal, TypeVar, cast
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
@@ -428,6 +428,14 @@ class TimedPenaltyEntry(Section):
     source: str = ""
 
 
+class PenaltyClock(Section):
+    """When a penalty's clock runs, and what it does at 0 (no clock: it runs from its start to its end)."""
+
+    runs: tuple[str, ...] = ()  # the game states in which it counts down
+    at_zero: Literal["ends", "holds"] = "ends"  # holds: the robot stays penalized until the penalty is ended
+    source: str = ""
+
+
 class GamePenalties(Section):
     """Which acts start, warn of and end a penalty, and the penalties that run for a time."""
 
@@ -435,6 +443,7 @@ class GamePenalties(Section):
     warn: ActWithArgs | None = None
     end: ActWithArgs | None = None
     timed: dict[str, TimedPenaltyEntry] = {}
+    clock: PenaltyClock | None = None
     source: str = ""
 
 

@@ -151,6 +151,14 @@ replaced:
           playerStance: {duration: $penaltyPlayerStance, increment: $incrementPlayerStance, source: "player stance"}
           playerPushing: {duration: $penaltyPlayerPushing, increment: $incrementPlayerPushing, source: "player pushing"}
           leavingTheField: {duration: $penaltyLeavingTheField, increment: $incrementLeavingTheField, source: "leaving the field"}
+        clock:
+          runs: [ready, playing]
+          at_zero: holds
+          source: >-
+            GameController 3 (penalize.rs, timer.rs): a penalty's timer runs only in ready and playing
+            (RunCondition::ReadyOrPlaying), so it stands in set, in a timeout and once the half is finished, and it
+            is clipped at 0 with the robot still penalized until the operator unpenalizes it; motion in set expires
+            by itself, which the GameController's own unpenalize records
         source: "GameController 3, 2023 penalties (\"+\" incremental: each further penalty of the team adds 10 s)"
       requests: {ask: request, decide: decide-request, apply: apply-request, source: "Tables B.5 to B.7"}
       stuck: {after: $gameStuck, by: robot, source: "Appendix D, GameStuck"}
