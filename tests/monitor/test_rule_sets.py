@@ -211,3 +211,17 @@ def test_the_coverage_lists_every_norm_library_entry_with_what_judges_it():
     assert "no act records" in rows["norm_library.ArmPlay"]["why"]
     spl = {r["id"]: r for r in compile_society(load_society("spl-2023")).coverage}
     assert spl["norm_library.Pushing"]["monitored"] is False  # the 2023 rules have no Pushing count
+
+
+@pytest.mark.parametrize(("rule_set", "ends"), [("spl-2023", True), ("spl-2025", True), ("thesis", False)])
+def test_the_mercy_rule_finishes_the_game_at_ten_goals_under_gamecontroller_3(rule_set, ends):
+    """GameController 3's actions/goal.rs: a goal that makes the difference mercyRuleScoreDifference (10 in
+    config/champions_cup/params.yaml) finishes the game; the thesis's rules have no mercy rule."""
+    goal = {"receiver": "society", "content": "gameSituation(GoalScored, home)"}
+    steps = [(0, "h4", "inform", {"receiver": "Robots", "content": "'playing'"})]
+    steps += [(10 * i, "h1", "inform", goal) for i in range(1, 11)]
+    events = [EventView(seq, float(t), a, act, args) for seq, (t, a, act, args) in enumerate(steps, 1)]
+    monitor = fold(load_society(rule_set), CONTRACTS, AGENTS, events, teams=TEAMS)
+    assert monitor.state(95).clock.phase == "playing"  # nine up: the game goes on
+    assert (monitor.state(100).clock.phase == "finished") is ends
+    assert monitor.state(100).score == {"home": 10}

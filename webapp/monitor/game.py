@@ -262,6 +262,11 @@ class GameBook:
         if log is None:
             log = self.goals[team] = Log()
         log.add(event.t, len(log) + 1)
+        mercy = self.rules.mercy_difference
+        if mercy is not None:
+            others = max((len(g) for side, g in self.goals.items() if side != team), default=0)
+            if len(log) - others >= mercy:  # GameController 3's goal.rs: the mercy rule finishes the game
+                self._state(event.t, self.rules.mercy_state)
 
     def _on_set_play(self, event, play: tuple[str, str | None, float]) -> None:
         name, team, duration = play

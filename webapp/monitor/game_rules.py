@@ -61,6 +61,8 @@ class GameRules:
     set_plays: tuple[tuple[str, float], ...] = ()  # name -> how long it lasts
     penalty_runs: frozenset[str] | None = None  # the states a penalty's clock runs in (None: it always runs)
     penalty_holds: bool = False  # at 0 the robot stays penalized until the penalty is ended
+    mercy_difference: float | None = None  # a goal that makes the score differ by this much ends the game
+    mercy_state: str = "finished"
 
     def clock_runs(self, phase: str, played: float) -> bool:
         """Whether the half's clock runs in a state entered with `played` seconds of the half behind it."""
@@ -147,6 +149,9 @@ def compile_game(society: Society) -> GameRules:
                 ),
             )
         )
+    mercy = raw.goal.mercy
+    if mercy is not None and values and mercy.state not in values:
+        problems.append(f"game.goal.mercy.state: '{mercy.state}' is not one of the states {list(values)}")
     clock = raw.penalties.clock
     if clock is not None:
         for name in clock.runs:
@@ -186,6 +191,8 @@ def compile_game(society: Society) -> GameRules:
         set_plays=set_plays,
         penalty_runs=frozenset(clock.runs) if clock is not None else None,
         penalty_holds=clock is not None and clock.at_zero == "holds",
+        mercy_difference=seconds(mercy.difference, "goal.mercy.difference") if mercy is not None else None,
+        mercy_state=mercy.state if mercy is not None else "finished",
     )
     if problems:
         raise SpecError(problems)

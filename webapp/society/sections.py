@@ -410,9 +410,18 @@ class Half(Section):
         return [value] if isinstance(value, dict) else value
 
 
+class Mercy(Section):
+    """The mercy rule: a goal that makes the difference this big ends the game, in this state."""
+
+    difference: Seconds
+    state: str = "finished"
+    source: str = ""
+
+
 class Goal(Section):
     act: str | None = None
     situation: str = "GoalScored"
+    mercy: Mercy | None = None
     source: str = ""
 
 

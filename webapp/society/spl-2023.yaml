@@ -17,6 +17,7 @@ competition:
   parameters:
     halfDuration: halfDuration
     halfTimeBreak: halfTimeBreakDuration
+    mercyRule: mercyRuleScoreDifference
     kickoffReadyMax: setPlays.kickOff.readyDuration
     timeoutMax: timeoutDuration
     playersPerTeam: playersPerTeam
@@ -125,7 +126,11 @@ replaced:
         next: {act: adjust-clock, args: {state: half-game}}
         duration: $halfDuration
         source: "GameController 3, 2023: halves of 600 s"
-      goal: {act: inform, situation: GoalScored, source: "GameController 3: a goal"}
+      goal:
+        act: inform
+        situation: GoalScored
+        mercy: {difference: $mercyRule, state: finished, source: "GameController 3, actions/goal.rs: at the mercy rule's goal difference the game is finished"}
+        source: "GameController 3: a goal"
       decisions: {act: decide-penalty, source: "Table B.7"}
       set_plays:
         act: inform
