@@ -68,3 +68,12 @@ def test_the_players_delayed_data_is_not_read_while_true_data_flows():
     assert not share.takes("RGme", 1.2) and not share.takes("RGme", 1.0 + TRUE_DATA_HOLD - 0.01)
     assert share.takes("RGme", 1.0 + TRUE_DATA_HOLD)
     assert share.as_dict() == {"true_data": 1, "delayed_data": 2, "true_share": round(1 / 3, 4)}
+
+
+def test_true_data_that_arrived_but_waits_to_be_read_asks_for_nothing():
+    """A worker behind its queue has not read the newest true data; its arrival alone keeps the bridge from asking
+    again (a request would restart the numbering of the packets still waiting, and drop them as stragglers)."""
+    share = TrueDataShare()
+    share.asked(0.0)
+    share.heard(0.5)
+    assert not share.should_ask(1.2) and share.should_ask(0.5 + ASK_AFTER)

@@ -143,6 +143,8 @@ class Listener:
             return
         if {t.number for t in packet.teams} <= self.sides.keys():
             self.trust.heard(addr[0] if addr else "")
+        if packet.header == TRUE_DATA:
+            self.stats.true_data.heard(now)
         self._hand_over(("control", packet, now))
 
     def _status_datagram(self, data: bytes, addr) -> None:

@@ -82,13 +82,20 @@ class PacketOrder:
 class TrueDataShare:
     """How much of what was read came as true data, and when to ask for it."""
 
-    last_true: float | None = None
+    last_true: float | None = None  # the newest true data read (the worker)
+    heard_true: float | None = None  # the newest true data that arrived (the listener, as it arrives)
     last_request: float | None = None
     read: Counter = field(default_factory=Counter)  # "true" / "delayed" -> packets read
 
+    def heard(self, at: float) -> None:
+        """True data arrived: said on arrival, so a worker that is behind does not make the bridge ask again (which
+        would restart the numbering of packets still waiting to be read)."""
+        self.heard_true = at
+
     def should_ask(self, now: float) -> bool:
         """No true data for ASK_AFTER seconds, and no request within it either."""
-        quiet = self.last_true is None or now - self.last_true >= ASK_AFTER
+        newest = max((t for t in (self.last_true, self.heard_true) if t is not None), default=None)
+        quiet = newest is None or now - newest >= ASK_AFTER
         return quiet and (self.last_request is None or now - self.last_request >= ASK_AFTER)
 
     def asked(self, now: float) -> None:
