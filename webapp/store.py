@@ -455,7 +455,7 @@ def newest_pose_time(session: Session, match_id: int, at: float | None = None) -
 
 def latest_time(session: Session, match_id: int) -> float | None:
     """The latest match time the match records, of a pose or an event (None: it records neither)."""
-    pose = session.exec(select(func.max(Pose.t)).where(Pose.match_id == match_id)).one()
+    pose = newest_pose_time(session, match_id)
     event = session.exec(select(func.max(Event.t)).where(Event.match_id == match_id)).one()
     times = [float(t) for t in (pose, event) if t is not None]
     return max(times) if times else None

@@ -273,20 +273,27 @@ def period_of(packet: ControlData, previous: int) -> int:
     return 0 if packet.first_half else 1
 
 
+def _lengths(mapping: Mapping) -> tuple[float, float, float, float]:
+    return (mapping.half, mapping.half, mapping.overtime_half, mapping.overtime_half)
+
+
 def period_start(mapping: Mapping, period: int) -> float:
     """Where a period starts at the earliest: the halves, the halves of overtime, then the shoot-out, which comes
     right after the second half when no overtime was played (no SPL GameController since 2014 plays one)."""
-    lengths = (mapping.half, mapping.half, mapping.overtime_half, mapping.overtime_half)
-    return float(sum(lengths[: min(period, 2)])) if period >= 4 else float(sum(lengths[:period]))
+    return float(sum(_lengths(mapping)[: min(period, 2) if period >= 4 else period]))
+
+
+def _run(mapping: Mapping, packet: ControlData, period: int) -> float:
+    """What a period's clock has run by the packet (a clock overflows below 0; the shoot-out's is not counted)."""
+    if period >= 4:
+        return 0.0
+    length = _lengths(mapping)[period]
+    return min(max(length - packet.secs_remaining, 0.0), length + 3600)
 
 
 def match_time(mapping: Mapping, packet: ControlData, period: int) -> float:
     """The match time a packet tells on its own (a first sight): the period's start plus what its clock has run."""
-    lengths = (mapping.half, mapping.half, mapping.overtime_half, mapping.overtime_half)
-    if period >= 4:
-        return period_start(mapping, period)
-    run = min(max(lengths[period] - packet.secs_remaining, 0.0), lengths[period] + 3600)  # clocks overflow below 0
-    return period_start(mapping, period) + run
+    return period_start(mapping, period) + _run(mapping, packet, period)
 
 
 def clock_step(mapping: Mapping, view: View, packet: ControlData, period: int) -> float:
@@ -294,8 +301,7 @@ def clock_step(mapping: Mapping, view: View, packet: ControlData, period: int) -
     if view.secs is None or view.state is None:
         return max(view.t, match_time(mapping, packet, period))
     if period != view.period:
-        start = max(view.t, period_start(mapping, period))
-        return start + max(0.0, match_time(mapping, packet, period) - period_start(mapping, period))
+        return max(view.t, period_start(mapping, period)) + _run(mapping, packet, period)
     return view.t + max(0, view.secs - packet.secs_remaining)
 
 
@@ -332,15 +338,14 @@ def translate(
         new.state = packet.state
     none = meaning.kicking_none and packet.kicking_team == KICKING_NONE
     kicking_side = None if none else sides.get(packet.kicking_team)
-    gc3 = packet.version != 9
-    if gc3 and packet.set_play != view.set_play:
+    if meaning.set_plays and packet.set_play != view.set_play:  # GC 3's set plays; 2015 had none
         name = rules["set_play"].values.get(packet.set_play) if packet.set_play in meaning.set_plays else None
         if name is not None and kicking_side is not None:
             emit("set_play", {"value": name, "team": kicking_side})
         new.set_play = packet.set_play
     # Version 9 names the kick-off team; GC 3 names the kicking team of whatever comes next, which is a kick-off
     # only outside set plays and before play.
-    is_kick_off = not gc3 or (packet.set_play == 0 and packet.state != 3)
+    is_kick_off = not meaning.set_plays or (packet.set_play == 0 and packet.state != 3)
     if packet.kicking_team != view.kicking and is_kick_off and kicking_side is not None:
         emit("kick_off", {"team": kicking_side})
     new.kicking = packet.kicking_team

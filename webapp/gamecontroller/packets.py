@@ -33,7 +33,6 @@ SIZE_9 = CONTROL_9.size + 2 * TEAM_9_SIZE
 
 # Control data, versions 15 to 18: header, version u8, packetNumber, playersPerTeam, competitionPhase,
 # competitionType, gamePhase, state, setPlay, firstHalf, kickingTeam, secsRemaining i16, secondaryTime i16.
-VERSIONS_GC3 = GC3_VERSIONS  # GameController 3's control data
 CONTROL_18 = struct.Struct("<4sBBBBBBBBBBhh")
 TEAM_18 = struct.Struct(
     "<BBBBBBHH"
@@ -139,7 +138,7 @@ def parse_control(data: bytes) -> ControlData:
     if data[4] == 9 and data[5] == 0 and header == b"RGme":
         _sized(data, SIZE_9, "control data version 9")
         return _control_9(data)
-    if data[4] in VERSIONS_GC3:
+    if data[4] in GC3_VERSIONS:
         _sized(data, SIZE_18, f"control data version {data[4]}")
         return _control_18(data)
     version = struct.unpack_from("<H", data, 4)[0] if data[5] == 0 else data[4]

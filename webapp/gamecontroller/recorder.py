@@ -24,7 +24,7 @@ from webapp.gamecontroller.poses import PoseBatcher
 from webapp.gamecontroller.relay import CoachRelay
 from webapp.gamecontroller.streams import PacketOrder
 from webapp.gamecontroller.trust import implausible
-from webapp.gamecontroller.versions import era
+from webapp.gamecontroller.versions import GC3_VERSIONS, era
 from webapp.models import EventCreate, GameControllerView, MatchCreate, MatchStatus, utcnow
 from webapp.settings import Settings
 from webapp.society.spec import load_society
@@ -85,7 +85,7 @@ class Recorder:
             fed = self._fed_match(session)
             if (
                 fed is None
-                and packet.version in pk.VERSIONS_GC3
+                and packet.version in GC3_VERSIONS
                 and self.settings.gc_open_match
                 and self.settings.gc_match is None
             ):

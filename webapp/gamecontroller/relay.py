@@ -16,8 +16,8 @@ from collections import Counter
 from sqlmodel import Session, col, select
 
 from webapp.coach import udp
-from webapp.gamecontroller import packets as pk
 from webapp.gamecontroller.linkstats import LinkStats
+from webapp.gamecontroller.versions import GC3_VERSIONS
 from webapp.models import CoachMessage, Match, utcnow
 from webapp.settings import Settings
 from webapp.society.spec import load_society
@@ -33,7 +33,7 @@ class CoachRelay:
         self.awaiting_delivery = True  # look once for messages sent before a restart
 
     def _gc3(self) -> bool:
-        return self.stats.last_version in pk.VERSIONS_GC3
+        return self.stats.last_version in GC3_VERSIONS
 
     def relay(self, session: Session, match: Match, message: CoachMessage) -> None:
         """Send a message the GC-op forwarded to the real GameController, which delivers it to the robots."""

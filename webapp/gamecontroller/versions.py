@@ -36,7 +36,7 @@ class Dialect:
     competition_types: dict[int, str] = field(default_factory=dict)
     competition_phases: dict[int, str] = field(default_factory=dict)
     kicking_none: bool = False  # 255 in kickingTeam names no team (version 9: a dropped ball)
-    substitute: int = 14
+    era: str = ""  # which GameController sends it, as the link page names it
 
     def state(self, code: int) -> str:
         return self.states.get(code, f"state {code}")
@@ -86,6 +86,7 @@ DIALECTS: dict[int, Dialect] = {
         },
         competition_phases={0: "round robin", 1: "play-off", 2: "drop-in"},
         kicking_none=True,
+        era="2015 GameController",
     ),
     15: Dialect(
         15,
@@ -96,6 +97,7 @@ DIALECTS: dict[int, Dialect] = {
         _PENALTIES_GC3,
         {0: "normal", 1: "shared autonomy challenge"},
         _PHASES_COMPETITION,
+        era="GameController 3, 2023",
     ),
     16: Dialect(
         16,
@@ -106,6 +108,7 @@ DIALECTS: dict[int, Dialect] = {
         {**_PENALTIES_GC3, 11: "illegal motion in initial"},
         {0: "normal", 1: "shared autonomy challenge"},
         _PHASES_COMPETITION,
+        era="GameController 3, 2024",
     ),
     17: Dialect(
         17,
@@ -116,6 +119,7 @@ DIALECTS: dict[int, Dialect] = {
         {**_PENALTIES_GC3, 11: "illegal motion in standby"},
         {0: "normal", 1: "shared autonomy challenge"},
         _PHASES_COMPETITION,
+        era="GameController 3, 2024",
     ),
     18: Dialect(
         18,
@@ -127,6 +131,7 @@ DIALECTS: dict[int, Dialect] = {
         {0: "normal", 1: "most passes leaderboard"},
         _PHASES_COMPETITION,
         kicking_none=True,
+        era="GameController 3, 2024-2025",
     ),
 }
 GC3_VERSIONS = (15, 16, 17, 18)
@@ -142,12 +147,5 @@ def era(version: int | None) -> str:
     """How the link page names a version."""
     if version is None:
         return ""
-    if version == 9:
-        return "2015 GameController"
-    if version == 15:
-        return "GameController 3, 2023"
-    if version in (16, 17):
-        return "GameController 3, 2024"
-    if version == 18:
-        return "GameController 3, 2024-2025"
-    return f"version {version}"
+    known = DIALECTS.get(version)
+    return known.era if known is not None else f"version {version}"
