@@ -51,9 +51,14 @@ def coach_delivery(app: FastAPI):
             side = sides.get(message.team)
             if side is None:
                 return "unknown team"
+            society = load_society(match.rule_set)
+            wanted = society.parameters.get("coachMessageVersion")
+            if wanted is not None and message.version != int(wanted.value):
+                # the GameController of the rule set's year takes its own version only (2015: SPLC 3)
+                return f"wrong version {message.version}"
             coach.submit(
                 session,
-                load_society(match.rule_set),
+                society,
                 match,
                 TeamSide(side),
                 message.text,

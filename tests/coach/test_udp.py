@@ -112,3 +112,27 @@ def test_a_burst_of_a_thousand_datagrams_is_received_whole():
     stats = _in_a_loop_of_its_own(scenario)
     assert stats["received"] == 1000 and len(received) == 1000
     assert sorted(int(m.text.split()[1]) for m in received) == list(range(1000))
+
+
+@pytest.mark.parametrize(("rule_set", "taken", "refused"), [("thesis", 3, 2), ("spl-2014", 2, 3)])
+def test_a_match_takes_the_coach_message_version_of_its_gamecontrollers_year(db_url, rule_set, taken, refused):
+    """shared/design/gamecontroller.md: the 2015 GameController takes coach messages of version 3 only (88 bytes);
+    the 2014 one took version 2 (SPLCoachMessage.h of each). The other version is counted and dropped, unstored."""
+    from fastapi.testclient import TestClient
+
+    from tests.helpers import SOCIETY_AGENTS, make_match
+    from webapp.app import coach_delivery, create_app
+
+    settings = Settings(database_url=db_url, viewer_port=-1, coach_udp_port=-1, spl_teams="5:home,13:away")
+    app = create_app(settings)
+    with TestClient(app) as client:
+        from tests.conftest import _make_admin
+
+        client.headers["Authorization"] = f"Bearer {_make_admin(app)}"
+        match = make_match(client, [*SOCIETY_AGENTS, "o1"], rule_set=rule_set)
+        assert client.patch(f"/api/matches/{match['id']}", json={"status": "live"}).status_code == 200
+        deliver = coach_delivery(app)
+        assert deliver(udp.CoachDatagram(refused, 5, 1, "go left")) == f"wrong version {refused}"
+        assert deliver(udp.CoachDatagram(taken, 5, 2, "go left")) == "accepted"
+        messages = client.get(f"/api/matches/{match['id']}/coach-messages").json()
+        assert [m["text"] for m in messages] == ["go left"]

@@ -6,7 +6,8 @@ A small GameController 3, stepped a second at a time as its own code does (RoboC
 - `actions/penalize.rs`: most penalties are clipped at 0 (BehaviorAtZero::Clip: the robot stays penalized until
   unpenalized); motion in set expires by itself (Expire: unpenalize); a pick-up of a penalized robot keeps its
   timer (plus what the pick-up's duration has over the previous penalty's: nothing at 45 s each);
-- `actions/timeout.rs`: a timeout stops the game (sent as initial, gamePhase timeout) and rewinds the half's clock;
+- `actions/timeout.rs`: a timeout stops the game (sent as initial, gamePhase timeout), rewinds the half's clock and
+  cancels every penalty's timer (Timer::Stopped: secsTillUnpenalised 0, the robot stays penalized);
 - `actions/switch_half.rs`: switching halves lifts every penalty.
 Its packets go through the bridge's step (mapping.translate) into events, and the monitor's state at each
 packet's match time must show each robot's secsTillUnpenalised.
@@ -25,7 +26,7 @@ from webapp.society.spec import load_society
 HOME, AWAY = 5, 13
 INITIAL, READY, SET, PLAYING, FINISHED = 0, 1, 2, 3, 4
 PUSHING, MOTION_IN_SET, INACTIVE, PICKED_UP = 2, 3, 4, 7
-CLIP, EXPIRE = "clip", "expire"
+CLIP, EXPIRE, STOPPED = "clip", "expire", "stopped"
 
 
 class GameController3:
@@ -43,6 +44,13 @@ class GameController3:
                 timer[1] = max(0.0, timer[1] - 1)
                 if timer[1] == 0 and timer[2] == EXPIRE:
                     del self.timers[player]
+
+    def timeout(self) -> None:
+        """timeout.rs: the game stops (sent as initial, gamePhase timeout), the half's clock is rewound to where
+        the stoppage began, and every penalty's timer is cancelled: it reads 0 and the robot stays penalized."""
+        self.state, self.phase, self.secs = INITIAL, 3, self.secs + 3
+        for timer in self.timers.values():
+            timer[1], timer[2] = 0.0, STOPPED
 
     def penalize(self, player: int, code: int, seconds: float, behaviour: str = CLIP) -> None:
         if code == PICKED_UP and player in self.timers:
@@ -69,8 +77,8 @@ class GameController3:
 
 
 def script(gc: GameController3) -> list[pk.ControlData]:
-    """A half with every case: motion in set across the kick-off, pushing across a timeout and set, a pick-up of
-    the pushed robot, a robot held at 0, the half's end and the switch of halves."""
+    """A half with every case: motion in set across the kick-off and lifted by itself, pushing across a timeout
+    and set, a pick-up of the pushed robot, a robot held at 0, the half's end and the switch of halves."""
     packets = []
 
     def second(action=None) -> None:
@@ -96,10 +104,12 @@ def script(gc: GameController3) -> list[pk.ControlData]:
         second()
     second(lambda: gc.penalize(2, PUSHING, 45))
     second(lambda: gc.penalize(4, INACTIVE, 45))
-    for _ in range(3):
+    for _ in range(12):  # b3's motion in set runs out in playing and is lifted by itself
         second()
+    second(lambda: gc.penalize(5, PUSHING, 45))
+    second()
     glance()
-    second(lambda: to(state=INITIAL, phase=3, secs=gc.secs + 3))  # a timeout: its rewind of the half's clock
+    second(gc.timeout)  # timeout.rs: the half's clock is rewound, every penalty's timer is cancelled
     for _ in range(4):
         second()
     second(lambda: to(state=READY, phase=0))
@@ -108,10 +118,12 @@ def script(gc: GameController3) -> list[pk.ControlData]:
     second(lambda: to(state=SET))
     second()
     second(lambda: to(state=PLAYING))
-    second(lambda: gc.penalize(2, PICKED_UP, 45))  # picked up while penalized: the timer goes on
-    for _ in range(45):  # b3's motion in set expires; b4's inactivity reaches 0 and holds
+    second(lambda: gc.penalize(2, PICKED_UP, 45))  # picked up while penalized: it keeps its (cancelled) timer
+    second(lambda: gc.timers.pop(5))  # the operator unpenalizes b5, held at 0 since the timeout
+    second(lambda: gc.penalize(6, INACTIVE, 45))
+    for _ in range(50):  # b6's inactivity reaches 0 and holds
         second()
-    second(lambda: gc.timers.pop(4))  # the operator unpenalizes b4
+    second(lambda: (gc.timers.pop(4), gc.timers.pop(6)))  # the operator unpenalizes b4 and b6
     second(lambda: to(state=FINISHED))  # the half's end: the clocks stand
     for _ in range(3):
         second()
@@ -146,4 +158,8 @@ def test_the_monitor_shows_gamecontroller_3s_penalty_clocks_at_every_packet():
             assert shown.state == "penalized" and shown.remaining == robot.secs_till_unpenalised, (t, player, shown)
             held_at_zero += robot.secs_till_unpenalised == 0
     stood = sum(p.state in (INITIAL, SET, FINISHED) and any(r.penalty for r in p.teams[0].players) for _, p in checks)
-    assert held_at_zero >= 3 and stood >= 8  # the sequence did hold a robot at 0 and stop clocks in a timeout
+    cancelled = sum(p.game_phase == 3 and p.teams[0].players[4].penalty == PUSHING for _, p in checks)
+    lifted = [p.teams[0].players[2].penalty for _, p in checks]
+    # the sequence did hold robots at 0, stop clocks, cancel a timer in a timeout and lift motion in set by itself
+    assert held_at_zero >= 8 and stood >= 8 and cancelled >= 4
+    assert MOTION_IN_SET in lifted and lifted[-1] == 0 and lifted.index(0, lifted.index(MOTION_IN_SET)) < 30

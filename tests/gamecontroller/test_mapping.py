@@ -225,8 +225,52 @@ def test_gamecontroller_3_set_plays_and_kick_off_by_team_number():
     )
     assert [a[1]["content"] for a in acts(changes[0])] == ["'ready'", "gameSituation(KickOff, away)"]
     assert [a[1]["content"] for a in acts(changes[2])] == ["setPlay(kickIn, home)"]
-    assert changes[3] == []
+    assert [a[1]["content"] for a in acts(changes[3])] == ["setPlay(none)"]  # finish_set_play.rs: its end
     assert acts(changes[4])[1][1]["violation"] == "Inactive" and acts(changes[4])[1][1]["robot"] == "b2"
+
+
+def gc3_packet(**kw) -> pk.ControlData:
+    teams = kw.pop("teams", ({"number": 35}, {"number": 23}))
+    return pk.parse_control(wire.control_18(version=kw.pop("version", 15), teams=teams, **kw))
+
+
+def test_illegal_communication_is_recorded_as_such_not_as_undone_goals():
+    """actions/team_message.rs: a message over the budget (messageBudget 0) or an illegal one sets the team's score
+    to 0; goal.rs: later goals do not raise it. An undo of one goal (score down by one, budget left) stays an undo."""
+    two = ({"number": 35, "score": 2}, {"number": 23})
+    view, changes = run([gc3_packet(state=3, teams=two)])
+    view.goals["home"] = [11, 12]
+    spent = ({"number": 35, "score": 0, "message_budget": 0}, {"number": 23})
+    after, changes = translate(MAPPING, view, gc3_packet(state=3, teams=spent), SIDES)
+    assert [c.rule for c in changes] == ["illegal_communication"] and changes[0].team == "home"
+    assert acts(changes)[0][1]["content"] == "gameSituation(IllegalCommunication, home)"
+    assert after.goals["home"] == []
+    _, later = translate(MAPPING, after, gc3_packet(state=3, teams=spent), SIDES)
+    assert later == []  # the score stays 0: nothing more to record
+    wiped = ({"number": 35, "score": 0}, {"number": 23})  # two goals gone at once with budget left: illegal message
+    wiped_changes = translate(MAPPING, view, gc3_packet(state=3, teams=wiped), SIDES)[1]
+    assert [c.rule for c in wiped_changes] == ["illegal_communication"]
+    one = ({"number": 35, "score": 1}, {"number": 23})
+    assert [c.rule for c in translate(MAPPING, view, gc3_packet(state=3, teams=one), SIDES)[1]] == ["goal_undone"]
+    nine = ({"number": 35, "score": 0}, {"number": 23})  # version 9 has no budget: two goals gone are undone
+    assert [c.rule for c in translate(MAPPING, view, packet_9(teams=nine), SIDES)[1]].count("goal_undone") == 2
+
+
+def test_a_play_off_is_recorded_once_and_a_round_robin_goes_unsaid():
+    """RoboCupGameControlData.h: competitionPhase 1 is a play-off (GameController 3 sends it for a long game, the
+    one whose clock stands in ready and set: timer.rs); version 9's gameType 1 is the 2015 play-off."""
+    _, changes = run(
+        [gc3_packet(state=1), gc3_packet(state=1, competition_phase=1), gc3_packet(state=2, competition_phase=1)]
+    )
+    assert [c.rule for c in changes[0]] == ["state"]
+    assert [a[1]["content"] for a in acts(changes[1])] == ["competitionPhase(playOff)"]
+    assert [c.rule for c in changes[2]] == ["state"]
+    _, first = run([gc3_packet(competition_phase=1)])
+    assert "competition_phase" in [c.rule for c in first[0]]
+    _, nine = run([packet_9(game_type=1)])
+    assert [a[1]["content"] for c in nine[0] for a in c.acts if c.rule == "competition_phase"] == [
+        "competitionPhase(playOff)"
+    ]
 
 
 @pytest.mark.parametrize("version", [15, 16, 17, 18])

@@ -17,12 +17,13 @@ def control_9(
     secondary_time=0,
     teams,
     players_per_team=5,
+    game_type=0,
 ) -> bytes:
     """2015, version 9, 244 bytes. teams: two dicts (number, score, coach_sequence, coach_message, players)."""
     out = bytearray(244)
     out[0:4] = b"RGme"
     struct.pack_into("<H", out, 4, 9)
-    out[6], out[7], out[8], out[9] = packet_number % 256, players_per_team, 0, state
+    out[6], out[7], out[8], out[9] = packet_number % 256, players_per_team, game_type, state
     out[10], out[11], out[12], out[13] = int(first_half), kick_off_team, secondary_state, 0
     struct.pack_into("<HHH", out, 14, 0xFFFF, secs_remaining, secondary_time)
     for base, team in zip((20, 132), teams, strict=False):

@@ -98,7 +98,8 @@ def _clock(rule_set: str, states: list[tuple[float, str]], t: float):
 
 def test_the_2023_clock_runs_in_ready_and_set_once_the_half_has_been_played():
     """Before the half's kick-off ready and set leave the clock standing; after a goal they run it, as the
-    GameController's did in 2023. The thesis's clock runs while the robots play only."""
+    GameController's did in 2023, and as the 2014 and 2015 GameControllers did outside the play-offs
+    (shared/design/gamecontroller.md); the thesis's rule sets follow those (test_gc3_game.py has the play-off)."""
     game = [(0, "ready"), (30, "set"), (40, "playing"), (100, "ready"), (140, "set"), (145, "playing")]
     stands = _clock("spl-2023", game, 35)
     assert stands.played == 0 and not stands.running and stands.phase == "set"
@@ -106,7 +107,8 @@ def test_the_2023_clock_runs_in_ready_and_set_once_the_half_has_been_played():
     assert after_goal.running and after_goal.played == 80 and after_goal.remaining == 520
     assert _clock("spl-2023", game, 150).played == 110  # the 45 s of ready and set counted, as the GC counts them
     thesis = _clock("thesis", game, 150)
-    assert thesis.played == 65 and not _clock("thesis", game, 120).running
+    assert thesis.played == 110 and _clock("thesis", game, 120).running
+    assert _clock("thesis", game, 35).played == 0  # nor before the first kick-off
 
 
 @pytest.mark.parametrize("rule_set", RULE_SETS)

@@ -228,6 +228,7 @@ class View:
     period: int = 0  # 0, 1 the halves; 2, 3 the halves of overtime; 4 the penalty shoot-out
     state: int | None = None
     game_phase: int | None = None
+    competition_phase: int | None = None
     set_play: int | None = None
     kicking: int | None = None
     goals: dict[str, list[int | None]] = field(
@@ -331,6 +332,12 @@ def translate(
             )
         new.game_phase = packet.game_phase
     meaning = dialect(packet.version)  # what this version's values mean (versions.py)
+    if packet.competition_phase != view.competition_phase and "competition_phase" in rules:
+        if view.competition_phase is not None or packet.competition_phase != 0:  # a round robin goes unsaid
+            known = packet.competition_phase in meaning.competition_phases
+            value = rules["competition_phase"].values.get(packet.competition_phase) if known else None
+            emit("competition_phase", {"value": value or f"phase{packet.competition_phase}"})
+        new.competition_phase = packet.competition_phase
     if packet.state != view.state:
         known = packet.state in meaning.states  # a code of another version (standby before 17) is not read as it
         value = rules["state"].values.get(packet.state) if known else None
@@ -342,6 +349,8 @@ def translate(
         name = rules["set_play"].values.get(packet.set_play) if packet.set_play in meaning.set_plays else None
         if name is not None and kicking_side is not None:
             emit("set_play", {"value": name, "team": kicking_side})
+        elif packet.set_play == 0 and view.set_play not in (None, 0) and "set_play_ended" in rules:
+            emit("set_play_ended", {})  # finish_set_play.rs: its time ran out or the ball moved
         new.set_play = packet.set_play
     # Version 9 names the kick-off team; GC 3 names the kicking team of whatever comes next, which is a kick-off
     # only outside set plays and before play.
@@ -356,6 +365,11 @@ def translate(
             new.score_offset[side] = max(0, len(new.goals[side]) - team.score)
         effective = team.score + new.score_offset[side]
         recorded = len(new.goals[side])
+        if _illegal_communication(team, effective, recorded) and "illegal_communication" in rules:
+            # team_message.rs: the score is 0 for good, not the operator's undo of each goal
+            emit("illegal_communication", {"team": side}, team=side)
+            new.goals[side], new.score_offset[side], recorded = [], 0, 0
+            effective = team.score
         for _ in range(effective - recorded):
             emit("goal", {"team": side}, team=side)
             new.goals[side].append(None)  # the writer puts the stored event's seq here
@@ -374,6 +388,15 @@ def translate(
                 )
             new.coach_sequence[side] = team.coach_sequence
     return new, changes
+
+
+def _illegal_communication(team, effective: int, recorded: int) -> bool:
+    """GameController 3 sets a team's score to 0 for illegal communication (team_message.rs): over the message
+    budget (it reads 0) or an illegal message. The packet cannot tell the latter from undoing one goal, so a fall
+    to 0 counts as illegal communication when the budget is spent or more than one goal goes at once."""
+    if team.message_budget is None or team.score != 0 or effective >= recorded:
+        return False
+    return team.message_budget == 0 or recorded - effective >= 2
 
 
 def _penalties(mapping: Mapping, packet: ControlData, players, side: str, view: View, new: View, emit) -> None:

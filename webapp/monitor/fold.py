@@ -100,7 +100,8 @@ class Monitor:
         norms.apply(event, roles, plan)
         if event.act in norms.counted_acts:
             robot = str(event.args.get("robot", ""))
-            norms.count(event, self.teams.get(robot, "home"), game.clock.values[-1].half)
+            entry = game.clock.values[-1]
+            norms.count(event, self.teams.get(robot, "home"), entry.half, entry.phase)
         self.scenes.apply(event, roles, plan)
         game.apply(event, plan.game)
         seq_log = self.seq_log

@@ -21,6 +21,8 @@ from webapp.monitor.timeline import Log, Spans
 from webapp.society import language as lang
 from webapp.society.spec import Society, Timer
 
+KICK_OFF = "KickOff"  # Appendix B's GameSituation of a kick-off (and of a shot in a shoot-out)
+
 
 def run_time(phases: Log[str], runs: frozenset[str], start: float, end: float) -> float:
     """How long the game was in one of `runs` between start and end (the phases log holds when each began)."""
@@ -56,8 +58,13 @@ class PenaltyRecord:
     count: float | None = None
     holds: bool = False  # at 0 it stays in force until it is ended
     warn_after: float | None = None  # of the clock's run, for a clock that runs in some states only
+    # When its clock was stopped for good (GameController 3's timeout and mercy rule cancel every penalty's
+    # timer): from then on it stands at 0 and the robot stays penalized until it is unpenalized.
+    stopped_at: float | None = None
 
     def remaining_at(self, t: float) -> float | None:
+        if self.stopped_at is not None and self.stopped_at <= t:
+            return 0.0
         if self.phases is None:
             return None if self.ends_at is None else self.ends_at - t
         if self.count is None:
@@ -67,6 +74,8 @@ class PenaltyRecord:
     def active(self, t: float) -> bool:
         if self.applied_at > t or (self.ended_at is not None and self.ended_at <= t):
             return False
+        if self.stopped_at is not None and self.stopped_at <= t:
+            return True
         if self.phases is None:
             return self.ends_at is None or t < self.ends_at
         if self.holds or self.count is None:
@@ -76,6 +85,8 @@ class PenaltyRecord:
 
     def warned_due(self, t: float) -> bool:
         """Whether its 10-s-left signal is due by t."""
+        if self.stopped_at is not None and self.stopped_at <= t:
+            return False
         if self.phases is None:
             return self.warning_at is not None and t >= self.warning_at
         left = self.remaining_at(t)
@@ -148,6 +159,17 @@ class ClockEntry:
     half: int
     phase: str
     played: float  # of the half, when this entry began
+    long: bool = False  # a long game (a play-off): the clock stands where only a played half runs it
+
+
+@dataclass(frozen=True, slots=True)
+class SetPlayRecord:
+    name: str
+    team: str | None
+    t: float
+    duration: float
+    from_playing: bool  # its time runs from the next playing (a penalty kick: ready and set first)
+    ended: bool = False  # the end of the set play under way
 
 
 class GameBook:
@@ -164,7 +186,13 @@ class GameBook:
         self.penalties = Log[PenaltyRecord]()
         self._by_robot: dict[str, Log[PenaltyRecord]] = defaultdict(Log)
         self.player_acts = Log[float]()
-        self.set_plays = Log[tuple[str, str | None, float]]()  # (name, team, ends at)
+        self.set_plays = Log[SetPlayRecord]()
+        self.game_phases = Log[str]()  # the game's phase announced last (timeout, penaltyShootout, ...)
+        self.kick_offs = Log[str]()  # the team of the kick-off (of the next shot in a shoot-out)
+        self.shots: dict[str, Log[float]] = {}  # team -> when each of its shots began (in playing)
+        self.shootout_goals: dict[str, Log[int]] = {}
+        self.illegal: dict[str, float] = {}  # team -> when its illegal communication set its score to 0
+        self._long = False
         self.teams: Mapping[str, str] = {}  # robot -> team, for the penalties that grow with the team's count
         self._incremental: dict[str, int] = defaultdict(int)
         self._starts: dict[str, list[Timer]] = defaultdict(list)
@@ -211,13 +239,22 @@ class GameBook:
                 steps.append((self._on_state, content.text))
         if act == rules.goal_act:
             content = _content(args)
-            if (
-                isinstance(content, lang.Atom)
-                and content.pred == "gameSituation"
-                and len(content.args) > 1
-                and getattr(content.args[0], "text", "") == rules.goal_situation
-            ):
-                steps.append((self._on_goal, getattr(content.args[1], "text", "")))
+            if isinstance(content, lang.Atom) and content.pred == "gameSituation" and len(content.args) > 1:
+                situation, team = getattr(content.args[0], "text", ""), getattr(content.args[1], "text", "")
+                if situation == rules.goal_situation:
+                    steps.append((self._on_goal, team))
+                elif situation == rules.illegal_situation:
+                    steps.append((self._on_illegal, team))
+                elif situation == KICK_OFF and rules.shootout_phase is not None:
+                    steps.append((self._on_kick_off, team))
+        if act in (rules.phase_act, rules.state_act):
+            content = _content(args)
+            if isinstance(content, lang.Atom) and len(content.args) == 1:
+                value = getattr(content.args[0], "text", "")
+                if act == rules.phase_act and content.pred == rules.phase_predicate:
+                    steps.append((self._on_phase, value))
+                elif act == rules.state_act and content.pred == rules.competition_predicate:
+                    steps.append((self._on_competition, value))
         if act == rules.set_play_act and rules.set_plays:
             content = _content(args)
             if isinstance(content, lang.Atom) and content.pred == rules.set_play_predicate and content.args:
@@ -226,6 +263,8 @@ class GameBook:
                 duration = rules.set_play_duration(name)
                 if duration is not None:
                     steps.append((self._on_set_play, (name, team, duration)))
+                elif name == rules.set_play_end:
+                    steps.append((self._on_set_play_end, None))
         if any(s.matches(act, args) for s in rules.half_next):
             steps.append((self._on_half, None))
         if act == rules.decision_act:
@@ -258,19 +297,76 @@ class GameBook:
         self._state(event.t, phase)
 
     def _on_goal(self, event, team: str) -> None:
+        rules, t = self.rules, event.t
+        if team in self.illegal:
+            return  # team_message.rs, goal.rs: after illegal communication a team's goals do not count
+        self._end_set_play(t)  # goal.rs: a goal ends the set play under way
+        if rules.shootout_goals_apart and self.game_phases.at(t) == rules.shootout_phase:
+            shootout = self.shootout_goals.setdefault(team, Log())
+            shootout.add(t, len(shootout) + 1)  # goal.rs: a shoot-out's goal is a shot scored, not a match goal
+            return
         log = self.goals.get(team)
         if log is None:
             log = self.goals[team] = Log()
-        log.add(event.t, len(log) + 1)
-        mercy = self.rules.mercy_difference
+        log.add(t, len(log) + 1)
+        mercy = rules.mercy_difference
         if mercy is not None:
-            others = max((len(g) for side, g in self.goals.items() if side != team), default=0)
+            others = max(
+                (len(g) for side, g in self.goals.items() if side != team and side not in self.illegal), default=0
+            )
             if len(log) - others >= mercy:  # GameController 3's goal.rs: the mercy rule finishes the game
-                self._state(event.t, self.rules.mercy_state)
+                self._state(t, rules.mercy_state)
+                if rules.mercy_stops_penalties:
+                    self._stop_penalty_clocks(t)
+
+    def _on_illegal(self, event, team: str) -> None:
+        self.illegal.setdefault(team, event.t)
+
+    def _on_kick_off(self, event, team: str) -> None:
+        self.kick_offs.add(event.t, team)
+
+    def _on_phase(self, event, phase: str) -> None:
+        rules, t = self.rules, event.t
+        self.game_phases.add(t, phase)
+        if phase == rules.timeout_phase:
+            self._end_set_play(t)  # timeout.rs: the set play ends
+            if rules.timeout_stops_penalties:
+                self._stop_penalty_clocks(t)
+
+    def _on_competition(self, event, value: str) -> None:
+        long = value == self.rules.competition_long
+        if long != self._long:
+            self._long = long
+            now = self.clock.values[-1]
+            self.clock.add(event.t, ClockEntry(event.t, now.half, now.phase, self._played(now, event.t), long))
 
     def _on_set_play(self, event, play: tuple[str, str | None, float]) -> None:
         name, team, duration = play
-        self.set_plays.add(event.t, (name, team, event.t + duration))
+        self.set_plays.add(
+            event.t, SetPlayRecord(name, team, event.t, duration, name in self.rules.set_play_from_playing)
+        )
+
+    def _on_set_play_end(self, event, _) -> None:
+        self._end_set_play(event.t)
+
+    def _end_set_play(self, t: float) -> None:
+        play = self.set_plays.at(t)
+        if self.rules.set_play_end is not None and play is not None and not play.ended:
+            self.set_plays.add(t, SetPlayRecord(self.rules.set_play_end, None, t, 0.0, False, True))
+
+    def _stop_penalty_clocks(self, t: float) -> None:
+        """timeout.rs, goal.rs (mercy rule): every penalty's timer is cancelled; the robots stay penalized."""
+        for robot in self.robots:
+            rec = self._active(robot, t)
+            if rec is not None and rec.stopped_at is None:
+                rec.stopped_at = t
+
+    def _lift_penalties(self, t: float) -> None:
+        """switch_half.rs: the switch of halves unpenalizes every robot."""
+        for robot in self.robots:
+            rec = self._active(robot, t)
+            if rec is not None:
+                rec.ended_at = t
 
     def _on_half(self, event, _) -> None:
         self._half(event.t)
@@ -290,20 +386,34 @@ class GameBook:
         )
 
     def _state(self, t: float, phase: str) -> None:
+        rules = self.rules
         now = self.clock.values[-1]
         played = self._played(now, t)
-        if self.rules.next_half_to == phase and now.phase == self.rules.next_half_from:
-            self.clock.add(t, ClockEntry(t, now.half + 1, phase, 0.0))
+        if rules.next_half_to == phase and now.phase == rules.next_half_from:
+            self.clock.add(t, ClockEntry(t, now.half + 1, phase, 0.0, self._long))
+            if rules.half_lifts_penalties:
+                self._lift_penalties(t)
         else:
-            self.clock.add(t, ClockEntry(t, now.half, phase, played))
+            self.clock.add(t, ClockEntry(t, now.half, phase, played, self._long))
         self.phases.add(t, phase)
+        if (
+            phase in rules.running
+            and rules.shootout_phase is not None
+            and self.game_phases.at(t) == rules.shootout_phase
+        ):
+            team = self.kick_offs.at(t)
+            if team is not None:  # a shot begins: the shooting team is the kicking team
+                self.shots.setdefault(team, Log()).add(t, t)
 
     def _half(self, t: float) -> None:
         now = self.clock.values[-1]
-        self.clock.add(t, ClockEntry(t, now.half + 1, now.phase, 0.0))
+        self.clock.add(t, ClockEntry(t, now.half + 1, now.phase, 0.0, self._long))
+        if self.rules.half_lifts_penalties:
+            self._lift_penalties(t)
 
     def _played(self, entry: ClockEntry, t: float) -> float:
-        return entry.played + (max(0.0, t - entry.t) if self.rules.clock_runs(entry.phase, entry.played) else 0.0)
+        runs = self.rules.clock_runs(entry.phase, entry.played, entry.long)
+        return entry.played + (max(0.0, t - entry.t) if runs else 0.0)
 
     def _penalty_start(self, event, _) -> None:
         rules, act, args = self.rules, event.act, event.args
@@ -413,22 +523,65 @@ class GameBook:
     # ------------------------------------------------------------------------------------------ questions
 
     def clock_at(self, t: float) -> out.Clock:
+        rules = self.rules
         entry = self.clock.holding(t)
         played = self._played(entry, t)
         clock = out.Clock(
             half=entry.half,
             phase=entry.phase,
-            running=self.rules.clock_runs(entry.phase, entry.played),
+            running=rules.clock_runs(entry.phase, entry.played, entry.long),
             played=round(played, 3),
-            remaining=round(max(0.0, self.rules.half_duration - played), 3),
+            remaining=round(max(0.0, rules.half_duration - played), 3),
+            game_phase=self.game_phases.at(t),
+            long=entry.long,
+            illegal_communication=sorted(team for team, since in self.illegal.items() if since <= t),
         )
         play = self.set_plays.at(t)
-        if play is not None and t < play[2]:
-            clock.set_play, clock.set_play_team, clock.set_play_remaining = play[0], play[1], round(play[2] - t, 3)
+        if play is not None and not play.ended:
+            left = self._set_play_left(play, t)
+            if left > 0:
+                clock.set_play, clock.set_play_team, clock.set_play_remaining = play.name, play.team, round(left, 3)
+        if rules.shootout_phase is not None and clock.game_phase == rules.shootout_phase:
+            clock.shootout = self._shootout_at(t)
         return clock
 
+    def _set_play_left(self, play: SetPlayRecord, t: float) -> float:
+        if not play.from_playing:
+            return play.t + play.duration - t
+        # free_set_play.rs: a set play with a ready and a set state first gets its time when play is free
+        phases = self.phases
+        i = max(phases.index_at(play.t), 0)
+        for j in range(i, len(phases.times)):
+            if phases.times[j] > t:
+                break
+            if phases.values[j] in self.rules.running and phases.times[j] >= play.t:
+                return phases.times[j] + play.duration - t
+        return play.duration
+
+    def _shootout_at(self, t: float) -> out.Shootout:
+        rules = self.rules
+        shots = {team: n for team, log in self.shots.items() if (n := log.count(t))}
+        answer = out.Shootout(
+            goals={team: n for team, log in self.shootout_goals.items() if (n := log.count(t))},
+            shots=shots,
+            sudden_death=any(n > rules.shots for n in shots.values()),
+        )
+        starts = [(start, team) for team, log in self.shots.items() if (start := log.at(t)) is not None]
+        if starts:
+            start, team = max(starts)  # the shot under way: the latest begun
+            answer.shot_team = team
+            if rules.shot_duration is not None:
+                ran = run_time(self.phases, rules.running, start, t)
+                answer.shot_remaining = round(max(0.0, rules.shot_duration - ran), 3)
+        return answer
+
     def score_at(self, t: float) -> dict[str, int]:
-        return {team: n for team, log in self.goals.items() if (n := log.count(t))}
+        # team_message.rs: a team's illegal communication sets its score to 0 for the rest of the game
+        return {
+            team: n
+            for team, log in self.goals.items()
+            if (n := log.count(t)) and not (team in self.illegal and self.illegal[team] <= t)
+        }
 
     def robots_at(self, t: float, roles: Mapping[str, str]) -> dict[str, out.RobotState]:
         phase = self.phases.at(t) or self.rules.initial

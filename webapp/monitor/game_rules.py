@@ -63,10 +63,27 @@ class GameRules:
     penalty_holds: bool = False  # at 0 the robot stays penalized until the penalty is ended
     mercy_difference: float | None = None  # a goal that makes the score differ by this much ends the game
     mercy_state: str = "finished"
+    mercy_stops_penalties: bool = False
+    half_lifts_penalties: bool = False  # a new half unpenalizes every robot
+    set_play_from_playing: frozenset[str] = frozenset()  # set plays whose time runs from the next playing
+    set_play_end: str | None = None  # the set play's name that ends the one under way
+    competition_predicate: str | None = None  # competitionPhase(...): a long game stops the clock in ready, set
+    competition_long: str = "playOff"
+    phase_act: str | None = None
+    phase_predicate: str = "gamePhase"
+    timeout_phase: str | None = None
+    timeout_stops_penalties: bool = False
+    shootout_phase: str | None = None
+    shots: int = 0  # a team's shots before sudden death
+    sudden_death: int = 0  # a team's shots of sudden death
+    shot_duration: float | None = None  # each shot's time, from playing
+    shootout_goals_apart: bool = False
+    illegal_situation: str | None = None  # gameSituation(IllegalCommunication, team)
 
-    def clock_runs(self, phase: str, played: float) -> bool:
-        """Whether the half's clock runs in a state entered with `played` seconds of the half behind it."""
-        return phase in self.running or (played > 0 and phase in self.running_once_played)
+    def clock_runs(self, phase: str, played: float, long: bool = False) -> bool:
+        """Whether the half's clock runs in a state entered with `played` seconds of the half behind it (in a long
+        game, a play-off, only the states that always run it do)."""
+        return phase in self.running or (played > 0 and not long and phase in self.running_once_played)
 
     def set_play_duration(self, name: str) -> float | None:
         return next((d for n, d in self.set_plays if n == name), None)
@@ -80,6 +97,20 @@ def game_words(rules: GameRules) -> set[str]:
     matching must never take them for opaque, since the game's part of an event's plan depends on them."""
     found = set(rules.states) | set(rules.state_receivers) | {rules.initial, rules.goal_situation}
     found |= {rules.set_play_predicate, "gameSituation"} | {n for n, _ in rules.set_plays} | {n for n, _ in rules.timed}
+    found |= {rules.phase_predicate, rules.competition_long}
+    if rules.shootout_phase is not None:
+        found.add("KickOff")  # a shot's team is the kick-off's (game.py)
+    found |= {
+        w
+        for w in (
+            rules.set_play_end,
+            rules.competition_predicate,
+            rules.timeout_phase,
+            rules.shootout_phase,
+            rules.illegal_situation,
+        )
+        if w
+    }
     for s in (*rules.half_next, *rules.penalty_start, rules.penalty_warn, rules.penalty_end):
         if s is not None:
             found |= {v for _, v in s.args if isinstance(v, str)}
@@ -157,7 +188,28 @@ def compile_game(society: Society) -> GameRules:
         for name in clock.runs:
             if values and name not in values:
                 problems.append(f"game.penalties.clock.runs: '{name}' is not one of the states {list(values)}")
+    phases, shootout = raw.phases, raw.shootout
+    if phases is not None and phases.act:
+        act(phases.act, "phases.act")
+    long = states.competition_phase
+
+    def count(value: str | float | None, where: str) -> int:
+        if value is None or isinstance(value, (int, float)):
+            return int(value or 0)
+        name = value.lstrip("$")
+        if name not in society.parameters:
+            problems.append(f"game.{where}: unknown parameter {value!r}")
+            return 0
+        return int(society.parameters[name].value)
+
+    if shootout is not None and (phases is None or not phases.act):
+        problems.append("game.shootout: its phase is announced as a game phase; the rule set has no game.phases")
+    illegal = raw.goal.illegal_communication
     plays = raw.set_plays
+    if plays is not None:
+        for name in plays.from_playing:
+            if name not in plays.durations:
+                problems.append(f"game.set_plays.from_playing: '{name}' is not a set play of durations")
     set_plays = tuple(
         (n, d)
         for n, v in (plays.durations.items() if plays else ())
@@ -193,6 +245,22 @@ def compile_game(society: Society) -> GameRules:
         penalty_holds=clock is not None and clock.at_zero == "holds",
         mercy_difference=seconds(mercy.difference, "goal.mercy.difference") if mercy is not None else None,
         mercy_state=mercy.state if mercy is not None else "finished",
+        mercy_stops_penalties=mercy is not None and mercy.stops_penalties,
+        half_lifts_penalties=raw.half.lifts_penalties,
+        set_play_from_playing=frozenset(plays.from_playing) if plays else frozenset(),
+        set_play_end=plays.end if plays else None,
+        competition_predicate=long.predicate if long is not None else None,
+        competition_long=long.long if long is not None else "playOff",
+        phase_act=phases.act if phases is not None else None,
+        phase_predicate=phases.predicate if phases is not None else "gamePhase",
+        timeout_phase=phases.timeout if phases is not None else None,
+        timeout_stops_penalties=phases is not None and phases.timeout_stops_penalties,
+        shootout_phase=shootout.phase if shootout is not None else None,
+        shots=count(shootout.shots, "shootout.shots") if shootout is not None else 0,
+        sudden_death=count(shootout.sudden_death, "shootout.sudden_death") if shootout is not None else 0,
+        shot_duration=seconds(shootout.shot, "shootout.shot") if shootout is not None else None,
+        shootout_goals_apart=shootout is not None and shootout.goals_apart,
+        illegal_situation=illegal.situation if illegal is not None else None,
     )
     if problems:
         raise SpecError(problems)

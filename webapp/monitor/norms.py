@@ -365,11 +365,14 @@ class NormBook:
                 inst.violated_at, inst.violated_by, inst.closing_seq = event.t, event.seq, event.seq
                 self._violated_by_event.add(event.t, inst)
 
-    def count(self, event, team: str, half: int) -> None:
+    def count(self, event, team: str, half: int, state: str = "") -> None:
         """A decision of a counted violation: at an escalating count of the team (in the half) the decision must
-        name the escalated sanction; it fulfils the count's instance, or violates it, at once."""
+        name the escalated sanction; it fulfils the count's instance, or violates it, at once. A rule counting in
+        some game states only skips a decision taken in another."""
         for rule in self._counts.get(event.act, ()):
             if event.args.get("violation") != rule.violation:
+                continue
+            if rule.in_states and state not in rule.in_states:
                 continue
             key = (rule.id, team, half if rule.per_half else 0)
             n = self._counted[key] = self._counted.get(key, 0) + 1

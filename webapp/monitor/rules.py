@@ -75,6 +75,7 @@ class CountRule:
     escalated: str
     text: str
     source: str
+    in_states: frozenset[str] = frozenset()  # counted only in these game states (none: in every state)
 
     def escalates(self, n: int) -> bool:
         return n >= self.free and (n - self.free) % self.every == 0 and (self.up_to is None or n <= self.up_to)
@@ -111,6 +112,7 @@ def compile_counts(society: Society) -> tuple[list[CountRule], list[dict]]:
                 raw.escalated,
                 raw.text,
                 f"Appendix D, {v.id}",
+                frozenset(raw.in_states),
             )
         )
         coverage.append(

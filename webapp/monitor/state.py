@@ -9,6 +9,17 @@ from __future__ import annotations
 from pydantic import BaseModel, Field
 
 
+class Shootout(BaseModel):
+    """The penalty shoot-out at t: its goals apart from the match's, the shots each team has taken, the shot under
+    way and its seconds (each shot's time runs in playing)."""
+
+    goals: dict[str, int] = Field(default_factory=dict)
+    shots: dict[str, int] = Field(default_factory=dict)
+    shot_team: str | None = None
+    shot_remaining: float | None = None
+    sudden_death: bool = Field(False, description="whether the shots are past those a team takes before sudden death")
+
+
 class Clock(BaseModel):
     half: int = Field(description="1, 2, ... (overtime and shoot-out continue the count)")
     phase: str = Field(
@@ -21,7 +32,15 @@ class Clock(BaseModel):
         None, description="the set play under way at t (kickIn, goalKick, ...), where the rule set has them"
     )
     set_play_team: str | None = None
-    set_play_remaining: float | None = None
+    set_play_remaining: float | None = Field(
+        None, description="seconds of the set play left (a set play that counts from playing stands until then)"
+    )
+    game_phase: str | None = Field(None, description="the game's phase announced last: timeout, penaltyShootout, ...")
+    long: bool = Field(False, description="a long game (a play-off): the clock stands in ready and set")
+    shootout: Shootout | None = None
+    illegal_communication: list[str] = Field(
+        default_factory=list, description="the teams whose illegal communication set their score to 0 for good"
+    )
 
 
 class OwedAct(BaseModel):

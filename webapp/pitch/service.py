@@ -226,6 +226,11 @@ def game_markdown(clock) -> str:
     text = f"**Half {clock.half}** · {clock.phase} · {left // 60}:{left % 60:02d} left"
     if clock.set_play:
         text += f" · {clock.set_play} ({clock.set_play_team}, {clock.set_play_remaining:.0f} s)"
+    if clock.game_phase and clock.game_phase != "normal":
+        text += f" · {clock.game_phase}"
+    if clock.shootout is not None:
+        so = clock.shootout
+        text += f" · shoot-out {so.goals.get('home', 0)}–{so.goals.get('away', 0)}"
     return text
 
 

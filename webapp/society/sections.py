@@ -311,6 +311,7 @@ class CountRule(Section):
     every: int | None = None
     up_to: int | None = None
     per: str = ""
+    in_states: Names = ()  # the game states in which a decision counts (the 2014 GameController: playing only)
     escalated: str = ""
     text: str = ""
     note: str = ""
@@ -385,9 +386,18 @@ class HalfSwitch(Section):
     to: str
 
 
+class CompetitionPhase(Section):
+    """The competition's phase as the GC-op announces it (`competitionPhase(playOff)`), and the one in which the
+    clock stands in the states that run it once the half has been played (a play-off: a "long" game)."""
+
+    predicate: str = "competitionPhase"
+    long: str = "playOff"
+    source: str = ""
+
+
 class GameStates(Section):
     """The game states the GC-op announces, which of them run the clock (always, or once the half has been played:
-    ready and set after a goal), and the switch to the next half."""
+    ready and set after a goal, but not in a long game), and the switch to the next half."""
 
     act: str = "inform"
     receivers: Names = ()
@@ -396,12 +406,37 @@ class GameStates(Section):
     running: Names = ()
     running_once_played: Names = ()
     next_half: HalfSwitch | None = None
+    competition_phase: CompetitionPhase | None = None
+    source: str = ""
+
+
+class GamePhases(Section):
+    """The game's phase as the GC-op announces it (`gamePhase(timeout)`): which phase is a timeout, and whether it
+    stops every penalty's clock (the robot stays penalized at 0 until it is unpenalized)."""
+
+    act: str = "inform"
+    predicate: str = "gamePhase"
+    timeout: str | None = None
+    timeout_stops_penalties: bool = False
+    source: str = ""
+
+
+class Shootout(Section):
+    """The penalty shoot-out: its phase, the shots a team takes before sudden death and the shots of sudden death,
+    each shot's time from playing, and whether its goals are apart from the match's."""
+
+    phase: str
+    shots: Seconds  # a $parameter (a count), or a number
+    sudden_death: Seconds = 0
+    shot: Seconds | None = None
+    goals_apart: bool = True
     source: str = ""
 
 
 class Half(Section):
     next: tuple[ActWithArgs, ...] = ()
     duration: Seconds = "$halfDuration"
+    lifts_penalties: bool = False  # the switch of halves unpenalizes every robot (GameController 3)
     source: str = ""
 
     @field_validator("next", mode="before")
@@ -415,6 +450,15 @@ class Mercy(Section):
 
     difference: Seconds
     state: str = "finished"
+    stops_penalties: bool = False
+    source: str = ""
+
+
+class IllegalCommunication(Section):
+    """A team's illegal communication (`gameSituation(IllegalCommunication, team)`): its score becomes 0 and its
+    later goals do not count."""
+
+    situation: str = "IllegalCommunication"
     source: str = ""
 
 
@@ -422,6 +466,7 @@ class Goal(Section):
     act: str | None = None
     situation: str = "GoalScored"
     mercy: Mercy | None = None
+    illegal_communication: IllegalCommunication | None = None
     source: str = ""
 
 
@@ -470,9 +515,14 @@ class Stuck(Section):
 
 
 class SetPlays(Section):
+    """Set plays (`setPlay(kickIn, home)`), how long each lasts, which count their time from the next playing (a
+    set play with a ready and a set state first), and the name of its end (`setPlay(none)`)."""
+
     act: str | None = None
     predicate: str = "setPlay"
     durations: dict[str, Seconds] = {}
+    from_playing: Names = ()
+    end: str | None = None
     source: str = ""
 
 
@@ -488,6 +538,8 @@ class Game(Section):
     requests: Requests = Requests()
     stuck: Stuck = Stuck()
     set_plays: SetPlays | None = None
+    phases: GamePhases | None = None
+    shootout: Shootout | None = None
 
 
 M = TypeVar("M", bound=Section)

@@ -27,6 +27,9 @@ competition:
     cornerKickDuration: setPlays.cornerKick.duration
     pushingFreeKickDuration: setPlays.pushingFreeKick.duration
     penaltyKickDuration: setPlays.penaltyKick.duration
+    penaltyShots: penaltyShots
+    suddenDeathPenaltyShots: suddenDeathPenaltyShots
+    penaltyShotDuration: penaltyShotDuration
     penaltyPickedUp: penalties.pickedUp.duration
     penaltyFallenInactive: penalties.fallenInactive.duration
     penaltyLocalGameStuck: penalties.localGameStuck.duration
@@ -48,7 +51,7 @@ parameters:
   penaltyAreaWidth: {value: 4000, unit: mm, source: "SPL rules since 2020: penalty area 1,650 x 4,000 mm"}
   goalAreaLength: {value: 600, unit: mm, source: "SPL rules since 2020: goal area 600 x 2,200 mm"}
   goalAreaWidth: {value: 2200, unit: mm, source: "SPL rules since 2020: goal area 600 x 2,200 mm"}
-  penaltyShootoutMax: {value: 3, unit: min, source: "GameController 3, 2023: 3 shots a team (then sudden death), 30 s each"}
+  penaltyShootoutMax: {value: 6, unit: min, source: "GameController 3, 2023: 3 shots a team and 3 of sudden death, 30 s each (params.yaml penaltyShots, suddenDeathPenaltyShots, penaltyShotDuration)"}
 
 removed:
   - what: role
@@ -102,6 +105,9 @@ replaced:
     why: "The 2023 penalties, as the GameController names them; the thesis's standard removal penalty stays for the norm library's sanctions."
     with: [standardRemovalPenalty, illegalBallContact, playerPushing, illegalMotionInSet, inactivePlayer, illegalPosition, leavingTheField,
            requestForPickup, localGameStuck, illegalPositionInSet, playerStance, pickup-removal-noreturn, disqualification]
+  sets.GameSituation:
+    why: "GameController 3's illegal communication (team_message.rs): a team over its message budget, or sending an illegal message, loses its goals for the game."
+    with: [KickOff, ShootOut, GoalSaved, GoalScored, GameStuck, Stoppage, Violations, IllegalCommunication]
   sets.Violations:
     why: "The thesis's violations less the coach's."
     with: [Locomotion, BallHolding, Jamming, IllegalDefender, Pushing, ArmPlay, LeavingField, DamagingField, Inactive]
@@ -117,27 +123,50 @@ replaced:
         running: [playing]
         running_once_played: [ready, set]
         next_half: {from: finished, to: ready}
+        competition_phase: {predicate: competitionPhase, long: playOff, source: "GameController 3, timer.rs: RunCondition::Playing runs in ready and set only if the game is not long (a play-off)"}
         source: >-
           GameController 3, 2023: initial, ready (45 s), set, playing, finished (standby comes in 2024); the half's clock
-          runs in playing, and in ready and set once the half has been played (after a goal), as secsRemaining shows in
-          the real first half of RoboCup 2023 (B-Human vs HTWK Robots): it stands at 600 before the kick-off and falls
-          through each of the four stops
+          runs in playing, and in ready and set once the half has been played (after a goal) unless the game is a
+          play-off (timer.rs), as secsRemaining shows in the real first half of RoboCup 2023 (B-Human vs HTWK
+          Robots): it stands at 600 before the kick-off and falls through each of the four stops
       half:
         next: {act: adjust-clock, args: {state: half-game}}
         duration: $halfDuration
-        source: "GameController 3, 2023: halves of 600 s"
+        lifts_penalties: true
+        source: "GameController 3, 2023: halves of 600 s; actions/switch_half.rs: the switch of halves unpenalizes every robot"
+      phases:
+        act: inform
+        predicate: gamePhase
+        timeout: timeout
+        timeout_stops_penalties: true
+        source: "GameController 3, actions/timeout.rs: a timeout cancels every penalty's timer (the robot stays penalized until unpenalized) and ends the set play"
+      shootout:
+        phase: penaltyShootout
+        shots: $penaltyShots
+        sudden_death: $suddenDeathPenaltyShots
+        shot: $penaltyShotDuration
+        goals_apart: true
+        source: >-
+          GameController 3, params.yaml and actions/goal.rs: 3 shots a team, then 3 of sudden death, each shot 30 s
+          of playing; a goal in the shoot-out is the shot's, not the match's
       goal:
         act: inform
         situation: GoalScored
-        mercy: {difference: $mercyRule, state: finished, source: "GameController 3, actions/goal.rs: at the mercy rule's goal difference the game is finished"}
-        source: "GameController 3: a goal"
+        mercy: {difference: $mercyRule, state: finished, stops_penalties: true, source: "GameController 3, actions/goal.rs: at the mercy rule's goal difference the game is finished and every penalty's timer stops"}
+        illegal_communication: {situation: IllegalCommunication, source: "GameController 3, actions/team_message.rs and goal.rs: the team's score is 0 and its later goals do not count"}
+        source: "GameController 3: a goal (goal.rs: it ends the set play under way)"
       decisions: {act: decide-penalty, source: "Table B.7"}
       set_plays:
         act: inform
         predicate: setPlay
         durations: {kickOff: $kickOffDuration, kickIn: $kickInDuration, goalKick: $goalKickDuration, cornerKick: $cornerKickDuration,
                     pushingFreeKick: $pushingFreeKickDuration, penaltyKick: $penaltyKickDuration}
-        source: "GameController 3, 2023 set plays: duration each"
+        from_playing: [penaltyKick]
+        end: none
+        source: >-
+          GameController 3, 2023 set plays: duration each; a penalty kick has a ready and a set state first and its
+          30 s start at playing (free_set_play.rs); the GameController ends a set play when its time runs out or
+          the ball moves (finish_set_play.rs), recorded as setPlay(none)
       penalties:
         start:
           - {act: apply-penalty, source: "the a-ref removes the robot"}

@@ -24,6 +24,9 @@ competition:
     cornerKickDuration: setPlays.cornerKick.duration
     pushingFreeKickDuration: setPlays.pushingFreeKick.duration
     penaltyKickDuration: setPlays.penaltyKick.duration
+    penaltyShots: penaltyShots
+    suddenDeathPenaltyShots: suddenDeathPenaltyShots
+    penaltyShotDuration: penaltyShotDuration
     penaltyPickedUp: penalties.pickedUp.duration
     penaltyFallenInactive: penalties.fallenInactive.duration
     penaltyLocalGameStuck: penalties.localGameStuck.duration
@@ -57,6 +60,7 @@ replaced:
       running: [playing]
       running_once_played: [ready, set]
       next_half: {from: finished, to: ready}
+      competition_phase: {predicate: competitionPhase, long: playOff, source: "GameController 3, timer.rs: RunCondition::Playing runs in ready and set only if the game is not long (a play-off)"}
       source: "GameController 3 of 2025 (control_message.rs: STATE_STANDBY 5); the clock as in spl-2023"
   game.penalties.timed:
     why: "The 2023 penalties, and motion in standby with its 45 s."

@@ -1011,8 +1011,12 @@ game:
     values: [initial, ready, set, playing, finished]
     initial: initial
     running: [playing]
+    running_once_played: [ready, set]
     next_half: {from: finished, to: ready}
-    source: "Table B.8 and C.7: inform(GC-op, Robots, RobotState); the half's clock runs while the robots play"
+    competition_phase: {predicate: competitionPhase, long: playOff, source: "the 2015 GameController: gameType play-off (RoboCupGameControlData.h version 9) stops the clock in ready and set"}
+    source: >-
+      Table B.8 and C.7: inform(GC-op, Robots, RobotState); the half's clock runs while the robots play, and (the
+      2014 and 2015 GameControllers) in ready and set once the half has begun, except in a play-off
   half:
     next: {act: adjust-clock, args: {state: half-game}}
     duration: $halfDuration
@@ -1099,8 +1103,24 @@ gamecontroller:
       acts:
         - {act: inform, args: {receiver: society, content: "gamePhase({value})"}}
       source: "Appendix B, GameSituation ShootOut and Stoppage; the GameController's game phases"
+    - id: competition_phase
+      packet: "gameType (version 9), competitionPhase (versions 15 to 18): recorded when it is a play-off or changes"
+      values: {0: roundRobin, 1: playOff, 2: dropIn}
+      acts:
+        - {act: inform, args: {receiver: society, content: "competitionPhase({value})"}}
+      source: "RoboCupGameControlData.h: GAME_PLAYOFF / COMPETITION_PHASE_PLAYOFF, a long game (GameController 3's timer.rs)"
+    - id: set_play_ended
+      packet: "setPlay returns to 0 (GameController 3: the set play's time ran out, or the ball moved)"
+      acts:
+        - {act: inform, args: {receiver: Robots, content: "setPlay(none)"}}
+      source: "GameController 3, actions/finish_set_play.rs: the set play ends"
+    - id: illegal_communication
+      packet: "TeamInfo.score falls to 0 with messageBudget at 0, or by more than one at once (versions 15 to 18)"
+      acts:
+        - {act: inform, args: {receiver: society, content: "gameSituation(IllegalCommunication, {team})"}}
+      source: "GameController 3, actions/team_message.rs: a team over its message budget, or sending an illegal message, gets score 0"
     - id: set_play
-      packet: "setPlay with kickingTeam (version 18); its end (0) records nothing"
+      packet: "setPlay with kickingTeam (version 18); its end is set_play_ended"
       values: {0: ~, 1: goalKick, 2: pushingFreeKick, 3: cornerKick, 4: kickIn, 5: penaltyKick}
       acts:
         - {act: inform, args: {receiver: Robots, content: "setPlay({value}, {team})"}}

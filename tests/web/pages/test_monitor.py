@@ -174,3 +174,46 @@ def test_the_monitor_reads_in_words_lists_each_instance_once_and_filters(client,
     only = violated[violated.index('id="obligations"') : violated.index('id="owed"')]
     assert "Violated" in only and "<h3>Active" not in only and "b6 must not communicate with b2 (direct)" in only
     assert client.get(f"/matches/{played}/monitor?state=sleeping").status_code == 422
+
+
+def test_the_scoreboard_shows_a_shoot_out_and_an_illegal_communication_apart_from_the_score(client):
+    """GameController 3 (goal.rs, team_message.rs): shoot-out goals are the shots', not the match's; a team's
+    illegal communication puts its score at 0 for good. The scoreboard shows both for what they are."""
+    from tests.helpers import make_match
+
+    match = make_match(
+        client,
+        ["b1", "b2", "o1", "o2", "h1", "h4"],
+        name="Final",
+        home_team="B-Human",
+        away_team="HTWK Robots",
+        rule_set="spl-2023",
+    )
+    mid = match["id"]
+    say = lambda t, content: _event(t, "h4", "inform", {"receiver": "society", "content": content})  # noqa: E731
+    state = lambda t, s: _event(t, "h4", "inform", {"receiver": "Robots", "content": f"'{s}'"})  # noqa: E731
+    events = [
+        state(1, "playing"),
+        say(10, "gameSituation(GoalScored, home)"),
+        say(20, "gameSituation(GoalScored, away)"),
+        say(30, "gameSituation(IllegalCommunication, away)"),
+        state(1200, "finished"),
+        say(1200, "gamePhase(penaltyShootout)"),
+        say(1201, "gameSituation(KickOff, home)"),
+        state(1202, "playing"),
+        say(1210, "gameSituation(GoalScored, home)"),
+        state(1210, "finished"),
+        say(1230, "gameSituation(KickOff, away)"),
+        state(1231, "playing"),
+    ]
+    assert client.post(f"/api/matches/{mid}/events", json={"events": events}).status_code == 201
+    page = client.get(f"/matches/{mid}/monitor?t=1240").text
+    assert _score(page).startswith("B-Human 1 – 0 HTWK Robots")
+    assert "HTWK Robots: illegal communication, score 0" in page
+    shootout = re.search(r'<div id="shootout">(.*?)</div>', page, re.S)
+    assert shootout is not None
+    text = " ".join(html.unescape(re.sub(r"<[^>]+>", " ", shootout.group(1))).split())
+    assert text == "Shoot-out 1 – 0 (shots 1 – 1; HTWK Robots shooting, 21 s)"
+    assert "penaltyShootout" in page
+    before = client.get(f"/matches/{mid}/monitor?t=25").text
+    assert _score(before) == "B-Human 1 – 1 HTWK Robots" and 'id="shootout"' not in before
