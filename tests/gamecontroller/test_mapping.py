@@ -155,10 +155,11 @@ def test_an_overflowing_half_goes_on_past_its_length_and_the_next_starts_where_i
 
 def test_a_timeouts_rewind_or_extra_time_neither_moves_time_back_nor_freezes_it():
     """timeout.rs: a timeout rewinds the half's clock (timeoutRewindTimer); secsRemaining rises."""
-    view, _ = run([gc3(600, state=1), gc3(500), gc3(500, state=0, game_phase=3), gc3(530, state=0, game_phase=3)])
+    view, changes = run([gc3(600, state=1), gc3(500), gc3(500, state=0, game_phase=3), gc3(530, state=0, game_phase=3)])
     assert view.t == 100
-    view, _ = run([gc3(530, state=1), gc3(529)], view)
-    assert view.t == 101
+    assert [a[1]["content"] for a in acts(changes[3])] == ["clockRaised(30)"]  # the rewind is shown as such
+    view, changes = run([gc3(530, state=1), gc3(529)], view)
+    assert view.t == 101 and all(c.rule != "clock_rise" for step in changes for c in step)
 
 
 def test_the_shoot_out_sits_after_the_second_half_each_shot_at_its_own_time():
@@ -170,8 +171,9 @@ def test_the_shoot_out_sits_after_the_second_half_each_shot_at_its_own_time():
         gc3(30, state=2, game_phase=1),
         gc3(5, game_phase=1),
     ]
-    view, _ = run(shots, view)
+    view, changes = run(shots, view)
     assert view.period == 4 and view.t == 1200 + 10 + 25
+    assert all(c.rule != "clock_rise" for step in changes for c in step)  # each shot's 30 s: no rewind
 
 
 @settings(max_examples=200, deadline=None)

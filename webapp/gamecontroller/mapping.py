@@ -321,6 +321,10 @@ def translate(
             changes.append(Change(rule_id, rendered, **extra))
 
     period = max(view.period, period_of(packet, view.period))
+    rise = packet.secs_remaining - view.secs if view.secs is not None and period == view.period else 0
+    if rise > 0 and period < 4 and not restarted and view.state is not None and "clock_rise" in rules:
+        # a timeout's rewind (timeout.rs) or extra time (add_extra_time.rs): shown as such; time goes on (clock_step)
+        emit("clock_rise", {"value": rise})
     new.t = clock_step(mapping, view, packet, period)
     new.period, new.secs = period, packet.secs_remaining
     if period > view.period and period in (1, 3) and view.state is not None:

@@ -245,7 +245,7 @@ class GameBook:
                     steps.append((self._on_goal, team))
                 elif situation == rules.illegal_situation:
                     steps.append((self._on_illegal, team))
-                elif situation == KICK_OFF and rules.shootout_phase is not None:
+                elif situation == KICK_OFF:
                     steps.append((self._on_kick_off, team))
         if act in (rules.phase_act, rules.state_act):
             content = _content(args)
@@ -533,6 +533,7 @@ class GameBook:
             played=round(played, 3),
             remaining=round(max(0.0, rules.half_duration - played), 3),
             game_phase=self.game_phases.at(t),
+            kick_off=self.kick_offs.at(t),
             long=entry.long,
             illegal_communication=sorted(team for team, since in self.illegal.items() if since <= t),
         )

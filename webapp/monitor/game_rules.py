@@ -97,9 +97,7 @@ def game_words(rules: GameRules) -> set[str]:
     matching must never take them for opaque, since the game's part of an event's plan depends on them."""
     found = set(rules.states) | set(rules.state_receivers) | {rules.initial, rules.goal_situation}
     found |= {rules.set_play_predicate, "gameSituation"} | {n for n, _ in rules.set_plays} | {n for n, _ in rules.timed}
-    found |= {rules.phase_predicate, rules.competition_long}
-    if rules.shootout_phase is not None:
-        found.add("KickOff")  # a shot's team is the kick-off's (game.py)
+    found |= {rules.phase_predicate, rules.competition_long, "KickOff"}  # the kick-off's team (game.py)
     found |= {
         w
         for w in (

@@ -36,6 +36,9 @@ class Clock(BaseModel):
         None, description="seconds of the set play left (a set play that counts from playing stands until then)"
     )
     game_phase: str | None = Field(None, description="the game's phase announced last: timeout, penaltyShootout, ...")
+    kick_off: str | None = Field(
+        None, description="the team of the kick-off announced last (in a shoot-out: the shooter)"
+    )
     long: bool = Field(False, description="a long game (a play-off): the clock stands in ready and set")
     shootout: Shootout | None = None
     illegal_communication: list[str] = Field(

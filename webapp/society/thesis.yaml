@@ -1109,6 +1109,11 @@ gamecontroller:
       acts:
         - {act: inform, args: {receiver: society, content: "competitionPhase({value})"}}
       source: "RoboCupGameControlData.h: GAME_PLAYOFF / COMPETITION_PHASE_PLAYOFF, a long game (GameController 3's timer.rs)"
+    - id: clock_rise
+      packet: "secsRemaining rises within a half (a timeout's rewind of the clock, extra time); the shoot-out's shots are not"
+      acts:
+        - {act: inform, args: {receiver: society, content: "clockRaised({value})"}}
+      source: "GameController 3, actions/timeout.rs (the primary timer rewound to where the stoppage began) and add_extra_time.rs"
     - id: set_play_ended
       packet: "setPlay returns to 0 (GameController 3: the set play's time ran out, or the ball moved)"
       acts:
