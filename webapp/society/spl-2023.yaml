@@ -112,7 +112,12 @@ replaced:
     why: "The thesis's violations less the coach's."
     with: [Locomotion, BallHolding, Jamming, IllegalDefender, Pushing, ArmPlay, LeavingField, DamagingField, Inactive]
   game:
-    why: "The 2023 penalties with their durations and increments, and the set plays with their times."
+    why: >-
+      GameController 3's game, where it differs from the thesis's: the 2023 penalties with their durations and
+      increments, clocks that run in ready and playing only and hold at 0; set plays with their times (a penalty
+      kick's from playing) and their end; the switch of halves lifts every penalty; a timeout and the mercy rule
+      stop every penalty's timer; the mercy rule; the shoot-out of 3 shots and 3 of sudden death, 30 s each, its
+      goals apart; illegal communication sets a team's score to 0; a play-off's clock stands in ready and set.
     with:
       source: "GameController 3's 2023 defaults (shared/design/gamecontroller.md)"
       states:
