@@ -305,3 +305,20 @@ def test_the_gamecontroller_3_game_at_t_depends_only_on_what_happened_up_to_t(st
     whole = play("spl-2025", steps).state(t)
     cut = play("spl-2025", [s for s in steps if s[0] <= t]).state(t)
     assert whole.clock == cut.clock and whole.score == cut.score and whole.robots == cut.robots
+
+
+def test_a_penalty_the_2015_gamecontroller_gives_no_time_lasts_until_it_is_lifted():
+    """shared/design/gamecontroller.md: the 2015 GameController gave motion in set 0 s (secsTillUnpenalised 0) and
+    lifted it when play began; the monitor keeps the robot penalized until the GameController's end is recorded."""
+    start = {"state": "timed-penalty-started", "robot": "b2", "penalty": "standardRemovalPenalty", "remaining": 0}
+    monitor = play(
+        "thesis",
+        [
+            (0, state("set")),
+            (1, ("h4", "adjust-clock", start)),
+            (5, state("playing")),
+            (5, ("h4", "adjust-clock", {"state": "timed-penalty-ended", "robot": "b2"})),
+        ],
+    )
+    assert monitor.state(3).robots["b2"].state == "penalized" and monitor.state(3).robots["b2"].remaining is None
+    assert monitor.state(5).robots["b2"].state == "playing"

@@ -427,8 +427,12 @@ class GameBook:
         timed = rules.timed_penalty(name) if name else (rules.timed[0][1] if rules.timed else None)
         remaining = args.get("remaining")
         count: float | None
-        if isinstance(remaining, (int, float)):
+        if isinstance(remaining, (int, float)) and (remaining > 0 or rules.penalty_runs is not None):
             count = float(remaining)  # the GameController's own count
+        elif isinstance(remaining, (int, float)):
+            # A penalty the GameController gives no time (the 2015 one's motion in set, 0 s): it lasts until the
+            # GameController lifts it (at playing), not a moment.
+            count = None
         elif timed is not None:
             # incremental penalties grow by the increment for each earlier one of the robot's team (GC 3)
             team = self.teams.get(robot, robot)
