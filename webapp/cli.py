@@ -276,6 +276,46 @@ def _import_spl_status(args) -> int:
     return 0
 
 
+def _import_gc3_log(args) -> int:
+    """GameController 3 logs into matches (webapp.gc3log): one match per log, or into --match."""
+    from webapp import store
+    from webapp.errors import InputError, NotFound
+    from webapp.gc3log.importer import LogRefused, import_log
+
+    with _session() as session:
+        for path in args.paths:
+            if not path.is_file():
+                print(f"no such file: {path}", file=sys.stderr)
+                return 2
+            try:
+                target = store.get_match(session, args.match) if args.match is not None else None
+            except NotFound:
+                print(f"no match {args.match}", file=sys.stderr)
+                return 2
+
+            def progress(read: int, line: int, name: str = path.name) -> None:
+                print(f"  {name}: {read} entries read (line {line})", flush=True)
+
+            print(f"importing {path} ...", flush=True)
+            try:
+                match, summary = import_log(session, path, target, args.rule_set, progress)
+            except (LogRefused, InputError, ValueError, OSError) as exc:
+                print(f"{path}: refused: {exc}", file=sys.stderr)
+                return 2
+            counts = summary["entries"]
+            print(
+                f"imported {path.name} into match {match.id} ({match.name}, {match.rule_set}): "
+                f"{summary['events']} events from {counts.get('gameState', 0)} game states and "
+                f"{counts.get('action', 0)} actions, {summary['poses']} poses; "
+                f"{summary['damaged']} entries skipped, {summary['found']} differences from the monitor"
+            )
+            for damage in summary["damage"][:20]:
+                print(f"  skipped at line {damage['line']}: {damage['what']}", file=sys.stderr)
+            for finding in summary["findings"][:20]:
+                print(f"  line {finding['line']} (t={finding['t']:.1f} s): {finding['what']}", file=sys.stderr)
+    return 0
+
+
 def _import_tracking(args) -> int:
     from webapp import store
     from webapp.ingest import tracking
@@ -510,6 +550,16 @@ def build_parser() -> argparse.ArgumentParser:
         help="which half the file records (2: it begins after what the match holds of the first, 600 s at least)",
     )
     spl.set_defaults(func=_import_spl_status)
+
+    gc3 = imports_sub.add_parser(
+        "gc3-log", help="GameController 3 logs (log_<date>_<time>_<Home>_<Away>.yaml), one match per log"
+    )
+    gc3.add_argument("paths", nargs="+", type=Path)
+    gc3.add_argument("--match", type=int, default=None, help="import into this match (default: a new match per log)")
+    gc3.add_argument(
+        "--rule-set", default=None, help="the rules to judge by (default: the ones the log's GameController applies)"
+    )
+    gc3.set_defaults(func=_import_gc3_log)
 
     tracking = imports_sub.add_parser(
         "tracking", help="tracking data kloppy reads (SkillCorner, TRACAB, ...) into a match's poses"

@@ -596,6 +596,32 @@ class GameControllerView(SQLModel, table=True):
     updated_at: datetime = Field(default_factory=utcnow)
 
 
+class GameControllerLog(SQLModel, table=True):
+    """A GameController 3 log imported into a match (webapp.gc3log): which file (its SHA-256, so a log is imported
+    once), and what was read of it: counts, what was skipped and where, the SPL's statistics, and where the
+    monitor did not follow the log's game states."""
+
+    __tablename__ = "gamecontroller_log"
+    id: int = Field(default=None, primary_key=True)  # None only until the row is flushed
+    match_id: int = Field(foreign_key="match.id", index=True)
+    file_name: str = Field(max_length=300)
+    sha256: str = Field(max_length=64, unique=True)
+    summary: dict = Field(default_factory=dict, sa_column=Column(JSON, nullable=False))
+    imported_at: datetime = Field(default_factory=utcnow)
+
+
+class GameControllerLogPublic(SQLModel):
+    id: int
+    file_name: str
+    sha256: str
+    imported_at: datetime
+    summary: dict = PydanticField(
+        description="entries read per kind, actions per type and source, what was skipped (line, why), the SPL's "
+        "statistics per team, team messages against the budget, status messages, and where the monitor's game "
+        "differed from the log's game states (line, match time, what)"
+    )
+
+
 class RobotReport(BaseModel):
     agent: str
     age: float = PydanticField(description="s since its last status message")

@@ -8,10 +8,10 @@ from operator import itemgetter
 from typing import Any
 
 import orjson
-from sqlalchemy import event, func, update
+from sqlalchemy import delete, event, func, update
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session as OrmSession
-from sqlmodel import Session, col, select
+from sqlmodel import Session, SQLModel, col, select
 
 from webapp.agents import in_order
 from webapp.db import database_key
@@ -97,7 +97,11 @@ def list_agents(session: Session, match_id: int) -> Sequence[Agent]:
     return session.exec(select(Agent).where(Agent.match_id == match_id).order_by(col(Agent.id))).all()
 
 
-def add_agents(session: Session, match: Match, agents: Sequence[AgentCreate], loc: Sequence[str | int]) -> list[Agent]:
+def add_agents(
+    session: Session, match: Match, agents: Sequence[AgentCreate], loc: Sequence[str | int], commit: bool = True
+) -> list[Agent]:
+    """Add agents to a match; `commit=False` leaves them in the caller's transaction (an import that commits, or
+    rolls back, everything it read at once)."""
     taken = agent_keys(session, match.id)
     seen: set[str] = set()
     for i, agent in enumerate(agents):
@@ -106,13 +110,32 @@ def add_agents(session: Session, match: Match, agents: Sequence[AgentCreate], lo
         seen.add(agent.key)
     rows = [Agent(match_id=match.id, **a.model_dump()) for a in agents]
     session.add_all(rows)
-    session.commit()
-    for row in rows:
-        session.refresh(row)
+    if commit:
+        session.commit()
+        for row in rows:
+            session.refresh(row)
+    else:
+        session.flush()  # in the caller's transaction; a caller that rolls it back calls forget_agents
     known = _known_agents.get((database_key(session), match.id))
     if known is not None:  # the cache answers "known" for the new agents at once (an act may name one next)
         known.update({row.key: row.kind.value if hasattr(row.kind, "value") else str(row.kind) for row in rows})
     return rows
+
+
+def forget_agents(session: Session, match_id: int) -> None:
+    """Drop what the cache knows of a match's agents (after a rollback of agents added without a commit)."""
+    _known_agents.pop((database_key(session), match_id), None)
+
+
+def discard_match(session: Session, match_id: int) -> None:
+    """Remove a match an import made and then refused, with every row that names it: a refused import leaves
+    nothing behind. Only for a match nobody else has seen (it was never live, nothing was recorded by hand)."""
+    for table in reversed(SQLModel.metadata.sorted_tables):
+        if table.name != "match" and "match_id" in table.c:
+            session.execute(delete(table).where(table.c.match_id == match_id))
+    session.execute(delete(Match).where(col(Match.id) == match_id))
+    session.commit()
+    forget_agents(session, match_id)
 
 
 def _unknown_actor(key: str, known: set[str]) -> str:

@@ -109,7 +109,7 @@ def check_corrections(
             why = "its own act"
         elif role is not None and roles.role_of(old_actor, old_t) in rules.by_role.get(role, ()):
             why = "the act of a role it corrects"
-        elif role is not None and old_source == "gamecontroller" and role in rules.gamecontroller:
+        elif role is not None and _of_the_gamecontroller(old_source) and role in rules.gamecontroller:
             why = "the GameController's act"
         else:
             own = "its own act only within" if actor == old_actor else "another's act only by right, or within"
@@ -217,3 +217,8 @@ def gc_operator(session: Session, principal: Principal, match: Match, t: float) 
             f"only the GC-op ({operator}) forwards or drops coach messages (Table B.8: check-coach-message)"
         )
     return operator
+
+
+def _of_the_gamecontroller(source: str) -> bool:
+    """An event the GameController recorded: from its link, or from its log (`gc3-log user` and the like)."""
+    return source == "gamecontroller" or source.startswith("gc3-log")

@@ -256,16 +256,23 @@ def parse_status(data: bytes) -> StatusMessage:
         raise Malformed("oversized", f"{len(data)} bytes; a forwarded status message has {4 + STATUS_4.size}")
     if len(data) < 9:
         raise Malformed("truncated", f"{len(data)} bytes: too short for an address, a header and a version")
-    if data[4:8] != STATUS_HEADER:
-        raise Malformed("header", f"header {data[4:8]!r} behind the address, not {STATUS_HEADER!r}")
-    if data[8] != 4:
-        raise Malformed("version", f"status data version {data[8]}; known: 4 (GameController 3)")
-    _sized(data, 4 + STATUS_4.size, "a forwarded status message")
-    _, _, player, team, fallen, x, y, theta, ball_age, ball_x, ball_y = STATUS_4.unpack_from(data, 4)
+    return status_datagram(".".join(str(b) for b in data[:4]), data[4:])
+
+
+def status_datagram(address: str, data: bytes) -> StatusMessage:
+    """A robot's status message as it sent it ("RGrt" version 4, 32 bytes), from `address` (a forwarded one, or
+    a GameController 3 log's statusMessage entry: host and data)."""
+    if len(data) < 5:
+        raise Malformed("truncated", f"{len(data)} bytes: too short for a header and a version")
+    if data[:4] != STATUS_HEADER:
+        raise Malformed("header", f"header {data[:4]!r}, not {STATUS_HEADER!r}")
+    if data[4] != 4:
+        raise Malformed("version", f"status data version {data[4]}; known: 4 (GameController 3)")
+    _sized(data, STATUS_4.size, "a status message")
+    _, _, player, team, fallen, x, y, theta, ball_age, ball_x, ball_y = STATUS_4.unpack_from(data, 0)
     values = (x, y, theta, ball_age, ball_x, ball_y)
     if any(v != v or v in (float("inf"), float("-inf")) for v in values):
         raise Malformed("value", "a pose or ball value is not a finite number")
-    address = ".".join(str(b) for b in data[:4])
     # fallen is 1 (fallen) or 0 (can play); 255 is the constructor's "unset", and any other value tells nothing
     return StatusMessage(
         address, team, player, None if fallen > 1 else bool(fallen), x, y, theta, ball_age, ball_x, ball_y

@@ -7,7 +7,7 @@ OperA model is the verifier's question (verification.py), so a broken design sti
 
 from __future__ import annotations
 
-from collections.abc import Collection
+from collections.abc import Collection, Mapping
 from dataclasses import dataclass, field, fields, replace
 from functools import cached_property, lru_cache
 from pathlib import Path
@@ -297,6 +297,8 @@ class Society:
     corrections: sec.Corrections = field(default_factory=sec.Corrections)  # see webapp.acts.policy
     game: sec.Game = field(default_factory=sec.Game)  # compiled in webapp.monitor.game_rules
     departures: tuple[sec.Departure, ...] = ()  # what a derived rule set took out of its base, and why
+    # the fields of the GameController's competition parameters its parameters are read from (`competition:`)
+    competition_fields: Mapping[str, str] = field(default_factory=dict)
     texts: list[Text] = field(default_factory=list)
     duplicates: dict[str, list[str]] = field(default_factory=dict)
 
@@ -518,6 +520,7 @@ def load_path(path: Path) -> Society:
         society,
         extends=base_name,
         departures=sec.SpecSections(path.name, problems).many(sec.Departure, departures, "departures"),
+        competition_fields=dict((data.get("competition") or {}).get("parameters") or {}),
     )
 
 

@@ -9,6 +9,7 @@ from webapp.web.api import (
     contracts,
     events,
     gamecontroller,
+    gc3_logs,
     health,
     links,
     matches,
@@ -24,6 +25,19 @@ router.include_router(health.router)
 # Everything but the health check needs a logged-in user or a bearer token.
 protected = APIRouter(dependencies=[Depends(require_user)], responses=ERROR_RESPONSES)
 # the ingest routes first: a machine posts a batch every few milliseconds, and routes are matched in order
-for module in (events, poses, matches, agents, contracts, coach, recognition, society, state, links, gamecontroller):
+for module in (
+    events,
+    poses,
+    matches,
+    agents,
+    contracts,
+    coach,
+    recognition,
+    society,
+    state,
+    links,
+    gamecontroller,
+    gc3_logs,
+):
     protected.include_router(module.router)
 router.include_router(protected)

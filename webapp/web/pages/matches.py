@@ -4,6 +4,7 @@ from fastapi.responses import RedirectResponse
 from webapp import store
 from webapp.errors import InputError
 from webapp.gamecontroller.bridge import link_of
+from webapp.gc3log.importer import logs_of
 from webapp.models import DB_INT_MAX, MatchCreate, Pose
 from webapp.society import rule_set_names
 from webapp.web.deps import HtmxDep, MatchId, SessionDep, render
@@ -76,6 +77,7 @@ def match_page(
         events=events,
         pose_count=store.count_rows(session, Pose, match_id),
         link=link_of(request.app.state),
+        gc3_logs=logs_of(session, match_id),
     )
 
 
