@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import base64
 import copy
-import math
 import struct
 from pathlib import Path
 from typing import Any
@@ -306,10 +305,6 @@ class LogWriter:
             self.goal(side)
         else:
             self.set_state("finished", "finishPenaltyShot")
-
-
-def ceil_secs(value: float) -> int:
-    return int(math.ceil(value - 1e-9)) if value > 0 else int(value)
 
 
 def whole_game(tree: str, path: Path, messages: int = 1200, status: bool = True) -> LogWriter:

@@ -210,7 +210,7 @@ def test_a_log_the_monitor_cannot_follow_is_a_finding(session, tmp_path):
         "penaltyTimer": w.game["teams"]["away"]["players"][1]["penaltyTimer"],
     }
     w.state()
-    match, summary = import_log(session, w.write(tmp_path / "log.yaml"))
+    _, summary = import_log(session, w.write(tmp_path / "log.yaml"))
     assert summary["found"] >= 1
     finding = summary["findings"][0]
     assert finding["what"] == "o2: 45 s of its penalty left in the log, 25 s by the monitor"
@@ -220,7 +220,7 @@ def test_a_log_the_monitor_cannot_follow_is_a_finding(session, tmp_path):
 def test_the_logs_own_parameters_against_the_rule_set_are_findings(session, tmp_path):
     w = LogWriter("2023", half=300)
     w.state()
-    match, summary = import_log(session, w.write(tmp_path / "log.yaml"))
+    _, summary = import_log(session, w.write(tmp_path / "log.yaml"))
     assert summary["findings"][0]["what"] == (
         "the log's halfDuration is 300, the rule set spl-2023's halfDuration 600 s: the monitor judges by the rule set"
     )
