@@ -61,6 +61,53 @@ def status_datagram(team: int, player: int, x=0.0, y=0.0, theta=0.0, fallen=0, b
     return STATUS.pack(b"RGrt", 4, player, team, fallen, x, y, theta, ball_age, *ball)
 
 
+# control_message.rs: the names of types.rs as the control data's codes
+STATE_CODES = {"initial": 0, "ready": 1, "set": 2, "playing": 3, "finished": 4, "standby": 5, "timeout": 0}
+SET_PLAY_CODES = {
+    "noSetPlay": 0,
+    "kickOff": 0,
+    "kickIn": 4,
+    "goalKick": 1,
+    "cornerKick": 3,
+    "pushingFreeKick": 2,
+    "penaltyKick": 5,
+}
+PENALTY_CODES = {
+    "noPenalty": 0, "substitute": 14, "pickedUp": 7, "illegalPositionInSet": 9, "illegalPosition": 5, "motionInSet": 3,
+    "fallenInactive": 4, "localGameStuck": 8, "ballHolding": 1, "playingWithArmsHands": 1, "playerStance": 10,
+    "playerPushing": 2, "leavingTheField": 6, "motionInStandby": 11,
+}  # fmt: skip
+
+
+def get_duration(seconds: float, low: int, high: int) -> int:
+    """control_message.rs: whole seconds, one more for a positive fraction, clamped."""
+    whole = int(seconds)
+    return max(low, min(high, whole + (1 if seconds - whole > 1e-9 else 0)))
+
+
+def control_datagram(game: dict, home: int, away: int, tree: str) -> bytes:
+    """The true data GameController 3 sends of a game (control_message.rs), version 15 or 18, 118 bytes."""
+    order = ("home", "away") if game["sides"] == "homeDefendsLeftGoal" else ("away", "home")
+    numbers = {"home": home, "away": away}
+    out = bytearray(118)
+    out[0:4] = b"RGTD"
+    out[4], out[5], out[6], out[7], out[8] = (15 if tree == "2023" else 18), 0, 7, 0, 0
+    phase = 3 if game["state"] == "timeout" else 1 if game["phase"] == "penaltyShootout" else 0
+    kicking = numbers.get(game["kickingSide"], 255) if game["kickingSide"] else 255
+    out[9], out[10], out[11] = phase, STATE_CODES[game["state"]], SET_PLAY_CODES[game["setPlay"]]
+    out[12], out[13] = int(game["phase"] == "firstHalf"), kicking
+    struct.pack_into("<hh", out, 14, get_duration(remaining(game["primaryTimer"]), -32768, 32767), 0)
+    for base, side in zip((18, 68), order, strict=True):
+        team = game["teams"][side]
+        out[base], out[base + 3], out[base + 4] = numbers[side], team["goalkeeper"] or 0, team["score"]
+        out[base + 5] = team["penaltyShot"]
+        struct.pack_into("<HH", out, base + 6, team["penaltyShotMask"], team["messageBudget"])
+        for i, player in enumerate(team["players"]):
+            out[base + 10 + 2 * i] = PENALTY_CODES[player["penalty"]]
+            out[base + 11 + 2 * i] = get_duration(remaining(player["penaltyTimer"]), 0, 255)
+    return bytes(out)
+
+
 class LogWriter:
     def __init__(
         self,
@@ -75,6 +122,8 @@ class LogWriter:
         self.tree, self.home, self.away, self.half = tree, home, away, half
         self.now = 0.0
         self.items: list[dict] = []
+        # what GameController 3 put on the network meanwhile: (time, "control" | "status", datagram), when asked
+        self.wire: list[tuple[float, str, bytes]] | None = None
         # the competition's own params.yaml, as the GameController puts it into the log's metadata
         tree_dir = "gc3-2023-07" if tree == "2023" else "gc3-2026-03"
         competition: dict[str, Any] = yaml.safe_load((PARAMS / tree_dir / "champions_cup" / "params.yaml").read_text())
@@ -147,11 +196,18 @@ class LogWriter:
 
     def state(self) -> None:
         self.item(Tagged("gameState", copy.deepcopy(self.game)))
+        self.send()
+
+    def send(self) -> None:
+        """The control data of the game now (control_message.rs), when the wire is recorded."""
+        if self.wire is not None:
+            self.wire.append((self.now, "control", control_datagram(self.game, self.home, self.away, self.tree)))
 
     def status(self, team: int, player: int, host: str = "10.0.5.1", **kw) -> None:
-        self.item(
-            Tagged("statusMessage", host=host, data=base64.b64encode(status_datagram(team, player, **kw)).decode())
-        )
+        datagram = status_datagram(team, player, **kw)
+        self.item(Tagged("statusMessage", host=host, data=base64.b64encode(datagram).decode()))
+        if self.wire is not None:  # forwarded to a monitor: the sender's address, then the datagram (lib.rs)
+            self.wire.append((self.now, "status", bytes(int(b) for b in host.split(".")) + datagram))
 
     def team_message(self, side: str, illegal: bool = False) -> None:
         """A team message: the datagram, then the action the runtime makes of it (team_message.rs)."""
@@ -171,7 +227,7 @@ class LogWriter:
 
     # ---------------------------------------------------------------------------------------------- time
 
-    def run(self, seconds: float, step: float = 1.0, status: bool = False) -> None:
+    def run(self, seconds: float, step: float = 0.5, status: bool = False) -> None:
         """Time passes as timer.rs counts it: the primary timer in playing (and in ready and set once the half
         began, unless long); penalty timers in ready and playing; robots send status messages each second."""
         left = seconds
@@ -192,10 +248,11 @@ class LogWriter:
                         timer = player["penaltyTimer"]
                         if isinstance(timer, Tagged):
                             timer["remaining"] = duration(max(0.0, remaining(timer) - dt))
-            if status:
+            self.send()
+            if status and abs(self.now - round(self.now)) < 1e-6:  # a status message a second from each robot
                 for number in (self.home, self.away):
                     for p in range(1, 8):
-                        self.status(number, p, x=100.0 * p, y=-50.0 * p)
+                        self.status(number, p, x=100.0 * p + self.now, y=-50.0 * p)
 
     @property
     def long_game(self) -> bool:

@@ -73,9 +73,10 @@ def test_a_whole_game_is_imported_and_the_monitor_follows_every_game_state(sessi
         "gameSituation(GoalScored, away)"
     )
     assert {e.source for e in events} <= {"gc3-log", "gc3-log user", "gc3-log timer", "gc3-log network"}
-    # the half overflowed: the second half begins after the 611 s the first one ran
+    # the first half's clock ran 612 s: 600, the 8 s a timeout gave back, the second an undo took back with the
+    # game it restored (undo.rs), and 3 s overflowing below 0 until the half was finished; the second half is next
     half = next(e for e in events if e.act == "adjust-clock" and e.args.get("state") == "half-game")
-    assert half.t == 611
+    assert half.t == 612
     state = _replayed(session, match).state(half.t + 700)
     assert state.score == {} and state.clock.illegal_communication == ["home"]  # 2 goals of home: now 0
     shootout = state.clock.shootout

@@ -368,7 +368,7 @@ class _Import:
         if state is None:
             return
         source, self.source = self.source, "timer"  # what changes in between, the timers change
-        while (dt := (self.sent + 1) * SEND_PERIOD) < at - self.last_at:
+        while (dt := (self.sent + 1) * SEND_PERIOD) <= at - self.last_at + 1e-9:  # what was sent by `at`
             self.sent += 1
             packet = control_data(state, self.meta.teams, self.meta.control_version, self.packets, dt)
             self._step(packet, self.last_at + dt, line)
