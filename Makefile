@@ -62,6 +62,7 @@ bench: setup
 	$(BIN)/python bench/recognition.py
 	$(BIN)/python bench/gamecontroller.py
 	$(BIN)/python bench/pages.py
+	$(BIN)/python bench/gc3log.py
 
 clean:
 	rm -rf $(VENV) node_modules $(VENDOR) .stamp-python build webapp/monitor/*.so

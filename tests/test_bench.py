@@ -30,6 +30,10 @@ SMALL = {
         ["goal", "rates", "true_data"],
     ),
     "viewer": (["--repeats", "1", "--rows", "300"], ["panel_s_median", "recording_once_built_s"]),
+    "gc3log": (
+        ["--half", "40", "--messages", "60", "--actions", "24"],
+        ["import_s", "last_over_first", "memory_whole_over_half", "goal"],
+    ),
     "pages": (
         ["--clients", "1", "--rounds", "1", "--pace", "0", "--live", "5", "--crowd-logins", "2", "--crowd-tokens", "2"],
         ["pages", "failures", "login_storm", "crowd"],

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import base64
 import copy
+import math
 import struct
 from pathlib import Path
 from typing import Any
@@ -31,7 +32,7 @@ class Expire(list):
     pass
 
 
-class _Dumper(yaml.SafeDumper):
+class _Dumper(getattr(yaml, "CSafeDumper", yaml.SafeDumper)):  # type: ignore[misc]  # libyaml where installed
     pass
 
 
@@ -124,6 +125,7 @@ class LogWriter:
         self.items: list[dict] = []
         # what GameController 3 put on the network meanwhile: (time, "control" | "status", datagram), when asked
         self.wire: list[tuple[float, str, bytes]] | None = None
+        self.status_second = -1  # the last whole second the robots sent their status in
         # the competition's own params.yaml, as the GameController puts it into the log's metadata
         tree_dir = "gc3-2023-07" if tree == "2023" else "gc3-2026-03"
         competition: dict[str, Any] = yaml.safe_load((PARAMS / tree_dir / "champions_cup" / "params.yaml").read_text())
@@ -249,7 +251,9 @@ class LogWriter:
                         if isinstance(timer, Tagged):
                             timer["remaining"] = duration(max(0.0, remaining(timer) - dt))
             self.send()
-            if status and abs(self.now - round(self.now)) < 1e-6:  # a status message a second from each robot
+            second = math.floor(self.now + 1e-9)
+            if status and second > self.status_second:  # a status message a second from each robot
+                self.status_second = second
                 for number in (self.home, self.away):
                     for p in range(1, 8):
                         self.status(number, p, x=100.0 * p + self.now, y=-50.0 * p)

@@ -539,9 +539,11 @@ def import_log(
     match: Match | None = None,
     rule_set: str | None = None,
     progress: Callable[[int, int], None] | None = None,
+    every: int = 5000,
 ) -> tuple[Match, dict]:
     """Import one log (into `match`, else a new one); commit and answer the match and the import's summary.
-    LogRefused (with the line) leaves the store as it was."""
+    `progress(entries read, line)` is told every `every` entries. LogRefused (with the line) leaves the store as
+    it was."""
     digest = sha256_of(path)
     known = session.exec(select(GameControllerLog).where(GameControllerLog.sha256 == digest)).first()
     if known is not None:
@@ -594,7 +596,7 @@ def import_log(
                 summary.skip(entry.line, "an entry after the log's end")
                 continue
             work.entry(entry)
-            if progress is not None and read % 5000 == 0:
+            if progress is not None and read % every == 0:
                 progress(read, entry.line)
         work.finish()
         if not summary.intact:
