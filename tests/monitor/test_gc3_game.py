@@ -322,3 +322,21 @@ def test_a_penalty_the_2015_gamecontroller_gives_no_time_lasts_until_it_is_lifte
     )
     assert monitor.state(3).robots["b2"].state == "penalized" and monitor.state(3).robots["b2"].remaining is None
     assert monitor.state(5).robots["b2"].state == "playing"
+
+
+@pytest.mark.parametrize("rule_set", GC3)
+def test_a_pick_up_of_a_penalized_robot_keeps_its_timer(rule_set):
+    """actions/penalize.rs: picking up a player already penalized keeps the previous timer, plus what the pick-up's
+    duration has over the previous penalty's (45 s each in params.yaml: nothing); an unpenalized one gets 45 s."""
+    monitor = play(
+        rule_set,
+        [
+            (0, state("playing")),
+            (10, penalize("b2", "playerPushing")),
+            (30, penalize("b2", "requestForPickup")),
+            (30, penalize("o2", "requestForPickup")),
+        ],
+    )
+    robots = monitor.state(40).robots
+    assert robots["b2"].penalty == "requestForPickup" and robots["b2"].remaining == 15  # 45 - 20 - 10
+    assert robots["o2"].remaining == 35

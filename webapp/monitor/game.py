@@ -433,6 +433,11 @@ class GameBook:
             # A penalty the GameController gives no time (the 2015 one's motion in set, 0 s): it lasts until the
             # GameController lifts it (at playing), not a moment.
             count = None
+        elif timed is not None and current is not None and name in rules.keeps_timer:
+            # penalize.rs: a pick-up of a robot already penalized keeps its timer, at least the pick-up's time in all
+            prior = rules.timed_penalty(current.names.at(event.t))
+            left = current.remaining_at(event.t) or 0.0
+            count = left + max(0.0, timed.duration - (prior.duration if prior is not None else 0.0))
         elif timed is not None:
             # incremental penalties grow by the increment for each earlier one of the robot's team (GC 3)
             team = self.teams.get(robot, robot)
@@ -441,6 +446,8 @@ class GameBook:
                 self._incremental[team] += 1
         else:
             count = None
+        if current is not None:
+            current.ended_at = event.t  # a new penalty of the robot takes the place of the one in force
         names: Log[str] = Log()
         names.add(event.t, str(name or (rules.timed[0][0] if rules.timed and timed else "")))
         warning = timed.warning if timed else None

@@ -79,6 +79,7 @@ class GameRules:
     shot_duration: float | None = None  # each shot's time, from playing
     shootout_goals_apart: bool = False
     illegal_situation: str | None = None  # gameSituation(IllegalCommunication, team)
+    keeps_timer: frozenset[str] = frozenset()  # a pick-up of a penalized robot keeps its timer (penalize.rs)
 
     def clock_runs(self, phase: str, played: float, long: bool = False) -> bool:
         """Whether the half's clock runs in a state entered with `played` seconds of the half behind it (in a long
@@ -178,6 +179,9 @@ def compile_game(society: Society) -> GameRules:
                 ),
             )
         )
+    for name in raw.penalties.keeps_timer:
+        if name not in raw.penalties.timed:
+            problems.append(f"game.penalties.keeps_timer: '{name}' is not a timed penalty")
     mercy = raw.goal.mercy
     if mercy is not None and values and mercy.state not in values:
         problems.append(f"game.goal.mercy.state: '{mercy.state}' is not one of the states {list(values)}")
@@ -259,6 +263,7 @@ def compile_game(society: Society) -> GameRules:
         shot_duration=seconds(shootout.shot, "shootout.shot") if shootout is not None else None,
         shootout_goals_apart=shootout is not None and shootout.goals_apart,
         illegal_situation=illegal.situation if illegal is not None else None,
+        keeps_timer=frozenset(raw.penalties.keeps_timer),
     )
     if problems:
         raise SpecError(problems)

@@ -498,6 +498,8 @@ class GamePenalties(Section):
     end: ActWithArgs | None = None
     timed: dict[str, TimedPenaltyEntry] = {}
     clock: PenaltyClock | None = None
+    # penalties that keep the timer of a penalty the robot already has, plus what their duration has over it
+    keeps_timer: tuple[str, ...] = ()
     source: str = ""
 
 

@@ -190,6 +190,7 @@ replaced:
           playerStance: {duration: $penaltyPlayerStance, increment: $incrementPlayerStance, source: "player stance"}
           playerPushing: {duration: $penaltyPlayerPushing, increment: $incrementPlayerPushing, source: "player pushing"}
           leavingTheField: {duration: $penaltyLeavingTheField, increment: $incrementLeavingTheField, source: "leaving the field"}
+        keeps_timer: [requestForPickup]
         clock:
           runs: [ready, playing]
           at_zero: holds
