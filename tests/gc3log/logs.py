@@ -406,6 +406,10 @@ def whole_game(tree: str, path: Path, messages: int = 1200, status: bool = True)
     w.run(1, status=status)
     w.undo(1, before)  # the goal was not one
     w.run(5, status=status)
+    before = copy.deepcopy(w.game)
+    w.penalize("away", 4, "fallenInactive", "fallenInactive", 45)
+    w.run(2, status=status)
+    w.undo(1, before)  # nor was the call
     w.action("selectPenaltyShotPlayer", {"side": "home", "player": 1, "goalkeeper": True})
     w.state()
     w.timeout("away", 8)  # the stoppage's 8 s are given back to the half

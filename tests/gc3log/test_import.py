@@ -68,15 +68,17 @@ def test_a_whole_game_is_imported_and_the_monitor_follows_every_game_state(sessi
     contents = [e.args.get("content") for e in events]
     assert "gameSituation(IllegalCommunication, home)" in contents  # team_message.rs: over the budget
     assert "clockRaised(8)" in contents  # the timeout's rewind (timeout.rs)
-    undone = [e for e in events if e.corrects_seq is not None]
-    assert len(undone) == 1 and next(e for e in events if e.seq == undone[0].corrects_seq).args["content"] == (
-        "gameSituation(GoalScored, away)"
-    )
+    undone = {e.seq: e for e in events if e.corrects_seq is not None}
+    taken_back = [next(e for e in events if e.seq == u.corrects_seq) for u in undone.values()]
+    assert [(e.act, e.args.get("content") or e.args.get("robot")) for e in taken_back] == [
+        ("inform", "gameSituation(GoalScored, away)"),  # undo.rs: the goal was not one ...
+        ("adjust-clock", "o4"),  # ... nor the call of o4: its penalty's start is taken back
+    ]
     assert {e.source for e in events} <= {"gc3-log", "gc3-log user", "gc3-log timer", "gc3-log network"}
-    # the first half's clock ran 612 s: 600, the 8 s a timeout gave back, the second an undo took back with the
-    # game it restored (undo.rs), and 3 s overflowing below 0 until the half was finished; the second half is next
+    # the first half's clock ran 614 s: 600, the 8 s a timeout gave back, the 1 s and 2 s two undos took back with
+    # the games they restored (undo.rs), and 3 s overflowing below 0 until the half was finished
     half = next(e for e in events if e.act == "adjust-clock" and e.args.get("state") == "half-game")
-    assert half.t == 612
+    assert half.t == 614
     state = _replayed(session, match).state(half.t + 700)
     assert state.score == {} and state.clock.illegal_communication == ["home"]  # 2 goals of home: now 0
     shootout = state.clock.shootout

@@ -247,6 +247,9 @@ class _Import:
         self.folded: list[EventView] = []  # what the monitor has folded, to fold again after a correction
         self.statistics = Statistics(self.numbers)
         self.source = ""  # of the action before a game state ("" before any: the game as the log opens)
+        self.user_marks: list[int] = []  # the first seq each user action could record (an undo takes them back)
+        self.undone_from: int | None = None  # after an undo: its events from this seq on are taken back
+        self.started: dict[str, int] = {}  # robot -> the seq of the act that started its penalty
         self.last_state: dict | None = None  # the last game state logged, when, and the packets sent since
         self.last_at = 0.0
         self.sent = 0
@@ -289,6 +292,16 @@ class _Import:
         self.summary.actions.setdefault(kind, Counter())[source] += 1
         self.source = source
         self.statistics.action(body)
+        if kind == "undo" and isinstance(action, dict):
+            # undo.rs: the game as it was before the last `states` user actions; what they recorded is corrected
+            args = action.get("args") or {}
+            states = args.get("states", 0) if isinstance(args, dict) else 0
+            states = states if isinstance(states, int) and states > 0 else 0
+            taken = self.user_marks[-states:] if states else []
+            self.undone_from = taken[0] if taken else None
+            del self.user_marks[len(self.user_marks) - len(taken) :]
+        elif source == "user":
+            self.user_marks.append(self.next_seq + len(self.events))  # the first seq an action may record
         if kind == "teamMessage" and isinstance(action, dict):
             args = action.get("args") or {}
             side = args.get("side") if isinstance(args, dict) else None
@@ -355,6 +368,7 @@ class _Import:
             return
         self.statistics.game_state(e.at, state)
         self._step(packet, e.at, e.line)
+        self.undone_from = None  # the game state after an undo is the one it restored
         self.last_state, self.last_at, self.sent = state, e.at, 0
         self._check(e.line, self.view.t, state, packet)
         if len(self.events) >= BATCH_EVENTS:
@@ -380,6 +394,10 @@ class _Import:
         new, changes = translate(self.mapping, self.view, packet, self.sides)
         corrected = False
         for change in changes:
+            corrects = change.corrects
+            undone = self.started.get(change.robot or "") if change.rule == "penalty_ended" else None
+            if undone is not None and self.undone_from is not None and undone >= self.undone_from:
+                corrects = undone  # an undone penalty: its start is taken back, as if it was never called
             for act, args in change.acts:
                 event = EventCreate(
                     t=new.t,
@@ -387,9 +405,11 @@ class _Import:
                     act=act,
                     args=args,
                     source=f"gc3-log {self.source}".strip(),
-                    corrects_seq=change.corrects,
+                    corrects_seq=corrects,
                 )
                 seq = self.next_seq + len(self.events)
+                if change.rule == "penalty_started" and args.get("state") == "timed-penalty-started":
+                    self.started[str(args.get("robot"))] = seq
                 self.events.append(event)
                 view = EventView(seq, event.t, event.actor, event.act, event.args, event.corrects_seq)
                 self.folded.append(view)
