@@ -17,6 +17,16 @@ ADMIN_PASSWORD = "admin-password-1"
 SOCIETY_AGENTS = tuple(f"b{n}" for n in range(1, 7)) + tuple(f"h{n}" for n in range(1, 6))
 
 
+def wait(predicate, timeout: float = 10.0) -> None:
+    """Poll `predicate` until it holds; fail the test when it does not within `timeout` seconds."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if predicate():
+            return
+        time.sleep(0.05)
+    raise AssertionError("not in time")
+
+
 def free_port() -> int:
     """A loopback TCP port nobody listens on now."""
     with socket.socket() as s:

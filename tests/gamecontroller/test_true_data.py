@@ -16,7 +16,7 @@ import pytest
 from tests.gamecontroller import wire
 from tests.gamecontroller.gc3 import GC3Runtime
 from tests.gamecontroller.network import bridge_settings
-from tests.helpers import LiveServer, free_port
+from tests.helpers import LiveServer, free_port, wait
 from webapp.settings import Settings
 
 HOME, AWAY = 5, 13
@@ -46,15 +46,6 @@ def runtime():
 @pytest.fixture
 def settings(db_url, runtime) -> Settings:
     return bridge_settings(db_url, f"{HOME}:home,{AWAY}:away", gc_monitor_port=runtime.monitor_port)
-
-
-def wait(predicate, timeout: float = 10.0) -> None:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if predicate():
-            return
-        time.sleep(0.05)
-    raise AssertionError("not in time")
 
 
 def test_true_data_is_asked_for_once_kept_whole_and_asked_for_again_when_it_stops(app, runtime, admin_token):

@@ -234,24 +234,21 @@ def test_the_command_line_imports_a_log_with_progress_and_the_page_and_api_show_
     SPL's statistics and the API answers the summary."""
     path = tmp_path / "log_2023-07-08_10-00-00_B-Human_HTWK-Robots.yaml"
     whole_game("2023", path, messages=40)
-    done = subprocess.run(
-        [sys.executable, "-m", "webapp.cli", "import", "gc3-log", str(path)],
-        capture_output=True,
-        text=True,
-        env={"TOUCHLINE_DATABASE_URL": db_url, "PATH": "/usr/bin:/bin"},
-        timeout=300,
-        check=False,
-    )
+
+    def command():
+        return subprocess.run(
+            [sys.executable, "-m", "webapp.cli", "import", "gc3-log", str(path)],
+            capture_output=True,
+            text=True,
+            env={"TOUCHLINE_DATABASE_URL": db_url, "PATH": "/usr/bin:/bin"},
+            timeout=300,
+            check=False,
+        )
+
+    done = command()
     assert done.returncode == 0, done.stderr
     assert "entries read (line" in done.stdout and "0 differences from the monitor" in done.stdout
-    again = subprocess.run(
-        [sys.executable, "-m", "webapp.cli", "import", "gc3-log", str(path)],
-        capture_output=True,
-        text=True,
-        env={"TOUCHLINE_DATABASE_URL": db_url, "PATH": "/usr/bin:/bin"},
-        timeout=300,
-        check=False,
-    )
+    again = command()
     assert again.returncode == 2 and "already imported, into match 1" in again.stderr
     logs = client.get("/api/matches/1/gc3-logs").json()
     assert len(logs) == 1 and logs[0]["summary"]["statistics"]["home"]["goals"] == 2

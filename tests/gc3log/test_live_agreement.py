@@ -15,7 +15,7 @@ import httpx
 
 from tests.gamecontroller.network import bridge_settings
 from tests.gc3log.logs import LogWriter
-from tests.helpers import LiveServer, free_port
+from tests.helpers import LiveServer, free_port, wait
 from webapp.app import create_app
 from webapp.gc3log.importer import import_log
 
@@ -52,15 +52,6 @@ def game(tmp_path) -> LogWriter:
     return w
 
 
-def _wait(predicate, timeout: float = 20.0) -> None:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if predicate():
-            return
-        time.sleep(0.05)
-    raise AssertionError("not in time")
-
-
 def test_the_state_and_the_poses_of_a_log_and_of_the_live_link_agree(db_url, tmp_path, admin_token_for):
     w = game(tmp_path)
     path = w.write(tmp_path / "log_2023-07-08_10-00-00_B-Human_HTWK-Robots.yaml")
@@ -77,12 +68,15 @@ def test_the_state_and_the_poses_of_a_log_and_of_the_live_link_agree(db_url, tmp
                 datagram = datagram[:5] + bytes([number % 256]) + datagram[6:]  # the sender numbers its packets
                 number += 1
                 sender.sendto(datagram, ("127.0.0.1", control))
-                _wait(lambda n=number: bridge.stats.true_data.read["true"] + bridge.stats.counts["repeated"] >= n - 1)
+                wait(
+                    lambda n=number: bridge.stats.true_data.read["true"] + bridge.stats.counts["repeated"] >= n - 1,
+                    20.0,
+                )
             else:
                 sender.sendto(datagram, ("127.0.0.1", status))
             time.sleep(0.002)
         sender.close()
-        _wait(lambda: bridge.stats.counts["poses stored"] >= sum(1 for _, k, _ in w.wire if k == "status"))
+        wait(lambda: bridge.stats.counts["poses stored"] >= sum(1 for _, k, _ in w.wire if k == "status"), 20.0)
         live_id = next(iter(bridge.recorder.views))
         from sqlmodel import Session
 

@@ -24,18 +24,29 @@ SAME_TIME_SLACK = 0.05  # s
 
 
 @dataclass
-class _Clock:
-    """The fed match's GameController clock, for stamping status messages between two control packets."""
+class MatchClock:
+    """A match's GameController clock, for stamping status messages between two control packets (the bridge's,
+    and an imported log's: webapp.gc3log)."""
 
     match_id: int
     t: float
     running: bool
-    ticked_at: float  # monotonic time at which t last changed
+    ticked_at: float  # when t last changed (the bridge: monotonic time; a log: its own timestamps)
     playing: bool
 
     def at(self, when: float) -> float:
         # secsRemaining has whole seconds: while the clock runs, a status message is placed within the second
         return self.t + (min(max(when - self.ticked_at, 0.0), 0.999) if self.running else 0.0)
+
+    @classmethod
+    def after(
+        cls, previous: MatchClock | None, match_id: int, t: float, packet: pk.ControlData, at: float
+    ) -> MatchClock:
+        """The clock once a control packet of match time t was taken at `at`."""
+        same = previous is not None and previous.match_id == match_id and previous.t == t
+        ticked = previous.ticked_at if same and previous is not None else at
+        running = packet.state == PLAYING and packet.game_phase != TIMEOUT
+        return cls(match_id, t, running, ticked, packet.state == PLAYING)
 
 
 class PoseBatcher:
@@ -44,17 +55,14 @@ class PoseBatcher:
 
     def __init__(self, engine, sides: dict[int, str], stats: LinkStats, enrol):
         self.engine, self.sides, self.stats, self.enrol = engine, sides, stats, enrol
-        self.clock: _Clock | None = None
+        self.clock: MatchClock | None = None
         self.pending: list[tuple[int, PoseCreate]] = []
         self.since: float | None = None
         self.last_pose_t: dict[int, dict[str, float]] = {}
 
     def tick(self, match_id: int, t: float, packet: pk.ControlData, at: float) -> None:
         """A control packet was adopted: the clock that stamps the status messages until the next one."""
-        previous = self.clock
-        ticked = at if previous is None or previous.match_id != match_id or previous.t != t else previous.ticked_at
-        running = packet.state == PLAYING and packet.game_phase != TIMEOUT
-        self.clock = _Clock(match_id, t, running, ticked, packet.state == PLAYING)
+        self.clock = MatchClock.after(self.clock, match_id, t, packet, at)
 
     def due(self, now: float, stopping: bool) -> bool:
         return bool(self.pending) and (

@@ -31,6 +31,7 @@ from webapp.errors import InputError
 from webapp.gamecontroller import packets as pk
 from webapp.gamecontroller.mapping import View, mapping_for, translate
 from webapp.gamecontroller.matches import open_match, rule_set_for
+from webapp.gamecontroller.poses import MatchClock
 from webapp.gc3log import reader
 from webapp.gc3log.game_state import GameStateError, Teams, control_data
 from webapp.gc3log.statistics import Statistics
@@ -160,20 +161,6 @@ def _half(competition: dict) -> float:
 
 
 @dataclass
-class Clock:
-    """The match time of the last control data, and whether the clock runs (for the status messages after it)."""
-
-    t: float = 0.0
-    at: float = 0.0
-    running: bool = False
-    playing: bool = False
-
-    def time(self, at: float) -> float:
-        # as the bridge stamps a status message: within the running second of the last control data
-        return self.t + (min(max(at - self.at, 0.0), 0.999) if self.running else 0.0)
-
-
-@dataclass
 class Summary:
     file: str
     metadata: dict = field(default_factory=dict)
@@ -230,7 +217,7 @@ class _Import:
         self.sides = {meta.teams.home: "home", meta.teams.away: "away"}
         self.numbers = {"home": meta.teams.home, "away": meta.teams.away}
         self.view = View()
-        self.clock = Clock()
+        self.clock: MatchClock | None = None  # stamps the status messages, as the bridge's does
         self.events: list[EventCreate] = []
         self.poses: list[PoseCreate] = []
         self.first_line = 0
@@ -333,11 +320,11 @@ class _Import:
         if side is None or not 1 <= message.player <= 20:
             self.summary.status["foreign"] += 1
             return
-        if self.packets == 0:
+        if self.clock is None:
             self.summary.status["before the first game state"] += 1
             return
         key = agent_keys.robot_key(side, message.player)
-        t = round(self.clock.time(e.at), 3)
+        t = round(self.clock.at(e.at), 3)
         t = max(t, round(self.last_pose_t.get(key, -1.0) + 0.001, 3))  # one robot's poses keep their order
         self.last_pose_t[key] = t
         self.poses.append(
@@ -425,10 +412,7 @@ class _Import:
         if changes:
             self._mark(line)
         self.view = new
-        running = packet.state == 3 and packet.game_phase != 3  # as the bridge's PoseBatcher: playing, no timeout
-        previous = self.clock
-        ticked = at if previous.t != new.t else previous.at
-        self.clock = Clock(new.t, ticked, running, packet.state == 3)
+        self.clock = MatchClock.after(self.clock, self.match.id, new.t, packet, at)
 
     # -------------------------------------------------------------------------------------------- checks
 
