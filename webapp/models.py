@@ -661,4 +661,12 @@ class GameControllerLink(BaseModel):
     robots: list[RobotReport] = PydanticField(default_factory=list)
     robots_reporting: int = 0
     alive: dict[str, int] = PydanticField(default_factory=dict, description="2015 return data per robot and message")
+    budgets: dict[str, int] = PydanticField(
+        default_factory=dict, description="home/away -> team messages left, as the last control data said"
+    )
+    budget: dict[str, float] = PydanticField(
+        default_factory=dict, description="the rule set's messageBudget and messagesPerExtraMinute"
+    )
+    stopped: bool | None = PydanticField(default=None, description="the HSL's: play stopped (every clock stands)")
+    division: str | None = PydanticField(default=None, description="the HSL's division (small, middle, large)")
     queued: int = 0

@@ -72,6 +72,55 @@ def control_18(
     return bytes(out)
 
 
+def control_hsl(
+    *,
+    version=20,
+    header=b"RGme",
+    packet_number=0,
+    players_per_team=5,
+    competition_type=1,
+    stopped=0,
+    game_phase=0,
+    state=0,
+    set_play=0,
+    first_half=True,
+    kicking_team=255,
+    secs_remaining=600,
+    secondary_time=0,
+    teams,
+) -> bytes:
+    """The HSL GameController, version 19 (198 bytes: RobotInfo penalty, secsTillUnpenalised, warnings, cautions)
+    or 20 (158 bytes: no warnings), at the offsets of shared/design/gamecontroller.md ("The league since 2026").
+    teams: two dicts (number, score, message_budget, players: (penalty, secs[, cautions[, warnings]]))."""
+    robot = 4 if version == 19 else 3
+    team_size = 10 + 20 * robot
+    out = bytearray(18 + 2 * team_size)
+    out[0:4] = header
+    out[4], out[5], out[6], out[7] = version, packet_number % 256, players_per_team, competition_type
+    out[8], out[9], out[10], out[11], out[12], out[13] = (
+        stopped,
+        game_phase,
+        state,
+        set_play,
+        int(first_half),
+        kicking_team,
+    )
+    struct.pack_into("<hh", out, 14, secs_remaining, secondary_time)
+    for base, team in zip((18, 18 + team_size), teams, strict=False):
+        out[base], out[base + 1], out[base + 2], out[base + 3] = team["number"], 0, 1, team.get("goalkeeper", 1)
+        out[base + 4], out[base + 5] = team.get("score", 0), 0
+        struct.pack_into("<HH", out, base + 6, 0, team.get("message_budget", 12000))
+        for i, player in enumerate(team.get("players", [])):
+            penalty, secs, cautions, warnings = (*player, 0, 0)[:4]
+            at = base + 10 + robot * i
+            out[at], out[at + 1] = penalty, secs
+            if version == 19:
+                out[at + 2], out[at + 3] = warnings, cautions
+            else:
+                out[at + 2] = cautions
+    return bytes(out)
+
+
 def return_2(team: int, player: int, message: int = 2) -> bytes:
     """2015 return data: header, version 2, team, player, message (2: alive)."""
     return b"RGrt" + bytes([2, team, player, message])

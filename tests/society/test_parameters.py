@@ -6,12 +6,12 @@ from pathlib import Path
 
 import pytest
 
-from webapp.society import SPEC_DIR
+from webapp.society import SPEC_DIR, rule_set_names
 from webapp.society.spec import READ_BY_CODE, load_path, load_society
 from webapp.society.verification import WARNING, parameters_read, verify
 
 WEBAPP = Path(__file__).resolve().parents[2] / "webapp"
-RULE_SETS = ("thesis", "spl-2014", "spl-2023", "spl-2023-shield", "spl-2025")
+RULE_SETS = rule_set_names()
 
 
 def _named_in_code(names: set[str]) -> set[str]:
@@ -92,6 +92,49 @@ def test_a_gamecontroller_3_rule_set_takes_its_numbers_from_the_gamecontrollers_
     assert all(params.split("/", 1)[1] in p[n].source for n in ("halfDuration", "penaltyBallHolding"))
     if rule_set == "spl-2025":
         assert p["penaltyMotionInStandby"].seconds == raw["penalties"]["motionInStandby"]["duration"]["secs"]
+
+
+HSL_DIVISIONS = [
+    (f"hsl-2026-{d}-{level}", f"hsl-2026-04/{d}_{level}/params.yaml")
+    for d in ("small", "middle", "large")
+    for level in ("advanced", "foundation")
+]
+
+
+@pytest.mark.parametrize(("rule_set", "params"), HSL_DIVISIONS)
+def test_an_hsl_division_takes_its_numbers_from_its_own_params(rule_set, params):
+    """config/<division>/params.yaml of RoboCup-HumanoidSoccerLeague/GameController (30a47f8, April 2026, shipped
+    under competitions/hsl-2026-04/ with its MIT LICENSE): each division's rule set reads its own file."""
+    import yaml
+
+    from webapp.society.competition import COMPETITIONS
+
+    raw = yaml.safe_load((COMPETITIONS / params).read_text())
+    assert (COMPETITIONS / params).parents[1].joinpath("LICENSE").read_text().startswith("MIT License")
+    society = load_society(rule_set)
+    p = society.parameters
+    assert p["playersPerTeam"].value == raw["playersPerTeam"]
+    assert society.roles["attacker"].cardinality.together == raw["playersPerTeam"] - 1  # beside the goalkeeper
+    assert (
+        p["halfDuration"].seconds == raw["halfDuration"]["secs"]
+        and p["mercyRule"].value == raw["mercyRuleScoreDifference"]
+    )
+    assert p["messageBudget"].value == raw["messagesPerTeam"]
+    for name, play in (("directFreeKick", "directFreeKick"), ("throwIn", "throwIn"), ("penaltyKick", "penaltyKick")):
+        assert p[f"{name}Duration"].seconds == raw["setPlays"][play]["duration"]["secs"]
+    for name, penalty in (
+        ("Pushing", "pushing"),
+        ("ArmsHands", "playingWithArmsHands"),
+        ("IncapableRobot", "incapableRobot"),
+    ):
+        assert p[f"penalty{name}"].seconds == raw["penalties"][penalty]["duration"]["secs"]
+    increment = raw["penaltyDurationIncrement"]["secs"]
+    assert p["incrementPushing"].seconds == (increment if raw["penalties"]["pushing"]["incremental"] else 0)
+    assert all(params.split("/")[1] in p[n].source for n in ("halfDuration", "penaltyPushing"))
+    # what the HSL does not have is gone, each with why, and the rule set's page lists it
+    gone = {d.id: d.why for d in society.departures if d.what == "parameter"}
+    assert rule_set != "hsl-2026-middle-advanced" or {"kickInDuration", "penaltyPlayerStance"} <= gone.keys()
+    assert "kickInDuration" not in p and "penaltyPlayerStance" not in p
 
 
 def test_a_competition_field_that_does_not_exist_is_a_problem_of_the_load(tmp_path):

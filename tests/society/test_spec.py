@@ -14,7 +14,9 @@ def thesis():
 
 
 def test_rule_sets():
-    assert rule_set_names() == ("thesis", "spl-2014", "spl-2023", "spl-2023-shield", "spl-2025")
+    assert rule_set_names()[:5] == ("thesis", "spl-2014", "spl-2023", "spl-2023-shield", "spl-2025")
+    hsl = tuple(f"hsl-2026-{d}-{level}" for d in ("large", "middle", "small") for level in ("advanced", "foundation"))
+    assert rule_set_names()[5:] == hsl  # one a division of the HSL's GameController of 2026
 
 
 def test_identifiers(thesis):

@@ -51,6 +51,11 @@ class LinkStats:
         self.robots: dict[str, dict] = {}
         self.true_data = TrueDataShare()
         self.rule_set: str | None = None  # the rule set of the match the packets feed
+        # the teams' team messages left, as the last control data said, against the rule set's budget
+        self.budgets: dict[str, int] = {}
+        self.budget: dict[str, float] = {}  # messageBudget, messagesPerExtraMinute of the rule set
+        self.stopped: bool | None = None  # the HSL's: play stopped, as the last control data said
+        self.division: str | None = None  # the HSL's: the division its competitionType names
         self.lock = threading.Lock()
 
     def malformed_datagram(self, where: str, exc: pk.Malformed, addr) -> None:
@@ -87,4 +92,8 @@ class LinkStats:
             "robots": robots,
             "robots_reporting": sum(1 for r in robots if r["age"] <= 5.0),
             "alive": dict(self.alive),
+            "budgets": dict(self.budgets),
+            "budget": dict(self.budget),
+            "stopped": self.stopped,
+            "division": self.division,
         }

@@ -80,6 +80,7 @@ class PenaltyCode:
     violation: str | None
     penalty: str | None
     substitute: bool
+    sent_off: bool = False
 
 
 @dataclass(frozen=True)
@@ -174,7 +175,9 @@ def compile_mapping(society: Society) -> Mapping:
                 )
             if what.penalty is not None and check_value(society, "penalty", what.penalty, {}):
                 problems.append(f"gamecontroller.penalties.{version}.{code}: '{what.penalty}' is not a penalty")
-            table[code] = PenaltyCode(code, what.name or str(code), what.violation, what.penalty, what.substitute)
+            table[code] = PenaltyCode(
+                code, what.name or str(code), what.violation, what.penalty, what.substitute, what.sent_off
+            )
     if problems:
         raise MappingError(problems)
     params = society.parameters
@@ -237,6 +240,8 @@ class View:
     score_offset: dict[str, int] = field(default_factory=lambda: {"home": 0, "away": 0})
     scores: dict[str, int] = field(default_factory=dict)  # as the GameController last said
     penalties: dict[str, list] = field(default_factory=dict)  # robot -> [code, secs, warned]
+    cards: dict[str, list[int]] = field(default_factory=dict)  # robot -> [cautions, warnings] (the HSL's)
+    stopped: bool | None = None  # the HSL's: play stopped, as last recorded
     coach_sequence: dict[str, int] = field(default_factory=dict)
     secs: int | None = None  # the period's secsRemaining in the packet last adopted (None: none seen yet)
 
@@ -342,6 +347,11 @@ def translate(
             value = rules["competition_phase"].values.get(packet.competition_phase) if known else None
             emit("competition_phase", {"value": value or f"phase{packet.competition_phase}"})
         new.competition_phase = packet.competition_phase
+    if meaning.league == "hsl" and packet.stopped != view.stopped:
+        # stop_play.rs: play stopped (a free kick's start stops it too) or resumed; every clock stands meanwhile
+        if (view.stopped is not None or packet.stopped) and "stopped" in rules:
+            emit("stopped", {"value": rules["stopped"].values.get(int(packet.stopped))})
+        new.stopped = packet.stopped
     if packet.state != view.state:
         known = packet.state in meaning.states  # a code of another version (standby before 17) is not read as it
         value = rules["state"].values.get(packet.state) if known else None
@@ -403,11 +413,34 @@ def _illegal_communication(team, effective: int, recorded: int) -> bool:
     return team.message_budget == 0 or recorded - effective >= 2
 
 
+def _cards(mapping: Mapping, key: str, robot, code: PenaltyCode | None, view: View, new: View, emit) -> None:
+    """The HSL's cautions (and version 19's warnings) of a robot: each one more is recorded once. A second caution
+    is the GameController's sending-off (penalize.rs: the cautions go back to 0 and the robot is sent off), so a
+    fall of the cautions with the robot sent off is that second caution."""
+    cautions, warnings = view.cards.get(key, [0, 0])
+    more = max(0, robot.cautions - cautions)
+    if robot.cautions < cautions and code is not None and code.sent_off:
+        more = 1
+    for _ in range(more):
+        if "caution" in mapping.changes:
+            emit("caution", {"robot": key}, robot=key)
+    for _ in range(max(0, robot.warnings - warnings)):
+        if "warning" in mapping.changes:
+            emit("warning", {"robot": key}, robot=key)
+    if robot.cautions or robot.warnings:
+        new.cards[key] = [robot.cautions, robot.warnings]
+    else:
+        new.cards.pop(key, None)
+
+
 def _penalties(mapping: Mapping, packet: ControlData, players, side: str, view: View, new: View, emit) -> None:
     below = mapping.changes["penalty_warning"].below or 10
+    hsl = dialect(packet.version).league == "hsl"
     for i, robot in enumerate(players):
         key = robot_key(side, i + 1)
         code = mapping.penalty(packet.version, robot.penalty) if robot.penalty else None
+        if hsl:
+            _cards(mapping, key, robot, code, view, new, emit)
         penalized = code is not None and not code.substitute
         before = view.penalties.get(key)
         prior_code = before[0] if before is not None else None

@@ -12,7 +12,9 @@ from sqlmodel import Session
 
 from webapp import store
 from webapp.contracts.store import assign_role
+from webapp.gamecontroller.versions import HSL_VERSIONS, dialect
 from webapp.models import AgentCreate, Match, MatchCreate
+from webapp.society import rule_set_names
 from webapp.society.spec import load_society
 
 OPERATOR = "h4"
@@ -23,11 +25,33 @@ RULES_BY_VERSION = {15: "spl-2023", 16: "spl-2025", 17: "spl-2025", 18: "spl-202
 SHIELD = {"spl-2023": "spl-2023-shield"}
 
 
-def rule_set_for(version: int, players_per_team: int, configured: str = "") -> str:
-    """The rule set of a match opened for a GameController 3: `configured` (TOUCHLINE_GC3_RULE_SET) when set, else
-    the one its version and team size tell."""
+# The HSL's divisions (control data 19 and 20): one rule set per division and level, `hsl-2026-<division>-<level>`,
+# each with its own params.yaml's playersPerTeam (the advanced level plays with more robots).
+HSL_PREFIX = "hsl-2026-"
+
+
+def hsl_rule_set(division: str, players_per_team: int) -> str:
+    """The HSL rule set of a division (small, middle, large) whose team size is `players_per_team`; a size no
+    level of the division has takes the level whose size is nearest (the advanced one when both are as near)."""
+    levels = [n for n in rule_set_names() if n.startswith(f"{HSL_PREFIX}{division}-")] or [
+        f"{HSL_PREFIX}middle-advanced"
+    ]
+
+    def distance(name: str) -> tuple[float, bool]:
+        size = load_society(name).parameters["playersPerTeam"].value
+        return abs(float(size) - players_per_team), not name.endswith("-advanced")
+
+    return min(levels, key=distance)
+
+
+def rule_set_for(version: int, players_per_team: int, configured: str = "", competition_type: int = 0) -> str:
+    """The rule set of a match opened for a GameController of the GameController 3 line: `configured`
+    (TOUCHLINE_GC3_RULE_SET) when set, else the one its version, team size and (the HSL's) division tell."""
     if configured:
         return configured
+    if version in HSL_VERSIONS:
+        division = dialect(version).competition_types.get(competition_type, "middle")
+        return hsl_rule_set(division, players_per_team)
     rules = RULES_BY_VERSION.get(version, "spl-2025")
     return SHIELD.get(rules, rules) if players_per_team == 5 else rules
 

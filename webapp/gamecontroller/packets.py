@@ -1,7 +1,8 @@
-"""The GameController's datagrams, byte for byte (RoboCupGameControlData.h of the 2015 GC and of GC 3).
+"""The GameController's datagrams, byte for byte (RoboCupGameControlData.h of the 2015 GC, of GC 3 and of the HSL's).
 
-Control data "RGme" version 9 (2015, 244 bytes) and versions 15 to 18 (GC 3, 118 bytes, one layout; what their
-values mean per version is in `versions`); "RGTD", GC 3's true data to monitors, has the same layout. Status data
+Control data "RGme" version 9 (2015, 244 bytes), versions 15 to 18 (GC 3, 118 bytes, one layout; what their
+values mean per version is in `versions`), 19 (the HSL GameController of April 2026, 198 bytes) and 20 (the HSL's
+of RoboCup 2026, 158 bytes); "RGTD", the true data to monitors, has the same layout. Status data
 "RGrt" version 2 (2015 return data, 8 bytes) and
 version 4 (GC 3, 32 bytes; forwarded to monitors on port 3940 behind the sender's IPv4 address). All integers
 little-endian, no padding. A datagram of the wrong size, header or version raises `Malformed` with its kind,
@@ -14,7 +15,7 @@ import struct
 from dataclasses import dataclass
 
 from webapp.coach.udp import Malformed  # one kind of error for every datagram of the field network
-from webapp.gamecontroller.versions import GC3_VERSIONS
+from webapp.gamecontroller.versions import GC3_VERSIONS, HSL_VERSIONS
 
 CONTROL_HEADERS = (b"RGme", b"RGTD")
 STATUS_HEADER = b"RGrt"
@@ -42,6 +43,15 @@ PLAYERS_18 = 20
 TEAM_18_SIZE = TEAM_18.size + ROBOT_18.size * PLAYERS_18
 SIZE_18 = CONTROL_18.size + 2 * TEAM_18_SIZE
 
+# Control data, versions 19 and 20 (the HSL's): header, version u8, packetNumber, playersPerTeam, competitionType
+# (the division), stopped, gamePhase, state, setPlay, firstHalf, kickingTeam, secsRemaining i16, secondaryTime i16;
+# TeamInfo as in 18; RobotInfo penalty, secsTillUnpenalised, warnings, cautions (19) or without warnings (20).
+CONTROL_HSL = struct.Struct("<4sBBBBBBBBBBhh")
+ROBOT_19 = struct.Struct("<BBBB")
+ROBOT_20 = struct.Struct("<BBB")
+ROBOTS_HSL = {19: ROBOT_19, 20: ROBOT_20}
+SIZES_HSL = {v: CONTROL_HSL.size + 2 * (TEAM_18.size + r.size * PLAYERS_18) for v, r in ROBOTS_HSL.items()}
+
 RETURN_2 = struct.Struct("<4sBBBB")  # header, version, team, player, message
 STATUS_4 = struct.Struct("<4sBBBB3ff2f")  # header, version, playerNum, teamNum, fallen, pose, ballAge, ball
 RETURN_MESSAGES = {0: "penalise", 1: "unpenalise", 2: "alive"}
@@ -53,6 +63,8 @@ MAX_DATAGRAM = 512  # nothing the GameController sends is larger; a larger datag
 class RobotInfo:
     penalty: int
     secs_till_unpenalised: int
+    cautions: int = 0  # the HSL's (19, 20): yellow cards
+    warnings: int = 0  # version 19 only
 
 
 @dataclass(frozen=True)
@@ -82,7 +94,10 @@ class ControlData:
     secondary_time: int
     teams: tuple[TeamInfo, TeamInfo]
     competition_phase: int = 0  # version 9: gameType; GC 3: competitionPhase (1: play-off)
-    competition_type: int = 0  # GC 3 only
+    competition_type: int = (
+        0  # GC 3: the challenge or leaderboard; the HSL's: the division (0 small, 1 middle, 2 large)
+    )
+    stopped: bool = False  # the HSL's: play is stopped (every clock stands)
 
     def team(self, number: int) -> TeamInfo | None:
         return next((t for t in self.teams if t.number == number), None)
@@ -141,9 +156,14 @@ def parse_control(data: bytes) -> ControlData:
     if data[4] in GC3_VERSIONS:
         _sized(data, SIZE_18, f"control data version {data[4]}")
         return _control_18(data)
+    if data[4] in HSL_VERSIONS:
+        _sized(data, SIZES_HSL[data[4]], f"control data version {data[4]}")
+        return _control_hsl(data)
     version = struct.unpack_from("<H", data, 4)[0] if data[5] == 0 else data[4]
     raise Malformed(
-        "version", f"control data version {version}; known: 9 (2015) and 15 to 18 (GameController 3, 2023-2025)"
+        "version",
+        f"control data version {version}; known: 9 (2015), 15 to 18 (GameController 3, 2023-2025) and 19, 20 "
+        "(the HSL GameController, 2026)",
     )
 
 
@@ -231,6 +251,58 @@ def _control_18(data: bytes) -> ControlData:
         (teams[0], teams[1]),
         competition_phase,
         competition_type,
+    )
+
+
+def _control_hsl(data: bytes) -> ControlData:
+    (
+        header,
+        version,
+        number,
+        per_team,
+        competition_type,
+        stopped,
+        game_phase,
+        state,
+        set_play,
+        first_half,
+        kicking,
+        secs,
+        secondary_time,
+    ) = CONTROL_HSL.unpack_from(data)
+    robot = ROBOTS_HSL[version]
+    team_size = TEAM_18.size + robot.size * PLAYERS_18
+    teams = []
+    for side in range(2):
+        offset = CONTROL_HSL.size + side * team_size
+        team_number, _fp, _gk_colour, goalkeeper, score, shot, _single, budget = TEAM_18.unpack_from(data, offset)
+        players = []
+        for i in range(PLAYERS_18):
+            values = robot.unpack_from(data, offset + TEAM_18.size + i * robot.size)
+            penalty, secs_till, *rest = values
+            warnings, cautions = (rest[0], rest[1]) if version == 19 else (0, rest[0])
+            players.append(RobotInfo(penalty, secs_till, cautions, warnings))
+        teams.append(
+            TeamInfo(
+                team_number, score, tuple(players), goalkeeper=goalkeeper, message_budget=budget, penalty_shot=shot
+            )
+        )
+    return ControlData(
+        header.decode(),
+        version,
+        number,
+        per_team,
+        state,
+        bool(first_half),
+        kicking,
+        game_phase,
+        set_play,
+        secs,
+        secondary_time,
+        (teams[0], teams[1]),
+        0,
+        competition_type,
+        stopped=bool(stopped),
     )
 
 

@@ -24,7 +24,7 @@ from webapp.gamecontroller.poses import PoseBatcher
 from webapp.gamecontroller.relay import CoachRelay
 from webapp.gamecontroller.streams import PacketOrder
 from webapp.gamecontroller.trust import implausible
-from webapp.gamecontroller.versions import GC3_VERSIONS, era
+from webapp.gamecontroller.versions import LINE_VERSIONS, dialect, era
 from webapp.models import EventCreate, GameControllerView, MatchCreate, MatchStatus, utcnow
 from webapp.settings import Settings
 from webapp.society.spec import load_society
@@ -81,11 +81,16 @@ class Recorder:
         if not {t.number for t in packet.teams} <= self.sides.keys():
             stats.counts["foreign"] += 1
             return
+        meaning = dialect(packet.version)
+        if meaning.league == "hsl":
+            stats.stopped, stats.division = packet.stopped, meaning.competition_types.get(packet.competition_type)
+        if packet.version in LINE_VERSIONS:
+            stats.budgets = {self.sides[t.number]: t.message_budget or 0 for t in packet.teams}
         with Session(self.engine) as session:
             fed = self._fed_match(session)
             if (
                 fed is None
-                and packet.version in GC3_VERSIONS
+                and packet.version in LINE_VERSIONS
                 and self.settings.gc_open_match
                 and self.settings.gc_match is None
             ):
@@ -94,7 +99,11 @@ class Recorder:
                 stats.counts["no match to feed"] += 1
                 return
             match_id, rule_set = fed
-            stats.rule_set = rule_set
+            if stats.rule_set != rule_set:
+                stats.rule_set, params = rule_set, load_society(rule_set).parameters
+                stats.budget = {
+                    name: params[name].value for name in ("messageBudget", "messagesPerExtraMinute") if name in params
+                }
             try:
                 mapping = mapping_for(rule_set)
             except MappingError as exc:
@@ -210,11 +219,11 @@ class Recorder:
         operator agent enacting the GC-op, so its changes are recorded from the first packet."""
         by_side = {side: number for number, side in self.sides.items()}
         version = packet.version
-        rule_set = rule_set_for(version, packet.players_per_team, self.settings.gc3_rule_set)
+        rule_set = rule_set_for(version, packet.players_per_team, self.settings.gc3_rule_set, packet.competition_type)
         match = open_match(
             session,
             MatchCreate(
-                name=f"GameController 3 ({era(version)}): team {by_side.get('home')} v team {by_side.get('away')}",
+                name=f"{era(version)}: team {by_side.get('home')} v team {by_side.get('away')}",
                 competition="",
                 home_team=f"team {by_side.get('home')}",
                 away_team=f"team {by_side.get('away')}",

@@ -14,6 +14,19 @@ is not. The tables follow GameController 3's own headers and encoder, read in it
   monitors always names it); competition type 1 the most-passes leaderboard; outside a penalty shoot-out,
   penaltyShot carries the team's fallback mode.
 
+Versions 19 and 20 are the Humanoid Soccer League's GameController, GameController 3's code rebranded in 2026
+(RoboCup-HumanoidSoccerLeague/GameController, `game_controller_msgs/headers/RoboCupGameControlData.h` and
+`control_message.rs`): a header of their own (competitionType is the division, `stopped` where competitionPhase
+was) and RobotInfo with cautions:
+
+- 19, HSL GameController 6 (German Open 2026): RobotInfo of 4 bytes (penalty, secsTillUnpenalised, warnings,
+  cautions); penalty codes 1-11 (10 sent off, 11 substitute).
+- 20, HSL GameController 7 (RoboCup 2026 on): RobotInfo of 3 bytes (no warnings); motion in stop (3) and cautioned
+  (11) come in, so every code from 3 on moves (12 sent off, 13 substitute); a second caution is a sending-off.
+
+Both: set plays 1-6 (direct and indirect free kick, penalty kick, throw-in, goal kick, corner kick; a kick-off is
+sent as 0), game phase 2 the extra time, the kicking team 255 when none (a dropped ball).
+
 Version 9 is the 2015 GameController (a layout of its own). A version not listed here is refused by the reader:
 its values cannot be read as they mean.
 """
@@ -37,6 +50,8 @@ class Dialect:
     competition_phases: dict[int, str] = field(default_factory=dict)
     kicking_none: bool = False  # 255 in kickingTeam names no team (version 9: a dropped ball)
     era: str = ""  # which GameController sends it, as the link page names it
+    league: str = "spl"  # hsl: the Humanoid Soccer League's GameController (its divisions, `stopped`, cautions)
+    warnings: bool = False  # RobotInfo carries warnings (version 19)
 
     def state(self, code: int) -> str:
         return self.states.get(code, f"state {code}")
@@ -134,7 +149,74 @@ DIALECTS: dict[int, Dialect] = {
         era="GameController 3, 2024-2025",
     ),
 }
+_STATES_HSL = {0: "initial", 1: "ready", 2: "set", 3: "playing", 4: "finished"}
+_SET_PLAYS_HSL = {
+    1: "direct free kick",
+    2: "indirect free kick",
+    3: "penalty kick",
+    4: "throw-in",
+    5: "goal kick",
+    6: "corner kick",
+}
+_PHASES_HSL = {0: "normal", 1: "penalty shoot-out", 2: "extra time", 3: "timeout"}
+DIVISIONS = {0: "small", 1: "middle", 2: "large"}  # competitionType: COMPETITION_TYPE_SMALL, _MIDDLE, _LARGE
+_PENALTIES_19 = {
+    1: "illegal positioning",
+    2: "motion in set",
+    3: "local game stuck",
+    4: "incapable robot",
+    5: "pick-up",
+    6: "ball holding",
+    7: "leaving the field",
+    8: "playing with arms/hands",
+    9: "pushing",
+    10: "sent off",
+    11: "substitute",
+}
+_PENALTIES_20 = {
+    1: "illegal positioning",
+    2: "motion in set",
+    3: "motion in stop",
+    4: "local game stuck",
+    5: "incapable robot",
+    6: "pick-up",
+    7: "ball holding",
+    8: "leaving the field",
+    9: "playing with arms/hands",
+    10: "pushing",
+    11: "cautioned",
+    12: "sent off",
+    13: "substitute",
+}
+DIALECTS[19] = Dialect(
+    19,
+    "HSL GameController 6 of April 2026 (RoboCupGameControlData.h version 19: RobotInfo with warnings and cautions)",
+    _STATES_HSL,
+    _SET_PLAYS_HSL,
+    _PHASES_HSL,
+    _PENALTIES_19,
+    DIVISIONS,
+    kicking_none=True,
+    era="HSL GameController 6, German Open 2026",
+    league="hsl",
+    warnings=True,
+)
+DIALECTS[20] = Dialect(
+    20,
+    "HSL GameController 7 (RoboCupGameControlData.h version 20: motion in stop, cautioned; RobotInfo of 3 bytes)",
+    _STATES_HSL,
+    _SET_PLAYS_HSL,
+    _PHASES_HSL,
+    _PENALTIES_20,
+    DIVISIONS,
+    kicking_none=True,
+    era="HSL GameController 7, RoboCup 2026 on",
+    league="hsl",
+)
 GC3_VERSIONS = (15, 16, 17, 18)
+HSL_VERSIONS = (19, 20)
+# The GameController 3 line: true data to monitors ("RGTD"), monitor requests, status messages "RGrt" 4
+LINE_VERSIONS = GC3_VERSIONS + HSL_VERSIONS
 KNOWN = tuple(sorted(DIALECTS))
 
 

@@ -22,6 +22,7 @@ from webapp.society import language as lang
 from webapp.society.spec import Society, Timer
 
 KICK_OFF = "KickOff"  # Appendix B's GameSituation of a kick-off (and of a shot in a shoot-out)
+STOPPED = "(play stopped)"  # in the run phases: no state's clock runs while play is stopped
 
 
 def run_time(phases: Log[str], runs: frozenset[str], start: float, end: float) -> float:
@@ -160,6 +161,7 @@ class ClockEntry:
     phase: str
     played: float  # of the half, when this entry began
     long: bool = False  # a long game (a play-off): the clock stands where only a played half runs it
+    stopped: bool = False  # play stopped (the HSL's `stopped`): the clock stands whatever the state
 
 
 @dataclass(frozen=True, slots=True)
@@ -179,6 +181,10 @@ class GameBook:
         self.robots = sorted((k for k, kind in agents.items() if kind == "robot"), key=agent_keys.order)
         self.clock = Log[ClockEntry](ClockEntry(float("-inf"), 1, rules.initial, 0.0))
         self.phases = Log[str](rules.initial)  # when each state began
+        # the same, and when play stopped (STOPPED) and resumed: what every clock that runs in some states reads
+        self.run_phases = Log[str](rules.initial)
+        self.cautions: dict[str, Log[int]] = {}  # robot -> its cautions in force (0 again once sent off)
+        self.warnings: dict[str, Log[int]] = {}
         self.goals: dict[str, Log[int]] = {}
         self.decisions = Log[out.Decision]()
         self.requests = Log[RequestRecord]()
@@ -255,6 +261,19 @@ class GameBook:
                     steps.append((self._on_phase, value))
                 elif act == rules.state_act and content.pred == rules.competition_predicate:
                     steps.append((self._on_competition, value))
+        if act == rules.stop_act:
+            content = _content(args)
+            if isinstance(content, lang.Atom) and content.pred == rules.stop_predicate and len(content.args) == 1:
+                value = getattr(content.args[0], "text", "")
+                if value in (rules.stop_value, rules.resume_value):
+                    steps.append((self._on_stop, value == rules.stop_value))
+        if act == rules.caution_act and self.agents.get(str(args.get("receiver"))) == "robot":
+            content = _content(args)
+            if isinstance(content, (lang.Str, lang.Name)):
+                if content.text == rules.caution_content:
+                    steps.append((self._on_caution, None))
+                elif content.text == rules.warning_content:
+                    steps.append((self._on_warning, None))
         if act == rules.set_play_act and rules.set_plays:
             content = _content(args)
             if isinstance(content, lang.Atom) and content.pred == rules.set_play_predicate and content.args:
@@ -319,6 +338,34 @@ class GameBook:
                 if rules.mercy_stops_penalties:
                     self._stop_penalty_clocks(t)
 
+    def _on_stop(self, event, stopped: bool) -> None:
+        """stop_play.rs: play stopped or resumed; while it is stopped no clock runs (timer.rs: `!game.stopped`)."""
+        t, now = event.t, self.clock.values[-1]
+        if now.stopped == stopped:
+            return
+        self.clock.add(t, ClockEntry(t, now.half, now.phase, self._played(now, t), now.long, stopped))
+        self.run_phases.add(t, STOPPED if stopped else now.phase)
+
+    def _on_caution(self, event, _) -> None:
+        """penalize.rs (HSL): a caution counts; the one that makes `sending_off_after` sends the robot off, and its
+        count starts again from 0."""
+        rules, t, robot = self.rules, event.t, str(event.args["receiver"])
+        log = self.cautions.setdefault(robot, Log())
+        count = (log.at(t) or 0) + 1
+        if count >= rules.sending_off_after:
+            log.add(t, 0)
+            current = self._active(robot, t)
+            if current is not None:
+                current.ended_at = t  # the sending-off takes the place of the penalty in force
+            self._add_penalty(robot, t, rules.sending_off_penalty, None, None, event.act)
+        else:
+            log.add(t, count)
+
+    def _on_warning(self, event, _) -> None:
+        robot = str(event.args["receiver"])
+        log = self.warnings.setdefault(robot, Log())
+        log.add(event.t, (log.at(event.t) or 0) + 1)
+
     def _on_illegal(self, event, team: str) -> None:
         self.illegal.setdefault(team, event.t)
 
@@ -338,7 +385,9 @@ class GameBook:
         if long != self._long:
             self._long = long
             now = self.clock.values[-1]
-            self.clock.add(event.t, ClockEntry(event.t, now.half, now.phase, self._played(now, event.t), long))
+            self.clock.add(
+                event.t, ClockEntry(event.t, now.half, now.phase, self._played(now, event.t), long, now.stopped)
+            )
 
     def _on_set_play(self, event, play: tuple[str, str | None, float]) -> None:
         name, team, duration = play
@@ -390,12 +439,13 @@ class GameBook:
         now = self.clock.values[-1]
         played = self._played(now, t)
         if rules.next_half_to == phase and now.phase == rules.next_half_from:
-            self.clock.add(t, ClockEntry(t, now.half + 1, phase, 0.0, self._long))
+            self.clock.add(t, ClockEntry(t, now.half + 1, phase, 0.0, self._long, now.stopped))
             if rules.half_lifts_penalties:
                 self._lift_penalties(t)
         else:
-            self.clock.add(t, ClockEntry(t, now.half, phase, played, self._long))
+            self.clock.add(t, ClockEntry(t, now.half, phase, played, self._long, now.stopped))
         self.phases.add(t, phase)
+        self.run_phases.add(t, STOPPED if now.stopped else phase)
         if (
             phase in rules.running
             and rules.shootout_phase is not None
@@ -407,12 +457,12 @@ class GameBook:
 
     def _half(self, t: float) -> None:
         now = self.clock.values[-1]
-        self.clock.add(t, ClockEntry(t, now.half + 1, now.phase, 0.0, self._long))
+        self.clock.add(t, ClockEntry(t, now.half + 1, now.phase, 0.0, self._long, now.stopped))
         if self.rules.half_lifts_penalties:
             self._lift_penalties(t)
 
     def _played(self, entry: ClockEntry, t: float) -> float:
-        runs = self.rules.clock_runs(entry.phase, entry.played, entry.long)
+        runs = self.rules.clock_runs(entry.phase, entry.played, entry.long, entry.stopped)
         return entry.played + (max(0.0, t - entry.t) if runs else 0.0)
 
     def _penalty_start(self, event, _) -> None:
@@ -448,34 +498,41 @@ class GameBook:
             count = None
         if current is not None:
             current.ended_at = event.t  # a new penalty of the robot takes the place of the one in force
+        label = str(name or (rules.timed[0][0] if rules.timed and timed else ""))
+        self._add_penalty(robot, event.t, label, count, timed.warning if timed else None, act)
+
+    def _add_penalty(
+        self, robot: str, t: float, name: str, count: float | None, warning: float | None, act: str
+    ) -> None:
+        """A penalty of the robot from t: `count` seconds (None: until it is ended), its warning that far in."""
+        rules = self.rules
         names: Log[str] = Log()
-        names.add(event.t, str(name or (rules.timed[0][0] if rules.timed and timed else "")))
-        warning = timed.warning if timed else None
+        names.add(t, name)
         if rules.penalty_runs is None:
             rec = PenaltyRecord(
                 robot,
                 names,
-                event.t,
-                None if count is None else event.t + count,
-                None if warning is None else event.t + warning,
+                t,
+                None if count is None else t + count,
+                None if warning is None else t + warning,
                 act,
             )
         else:  # its clock runs in some states only: timer.rs of GameController 3, RunCondition::ReadyOrPlaying
             rec = PenaltyRecord(
                 robot,
                 names,
-                event.t,
+                t,
                 None,
                 None,
                 act,
-                phases=self.phases,
+                phases=self.run_phases,
                 runs=rules.penalty_runs,
                 count=count,
                 holds=rules.penalty_holds,
                 warn_after=warning,
             )
-        self.penalties.add(event.t, rec)
-        self._by_robot[robot].add(event.t, rec)
+        self.penalties.add(t, rec)
+        self._by_robot[robot].add(t, rec)
 
     def _penalty_warn(self, event, _) -> None:
         current = self._active(event.args["robot"], event.t)
@@ -540,7 +597,8 @@ class GameBook:
         clock = out.Clock(
             half=entry.half,
             phase=entry.phase,
-            running=rules.clock_runs(entry.phase, entry.played, entry.long),
+            running=rules.clock_runs(entry.phase, entry.played, entry.long, entry.stopped),
+            stopped=entry.stopped,
             played=round(played, 3),
             remaining=round(max(0.0, rules.half_duration - played), 3),
             game_phase=self.game_phases.at(t),
@@ -558,16 +616,18 @@ class GameBook:
         return clock
 
     def _set_play_left(self, play: SetPlayRecord, t: float) -> float:
+        """A set play's time runs while play is not stopped (start_set_play.rs: RunCondition::Always, which stands
+        while the HSL's play is stopped), from its start or, for one with a ready and a set state first, from the
+        next playing (free_set_play.rs)."""
+        phases, states = self.run_phases, frozenset(self.rules.states)
         if not play.from_playing:
-            return play.t + play.duration - t
-        # free_set_play.rs: a set play with a ready and a set state first gets its time when play is free
-        phases = self.phases
+            return play.duration - run_time(phases, states, play.t, t)
         i = max(phases.index_at(play.t), 0)
         for j in range(i, len(phases.times)):
             if phases.times[j] > t:
                 break
             if phases.values[j] in self.rules.running and phases.times[j] >= play.t:
-                return phases.times[j] + play.duration - t
+                return play.duration - run_time(phases, states, phases.times[j], t)
         return play.duration
 
     def _shootout_at(self, t: float) -> out.Shootout:
@@ -583,7 +643,7 @@ class GameBook:
             start, team = max(starts)  # the shot under way: the latest begun
             answer.shot_team = team
             if rules.shot_duration is not None:
-                ran = run_time(self.phases, rules.running, start, t)
+                ran = run_time(self.run_phases, rules.running, start, t)
                 answer.shot_remaining = round(max(0.0, rules.shot_duration - ran), 3)
         return answer
 
@@ -613,6 +673,9 @@ class GameBook:
                 left = penalty.remaining_at(t)
                 if left is not None:
                     entry.remaining = round(left, 3)
+            cautions, warnings = self.cautions.get(key), self.warnings.get(key)
+            entry.cautions = (cautions.at(t) or 0) if cautions is not None else 0
+            entry.warnings = (warnings.at(t) or 0) if warnings is not None else 0
             entry.conditions = conditions.get(key, {})
             answer[key] = entry
         return answer

@@ -80,10 +80,21 @@ class GameRules:
     shootout_goals_apart: bool = False
     illegal_situation: str | None = None  # gameSituation(IllegalCommunication, team)
     keeps_timer: frozenset[str] = frozenset()  # a pick-up of a penalized robot keeps its timer (penalize.rs)
+    stop_act: str | None = None  # play(stopped), play(resumed): every clock stands while play is stopped
+    stop_predicate: str = "play"
+    stop_value: str = "stopped"
+    resume_value: str = "resumed"
+    caution_act: str | None = None  # inform(GC-op, robot, 'caution')
+    caution_content: str = "caution"
+    warning_content: str | None = None
+    sending_off_after: int = 2  # cautions that make a sending-off
+    sending_off_penalty: str = "sentOff"
 
-    def clock_runs(self, phase: str, played: float, long: bool = False) -> bool:
+    def clock_runs(self, phase: str, played: float, long: bool = False, stopped: bool = False) -> bool:
         """Whether the half's clock runs in a state entered with `played` seconds of the half behind it (in a long
-        game, a play-off, only the states that always run it do)."""
+        game, a play-off, only the states that always run it do; while play is stopped, none does)."""
+        if stopped:
+            return False
         return phase in self.running or (played > 0 and not long and phase in self.running_once_played)
 
     def set_play_duration(self, name: str) -> float | None:
@@ -107,9 +118,14 @@ def game_words(rules: GameRules) -> set[str]:
             rules.timeout_phase,
             rules.shootout_phase,
             rules.illegal_situation,
+            rules.warning_content,
         )
         if w
     }
+    if rules.stop_act is not None:
+        found |= {rules.stop_predicate, rules.stop_value, rules.resume_value}
+    if rules.caution_act is not None:
+        found |= {rules.caution_content, rules.sending_off_penalty}
     for s in (*rules.half_next, *rules.penalty_start, rules.penalty_warn, rules.penalty_end):
         if s is not None:
             found |= {v for _, v in s.args if isinstance(v, str)}
@@ -217,6 +233,9 @@ def compile_game(society: Society) -> GameRules:
         for n, v in (plays.durations.items() if plays else ())
         if (d := seconds(v, f"set_plays.durations.{n}")) is not None
     )
+    stopped, cautions = raw.stopped, raw.cautions
+    if cautions is not None and cautions.penalty not in society.penalties:
+        problems.append(f"game.cautions.penalty: '{cautions.penalty}' is not a penalty of the rule set")
     rules = GameRules(
         state_act=act(states.act, "states.act") or "inform",
         state_receivers=frozenset(states.receivers),
@@ -264,6 +283,15 @@ def compile_game(society: Society) -> GameRules:
         shootout_goals_apart=shootout is not None and shootout.goals_apart,
         illegal_situation=illegal.situation if illegal is not None else None,
         keeps_timer=frozenset(raw.penalties.keeps_timer),
+        stop_act=act(stopped.act, "stopped.act") if stopped is not None else None,
+        stop_predicate=stopped.predicate if stopped is not None else "play",
+        stop_value=stopped.stop if stopped is not None else "stopped",
+        resume_value=stopped.resume if stopped is not None else "resumed",
+        caution_act=act(cautions.act, "cautions.act") if cautions is not None else None,
+        caution_content=cautions.caution if cautions is not None else "caution",
+        warning_content=cautions.warning if cautions is not None else None,
+        sending_off_after=cautions.sending_off if cautions is not None else 2,
+        sending_off_penalty=cautions.penalty if cautions is not None else "sentOff",
     )
     if problems:
         raise SpecError(problems)

@@ -26,6 +26,7 @@ class Clock(BaseModel):
         description="the game state the GC-op announced last: initial, ready, set, playing, finished, ..."
     )
     running: bool = Field(description="whether the half's clock runs in this state")
+    stopped: bool = Field(False, description="play is stopped (the HSL's): no clock runs until it is resumed")
     played: float = Field(description="seconds of the half played")
     remaining: float = Field(description="seconds of the half left")
     set_play: str | None = Field(
@@ -134,6 +135,8 @@ class RobotState(BaseModel):
     state: str
     penalty: str | None = None
     remaining: float | None = Field(None, description="seconds left of a timed penalty")
+    cautions: int = Field(0, description="cautions (yellow cards) in force; a second one sends the robot off")
+    warnings: int = Field(0, description="warnings (the HSL's GameController of April 2026)")
     conditions: dict[str, float] = Field(
         default_factory=dict,
         description="timed robot conditions running at t (fall, hold-ball): seconds since each began",

@@ -348,6 +348,7 @@ class PenaltyCodeEntry(Section):
     violation: str | None = None
     penalty: str | None = None
     substitute: bool = False
+    sent_off: bool = False  # the HSL's sent off: a second caution turns into it (penalize.rs)
 
 
 class Corrections(Section):
@@ -528,6 +529,29 @@ class SetPlays(Section):
     source: str = ""
 
 
+class PlayStopped(Section):
+    """Play stopped and resumed, apart from the game state (the HSL's `stopped`, `play(stopped)` and
+    `play(resumed)`): every clock stands while play is stopped (the half's, a set play's, the penalties')."""
+
+    act: str = "inform"
+    predicate: str = "play"
+    stop: str = "stopped"
+    resume: str = "resumed"
+    source: str = ""
+
+
+class Cautions(Section):
+    """Cautions (yellow cards) a robot is given (`inform(GC-op, b3, 'caution')`): how many make a sending-off, and
+    the penalty that is (it lasts for the game); warnings, where the rules have them, are counted only."""
+
+    act: str = "inform"
+    caution: str = "caution"
+    warning: str | None = None
+    sending_off: int = Field(default=2, ge=1)
+    penalty: str = "sentOff"
+    source: str = ""
+
+
 class Game(Section):
     """How acts change the game's state (compiled in webapp.monitor.game_rules against the vocabulary)."""
 
@@ -542,6 +566,8 @@ class Game(Section):
     set_plays: SetPlays | None = None
     phases: GamePhases | None = None
     shootout: Shootout | None = None
+    stopped: PlayStopped | None = None
+    cautions: Cautions | None = None
 
 
 M = TypeVar("M", bound=Section)

@@ -21,6 +21,8 @@ competition:
     kickoffReadyMax: setPlays.kickOff.readyDuration
     timeoutMax: timeoutDuration
     playersPerTeam: playersPerTeam
+    messageBudget: messagesPerTeam
+    messagesPerExtraMinute: messagesPerTeamPerExtraMinute
     kickOffDuration: setPlays.kickOff.duration
     kickInDuration: setPlays.kickIn.duration
     goalKickDuration: setPlays.goalKick.duration

@@ -1119,6 +1119,22 @@ gamecontroller:
       acts:
         - {act: inform, args: {receiver: Robots, content: "setPlay(none)"}}
       source: "GameController 3, actions/finish_set_play.rs: the set play ends"
+    - id: stopped
+      packet: "stopped (the HSL's control data, versions 19 and 20): play stopped, or resumed"
+      values: {0: resumed, 1: stopped}
+      acts:
+        - {act: inform, args: {receiver: Robots, content: "play({value})"}}
+      source: "HSL GameController, actions/stop_play.rs and start_set_play.rs (a free kick stops play): every clock stands while play is stopped (timer.rs)"
+    - id: caution
+      packet: "RobotInfo.cautions rises (versions 19 and 20), or falls as the robot is sent off (the second caution)"
+      acts:
+        - {act: inform, args: {receiver: "{robot}", content: "'caution'"}}
+      source: "HSL GameController, actions/penalize.rs: a caution (yellow card) counts; the second is a sending-off"
+    - id: warning
+      packet: "RobotInfo.warnings rises (version 19)"
+      acts:
+        - {act: inform, args: {receiver: "{robot}", content: "'warning'"}}
+      source: "HSL GameController 6, RoboCupGameControlData.h version 19: RobotInfo.warnings"
     - id: illegal_communication
       packet: "TeamInfo.score falls to 0 with messageBudget at 0, or by more than one at once (versions 15 to 18)"
       acts:

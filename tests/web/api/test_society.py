@@ -14,7 +14,11 @@ def test_verification_json(client):
 
 def test_rule_sets(client):
     names = [r["rule_set"] for r in client.get("/api/society/rule-sets").json()]
-    assert names == ["thesis", "spl-2014", "spl-2023", "spl-2023-shield", "spl-2025"]
+    # the thesis first, then by their year: the SPL's, then the HSL's divisions of 2026
+    assert names[:5] == ["thesis", "spl-2014", "spl-2023", "spl-2023-shield", "spl-2025"]
+    assert names[5:] == [
+        f"hsl-2026-{d}-{level}" for d in ("large", "middle", "small") for level in ("advanced", "foundation")
+    ]
 
 
 def test_unknown_rule_set_is_422_naming_the_field(client):
