@@ -55,6 +55,9 @@ def test_an_hsl_gamecontroller_of_robocup_2026_opens_a_match_and_its_game_is_rec
     state = field.get(f"/api/matches/{mid}/state")
     assert state["clock"]["set_play"] == "directFreeKick" and state["clock"]["set_play_team"] == "away"
     assert state["robots"]["b2"]["cautions"] == 1 and state["robots"]["b2"]["penalty"] == "cautioned"
+    monitor = httpx.get(f"{field.url}/matches/{mid}/monitor", headers=field.headers, timeout=10).text
+    assert 'id="play-stopped"' in monitor and "directFreeKick (away" in monitor
+    assert "cautioned" in monitor and ">caution<" in monitor  # b2's penalty and its caution
     link = field.link()
     assert link["division"] == "middle" and link["stopped"] is True and link["version"] == 20
     assert link["budgets"] == {"home": 12000, "away": 11990} and link["budget"]["messageBudget"] == 12000

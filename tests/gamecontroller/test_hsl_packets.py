@@ -195,3 +195,29 @@ def test_a_penalty_code_is_read_as_its_version_means_it(version, code, penalty, 
 def test_a_substitute_is_no_penalty():
     _, changes = run([packet(20, state=3, teams=({"number": 5, "players": [(13, 0)]}, {"number": 13}))])
     assert [c.rule for c in changes[0]] == ["state"]
+
+
+def test_a_penalty_s_timer_started_once_the_robot_is_off_is_recorded_as_its_clock_start():
+    """penalize.rs of RoboCup 2026 gives a penalty no timer; unpenalize.rs starts it (the operator's first click
+    on the robot): secsTillUnpenalised rises from 0 with the same penalty, and that is the clock's start."""
+
+    def p(robot):
+        return packet(20, state=3, teams=({"number": 5, "players": [robot]}, {"number": 13}))
+
+    _, changes = run([p((10, 0)), p((10, 0)), p((10, 30)), p((10, 29))])
+    assert [c.rule for c in changes[0]] == ["state", "penalty_started"] and changes[1] == []
+    (clock,) = changes[2]
+    assert clock.rule == "penalty_clock"
+    assert clock.acts == (
+        (
+            "adjust-clock",
+            {
+                "state": "timed-penalty-started",
+                "robot": "b1",
+                "violation": "Pushing",
+                "penalty": "pushing",
+                "remaining": 30,
+            },
+        ),
+    )
+    assert changes[3] == []

@@ -2,7 +2,9 @@
 action.rs; serde_yaml): an item per entry, tagged entries and timers, the whole game state after each action.
 
 `Game` keeps a game as GameController 3's types.rs has it (2023's tree or today's: standby, motion in standby, a
-kicking side that may be none, fallback mode) and `LogWriter` writes what happens to it; the tests say what
+kicking side that may be none, fallback mode), or as the HSL GameController's has it (tree "hsl19" of April 2026 and
+"hsl20" of RoboCup 2026: the division, `stopped`, cautions, free kicks and throw-ins), and `LogWriter` writes what
+happens to it; the tests say what
 happens, and what GameController 3's actions would change is done by their small helpers here, each naming the
 action file it follows. Nothing here reads Touchline's code.
 """
@@ -86,8 +88,67 @@ def get_duration(seconds: float, low: int, high: int) -> int:
     return max(low, min(high, whole + (1 if seconds - whole > 1e-9 else 0)))
 
 
+HSL_SET_PLAY_CODES = {
+    "noSetPlay": 0, "kickOff": 0, "directFreeKick": 1, "indirectFreeKick": 2, "penaltyKick": 3, "throwIn": 4,
+    "goalKick": 5, "cornerKick": 6,
+}  # fmt: skip
+HSL_PENALTY_CODES = {
+    "hsl19": {
+        "noPenalty": 0, "illegalPositioning": 1, "motionInSet": 2, "localGameStuck": 3, "incapableRobot": 4,
+        "pickedUp": 5, "ballHolding": 6, "leavingTheField": 7, "playingWithArmsHands": 8, "pushing": 9, "sentOff": 10,
+        "substitute": 11,
+    },
+    "hsl20": {
+        "noPenalty": 0, "illegalPositioning": 1, "motionInSet": 2, "motionInStop": 3, "localGameStuck": 4,
+        "incapableRobot": 5, "pickedUp": 6, "ballHolding": 7, "leavingTheField": 8, "playingWithArmsHands": 9,
+        "pushing": 10, "cautioned": 11, "sentOff": 12, "substitute": 13,
+    },
+}  # fmt: skip
+
+
+def hsl_control_datagram(game: dict, home: int, away: int, tree: str) -> bytes:
+    """The true data the HSL GameController sends (its control_message.rs): version 19 (198 bytes) or 20 (158)."""
+    robot = 4 if tree == "hsl19" else 3
+    size = 10 + 20 * robot
+    order = ("home", "away") if game["sides"] == "homeDefendsLeftGoal" else ("away", "home")
+    numbers = {"home": home, "away": away}
+    out = bytearray(18 + 2 * size)
+    out[0:4] = b"RGTD"
+    out[4], out[5], out[6], out[7], out[8] = (19 if tree == "hsl19" else 20), 0, 5, 1, int(game["stopped"])
+    phase = game["phase"]
+    out[9] = (
+        3
+        if game["state"] == "timeout"
+        else 1
+        if phase == "penaltyShootout"
+        else 2
+        if phase in ("firstExtraHalf", "secondExtraHalf")
+        else 0
+    )
+    kicking = numbers.get(game["kickingSide"], 255) if game["kickingSide"] else 255
+    out[10], out[11] = STATE_CODES[game["state"]], HSL_SET_PLAY_CODES[game["setPlay"]]
+    out[12], out[13] = int(phase in ("firstHalf", "firstExtraHalf")), kicking
+    struct.pack_into("<hh", out, 14, get_duration(remaining(game["primaryTimer"]), -32768, 32767), 0)
+    for base, side in zip((18, 18 + size), order, strict=True):
+        team = game["teams"][side]
+        out[base], out[base + 3], out[base + 4] = numbers[side], team["goalkeeper"] or 0, team["score"]
+        out[base + 5] = team["penaltyShot"]
+        struct.pack_into("<HH", out, base + 6, team["penaltyShotMask"], team["messageBudget"])
+        for i, player in enumerate(team["players"]):
+            at = base + 10 + robot * i
+            out[at] = HSL_PENALTY_CODES[tree][player["penalty"]]
+            out[at + 1] = get_duration(remaining(player["penaltyTimer"]), 0, 255)
+            if tree == "hsl19":
+                out[at + 2], out[at + 3] = player["warnings"], player["cautions"]
+            else:
+                out[at + 2] = player["cautions"]
+    return bytes(out)
+
+
 def control_datagram(game: dict, home: int, away: int, tree: str) -> bytes:
     """The true data GameController 3 sends of a game (control_message.rs), version 15 or 18, 118 bytes."""
+    if tree.startswith("hsl"):
+        return hsl_control_datagram(game, home, away, tree)
     order = ("home", "away") if game["sides"] == "homeDefendsLeftGoal" else ("away", "home")
     numbers = {"home": home, "away": away}
     out = bytearray(118)
@@ -127,29 +188,40 @@ class LogWriter:
         self.wire: list[tuple[float, str, bytes]] | None = None
         self.status_second = -1  # the last whole second the robots sent their status in
         # the competition's own params.yaml, as the GameController puts it into the log's metadata
-        tree_dir = "gc3-2023-07" if tree == "2023" else "gc3-2026-03"
-        competition: dict[str, Any] = yaml.safe_load((PARAMS / tree_dir / "champions_cup" / "params.yaml").read_text())
+        self.hsl = tree.startswith("hsl")
+        if self.hsl:  # the HSL GameController's division (params.yaml of April 2026)
+            file = PARAMS / "hsl-2026-04" / "middle_advanced" / "params.yaml"
+        else:
+            file = PARAMS / ("gc3-2023-07" if tree == "2023" else "gc3-2026-03") / "champions_cup" / "params.yaml"
+        competition: dict[str, Any] = yaml.safe_load(file.read_text())
+        if tree == "hsl20":  # types.rs of RoboCup 2026: every penalty of the enum has its parameters
+            zero = {"secs": 0, "nanos": 0}
+            competition["penalties"]["motionInStop"] = {"duration": {"secs": 15, "nanos": 0}, "incremental": False}
+            competition["penalties"]["cautioned"] = {"duration": {"secs": 30, "nanos": 0}, "incremental": False}
+            competition["penalties"].setdefault("sentOff", {"duration": zero, "incremental": False})
         competition.update(
             playersPerTeam=players, halfDuration={"secs": int(half), "nanos": 0}, messagesPerTeam=messages
         )
+        game_params: dict[str, Any] = {
+            "teams": {
+                "home": {"number": home, "fieldPlayerColor": "black", "goalkeeperColor": "blue"},
+                "away": {"number": away, "fieldPlayerColor": "red", "goalkeeperColor": "yellow"},
+            },
+            "long": long,
+            "kickOffSide": "home",
+            "sideMapping": "homeDefendsLeftGoal",
+        }
+        if self.hsl:
+            del game_params["long"]  # the HSL's GameParams (types.rs) have no long game
+        versions = {"2023": "4.0.0", "2025": "4.4.0", "hsl19": "6.0.0", "hsl20": "7.0.0"}
+        when = {"2023": "2023-07-08", "2025": "2025-07-18", "hsl19": "2026-04-17", "hsl20": "2026-07-02"}
         self.item(
             Tagged(
                 "metadata",
                 creator="GameController",
-                version="4.0.0" if tree == "2023" else "4.4.0",
-                timestamp="2023-07-08T10:00:00.000000000Z" if tree == "2023" else "2025-07-18T10:00:00.000000000Z",
-                params={
-                    "competition": competition,
-                    "game": {
-                        "teams": {
-                            "home": {"number": home, "fieldPlayerColor": "black", "goalkeeperColor": "blue"},
-                            "away": {"number": away, "fieldPlayerColor": "red", "goalkeeperColor": "yellow"},
-                        },
-                        "long": long,
-                        "kickOffSide": "home",
-                        "sideMapping": "homeDefendsLeftGoal",
-                    },
-                },
+                version=versions[tree],
+                timestamp=f"{when[tree]}T10:00:00.000000000Z",
+                params={"competition": competition, "game": game_params},
             )
         )
         team = {
@@ -165,6 +237,11 @@ class LogWriter:
         }
         if tree == "2025":
             team["fallbackMode"] = False
+        if self.hsl:
+            for player in team["players"]:
+                player["cautions"] = 0
+                if tree == "hsl19":
+                    player["warnings"] = 0
         for n in range(players + 1, 21):
             team["players"][n - 1]["penalty"] = "substitute"
         self.game: dict[str, Any] = {
@@ -178,6 +255,8 @@ class LogWriter:
             "timeoutRewindTimer": "stopped",
             "teams": {"home": copy.deepcopy(team), "away": copy.deepcopy(team)},
         }
+        if self.hsl:
+            self.game["stopped"] = False
 
     # ---------------------------------------------------------------------------------------------- writing
 
@@ -238,12 +317,18 @@ class LogWriter:
             self.now += dt
             left -= dt
             g = self.game
+            if g.get("stopped"):  # the HSL's timer.rs: nothing runs while play is stopped
+                self.send()
+                continue
             begun = remaining(g["primaryTimer"]) != self.half
             runs = g["state"] == "playing" or (
                 g["state"] in ("ready", "set") and g["phase"] != "penaltyShootout" and begun and not self.long_game
             )
             if runs and isinstance(g["primaryTimer"], Tagged):
                 g["primaryTimer"]["remaining"] = duration(remaining(g["primaryTimer"]) - dt)
+            secondary = g["secondaryTimer"]
+            if isinstance(secondary, Tagged) and secondary["runCondition"] == "always":
+                secondary["remaining"] = duration(remaining(secondary) - dt)
             if g["state"] in ("ready", "playing"):
                 for team in g["teams"].values():
                     for player in team["players"]:
@@ -260,7 +345,7 @@ class LogWriter:
 
     @property
     def long_game(self) -> bool:
-        return bool(self.items[0]["entry"]["params"]["game"]["long"])
+        return bool(self.items[0]["entry"]["params"]["game"].get("long", False))
 
     # ---------------------------------------------------------------------------------------------- actions
 
@@ -278,14 +363,55 @@ class LogWriter:
             else "clip"
         )
         team = self.game["teams"][side]
-        team["players"][player - 1] = {"penalty": penalty, "penaltyTimer": started(seconds, "readyOrPlaying", at_zero)}
+        kept = {k: v for k, v in team["players"][player - 1].items() if k in ("cautions", "warnings")}
+        # penalize.rs of the HSL of RoboCup 2026: no timer but motion in set's (unpenalize.rs starts it later)
+        waits = self.tree == "hsl20" and penalty != "motionInSet"
+        team["players"][player - 1] = {
+            "penalty": penalty,
+            "penaltyTimer": "stopped" if waits else started(seconds, "readyOrPlaying", at_zero),
+            **kept,
+        }
         if penalty in ("playerPushing", "illegalPosition", "ballHolding"):
             team["penaltyCounter"] += 1
         self.state()
 
     def unpenalize(self, side: str, player: int, source: str = "user") -> None:
         self.action("unpenalize", {"side": side, "player": player}, source)
-        self.game["teams"][side]["players"][player - 1] = {"penalty": "noPenalty", "penaltyTimer": "stopped"}
+        self.game["teams"][side]["players"][player - 1].update(penalty="noPenalty", penaltyTimer="stopped")
+        self.state()
+
+    # the HSL's actions ---------------------------------------------------------------------------------------
+
+    def start_penalty_timer(self, side: str, player: int, seconds: float) -> None:
+        """unpenalize.rs (HSL of RoboCup 2026): the first unpenalize of a penalized robot starts its timer."""
+        self.action("unpenalize", {"side": side, "player": player, "force": False})
+        self.game["teams"][side]["players"][player - 1]["penaltyTimer"] = started(seconds, "readyOrPlaying", "clip")
+        self.state()
+
+    def stop_play(self, resume: bool = False) -> None:
+        """stop_play.rs: play stopped, or resumed."""
+        self.action("stopPlay", {"resume": resume})
+        self.game["stopped"] = not resume
+        self.state()
+
+    def free_kick(self, side: str, play: str, seconds: float = 45) -> None:
+        """start_set_play.rs (HSL): a set play without a ready state stops play; its time runs always (not while
+        stopped) and finishes it at 0."""
+        self.action("startSetPlay", {"side": side, "setPlay": play})
+        self.game.update(setPlay=play, kickingSide=side, stopped=True)
+        self.game["secondaryTimer"] = started(seconds, "always", Expire([{"type": "finishSetPlay", "args": None}]))
+        self.state()
+
+    def caution(self, side: str, player: int) -> None:
+        """penalize.rs (HSL, RoboCup 2026): a caution counts; the second sends the robot off, its cautions to 0.
+        In the tree of April 2026 a caution is counted only; in RoboCup 2026's it removes the robot (cautioned)."""
+        self.action("penalize", {"side": side, "player": player, "call": "caution"})
+        robot = self.game["teams"][side]["players"][player - 1]
+        robot["cautions"] += 1
+        if robot["cautions"] >= 2:
+            robot.update(cautions=0, penalty="sentOff", penaltyTimer="stopped")
+        elif self.tree == "hsl20":
+            robot.update(penalty="cautioned", penaltyTimer="stopped")
         self.state()
 
     def goal(self, side: str) -> None:

@@ -1,7 +1,8 @@
-"""A log and the live link agree: what GameController 3 put on the network during a game, replayed over loopback
-UDP into the running bridge, and the log it wrote of the same game, imported into a second match. The monitor's
-state at every second (clock, state, penalties and their seconds, score) is the same in both, and so are the
-robots' poses (each within the second the control data's whole seconds can tell).
+"""A log and the live link agree (GameController 3 and the HSL GameController): what the GameController put on
+the network during a game, replayed over loopback UDP into the running bridge, and the log it wrote of the same
+game, imported into a second match. The monitor's state at every second (clock, state, penalties and their
+seconds, score) is the same in both, and so are the robots' poses (each within the second the control data's whole
+seconds can tell).
 
 The datagrams come from the test's own encoder (logs.control_datagram, after control_message.rs), not from the
 importer's, so the two ways in share nothing but the store and the monitor."""
@@ -12,6 +13,7 @@ import socket
 import time
 
 import httpx
+import pytest
 
 from tests.gamecontroller.network import bridge_settings
 from tests.gc3log.logs import LogWriter
@@ -22,7 +24,7 @@ from webapp.gc3log.importer import import_log
 HOME, AWAY = 5, 13
 
 
-def game(tmp_path) -> LogWriter:
+def gc3_game() -> LogWriter:
     w = LogWriter("2023", home=HOME, away=AWAY)
     w.wire = []
     w.state()
@@ -52,8 +54,45 @@ def game(tmp_path) -> LogWriter:
     return w
 
 
-def test_the_state_and_the_poses_of_a_log_and_of_the_live_link_agree(db_url, tmp_path, admin_token_for):
-    w = game(tmp_path)
+def hsl_game() -> LogWriter:
+    """The HSL GameController of RoboCup 2026 (control data 20): a free kick that stops play, the referee's stop,
+    a caution, a penalty whose timer starts once the robot is off, the second caution."""
+    w = LogWriter("hsl20", home=HOME, away=AWAY, players=5, messages=12000)
+    w.wire = []
+    w.state()
+    w.set_state("ready", "startSetPlay", {"side": "home", "setPlay": "kickOff"})
+    w.run(6, status=True)
+    w.set_state("set", "waitForSetPlay")
+    w.set_state("playing", "freeSetPlay")
+    w.run(6, status=True)
+    w.penalize("home", 3, "pushing", "pushing", 30)
+    w.run(3, status=True)
+    w.start_penalty_timer("home", 3, 30)
+    w.run(4, status=True)
+    w.free_kick("away", "directFreeKick")
+    w.run(5, status=True)  # stopped: every clock stands
+    w.stop_play(resume=True)
+    w.run(6, status=True)
+    w.finish_set_play()
+    w.caution("away", 2)
+    w.run(4, status=True)
+    w.stop_play()
+    w.run(3, status=True)
+    w.stop_play(resume=True)
+    w.run(30, status=True)  # the pushing reaches its last 10 s, then 0, and holds
+    w.caution("away", 2)  # sent off
+    w.run(4, status=True)
+    w.goal("home")
+    w.run(6, status=True)
+    w.set_state("set", "waitForSetPlay")
+    w.set_state("playing", "freeSetPlay")
+    w.run(3, status=True)
+    return w
+
+
+@pytest.mark.parametrize("make", [gc3_game, hsl_game], ids=["gamecontroller-3", "hsl-gamecontroller"])
+def test_the_state_and_the_poses_of_a_log_and_of_the_live_link_agree(db_url, tmp_path, admin_token_for, make):
+    w = make()
     path = w.write(tmp_path / "log_2023-07-08_10-00-00_B-Human_HTWK-Robots.yaml")
     assert w.wire is not None
     app = create_app(bridge_settings(db_url, f"{HOME}:home,{AWAY}:away", gc_open_match=True))
@@ -92,6 +131,7 @@ def test_the_state_and_the_poses_of_a_log_and_of_the_live_link_agree(db_url, tmp
             )
         )
         assert end >= 60
+        assert httpx.get(f"{server.url}/api/matches/{live_id}", headers=headers).json()["rule_set"] == match.rule_set
         for t in range(end + 2):
             states = [
                 httpx.get(f"{server.url}/api/matches/{m}/state", params={"t": t}, headers=headers).json()
@@ -108,6 +148,6 @@ def test_the_state_and_the_poses_of_a_log_and_of_the_live_link_agree(db_url, tmp
             )
             for m in (live_id, logged)
         ]
-        assert len(poses[0]) == len(poses[1]) == summary["poses"] > 700
+        assert len(poses[0]) == len(poses[1]) == summary["poses"] > 600
         for (agent_a, x_a, t_a), (agent_b, x_b, t_b) in zip(*poses, strict=True):
             assert (agent_a, x_a) == (agent_b, x_b) and abs(t_a - t_b) < 1.0

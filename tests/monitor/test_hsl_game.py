@@ -163,3 +163,22 @@ def test_the_state_at_t_depends_only_on_what_happened_up_to_t(steps, t):
     before = [s for s in steps if s[0] <= t]
     whole, prefix = play(steps).state(t), play(before).state(t)
     assert whole.clock == prefix.clock and whole.robots == prefix.robots and whole.score == prefix.score
+
+
+def test_a_penalty_whose_clock_starts_once_the_robot_is_off_counts_from_then():
+    """penalize.rs (RoboCup 2026) gives no timer; unpenalize.rs starts it later: the second clock start of the same
+    penalty (the bridge's penalty_clock) counts the GameController's seconds from then."""
+
+    def clock(remaining):
+        return (
+            "h4",
+            "adjust-clock",
+            {"state": "timed-penalty-started", "robot": "b2", "penalty": "pushing", "remaining": remaining},
+        )
+
+    monitor = play([(0, state("playing")), (10, clock(0)), (20, clock(30))])
+    waiting, running = monitor.state(19).robots["b2"], monitor.state(25).robots["b2"]
+    assert waiting.state == "penalized" and waiting.remaining == pytest.approx(0)
+    assert running.penalty == "pushing" and running.remaining == pytest.approx(25)
+    assert monitor.state(51).robots["b2"].remaining == pytest.approx(0)  # clipped at 0, still penalized
+    assert monitor.state(51).robots["b2"].state == "penalized"

@@ -456,6 +456,21 @@ def _penalties(mapping: Mapping, packet: ControlData, players, side: str, view: 
                 robot=key,
             )
             new.penalties[key] = [robot.penalty, secs, secs <= below]
+        elif (
+            penalized
+            and hsl
+            and before is not None
+            and before[1] == 0
+            and secs > 0
+            and "penalty_clock" in mapping.changes
+        ):
+            # unpenalize.rs (HSL): the penalty's timer starts now, once the robot is off the field
+            emit(
+                "penalty_clock",
+                {"robot": key, "violation": code.violation, "penalty": code.penalty, "remaining": secs},
+                robot=key,
+            )
+            new.penalties[key] = [robot.penalty, secs, secs <= below]
         elif penalized:
             warned = before is not None and bool(before[2])
             if not warned and secs <= below:

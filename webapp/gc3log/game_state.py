@@ -3,7 +3,9 @@
 GameController 3 builds its control data from the same game state (`game_controller_msgs/src/control_message.rs`),
 so a log replays through the bridge's own step (`mapping.translate`) and records what the live link would
 have: the same acts at the same match time. The names are those of `game_controller_core/src/types.rs`, of 2023
-(control data 15) and of today (standby, motion in standby, a kicking side that may be none: 18).
+(control data 15) and of today (standby, motion in standby, a kicking side that may be none: 18), and those of the
+HSL GameController's (RoboCup-HumanoidSoccerLeague/GameController, the same core rebranded: `stopped`, the halves of
+extra time, free kicks and throw-ins, cautions; control data 19 of April 2026 and 20 of RoboCup 2026).
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from webapp.gamecontroller.packets import ControlData, RobotInfo, TeamInfo
+from webapp.gamecontroller.versions import HSL_VERSIONS
 
 # control_message.rs: State::Initial | State::Timeout -> STATE_INITIAL (a timeout is gamePhase TIMEOUT)
 STATES = {"initial": 0, "ready": 1, "set": 2, "playing": 3, "finished": 4, "standby": 5, "timeout": 0}
@@ -42,7 +45,53 @@ PENALTIES = {
     "motionInInitial": 11,  # 2024 (control data 16)
 }
 PHASES = ("firstHalf", "secondHalf", "penaltyShootout")
-GAME_PHASE_NORMAL, GAME_PHASE_SHOOTOUT, GAME_PHASE_TIMEOUT = 0, 1, 3
+GAME_PHASE_NORMAL, GAME_PHASE_SHOOTOUT, GAME_PHASE_EXTRA, GAME_PHASE_TIMEOUT = 0, 1, 2, 3
+
+# The HSL's (types.rs and control_message.rs of its GameController): a kick-off is set play 0 on the wire
+SET_PLAYS_HSL = {
+    "noSetPlay": 0,
+    "kickOff": 0,
+    "directFreeKick": 1,
+    "indirectFreeKick": 2,
+    "penaltyKick": 3,
+    "throwIn": 4,
+    "goalKick": 5,
+    "cornerKick": 6,
+}
+PENALTIES_HSL = {
+    19: {
+        "noPenalty": 0,
+        "illegalPositioning": 1,
+        "motionInSet": 2,
+        "localGameStuck": 3,
+        "incapableRobot": 4,
+        "pickedUp": 5,
+        "ballHolding": 6,
+        "leavingTheField": 7,
+        "playingWithArmsHands": 8,
+        "pushing": 9,
+        "sentOff": 10,
+        "substitute": 11,
+    },
+    20: {
+        "noPenalty": 0,
+        "illegalPositioning": 1,
+        "motionInSet": 2,
+        "motionInStop": 3,
+        "localGameStuck": 4,
+        "incapableRobot": 5,
+        "pickedUp": 6,
+        "ballHolding": 7,
+        "leavingTheField": 8,
+        "playingWithArmsHands": 9,
+        "pushing": 10,
+        "cautioned": 11,
+        "sentOff": 12,
+        "substitute": 13,
+    },
+}
+PHASES_HSL = ("firstHalf", "secondHalf", "firstExtraHalf", "secondExtraHalf", "penaltyShootout")
+DIVISIONS = {"small": 0, "middle": 1, "large": 2}  # COMPETITION_TYPE_SMALL, _MIDDLE, _LARGE
 KICKING_NONE = 255
 
 
@@ -78,12 +127,13 @@ class Teams:
     players_per_team: int
     long: bool
     half: float = 600.0
+    division: str | None = None  # the HSL's: small, middle, large (its control data's competitionType)
 
 
 def runs(timer: Any, state: dict, teams: Teams) -> bool:
     """timer.rs: whether a started timer counts down in this game state (EvaluatedRunConditions)."""
-    if not isinstance(timer, dict):
-        return False
+    if not isinstance(timer, dict) or state.get("stopped") is True:
+        return False  # the HSL's timer.rs: no timer runs while play is stopped
     condition, now = timer.get("runCondition"), state.get("state")
     if condition == "always":
         return True
@@ -111,7 +161,17 @@ def _name(value: Any, table: dict[str, int], what: str) -> int:
     return table[value]
 
 
-def _team(number: int, team: Any, side: str, state: dict, teams: Teams, dt: float) -> TeamInfo:
+def _count(value: Any, what: str) -> int:
+    if value is None:
+        return 0
+    if not isinstance(value, int) or not 0 <= value <= 255:
+        raise GameStateError(f"{what} is not a count: {value!r}")
+    return value
+
+
+def _team(
+    number: int, team: Any, side: str, state: dict, teams: Teams, dt: float, penalties: dict[str, int]
+) -> TeamInfo:
     if not isinstance(team, dict):
         raise GameStateError(f"teams.{side} is not a team")
     players = team.get("players")
@@ -121,8 +181,15 @@ def _team(number: int, team: Any, side: str, state: dict, teams: Teams, dt: floa
     for i, player in enumerate(players):
         if not isinstance(player, dict):
             raise GameStateError(f"teams.{side}.players[{i}] is not a player")
-        code = _name(player.get("penalty"), PENALTIES, f"teams.{side}.players[{i}].penalty")
-        robots.append(RobotInfo(code, whole(aged(player.get("penaltyTimer"), state, teams, dt), 0, 255)))
+        code = _name(player.get("penalty"), penalties, f"teams.{side}.players[{i}].penalty")
+        robots.append(
+            RobotInfo(
+                code,
+                whole(aged(player.get("penaltyTimer"), state, teams, dt), 0, 255),
+                _count(player.get("cautions"), f"teams.{side}.players[{i}].cautions"),
+                _count(player.get("warnings"), f"teams.{side}.players[{i}].warnings"),
+            )
+        )
     score = team.get("score")
     if not isinstance(score, int) or not 0 <= score <= 255:
         raise GameStateError(f"teams.{side}.score is not a score: {score!r}")
@@ -139,18 +206,26 @@ def _team(number: int, team: Any, side: str, state: dict, teams: Teams, dt: floa
 def control_data(state: dict, teams: Teams, version: int, number: int, dt: float = 0.0) -> ControlData:
     """The true data (RGTD) GameController 3 sends of this game state `dt` seconds after it was logged (its timers
     run on; nothing else changes until the next action), as `version` of its control data."""
+    hsl = version in HSL_VERSIONS
     phase = state.get("phase")
-    if phase not in PHASES:
-        raise GameStateError(f"phase {phase!r} is none GameController 3 has")
+    if phase not in (PHASES_HSL if hsl else PHASES):
+        raise GameStateError(f"phase {phase!r} is none {'the HSL GameController' if hsl else 'GameController 3'} has")
     raw_state = state.get("state")
     code = _name(raw_state, STATES, "state")
-    if raw_state == "standby" and version < 17:
+    if raw_state == "standby" and (hsl or version < 17):
+        if hsl:
+            raise GameStateError("state 'standby' is none the HSL GameController has")
         version = 17  # a standby state: a GameController of 2024 on, whatever the metadata said
+    stopped = state.get("stopped", False)
+    if not isinstance(stopped, bool):
+        raise GameStateError(f"stopped is not true or false: {stopped!r}")
     game_phase = (
         GAME_PHASE_TIMEOUT
         if raw_state == "timeout"
         else GAME_PHASE_SHOOTOUT
         if phase == "penaltyShootout"
+        else GAME_PHASE_EXTRA
+        if phase in ("firstExtraHalf", "secondExtraHalf")
         else GAME_PHASE_NORMAL
     )
     kicking = state.get("kickingSide")
@@ -161,8 +236,9 @@ def control_data(state: dict, teams: Teams, version: int, number: int, dt: float
     raw = state.get("teams")
     if not isinstance(raw, dict):
         raise GameStateError("teams is not the two teams")
-    home = _team(teams.home, raw.get("home"), "home", state, teams, dt)
-    away = _team(teams.away, raw.get("away"), "away", state, teams, dt)
+    penalties = PENALTIES_HSL[version] if hsl else PENALTIES
+    home = _team(teams.home, raw.get("home"), "home", state, teams, dt, penalties)
+    away = _team(teams.away, raw.get("away"), "away", state, teams, dt, penalties)
     ordered = (home, away) if sides == "homeDefendsLeftGoal" else (away, home)
     return ControlData(
         header="RGTD",
@@ -170,12 +246,14 @@ def control_data(state: dict, teams: Teams, version: int, number: int, dt: float
         packet_number=number % 256,
         players_per_team=teams.players_per_team,
         state=code,
-        first_half=phase == "firstHalf",
+        first_half=phase in ("firstHalf", "firstExtraHalf"),
         kicking_team=kicking_team,
         game_phase=game_phase,
-        set_play=_name(state.get("setPlay"), SET_PLAYS, "setPlay"),
+        set_play=_name(state.get("setPlay"), SET_PLAYS_HSL if hsl else SET_PLAYS, "setPlay"),
         secs_remaining=whole(aged(state.get("primaryTimer"), state, teams, dt), -32768, 32767),
         secondary_time=whole(aged(state.get("secondaryTimer"), state, teams, dt), -32768, 32767),
         teams=ordered,
-        competition_phase=1 if teams.long else 0,
+        competition_phase=0 if hsl else (1 if teams.long else 0),
+        competition_type=DIVISIONS.get(teams.division or "", 1) if hsl else 0,
+        stopped=stopped,
     )

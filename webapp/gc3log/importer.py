@@ -33,8 +33,8 @@ from webapp.gamecontroller.mapping import View, mapping_for, translate
 from webapp.gamecontroller.matches import open_match, rule_set_for
 from webapp.gamecontroller.poses import MatchClock
 from webapp.gc3log import reader
-from webapp.gc3log.game_state import GameStateError, Teams, control_data
-from webapp.gc3log.statistics import Statistics
+from webapp.gc3log.game_state import DIVISIONS, GameStateError, Teams, control_data
+from webapp.gc3log.statistics import HSL_CALLS, HSL_SET_PLAYS, Statistics
 from webapp.models import AgentCreate, EventCreate, GameControllerLog, Match, MatchCreate, PoseCreate
 from webapp.monitor.fold import EventView, Monitor, fold
 from webapp.society import competition as competition_params
@@ -64,7 +64,11 @@ ACTIONS = {
     "waitForReady",
     "waitForSetPlay",
     "startHalf",
-}  # action.rs (VAction) of 2023 and of today
+    "stopPlay",  # the HSL's (its action.rs of April 2026 on)
+    "startExtraTime",
+    "addAdditionalTime",
+    "selectGoalkeeper",
+}  # action.rs (VAction) of GameController 3 of 2023 and of today, and of the HSL GameController
 SOURCES = ("user", "network", "timer")
 BATCH_EVENTS = 500
 BATCH_POSES = 2000
@@ -72,7 +76,9 @@ FINDINGS_KEPT = 200
 DAMAGE_KEPT = 200
 SEND_PERIOD = 0.5  # s: GameController 3 sends its control data twice a second (control_message_sender.rs)
 REMAINING_SLACK = 1.0  # s: the log's timer against the monitor's count of whole seconds
-TEAMS_FILE = Path(__file__).resolve().parents[1] / "society" / "competitions" / "gc3-2026-03" / "teams.yaml"
+COMPETITIONS = Path(__file__).resolve().parents[1] / "society" / "competitions"
+TEAMS_FILE = COMPETITIONS / "gc3-2026-03" / "teams.yaml"
+HSL_TEAMS_FILE = COMPETITIONS / "hsl-2026-04" / "teams.yaml"  # the HSL GameController's config/teams.yaml
 
 
 class LogRefused(ValueError):
@@ -89,9 +95,9 @@ def sha256_of(path: Path) -> str:
     return digest.hexdigest()
 
 
-def team_names() -> dict[int, str]:
-    """config/teams.yaml of GameController 3 (the tree of March 2026): number -> name."""
-    rows = yaml.safe_load(TEAMS_FILE.read_text()) or []
+def team_names(path: Path = TEAMS_FILE) -> dict[int, str]:
+    """config/teams.yaml of GameController 3 (the tree of March 2026), or of the HSL's: number -> name."""
+    rows = yaml.safe_load(path.read_text()) or []
     return {int(r["number"]): str(r["name"]) for r in rows if isinstance(r, dict) and "number" in r}
 
 
@@ -105,7 +111,8 @@ class Metadata:
     teams: Teams
     colours: dict[str, dict[str, str]]
     kick_off_side: str
-    control_version: int  # the control data this tree of GameController 3 sends: 15 (2023) or 18 (2024 on)
+    # the control data this tree sends: GameController 3's 15 (2023) or 18 (2024 on), the HSL's 19 or 20
+    control_version: int
 
 
 def metadata(entry: reader.Entry | reader.Damage | None) -> Metadata:
@@ -138,18 +145,33 @@ def metadata(entry: reader.Entry | reader.Damage | None) -> Metadata:
     if numbers["home"] == numbers["away"] or not all(0 <= n <= 255 for n in numbers.values()):
         raise LogRefused(entry.line, f"the teams' numbers {numbers} are not two SPL team numbers")
     penalties: Any = comp.get("penalties") if isinstance(comp.get("penalties"), dict) else {}
-    # types.rs: motion in standby (and the hidden kicking side) came with the GameController 3 of 2024
-    later = "motionInStandby" in penalties or "hideKickingSide" in comp
+    division = comp.get("division")
+    if division is not None:
+        # the HSL GameController's (types.rs: CompetitionParams.division); motion in stop and cautioned came with
+        # its control data 20 (RoboCup 2026)
+        if division not in DIVISIONS:
+            raise LogRefused(entry.line, f"the metadata's division {division!r} is none of {', '.join(DIVISIONS)}")
+        control = 20 if "motionInStop" in penalties or "cautioned" in penalties else 19
+    else:
+        # types.rs: motion in standby (and the hidden kicking side) came with the GameController 3 of 2024
+        control = 18 if "motionInStandby" in penalties or "hideKickingSide" in comp else 15
     return Metadata(
         entry.line,
         str(body.get("creator", "")),
         str(body.get("version", "")),
         str(body.get("timestamp", "")),
         comp,
-        Teams(numbers["home"], numbers["away"], players, bool(game.get("long", False)), _half(comp)),
+        Teams(
+            numbers["home"],
+            numbers["away"],
+            players,
+            bool(game.get("long", False)),
+            _half(comp),
+            str(division) if division is not None else None,
+        ),
         colours,
         str(game.get("kickOffSide", "")),
-        18 if later else 15,
+        control,
     )
 
 
@@ -232,7 +254,8 @@ class _Import:
         self.teams = {k: "home" if k.startswith("b") else "away" for k in robots}
         self.monitor = Monitor(society, *self.crew, teams=self.teams)
         self.folded: list[EventView] = []  # what the monitor has folded, to fold again after a correction
-        self.statistics = Statistics(self.numbers)
+        hsl = meta.teams.division is not None
+        self.statistics = Statistics(self.numbers, HSL_CALLS, HSL_SET_PLAYS) if hsl else Statistics(self.numbers)
         self.source = ""  # of the action before a game state ("" before any: the game as the log opens)
         self.user_marks: list[int] = []  # the first seq each user action could record (an undo takes them back)
         self.undone_from: int | None = None  # after an undo: its events from this seq on are taken back
@@ -440,7 +463,8 @@ class _Import:
             for number, robot in enumerate(team.players, 1):
                 key = agent_keys.robot_key(side, number)
                 shown = robots.get(key)
-                penalized = robot.penalty not in (0, 14)
+                code = self.mapping.penalty(packet.version, robot.penalty) if robot.penalty else None
+                penalized = code is not None and not code.substitute
                 if shown is None:
                     continue
                 if penalized != (shown.state == "penalized"):
@@ -554,7 +578,7 @@ def import_log(
         raise LogRefused(0, f"{path.name} is already imported, into match {known.match_id}")
     entries = reader.entries(path)
     meta = metadata(next(entries, None))
-    names = team_names()
+    names = team_names(HSL_TEAMS_FILE if meta.teams.division is not None else TEAMS_FILE)
     summary = Summary(path.name)
     summary.metadata = {
         "creator": meta.creator,
@@ -563,6 +587,7 @@ def import_log(
         "competition": str(meta.competition.get("name", "")),
         "control_data": meta.control_version,
         "long": meta.teams.long,
+        "division": meta.teams.division,
         "kick_off_side": meta.kick_off_side,
         "teams": {
             side: {"number": number, "name": names.get(number, f"team {number}"), **meta.colours[side]}
@@ -572,7 +597,8 @@ def import_log(
     made = match is None
     try:
         if match is None:
-            chosen = rule_set or rule_set_for(meta.control_version, meta.teams.players_per_team)
+            division = DIVISIONS.get(meta.teams.division or "", 1)
+            chosen = rule_set or rule_set_for(meta.control_version, meta.teams.players_per_team, "", division)
             home, away = (names.get(n, f"team {n}") for n in (meta.teams.home, meta.teams.away))
             match = open_match(
                 session,

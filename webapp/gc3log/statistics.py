@@ -28,6 +28,22 @@ CALLS = (
     "leavingTheField",
 )
 SET_PLAYS = ("kickIn", "goalKick", "cornerKick", "pushingFreeKick", "penaltyKick")
+# The HSL GameController's calls and set plays (its types.rs: PenaltyCall, SetPlay), counted the same way
+HSL_CALLS = (
+    "illegalPosition",
+    "motionInSet",
+    "motionInStop",
+    "localGameStuck",
+    "incapableRobot",
+    "requestForPickUp",
+    "ballHolding",
+    "leavingTheField",
+    "playingWithArmsHands",
+    "pushing",
+    "caution",
+    "sendOff",
+)
+HSL_SET_PLAYS = ("directFreeKick", "indirectFreeKick", "penaltyKick", "throwIn", "goalKick", "cornerKick")
 PUSHING_CALLS = ("pushing", "foul", "penaltyKick")  # statistics.rs: one column for the three
 ACTIVE_WITHIN = 4.0  # s: a player is active while it sent a status message this recently
 RUNNING = ("ready", "set", "playing")
@@ -55,13 +71,13 @@ class TeamStatistics:
     ready_set_playing: float = 0.0  # s
     playing: float = 0.0  # s
 
-    def as_json(self) -> dict:
+    def as_json(self, calls: tuple[str, ...] = CALLS, set_plays: tuple[str, ...] = SET_PLAYS) -> dict:
         return {
             "goals": self.goals,
             "timeouts": self.timeouts,
-            "penalties": {call: self.penalties[call] for call in CALLS},
-            "set_plays_for": {play: self.set_plays_for[play] for play in SET_PLAYS},
-            "set_plays_against": {play: self.set_plays_against[play] for play in SET_PLAYS},
+            "penalties": {call: self.penalties[call] for call in calls},
+            "set_plays_for": {play: self.set_plays_for[play] for play in set_plays},
+            "set_plays_against": {play: self.set_plays_against[play] for play in set_plays},
             "active_players_ms": round(self.active_players * 1000),
             "ready_set_playing_ms": round(self.ready_set_playing * 1000),
             "playing_ms": round(self.playing * 1000),
@@ -71,8 +87,9 @@ class TeamStatistics:
 class Statistics:
     """Fed the log's entries in order (`action`, `game_state`, `status`); `result()` answers per team."""
 
-    def __init__(self, numbers: dict[str, int]):
+    def __init__(self, numbers: dict[str, int], calls: tuple[str, ...] = CALLS, set_plays: tuple[str, ...] = SET_PLAYS):
         self.numbers = numbers
+        self.calls, self.set_plays = calls, set_plays  # the columns: GameController 3's, or the HSL's
         self.teams = {side: TeamStatistics() for side in SIDES}
         self.actions: list[_Action] = []
         self.aliveness: dict[tuple[str, int], float] = {}
@@ -152,4 +169,6 @@ class Statistics:
             elif a.kind == "timeout":
                 self.teams[side].timeouts += 1
         self.actions = []  # counted once
-        return {side: {"team": self.numbers[side], **self.teams[side].as_json()} for side in SIDES}
+        return {
+            side: {"team": self.numbers[side], **self.teams[side].as_json(self.calls, self.set_plays)} for side in SIDES
+        }

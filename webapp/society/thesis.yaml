@@ -1168,6 +1168,11 @@ gamecontroller:
         - {act: inform, args: {receiver: "{robot}", content: "'penalized'"}}
         - {act: adjust-clock, args: {state: timed-penalty-started, robot: "{robot}", violation: "{violation}", penalty: "{penalty}", remaining: "{remaining}"}}
       source: "Table C.8 λ2: inform(GC-op, p, 'penalized') AND adjust-clock(timed-penalty-started, 0sec)"
+    - id: penalty_clock
+      packet: "RobotInfo.secsTillUnpenalised rises from 0 with the same penalty (the HSL's, 19 and 20: a penalty's timer starts once the robot is off the field)"
+      acts:
+        - {act: adjust-clock, args: {state: timed-penalty-started, robot: "{robot}", violation: "{violation}", penalty: "{penalty}", remaining: "{remaining}"}}
+      source: "HSL GameController, actions/unpenalize.rs: the first unpenalize of a penalized robot starts its timer (penalize.rs gives it none); Table C.8 λ2: adjust-clock(timed-penalty-started)"
     - id: penalty_warning
       packet: "RobotInfo.secsTillUnpenalised falls to 10 or less, from more"
       below: 10

@@ -86,3 +86,19 @@ def test_a_derived_rule_set_lists_what_it_took_out_and_why(client):
     assert "<code>$penaltyAreaLength</code></td><td>600 mm</td><td>1650 mm</td>" in section
     assert "verification page" in section
     assert 'id="departures"' not in client.get("/society?rule_set=thesis").text
+
+
+def test_an_hsl_rule_set_s_page_says_what_the_hsl_changes(client):
+    """The HSL's divisions: the page says there is no coach robot, cautions and the sending-off, play stopped, the
+    division's team size, each from the HSL GameController's params.yaml."""
+    page = client.get("/society?rule_set=hsl-2026-middle-advanced").text
+    assert "HSL 2026, Middle division, Advanced" in page and "no coach robot" in page and "cautions" in page
+    section = page[page.index('id="departures"') :]
+    assert "Differences from spl-2023" in section
+    assert "parameter <code>kickInDuration</code>" in section and "throw-in" in section
+    assert "The HSL GameController&#39;s game" in section or "The HSL GameController's game" in section
+    assert "config/middle_advanced/params.yaml: setPlays.throwIn.duration" in section
+    small = client.get("/society?rule_set=hsl-2026-small-foundation").text
+    small = small[small.index('id="departures"') :]
+    assert "Differences from hsl-2026-middle-advanced" in small
+    assert "<code>$playersPerTeam</code></td><td>5 count</td><td>4 count</td>" in small
