@@ -459,6 +459,7 @@ def _penalties(mapping: Mapping, packet: ControlData, players, side: str, view: 
         elif (
             penalized
             and hsl
+            and code is not None
             and before is not None
             and before[1] == 0
             and secs > 0
