@@ -553,7 +553,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     gc3 = imports_sub.add_parser(
         "gc3-log",
-        help="GameController 3 logs and the HSL GameController's (log_<date>_<time>_<Home>_<Away>.yaml), one match per log",
+        help="GameController 3 logs and the HSL GameController's (log_<date>_<time>_<Home>_<Away>.yaml), a match each",
     )
     gc3.add_argument("paths", nargs="+", type=Path)
     gc3.add_argument("--match", type=int, default=None, help="import into this match (default: a new match per log)")
