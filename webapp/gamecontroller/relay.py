@@ -17,7 +17,7 @@ from sqlmodel import Session, col, select
 
 from webapp.coach import udp
 from webapp.gamecontroller.linkstats import LinkStats
-from webapp.gamecontroller.versions import GC3_VERSIONS
+from webapp.gamecontroller.versions import LINE_VERSIONS
 from webapp.models import CoachMessage, Match, utcnow
 from webapp.settings import Settings
 from webapp.society.spec import load_society
@@ -33,7 +33,7 @@ class CoachRelay:
         self.awaiting_delivery = True  # look once for messages sent before a restart
 
     def _gc3(self) -> bool:
-        return self.stats.last_version in GC3_VERSIONS
+        return self.stats.last_version in LINE_VERSIONS  # GameController 3 and its successor, the HSL's
 
     def relay(self, session: Session, match: Match, message: CoachMessage) -> None:
         """Send a message the GC-op forwarded to the real GameController, which delivers it to the robots."""
@@ -50,7 +50,7 @@ class CoachRelay:
         elif self._gc3():
             message.relay_status, message.relay_note = (
                 "not sent",
-                "GameController 3 carries no coach messages (the coach left the rules in 2018)",
+                "GameController 3 and the HSL's carry no coach messages (the coach left the SPL's rules in 2018)",
             )
         else:
             size = 40 if version == 2 else 81
@@ -123,7 +123,7 @@ class CoachRelay:
     def _why_not_delivered(self, side: str, sent_at, limit: float) -> str:
         stats = self.stats
         if self._gc3():
-            return "GameController 3 carries no coach messages"
+            return "GameController 3 and the HSL's carry no coach messages"
         if stats.last_control is None or time.monotonic() - stats.last_control > limit:
             return "no control data came from the GameController since it was sent: is Touchline on its network?"
         previous = self.last_delivery.get(side)

@@ -13,7 +13,8 @@ description: >
   which stops play until it is taken; play stopped by the referee, when every clock stands; cautions (yellow
   cards), a second one a sending-off (red); penalties of 30 s that grow by 15 s with each further incremental
   penalty of the team; a 12,000-message team budget; halves of 10 minutes. Control data 19 (German Open 2026) and
-  20 (RoboCup 2026 on).
+  20 (RoboCup 2026 on). One of the HSL's six divisions (small, middle, large; each advanced or foundation), each a
+  rule set of its own with its own params.yaml.
 source: "HSL GameController (RoboCup-HumanoidSoccerLeague/GameController) of April 2026 (30a47f8), config/middle_advanced/params.yaml; control data 19 and 20 (shared/design/gamecontroller.md, \"The league since 2026\")"
 
 competition:
