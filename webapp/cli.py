@@ -307,8 +307,11 @@ def _import_gc3_log(args) -> int:
                 f"imported {path.name} into match {match.id} ({match.name}, {match.rule_set}): "
                 f"{summary['events']} events from {counts.get('gameState', 0)} game states and "
                 f"{counts.get('action', 0)} actions, {summary['poses']} poses; "
-                f"{summary['damaged']} entries skipped, {summary['found']} differences from the monitor"
+                f"{summary['damaged']} entries skipped, {summary['found']} differences from the monitor, "
+                f"{len(summary['parameters'])} of the log's parameters not the rule set's"
             )
+            for differs in summary["parameters"]:
+                print(f"  {differs['what']}")
             for damage in summary["damage"][:20]:
                 print(f"  skipped at line {damage['line']}: {damage['what']}", file=sys.stderr)
             for finding in summary["findings"][:20]:

@@ -55,7 +55,11 @@ def test_a_whole_game_is_imported_and_the_monitor_follows_every_game_state(sessi
         "goalkeeper": "blue",
     }
     assert summary["intact"] and summary["damaged"] == 0
-    assert summary["found"] == 0 and summary["checked"] == summary["entries"]["gameState"] > 80
+    assert summary["found"] == 0
+    # this game's budget of 40 team messages is not the rule set's (params.yaml: 1200): listed, not a finding
+    (differs,) = summary["parameters"]
+    assert differs["name"] == "messageBudget" and "messagesPerTeam is 40" in differs["what"]
+    assert summary["checked"] == summary["entries"]["gameState"] > 80
     assert set(summary["actions"]) >= {
         "addExtraTime", "finishHalf", "finishPenaltyShot", "finishSetPlay", "freePenaltyShot", "freeSetPlay",
         "globalGameStuck", "goal", "penalize", "selectPenaltyShotPlayer", "startPenaltyShootout", "startSetPlay",
@@ -220,11 +224,11 @@ def test_a_log_the_monitor_cannot_follow_is_a_finding(session, tmp_path):
     assert finding["line"] > 1 and finding["t"] == 23  # 3 s of playing, then 20: the match clock
 
 
-def test_the_logs_own_parameters_against_the_rule_set_are_findings(session, tmp_path):
+def test_the_logs_own_parameters_against_the_rule_set_are_listed(session, tmp_path):
     w = LogWriter("2023", half=300)
     w.state()
     _, summary = import_log(session, w.write(tmp_path / "log.yaml"))
-    assert summary["findings"][0]["what"] == (
+    assert summary["found"] == 0 and summary["parameters"][0]["what"] == (
         "the log's halfDuration is 300, the rule set spl-2023's halfDuration 600 s: the monitor judges by the rule set"
     )
 
@@ -248,6 +252,7 @@ def test_the_command_line_imports_a_log_with_progress_and_the_page_and_api_show_
     done = command()
     assert done.returncode == 0, done.stderr
     assert "entries read (line" in done.stdout and "0 differences from the monitor" in done.stdout
+    assert "1 of the log's parameters not the rule set's" in done.stdout and "messagesPerTeam is 40" in done.stdout
     again = command()
     assert again.returncode == 2 and "already imported, into match 1" in again.stderr
     logs = client.get("/api/matches/1/gc3-logs").json()

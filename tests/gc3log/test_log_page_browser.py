@@ -49,4 +49,7 @@ def test_the_match_page_shows_what_the_log_held(live_server, browser, app, tmp_p
     findings = page.locator("#gc3-findings-1")
     findings.locator("summary").click()
     assert "agree with every game state the log recorded" in findings.inner_text()
+    differs = page.locator("#gc3-parameters-1")  # its budget of 3 team messages is not the rule set's 1200
+    differs.locator("summary").click()
+    assert "messagesPerTeam is 3" in differs.inner_text() and "messageBudget 1200" in differs.inner_text()
     context.close()

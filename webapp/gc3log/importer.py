@@ -192,6 +192,7 @@ class Summary:
     damaged: int = 0
     findings: list[dict] = field(default_factory=list)
     found: int = 0
+    parameters: list[dict] = field(default_factory=list)  # where the log's own parameters are not the rule set's
     checked: int = 0
     team_messages: dict[str, dict] = field(default_factory=dict)
     status: Counter = field(default_factory=Counter)
@@ -221,6 +222,7 @@ class Summary:
             "intact": self.intact,
             "findings": self.findings,
             "found": self.found,
+            "parameters": self.parameters,
             "checked": self.checked,
             "team_messages": self.team_messages,
             "status": dict(self.status),
@@ -541,7 +543,8 @@ def _base64(data: Any) -> bytes | None:
 
 
 def _parameters(society: Society, meta: Metadata, summary: Summary) -> None:
-    """The log's own competition parameters against the rule set's: each difference is a finding."""
+    """The log's own competition parameters against the rule set's: each difference is listed (the monitor judges
+    by the rule set)."""
     fields = dict(society.competition_fields)
     if not fields:
         return
@@ -549,15 +552,17 @@ def _parameters(society: Society, meta: Metadata, summary: Summary) -> None:
         try:
             given = competition_params.parameters_from(meta.competition, {name: path}, "the log")[name]["value"]
         except competition_params.CompetitionError as exc:
-            summary.finding(meta.line, 0.0, f"the log's parameters: {exc}")
+            summary.parameters.append({"line": meta.line, "name": name, "what": f"the log's parameters: {exc}"})
             continue
         rule = society.parameters.get(name)
         if rule is not None and float(rule.value) != float(given):
-            summary.finding(
-                meta.line,
-                0.0,
-                f"the log's {path} is {given:g}, the rule set {society.rule_set}'s {name} {rule.value:g} {rule.unit}: "
-                "the monitor judges by the rule set",
+            summary.parameters.append(
+                {
+                    "line": meta.line,
+                    "name": name,
+                    "what": f"the log's {path} is {given:g}, the rule set {society.rule_set}'s {name} {rule.value:g} "
+                    f"{rule.unit}: the monitor judges by the rule set",
+                }
             )
 
 
