@@ -135,7 +135,6 @@ CASES = {
             "data": {
                 "agent": "h2",
                 "act": "apply-penalty",
-                "t": "12",
                 "arg_robot": "b3",
                 "arg_penalty": "standardRemovalPenalty",
             }

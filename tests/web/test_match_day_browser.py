@@ -2,6 +2,7 @@
 the pages, the head referee decides a penalty, the assistant applies it, the operator misses the 10-s
 announcement, the coach sends two messages, the operator forwards one and drops the other."""
 
+import httpx
 import pytest
 from sqlmodel import Session
 
@@ -55,14 +56,21 @@ def test_a_match_day(live_server, browser, app):
     contexts = {name: _person(browser, url, name) for name in PEOPLE}
     referee, assistant, operator, coach = (contexts[n][1] for n in ("referee", "assistant", "operator", "coach"))
 
+    def happened(t: float, robot: str) -> None:
+        """Time passes: the record gets an act at t from outside the pages (the console stamps its own at now)."""
+        event = {"t": t, "actor": "h1", "act": "check", "args": {"robot": robot, "violation": "Pushing"}}
+        r = httpx.post(f"{url}/api/matches/{mid}/events", json={"events": [event]}, headers=live_server.headers)
+        assert r.status_code == 201, r.text
+
     # the head referee decides a removal penalty for b3, then requests it of an assistant in one click
+    happened(100, "b1")
     referee.goto(f"{url}/matches/{mid}/console")
     form = referee.locator("#act-decide-penalty")
     form.locator("select[name=arg_robot]").select_option("b3")
     form.locator("select[name=arg_violation]").select_option("Pushing")
     form.locator("select[name=arg_penalty]").select_option("standardRemovalPenalty")
-    form.locator("input[name=t]").fill("100")
     form.locator("button:has-text('Record decide-penalty')").click()
+    referee.wait_for_selector("#receipt >> text=at 1:40.0: decide-penalty(h1, b3, Pushing, standardRemovalPenalty)")
     referee.wait_for_selector(
         "#owed-now >> text=Record request(h2, apply-penalty(b3, standardRemovalPenalty))", timeout=10_000
     )
@@ -77,10 +85,7 @@ def test_a_match_day(live_server, browser, app):
     # the operator owes the 10-s announcement and misses it: the referee's next act is past its deadline
     operator.goto(f"{url}/matches/{mid}/console")
     operator.wait_for_selector("#owed-now >> text=timed-penalty-10sec-left", timeout=10_000)
-    form = referee.locator("#act-check")
-    form.locator("select[name=arg_robot]").select_option("b2")
-    form.locator("input[name=t]").fill("150")
-    form.locator("button:has-text('Record check')").click()
+    happened(150, "b2")
     operator.wait_for_selector(
         "#owed-now .missed >> text=h4 had to set the clock: timed-penalty-10sec-left b3", timeout=10_000
     )

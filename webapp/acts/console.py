@@ -1,9 +1,15 @@
 """The console's act: a referee's or an operator's form, read against the act's arguments in the spec, checked
-by the policy and stored as one event."""
+by the policy and stored as one event.
+
+The console sends no time: the server stamps an act at the match's now (`acts.clock.match_now`), so a page
+loaded earlier cannot move the match's clock. An act entered late is the official's explicit choice ("it happened
+at 1:12"): it is stored at that time, marked late with the now it was entered at, and refused when it lies ahead
+of now or further back than the rule set's `lateEntryMax`. A finished match takes no act."""
 
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Mapping
 
 from pydantic import ValidationError
@@ -14,7 +20,8 @@ from webapp import store
 from webapp.acts import policy
 from webapp.auth.accounts import Principal
 from webapp.errors import Forbidden, InputError
-from webapp.models import EventCreate, Match
+from webapp.models import EventCreate, Match, MatchStatus
+from webapp.monitor.wording import clock_text
 from webapp.society.spec import Society, load_society
 from webapp.society.vocabulary import allowed_values
 
@@ -41,35 +48,88 @@ def choices(society: Society, kinds: Mapping[str, str], roles: Mapping[str, str]
     return out
 
 
-def event_from_form(match: Match, agent: str, form: Mapping[str, str]) -> EventCreate:
-    """The event a console form describes: act, match time and the act's arguments (a checkbox is a bool)."""
+_CLOCK = re.compile(r"^(\d{1,3}):([0-5]?\d(?:\.\d+)?)$")
+LATE = "console, late"  # the source of an act entered late; the now it was entered at follows
+
+
+def late_time(text: str) -> float:
+    """When an act entered late happened: match time as m:ss (1:12, 1:12.5) or in seconds (72)."""
+    text = text.strip()
+    clock = _CLOCK.match(text)
+    try:
+        t = int(clock.group(1)) * 60 + float(clock.group(2)) if clock else float(text)
+    except ValueError:
+        t = math.nan
+    if not math.isfinite(t) or t < 0:
+        raise InputError.at(
+            ["form", "late"], f"when it happened: write the match time as 1:12 or as seconds (72), not {text!r}"
+        )
+    return t
+
+
+def event_from_form(match: Match, agent: str, form: Mapping[str, str], now: float) -> EventCreate:
+    """The event a console form describes: its act and arguments (a checkbox is a bool), at `now`, or at the time
+    an act entered late happened."""
     act = form.get("act", "")
-    spec = load_society(match.rule_set).acts.get(act)
+    society = load_society(match.rule_set)
+    spec = society.acts.get(act)
     args: dict[str, object] = {}
     for arg in spec.args if spec else ():
         raw = form.get(f"arg_{arg.name}", "").strip()
         if raw != "":
             args[arg.name] = (raw == "true") if arg.type == "bool" else raw
+    t, source = now, "console"
+    if form.get("late", "").strip():
+        t = late_time(form["late"])
+        bound = society.parameters["lateEntryMax"].seconds
+        if t > now:
+            raise InputError.at(
+                ["form", "late"],
+                f"{clock_text(t)} is ahead of the match's now ({clock_text(now)}): an act is entered when it has "
+                "happened, at now or late",
+            )
+        if now - t > bound:
+            raise InputError.at(
+                ["form", "late"],
+                f"{clock_text(t)} is {now - t:.0f} s before now ({clock_text(now)}): an act may be entered late by "
+                f"{bound:g} s at most ($lateEntryMax of {match.rule_set}); a correction from the event log fixes "
+                "an older one",
+            )
+        if t < now:
+            source = f"{LATE} at {clock_text(now)}"
     try:
-        t = float(form.get("t", ""))
-    except ValueError:
-        raise InputError.at(["form", "t"], "the match time must be a number of seconds, 0 or more") from None
-    if not math.isfinite(t) or t < 0:
-        raise InputError.at(["form", "t"], "the match time must be a number of seconds, 0 or more")
-    try:
-        return EventCreate(t=t, actor=agent, act=act, args=args, source="console")
+        return EventCreate(t=round(t, 3), actor=agent, act=act, args=args, source=source)
     except ValidationError as exc:
         raise InputError(
             [{"loc": ["form", *e["loc"]], "msg": e["msg"], "type": e["type"]} for e in exc.errors()]
         ) from None
 
 
-def record(session: Session, principal: Principal, match: Match, agent: str, form: Mapping[str, str]) -> dict:
-    """Store the form's act for `agent`, or refuse it (InputError, Forbidden) and store nothing."""
+def record(
+    session: Session, principal: Principal, match: Match, agent: str, form: Mapping[str, str], now: float
+) -> dict:
+    """Store the form's act for `agent` at `now` (or late, as the form says), or refuse it (InputError,
+    Forbidden) and store nothing."""
     if not agent:
         raise Forbidden(f"{principal.name} acts as no agent of this match: an admin links accounts to agents")
-    event = event_from_form(match, agent, form)
+    if match.status is MatchStatus.finished:
+        raise InputError.at(
+            ["form", "act"],
+            f"match {match.id} is finished: no act is recorded after its end (a correction from the event log "
+            "fixes its record)",
+            "finished",
+            status_code=409,
+        )
+    event = event_from_form(match, agent, form, now)
     policy.authorize_acts(session, principal, match.id, [(event.actor, event.act, event.t)], loc=("form",))
     stored = store.append_events(session, match.id, [event], loc=("form",))
     session.commit()
     return stored[0]
+
+
+def receipt(stored: Mapping) -> str:
+    """What the console answers where the act was taken: its number, its time and the act in words."""
+    args = ", ".join(str(v) for v in (stored.get("args") or {}).values())
+    late = " (entered late)" if str(stored.get("source", "")).startswith(LATE) else ""
+    act = f"{stored['act']}({stored['actor']}{', ' if args else ''}{args})"
+    return f"Recorded #{stored['seq']} at {clock_text(float(stored['t']))}{late}: {act}"

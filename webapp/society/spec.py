@@ -389,9 +389,9 @@ READ_BY_CODE = frozenset(
     {
         "borderStrip", "centreCircleDiameter", "coachMessageVersion", "fieldLength", "fieldWidth", "goalAreaLength",
         "goalAreaWidth", "goalDepth", "goalHeight", "goalPostDiameter", "goalWidth", "halfDuration", "halfTimeBreak",
-        "kickoffReadyMax", "lineWidth", "messageBudget", "messagesPerExtraMinute", "msgDelayMax", "msgDelayMin",
-        "msgMaxBytes", "msgMinInterval", "overtimeHalfDuration", "penaltyAreaLength", "penaltyAreaWidth",
-        "penaltyMarkDistance", "penaltyShootoutMax", "playersPerTeam", "timeoutMax",
+        "kickoffReadyMax", "lateEntryMax", "lineWidth", "messageBudget", "messagesPerExtraMinute", "msgDelayMax",
+        "msgDelayMin", "msgMaxBytes", "msgMinInterval", "overtimeHalfDuration", "penaltyAreaLength",
+        "penaltyAreaWidth", "penaltyMarkDistance", "penaltyShootoutMax", "playersPerTeam", "timeoutMax",
     }
 )  # fmt: skip
 

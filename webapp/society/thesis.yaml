@@ -32,6 +32,7 @@ parameters:
   ballInPlayAfter: {value: 10, unit: s, source: "Table B.8 and Table C.7: RobotState('playing', >= 10 sec)"}
   countAloudLast: {value: 5, unit: s, source: "Table B.8: count-aloud(last-5sec, {half-game, end-game})"}
   pushingFreeCount: {value: 4, unit: count, source: "Appendix D, Pushing: countPerGameHalf <= 4"}
+  lateEntryMax: {value: 120, unit: s, source: "Touchline: an official may enter an act late, at the time it happened, up to 2 minutes of match time before now; the console stamps every other act at now"}
   applyDeadline: {value: 10, unit: s, source: "Touchline: the thesis bounds no apply-penalty obligation; 10 s keeps the 45 s removal (Table C.8) meaningful"}
   halfDuration: {value: 600, unit: s, source: "SPL rulebook: two halves of 10 minutes (the thesis's ClockState names half-game and end-game)"}
   fieldLength: {value: 9000, unit: mm, source: "SPL rulebook field (9 x 6 m, since 2013)"}

@@ -143,7 +143,7 @@ def test_the_console_records_bound_acts_and_offers_the_receivers_who_enact_the_r
     assert '<option value="h2" >h2 (a-ref)</option>' in page.replace(
         "selected", ""
     )  # the request form names agents with roles
-    assert "Record decide-penalty" in page and "s of match time" in page
+    assert "Record decide-penalty" in page and "It happened earlier" in page  # now, or late by choice
     r = client.post(
         f"/matches/{played}/console",
         data={

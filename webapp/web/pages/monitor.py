@@ -84,6 +84,10 @@ def monitor_page(
     return render_part(request, htmx, "monitor/panel.html", "monitor/get.html", **context)
 
 
+# Acts a press must confirm before they are recorded: they cannot be taken back by playing on
+CONFIRM = {"forfeit": "Record a forfeit? The team gives up the match."}
+
+
 @router.get("/matches/{match_id}/console")
 def console_page(
     request: Request,
@@ -103,7 +107,9 @@ def console_page(
     return render_part(request, htmx, "console/panel.html", "console/get.html", **context)
 
 
-def console_context(session, match, agent: str | None, error: str | None = None, form: dict | None = None):
+def console_context(
+    session, match, agent: str | None, error: str | None = None, form: dict | None = None, receipt: str | None = None
+):
     monitor = monitors.get(session, match)
     now = match_now(session, match, monitor)
     roles = contracts.contracts_at(session, match.id, now)
@@ -125,6 +131,10 @@ def console_context(session, match, agent: str | None, error: str | None = None,
         "error": error,
         "form": form or {},
         "missed": missed,
+        "receipt": receipt,
+        "finished": match.status.value == "finished",
+        "late_max": load_society(match.rule_set).parameters["lateEntryMax"].seconds,
+        "confirm": CONFIRM,
     }
 
 
@@ -134,12 +144,14 @@ def console_act(
 ):
     match = store.get_match(session, match_id)
     agent = console.acting_agent(principal, match, form.get("agent", ""))
-    error, status = None, 200
+    error, status, receipt = None, 200, None
     try:
-        console.record(session, principal, match, agent, form)
+        # the server's now: a page loaded earlier never moves the match's clock
+        stored = console.record(session, principal, match, agent, form, match_now(session, match))
+        receipt = console.receipt(stored)
     except (InputError, Forbidden) as exc:
         error, status = refusal(exc, with_field=True)
-    context = console_context(session, match, agent, error, form if error else None)
+    context = console_context(session, match, agent, error, form if error else None, receipt)
     context["choose_agent"] = principal.is_admin
     if htmx:
         return render(request, "console/panel.html", status, **context)

@@ -1,0 +1,97 @@
+"""The console's acts are stamped at the match's now by the server: a page loaded earlier cannot move the match's
+clock; a late entry is an explicit choice, marked late and bounded by the rule set's $lateEntryMax; a finished
+match takes no act; every press answers with a receipt."""
+
+from __future__ import annotations
+
+import html
+import re
+
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from tests.web.pages.test_monitor import played  # noqa: F401 (the fixture)
+
+APPLY = {"agent": "h2", "act": "apply-penalty", "arg_robot": "b3", "arg_penalty": "standardRemovalPenalty"}
+
+
+def post(client, mid, **form):
+    return client.post(f"/matches/{mid}/console", data={**APPLY, **form}, headers={"HX-Request": "true"})
+
+
+def events(client, mid):
+    return client.get(f"/api/matches/{mid}/events").json()
+
+
+def test_an_act_is_stamped_at_now_whatever_the_page_sent(client, played):  # noqa: F811
+    """The played match stands at its newest event (66 s): a stale or a future `t` from the page changes nothing."""
+    for stale in ("20", "500", ""):
+        r = post(client, played, t=stale)
+        assert r.status_code == 200, r.text
+        newest = events(client, played)[-1]
+        assert newest["t"] == 66.0 and newest["source"] == "console"
+        assert f"Recorded #{newest['seq']} at 1:06.0: apply-penalty(h2, b3, standardRemovalPenalty)" in r.text
+    assert client.get(f"/api/matches/{played}/state").json()["t"] == 66.0  # the clock did not move
+
+
+def test_a_late_entry_is_at_the_time_it_happened_and_marked_late(client, played):  # noqa: F811
+    r = post(client, played, late="1:02.5")
+    assert r.status_code == 200, r.text
+    newest = events(client, played)[-1]
+    assert newest["t"] == 62.5 and newest["source"] == "console, late at 1:06.0"
+    assert "at 1:02.5 (entered late): apply-penalty" in r.text
+    assert post(client, played, late="64").status_code == 200 and events(client, played)[-1]["t"] == 64.0
+    log = client.get(f"/matches/{played}/events").text
+    assert "console, late at 1:06.0" in log  # the event log shows it as late
+
+
+def test_a_late_entry_ahead_of_now_or_too_far_back_or_unreadable_is_refused_in_words(client, played):  # noqa: F811
+    stored = len(events(client, played))
+    ahead = post(client, played, late="1:30")
+    assert ahead.status_code == 422 and "1:30.0 is ahead of the match's now (1:06.0)" in html.unescape(ahead.text)
+    client.post(
+        f"/api/matches/{played}/events",
+        json={"events": [{"t": 300, "actor": "h1", "act": "check", "args": {"robot": "b2", "violation": "Pushing"}}]},
+    )
+    back = post(client, played, late="2:00")
+    text = html.unescape(back.text)
+    assert back.status_code == 422 and "180 s before now (5:00.0)" in text and "by 120 s at most" in text
+    for bad in ("soon", "1:75", "-3", "nan"):
+        r = post(client, played, late=bad)
+        assert r.status_code == 422 and "write the match time as 1:12 or as seconds" in html.unescape(r.text)
+    assert len(events(client, played)) == stored + 1  # only the check posted over the API
+
+
+def test_a_refused_form_keeps_its_own_values_only(client, played):  # noqa: F811
+    r = post(client, played, late="9:00", arg_robot="b4")
+    page = r.text
+    own = page[page.index('id="act-apply-penalty"') :]
+    own = own[: own.index("</form>")]
+    assert 'value="9:00"' in own and '<option value="b4" selected' in own
+    forms = re.findall(r'<form[^>]*class="act" id="act-([a-z-]+)".*?</form>', page, re.S)
+    assert len(forms) >= 2  # the a-ref's other acts
+    for other in re.findall(r'<form[^>]*class="act" id="act-(?!apply-penalty")[a-z-]+".*?</form>', page, re.S):
+        assert 'value="b4" selected' not in other and 'value="9:00"' not in other
+
+
+def test_a_finished_match_refuses_acts_in_words(client, played):  # noqa: F811
+    for status in ("live", "finished"):
+        assert client.patch(f"/api/matches/{played}", json={"status": status}).status_code == 200
+    stored = len(events(client, played))
+    r = post(client, played)
+    assert r.status_code == 409 and "is finished: no act is recorded after its end" in html.unescape(r.text)
+    assert len(events(client, played)) == stored
+    page = client.get(f"/matches/{played}/console?agent=h2").text
+    assert 'id="finished"' in page and 'id="act-apply-penalty"' not in page
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.lists(st.one_of(st.floats(-1e6, 1e6, allow_nan=False).map(str), st.text(max_size=6)), max_size=5))
+def test_whatever_times_the_pages_send_the_match_s_now_never_goes_back(client, played, stale):  # noqa: F811
+    """State at t depends on what happened up to t, and now is the server's: presses carrying any `t` at all
+    leave every act at or after the one before it, and the match's now where it was."""
+    before = client.get(f"/api/matches/{played}/state").json()["t"]
+    for t in stale:
+        post(client, played, t=t)
+    ts = [e["t"] for e in events(client, played)]
+    assert ts == sorted(ts) and client.get(f"/api/matches/{played}/state").json()["t"] == before
