@@ -202,9 +202,7 @@ def test_the_console_refuses_an_unlinked_user_with_403(app, client, match, live_
     c = logged_in(live_server.url, "visitor", "visitor-password-1")
     page = c.get(f"/matches/{match['id']}/console")
     csrf = re.search(r'name="csrf_token" value="([^"]+)"', page.text).group(1)
-    r = c.post(
-        f"/matches/{match['id']}/console", data={"csrf_token": csrf, "act": "check", "arg_robot": "b1"}
-    )
+    r = c.post(f"/matches/{match['id']}/console", data={"csrf_token": csrf, "act": "check", "arg_robot": "b1"})
     assert r.status_code == 403 and "acts as no agent of this match" in r.text
     assert client.get(f"/api/matches/{match['id']}/events").json() == []
 
