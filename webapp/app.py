@@ -5,11 +5,11 @@ from __future__ import annotations
 import logging
 import threading
 from contextlib import asynccontextmanager
-from urllib.parse import quote
+from urllib.parse import quote, urlsplit
 
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
-from fastapi.responses import FileResponse, JSONResponse, RedirectResponse
+from fastapi.responses import FileResponse, JSONResponse, RedirectResponse, Response
 from fastapi.staticfiles import StaticFiles
 from sqlalchemy.exc import TimeoutError as PoolTimeout
 from starlette.exceptions import HTTPException as StarletteHTTPException
@@ -76,9 +76,22 @@ def _wants_json(request: Request) -> bool:
 
 
 def _login_url(request: Request) -> str:
-    """Where a visitor without a valid session goes: the login page, told why and where they were going."""
+    """Where a visitor without a valid session goes: the login page, told why and where they were going (the
+    address with its query; for a fragment htmx asked for, the page it was asked from)."""
     why = "expired" if SESSION_COOKIE in request.cookies else "login"
-    return f"/login?next={quote(request.url.path)}&why={why}"
+    target = request.url.path + (f"?{request.url.query}" if request.url.query else "")
+    page = urlsplit(request.headers.get("HX-Current-URL", ""))
+    if request.headers.get("HX-Request") and page.path.startswith("/") and page.netloc in ("", request.url.netloc):
+        target = page.path + (f"?{page.query}" if page.query else "")
+    return f"/login?next={quote(target, safe='/')}&why={why}"
+
+
+def _to_login(request: Request) -> Response:
+    """A page's request without a session: the login page, as a whole page, never inside a fragment (htmx follows
+    HX-Redirect with the browser itself)."""
+    if request.headers.get("HX-Request"):
+        return Response(status_code=401, headers={"HX-Redirect": _login_url(request)})
+    return RedirectResponse(_login_url(request), status_code=303)
 
 
 TITLES = {
@@ -202,12 +215,12 @@ def create_app(settings: Settings | None = None, migrate: bool = True) -> FastAP
     async def _unauthorized(request: Request, exc: Unauthorized):
         if _wants_json(request):
             return JSONResponse({"detail": exc.reason}, status_code=401, headers={"WWW-Authenticate": "Bearer"})
-        return RedirectResponse(_login_url(request), status_code=303)
+        return _to_login(request)
 
     @app.exception_handler(LoginRequired)
     async def _login_required(request: Request, exc: LoginRequired):
-        if request.method == "GET":
-            return RedirectResponse(_login_url(request), status_code=303)
+        if request.method == "GET" or request.headers.get("HX-Request"):
+            return _to_login(request)
         return render(request, "not_found.html", status_code=401, what="session: log in first")
 
     @app.exception_handler(Forbidden)
