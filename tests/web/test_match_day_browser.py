@@ -100,8 +100,11 @@ def test_a_match_day(live_server, browser, app):
     first.wait_for(timeout=10_000)
     first.locator("button[value=forward]").click()
     operator.wait_for_selector("#decided >> text=push up together", timeout=10_000)
+    coach.wait_for_selector("#send-button:disabled >> text=Send in 10 s")  # the rule set's interval
+    happened(165, "b4")  # time passes: Send comes back with the next live refresh
     coach.fill("#coach input[name=text]", "go 4 now")
-    coach.click("#coach button:has-text('Send to the GC operator')")
+    coach.wait_for_selector("#typed-checks >> text=✗ noNumbers: it holds the digit 4", timeout=10_000)  # as typed
+    coach.click("#coach button:has-text('Send to the GC operator')", timeout=10_000)
     second = operator.locator("article.message", has_text="go 4 now")
     second.wait_for(timeout=10_000)
     assert "✗ noNumbers" in second.inner_text()

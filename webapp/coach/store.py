@@ -100,6 +100,8 @@ def submit(
             status_code=409,
         )
     text = msg_checks.cut_at_nul(text)
+    if not text.strip():
+        raise InputError.at(["body", "text"], "an empty message says nothing: write a tip for the players, in words")
     at = at_or_now(session, match, t)
     found = msg_checks.check_message(society, text, at, last_passing_interval(session, match.id, team, at))
     message = CoachMessage(

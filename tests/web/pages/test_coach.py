@@ -94,3 +94,45 @@ def test_the_displays_delay_elapses_by_the_wall_clock_while_the_match_clock_stan
     while "keep the shape" not in client.get(f"/matches/{mid}/display").text:
         assert time.monotonic() < deadline, "the message never reached the display"
         time.sleep(0.5)
+
+
+def test_an_empty_message_is_refused_in_words_and_nothing_is_stored(client, queued):
+    before = len(client.get(f"/api/matches/{queued}/coach-messages").json())
+    for blank in ("", "   "):
+        r = client.post(f"/matches/{queued}/coach", data={"text": blank}, headers={"HX-Request": "true"})
+        assert r.status_code == 422 and "an empty message says nothing" in r.text
+    api = client.post(f"/api/matches/{queued}/coach-messages", json={"team": "home", "text": " ", "t": 40})
+    assert api.status_code == 422 and api.json()["detail"][0]["loc"] == ["body", "text"]
+    assert len(client.get(f"/api/matches/{queued}/coach-messages").json()) == before
+
+
+def test_the_checks_and_the_bytes_as_the_coach_types(client, queued):
+    """The same checks the queue shows, at now (30 s: the team's last passing message was at 10 s)."""
+    r = client.get(f"/matches/{queued}/coach/check", params={"text": "go 4 now"}, headers={"HX-Request": "true"})
+    assert r.status_code == 200 and "8 of 20 bytes" in r.text
+    assert "✗ noNumbers: it holds the digit 4" in r.text and "✓ human-readable" in r.text
+    long = client.get(f"/matches/{queued}/coach/check", params={"text": "keep the ball wide and low"}).text
+    assert "26 of 20 bytes · 6 too many" in long and "✗ size: it takes 26 bytes" in long
+    assert "An empty message is not sent" in client.get(f"/matches/{queued}/coach/check", params={"text": " "}).text
+
+
+def test_send_waits_with_its_seconds_left_and_reasons_show_without_hover(client, queued):
+    """The interval counts from the team's last message that passed it ("pass to 3" at 30 s; now is 30 s)."""
+    page = client.get(f"/matches/{queued}/coach").text
+    assert 'id="send-button" disabled aria-disabled="true">Send in 10 s' in page
+    later = {"t": 45, "actor": "h1", "act": "check", "args": {"robot": "b2", "violation": "Pushing"}}
+    assert client.post(f"/api/matches/{queued}/events", json={"events": [later]}).status_code == 201
+    assert 'id="send-button">Send to the GC operator' in client.get(f"/matches/{queued}/coach").text
+    sent = client.post(f"/matches/{queued}/coach", data={"text": "press right"}, headers={"HX-Request": "true"})
+    assert 'id="send-button" disabled aria-disabled="true">Send in 10 s' in sent.text
+    assert "✗ noNumbers: it holds the digit 3" in sent.text  # "pass to 3": its reason, not in a tooltip
+    assert 'title="' not in sent.text[sent.text.index('id="my-messages"') :]
+
+
+def test_the_queue_marks_new_and_stale_messages(client, queued):
+    """At 30 s the message of 30 s is new; the one of 10 s waits longer than the 10 s between messages."""
+    page = client.get(f"/matches/{queued}/coach-queue").text
+    assert "1 new" in page and "1 waiting longer than 10 s" in page
+    first = page[page.index("press left") :]
+    assert "stale: waiting longer than 10 s" in first[: first.index("</article>")]
+    assert 'aria-live="polite" id="queue-news"' in page

@@ -2,7 +2,7 @@
 
 from datetime import UTC, datetime
 
-from fastapi import APIRouter, Path, Request
+from fastapi import APIRouter, Path, Query, Request
 from fastapi.responses import RedirectResponse
 
 from webapp import store
@@ -25,6 +25,9 @@ router = APIRouter()
 public = APIRouter()
 
 
+NEW_WITHIN = 5.0  # s of match time: a message this recent is marked new in the GC-op's queue
+
+
 def queue_context(session, match, principal, error: str | None = None, error_id: int | None = None):
     monitor = monitors.get(session, match)
     now = match_now(session, match, monitor)
@@ -44,6 +47,9 @@ def queue_context(session, match, principal, error: str | None = None, error_id:
         "society": society,
         "may_decide": may_decide,
         "operator": operator,
+        # a message waiting longer than the interval between messages is stale: the next may already be there
+        "stale_after": society.parameters["msgMinInterval"].seconds,
+        "new_within": NEW_WITHIN,
     }
 
 
@@ -158,6 +164,25 @@ def coach_page(request: Request, match_id: MatchId, session: SessionDep, htmx: H
         "coach/coach_panel.html",
         "coach/coach.html",
         **coach_context(session, match, TeamSide.home, request.state.principal, t=t),
+    )
+
+
+@router.get("/matches/{match_id}/coach/check")
+def coach_check(request: Request, match_id: MatchId, session: SessionDep, text: str = Query("", max_length=2000)):
+    """The message's checks as the coach types it: the same checks the GC-op's queue shows, at now."""
+    match = store.get_match(session, match_id)
+    society = load_society(match.rule_set)
+    now = match_now(session, match)
+    text = msg_checks.cut_at_nul(text)
+    previous = coach.last_passing_interval(session, match.id, TeamSide.home, now)
+    found = msg_checks.check_message(society, text, now, previous) if text.strip() else []
+    return render(
+        request,
+        "coach/checks.html",
+        checks=found,
+        used=len(text.encode("utf-8")),
+        limit=int(society.parameters["msgMaxBytes"].value),
+        empty=not text.strip(),
     )
 
 
