@@ -217,3 +217,17 @@ def test_the_scoreboard_shows_a_shoot_out_and_an_illegal_communication_apart_fro
     assert "penaltyShootout" in page
     before = client.get(f"/matches/{mid}/monitor?t=25").text
     assert _score(before) == "B-Human 1 – 1 HTWK Robots" and 'id="shootout"' not in before
+
+
+def test_a_finished_match_shows_no_obligation_as_still_running(client, played):
+    """At the end of a finished match an open obligation stopped with it: no countdown, said as such."""
+    live = client.get(f"/matches/{played}/monitor").text
+    assert "s left</span>" in live and "Open when the match ended" not in live
+    for status in ("live", "finished"):
+        assert client.patch(f"/api/matches/{played}", json={"status": status}).status_code == 200
+    page = client.get(f"/matches/{played}/monitor").text
+    board = page[page.index('id="obligations"') :]
+    assert "Open when the match ended" in board and "the match ended first, 6.0 s before its deadline" in board
+    assert 'class="countdown"' not in board and "<h3>Active" not in board
+    past = client.get(f"/matches/{played}/monitor?t=63").text  # a time before the end still shows it running
+    assert "<h3>Active" in past

@@ -66,6 +66,8 @@ def _context(session, match, t: float | None, agent: str | None = None, status: 
         "filters": {"agent": agent, "state": status},
         "society": load_society(match.rule_set),
         "score_untold": spl_status.score_untold(session, match.id, state.score),
+        # a finished match seen at its end: what is still open stopped with the match, nothing runs any more
+        "ended": match.status.value == "finished" and at >= now,
     }
 
 
