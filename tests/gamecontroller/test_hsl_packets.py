@@ -177,10 +177,11 @@ def test_warnings_of_version_19_are_recorded():
 @pytest.mark.parametrize(
     ("version", "code", "penalty", "violation"),
     [
-        (19, 3, "localGameStuck", "Inactive"),
+        (19, 3, "localGameStuck", None),
+        (19, 4, "incapableRobot", "Inactive"),
         (19, 8, "playingWithArmsHands", "ArmPlay"),
         (20, 3, "motionInStop", None),
-        (20, 4, "localGameStuck", "Inactive"),
+        (20, 4, "localGameStuck", None),
         (20, 9, "playingWithArmsHands", "ArmPlay"),
         (20, 10, "pushing", "Pushing"),
     ],

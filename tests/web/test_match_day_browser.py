@@ -65,11 +65,9 @@ def test_a_match_day(live_server, browser, app):
     # the head referee decides a removal penalty for b3, then requests it of an assistant in one click
     happened(100, "b1")
     referee.goto(f"{url}/matches/{mid}/console")
-    form = referee.locator("#act-decide-penalty")
-    form.locator("select[name=arg_robot]").select_option("b3")
-    form.locator("select[name=arg_violation]").select_option("Pushing")
-    form.locator("select[name=arg_penalty]").select_option("standardRemovalPenalty")
-    form.locator("button:has-text('Record decide-penalty')").click()
+    referee.click("#press-robots a:text-is('b3')")  # two presses: the robot, then its violation
+    referee.wait_for_selector("#press-robots a.chosen:text-is('b3')")
+    referee.click("#press-penalty-Pushing")
     referee.wait_for_selector("#receipt >> text=at 1:40.0: decide-penalty(h1, b3, Pushing, standardRemovalPenalty)")
     referee.wait_for_selector(
         "#owed-now >> text=Record request(h2, apply-penalty(b3, standardRemovalPenalty))", timeout=10_000

@@ -18,9 +18,13 @@ from sqlmodel import Session
 from webapp import agents as agent_keys
 from webapp import store
 from webapp.acts import policy
+from webapp.acts import presses as press_list
 from webapp.auth.accounts import Principal
+from webapp.contracts import store as contracts
 from webapp.errors import Forbidden, InputError
 from webapp.models import EventCreate, Match, MatchStatus
+from webapp.monitor import legal
+from webapp.monitor.rules import compiled_for
 from webapp.monitor.wording import clock_text
 from webapp.society.spec import Society, load_society
 from webapp.society.vocabulary import allowed_values
@@ -133,3 +137,20 @@ def receipt(stored: Mapping) -> str:
     late = " (entered late)" if str(stored.get("source", "")).startswith(LATE) else ""
     act = f"{stored['act']}({stored['actor']}{', ' if args else ''}{args})"
     return f"Recorded #{stored['seq']} at {clock_text(float(stored['t']))}{late}: {act}"
+
+
+def presses_now(
+    session: Session, match: Match, agent: str | None, state, now: float, gamecontroller: bool, robot: str | None = None
+) -> list[press_list.Press]:
+    """The presses `agent` may make at now (`state`: the monitor's state at now); none once the match is over."""
+    if not agent or match.status is MatchStatus.finished:
+        return []
+    society = load_society(match.rule_set)
+    role = contracts.contracts_at(session, match.id, now).get(agent)
+    kinds = store.agent_kinds(session, match.id)
+    robots = [k for k in agent_keys.in_order(kinds) if kinds[k] == "robot"]
+    teams = {"home": match.home_team, "away": match.away_team}
+    acts = legal.acts_of_roles(match.rule_set).get(role or "", [])
+    return press_list.presses_for(
+        society, compiled_for(match.rule_set).game, role, acts, state, robots, teams, gamecontroller, robot
+    )

@@ -211,12 +211,12 @@ replaced:
     why: "The HSL's game phases: game phase 2 is the extra time (GAME_PHASE_EXTRA_TIME)."
     with: {0: normal, 1: penaltyShootout, 2: extraTime, 3: timeout}
   gamecontroller.penalties:
-    why: "The HSL GameController's penalty codes: version 19 (April 2026) and version 20 (RoboCup 2026 on), where motion in stop and cautioned come in and every code from 3 on moves."
+    why: "The HSL GameController's penalty codes: version 19 (April 2026) and version 20 (RoboCup 2026 on), where motion in stop and cautioned come in and every code from 3 on moves. An incapable robot is the norm library's Inactive; a local game stuck is the referee's judgment of the play around a robot, no violation of its own."
     with:
       19:
         1: {name: "illegal positioning", penalty: illegalPositioning}
         2: {name: "motion in set", penalty: motionInSet}
-        3: {name: "local game stuck", violation: Inactive, penalty: localGameStuck}
+        3: {name: "local game stuck", penalty: localGameStuck}
         4: {name: "incapable robot", violation: Inactive, penalty: incapableRobot}
         5: {name: "pick-up", penalty: requestForPickup}
         6: {name: "ball holding", violation: BallHolding, penalty: ballHolding}
@@ -229,7 +229,7 @@ replaced:
         1: {name: "illegal positioning", penalty: illegalPositioning}
         2: {name: "motion in set", penalty: motionInSet}
         3: {name: "motion in stop", penalty: motionInStop}
-        4: {name: "local game stuck", violation: Inactive, penalty: localGameStuck}
+        4: {name: "local game stuck", penalty: localGameStuck}
         5: {name: "incapable robot", violation: Inactive, penalty: incapableRobot}
         6: {name: "pick-up", penalty: requestForPickup}
         7: {name: "ball holding", violation: BallHolding, penalty: ballHolding}

@@ -95,3 +95,22 @@ def test_whatever_times_the_pages_send_the_match_s_now_never_goes_back(client, p
         post(client, played, t=t)
     ts = [e["t"] for e in events(client, played)]
     assert ts == sorted(ts) and client.get(f"/api/matches/{played}/state").json()["t"] == before
+
+
+def test_a_double_press_records_once(client, played):  # noqa: F811
+    """A press carries its token: the second of two presses gets the first one's receipt and stores nothing."""
+    before = len(events(client, played))
+    press = {
+        "agent": "h4",
+        "act": "inform",
+        "arg_receiver": "Robots",
+        "arg_content": "'ready'",
+        "token": "abc-game-ready",
+    }
+    first = client.post(f"/matches/{played}/console", data=press, headers={"HX-Request": "true"})
+    second = client.post(f"/matches/{played}/console", data=press, headers={"HX-Request": "true"})
+    assert first.status_code == second.status_code == 200
+    stored = events(client, played)
+    assert len(stored) == before + 1 and stored[-1]["args"]["content"] == "'ready'"
+    receipt = f"Recorded #{stored[-1]['seq']} at 1:06.0: inform(h4, Robots, &#39;ready&#39;)"
+    assert receipt in first.text and receipt in second.text

@@ -135,7 +135,7 @@ def test_console_records_an_act_and_shows_refusals(client, played, htmx_headers,
 def test_the_console_records_bound_acts_and_offers_the_receivers_who_enact_the_role(client, played):
     """The head referee owes the request to an assistant: a button per a-ref agent, each recording its key."""
     page = client.get(f"/matches/{played}/console?agent=h1").text
-    owed = page[page.index("Owed now") : page.index("Acts of the")]
+    owed = page[page.index("Owed now") : page.index('id="presses"')]
     for agent in ("h2", "h3"):
         assert f"Record request({agent}, apply-penalty(b3, standardRemovalPenalty))" in owed
         assert f'name="arg_receiver" value="{agent}"' in owed

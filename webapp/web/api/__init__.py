@@ -14,6 +14,7 @@ from webapp.web.api import (
     links,
     matches,
     poses,
+    presses,
     recognition,
     society,
     state,
@@ -38,6 +39,7 @@ for module in (
     links,
     gamecontroller,
     gc3_logs,
+    presses,
 ):
     protected.include_router(module.router)
 router.include_router(protected)

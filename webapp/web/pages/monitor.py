@@ -1,5 +1,7 @@
 """The match's society view and console: scenes, obligations and violations live; the acts each role may take."""
 
+import hashlib
+import secrets
 from typing import Literal
 
 from fastapi import APIRouter, Query, Request
@@ -11,6 +13,7 @@ from webapp.acts import console
 from webapp.acts.clock import match_now
 from webapp.contracts import store as contracts
 from webapp.errors import Forbidden, InputError
+from webapp.gamecontroller.bridge import link_of
 from webapp.gamecontroller.mapping import coverage_rows
 from webapp.ingest import spl_status
 from webapp.monitor import legal
@@ -100,17 +103,34 @@ def console_page(
     agent: str | None = Query(None, max_length=3),
     error: str | None = None,
     part: Literal["owed"] | None = Query(None, description="owed: only what the agent owes now, for live updates"),
+    robot: str | None = Query(None, max_length=3, description="the robot chosen for a penalty decision"),
 ):
     match = store.get_match(session, match_id)
-    context = console_context(session, match, console.acting_agent(principal, match, agent or ""), error)
+    attached = _attached(request, match.id)
+    context = console_context(
+        session, match, console.acting_agent(principal, match, agent or ""), error, gamecontroller=attached, robot=robot
+    )
     context["choose_agent"] = principal.is_admin
     if part == "owed":
         return render(request, "console/owed.html", **context)
     return render_part(request, htmx, "console/panel.html", "console/get.html", **context)
 
 
+def _attached(request: Request, match_id: int) -> bool:
+    """Whether a GameController feeds this match now (then it records the game, and the console does not)."""
+    link = link_of(request.app.state)
+    return link.configured and link.match_id == match_id and (link.last_packet_age or 1e9) <= 3.0
+
+
 def console_context(
-    session, match, agent: str | None, error: str | None = None, form: dict | None = None, receipt: str | None = None
+    session,
+    match,
+    agent: str | None,
+    error: str | None = None,
+    form: dict | None = None,
+    receipt: str | None = None,
+    gamecontroller: bool = False,
+    robot: str | None = None,
 ):
     monitor = monitors.get(session, match)
     now = match_now(session, match, monitor)
@@ -122,7 +142,15 @@ def console_context(
     missed = state.missed_by(agent) if agent else []
     options = legal.legal_acts(match.rule_set, roles.get(agent), owed) if agent else None
     choices = console.choices(load_society(match.rule_set), contracts.agents_of(session, match.id), roles)
+    kinds = contracts.agents_of(session, match.id)
+    robot = robot if robot and kinds.get(robot) == "robot" else None
+    presses = console.presses_now(session, match, agent, state, now, gamecontroller, robot)
     return {
+        "presses": presses,
+        "press_token": secrets.token_urlsafe(12),  # this render's; with a press's key, its idempotency key
+        "robot": robot,
+        "gamecontroller": gamecontroller,
+        "robots": [k for k in agent_keys.in_order(kinds) if kinds[k] == "robot"],
         "match": match,
         "agents": agents,
         "roles": roles,
@@ -147,13 +175,24 @@ def console_act(
     match = store.get_match(session, match_id)
     agent = console.acting_agent(principal, match, form.get("agent", ""))
     error, status, receipt = None, 200, None
+    token = form.get("token") or None  # a press's: a second press of the same one records nothing more
     try:
-        # the server's now: a page loaded earlier never moves the match's clock
-        stored = console.record(session, principal, match, agent, form, match_now(session, match))
+
+        def produce():
+            # the server's now: a page loaded earlier never moves the match's clock
+            stored = console.record(session, principal, match, agent, form, match_now(session, match))
+            return 201, stored
+
+        digest = hashlib.sha256(
+            repr(sorted((k, v) for k, v in form.items() if k not in ("csrf_token", "token"))).encode()
+        ).hexdigest()
+        _, stored = store.idempotent(session, match.id, f"console:{principal.identity}", token, digest, produce)
         receipt = console.receipt(stored)
     except (InputError, Forbidden) as exc:
         error, status = refusal(exc, with_field=True)
-    context = console_context(session, match, agent, error, form if error else None, receipt)
+    context = console_context(
+        session, match, agent, error, form if error else None, receipt, gamecontroller=_attached(request, match.id)
+    )
     context["choose_agent"] = principal.is_admin
     if htmx:
         return render(request, "console/panel.html", status, **context)
