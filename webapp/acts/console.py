@@ -101,8 +101,18 @@ def event_from_form(match: Match, agent: str, form: Mapping[str, str], now: floa
             )
         if t < now:
             source = f"{LATE} at {clock_text(now)}"
+    corrects = None
+    if form.get("corrects", "").strip():
+        if act != policy.TAKE_BACK:
+            raise InputError.at(["form", "corrects"], "the console takes an act back with withdraw, and only so")
+        try:
+            corrects = int(form["corrects"])
+        except ValueError:
+            raise InputError.at(["form", "corrects"], "the act taken back is named by its number (seq)") from None
+        if not str(args.get("reason", "")).strip():
+            raise InputError.at(["form", "arg_reason"], "say why the act is taken back")
     try:
-        return EventCreate(t=round(t, 3), actor=agent, act=act, args=args, source=source)
+        return EventCreate(t=round(t, 3), actor=agent, act=act, args=args, source=source, corrects_seq=corrects)
     except ValidationError as exc:
         raise InputError(
             [{"loc": ["form", *e["loc"]], "msg": e["msg"], "type": e["type"]} for e in exc.errors()]
@@ -125,7 +135,9 @@ def record(
             status_code=409,
         )
     event = event_from_form(match, agent, form, now)
-    policy.authorize_acts(session, principal, match.id, [(event.actor, event.act, event.t)], loc=("form",))
+    policy.authorize_acts(
+        session, principal, match.id, [(event.actor, event.act, event.t)], loc=("form",), corrects=[event.corrects_seq]
+    )
     stored = store.append_events(session, match.id, [event], loc=("form",))
     session.commit()
     return stored[0]
@@ -136,7 +148,30 @@ def receipt(stored: Mapping) -> str:
     args = ", ".join(str(v) for v in (stored.get("args") or {}).values())
     late = " (entered late)" if str(stored.get("source", "")).startswith(LATE) else ""
     act = f"{stored['act']}({stored['actor']}{', ' if args else ''}{args})"
+    if stored.get("corrects_seq") is not None and stored["act"] == policy.TAKE_BACK:
+        return f"Took back #{stored['corrects_seq']} at {clock_text(float(stored['t']))} (#{stored['seq']}): {args}"
     return f"Recorded #{stored['seq']} at {clock_text(float(stored['t']))}{late}: {act}"
+
+
+def undoable(session: Session, match: Match, agent: str | None, now: float) -> dict | None:
+    """The agent's own newest act, if its author may still take it back (the corrections' undo window) and
+    nothing took it back yet: what the console's Undo names."""
+    if not agent or match.status is MatchStatus.finished:
+        return None
+    window = load_society(match.rule_set).corrections.undo_window
+    recent = store.list_events(session, match.id, limit=200, newest_first=True)
+    corrected = {e.corrects_seq for e in recent if e.corrects_seq is not None}
+    for e in recent:
+        if now - e.t > window:
+            break
+        if e.actor == agent and e.act != policy.TAKE_BACK and e.seq not in corrected and e.corrects_seq is None:
+            args = ", ".join(str(v) for v in e.args.values())
+            return {
+                "seq": e.seq,
+                "text": f"{e.act}({e.actor}{', ' if args else ''}{args})",
+                "left": round(window - (now - e.t), 1),
+            }
+    return None
 
 
 def presses_now(

@@ -28,6 +28,9 @@ Act = tuple[str, str, float]  # (actor, act, t)
 Corrected = tuple[str, str, float, str]  # a corrected event's (actor, act, t, source)
 
 
+TAKE_BACK = "withdraw"  # the act of a correction that takes an act back, recorded only as a correction
+
+
 def field_network(match_id: int, agent: str) -> Principal:
     """The UDP listeners' principal: it acts as one agent of one match, as a machine's token does."""
     return Principal(via="field", links={match_id: agent})
@@ -120,8 +123,8 @@ def check_corrections(
                 + (f"; {', '.join(rules.gamecontroller)} the GameController's" if rules.gamecontroller else ""),
                 [*loc, i, "corrects_seq"],
             )
-        if act == old_act and why != "its own act":
-            restated.add(i)
+        if act == TAKE_BACK or (act == old_act and why != "its own act"):
+            restated.add(i)  # the take-back, or the act restated: correcting it is the right
     return frozenset(restated)
 
 

@@ -956,6 +956,7 @@ acts:
     leave: {args: {area: "text?"}, pattern: [area], words: "leave {area}", source: "Appendix D: leave(id, area)"}
     switch-role: {args: {agent: agent, from: role, to: role, decided_by: text}, pattern: [], words: "switch {agent} from {from} to {to}", source: "3.2.3 role evolution"}
     swap-roles: {args: {agents: agents, roles: roles, decided_by: text}, pattern: [], words: "swap the roles of {agents}", source: "3.2.3 role evolution"}
+    withdraw: {args: {reason: text}, pattern: [reason], words: "take the act back: {reason}", source: "Touchline: a correction (corrects_seq) that takes an act back, by the corrections' rights; the monitor folds the record without the act it corrects"}
   # The values the typed arguments may take.
   types:
     violation: {set: Violations}

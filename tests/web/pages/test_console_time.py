@@ -114,3 +114,66 @@ def test_a_double_press_records_once(client, played):  # noqa: F811
     assert len(stored) == before + 1 and stored[-1]["args"]["content"] == "'ready'"
     receipt = f"Recorded #{stored[-1]['seq']} at 1:06.0: inform(h4, Robots, &#39;ready&#39;)"
     assert receipt in first.text and receipt in second.text
+
+
+def test_an_act_is_undone_by_its_author_within_the_window_and_the_monitor_follows(client, played):  # noqa: F811
+    """corrections: an author takes its own act back within 30 s of match time (a withdraw that corrects it);
+    the monitor folds the record without it."""
+    r = post(client, played)  # apply-penalty(h2, b3, ...) at 66 s
+    applied = events(client, played)[-1]
+    assert f'name="corrects" value="{applied["seq"]}"' in r.text and "Undo" in r.text
+    assert client.get(f"/api/matches/{played}/state").json()["robots"]["b3"]["state"] == "penalized"
+    undo = {"agent": "h2", "act": "withdraw", "corrects": str(applied["seq"]), "arg_reason": "undone by its author"}
+    done = client.post(f"/matches/{played}/console", data=undo, headers={"HX-Request": "true"})
+    assert done.status_code == 200 and f"Took back #{applied['seq']} at 1:06.0" in done.text
+    taken = events(client, played)[-1]
+    assert taken["act"] == "withdraw" and taken["corrects_seq"] == applied["seq"]
+    assert client.get(f"/api/matches/{played}/state").json()["robots"]["b3"]["state"] != "penalized"
+    assert 'id="undo"' not in done.text  # nothing more of h2's to undo
+    no_reason = client.post(
+        f"/matches/{played}/console", data={**undo, "arg_reason": " "}, headers={"HX-Request": "true"}
+    )
+    assert no_reason.status_code == 422 and "say why the act is taken back" in no_reason.text
+
+
+def test_taking_back_follows_the_corrections_rights(app, client, played, live_server):  # noqa: F811
+    """A linked a-ref may not take back the h-ref's decision (403, the rule in words); the h-ref takes back the
+    a-ref's act from the event log's link, with its reason."""
+    from sqlmodel import Session
+
+    from tests.web.test_hardening import logged_in
+    from webapp.auth import accounts
+
+    post(client, played)
+    applied = events(client, played)[-1]
+    decided = next(e for e in events(client, played) if e["act"] == "decide-penalty")
+    with Session(app.state.engine) as s:
+        accounts.add_user(s, "assistant", "assistant-password-1")
+        accounts.add_user(s, "referee", "referee-password-1")
+    for name, agent in (("assistant", "h2"), ("referee", "h1")):
+        assert client.post(f"/api/matches/{played}/links", json={"user": name, "agent": agent}).status_code == 201
+    later = {"t": 120, "actor": "h1", "act": "check", "args": {"robot": "b2", "violation": "Pushing"}}
+    client.post(f"/api/matches/{played}/events", json={"events": [later]})  # the 30 s have passed
+    log = client.get(f"/matches/{played}/events").text
+    assert f'href="/matches/{played}/console?take_back={applied["seq"]}"' in log
+    assistant = logged_in(live_server.url, "assistant", "assistant-password-1")
+    form = assistant.get(f"/matches/{played}/console?take_back={decided['seq']}").text
+    assert 'id="take-back"' in form
+    import re
+
+    csrf = re.search(r'name="csrf_token" value="([^"]+)"', form).group(1)
+    refused = assistant.post(
+        f"/matches/{played}/console",
+        data={"csrf_token": csrf, "act": "withdraw", "corrects": str(decided["seq"]), "arg_reason": "wrong robot"},
+    )
+    assert refused.status_code == 403 and "may not correct event" in html.unescape(refused.text)
+    referee = logged_in(live_server.url, "referee", "referee-password-1")
+    page = referee.get(f"/matches/{played}/console?take_back={applied['seq']}").text
+    csrf = re.search(r'name="csrf_token" value="([^"]+)"', page).group(1)
+    done = referee.post(
+        f"/matches/{played}/console",
+        data={"csrf_token": csrf, "act": "withdraw", "corrects": str(applied["seq"]), "arg_reason": "wrong robot"},
+        headers={"HX-Request": "true"},
+    )
+    assert done.status_code == 200 and f"Took back #{applied['seq']}" in html.unescape(done.text)
+    assert events(client, played)[-1]["args"] == {"reason": "wrong robot"}

@@ -16,6 +16,7 @@ from webapp.errors import Forbidden, InputError
 from webapp.gamecontroller.bridge import link_of
 from webapp.gamecontroller.mapping import coverage_rows
 from webapp.ingest import spl_status
+from webapp.models import DB_INT_MAX
 from webapp.monitor import legal
 from webapp.monitor.live import monitors
 from webapp.monitor.rules import compiled_for
@@ -104,6 +105,7 @@ def console_page(
     error: str | None = None,
     part: Literal["owed"] | None = Query(None, description="owed: only what the agent owes now, for live updates"),
     robot: str | None = Query(None, max_length=3, description="the robot chosen for a penalty decision"),
+    take_back: int | None = Query(None, ge=1, le=DB_INT_MAX, description="an event to take back, with a reason"),
 ):
     match = store.get_match(session, match_id)
     attached = _attached(request, match.id)
@@ -111,6 +113,11 @@ def console_page(
         session, match, console.acting_agent(principal, match, agent or ""), error, gamecontroller=attached, robot=robot
     )
     context["choose_agent"] = principal.is_admin
+    if take_back is not None:
+        found = store.corrected_events(session, match.id, [take_back]).get(take_back)
+        if found is None:
+            raise InputError.at(["query", "take_back"], f"match {match.id} has no event #{take_back}")
+        context["take_back"] = {"seq": take_back, "actor": found[0], "act": found[1], "t": found[2]}
     if part == "owed":
         return render(request, "console/owed.html", **context)
     return render_part(request, htmx, "console/panel.html", "console/get.html", **context)
@@ -147,6 +154,7 @@ def console_context(
     presses = console.presses_now(session, match, agent, state, now, gamecontroller, robot)
     return {
         "presses": presses,
+        "undo": console.undoable(session, match, agent, now),
         "press_token": secrets.token_urlsafe(12),  # this render's; with a press's key, its idempotency key
         "robot": robot,
         "gamecontroller": gamecontroller,
