@@ -77,7 +77,10 @@ def test_each_role_gets_its_own_presses_and_a_gamecontroller_takes_the_game():
     assert {p.group for p in ref} == {"situation", "penalty"}
     attached = presses_for(SOCIETY, RULES, "GC-op", acts["GC-op"], state, ["b1"], teams, gamecontroller=True)
     assert attached == []  # the GameController records the game
-    assert presses_for(SOCIETY, RULES, "a-ref", acts["a-ref"], state, ["b1"], teams, gamecontroller=False) == []
+    ball = presses_for(SOCIETY, RULES, "a-ref", acts["a-ref"], state, ["b1"], teams, gamecontroller=False)
+    assert [(p.key, p.args, p.legal) for p in ball] == [("ball-center", {"object": "ball", "pos": "center"}, False)]
+    in_set = SimpleNamespace(clock=SimpleNamespace(phase="set", game_phase=None), requests=[])
+    assert presses_for(SOCIETY, RULES, "a-ref", acts["a-ref"], in_set, ["b1"], teams, gamecontroller=False)[0].legal
 
 
 AGENTS = {"h4": "human", "b1": "robot"}

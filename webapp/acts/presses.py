@@ -7,7 +7,7 @@ together itself. The groups are:
 
 - `game`, the GC-op's: the rule set's game states, each legal only after the state it follows; the end of half;
   a timeout. They are hidden while a GameController feeds the match, because then it records them.
-- `situation`, the h-ref's: the kick-off and the goal for either team.
+- `situation`, the h-ref's: the kick-off and the goal for either team; the a-ref's ball at the centre.
 - `penalty`, the h-ref's: one decision per violation of the norm library, with its sanction, once a robot has
   been chosen.
 - `request`, the h-ref's: accept or reject each open request.
@@ -205,6 +205,14 @@ def presses_for(
         out += penalty_presses(society, robot, robots)
     if "decide-request" in acts:
         out += request_presses(society, state.requests)
+    if "place" in acts and not gamecontroller:
+        # Table C.7 λ2: in set the a-ref places the ball at the centre for the kick-off
+        args = {"object": "ball", "pos": "center"}
+        allowed = phase in ("ready", "set")
+        out.append(
+            Press("ball-center", "situation", "place", args, "Ball at the centre", _words(society, "place", args),
+                  allowed, None if allowed else "the ball is placed for a kick-off, in ready or set")
+        )  # fmt: skip
     return out
 
 
