@@ -9,14 +9,13 @@ actions/stop_play.rs, start_set_play.rs, penalize.rs of RoboCup-HumanoidSoccerLe
 
 from __future__ import annotations
 
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 from sqlmodel import Session, select
 
 from tests.gc3log.logs import LogWriter, remaining
+from tests.gc3log.test_import import import_command
 from webapp.db import make_engine, upgrade
 from webapp.gc3log.importer import import_log
 from webapp.models import Event, Match
@@ -112,16 +111,28 @@ def test_an_hsl_log_is_imported_under_its_divisions_rules(session, tmp_path, tre
 def test_an_hsl_log_goes_through_the_same_command(db_url, tmp_path):
     path = tmp_path / "log_hsl.yaml"
     hsl_game("hsl20", path)
-    run = subprocess.run(
-        [sys.executable, "-m", "webapp.cli", "import", "gc3-log", str(path)],
-        capture_output=True,
-        text=True,
-        env={"TOUCHLINE_DATABASE_URL": db_url, "PATH": "/usr/bin:/bin"},
-        timeout=300,
-        check=False,
-    )
+    run = import_command(db_url, path)
     assert run.returncode == 0, run.stderr
     assert "0 differences from the monitor" in run.stdout
     with Session(make_engine(db_url)) as s:
         (match,) = s.exec(select(Match)).all()
         assert match.rule_set == "hsl-2026-middle-advanced"
+
+
+def test_an_hsl_game_state_with_a_value_it_cannot_have_is_skipped_with_its_line(session, tmp_path):
+    """types.rs: `stopped` is a bool and a robot's cautions a u8; anything else in a game state is listed as
+    skipped (the game states around it are imported)."""
+    w = LogWriter("hsl20", home=5, away=4, players=5, messages=12000)
+    w.state()
+    w.game["stopped"] = "yes"
+    w.state()
+    w.game["stopped"] = False
+    w.game["teams"]["home"]["players"][0]["cautions"] = 300
+    w.state()
+    w.game["teams"]["home"]["players"][0]["cautions"] = 1
+    w.state()
+    _, summary = import_log(session, w.write(tmp_path / "log.yaml"))
+    whats = [d["what"] for d in summary["damage"]]
+    assert summary["damaged"] == 2 and summary["checked"] == 2
+    assert any("stopped is not true or false" in x for x in whats)
+    assert any("cautions is not a count: 300" in x for x in whats)

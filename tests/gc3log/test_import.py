@@ -28,6 +28,18 @@ def session(db_url):
         yield s
 
 
+def import_command(db_url: str, path: Path) -> subprocess.CompletedProcess:
+    """`touchline import gc3-log PATH` in a process of its own, against the test's store."""
+    return subprocess.run(
+        [sys.executable, "-m", "webapp.cli", "import", "gc3-log", str(path)],
+        capture_output=True,
+        text=True,
+        env={"TOUCHLINE_DATABASE_URL": db_url, "PATH": "/usr/bin:/bin"},
+        timeout=300,
+        check=False,
+    )
+
+
 def _events(session, match_id) -> list[Event]:
     return list(session.exec(select(Event).where(Event.match_id == match_id).order_by(Event.seq)))
 
@@ -240,14 +252,7 @@ def test_the_command_line_imports_a_log_with_progress_and_the_page_and_api_show_
     whole_game("2023", path, messages=40)
 
     def command():
-        return subprocess.run(
-            [sys.executable, "-m", "webapp.cli", "import", "gc3-log", str(path)],
-            capture_output=True,
-            text=True,
-            env={"TOUCHLINE_DATABASE_URL": db_url, "PATH": "/usr/bin:/bin"},
-            timeout=300,
-            check=False,
-        )
+        return import_command(db_url, path)
 
     done = command()
     assert done.returncode == 0, done.stderr

@@ -493,7 +493,9 @@ class _Import:
     def flush(self) -> None:
         events, poses, line = self.events, self.poses, self.first_line
         self.events, self.poses, self.first_line = [], [], 0
-        keys = {str(e.args["robot"]) for e in events if isinstance(e.args.get("robot"), str)} | {p.agent for p in poses}
+        # the robots the events name (a penalty's robot, a caution's receiver) and the poses', enrolled first
+        named = {v for e in events for k in ("robot", "receiver") if isinstance(v := e.args.get(k), str)}
+        keys = {k for k in named if agent_keys.is_key(k) and agent_keys.kind(k) == "robot"} | {p.agent for p in poses}
         missing = sorted(k for k in keys if k not in self.known)
         if missing:
             store.add_agents(
