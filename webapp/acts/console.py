@@ -20,12 +20,11 @@ from webapp import store
 from webapp.acts import policy
 from webapp.acts import presses as press_list
 from webapp.auth.accounts import Principal
-from webapp.contracts import store as contracts
 from webapp.errors import Forbidden, InputError
 from webapp.models import EventCreate, Match, MatchStatus
 from webapp.monitor import legal
 from webapp.monitor.rules import compiled_for
-from webapp.monitor.wording import clock_text
+from webapp.monitor.wording import act_text, clock_text
 from webapp.society.spec import Society, load_society
 from webapp.society.vocabulary import allowed_values
 
@@ -145,12 +144,13 @@ def record(
 
 def receipt(stored: Mapping) -> str:
     """What the console answers where the act was taken: its number, its time and the act in words."""
-    args = ", ".join(str(v) for v in (stored.get("args") or {}).values())
-    late = " (entered late)" if str(stored.get("source", "")).startswith(LATE) else ""
-    act = f"{stored['act']}({stored['actor']}{', ' if args else ''}{args})"
+    args = stored.get("args") or {}
+    at = clock_text(float(stored["t"]))
     if stored.get("corrects_seq") is not None and stored["act"] == policy.TAKE_BACK:
-        return f"Took back #{stored['corrects_seq']} at {clock_text(float(stored['t']))} (#{stored['seq']}): {args}"
-    return f"Recorded #{stored['seq']} at {clock_text(float(stored['t']))}{late}: {act}"
+        reason = ", ".join(str(v) for v in args.values())
+        return f"Took back #{stored['corrects_seq']} at {at} (#{stored['seq']}): {reason}"
+    late = " (entered late)" if str(stored.get("source", "")).startswith(LATE) else ""
+    return f"Recorded #{stored['seq']} at {at}{late}: {act_text(stored['act'], stored['actor'], args)}"
 
 
 def undoable(session: Session, match: Match, agent: str | None, now: float) -> dict | None:
@@ -165,24 +165,23 @@ def undoable(session: Session, match: Match, agent: str | None, now: float) -> d
         if now - e.t > window:
             break
         if e.actor == agent and e.act != policy.TAKE_BACK and e.seq not in corrected and e.corrects_seq is None:
-            args = ", ".join(str(v) for v in e.args.values())
-            return {
-                "seq": e.seq,
-                "text": f"{e.act}({e.actor}{', ' if args else ''}{args})",
-                "left": round(window - (now - e.t), 1),
-            }
+            return {"seq": e.seq, "text": act_text(e.act, e.actor, e.args), "left": round(window - (now - e.t), 1)}
     return None
 
 
 def presses_now(
-    session: Session, match: Match, agent: str | None, state, now: float, gamecontroller: bool, robot: str | None = None
+    match: Match,
+    role: str | None,
+    kinds: Mapping[str, str],
+    state,
+    gamecontroller: bool,
+    robot: str | None = None,
 ) -> list[press_list.Press]:
-    """The presses `agent` may make at now (`state`: the monitor's state at now); none once the match is over."""
-    if not agent or match.status is MatchStatus.finished:
+    """The presses of an agent enacting `role` at now (`state`: the monitor's state at now, `kinds`: the match's
+    agents); none once the match is over."""
+    if role is None or match.status is MatchStatus.finished:
         return []
     society = load_society(match.rule_set)
-    role = contracts.contracts_at(session, match.id, now).get(agent)
-    kinds = store.agent_kinds(session, match.id)
     robots = [k for k in agent_keys.in_order(kinds) if kinds[k] == "robot"]
     teams = {"home": match.home_team, "away": match.away_team}
     acts = legal.acts_of_roles(match.rule_set).get(role or "", [])

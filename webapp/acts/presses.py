@@ -19,12 +19,12 @@ store.
 from __future__ import annotations
 
 import itertools
-import string
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
 from webapp.monitor.game_rules import GameRules
+from webapp.monitor.wording import filled_words
 from webapp.society.spec import Society
 
 SIDES = ("home", "away")
@@ -48,15 +48,8 @@ class Press:
 
 
 def _words(society: Society, act: str, args: Mapping[str, Any]) -> str:
-    template = society.acts[act].words if act in society.acts else ""
-    try:
-        return template.format_map({k: args.get(k, "") for k in _fields(template)}) if template else act
-    except (KeyError, ValueError):
-        return act
-
-
-def _fields(template: str) -> list[str]:
-    return [f for _, f, _, _ in string.Formatter().parse(template) if f]
+    spec = society.acts.get(act)
+    return filled_words(spec.words, args) if spec is not None and spec.words else act
 
 
 def _successors(rules: GameRules) -> dict[str, tuple[str, ...]]:

@@ -146,6 +146,12 @@ def link_of(app_state) -> GameControllerLink:
     return GameControllerLink(configured=True, **bridge.link())
 
 
+def feeds(app_state, match_id: int) -> bool:
+    """Whether a GameController feeds this match now (then it records the game, and the console does not)."""
+    link = link_of(app_state)
+    return link.configured and link.match_id == match_id and (link.last_packet_age or 1e9) <= 3.0
+
+
 def relay_for(app_state):
     """The bridge's coach relay, or None when no bridge runs (the coach queue's routes pass it on)."""
     bridge = getattr(app_state, "gamecontroller", None)

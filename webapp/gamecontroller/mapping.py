@@ -390,7 +390,7 @@ def translate(
         for _ in range(recorded - effective):
             emit("goal_undone", {"team": side}, team=side, corrects=new.goals[side].pop())
         new.scores[side] = team.score
-        _penalties(mapping, packet, team.players, side, view, new, emit)
+        _penalties(mapping, packet, meaning.league == "hsl", team.players, side, view, new, emit)
         if team.coach_sequence is not None:
             seen = view.coach_sequence.get(side)
             if seen is not None and seen != team.coach_sequence and team.coach_message:
@@ -433,9 +433,10 @@ def _cards(mapping: Mapping, key: str, robot, code: PenaltyCode | None, view: Vi
         new.cards.pop(key, None)
 
 
-def _penalties(mapping: Mapping, packet: ControlData, players, side: str, view: View, new: View, emit) -> None:
+def _penalties(
+    mapping: Mapping, packet: ControlData, hsl: bool, players, side: str, view: View, new: View, emit
+) -> None:
     below = mapping.changes["penalty_warning"].below or 10
-    hsl = dialect(packet.version).league == "hsl"
     for i, robot in enumerate(players):
         key = robot_key(side, i + 1)
         code = mapping.penalty(packet.version, robot.penalty) if robot.penalty else None

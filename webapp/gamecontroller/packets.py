@@ -222,20 +222,7 @@ def _control_18(data: bytes) -> ControlData:
         secs,
         secondary_time,
     ) = CONTROL_18.unpack_from(data)
-    teams = []
-    for side in range(2):
-        offset = CONTROL_18.size + side * TEAM_18_SIZE
-        team_number, _fp, _gk_colour, goalkeeper, score, shot, _single, budget = TEAM_18.unpack_from(data, offset)
-        teams.append(
-            TeamInfo(
-                team_number,
-                score,
-                _robots(data, offset + TEAM_18.size, PLAYERS_18),
-                goalkeeper=goalkeeper,
-                message_budget=budget,
-                penalty_shot=shot,
-            )
-        )
+    teams = _teams(data, CONTROL_18.size, ROBOT_18, lambda penalty, secs: RobotInfo(penalty, secs))
     return ControlData(
         header.decode(),
         version,
@@ -248,10 +235,24 @@ def _control_18(data: bytes) -> ControlData:
         set_play,
         secs,
         secondary_time,
-        (teams[0], teams[1]),
+        teams,
         competition_phase,
         competition_type,
     )
+
+
+def _teams(data: bytes, start: int, robot: struct.Struct, read) -> tuple[TeamInfo, TeamInfo]:
+    """The two TeamInfo of GC 3's layout (and the HSL's) from `start`: each RobotInfo is `robot`, read by `read`."""
+    size = TEAM_18.size + robot.size * PLAYERS_18
+    teams = []
+    for side in range(2):
+        offset = start + side * size
+        number, _fp, _gk_colour, goalkeeper, score, shot, _single, budget = TEAM_18.unpack_from(data, offset)
+        players = tuple(
+            read(*robot.unpack_from(data, offset + TEAM_18.size + i * robot.size)) for i in range(PLAYERS_18)
+        )
+        teams.append(TeamInfo(number, score, players, goalkeeper=goalkeeper, message_budget=budget, penalty_shot=shot))
+    return teams[0], teams[1]
 
 
 def _control_hsl(data: bytes) -> ControlData:
@@ -270,23 +271,10 @@ def _control_hsl(data: bytes) -> ControlData:
         secs,
         secondary_time,
     ) = CONTROL_HSL.unpack_from(data)
-    robot = ROBOTS_HSL[version]
-    team_size = TEAM_18.size + robot.size * PLAYERS_18
-    teams = []
-    for side in range(2):
-        offset = CONTROL_HSL.size + side * team_size
-        team_number, _fp, _gk_colour, goalkeeper, score, shot, _single, budget = TEAM_18.unpack_from(data, offset)
-        players = []
-        for i in range(PLAYERS_18):
-            values = robot.unpack_from(data, offset + TEAM_18.size + i * robot.size)
-            penalty, secs_till, *rest = values
-            warnings, cautions = (rest[0], rest[1]) if version == 19 else (0, rest[0])
-            players.append(RobotInfo(penalty, secs_till, cautions, warnings))
-        teams.append(
-            TeamInfo(
-                team_number, score, tuple(players), goalkeeper=goalkeeper, message_budget=budget, penalty_shot=shot
-            )
-        )
+    if version == 19:  # penalty, secsTillUnpenalised, warnings, cautions
+        teams = _teams(data, CONTROL_HSL.size, ROBOT_19, lambda p, secs, w, c: RobotInfo(p, secs, c, w))
+    else:  # penalty, secsTillUnpenalised, cautions
+        teams = _teams(data, CONTROL_HSL.size, ROBOT_20, lambda p, secs, c: RobotInfo(p, secs, c))
     return ControlData(
         header.decode(),
         version,
@@ -299,7 +287,7 @@ def _control_hsl(data: bytes) -> ControlData:
         set_play,
         secs,
         secondary_time,
-        (teams[0], teams[1]),
+        teams,
         0,
         competition_type,
         stopped=bool(stopped),

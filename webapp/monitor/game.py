@@ -183,6 +183,7 @@ class GameBook:
         self.phases = Log[str](rules.initial)  # when each state began
         # the same, and when play stopped (STOPPED) and resumed: what every clock that runs in some states reads
         self.run_phases = Log[str](rules.initial)
+        self._states = frozenset(rules.states)  # a set play's time runs in any of them, not while play is stopped
         self.cautions: dict[str, Log[int]] = {}  # robot -> its cautions in force (0 again once sent off)
         self.warnings: dict[str, Log[int]] = {}
         self.goals: dict[str, Log[int]] = {}
@@ -619,7 +620,7 @@ class GameBook:
         """A set play's time runs while play is not stopped (start_set_play.rs: RunCondition::Always, which stands
         while the HSL's play is stopped), from its start or, for one with a ready and a set state first, from the
         next playing (free_set_play.rs)."""
-        phases, states = self.run_phases, frozenset(self.rules.states)
+        phases, states = self.run_phases, self._states
         if not play.from_playing:
             return play.duration - run_time(phases, states, play.t, t)
         i = max(phases.index_at(play.t), 0)

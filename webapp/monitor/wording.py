@@ -113,8 +113,9 @@ def owed_act(
     spec = matcher.society.acts.get(pattern.act)
     words = ""
     if spec is not None and spec.words:
-        fill = {a.name: args.get(a.name) or " or ".join(among.get(a.name, [])) or "" for a in spec.args}
-        words = " ".join(spec.words.format_map(_Blank(fill)).split())
+        words = filled_words(
+            spec.words, {a.name: args.get(a.name) or " or ".join(among.get(a.name, [])) for a in spec.args}
+        )
     return out.OwedAct(
         act=pattern.act,
         actor=actor_text,
@@ -123,6 +124,11 @@ def owed_act(
         text=f"{pattern.act}({', '.join(shown)})",
         words=words or f"{pattern.act}({', '.join(shown)})",
     )
+
+
+def filled_words(template: str, values: Mapping[str, object]) -> str:
+    """An act's words (the spec's `words`) with its arguments; a missing one is left blank."""
+    return " ".join(template.format_map(_Blank({k: "" if v is None else v for k, v in values.items()})).split())
 
 
 class _Blank(dict):
@@ -163,5 +169,10 @@ def aim_tree(pattern: ActPattern, bindings: Mapping[str, str]):
 
 
 def event_text(event) -> str:
-    args = ", ".join(str(v) for v in event.args.values())
-    return f"{event.act}({event.actor}{', ' if args else ''}{args})"
+    return act_text(event.act, event.actor, event.args)
+
+
+def act_text(act: str, actor: str, args: Mapping[str, object]) -> str:
+    """An act as the record writes it: decide-penalty(h1, b3, Pushing, standardRemovalPenalty)."""
+    shown = ", ".join(str(v) for v in args.values())
+    return f"{act}({actor}{', ' if shown else ''}{shown})"

@@ -7,8 +7,9 @@ from fastapi import APIRouter, Query, Request
 from webapp import store
 from webapp.acts import console
 from webapp.acts.clock import match_now
+from webapp.contracts import store as contracts
 from webapp.errors import InputError
-from webapp.gamecontroller.bridge import link_of
+from webapp.gamecontroller.bridge import feeds
 from webapp.monitor.live import monitors
 from webapp.web.deps import MatchId, SessionDep
 from webapp.web.security import PrincipalDep
@@ -31,11 +32,11 @@ def list_presses(
     acting = console.acting_agent(principal, match, agent)
     if not acting:
         raise InputError.at(["query", "agent"], "name an agent of this match (an admin), or be linked to one")
-    if robot is not None and store.agent_kinds(session, match_id).get(robot) != "robot":
+    kinds = contracts.agents_of(session, match_id)
+    if robot is not None and kinds.get(robot) != "robot":
         raise InputError.at(["query", "robot"], f"{robot} is no robot of match {match_id}")
     monitor = monitors.get(session, match)
     now = match_now(session, match, monitor)
-    link = link_of(request.app.state)
-    attached = link.configured and link.match_id == match_id and (link.last_packet_age or 1e9) <= 3.0
-    found = console.presses_now(session, match, acting, monitor.state(now), now, attached, robot)
+    role = contracts.contracts_at(session, match_id, now).get(acting)
+    found = console.presses_now(match, role, kinds, monitor.state(now), feeds(request.app.state, match_id), robot)
     return [p.as_json() for p in found]

@@ -13,7 +13,7 @@ from webapp.acts import console
 from webapp.acts.clock import match_now
 from webapp.contracts import store as contracts
 from webapp.errors import Forbidden, InputError
-from webapp.gamecontroller.bridge import link_of
+from webapp.gamecontroller.bridge import feeds
 from webapp.gamecontroller.mapping import coverage_rows
 from webapp.ingest import spl_status
 from webapp.models import DB_INT_MAX
@@ -108,7 +108,7 @@ def console_page(
     take_back: int | None = Query(None, ge=1, le=DB_INT_MAX, description="an event to take back, with a reason"),
 ):
     match = store.get_match(session, match_id)
-    attached = _attached(request, match.id)
+    attached = feeds(request.app.state, match.id)
     context = console_context(
         session, match, console.acting_agent(principal, match, agent or ""), error, gamecontroller=attached, robot=robot
     )
@@ -121,12 +121,6 @@ def console_page(
     if part == "owed":
         return render(request, "console/owed.html", **context)
     return render_part(request, htmx, "console/panel.html", "console/get.html", **context)
-
-
-def _attached(request: Request, match_id: int) -> bool:
-    """Whether a GameController feeds this match now (then it records the game, and the console does not)."""
-    link = link_of(request.app.state)
-    return link.configured and link.match_id == match_id and (link.last_packet_age or 1e9) <= 3.0
 
 
 def console_context(
@@ -148,10 +142,10 @@ def console_context(
     owed = state.owed_by(agent) if agent else []
     missed = state.missed_by(agent) if agent else []
     options = legal.legal_acts(match.rule_set, roles.get(agent), owed) if agent else None
-    choices = console.choices(load_society(match.rule_set), contracts.agents_of(session, match.id), roles)
     kinds = contracts.agents_of(session, match.id)
+    choices = console.choices(load_society(match.rule_set), kinds, roles)
     robot = robot if robot and kinds.get(robot) == "robot" else None
-    presses = console.presses_now(session, match, agent, state, now, gamecontroller, robot)
+    presses = console.presses_now(match, roles.get(agent) if agent else None, kinds, state, gamecontroller, robot)
     return {
         "presses": presses,
         "undo": console.undoable(session, match, agent, now),
@@ -199,7 +193,13 @@ def console_act(
     except (InputError, Forbidden) as exc:
         error, status = refusal(exc, with_field=True)
     context = console_context(
-        session, match, agent, error, form if error else None, receipt, gamecontroller=_attached(request, match.id)
+        session,
+        match,
+        agent,
+        error,
+        form if error else None,
+        receipt,
+        gamecontroller=feeds(request.app.state, match.id),
     )
     context["choose_agent"] = principal.is_admin
     if htmx:
